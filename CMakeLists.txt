@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.25)
+project(stickies VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the tracker's numbers only mean something optimised.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+option(STICKIES_WERROR "Treat warnings as errors (CI turns this on)" OFF)
+add_compile_options(-Wall -Wextra)
+if(STICKIES_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+find_package(PkgConfig REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d aruco videoio)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(spdlog REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+find_package(hwy REQUIRED)
+pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
+# Used by the device backends (issue 6); found now so a machine that lacks
+# them fails at configure time, not later.
+pkg_check_modules(ARAVIS REQUIRED IMPORTED_TARGET aravis-0.8)
+pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)
+find_program(LCM_GEN lcm-gen REQUIRED)
+
+add_subdirectory(lcmtypes)
+add_subdirectory(common)
+add_subdirectory(services)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,23 @@
+# Pure library code: geometry, tracking, and (later) the virtual rig. No LCM.
+add_library(stickies_common STATIC
+  geometry/quad.cpp
+  geometry/homography.cpp
+  geometry/sl3.cpp
+  tracking/frame_roi.cpp
+  tracking/esm.cpp
+  tracking/esm_kernels.cpp
+  tracking/samplers.cpp
+  tracking/fiducial_pattern.cpp
+  tracking/templates.cpp
+  tracking/surface_tracker.cpp
+  tracking/fiducial_tracker.cpp
+  tracking/aruco_marker.cpp
+  tracking/initialiser.cpp
+  tracking/loss_detector.cpp
+  util/log.cpp
+)
+target_include_directories(stickies_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(stickies_common PUBLIC
+  Eigen3::Eigen ${OpenCV_LIBS} spdlog::spdlog hwy::hwy)
+# The hot loops are float; let the compiler contract a*b+c.
+target_compile_options(stickies_common PRIVATE -ffp-contract=fast)

@@ -1,0 +1,64 @@
+#include "geometry/quad.h"
+
+#include <cmath>
+
+namespace stickies {
+
+double cornerRms(const Quad& a, const Quad& b) {
+  double s = 0.0;
+  for (int i = 0; i < 4; ++i) s += (a[i] - b[i]).squaredNorm();
+  return std::sqrt(s / 4.0);
+}
+
+std::string_view toString(QuadStatus s) {
+  switch (s) {
+    case QuadStatus::kOk: return "ok";
+    case QuadStatus::kNotFinite: return "not finite";
+    case QuadStatus::kDegenerate: return "degenerate";
+    case QuadStatus::kNotConvex: return "not convex";
+    case QuadStatus::kOutsideImage: return "outside image";
+  }
+  return "unknown";
+}
+
+double signedArea(const Quad& q) {
+  double a = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    const Vec2& p = q[i];
+    const Vec2& n = q[(i + 1) % 4];
+    a += p.x() * n.y() - n.x() * p.y();
+  }
+  return 0.5 * a;
+}
+
+QuadStatus checkQuad(const Quad& q, const QuadLimits& lim) {
+  for (const Vec2& p : q)
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y())) return QuadStatus::kNotFinite;
+  for (int i = 0; i < 4; ++i)
+    if ((q[(i + 1) % 4] - q[i]).norm() < lim.min_side) return QuadStatus::kDegenerate;
+  const double area = signedArea(q);
+  if (std::abs(area) < lim.min_area) return QuadStatus::kDegenerate;
+  // Convex and simple iff every consecutive turn has the sign of the area.
+  for (int i = 0; i < 4; ++i) {
+    const Vec2 e0 = q[(i + 1) % 4] - q[i];
+    const Vec2 e1 = q[(i + 2) % 4] - q[(i + 1) % 4];
+    const double cross = e0.x() * e1.y() - e0.y() * e1.x();
+    if (cross * area <= 0.0) return QuadStatus::kNotConvex;
+  }
+  if (lim.image_width > 0.0 && lim.image_height > 0.0) {
+    for (const Vec2& p : q) {
+      if (p.x() < -lim.margin || p.y() < -lim.margin || p.x() > lim.image_width - 1 + lim.margin ||
+          p.y() > lim.image_height - 1 + lim.margin)
+        return QuadStatus::kOutsideImage;
+    }
+  }
+  return QuadStatus::kOk;
+}
+
+Quad unitSquare() { return rectQuad(0, 0, 1, 1); }
+
+Quad rectQuad(double x, double y, double w, double h) {
+  return {Vec2(x, y), Vec2(x + w, y), Vec2(x + w, y + h), Vec2(x, y + h)};
+}
+
+}  // namespace stickies

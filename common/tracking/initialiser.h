@@ -1,0 +1,49 @@
+#pragma once
+// Initialisation from the four init captures (paper sec. 4.1).
+//
+// The projector shows WHITE, BLACK, ARUCO and ARUCO_INV (the marker drawn in
+// the user's rectangle) in place of four fiducial frames. Per pixel, the
+// threshold is (WHITE + BLACK)/2; a pixel is marker-white when ARUCO is above
+// it and ARUCO_INV below, marker-black for the reverse, and background
+// otherwise (not lit by the marker, or too little contrast). The detected
+// marker corners become the surface corners; I+ and I- are sampled from WHITE
+// and BLACK over them; H_pc (camera -> projector on the surface plane) comes
+// from the marker corners and the rectangle.
+//
+// A failed attempt is a result, not an exception: the caller retries with
+// the next four init frames.
+#include <string_view>
+
+#include <opencv2/core.hpp>
+
+#include "geometry/homography.h"
+#include "tracking/aruco_marker.h"
+#include "tracking/templates.h"
+
+namespace stickies {
+
+struct InitFrames {
+  cv::Mat white, black, aruco, aruco_inv;  ///< CV_8UC1, same size
+};
+
+struct InitConfig {
+  ArucoSpec marker;
+  int template_size = 112;
+  double min_contrast = 8.0;  ///< 8-bit; WHITE - BLACK below this is background
+};
+
+enum class InitFailure : uint8_t { kNone, kBadInput, kLowContrast, kNoMarker, kBadQuad };
+std::string_view toString(InitFailure f);
+
+struct InitResult {
+  InitFailure failure = InitFailure::kBadInput;
+  TrackingTemplates templates;
+  Quad surface_corners{};          ///< camera px
+  Mat3 H_pc = Mat3::Identity();    ///< camera px -> projector px
+  cv::Mat binary;                  ///< the binarised marker image (for pictures)
+  bool ok() const { return failure == InitFailure::kNone; }
+};
+
+InitResult initialise(const InitFrames& frames, const Quad& projector_rect, const InitConfig& cfg);
+
+}  // namespace stickies

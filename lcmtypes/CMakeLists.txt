@@ -1,0 +1,40 @@
+# The LCM contract: C++ headers (header-only target `stickies_lcmtypes`) and,
+# where javac exists, a jar that lcm-spy loads to decode our channels.
+file(GLOB STICKIES_LCM_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.lcm)
+set(LCM_CPP_OUT ${CMAKE_BINARY_DIR}/lcmtypes/cpp)
+set(LCM_HEADERS)
+foreach(lcm_file ${STICKIES_LCM_FILES})
+  get_filename_component(type_name ${lcm_file} NAME_WE)
+  list(APPEND LCM_HEADERS ${LCM_CPP_OUT}/stickies/${type_name}.hpp)
+endforeach()
+add_custom_command(
+  OUTPUT ${LCM_HEADERS}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${LCM_CPP_OUT}
+  COMMAND ${LCM_GEN} --cpp --cpp-hpath ${LCM_CPP_OUT} ${STICKIES_LCM_FILES}
+  DEPENDS ${STICKIES_LCM_FILES}
+  COMMENT "lcm-gen --cpp lcmtypes/*.lcm")
+add_custom_target(stickies_lcmtypes_gen DEPENDS ${LCM_HEADERS})
+add_library(stickies_lcmtypes INTERFACE)
+add_dependencies(stickies_lcmtypes stickies_lcmtypes_gen)
+target_include_directories(stickies_lcmtypes INTERFACE ${LCM_CPP_OUT})
+target_link_libraries(stickies_lcmtypes INTERFACE PkgConfig::LCM)
+
+find_package(Java COMPONENTS Development QUIET)
+find_file(LCM_JAR lcm.jar PATHS /usr/share/java NO_DEFAULT_PATH)
+if(Java_JAVAC_EXECUTABLE AND Java_JAR_EXECUTABLE AND LCM_JAR)
+  set(LCM_JAVA_OUT ${CMAKE_BINARY_DIR}/lcmtypes/java)
+  set(STICKIES_TYPES_JAR ${CMAKE_BINARY_DIR}/lcmtypes/stickies_lcmtypes.jar)
+  add_custom_command(
+    OUTPUT ${STICKIES_TYPES_JAR}
+    COMMAND ${CMAKE_COMMAND} -E rm -rf ${LCM_JAVA_OUT}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${LCM_JAVA_OUT}/src ${LCM_JAVA_OUT}/classes
+    COMMAND ${LCM_GEN} --java --jpath ${LCM_JAVA_OUT}/src ${STICKIES_LCM_FILES}
+    COMMAND ${CMAKE_COMMAND} -DJAVAC=${Java_JAVAC_EXECUTABLE} -DJAR_TOOL=${Java_JAR_EXECUTABLE}
+            -DLCM_JAR=${LCM_JAR} -DSRC=${LCM_JAVA_OUT}/src -DCLASSES=${LCM_JAVA_OUT}/classes
+            -DJAR=${STICKIES_TYPES_JAR} -P ${CMAKE_CURRENT_SOURCE_DIR}/build_jar.cmake
+    DEPENDS ${STICKIES_LCM_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/build_jar.cmake
+    COMMENT "lcm-gen --java + javac -> stickies_lcmtypes.jar (for lcm-spy)")
+  add_custom_target(stickies_lcmtypes_jar ALL DEPENDS ${STICKIES_TYPES_JAR})
+else()
+  message(STATUS "javac or lcm.jar not found: the lcm-spy jar of our types is not built")
+endif()

@@ -1,0 +1,3 @@
+# Each service is a thin main wiring common/ to LCM; they arrive with the
+# closed-loop issue. Tools that are not LCM services (the evaluation) live
+# here too, one folder each.
