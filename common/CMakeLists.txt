@@ -7,6 +7,7 @@ add_library(stickies_common STATIC
   tracking/esm.cpp
   tracking/esm_kernels.cpp
   tracking/samplers.cpp
+  tracking/sampler_kernels.cpp
   tracking/fiducial_pattern.cpp
   tracking/templates.cpp
   tracking/surface_tracker.cpp
@@ -15,9 +16,10 @@ add_library(stickies_common STATIC
   tracking/initialiser.cpp
   tracking/loss_detector.cpp
   util/log.cpp
+  util/config.cpp
 )
 target_include_directories(stickies_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stickies_common PUBLIC
-  Eigen3::Eigen ${OpenCV_LIBS} spdlog::spdlog hwy::hwy)
+  Eigen3::Eigen ${OpenCV_LIBS} spdlog::spdlog hwy::hwy yaml-cpp)
 # The hot loops are float; let the compiler contract a*b+c.
 target_compile_options(stickies_common PRIVATE -ffp-contract=fast)

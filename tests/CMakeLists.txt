@@ -1,6 +1,6 @@
 include(GoogleTest)
 
-add_library(stickies_test_support STATIC support/synthetic.cpp)
+add_library(stickies_test_support STATIC support/synthetic.cpp support/naive_esm.cpp)
 target_include_directories(stickies_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(stickies_test_support PUBLIC stickies_common)
 
@@ -14,6 +14,7 @@ add_executable(stickies-unit-tests
   unit/test_initialiser.cpp
   unit/test_loss_detector.cpp
   unit/test_bad_input.cpp
+  unit/test_config.cpp
 )
 target_link_libraries(stickies-unit-tests PRIVATE stickies_test_support GTest::gtest_main)
 gtest_discover_tests(stickies-unit-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)

@@ -1,60 +1,54 @@
 #include "tracking/samplers.h"
 
+#include "tracking/sampler_kernels.h"
+
 namespace stickies {
+namespace {
+
+// Row-major float copy of P moved into texel coordinates of an image whose
+// origin is at (x0, y0) of the camera image.
+void toTexelHomography(const Mat3& P, double x0, double y0, float* h) {
+  Mat3 Pr = P;
+  Pr.row(0) -= x0 * P.row(2);
+  Pr.row(1) -= y0 * P.row(2);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) h[3 * r + c] = static_cast<float>(Pr(r, c));
+}
+
+}  // namespace
 
 int CameraSampler::warp(const Mat3& P, const esm::TemplatePoints& tp, esm::Scratch& s) const {
-  Mat3 Pr = P;
-  // Into ROI texel coordinates.
-  Pr.row(0) -= roi->x0() * P.row(2);
-  Pr.row(1) -= roi->y0() * P.row(2);
-  const HomographyF H(Pr);
-  const RoiTexel* tex = roi->texels();
-  const int w = roi->width(), h = roi->height();
-  int n = 0;
-  for (int i = 0; i < tp.count; ++i) {
-    float x, y, a, b, c, d, v, gx, gy;
-    if (H.map(tp.u[i], tp.v[i], x, y, a, b, c, d) && sampleTexel(tex, w, h, x, y, v, gx, gy)) {
-      s.val[i] = v;
-      s.gu[i] = gx * a + gy * c;
-      s.gv[i] = gx * b + gy * d;
-      s.valid[i] = 1.0f;
-      ++n;
-    } else {
-      s.val[i] = s.gu[i] = s.gv[i] = s.valid[i] = 0.0f;
-    }
-  }
-  return n;
+  float h[9];
+  toTexelHomography(P, roi->x0(), roi->y0(), h);
+  esm::WarpBuffers& w = s.warp[0];
+  warpCoordinates(h, tp.u.data(), tp.v.data(), tp.count, roi->width(), roi->height(), w);
+  return blendTexels(roi->texels(), roi->width(), tp.count, w, s.val.data(), s.gu.data(), s.gv.data(),
+                     s.valid.data());
 }
 
 int NormalisedSampler::warp(const Mat3& P, const esm::TemplatePoints& tp, esm::Scratch& s) const {
-  Mat3 Pr = P;
-  Pr.row(0) -= roi->x0() * P.row(2);
-  Pr.row(1) -= roi->y0() * P.row(2);
-  const HomographyF H(Pr);
-  const HomographyF G(camera_to_iminus * P);
-  const RoiTexel* tex = roi->texels();
-  const int w = roi->width(), h = roi->height();
+  float h[9], g[9];
+  toTexelHomography(P, roi->x0(), roi->y0(), h);
+  toTexelHomography(camera_to_iminus * P, 0.0, 0.0, g);
+  esm::WarpBuffers& wi = s.warp[0];
+  esm::WarpBuffers& wm = s.warp[1];
+  warpCoordinates(h, tp.u.data(), tp.v.data(), tp.count, roi->width(), roi->height(), wi);
+  blendTexels(roi->texels(), roi->width(), tp.count, wi, s.val.data(), s.gu.data(), s.gv.data(), s.valid.data());
+  warpCoordinates(g, tp.u.data(), tp.v.data(), tp.count, iminus->width, iminus->height, wm);
+  blendTexels(iminus->texels.data(), iminus->width, tp.count, wm, wm.v.data(), wm.gu.data(), wm.gv.data(),
+              wm.valid.data());
   int n = 0;
+  const float lo = min_iminus;
   for (int i = 0; i < tp.count; ++i) {
-    float x, y, a, b, c, d, v, gx, gy;
-    float mx, my, ma, mb, mc, md, mv, mgx, mgy;
-    if (H.map(tp.u[i], tp.v[i], x, y, a, b, c, d) && sampleTexel(tex, w, h, x, y, v, gx, gy) &&
-        G.map(tp.u[i], tp.v[i], mx, my, ma, mb, mc, md) &&
-        sampleTexel(iminus->texels.data(), iminus->width, iminus->height, mx, my, mv, mgx, mgy) &&
-        mv >= min_iminus) {
-      const float inv = 1.0f / mv;
-      const float nv = v * inv;
-      // d(I/M) = dI/M - I dM/M^2, each through its own warp's Jacobian.
-      const float iu = gx * a + gy * c, iv = gx * b + gy * d;
-      const float mu = mgx * ma + mgy * mc, mvv = mgx * mb + mgy * md;
-      s.val[i] = nv;
-      s.gu[i] = (iu - nv * mu) * inv;
-      s.gv[i] = (iv - nv * mvv) * inv;
-      s.valid[i] = 1.0f;
-      ++n;
-    } else {
-      s.val[i] = s.gu[i] = s.gv[i] = s.valid[i] = 0.0f;
-    }
+    const bool ok = s.valid[i] != 0.0f && wm.valid[i] != 0.0f && wm.v[i] >= lo;
+    const float inv = ok ? 1.0f / wm.v[i] : 0.0f;
+    const float nv = s.val[i] * inv;
+    // d(I/M) = dI/M - (I/M) dM/M, each through its own warp's Jacobian.
+    s.gu[i] = (s.gu[i] - nv * wm.gu[i]) * inv;
+    s.gv[i] = (s.gv[i] - nv * wm.gv[i]) * inv;
+    s.val[i] = nv;
+    s.valid[i] = ok ? 1.0f : 0.0f;
+    n += ok;
   }
   return n;
 }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "tracking/sampler_kernels.h"
 #include "tracking/samplers.h"
 
 namespace stickies {
@@ -18,6 +19,8 @@ bool SurfaceTracker::setTemplates(const TrackingTemplates& templates) {
   for (int i = 0; i < all_.count; ++i) selected_.push(0, 0, 0, 0, 0);
   selected_.clear();
   scratch_.reserve(all_.count);
+  mask_.assign(static_cast<size_t>(all_.count) + 64, 0.0f);
+  lines_.assign(cfg_.layout.lines().begin(), cfg_.layout.lines().end());
   return true;
 }
 
@@ -34,14 +37,19 @@ void SurfaceTracker::select(Polarity p, const Mat3& Ps, const Mat3& Pf) {
                      (w0 * w0);
   const double scale = std::sqrt(std::abs(det));
   const double e = cfg_.erosion_px * scale / n_;
-  for (int i = 0; i < all_.count; ++i) {
-    const double u = all_.u[i], v = all_.v[i];
-    const double w = G(2, 0) * u + G(2, 1) * v + G(2, 2);
-    const double qs = 0.5 * ((G(0, 0) * u + G(0, 1) * v + G(0, 2)) / w + 1.0);
-    const double qt = 0.5 * ((G(1, 0) * u + G(1, 1) * v + G(1, 2)) / w + 1.0);
-    if (cfg_.layout.litEroded(qs, qt, p, e, e))
-      selected_.push(all_.u[i], all_.v[i], all_.t[i], all_.tgu[i], all_.tgv[i]);
-  }
+  // (s, t) = (G(u, v) + 1) / 2 as one homography, in float for the kernel.
+  Mat3 half;
+  half << 0.5, 0, 0.5, 0, 0.5, 0.5, 0, 0, 1;
+  const Mat3 Gst = half * G;
+  float g[9];
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) g[3 * r + c] = static_cast<float>(Gst(r, c));
+  const float e_f = static_cast<float>(e);
+  // F lights cells with (i + j) even; ~F the odd ones.
+  erodedLitMask(g, all_.u.data(), all_.v.data(), all_.count, lines_.data(), static_cast<int>(lines_.size()),
+                p == Polarity::kF ? 0 : 1, e_f, e_f, mask_.data());
+  for (int i = 0; i < all_.count; ++i)
+    if (mask_[i] != 0.0f) selected_.push(all_.u[i], all_.v[i], all_.t[i], all_.tgu[i], all_.tgv[i]);
 }
 
 esm::Result SurfaceTracker::track(const FrameRoi& roi, Polarity p, const Quad& surface_prev,

@@ -54,6 +54,8 @@ class SurfaceTracker {
   int n_ = 0;
   esm::TemplatePoints all_, selected_;
   esm::Scratch scratch_;
+  std::vector<float> mask_;   ///< per template pixel, 1 = selected (SIMD kernel output)
+  std::vector<float> lines_;  ///< the layout's grid lines in float
 };
 
 }  // namespace stickies

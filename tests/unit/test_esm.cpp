@@ -98,3 +98,17 @@ TEST(Esm, SimdNormalEquationsMatchScalar) {
     EXPECT_NEAR(a.rtr, b.rtr, 1e-4 * b.rtr + 1e-3);
   }
 }
+
+#include "naive_esm.h"
+
+// The benchmark's scalar reference is a real ESM: it converges like ours.
+TEST(Esm, NaiveReferenceConverges) {
+  const TrackingCase c = makeCase(6, {.sigma_f = 0.0, .noise_sigma = 0.5});
+  const auto templates = makeTemplates(c.white, c.black, c.surface_truth, 112);
+  ASSERT_TRUE(templates);
+  cv::RNG rng(6);
+  const Quad start = perturb(c.surface_truth, 3.0, rng);
+  cv::Mat w(112, 112, CV_32FC1), valid(112, 112, CV_8UC1);
+  const Quad out = naiveEsm(templates->iplus, c.white, start, 15, w, valid);
+  EXPECT_LT(cornerRms(out, c.surface_truth), 0.05);
+}

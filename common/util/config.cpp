@@ -1,0 +1,209 @@
+#include "util/config.h"
+
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <sstream>
+
+namespace stickies {
+namespace {
+
+std::vector<std::string> splitKey(const std::string& key) {
+  std::vector<std::string> parts;
+  std::string cur;
+  for (char c : key) {
+    if (c == '.') {
+      parts.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  parts.push_back(cur);
+  return parts;
+}
+
+std::string show(const YAML::Node& n) {
+  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsSequence()) return "a list";
+  if (n.IsMap()) return "a map";
+  return "nothing";
+}
+
+template <typename T>
+T scalarAs(const YAML::Node& n, const char* what, const Config& c, const std::string& key) {
+  if (!n.IsScalar()) throw ConfigError(c.where(key) + ": expected " + what + ", got " + show(n));
+  try {
+    return n.as<T>();
+  } catch (const YAML::Exception&) {
+    throw ConfigError(c.where(key) + ": expected " + what + ", got " + show(n));
+  }
+}
+
+}  // namespace
+
+Config Config::load(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot open the file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse(ss.str(), path);
+}
+
+Config Config::parse(const std::string& text, const std::string& name) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(name + ": line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root.IsMap()) throw ConfigError(name + ": the top level must be a map of keys");
+  return Config(root, name, "");
+}
+
+std::string Config::where(const std::string& key) const {
+  const std::string full = path_.empty() ? key : (key.empty() ? path_ : path_ + "." + key);
+  return file_ + ": " + full;
+}
+
+YAML::Node Config::lookup(const std::string& key) const {
+  // Note: yaml-cpp's Node::operator= assigns *into* the referenced node;
+  // reset() rebinds, which is what walking a path needs.
+  YAML::Node cur;
+  cur.reset(node_);
+  for (const std::string& part : splitKey(key)) {
+    if (!cur.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+    const YAML::Node& ccur = cur;  // const operator[] does not insert
+    YAML::Node next = ccur[part];
+    if (!next.IsDefined()) return YAML::Node(YAML::NodeType::Undefined);
+    cur.reset(next);
+  }
+  return cur;
+}
+
+bool Config::has(const std::string& key) const {
+  const YAML::Node n = lookup(key);
+  return n.IsDefined() && !n.IsNull();
+}
+
+Config Config::section(const std::string& key) const {
+  const YAML::Node n = lookup(key);
+  if (!n.IsDefined() || n.IsNull()) throw ConfigError(where(key) + ": missing section");
+  if (!n.IsMap()) throw ConfigError(where(key) + ": expected a map, got " + show(n));
+  return Config(n, file_, path_.empty() ? key : path_ + "." + key);
+}
+
+Config Config::sectionOr(const std::string& key) const {
+  if (!has(key)) return Config(YAML::Node(YAML::NodeType::Map), file_, path_.empty() ? key : path_ + "." + key);
+  return section(key);
+}
+
+std::vector<std::string> Config::keys() const {
+  std::vector<std::string> out;
+  for (const auto& kv : node_) out.push_back(kv.first.as<std::string>());
+  return out;
+}
+
+void Config::applyOverride(const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError(file_ + ": override '" + assignment + "': expected KEY=VALUE");
+  const std::string key = assignment.substr(0, eq);
+  YAML::Node value;
+  try {
+    value = YAML::Load(assignment.substr(eq + 1));
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(file_ + ": override of " + key + ": " + e.msg);
+  }
+  const auto parts = splitKey(key);
+  for (const auto& p : parts)
+    if (p.empty()) throw ConfigError(file_ + ": override '" + assignment + "': empty key component");
+  YAML::Node cur;
+  cur.reset(node_);  // shares the tree: assignments below write through
+  for (size_t i = 0; i + 1 < parts.size(); ++i) {
+    const YAML::Node& ccur = cur;
+    const YAML::Node existing = ccur[parts[i]];
+    if (!existing.IsDefined() || existing.IsNull()) cur[parts[i]] = YAML::Node(YAML::NodeType::Map);
+    YAML::Node next = cur[parts[i]];
+    if (!next.IsMap())
+      throw ConfigError(where(key) + ": override goes through " + parts[i] + ", which is not a map");
+    cur.reset(next);
+  }
+  cur[parts.back()] = value;
+}
+
+template <>
+bool Config::get<bool>(const std::string& key) const {
+  const YAML::Node n = lookup(key);
+  if (!n.IsDefined() || n.IsNull()) throw ConfigError(where(key) + ": missing");
+  return scalarAs<bool>(n, "true or false", *this, key);
+}
+
+template <>
+double Config::get<double>(const std::string& key) const {
+  const YAML::Node n = lookup(key);
+  if (!n.IsDefined() || n.IsNull()) throw ConfigError(where(key) + ": missing");
+  const double v = scalarAs<double>(n, "a number", *this, key);
+  if (!std::isfinite(v)) throw ConfigError(where(key) + ": expected a finite number, got " + show(n));
+  return v;
+}
+
+template <>
+int64_t Config::get<int64_t>(const std::string& key) const {
+  const YAML::Node n = lookup(key);
+  if (!n.IsDefined() || n.IsNull()) throw ConfigError(where(key) + ": missing");
+  return scalarAs<int64_t>(n, "an integer", *this, key);
+}
+
+template <>
+int Config::get<int>(const std::string& key) const {
+  const int64_t v = get<int64_t>(key);
+  if (v < INT32_MIN || v > INT32_MAX) throw ConfigError(where(key) + ": integer out of range");
+  return static_cast<int>(v);
+}
+
+template <>
+std::string Config::get<std::string>(const std::string& key) const {
+  const YAML::Node n = lookup(key);
+  if (!n.IsDefined() || n.IsNull()) throw ConfigError(where(key) + ": missing");
+  return scalarAs<std::string>(n, "a string", *this, key);
+}
+
+template <>
+std::vector<double> Config::get<std::vector<double>>(const std::string& key) const {
+  const YAML::Node n = lookup(key);
+  if (!n.IsDefined() || n.IsNull()) throw ConfigError(where(key) + ": missing");
+  if (!n.IsSequence()) throw ConfigError(where(key) + ": expected a list of numbers, got " + show(n));
+  std::vector<double> out;
+  for (size_t i = 0; i < n.size(); ++i) {
+    const std::string k = key + "[" + std::to_string(i) + "]";
+    const double v = scalarAs<double>(n[i], "a number", *this, k);
+    if (!std::isfinite(v)) throw ConfigError(where(k) + ": expected a finite number");
+    out.push_back(v);
+  }
+  return out;
+}
+
+template <>
+std::vector<int> Config::get<std::vector<int>>(const std::string& key) const {
+  const YAML::Node n = lookup(key);
+  if (!n.IsDefined() || n.IsNull()) throw ConfigError(where(key) + ": missing");
+  if (!n.IsSequence()) throw ConfigError(where(key) + ": expected a list of integers, got " + show(n));
+  std::vector<int> out;
+  for (size_t i = 0; i < n.size(); ++i) out.push_back(scalarAs<int>(n[i], "an integer", *this, key + "[" + std::to_string(i) + "]"));
+  return out;
+}
+
+template <>
+std::vector<std::string> Config::get<std::vector<std::string>>(const std::string& key) const {
+  const YAML::Node n = lookup(key);
+  if (!n.IsDefined() || n.IsNull()) throw ConfigError(where(key) + ": missing");
+  if (!n.IsSequence()) throw ConfigError(where(key) + ": expected a list of strings, got " + show(n));
+  std::vector<std::string> out;
+  for (size_t i = 0; i < n.size(); ++i)
+    out.push_back(scalarAs<std::string>(n[i], "a string", *this, key + "[" + std::to_string(i) + "]"));
+  return out;
+}
+
+}  // namespace stickies

@@ -1,0 +1,78 @@
+#pragma once
+// YAML configuration with errors that name the file and the key.
+//
+//   Config cfg = Config::load("configs/rig.yaml");
+//   cfg.applyOverride("rig.camera_fps=750");           // --set
+//   const Config cam = cfg.section("camera");
+//   double f = cam.get<double>("focal_px");            // required
+//   int w = cam.get<int>("width", 640);                // optional, default
+//
+// Every failure throws ConfigError whose message reads
+//   "configs/rig.yaml: camera.focal_px: expected a number, got 'abc'".
+// Configuration is read at start-up, so exceptions are fine here; nothing on
+// the per-frame path reads a Config.
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+namespace stickies {
+
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Config {
+ public:
+  Config() = default;
+  static Config load(const std::string& path);
+  static Config parse(const std::string& yaml_text, const std::string& name = "<string>");
+
+  /// "a.b.c=value": value parsed as YAML (number, string, list...). Creates
+  /// missing maps. Throws for a malformed override.
+  void applyOverride(const std::string& assignment);
+
+  bool has(const std::string& key) const;
+  /// A sub-map; throws when the key is missing or not a map.
+  Config section(const std::string& key) const;
+  /// A sub-map, or an empty section when the key is missing.
+  Config sectionOr(const std::string& key) const;
+  std::vector<std::string> keys() const;
+
+  template <typename T>
+  T get(const std::string& key) const;
+  template <typename T>
+  T get(const std::string& key, const T& fallback) const {
+    return has(key) ? get<T>(key) : fallback;
+  }
+
+  const std::string& file() const { return file_; }
+  /// Dotted path of this section from the root ("" for the root).
+  const std::string& path() const { return path_; }
+  /// "file: path.key" for messages.
+  std::string where(const std::string& key) const;
+  const YAML::Node& node() const { return node_; }
+
+ private:
+  Config(YAML::Node n, std::string file, std::string path)
+      : node_(std::move(n)), file_(std::move(file)), path_(std::move(path)) {}
+  YAML::Node lookup(const std::string& key) const;  // undefined node when missing
+  YAML::Node node_{YAML::NodeType::Map};
+  std::string file_ = "<config>";
+  std::string path_;
+};
+
+// Defined in config.cpp.
+template <> bool Config::get<bool>(const std::string&) const;
+template <> int Config::get<int>(const std::string&) const;
+template <> int64_t Config::get<int64_t>(const std::string&) const;
+template <> double Config::get<double>(const std::string&) const;
+template <> std::string Config::get<std::string>(const std::string&) const;
+template <> std::vector<double> Config::get<std::vector<double>>(const std::string&) const;
+template <> std::vector<int> Config::get<std::vector<int>>(const std::string&) const;
+template <> std::vector<std::string> Config::get<std::vector<std::string>>(const std::string&) const;
+
+}  // namespace stickies
