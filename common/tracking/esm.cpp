@@ -36,17 +36,17 @@ void TemplatePoints::push(float pu, float pv, float pt, float pgu, float pgv) {
   ++count;
 }
 
-void WarpBuffers::reserve(int n) {
-  // Padded by a full vector of the widest target: the SIMD passes store
-  // whole vectors past the last point.
-  const size_t padded = static_cast<size_t>(n) + 64;
-  idx.assign(padded, -1);
-  for (auto* a : {&w00, &w01, &w10, &w11, &ja, &jb, &jc, &jd, &v, &gu, &gv, &valid}) a->assign(padded, 0.0f);
+// Padded by 64 floats (a full vector of the widest target, with room): the
+// SIMD kernels store whole vectors past the last point.
+constexpr size_t kPad = 64;
+
+void DivisorBuffers::reserve(int n) {
+  for (auto* a : {&v, &gu, &gv, &valid}) a->assign(static_cast<size_t>(n) + kPad, 0.0f);
 }
 
 void Scratch::reserve(int n) {
-  for (auto* a : {&val, &gu, &gv, &valid}) a->assign(static_cast<size_t>(n), 0.0f);
-  for (auto& w : warp) w.reserve(n);
+  for (auto* a : {&val, &gu, &gv, &valid}) a->assign(static_cast<size_t>(n) + kPad, 0.0f);
+  divisor.reserve(n);
 }
 
 namespace {

@@ -61,22 +61,17 @@ struct TemplatePoints {
   void push(float pu, float pv, float pt, float pgu, float pgv);
 };
 
-/// Intermediate results of warping points into one texel image (see
-/// sampler_kernels.h): texel index (-1 outside), bilinear weights, the
-/// warp's Jacobian, and (for a second image) the blended value, gradient
-/// w.r.t. (u, v) and validity.
-struct WarpBuffers {
-  std::vector<int32_t> idx;
-  std::vector<float> w00, w01, w10, w11;  ///< bilinear weights
-  std::vector<float> ja, jb, jc, jd;      ///< dx/du, dx/dv, dy/du, dy/dv
-  std::vector<float> v, gu, gv, valid;    ///< blended texel (second image of a sampler)
+/// The second image a sampler reads (the divisor of the normalised image):
+/// its warped value, gradient w.r.t. (u, v) and validity per point.
+struct DivisorBuffers {
+  std::vector<float> v, gu, gv, valid;
   void reserve(int n);
 };
 
 /// Per-call scratch, preallocated so that align() does not allocate.
 struct Scratch {
-  std::vector<float> val, gu, gv, valid;
-  WarpBuffers warp[2];  ///< one per texel image a sampler reads
+  std::vector<float> val, gu, gv, valid;  ///< padded: SIMD kernels store whole vectors
+  DivisorBuffers divisor;
   void reserve(int n);
 };
 

@@ -10,8 +10,12 @@ namespace stickies {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-void WarpCoordinates(const float* h, const float* u, const float* v, int n, int width, int height,
-                     esm::WarpBuffers& out) {
+// For each vector of points: (x, y) = H(u, v) and the warp's Jacobian; the
+// four neighbouring texels gathered per channel (value, d/dx, d/dy) and
+// blended bilinearly; the chain rule to d/du, d/dv. Everything stays in
+// registers: no intermediate arrays.
+int WarpAndBlend(const float* h, const float* u, const float* v, int n, const RoiTexel* texels, int width,
+                 int height, float* val, float* gu, float* gv, float* valid) {
   const hn::ScalableTag<float> d;
   const hn::RebindToSigned<decltype(d)> di;
   const size_t N = hn::Lanes(d);
@@ -20,38 +24,50 @@ void WarpCoordinates(const float* h, const float* u, const float* v, int n, int 
   const auto h6 = hn::Set(d, h[6]), h7 = hn::Set(d, h[7]), h8 = hn::Set(d, h[8]);
   const auto zero = hn::Zero(d), one = hn::Set(d, 1.0f), eps = hn::Set(d, 1e-6f);
   const auto xmax = hn::Set(d, static_cast<float>(width - 1)), ymax = hn::Set(d, static_cast<float>(height - 1));
-  const auto fw = hn::Set(d, static_cast<float>(width));
-  const auto minus1 = hn::Set(di, -1);
+  const auto fw4 = hn::Set(d, static_cast<float>(width * 4));
+  const auto four_f = hn::Set(d, 4.0f);
+  const auto four = hn::Set(di, 4);
+  const auto row = hn::Set(di, width * 4);
+  const float* base = &texels[0].value;
   const size_t count = static_cast<size_t>(n);
+  auto valid_count = hn::Zero(d);
   for (size_t i = 0; i < count; i += N) {
-    const size_t left = count - i;
-    const auto m = hn::FirstN(d, left);
-    const auto vu = hn::MaskedLoad(m, d, u + i), vv = hn::MaskedLoad(m, d, v + i);
+    const auto live = hn::FirstN(d, count - i);
+    const auto vu = hn::MaskedLoad(live, d, u + i), vv = hn::MaskedLoad(live, d, v + i);
     const auto W = hn::MulAdd(h6, vu, hn::MulAdd(h7, vv, h8));
     const auto front = hn::Gt(W, eps);
     const auto iw = hn::Div(one, hn::IfThenElse(front, W, one));
     const auto x = hn::Mul(hn::MulAdd(h0, vu, hn::MulAdd(h1, vv, h2)), iw);
     const auto y = hn::Mul(hn::MulAdd(h3, vu, hn::MulAdd(h4, vv, h5)), iw);
-    // Inside when both neighbours exist: 0 <= x < width-1 (NaN fails every compare).
-    const auto inside = hn::And(hn::And(front, hn::And(hn::Ge(x, zero), hn::Lt(x, xmax))),
-                                hn::And(hn::Ge(y, zero), hn::Lt(y, ymax)));
+    // Inside when all four neighbours exist (NaN fails every compare).
+    const auto inside =
+        hn::And(hn::And(live, front), hn::And(hn::And(hn::Ge(x, zero), hn::Lt(x, xmax)),
+                                              hn::And(hn::Ge(y, zero), hn::Lt(y, ymax))));
     const auto xs = hn::IfThenElseZero(inside, x), ys = hn::IfThenElseZero(inside, y);
     const auto fx = hn::Floor(xs), fy = hn::Floor(ys);
     const auto ax = hn::Sub(xs, fx), ay = hn::Sub(ys, fy);
     const auto bx = hn::Sub(one, ax), by = hn::Sub(one, ay);
-    const auto idx_f = hn::MulAdd(fy, fw, fx);
-    const auto idx = hn::IfThenElse(hn::RebindMask(di, inside), hn::ConvertTo(di, idx_f), minus1);
-    const auto inside_only = [&](decltype(x) a) { return hn::IfThenElseZero(inside, a); };
-    hn::StoreU(idx, di, out.idx.data() + i);
-    hn::StoreU(inside_only(hn::Mul(bx, by)), d, out.w00.data() + i);
-    hn::StoreU(inside_only(hn::Mul(ax, by)), d, out.w01.data() + i);
-    hn::StoreU(inside_only(hn::Mul(bx, ay)), d, out.w10.data() + i);
-    hn::StoreU(inside_only(hn::Mul(ax, ay)), d, out.w11.data() + i);
-    hn::StoreU(hn::Mul(hn::NegMulAdd(x, h6, h0), iw), d, out.ja.data() + i);
-    hn::StoreU(hn::Mul(hn::NegMulAdd(x, h7, h1), iw), d, out.jb.data() + i);
-    hn::StoreU(hn::Mul(hn::NegMulAdd(y, h6, h3), iw), d, out.jc.data() + i);
-    hn::StoreU(hn::Mul(hn::NegMulAdd(y, h7, h4), iw), d, out.jd.data() + i);
+    const auto w00 = hn::Mul(bx, by), w01 = hn::Mul(ax, by), w10 = hn::Mul(bx, ay), w11 = hn::Mul(ax, ay);
+    // Float offsets are exact: texel images are far below 2^24 floats.
+    const auto i00 = hn::ConvertTo(di, hn::MulAdd(fy, fw4, hn::Mul(fx, four_f)));
+    const auto i01 = hn::Add(i00, four), i10 = hn::Add(i00, row), i11 = hn::Add(i10, four);
+    auto blend = [&](const float* b) {
+      auto acc = hn::Mul(w00, hn::GatherIndex(d, b, i00));
+      acc = hn::MulAdd(w01, hn::GatherIndex(d, b, i01), acc);
+      acc = hn::MulAdd(w10, hn::GatherIndex(d, b, i10), acc);
+      return hn::MulAdd(w11, hn::GatherIndex(d, b, i11), acc);
+    };
+    const auto bv = blend(base), bgx = blend(base + 1), bgy = blend(base + 2);
+    const auto ja = hn::Mul(hn::NegMulAdd(x, h6, h0), iw), jb = hn::Mul(hn::NegMulAdd(x, h7, h1), iw);
+    const auto jc = hn::Mul(hn::NegMulAdd(y, h6, h3), iw), jd = hn::Mul(hn::NegMulAdd(y, h7, h4), iw);
+    const auto okf = hn::IfThenElseZero(inside, one);
+    hn::StoreU(hn::IfThenElseZero(inside, bv), d, val + i);
+    hn::StoreU(hn::IfThenElseZero(inside, hn::MulAdd(bgx, ja, hn::Mul(bgy, jc))), d, gu + i);
+    hn::StoreU(hn::IfThenElseZero(inside, hn::MulAdd(bgx, jb, hn::Mul(bgy, jd))), d, gv + i);
+    hn::StoreU(okf, d, valid + i);
+    valid_count = hn::Add(valid_count, okf);
   }
+  return static_cast<int>(hn::GetLane(hn::SumOfLanes(d, valid_count)) + 0.5f);
 }
 
 void ErodedLitMask(const float* g, const float* u, const float* v, int n, const float* lines, int L, int odd_lit,
@@ -99,46 +115,15 @@ HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
 namespace stickies {
-HWY_EXPORT(WarpCoordinates);
+HWY_EXPORT(WarpAndBlend);
 HWY_EXPORT(ErodedLitMask);
+int warpAndBlend(const float* h, const float* u, const float* v, int n, const RoiTexel* texels, int width, int height,
+                 float* val, float* gu, float* gv, float* valid) {
+  return HWY_DYNAMIC_DISPATCH(WarpAndBlend)(h, u, v, n, texels, width, height, val, gu, gv, valid);
+}
 void erodedLitMask(const float* g, const float* u, const float* v, int n, const float* lines, int L, int odd_lit,
                    float es, float et, float* out) {
   HWY_DYNAMIC_DISPATCH(ErodedLitMask)(g, u, v, n, lines, L, odd_lit, es, et, out);
 }
-void warpCoordinates(const float* h, const float* u, const float* v, int n, int width, int height,
-                     esm::WarpBuffers& out) {
-  HWY_DYNAMIC_DISPATCH(WarpCoordinates)(h, u, v, n, width, height, out);
-}
-// One texel is one 16-byte SSE vector (baseline x86-64): four loads and four
-// multiply-adds per point, no gathers; the chain rule through the warp's
-// Jacobian is applied on the way out.
-int blendTexels(const RoiTexel* texels, int width, int n, const esm::WarpBuffers& w, float* val, float* gu,
-                float* gv, float* valid) {
-  typedef float v4 __attribute__((vector_size(16), aligned(4)));
-  const float* base = &texels[0].value;
-  const size_t row = static_cast<size_t>(width) * 4;
-  int count = 0;
-  for (int i = 0; i < n; ++i) {
-    const int32_t k = w.idx[i];
-    if (k < 0) {
-      val[i] = gu[i] = gv[i] = valid[i] = 0.0f;
-      continue;
-    }
-    const float* p = base + static_cast<size_t>(k) * 4;
-    v4 a, b, c, e;
-    __builtin_memcpy(&a, p, 16);
-    __builtin_memcpy(&b, p + 4, 16);
-    __builtin_memcpy(&c, p + row, 16);
-    __builtin_memcpy(&e, p + row + 4, 16);
-    const v4 acc = w.w00[i] * a + w.w01[i] * b + w.w10[i] * c + w.w11[i] * e;
-    val[i] = acc[0];
-    gu[i] = acc[1] * w.ja[i] + acc[2] * w.jc[i];
-    gv[i] = acc[1] * w.jb[i] + acc[2] * w.jd[i];
-    valid[i] = 1.0f;
-    ++count;
-  }
-  return count;
-}
-
 }  // namespace stickies
 #endif

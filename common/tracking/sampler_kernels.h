@@ -1,24 +1,18 @@
 #pragma once
-// The two SIMD passes every sampler is made of (Highway, run-time dispatch):
-//  1. warpCoordinates: (x, y) = H(u, v) for a block of points, the warp's
-//     Jacobian, the texel index and bilinear weights (index -1 outside);
-//  2. blendTexels: per point, four 16-byte texel loads weighted into
-//     (value, d/dx, d/dy), then the chain rule to d/du, d/dv. No gathers:
-//     the four neighbours are two pairs of adjacent 16-byte loads, cheaper
-//     than 12 lane gathers here.
-#include "tracking/esm.h"
+// SIMD kernels of the samplers and of pixel selection (Highway, compiled for
+// every x86 target and dispatched at run time: AVX-512, AVX2, SSE4, scalar).
 #include "tracking/frame_roi.h"
 
 namespace stickies {
 
-/// h: row-major 3x3 homography (float), mapping template (u, v) to texel
-/// coordinates of an image of size width x height.
-void warpCoordinates(const float* h, const float* u, const float* v, int n, int width, int height,
-                     esm::WarpBuffers& out);
-/// Writes value, gradient w.r.t. (u, v) and validity (0/1) per point;
-/// returns the number of valid points.
-int blendTexels(const RoiTexel* texels, int width, int n, const esm::WarpBuffers& w, float* val, float* gu,
-                float* gv, float* valid);
+/// For n template points (u, v): (x, y) = H(u, v) in texel coordinates of an
+/// image of size width x height (h: row-major 3x3, float), bilinear value and
+/// image gradient from the texels, gradient taken to (u, v) through the
+/// warp's Jacobian. Writes val, gu, gv and valid (1 inside, 0 outside; the
+/// others 0 outside) for a whole number of SIMD vectors: the arrays need 64
+/// floats of padding past n. Returns the number of valid points.
+int warpAndBlend(const float* h, const float* u, const float* v, int n, const RoiTexel* texels, int width, int height,
+                 float* val, float* gu, float* gv, float* valid);
 
 /// Pixel selection of the surface tracker: out[i] = 1 when (s, t) = g(u_i, v_i)
 /// lies in a lit cell of the chessboard whose grid lines are lines[0..L) on

@@ -20,32 +20,28 @@ void toTexelHomography(const Mat3& P, double x0, double y0, float* h) {
 int CameraSampler::warp(const Mat3& P, const esm::TemplatePoints& tp, esm::Scratch& s) const {
   float h[9];
   toTexelHomography(P, roi->x0(), roi->y0(), h);
-  esm::WarpBuffers& w = s.warp[0];
-  warpCoordinates(h, tp.u.data(), tp.v.data(), tp.count, roi->width(), roi->height(), w);
-  return blendTexels(roi->texels(), roi->width(), tp.count, w, s.val.data(), s.gu.data(), s.gv.data(),
-                     s.valid.data());
+  return warpAndBlend(h, tp.u.data(), tp.v.data(), tp.count, roi->texels(), roi->width(), roi->height(), s.val.data(),
+                      s.gu.data(), s.gv.data(), s.valid.data());
 }
 
 int NormalisedSampler::warp(const Mat3& P, const esm::TemplatePoints& tp, esm::Scratch& s) const {
   float h[9], g[9];
   toTexelHomography(P, roi->x0(), roi->y0(), h);
   toTexelHomography(camera_to_iminus * P, 0.0, 0.0, g);
-  esm::WarpBuffers& wi = s.warp[0];
-  esm::WarpBuffers& wm = s.warp[1];
-  warpCoordinates(h, tp.u.data(), tp.v.data(), tp.count, roi->width(), roi->height(), wi);
-  blendTexels(roi->texels(), roi->width(), tp.count, wi, s.val.data(), s.gu.data(), s.gv.data(), s.valid.data());
-  warpCoordinates(g, tp.u.data(), tp.v.data(), tp.count, iminus->width, iminus->height, wm);
-  blendTexels(iminus->texels.data(), iminus->width, tp.count, wm, wm.v.data(), wm.gu.data(), wm.gv.data(),
-              wm.valid.data());
+  esm::DivisorBuffers& m = s.divisor;
+  warpAndBlend(h, tp.u.data(), tp.v.data(), tp.count, roi->texels(), roi->width(), roi->height(), s.val.data(),
+               s.gu.data(), s.gv.data(), s.valid.data());
+  warpAndBlend(g, tp.u.data(), tp.v.data(), tp.count, iminus->texels.data(), iminus->width, iminus->height,
+               m.v.data(), m.gu.data(), m.gv.data(), m.valid.data());
   int n = 0;
   const float lo = min_iminus;
   for (int i = 0; i < tp.count; ++i) {
-    const bool ok = s.valid[i] != 0.0f && wm.valid[i] != 0.0f && wm.v[i] >= lo;
-    const float inv = ok ? 1.0f / wm.v[i] : 0.0f;
+    const bool ok = s.valid[i] != 0.0f && m.valid[i] != 0.0f && m.v[i] >= lo;
+    const float inv = ok ? 1.0f / m.v[i] : 0.0f;
     const float nv = s.val[i] * inv;
     // d(I/M) = dI/M - (I/M) dM/M, each through its own warp's Jacobian.
-    s.gu[i] = (s.gu[i] - nv * wm.gu[i]) * inv;
-    s.gv[i] = (s.gv[i] - nv * wm.gv[i]) * inv;
+    s.gu[i] = (s.gu[i] - nv * m.gu[i]) * inv;
+    s.gv[i] = (s.gv[i] - nv * m.gv[i]) * inv;
     s.val[i] = nv;
     s.valid[i] = ok ? 1.0f : 0.0f;
     n += ok;
