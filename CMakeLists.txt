@@ -27,6 +27,7 @@ find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(hwy REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
 # Used by the device backends (issue 6); found now so a machine that lacks
 # them fails at configure time, not later.

@@ -17,9 +17,22 @@ add_library(stickies_common STATIC
   tracking/loss_detector.cpp
   util/log.cpp
   util/config.cpp
+  tracking/tracking_config.cpp
+  eval/protocol.cpp
+  eval/report.cpp
+  rig/pose.cpp
+  rig/camera_model.cpp
+  rig/plane.cpp
+  rig/trajectory.cpp
+  rig/scene.cpp
+  rig/render_kernels.cpp
+  rig/renderer.cpp
+  rig/patterns.cpp
+  rig/rig_config.cpp
 )
 target_include_directories(stickies_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stickies_common PUBLIC
   Eigen3::Eigen ${OpenCV_LIBS} spdlog::spdlog hwy::hwy yaml-cpp)
 # The hot loops are float; let the compiler contract a*b+c.
 target_compile_options(stickies_common PRIVATE -ffp-contract=fast)
+target_link_libraries(stickies_common PUBLIC nlohmann_json::nlohmann_json)

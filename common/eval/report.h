@@ -1,0 +1,23 @@
+#pragma once
+// Files of an evaluation run: summary.json (the shape of issue 3), the CSVs
+// behind every curve (rms_surface.csv, rms_fiducial.csv, convergence.csv)
+// and report.md with the headline table. The figures are drawn from the
+// CSVs by scripts/plot_eval.py.
+#include <string>
+#include <vector>
+
+#include "eval/protocol.h"
+
+namespace stickies::eval {
+
+void writeOutputs(const std::string& dir, const Protocol& p, const std::vector<ResultRow>& rows, double seconds);
+
+/// Mean of a row statistic over textures and polarities, for the headline
+/// table: rows matching (method, interference, sigma_f, sigma_s).
+struct Headline {
+  double surface_converged = 0, fiducial_converged = 0, fiducial_median = 0;
+  int rows = 0;
+};
+Headline headline(const std::vector<ResultRow>& rows, Method m, bool interference, double sigma_f, double sigma_s);
+
+}  // namespace stickies::eval

@@ -1,0 +1,36 @@
+# Tracker settings (common/tracking/tracking_config.h). Every key is optional;
+# the values below are the defaults. Units: template px unless named.
+
+# Fiducial grid lines on both axes, quad-normalised (0 and 1 are the fiducial
+# corners). Default: a 4x4 board whose outer ring is half as wide as the inner
+# cells (docs/tracking.md).
+fiducial_layout: [0.0, 0.16666666666666666, 0.5, 0.8333333333333334, 1.0]
+
+surface:
+  iterations: 8          # ESM iterations per frame (paper: 8)
+  pixel_selection: true  # eroded lit cells of the fiducial only
+  gain: true             # uniform gain to the template mean
+  erosion_px: 4.0        # must exceed the inter-frame motion of the mask
+  stop_step_px: 0.001    # camera px; stop iterating below this corner motion
+  min_pixels: 64
+
+fiducial:
+  template_size: 48
+  iterations: 5                    # paper: 5
+  low_ambient_threshold: 16.0      # 8-bit I-bar below this: fallback
+  low_ambient_mode: divide_by_iplus  # or gain_adapted (the paper's)
+  template_blur_sigma: 0.0         # > 0 biases the corners inward (docs/tracking.md)
+  stop_step_px: 0.001
+  min_pixels: 64
+
+init:
+  dictionary: DICT_4X4_50
+  marker_id: 0
+  template_size: 112
+  min_contrast: 8.0      # 8-bit WHITE - BLACK below this is background
+
+loss:
+  max_residual: 40.0          # surface photometric RMS, 8-bit
+  max_disagreement_px: 12.0   # surface vs fiducial corners, camera px
+  frames: 5                   # consecutive bad frames before LOST
+  min_area: 64.0              # camera px^2
