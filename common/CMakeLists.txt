@@ -34,5 +34,5 @@ target_include_directories(stickies_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stickies_common PUBLIC
   Eigen3::Eigen ${OpenCV_LIBS} spdlog::spdlog hwy::hwy yaml-cpp)
 # The hot loops are float; let the compiler contract a*b+c.
-target_compile_options(stickies_common PRIVATE -ffp-contract=fast)
+target_compile_options(stickies_common PRIVATE -ffp-contract=fast -fopenmp-simd)
 target_link_libraries(stickies_common PUBLIC nlohmann_json::nlohmann_json)

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include <opencv2/imgcodecs.hpp>
 #include <spdlog/spdlog.h>
 
 #include "rig/patterns.h"
@@ -66,6 +67,11 @@ Dataset renderDataset(const Protocol& p, const rig::RigConfig& rig_cfg, const Te
   cfg.texture_where = "--texture " + tex.name;
   cfg.plane_motion = {};
   cfg.camera_motion = {};
+  // Any image, any aspect: the sheet's *shorter* side gets the configured
+  // width, so the content rectangle fits on every texture.
+  const cv::Mat probe = cv::imread(tex.path, cv::IMREAD_UNCHANGED);
+  if (probe.empty()) throw std::runtime_error("--texture " + tex.name + ": cannot read image '" + tex.path + "'");
+  if (probe.cols > probe.rows) cfg.plane_width_mm *= static_cast<double>(probe.cols) / probe.rows;
   const rig::Scene scene = rig::buildScene(cfg);
   const rig::FrameGeometry g = scene.at(0.0);
   const auto& K = cfg.camera.intrinsics();

@@ -134,12 +134,16 @@ Result align(const TemplatePoints& tp, const Sampler& sampler, const Mat3& start
     }
     float gain = 1.0f;
     if constexpr (Appearance::kAdapts) {
-      double st = 0.0, si = 0.0;
+      float st = 0.0f, si = 0.0f;  // a few thousand 8-bit-range terms: float is enough
+      const float* w = scratch.valid.data();
+      const float* t = tp.t.data();
+      const float* v = scratch.val.data();
+#pragma omp simd reduction(+ : st, si)
       for (int i = 0; i < tp.count; ++i) {
-        st += scratch.valid[i] * tp.t[i];
-        si += scratch.valid[i] * scratch.val[i];
+        st += w[i] * t[i];
+        si += w[i] * v[i];
       }
-      gain = si > 1e-6 ? static_cast<float>(st / si) : 1.0f;
+      gain = si > 1e-6f ? st / si : 1.0f;
     }
     NormalEquations ne;
     accumulateNormalEquations(tp, scratch, gain, ne);

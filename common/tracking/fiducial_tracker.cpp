@@ -13,6 +13,7 @@ bool FiducialTracker::setTemplates(const TrackingTemplates& t) {
   const bool by_iplus = low_ambient_ && cfg_.low_ambient_mode == LowAmbientMode::kDivideByIPlus;
   divisor_.build(by_iplus ? t.iplus : t.iminus);
   divisor_n_ = t.iminus.rows;
+  divisor_mean_ = static_cast<float>(by_iplus ? t.iplus_mean : t.iminus_mean);
   float lit = static_cast<float>(t.iplus_mean / std::max(t.iminus_mean, 1e-6)), unlit = 1.0f;
   if (low_ambient_ && by_iplus) {
     lit = 1.0f;
@@ -53,7 +54,7 @@ esm::Result FiducialTracker::track(const FrameRoi& roi, Polarity p, const Quad& 
   }
   // camera px -> surface-centred -> divisor template px
   const Mat3 to_divisor = templatePixelToCentred(divisor_n_).inverse() * Ps->inverse();
-  const NormalisedSampler sampler{&roi, &divisor_, to_divisor};
+  const NormalisedSampler sampler{&roi, &divisor_, to_divisor, divisor_mean_, cfg_.inverse_variance_weights};
   return esm::align<NormalisedSampler, esm::NoAppearance>(pts, sampler, *Pf, opt, scratch_);
 }
 

@@ -28,6 +28,10 @@ struct FiducialTrackerConfig {
   int iterations = 5;                   ///< paper: 5 at run time, 15 in the evaluation
   double low_ambient_threshold = 16.0;  ///< I-bar below this: gain-adapted fallback
   LowAmbientMode low_ambient_mode = LowAmbientMode::kDivideByIPlus;
+  /// Weight each pixel of the normalised image by (I- / I-bar)^2, the inverse
+  /// of its noise variance: dark texture is noisy after division (ours; the
+  /// paper weights uniformly).
+  bool inverse_variance_weights = true;
   double template_blur_sigma = 0.0;     ///< template px. Keep ~0: ESM's mean-gradient Jacobian biases the
                                         ///< corners inward when template and image edges differ in blur
                                         ///< (measured: 1.5-2 px at sigma 1, see docs/tracking.md)
@@ -56,6 +60,7 @@ class FiducialTracker {
   bool ready_ = false, low_ambient_ = false;
   TexelImage divisor_;  ///< I-, or I+ in the low-ambient fallback
   int divisor_n_ = 0;
+  float divisor_mean_ = 0.0f;
   esm::TemplatePoints points_[2];
   esm::Scratch scratch_;
 };

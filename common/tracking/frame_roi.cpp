@@ -1,5 +1,7 @@
 #include "tracking/frame_roi.h"
 
+#include "tracking/sampler_kernels.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -60,16 +62,14 @@ bool FrameRoi::fill(const cv::Mat& image, int x0, int y0, int x1, int y1) {
     const uint8_t* dn = image.ptr<uint8_t>(std::min(gy + 1, H - 1));
     const float yscale = (gy == 0 || gy == H - 1) ? 1.0f : 0.5f;
     RoiTexel* out = texels_.data() + static_cast<size_t>(y) * width_;
-    // Image columns 0 and W-1 take one-sided differences; the rest is a
-    // branch-free loop the compiler vectorises.
+    // Image columns 0 and W-1 take one-sided differences; the rest is the
+    // SIMD row kernel.
     const int xa = std::max(x0, 1), xb = std::min(x1, W - 1);
     for (int gx = x0; gx < xa; ++gx) {
       const int r = std::min(gx + 1, W - 1);
       out[gx - x0] = {float(row[gx]), float(row[r]) - float(row[gx]), yscale * (float(dn[gx]) - float(up[gx])), 0.0f};
     }
-    for (int gx = xa; gx < xb; ++gx)
-      out[gx - x0] = {float(row[gx]), 0.5f * (float(row[gx + 1]) - float(row[gx - 1])),
-                 yscale * (float(dn[gx]) - float(up[gx])), 0.0f};
+    if (xb > xa) fillTexelRow(row, up, dn, xa, xb, yscale, &out[xa - x0].value);
     for (int gx = std::max(xb, xa); gx < x1; ++gx) {
       const int l = std::max(gx - 1, 0);
       out[gx - x0] = {float(row[gx]), float(row[gx]) - float(row[l]), yscale * (float(dn[gx]) - float(up[gx])), 0.0f};

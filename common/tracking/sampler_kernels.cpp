@@ -9,11 +9,11 @@ HWY_BEFORE_NAMESPACE();
 namespace stickies {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
+typedef float v4 __attribute__((vector_size(16), aligned(4)));  // one texel
 
-// For each vector of points: (x, y) = H(u, v) and the warp's Jacobian; the
-// four neighbouring texels gathered per channel (value, d/dx, d/dy) and
-// blended bilinearly; the chain rule to d/du, d/dv. Everything stays in
-// registers: no intermediate arrays.
+// For each vector of points: (x, y) = H(u, v) and the warp's Jacobian (SIMD);
+// the four neighbouring texels (value, d/dx, d/dy) blended bilinearly per
+// lane; the chain rule to d/du, d/dv (SIMD). No arrays beyond one vector.
 int WarpAndBlend(const float* h, const float* u, const float* v, int n, const RoiTexel* texels, int width,
                  int height, float* val, float* gu, float* gv, float* valid) {
   const hn::ScalableTag<float> d;
@@ -26,8 +26,7 @@ int WarpAndBlend(const float* h, const float* u, const float* v, int n, const Ro
   const auto xmax = hn::Set(d, static_cast<float>(width - 1)), ymax = hn::Set(d, static_cast<float>(height - 1));
   const auto fw4 = hn::Set(d, static_cast<float>(width * 4));
   const auto four_f = hn::Set(d, 4.0f);
-  const auto four = hn::Set(di, 4);
-  const auto row = hn::Set(di, width * 4);
+  const size_t row_floats = static_cast<size_t>(width) * 4;
   const float* base = &texels[0].value;
   const size_t count = static_cast<size_t>(n);
   auto valid_count = hn::Zero(d);
@@ -50,14 +49,32 @@ int WarpAndBlend(const float* h, const float* u, const float* v, int n, const Ro
     const auto w00 = hn::Mul(bx, by), w01 = hn::Mul(ax, by), w10 = hn::Mul(bx, ay), w11 = hn::Mul(ax, ay);
     // Float offsets are exact: texel images are far below 2^24 floats.
     const auto i00 = hn::ConvertTo(di, hn::MulAdd(fy, fw4, hn::Mul(fx, four_f)));
-    const auto i01 = hn::Add(i00, four), i10 = hn::Add(i00, row), i11 = hn::Add(i10, four);
-    auto blend = [&](const float* b) {
-      auto acc = hn::Mul(w00, hn::GatherIndex(d, b, i00));
-      acc = hn::MulAdd(w01, hn::GatherIndex(d, b, i01), acc);
-      acc = hn::MulAdd(w10, hn::GatherIndex(d, b, i10), acc);
-      return hn::MulAdd(w11, hn::GatherIndex(d, b, i11), acc);
-    };
-    const auto bv = blend(base), bgx = blend(base + 1), bgy = blend(base + 2);
+    // Four 16-byte texel loads per lane (value, d/dx, d/dy, pad) beat 12
+    // lane gathers on the machines measured (AMD Zen: gathers are slow):
+    // the lane loop stays in L1 through small stack buffers.
+    HWY_ALIGN int32_t lane_idx[hn::MaxLanes(d)];
+    HWY_ALIGN float lw00[hn::MaxLanes(d)], lw01[hn::MaxLanes(d)], lw10[hn::MaxLanes(d)], lw11[hn::MaxLanes(d)];
+    HWY_ALIGN float lv[hn::MaxLanes(d)], lgx[hn::MaxLanes(d)], lgy[hn::MaxLanes(d)];
+    hn::Store(hn::IfThenElse(hn::RebindMask(di, inside), i00, hn::Set(di, -1)), di, lane_idx);
+    hn::Store(w00, d, lw00);
+    hn::Store(w01, d, lw01);
+    hn::Store(w10, d, lw10);
+    hn::Store(w11, d, lw11);
+    for (size_t j = 0; j < N; ++j) {
+      lv[j] = lgx[j] = lgy[j] = 0.0f;
+      if (lane_idx[j] < 0) continue;
+      const float* p = base + lane_idx[j];
+      v4 a, b, c, e;
+      __builtin_memcpy(&a, p, 16);
+      __builtin_memcpy(&b, p + 4, 16);
+      __builtin_memcpy(&c, p + row_floats, 16);
+      __builtin_memcpy(&e, p + row_floats + 4, 16);
+      const v4 acc = lw00[j] * a + lw01[j] * b + lw10[j] * c + lw11[j] * e;
+      lv[j] = acc[0];
+      lgx[j] = acc[1];
+      lgy[j] = acc[2];
+    }
+    const auto bv = hn::Load(d, lv), bgx = hn::Load(d, lgx), bgy = hn::Load(d, lgy);
     const auto ja = hn::Mul(hn::NegMulAdd(x, h6, h0), iw), jb = hn::Mul(hn::NegMulAdd(x, h7, h1), iw);
     const auto jc = hn::Mul(hn::NegMulAdd(y, h6, h3), iw), jd = hn::Mul(hn::NegMulAdd(y, h7, h4), iw);
     const auto okf = hn::IfThenElseZero(inside, one);
@@ -68,6 +85,30 @@ int WarpAndBlend(const float* h, const float* u, const float* v, int n, const Ro
     valid_count = hn::Add(valid_count, okf);
   }
   return static_cast<int>(hn::GetLane(hn::SumOfLanes(d, valid_count)) + 0.5f);
+}
+
+void FillTexelRow(const uint8_t* row, const uint8_t* up, const uint8_t* dn, int x_begin, int x_end, float yscale,
+                  float* out) {
+  const hn::ScalableTag<float> d;
+  const hn::Rebind<int32_t, decltype(d)> di;
+  const hn::Rebind<uint8_t, decltype(d)> d8;
+  const size_t N = hn::Lanes(d);
+  const auto half = hn::Set(d, 0.5f), ys = hn::Set(d, yscale), zero = hn::Zero(d);
+  auto load = [&](const uint8_t* p) { return hn::ConvertTo(d, hn::PromoteTo(di, hn::LoadU(d8, p))); };
+  int x = x_begin;
+  for (; x + static_cast<int>(N) <= x_end; x += static_cast<int>(N)) {
+    const auto c = load(row + x);
+    const auto gx = hn::Mul(half, hn::Sub(load(row + x + 1), load(row + x - 1)));
+    const auto gy = hn::Mul(ys, hn::Sub(load(dn + x), load(up + x)));
+    hn::StoreInterleaved4(c, gx, gy, zero, d, out + 4 * static_cast<size_t>(x - x_begin));
+  }
+  for (; x < x_end; ++x) {
+    float* o = out + 4 * static_cast<size_t>(x - x_begin);
+    o[0] = row[x];
+    o[1] = 0.5f * (static_cast<float>(row[x + 1]) - static_cast<float>(row[x - 1]));
+    o[2] = yscale * (static_cast<float>(dn[x]) - static_cast<float>(up[x]));
+    o[3] = 0.0f;
+  }
 }
 
 void ErodedLitMask(const float* g, const float* u, const float* v, int n, const float* lines, int L, int odd_lit,
@@ -117,6 +158,11 @@ HWY_AFTER_NAMESPACE();
 namespace stickies {
 HWY_EXPORT(WarpAndBlend);
 HWY_EXPORT(ErodedLitMask);
+HWY_EXPORT(FillTexelRow);
+void fillTexelRow(const uint8_t* row, const uint8_t* up, const uint8_t* dn, int x_begin, int x_end, float yscale,
+                  float* out) {
+  HWY_DYNAMIC_DISPATCH(FillTexelRow)(row, up, dn, x_begin, x_end, yscale, out);
+}
 int warpAndBlend(const float* h, const float* u, const float* v, int n, const RoiTexel* texels, int width, int height,
                  float* val, float* gu, float* gv, float* valid) {
   return HWY_DYNAMIC_DISPATCH(WarpAndBlend)(h, u, v, n, texels, width, height, val, gu, gv, valid);

@@ -1,6 +1,8 @@
 #pragma once
 // SIMD kernels of the samplers and of pixel selection (Highway, compiled for
 // every x86 target and dispatched at run time: AVX-512, AVX2, SSE4, scalar).
+#include <cstdint>
+
 #include "tracking/frame_roi.h"
 
 namespace stickies {
@@ -13,6 +15,11 @@ namespace stickies {
 /// floats of padding past n. Returns the number of valid points.
 int warpAndBlend(const float* h, const float* u, const float* v, int n, const RoiTexel* texels, int width, int height,
                  float* val, float* gu, float* gv, float* valid);
+
+/// Interior texels of one image row: for x in [x_begin, x_end) (x-1 and x+1
+/// must exist), (value, central d/dx, yscale (dn - up), 0) into out[4 (x - x_begin)...].
+void fillTexelRow(const uint8_t* row, const uint8_t* up, const uint8_t* dn, int x_begin, int x_end, float yscale,
+                  float* out);
 
 /// Pixel selection of the surface tracker: out[i] = 1 when (s, t) = g(u_i, v_i)
 /// lies in a lit cell of the chessboard whose grid lines are lines[0..L) on

@@ -1,5 +1,7 @@
 #include "tracking/samplers.h"
 
+#include <algorithm>
+
 #include "tracking/sampler_kernels.h"
 
 namespace stickies {
@@ -35,6 +37,7 @@ int NormalisedSampler::warp(const Mat3& P, const esm::TemplatePoints& tp, esm::S
                m.v.data(), m.gu.data(), m.gv.data(), m.valid.data());
   int n = 0;
   const float lo = min_iminus;
+  const float inv_mean = divisor_mean > 0.0f ? 1.0f / divisor_mean : 0.0f;
   for (int i = 0; i < tp.count; ++i) {
     const bool ok = s.valid[i] != 0.0f && m.valid[i] != 0.0f && m.v[i] >= lo;
     const float inv = ok ? 1.0f / m.v[i] : 0.0f;
@@ -43,7 +46,10 @@ int NormalisedSampler::warp(const Mat3& P, const esm::TemplatePoints& tp, esm::S
     s.gu[i] = (s.gu[i] - nv * m.gu[i]) * inv;
     s.gv[i] = (s.gv[i] - nv * m.gv[i]) * inv;
     s.val[i] = nv;
-    s.valid[i] = ok ? 1.0f : 0.0f;
+    // The kernels weight residual and Jacobian by valid[i], i.e. the squared
+    // residual by valid^2: M / mean(M) makes that the inverse variance of
+    // I/M under additive camera noise (var(I/M) ~ sigma^2 / M^2).
+    s.valid[i] = ok ? (weight_by_divisor ? std::min(m.v[i] * inv_mean, 4.0f) : 1.0f) : 0.0f;
     n += ok;
   }
   return n;

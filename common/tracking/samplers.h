@@ -22,7 +22,9 @@ struct NormalisedSampler {
   const FrameRoi* roi;
   const TexelImage* iminus;  ///< I- in surface-template pixels
   Mat3 camera_to_iminus;     ///< camera px -> I- template px (inverse surface pose, then pixel scaling)
-  float min_iminus = 2.0f;   ///< darker I- pixels are not divided by (invalid)
+  float divisor_mean = 0.0f;      ///< mean of the divisor template (I-bar)
+  bool weight_by_divisor = true;  ///< inverse-variance weights (M / mean M)^2; false: uniform
+  float min_iminus = 2.0f;        ///< darker divisor pixels are not divided by (invalid)
   int warp(const Mat3& P, const esm::TemplatePoints& tp, esm::Scratch& s) const;
 };
 
