@@ -43,6 +43,7 @@ rig:
     # Any image OpenCV reads; colour becomes luminance.
     texture: /usr/share/doc/opencv-doc/examples/data/graf1.png
     texture_encoding: srgb       # srgb: decode to linear reflectance; linear: values are reflectance
+    black_level: 0.04            # a print: black toner on copier paper reflects ~4% of the white (ours)
     width_mm: 200                # the sheet's width; height = width * rows / cols (160 mm for graf1)
     # The content area whose corners are the surface corners:
     # [x_mm, y_mm, width_mm, height_mm] in plane coordinates (origin at the
@@ -75,4 +76,6 @@ rig:
     shot_noise_dn_per_electron: 0.05   # shot-noise variance = this x signal (DN^2)
     read_noise_dn: 1.0                 # read-noise standard deviation (DN)
     seed: 1                            # same seed + frame sequence = same image
-    projector_samples: 1         # 1: nearest projector pixel; 4: 2x2 supersampling (sub-pixel edges)
+    projector_samples: 4         # 1: nearest projector pixel; 4: 2x2 supersampling. 4 keeps projected
+                                 # edges within 0.09 px of their true place (1: up to 0.59 px), which the
+                                 # fiducial accuracy figures need (docs/rig.md)

@@ -36,4 +36,20 @@ add_executable(stickies-lcmtypes-tests unit/test_lcmtypes.cpp)
 target_link_libraries(stickies-lcmtypes-tests PRIVATE stickies_lcmtypes GTest::gtest_main)
 gtest_discover_tests(stickies-lcmtypes-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
+# The small evaluation (issue 3): procedural texture, few trials.
+add_executable(stickies-eval-tests unit/test_eval.cpp)
+target_link_libraries(stickies-eval-tests PRIVATE stickies_test_support GTest::gtest_main)
+gtest_discover_tests(stickies-eval-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;eval")
+
+# The tool end to end on tiny settings: files and figures come out.
+add_test(NAME eval.tool_smoke
+  COMMAND ${CMAKE_COMMAND} -DEVAL=$<TARGET_FILE:stickies-eval> -DSRC=${PROJECT_SOURCE_DIR}
+          -DOUT=${CMAKE_BINARY_DIR}/test-out/eval-smoke -P ${CMAKE_CURRENT_SOURCE_DIR}/eval_smoke.cmake)
+set_tests_properties(eval.tool_smoke PROPERTIES LABELS "eval")
+
+# The full evaluation is a script (scripts/evaluate), labelled heavy: not in
+# the default run.
+add_test(NAME eval.full COMMAND ${PROJECT_SOURCE_DIR}/scripts/evaluate ${CMAKE_BINARY_DIR}/test-out/eval-full)
+set_tests_properties(eval.full PROPERTIES LABELS "heavy" TIMEOUT 1800)
+
 add_subdirectory(bench)

@@ -44,7 +44,7 @@ struct RenderSettings {
   uint64_t seed = 1;
   /// Projector samples per camera pixel: 1 (nearest at the pixel centre) or
   /// 4 (2x2 at +-1/4 px, averaged: projected edges keep sub-pixel position).
-  int projector_samples = 1;
+  int projector_samples = 4;
 };
 
 /// Throws std::invalid_argument naming the field for an unusable value.

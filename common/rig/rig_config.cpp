@@ -179,13 +179,16 @@ RigConfig parseRigConfig(const Config& rig) {
   out.projector = parseDevice(proj, def.projector, 0.0, 0.0, nullptr, false);
 
   const Config plane = rig.sectionOr("plane");
-  allowOnly(plane, {"texture", "texture_encoding", "width_mm", "content_rect_mm", "position_mm", "rotation_deg", "motion"});
+  allowOnly(plane, {"texture", "texture_encoding", "black_level", "width_mm", "content_rect_mm", "position_mm",
+                    "rotation_deg", "motion"});
   out.texture_path = resolvePath(plane, plane.get<std::string>("texture", def.texture_path));
   out.texture_where = plane.where("texture");
   const std::string enc = plane.get<std::string>("texture_encoding", "srgb");
   if (enc == "srgb") out.texture_encoding = TextureEncoding::kSrgb;
   else if (enc == "linear") out.texture_encoding = TextureEncoding::kLinear;
   else fail(plane, "texture_encoding", "expected srgb or linear, got '" + enc + "'");
+  out.black_level = plane.get<double>("black_level", def.black_level);
+  if (!(out.black_level >= 0.0 && out.black_level < 1.0)) fail(plane, "black_level", "must be in [0, 1)");
   out.plane_width_mm = positive(plane, "width_mm", def.plane_width_mm);
   if (plane.has("content_rect_mm")) {
     const auto r = plane.get<std::vector<double>>("content_rect_mm");
@@ -227,6 +230,9 @@ Scene buildScene(const RigConfig& c) {
   } catch (const std::runtime_error& e) {
     throw ConfigError(c.texture_where + ": " + e.what());
   }
+  // A print on paper: the darkest ink still reflects `black_level` of the
+  // white paper.
+  if (c.black_level > 0.0) reflectance = c.black_level + (1.0 - c.black_level) * reflectance;
   const double height_mm = c.plane_width_mm * reflectance.rows / reflectance.cols;
   const RectMm& r = c.content;
   const double eps = 1e-9;

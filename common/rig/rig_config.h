@@ -29,6 +29,10 @@ struct RigConfig {
 
   std::string texture_path = kDefaultTexture;
   TextureEncoding texture_encoding = TextureEncoding::kSrgb;
+  /// Reflectance of the darkest ink relative to white paper: the texture is
+  /// a print (black toner on copier paper reflects ~4%, optical density ~1.4).
+  /// 0 = the image's own black.
+  double black_level = 0.04;
   double plane_width_mm = 200.0;
   RectMm content;  ///< default: 120 mm square at the centre
   RigidTransform plane_rest_to_world{Mat3::Identity(), Vec3(0.0, 0.0, 600.0)};

@@ -79,6 +79,19 @@ void accumulateNormalEquationsScalar(const TemplatePoints& tp, const Scratch& s,
   }
 }
 
+float uniformGain(const TemplatePoints& tp, const Scratch& s) {
+  float st = 0.0f, si = 0.0f;  // a few thousand 8-bit-range terms: float is enough
+  const float* w = s.valid.data();
+  const float* t = tp.t.data();
+  const float* v = s.val.data();
+#pragma omp simd reduction(+ : st, si)
+  for (int i = 0; i < tp.count; ++i) {
+    st += w[i] * t[i];
+    si += w[i] * v[i];
+  }
+  return si > 1e-6f ? st / si : 1.0f;
+}
+
 bool solveIncrement(const NormalEquations& ne, Mat3& pose) {
   Eigen::Matrix<double, 8, 8> A;
   Vec8 b;

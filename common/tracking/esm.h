@@ -111,6 +111,10 @@ void accumulateNormalEquations(const TemplatePoints& tp, const Scratch& s, float
 /// The same, written plainly: the reference the SIMD kernel is tested against.
 void accumulateNormalEquationsScalar(const TemplatePoints& tp, const Scratch& s, float gain, NormalEquations& out);
 
+/// The UniformGain policy's gain: sum(valid t) / sum(valid warped), 1 when
+/// nothing is valid.
+float uniformGain(const TemplatePoints& tp, const Scratch& s);
+
 /// Solves for the increment and applies it; false when the system is singular
 /// or the step is not finite.
 bool solveIncrement(const NormalEquations& ne, Mat3& pose);
@@ -134,16 +138,7 @@ Result align(const TemplatePoints& tp, const Sampler& sampler, const Mat3& start
     }
     float gain = 1.0f;
     if constexpr (Appearance::kAdapts) {
-      float st = 0.0f, si = 0.0f;  // a few thousand 8-bit-range terms: float is enough
-      const float* w = scratch.valid.data();
-      const float* t = tp.t.data();
-      const float* v = scratch.val.data();
-#pragma omp simd reduction(+ : st, si)
-      for (int i = 0; i < tp.count; ++i) {
-        st += w[i] * t[i];
-        si += w[i] * v[i];
-      }
-      gain = si > 1e-6f ? st / si : 1.0f;
+      gain = uniformGain(tp, scratch);
     }
     NormalEquations ne;
     accumulateNormalEquations(tp, scratch, gain, ne);

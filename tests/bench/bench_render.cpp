@@ -37,12 +37,13 @@ void renderFrame(benchmark::State& state, int projector_samples, double sheet_wi
   state.SetItemsProcessed(state.iterations() * 640 * 480);
 }
 
-void BM_RenderFrame(benchmark::State& state) { renderFrame(state, 1); }
+// The default config (2x2 projector supersampling).
+void BM_RenderFrame(benchmark::State& state) { renderFrame(state, 4); }
 BENCHMARK(BM_RenderFrame)->Unit(benchmark::kMicrosecond);
 
-// The same with 2x2 projector supersampling (render.projector_samples: 4).
-void BM_RenderFrameSupersampled(benchmark::State& state) { renderFrame(state, 4); }
-BENCHMARK(BM_RenderFrameSupersampled)->Unit(benchmark::kMicrosecond);
+// The same with the nearest projector pixel (render.projector_samples: 1).
+void BM_RenderFrameNearest(benchmark::State& state) { renderFrame(state, 1); }
+BENCHMARK(BM_RenderFrameNearest)->Unit(benchmark::kMicrosecond);
 
 // Worst case: a 600 mm sheet fills the whole camera image, so every pixel
 // does the full lookup (the default sheet covers ~15 % of the image and the

@@ -82,10 +82,11 @@ Scene makeScene(const cv::Mat& tex, double width_mm, const PinholeModel& cam = d
   return Scene(TexturedPlane(tex, width_mm), plane, cam, defaultProjector());
 }
 
-RenderSettings clean() {  // no noise, no blur: values are the model exactly
+RenderSettings clean() {  // no noise, no blur, nearest projector pixel: values are the model exactly
   RenderSettings s;
   s.noise = false;
   s.blur_sigma_px = 0.0;
+  s.projector_samples = 1;
   return s;
 }
 
