@@ -15,7 +15,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-STYLE = {"baseline": "--", "proposed": "-"}
+STYLE = {"baseline": "--", "proposed": "-", "refined": ":"}
 
 
 def read(path):

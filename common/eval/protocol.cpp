@@ -18,11 +18,19 @@
 
 namespace stickies::eval {
 
-const char* toString(Method m) { return m == Method::kBaseline ? "baseline" : "proposed"; }
+const char* toString(Method m) {
+  switch (m) {
+    case Method::kBaseline: return "baseline";
+    case Method::kProposed: return "proposed";
+    case Method::kRefined: return "refined";
+  }
+  return "unknown";
+}
 
 std::optional<Method> parseMethod(const std::string& s) {
   if (s == "baseline") return Method::kBaseline;
   if (s == "proposed") return Method::kProposed;
+  if (s == "refined") return Method::kRefined;
   return std::nullopt;
 }
 
@@ -139,7 +147,7 @@ struct Condition {
 // One worker's trackers, one pair per template pair, built on first use.
 class TrackerCache {
  public:
-  TrackerCache(const Protocol& p, const Dataset& d) : p_(p), d_(d), slots_(2 * static_cast<size_t>(p.captures)) {}
+  TrackerCache(const Protocol& p, const Dataset& d) : p_(p), d_(d), slots_(3 * static_cast<size_t>(p.captures)) {}
   struct Slot {
     std::unique_ptr<SurfaceTracker> surface;
     std::unique_ptr<FiducialTracker> fiducial;
@@ -150,7 +158,7 @@ class TrackerCache {
       const auto t = makeTemplates(d_.white[k], d_.black[d_.black_of_pair[k]], d_.surface_truth, kTemplateSize);
       if (!t) throw std::runtime_error("evaluation: templates could not be sampled at the true quad");
       SurfaceTrackerConfig sc = p_.surface;
-      sc.pixel_selection = sc.gain = (m == Method::kProposed);
+      sc.pixel_selection = sc.gain = (m != Method::kBaseline);
       sc.iterations = p_.iterations;
       FiducialTrackerConfig fc = p_.fiducial;
       fc.iterations = p_.iterations;
@@ -207,8 +215,15 @@ ResultRow runCondition(const Protocol& p, const Dataset& d, const std::string& t
     }
     TrackerCache::Slot& slot = cache.get(c.method, k);
     roi.buildFull(*image);
-    const esm::Result s = slot.surface->track(roi, pol, start, start);
+    esm::Result s = slot.surface->track(roi, pol, start, start);
+    if (c.method == Method::kRefined) {
+      // Place the mask at the fiducial found from the first surface
+      // estimate, and track the surface again from that estimate.
+      const esm::Result f1 = slot.fiducial->track(roi, pol, s.corners, s.corners);
+      if (f1.ok()) s = slot.surface->track(roi, pol, s.corners, f1.corners);
+    }
     surface_curves.push_back(rmsCurve(s, d.surface_truth, p.iterations));
+    surface_curves.back().front() = cornerRms(start, d.surface_truth);
     if (t == 0)
       spdlog::debug("{} {} {} sf={} ss={}: surface {} after {} it, {:.3f} -> {:.3f} px, {} px used", tex_name,
                     toString(c.method), row.polarity, row.sigma_f, row.sigma_s, esm::toString(s.status), s.iterations,

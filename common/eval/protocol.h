@@ -30,7 +30,12 @@
 
 namespace stickies::eval {
 
-enum class Method : uint8_t { kBaseline, kProposed };
+/// baseline: plain ESM, all pixels, no gain. proposed: the paper's method
+/// (pixel selection + gain). refined (ours): proposed, then the mask is placed
+/// again at the fiducial just found and both trackers run once more (twice
+/// the tracking work); its curves are those of the second pass, starting
+/// from the trial's initial error.
+enum class Method : uint8_t { kBaseline, kProposed, kRefined };
 const char* toString(Method m);
 std::optional<Method> parseMethod(const std::string& s);
 

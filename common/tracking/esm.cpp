@@ -57,7 +57,8 @@ Quad poseCorners(const Mat3& P) { return applyH(P, kCentredSquare); }
 
 std::optional<Mat3> poseFromCorners(const Quad& corners) { return homographyFrom4(kCentredSquare, corners); }
 
-void accumulateNormalEquationsScalar(const TemplatePoints& tp, const Scratch& s, float gain, NormalEquations& out) {
+void accumulateNormalEquationsScalar(const TemplatePoints& tp, const Scratch& s, float gain, float image_share,
+                                     NormalEquations& out) {
   for (auto& row : out.JtJ)
     for (double& x : row) x = 0.0;
   for (double& x : out.Jtr) x = 0.0;
@@ -66,8 +67,8 @@ void accumulateNormalEquationsScalar(const TemplatePoints& tp, const Scratch& s,
   for (int i = 0; i < tp.count; ++i) {
     if (s.valid[i] == 0.0f) continue;
     const double r = gain * s.val[i] - tp.t[i];
-    const double eu = 0.5 * (gain * s.gu[i] + tp.tgu[i]);
-    const double ev = 0.5 * (gain * s.gv[i] + tp.tgv[i]);
+    const double eu = image_share * gain * s.gu[i] + (1.0 - image_share) * tp.tgu[i];
+    const double ev = image_share * gain * s.gv[i] + (1.0 - image_share) * tp.tgv[i];
     double j[8];
     sl3WarpJacobianRow<double>(tp.u[i], tp.v[i], eu, ev, j);
     for (int a = 0; a < 8; ++a) {

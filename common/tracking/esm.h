@@ -48,6 +48,13 @@ struct Options {
   double stop_step_px = 1e-3;   ///< corner RMS motion below which iterating stops
   int min_pixels = 32;          ///< fewer valid pixels than this: kInvalid / kDiverged
   QuadLimits limits;            ///< the estimate must stay a valid quad under these
+  /// The last `forward_iterations` iterations use the image-only
+  /// (forward-compositional) Jacobian. ESM's mean of template and image
+  /// gradients converges faster, but its fixed point is not the least-squares
+  /// optimum when template and image edges differ in profile (a binary
+  /// template against a blurred camera edge): finishing with exact
+  /// Gauss-Newton steps removes that bias (docs/tracking.md).
+  int forward_iterations = 0;
 };
 
 /// Template points, structure of arrays in centred template coordinates.
@@ -107,9 +114,13 @@ struct NormalEquations {
   double rtr;
   int n;
 };
-void accumulateNormalEquations(const TemplatePoints& tp, const Scratch& s, float gain, NormalEquations& out);
+/// image_share a: J = (a g grad(I o P) + (1 - a) grad T) dw/dx; 1/2 is ESM,
+/// 1 the forward-compositional (image-only) Jacobian.
+void accumulateNormalEquations(const TemplatePoints& tp, const Scratch& s, float gain, float image_share,
+                               NormalEquations& out);
 /// The same, written plainly: the reference the SIMD kernel is tested against.
-void accumulateNormalEquationsScalar(const TemplatePoints& tp, const Scratch& s, float gain, NormalEquations& out);
+void accumulateNormalEquationsScalar(const TemplatePoints& tp, const Scratch& s, float gain, float image_share,
+                                     NormalEquations& out);
 
 /// The UniformGain policy's gain: sum(valid t) / sum(valid warped), 1 when
 /// nothing is valid.
@@ -141,7 +152,8 @@ Result align(const TemplatePoints& tp, const Sampler& sampler, const Mat3& start
       gain = uniformGain(tp, scratch);
     }
     NormalEquations ne;
-    accumulateNormalEquations(tp, scratch, gain, ne);
+    const bool forward = k >= iters - opt.forward_iterations;
+    accumulateNormalEquations(tp, scratch, gain, forward ? 1.0f : 0.5f, ne);
     res.residual_rms = std::sqrt(ne.rtr / std::max(ne.n, 1));
     res.gain = gain;
     res.pixels = ne.n;

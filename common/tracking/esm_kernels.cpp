@@ -12,16 +12,18 @@ namespace stickies::esm {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// One pass over the points: J_i = 1/2 (g grad(I o P) + grad T) dw/dx,
+// One pass over the points: J_i = (a g grad(I o P) + (1 - a) grad T) dw/dx
+// (a = image_share: 1/2 for ESM, 1 for the forward-compositional Jacobian),
 // r_i = g I - T, both multiplied by the validity weight (0 or 1). The 8x8
 // upper triangle, J^T r and r^T r are 45 vector accumulators, reduced to
 // double at the end; float lanes are enough for the few thousand pixels of a
 // template (tested against the scalar reference in double).
-void Accumulate(const TemplatePoints& tp, const Scratch& s, float gain, NormalEquations& out) {
+void Accumulate(const TemplatePoints& tp, const Scratch& s, float gain, float image_share, NormalEquations& out) {
   const hn::ScalableTag<float> d;
   const size_t N = hn::Lanes(d);
   const auto vg = hn::Set(d, gain);
-  const auto half = hn::Set(d, 0.5f);
+  const auto vag = hn::Set(d, image_share * gain);
+  const auto vb = hn::Set(d, 1.0f - image_share);
   const auto two = hn::Set(d, 2.0f);
   using V = decltype(hn::Zero(d));
   V acc[8][8];
@@ -59,9 +61,8 @@ void Accumulate(const TemplatePoints& tp, const Scratch& s, float gain, NormalEq
       w = hn::MaskedLoad(m, d, s.valid.data() + i);
     }
     const V r = hn::Mul(w, hn::Sub(hn::Mul(vg, val), t));
-    const V hw = hn::Mul(half, w);
-    const V eu = hn::Mul(hw, hn::MulAdd(vg, gu, tgu));
-    const V ev = hn::Mul(hw, hn::MulAdd(vg, gv, tgv));
+    const V eu = hn::Mul(w, hn::MulAdd(vag, gu, hn::Mul(vb, tgu)));
+    const V ev = hn::Mul(w, hn::MulAdd(vag, gv, hn::Mul(vb, tgv)));
     const V radial = hn::MulAdd(eu, u, hn::Mul(ev, v));
     V j[8];
     j[0] = eu;
@@ -98,8 +99,9 @@ HWY_AFTER_NAMESPACE();
 #if HWY_ONCE
 namespace stickies::esm {
 HWY_EXPORT(Accumulate);
-void accumulateNormalEquations(const TemplatePoints& tp, const Scratch& s, float gain, NormalEquations& out) {
-  HWY_DYNAMIC_DISPATCH(Accumulate)(tp, s, gain, out);
+void accumulateNormalEquations(const TemplatePoints& tp, const Scratch& s, float gain, float image_share,
+                               NormalEquations& out) {
+  HWY_DYNAMIC_DISPATCH(Accumulate)(tp, s, gain, image_share, out);
 }
 }  // namespace stickies::esm
 #endif

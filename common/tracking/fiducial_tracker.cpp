@@ -11,8 +11,10 @@ bool FiducialTracker::setTemplates(const TrackingTemplates& t) {
   if (!t.valid() || cfg_.template_size < 8) return false;
   low_ambient_ = t.iminus_mean < cfg_.low_ambient_threshold;
   const bool by_iplus = low_ambient_ && cfg_.low_ambient_mode == LowAmbientMode::kDivideByIPlus;
-  divisor_.build(by_iplus ? t.iplus : t.iminus);
-  divisor_n_ = t.iminus.rows;
+  const bool fine = !t.iminus_fine.empty() && !t.iplus_fine.empty();
+  const cv::Mat& divisor = by_iplus ? (fine ? t.iplus_fine : t.iplus) : (fine ? t.iminus_fine : t.iminus);
+  divisor_.build(divisor);
+  divisor_n_ = divisor.rows;
   divisor_mean_ = static_cast<float>(by_iplus ? t.iplus_mean : t.iminus_mean);
   float lit = static_cast<float>(t.iplus_mean / std::max(t.iminus_mean, 1e-6)), unlit = 1.0f;
   if (low_ambient_ && by_iplus) {
@@ -45,6 +47,7 @@ esm::Result FiducialTracker::track(const FrameRoi& roi, Polarity p, const Quad& 
   opt.max_iterations = cfg_.iterations;
   opt.stop_step_px = cfg_.stop_step_px;
   opt.min_pixels = cfg_.min_pixels;
+  opt.forward_iterations = cfg_.forward_iterations;
   opt.limits.image_width = roi.imageWidth();
   opt.limits.image_height = roi.imageHeight();
   const esm::TemplatePoints& pts = points_[static_cast<int>(p)];

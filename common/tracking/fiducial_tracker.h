@@ -37,6 +37,7 @@ struct FiducialTrackerConfig {
                                         ///< (measured: 1.5-2 px at sigma 1, see docs/tracking.md)
   double stop_step_px = 1e-3;
   int min_pixels = 64;
+  int forward_iterations = 0;  ///< last iterations with the image-only Jacobian (esm::Options)
   FiducialLayout layout;
 };
 

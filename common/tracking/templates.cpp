@@ -62,10 +62,14 @@ std::optional<TrackingTemplates> makeTemplates(const cv::Mat& white, const cv::M
                                                int n) {
   auto ip = sampleQuad(white, corners, n);
   auto im = sampleQuad(black, corners, n);
-  if (!ip || !im) return std::nullopt;
+  auto ipf = sampleQuad(white, corners, n * TrackingTemplates::kDivisorScale);
+  auto imf = sampleQuad(black, corners, n * TrackingTemplates::kDivisorScale);
+  if (!ip || !im || !ipf || !imf) return std::nullopt;
   TrackingTemplates t;
   t.iplus = *ip;
   t.iminus = *im;
+  t.iplus_fine = *ipf;
+  t.iminus_fine = *imf;
   t.iplus_mean = cv::mean(t.iplus)[0];
   t.iminus_mean = cv::mean(t.iminus)[0];
   t.surface_corners = corners;

@@ -14,6 +14,12 @@ namespace stickies {
 struct TrackingTemplates {
   cv::Mat iplus;    ///< CV_32FC1, N x N, sampled from the WHITE capture
   cv::Mat iminus;   ///< CV_32FC1, N x N, sampled from the BLACK capture
+  /// The same at `kDivisorScale` times the resolution: the fiducial tracker
+  /// divides the camera image by these, and at 112 px the I- template is
+  /// coarser than the camera sees the quad (~140 px), which leaves texture
+  /// residue in the normalised image (docs/tracking.md).
+  cv::Mat iplus_fine, iminus_fine;
+  static constexpr int kDivisorScale = 2;
   double iplus_mean = 0.0;
   double iminus_mean = 0.0;
   Quad surface_corners{};  ///< where they were sampled (camera px)

@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
   std::string textures_file = "configs/textures.yaml", rig_file = "configs/rig.yaml",
               tracking_file = "configs/tracking.yaml";
   std::vector<std::string> overrides;
-  std::string sigma_f = "1,2,4,8", sigma_s = "1,2,4,8", methods = "baseline,proposed", cases = "all";
+  std::string sigma_f = "1,2,4,8", sigma_s = "1,2,4,8", methods = "baseline,proposed,refined", cases = "all";
   std::string out_dir = "out/eval", log_level = "info";
   eval::Protocol p;
   app.add_option("--texture", texture_args, "NAME=FILE (repeatable; any image). Default: every entry of --textures");
@@ -66,7 +66,8 @@ int main(int argc, char** argv) {
   app.add_option("--iterations", p.iterations, "ESM iterations (surface and fiducial)")
       ->capture_default_str()
       ->check(CLI::Range(1, esm::kMaxIterations));
-  app.add_option("--methods", methods, "baseline,proposed")->capture_default_str();
+  app.add_option("--methods", methods, "comma list of baseline, proposed (the paper's), refined (ours)")
+      ->capture_default_str();
   app.add_option("--cases", cases, "all | interference | no-interference")->capture_default_str();
   app.add_option("--seed", p.seed, "same seed, same results")->capture_default_str();
   app.add_option("--threads", p.threads, "worker threads")->capture_default_str()->check(CLI::Range(1, 256));
@@ -85,7 +86,7 @@ int main(int argc, char** argv) {
     std::stringstream ms(methods);
     for (std::string m; std::getline(ms, m, ',');) {
       const auto parsed = eval::parseMethod(m);
-      if (!parsed) throw CLI::ValidationError("--methods: unknown method '" + m + "' (baseline, proposed)");
+      if (!parsed) throw CLI::ValidationError("--methods: unknown method '" + m + "' (baseline, proposed, refined)");
       p.methods.push_back(*parsed);
     }
     if (cases == "all") {

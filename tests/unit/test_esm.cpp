@@ -83,8 +83,9 @@ TEST(Esm, SimdNormalEquationsMatchScalar) {
       s.valid[i] = rng.uniform(0.f, 1.f) < 0.8f ? 1.f : 0.f;
     }
     esm::NormalEquations a, b;
-    esm::accumulateNormalEquations(tp, s, 1.3f, a);
-    esm::accumulateNormalEquationsScalar(tp, s, 1.3f, b);
+    const float share = (n % 2) ? 0.5f : 1.0f;  // ESM and forward-compositional Jacobians
+    esm::accumulateNormalEquations(tp, s, 1.3f, share, a);
+    esm::accumulateNormalEquationsScalar(tp, s, 1.3f, share, b);
     EXPECT_EQ(a.n, b.n);
     double num = 0, den = 0;
     for (int i = 0; i < 8; ++i) {
