@@ -10,6 +10,8 @@
 #include <map>
 #include <sstream>
 
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -122,17 +124,20 @@ int main(int argc, char** argv) {
     spdlog::info("{} textures, {} trials per condition, {} threads -> {}", p.textures.size(), p.trials, p.threads,
                  out_dir);
     int last_pct = -1;
+    const bool tty = isatty(fileno(stderr));
     const auto rows = eval::run(p, rig, [&](int done, int total, const eval::ResultRow& row) {
       const int pct = 100 * done / total;
       if (pct / 5 != last_pct / 5 || done == total) {
         last_pct = pct;
         const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        std::fprintf(stderr, "\r[eval] %3d%%  %d/%d conditions  %.0f s  (last: %s %s %s)   ", pct, done, total, el,
-                     row.texture.c_str(), eval::toString(row.method), row.polarity.c_str());
+        // One line per step in a log; an updating line on a terminal.
+        std::fprintf(stderr, "%s[eval] %3d%%  %d/%d conditions  %.0f s  (last: %s %s %s)   %s", tty ? "\r" : "", pct,
+                     done, total, el, row.texture.c_str(), eval::toString(row.method), row.polarity.c_str(),
+                     tty ? "" : "\n");
         std::fflush(stderr);
       }
     });
-    std::fprintf(stderr, "\n");
+    if (tty) std::fprintf(stderr, "\n");
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     eval::writeOutputs(out_dir, p, rows, seconds);
     spdlog::info("done in {:.1f} s: {}/summary.json, CSVs, report.md (plots: scripts/plot_eval.py {})", seconds,
