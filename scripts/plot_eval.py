@@ -81,7 +81,7 @@ def plot_conv(ax, table, groups, sigmas_s, title, group_label):
     ax.set_ylabel("frequency of convergence")
     ax.set_title(title)
     ax.grid(True, axis="y", alpha=0.3)
-    ax.legend(fontsize=7, ncol=2)
+    ax.legend(fontsize=7, ncol=2, loc="lower left", framealpha=0.9)
 
 
 def main():
@@ -121,21 +121,27 @@ def main():
                 plot_rms(ax, curves(data, True, sf), f"{what} tracking, $\\sigma_f$={sf:g} px")
             axes[0, 0].legend(fontsize=7, ncol=2)
             save(fig, name)
-        for key, name, what in (("surface_converged", "cfreq_surface.png", "surface"),
-                                ("fiducial_converged", "cfreq_fiducial.png", "fiducial")):
-            fig, ax = plt.subplots(figsize=(7.5, 4.2))
-            t = conv_table(conv, True, key)
-            groups = [(m, sf) for m in methods for sf in sigmas_f]
-            plot_conv(ax, t, groups, sigmas_s, f"{what} convergence with fiducial interference",
-                      lambda g: f"{g[0]}, $\\sigma_f$={g[1]:g}")
-            save(fig, name)
-        for key, name, what in (("surface_converged", "cfreq_surface_by_texture.png", "surface"),
-                                ("fiducial_converged", "cfreq_fiducial_by_texture.png", "fiducial")):
-            fig, ax = plt.subplots(figsize=(7.5, 4.2))
-            t = conv_table(conv, True, key, by_texture=True)
-            groups = [(m, tex) for m in methods for tex in textures]
-            plot_conv(ax, t, groups, sigmas_s, f"{what} convergence per texture (all $\\sigma_f$)",
-                      lambda g: f"{g[0]}, {g[1]}")
+        # One panel per method, one bar colour per sigma_f (or texture).
+        for key, name, what, by_tex in (
+                ("surface_converged", "cfreq_surface.png", "surface", False),
+                ("fiducial_converged", "cfreq_fiducial.png", "fiducial", False),
+                ("surface_converged", "cfreq_surface_by_texture.png", "surface", True),
+                ("fiducial_converged", "cfreq_fiducial_by_texture.png", "fiducial", True)):
+            fig, axes = plt.subplots(1, len(methods), figsize=(4.2 * len(methods), 3.8), squeeze=False,
+                                     sharey=True)
+            t = conv_table(conv, True, key, by_texture=by_tex)
+            for ax, m in zip(axes[0], methods):
+                if by_tex:
+                    groups = [(m, tex) for tex in textures]
+                    label = lambda g: g[1]  # noqa: E731
+                    title = f"{m}: {what} per texture"
+                else:
+                    groups = [(m, sf) for sf in sigmas_f]
+                    label = lambda g: f"$\\sigma_f$={g[1]:g}"  # noqa: E731
+                    title = f"{m}: {what}"
+                plot_conv(ax, t, groups, sigmas_s, title, label)
+                if ax is not axes[0][0]:
+                    ax.set_ylabel("")
             save(fig, name)
     print("plot_eval: wrote " + ", ".join(written))
 

@@ -216,18 +216,16 @@ ResultRow runCondition(const Protocol& p, const Dataset& d, const std::string& t
     TrackerCache::Slot& slot = cache.get(c.method, k);
     roi.buildFull(*image);
     esm::Result s = slot.surface->track(roi, pol, start, start);
+    surface_curves.push_back(rmsCurve(s, d.surface_truth, p.iterations));
     if (c.method == Method::kRefined) {
       // Place the mask at the fiducial found from the first surface
-      // estimate, and track the surface again from that estimate.
+      // estimate, and track the surface again from that estimate. The curve
+      // is both passes end to end (2 x iterations updates).
       const esm::Result f1 = slot.fiducial->track(roi, pol, s.corners, s.corners);
       if (f1.ok()) s = slot.surface->track(roi, pol, s.corners, f1.corners);
+      const std::vector<double> second = rmsCurve(s, d.surface_truth, p.iterations);
+      surface_curves.back().insert(surface_curves.back().end(), second.begin() + 1, second.end());
     }
-    surface_curves.push_back(rmsCurve(s, d.surface_truth, p.iterations));
-    surface_curves.back().front() = cornerRms(start, d.surface_truth);
-    if (t == 0)
-      spdlog::debug("{} {} {} sf={} ss={}: surface {} after {} it, {:.3f} -> {:.3f} px, {} px used", tex_name,
-                    toString(c.method), row.polarity, row.sigma_f, row.sigma_s, esm::toString(s.status), s.iterations,
-                    surface_curves.back().front(), surface_curves.back().back(), s.pixels);
     if (row.interference && surface_curves.back().back() <= surface_curves.back().front()) {
       const esm::Result f = slot.fiducial->track(roi, pol, s.corners, s.corners);
       fiducial_curves.push_back(rmsCurve(f, fid_truth, p.iterations));

@@ -33,8 +33,8 @@ namespace stickies::eval {
 /// baseline: plain ESM, all pixels, no gain. proposed: the paper's method
 /// (pixel selection + gain). refined (ours): proposed, then the mask is placed
 /// again at the fiducial just found and both trackers run once more (twice
-/// the tracking work); its curves are those of the second pass, starting
-/// from the trial's initial error.
+/// the tracking work); its surface curves hold both passes end to end
+/// (2 x iterations + 1 values).
 enum class Method : uint8_t { kBaseline, kProposed, kRefined };
 const char* toString(Method m);
 std::optional<Method> parseMethod(const std::string& s);
@@ -68,7 +68,7 @@ struct CurveStats {
   double converged_of_all = 0.0;  ///< fiducial: converged trials / all trials of the condition
   double diverged = 0.0;
   double final_rms_median = 0.0;
-  std::vector<double> rms_by_iteration;  ///< mean over non-diverged trials, iterations + 1 values
+  std::vector<double> rms_by_iteration;  ///< mean over non-diverged trials, iterations + 1 values (refined surface: 2 x iterations + 1)
 };
 
 struct ResultRow {
