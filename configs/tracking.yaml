@@ -20,6 +20,9 @@ fiducial:
   low_ambient_threshold: 16.0      # 8-bit I-bar below this: fallback
   low_ambient_mode: divide_by_iplus  # or gain_adapted (the paper's)
   template_blur_sigma: 0.0         # > 0 biases the corners inward (docs/tracking.md)
+  inverse_variance_weights: true   # weight pixels by (I-/I-bar)^2 (ours)
+  fine_divisor: false              # divide by 224 px templates: ~0.03 px better, ~20% slower
+  forward_iterations: 0            # last iterations with the image-only Jacobian (measured: no gain)
   stop_step_px: 0.001
   min_pixels: 64
 

@@ -11,7 +11,7 @@ bool FiducialTracker::setTemplates(const TrackingTemplates& t) {
   if (!t.valid() || cfg_.template_size < 8) return false;
   low_ambient_ = t.iminus_mean < cfg_.low_ambient_threshold;
   const bool by_iplus = low_ambient_ && cfg_.low_ambient_mode == LowAmbientMode::kDivideByIPlus;
-  const bool fine = !t.iminus_fine.empty() && !t.iplus_fine.empty();
+  const bool fine = cfg_.fine_divisor && !t.iminus_fine.empty() && !t.iplus_fine.empty();
   const cv::Mat& divisor = by_iplus ? (fine ? t.iplus_fine : t.iplus) : (fine ? t.iminus_fine : t.iminus);
   divisor_.build(divisor);
   divisor_n_ = divisor.rows;

@@ -38,6 +38,9 @@ struct FiducialTrackerConfig {
   double stop_step_px = 1e-3;
   int min_pixels = 64;
   int forward_iterations = 0;  ///< last iterations with the image-only Jacobian (esm::Options)
+  /// Divide by the 2x templates (iminus_fine): ~0.03 px lower median error on
+  /// the rig's stand-ins, ~20% slower (the 224 px divisor leaves the cache).
+  bool fine_divisor = false;
   FiducialLayout layout;
 };
 

@@ -10,6 +10,10 @@
 //   BM_OpenCvEccFullFrame  the same on the whole 640x480 frame
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
+
+#include <hwy/targets.h>
+
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
@@ -28,6 +32,8 @@ struct Fixture {
   TrackingTemplates templates = *makeTemplates(c.white, c.black, c.surface_truth, 112);
   Quad start;
   Fixture() {
+    // STICKIES_HWY_NO_AVX512=1 compares the AVX2 kernels on the same machine.
+    if (std::getenv("STICKIES_HWY_NO_AVX512")) hwy::DisableTargets(HWY_AVX3 | HWY_AVX3_DL);
     cv::RNG rng(9);
     start = perturb(c.surface_truth, 1.0, rng);
   }
