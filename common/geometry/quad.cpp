@@ -1,5 +1,6 @@
 #include "geometry/quad.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace stickies {
@@ -53,6 +54,23 @@ QuadStatus checkQuad(const Quad& q, const QuadLimits& lim) {
     }
   }
   return QuadStatus::kOk;
+}
+
+PixelBox pixelBox(const Quad& q, int width, int height) {
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (const Vec2& p : q) {
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y())) return {};
+    x0 = std::min(x0, p.x());
+    y0 = std::min(y0, p.y());
+    x1 = std::max(x1, p.x());
+    y1 = std::max(y1, p.y());
+  }
+  PixelBox b;
+  b.x0 = static_cast<int>(std::max(0.0, std::floor(x0)));
+  b.y0 = static_cast<int>(std::max(0.0, std::floor(y0)));
+  b.x1 = static_cast<int>(std::min(width - 1.0, std::ceil(x1)));
+  b.y1 = static_cast<int>(std::min(height - 1.0, std::ceil(y1)));
+  return b;
 }
 
 Quad unitSquare() { return rectQuad(0, 0, 1, 1); }

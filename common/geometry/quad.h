@@ -43,6 +43,15 @@ QuadStatus checkQuad(const Quad& q, const QuadLimits& limits = {});
 /// (y down), which is the order of the corner convention above.
 double signedArea(const Quad& q);
 
+/// The pixels (inclusive bounds) of a width x height image that the quad's
+/// bounding box touches; empty (x0 > x1) when it misses the image or a corner
+/// is not finite.
+struct PixelBox {
+  int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
+  bool empty() const { return x0 > x1 || y0 > y1; }
+};
+PixelBox pixelBox(const Quad& q, int width, int height);
+
 /// Axis-aligned unit square corners in the corner order: (0,0),(1,0),(1,1),(0,1).
 Quad unitSquare();
 

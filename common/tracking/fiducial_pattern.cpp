@@ -50,16 +50,8 @@ void FiducialLayout::renderInto(cv::Mat& out, const Quad& corners, Polarity p) c
   const auto Hinv = homographyFrom4(unitSquare(), corners);
   const Quad extent = applyH(*Hinv, rectQuad(lines_.front(), lines_.front(), lines_.back() - lines_.front(),
                                              lines_.back() - lines_.front()));
-  double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
-  for (const Vec2& c : extent) {
-    x0 = std::min(x0, c.x());
-    y0 = std::min(y0, c.y());
-    x1 = std::max(x1, c.x());
-    y1 = std::max(y1, c.y());
-  }
-  const int ix0 = std::max(0, static_cast<int>(std::floor(x0))), iy0 = std::max(0, static_cast<int>(std::floor(y0)));
-  const int ix1 = std::min(out.cols - 1, static_cast<int>(std::ceil(x1)));
-  const int iy1 = std::min(out.rows - 1, static_cast<int>(std::ceil(y1)));
+  const PixelBox box = pixelBox(extent, out.cols, out.rows);
+  const int ix0 = box.x0, iy0 = box.y0, ix1 = box.x1, iy1 = box.y1;
   for (int y = iy0; y <= iy1; ++y) {
     uint8_t* row = out.ptr<uint8_t>(y);
     for (int x = ix0; x <= ix1; ++x) {

@@ -3,13 +3,14 @@
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
+#include <immintrin.h>  // SSE: one 16-byte texel per load (x86-64 baseline)
+
 #include "tracking/sampler_kernels.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace stickies {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
-typedef float v4 __attribute__((vector_size(16), aligned(4)));  // one texel
 
 // For each vector of points: (x, y) = H(u, v) and the warp's Jacobian (SIMD);
 // the four neighbouring texels (value, d/dx, d/dy) blended bilinearly per
@@ -52,27 +53,42 @@ int WarpAndBlend(const float* h, const float* u, const float* v, int n, const Ro
     // Four 16-byte texel loads per lane (value, d/dx, d/dy, pad) beat 12
     // lane gathers on the machines measured (AMD Zen: gathers are slow):
     // the lane loop stays in L1 through small stack buffers.
-    HWY_ALIGN int32_t lane_idx[hn::MaxLanes(d)];
-    HWY_ALIGN float lw00[hn::MaxLanes(d)], lw01[hn::MaxLanes(d)], lw10[hn::MaxLanes(d)], lw11[hn::MaxLanes(d)];
-    HWY_ALIGN float lv[hn::MaxLanes(d)], lgx[hn::MaxLanes(d)], lgy[hn::MaxLanes(d)];
-    hn::Store(hn::IfThenElse(hn::RebindMask(di, inside), i00, hn::Set(di, -1)), di, lane_idx);
+    // Lanes outside have xs = ys = 0, so their index is 0 (a valid texel);
+    // their results are masked below. No branch in the lane loop.
+    constexpr size_t kMax = hn::MaxLanes(d) < 4 ? 4 : hn::MaxLanes(d);
+    HWY_ALIGN int32_t lane_idx[kMax];
+    HWY_ALIGN float lw00[kMax], lw01[kMax], lw10[kMax], lw11[kMax];
+    HWY_ALIGN float lv[kMax], lgx[kMax], lgy[kMax];
+    hn::Store(i00, di, lane_idx);
     hn::Store(w00, d, lw00);
     hn::Store(w01, d, lw01);
     hn::Store(w10, d, lw10);
     hn::Store(w11, d, lw11);
-    for (size_t j = 0; j < N; ++j) {
-      lv[j] = lgx[j] = lgy[j] = 0.0f;
-      if (lane_idx[j] < 0) continue;
+    auto blendLane = [&](size_t j) {
       const float* p = base + lane_idx[j];
-      v4 a, b, c, e;
-      __builtin_memcpy(&a, p, 16);
-      __builtin_memcpy(&b, p + 4, 16);
-      __builtin_memcpy(&c, p + row_floats, 16);
-      __builtin_memcpy(&e, p + row_floats + 4, 16);
-      const v4 acc = lw00[j] * a + lw01[j] * b + lw10[j] * c + lw11[j] * e;
-      lv[j] = acc[0];
-      lgx[j] = acc[1];
-      lgy[j] = acc[2];
+      __m128 acc = _mm_mul_ps(_mm_set1_ps(lw00[j]), _mm_loadu_ps(p));
+      acc = _mm_add_ps(acc, _mm_mul_ps(_mm_set1_ps(lw01[j]), _mm_loadu_ps(p + 4)));
+      acc = _mm_add_ps(acc, _mm_mul_ps(_mm_set1_ps(lw10[j]), _mm_loadu_ps(p + row_floats)));
+      return _mm_add_ps(acc, _mm_mul_ps(_mm_set1_ps(lw11[j]), _mm_loadu_ps(p + row_floats + 4)));
+    };
+    if (N % 4 == 0) {
+      // Four lanes at a time: four (v, gx, gy, pad) results transposed into
+      // v[4], gx[4], gy[4] and stored as vectors.
+      for (size_t j = 0; j < N; j += 4) {
+        __m128 r0 = blendLane(j), r1 = blendLane(j + 1), r2 = blendLane(j + 2), r3 = blendLane(j + 3);
+        _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
+        _mm_store_ps(lv + j, r0);
+        _mm_store_ps(lgx + j, r1);
+        _mm_store_ps(lgy + j, r2);
+      }
+    } else {
+      for (size_t j = 0; j < N; ++j) {
+        HWY_ALIGN float t[4];
+        _mm_store_ps(t, blendLane(j));
+        lv[j] = t[0];
+        lgx[j] = t[1];
+        lgy[j] = t[2];
+      }
     }
     const auto bv = hn::Load(d, lv), bgx = hn::Load(d, lgx), bgy = hn::Load(d, lgy);
     const auto ja = hn::Mul(hn::NegMulAdd(x, h6, h0), iw), jb = hn::Mul(hn::NegMulAdd(x, h7, h1), iw);
