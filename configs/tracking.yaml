@@ -22,6 +22,7 @@ fiducial:
   template_blur_sigma: 0.0         # > 0 biases the corners inward (docs/tracking.md)
   inverse_variance_weights: true   # weight pixels by (I-/I-bar)^2 (ours)
   fine_divisor: false              # divide by 224 px templates: ~0.03 px better, ~20% slower
+  divisor_resample_px: 0.2         # re-sample I- only after the estimate moved this far (camera px)
   forward_iterations: 0            # last iterations with the image-only Jacobian (measured: no gain)
   stop_step_px: 0.001
   min_pixels: 64

@@ -72,6 +72,8 @@ struct TemplatePoints {
 /// its warped value, gradient w.r.t. (u, v) and validity per point.
 struct DivisorBuffers {
   std::vector<float> v, gu, gv, valid;
+  Quad sampled_at{};     ///< pose corners (camera px) where v, gu, gv were sampled
+  bool fresh = false;    ///< false: sample at the next warp (set by the caller per track call)
   void reserve(int n);
 };
 

@@ -57,7 +57,9 @@ esm::Result FiducialTracker::track(const FrameRoi& roi, Polarity p, const Quad& 
   }
   // camera px -> surface-centred -> divisor template px
   const Mat3 to_divisor = templatePixelToCentred(divisor_n_).inverse() * Ps->inverse();
-  const NormalisedSampler sampler{&roi, &divisor_, to_divisor, divisor_mean_, cfg_.inverse_variance_weights};
+  NormalisedSampler sampler{&roi, &divisor_, to_divisor, divisor_mean_, cfg_.inverse_variance_weights};
+  sampler.resample_px = cfg_.divisor_resample_px;
+  scratch_.divisor.fresh = false;
   return esm::align<NormalisedSampler, esm::NoAppearance>(pts, sampler, *Pf, opt, scratch_);
 }
 

@@ -41,6 +41,9 @@ struct FiducialTrackerConfig {
   /// Divide by the 2x templates (iminus_fine): ~0.03 px lower median error on
   /// the rig's stand-ins, ~20% slower (the 224 px divisor leaves the cache).
   bool fine_divisor = false;
+  /// Re-sample the divisor only when the estimate moved more than this
+  /// (camera px) since the last sampling; 0 = every iteration.
+  double divisor_resample_px = 0.2;
   FiducialLayout layout;
 };
 

@@ -64,6 +64,7 @@ int WarpAndBlend(const float* h, const float* u, const float* v, int n, const Ro
     hn::Store(w01, d, lw01);
     hn::Store(w10, d, lw10);
     hn::Store(w11, d, lw11);
+#if HWY_TARGET == HWY_SCALAR || HWY_TARGET == HWY_EMU128
     auto blendLane = [&](size_t j) {
       const float* p = base + lane_idx[j];
       __m128 acc = _mm_mul_ps(_mm_set1_ps(lw00[j]), _mm_loadu_ps(p));
@@ -71,6 +72,18 @@ int WarpAndBlend(const float* h, const float* u, const float* v, int n, const Ro
       acc = _mm_add_ps(acc, _mm_mul_ps(_mm_set1_ps(lw10[j]), _mm_loadu_ps(p + row_floats)));
       return _mm_add_ps(acc, _mm_mul_ps(_mm_set1_ps(lw11[j]), _mm_loadu_ps(p + row_floats + 4)));
     };
+#else
+    // 128-bit Highway ops on SIMD targets: fused multiply-adds where the
+    // target has them.
+    const hn::Full128<float> d4;
+    auto blendLane = [&](size_t j) HWY_ATTR {
+      const float* p = base + lane_idx[j];
+      auto acc = hn::Mul(hn::Set(d4, lw00[j]), hn::LoadU(d4, p));
+      acc = hn::MulAdd(hn::Set(d4, lw01[j]), hn::LoadU(d4, p + 4), acc);
+      acc = hn::MulAdd(hn::Set(d4, lw10[j]), hn::LoadU(d4, p + row_floats), acc);
+      return hn::MulAdd(hn::Set(d4, lw11[j]), hn::LoadU(d4, p + row_floats + 4), acc).raw;
+    };
+#endif
     if (N % 4 == 0) {
       // Four lanes at a time: four (v, gx, gy, pad) results transposed into
       // v[4], gx[4], gy[4] and stored as vectors.

@@ -33,24 +33,40 @@ int NormalisedSampler::warp(const Mat3& P, const esm::TemplatePoints& tp, esm::S
   esm::DivisorBuffers& m = s.divisor;
   warpAndBlend(h, tp.u.data(), tp.v.data(), tp.count, roi->texels(), roi->width(), roi->height(), s.val.data(),
                s.gu.data(), s.gv.data(), s.valid.data());
-  warpAndBlend(g, tp.u.data(), tp.v.data(), tp.count, iminus->texels.data(), iminus->width, iminus->height,
-               m.v.data(), m.gu.data(), m.gv.data(), m.valid.data());
+  const Quad corners = esm::poseCorners(P);
+  if (!m.fresh || cornerRms(corners, m.sampled_at) > resample_px) {
+    warpAndBlend(g, tp.u.data(), tp.v.data(), tp.count, iminus->texels.data(), iminus->width, iminus->height,
+                 m.v.data(), m.gu.data(), m.gv.data(), m.valid.data());
+    m.sampled_at = corners;
+    m.fresh = true;
+  }
   int n = 0;
   const float lo = min_iminus;
   const float inv_mean = divisor_mean > 0.0f ? 1.0f / divisor_mean : 0.0f;
+  const bool weighted = weight_by_divisor;
+  float* __restrict val = s.val.data();
+  float* __restrict gu = s.gu.data();
+  float* __restrict gv = s.gv.data();
+  float* __restrict valid = s.valid.data();
+  const float* __restrict mv = m.v.data();
+  const float* __restrict mgu = m.gu.data();
+  const float* __restrict mgv = m.gv.data();
+  const float* __restrict mvalid = m.valid.data();
+#pragma omp simd reduction(+ : n)
   for (int i = 0; i < tp.count; ++i) {
-    const bool ok = s.valid[i] != 0.0f && m.valid[i] != 0.0f && m.v[i] >= lo;
-    const float inv = ok ? 1.0f / m.v[i] : 0.0f;
-    const float nv = s.val[i] * inv;
+    const bool ok = valid[i] != 0.0f && mvalid[i] != 0.0f && mv[i] >= lo;
+    const float inv = ok ? 1.0f / mv[i] : 0.0f;
+    const float nv = val[i] * inv;
     // d(I/M) = dI/M - (I/M) dM/M, each through its own warp's Jacobian.
-    s.gu[i] = (s.gu[i] - nv * m.gu[i]) * inv;
-    s.gv[i] = (s.gv[i] - nv * m.gv[i]) * inv;
-    s.val[i] = nv;
+    gu[i] = (gu[i] - nv * mgu[i]) * inv;
+    gv[i] = (gv[i] - nv * mgv[i]) * inv;
+    val[i] = nv;
     // The kernels weight residual and Jacobian by valid[i], i.e. the squared
     // residual by valid^2: M / mean(M) makes that the inverse variance of
     // I/M under additive camera noise (var(I/M) ~ sigma^2 / M^2).
-    s.valid[i] = ok ? (weight_by_divisor ? std::min(m.v[i] * inv_mean, 4.0f) : 1.0f) : 0.0f;
-    n += ok;
+    const float w = weighted ? std::min(mv[i] * inv_mean, 4.0f) : 1.0f;
+    valid[i] = ok ? w : 0.0f;
+    n += ok ? 1 : 0;
   }
   return n;
 }

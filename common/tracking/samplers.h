@@ -25,6 +25,11 @@ struct NormalisedSampler {
   float divisor_mean = 0.0f;      ///< mean of the divisor template (I-bar)
   bool weight_by_divisor = true;  ///< inverse-variance weights (M / mean M)^2; false: uniform
   float min_iminus = 2.0f;        ///< darker divisor pixels are not divided by (invalid)
+  /// The divisor is sampled again only when the pose's corners moved more than
+  /// this (camera px RMS) since it was last sampled; 0 = every iteration.
+  /// The pose is fixed in the surface's frame, so late ESM iterations (moves
+  /// of hundredths of a pixel) reuse it.
+  double resample_px = 0.0;
   int warp(const Mat3& P, const esm::TemplatePoints& tp, esm::Scratch& s) const;
 };
 

@@ -46,7 +46,8 @@ TrackingConfig parseTrackingConfig(const Config& root) {
 
   const Config f = root.sectionOr("fiducial");
   rejectUnknown(f, {"template_size", "iterations", "low_ambient_threshold", "low_ambient_mode", "template_blur_sigma",
-                    "stop_step_px", "min_pixels", "forward_iterations", "fine_divisor", "inverse_variance_weights"});
+                    "stop_step_px", "min_pixels", "forward_iterations", "fine_divisor", "inverse_variance_weights",
+                    "divisor_resample_px"});
   t.fiducial.template_size = positive(f, "template_size", t.fiducial.template_size, 512);
   if (t.fiducial.template_size < 8) throw ConfigError(f.where("template_size") + ": must be >= 8");
   t.fiducial.iterations = positive(f, "iterations", t.fiducial.iterations, esm::kMaxIterations);
@@ -64,6 +65,7 @@ TrackingConfig parseTrackingConfig(const Config& root) {
   t.fiducial.stop_step_px = nonNegative(f, "stop_step_px", t.fiducial.stop_step_px);
   t.fiducial.min_pixels = positive(f, "min_pixels", t.fiducial.min_pixels);
   t.fiducial.fine_divisor = f.get<bool>("fine_divisor", t.fiducial.fine_divisor);
+  t.fiducial.divisor_resample_px = nonNegative(f, "divisor_resample_px", t.fiducial.divisor_resample_px);
   t.fiducial.inverse_variance_weights = f.get<bool>("inverse_variance_weights", t.fiducial.inverse_variance_weights);
   t.fiducial.forward_iterations = f.get<int>("forward_iterations", t.fiducial.forward_iterations);
   if (t.fiducial.forward_iterations < 0 || t.fiducial.forward_iterations > t.fiducial.iterations)
