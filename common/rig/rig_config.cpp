@@ -6,15 +6,12 @@
 #include <filesystem>
 #include <set>
 
+#include "util/config.h"
+
 namespace stickies::rig {
 namespace {
 
-// Numbers in messages as written ("0.2", not "0.200000").
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
+using stickies::formatNumber;
 
 [[noreturn]] void fail(const Config& c, const std::string& key, const std::string& what) {
   throw ConfigError(c.where(key) + ": " + what);
@@ -31,13 +28,13 @@ void allowOnly(const Config& c, const std::set<std::string>& allowed) {
 
 double positive(const Config& c, const std::string& key, double fallback) {
   const double v = c.get<double>(key, fallback);
-  if (!(v > 0.0)) fail(c, key, "must be > 0, got " + num(v));
+  if (!(v > 0.0)) fail(c, key, "must be > 0, got " + formatNumber(v));
   return v;
 }
 
 double nonNegative(const Config& c, const std::string& key, double fallback) {
   const double v = c.get<double>(key, fallback);
-  if (!(v >= 0.0)) fail(c, key, "must be >= 0, got " + num(v));
+  if (!(v >= 0.0)) fail(c, key, "must be >= 0, got " + formatNumber(v));
   return v;
 }
 
@@ -239,7 +236,7 @@ Scene buildScene(const RigConfig& c) {
   if (r.x_mm < -c.plane_width_mm / 2 - eps || r.y_mm < -height_mm / 2 - eps ||
       r.x_mm + r.width_mm > c.plane_width_mm / 2 + eps || r.y_mm + r.height_mm > height_mm / 2 + eps)
     throw ConfigError(c.content_where + ": the content rectangle must lie on the sheet (" +
-                      num(c.plane_width_mm) + " x " + num(height_mm) +
+                      formatNumber(c.plane_width_mm) + " x " + formatNumber(height_mm) +
                       " mm, centred on the origin)");
   return Scene(TexturedPlane(reflectance, c.plane_width_mm, c.content), c.plane_rest_to_world, c.camera, c.projector,
                c.plane_motion, c.camera_motion);

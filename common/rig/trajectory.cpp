@@ -9,15 +9,12 @@
 
 #include "rig/random.h"
 
+#include "util/config.h"
+
 namespace stickies::rig {
 namespace {
 
-// Numbers in messages as written ("0.2", not "0.200000").
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
+using stickies::formatNumber;
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr const char* kCsvHeader = "t_s,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg";
@@ -139,8 +136,8 @@ Trajectory Trajectory::fromCsv(const std::string& path) {
     }
     if (pos <= line.size()) throw TrajectoryError(where + "expected 7 comma-separated cells, got more");
     if (!samples.empty() && !(v[0] > samples.back().t_s))
-      throw TrajectoryError(where + "time " + num(v[0]) + " s does not increase (previous " +
-                            num(samples.back().t_s) + " s)");
+      throw TrajectoryError(where + "time " + formatNumber(v[0]) + " s does not increase (previous " +
+                            formatNumber(samples.back().t_s) + " s)");
     TimedPose p;
     p.t_s = v[0];
     p.offset.translation_mm = Vec3(v[1], v[2], v[3]);

@@ -20,6 +20,9 @@
 
 namespace stickies {
 
+/// Numbers in messages as a person wrote them ("0.2", not "0.200000").
+std::string formatNumber(double v);
+
 class ConfigError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
