@@ -12,6 +12,26 @@ namespace stickies {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
+// A row-major 3x3 homography broadcast to vectors, and its application to a
+// vector of points: (x, y) = H(u, v). `front`: w > eps (the point does not
+// map to infinity or behind); iw = 1/w (1 where not in front).
+template <class D>
+struct VecHomography {
+  hn::Vec<D> h[9];
+  VecHomography(D d, const float* m) {
+    for (int k = 0; k < 9; ++k) h[k] = hn::Set(d, m[k]);
+  }
+  HWY_INLINE void apply(D d, hn::Vec<D> u, hn::Vec<D> v, float eps, hn::Vec<D>& x, hn::Vec<D>& y, hn::Vec<D>& iw,
+                        hn::Mask<D>& front) const {
+    const auto one = hn::Set(d, 1.0f);
+    const auto W = hn::MulAdd(h[6], u, hn::MulAdd(h[7], v, h[8]));
+    front = hn::Gt(W, hn::Set(d, eps));
+    iw = hn::Div(one, hn::IfThenElse(front, W, one));
+    x = hn::Mul(hn::MulAdd(h[0], u, hn::MulAdd(h[1], v, h[2])), iw);
+    y = hn::Mul(hn::MulAdd(h[3], u, hn::MulAdd(h[4], v, h[5])), iw);
+  }
+};
+
 // For each vector of points: (x, y) = H(u, v) and the warp's Jacobian (SIMD);
 // the four neighbouring texels (value, d/dx, d/dy) blended bilinearly per
 // lane; the chain rule to d/du, d/dv (SIMD). No arrays beyond one vector.
@@ -20,10 +40,8 @@ int WarpAndBlend(const float* h, const float* u, const float* v, int n, const Ro
   const hn::ScalableTag<float> d;
   const hn::RebindToSigned<decltype(d)> di;
   const size_t N = hn::Lanes(d);
-  const auto h0 = hn::Set(d, h[0]), h1 = hn::Set(d, h[1]), h2 = hn::Set(d, h[2]);
-  const auto h3 = hn::Set(d, h[3]), h4 = hn::Set(d, h[4]), h5 = hn::Set(d, h[5]);
-  const auto h6 = hn::Set(d, h[6]), h7 = hn::Set(d, h[7]), h8 = hn::Set(d, h[8]);
-  const auto zero = hn::Zero(d), one = hn::Set(d, 1.0f), eps = hn::Set(d, 1e-6f);
+  const VecHomography<decltype(d)> H(d, h);
+  const auto zero = hn::Zero(d), one = hn::Set(d, 1.0f);
   const auto xmax = hn::Set(d, static_cast<float>(width - 1)), ymax = hn::Set(d, static_cast<float>(height - 1));
   const auto fw4 = hn::Set(d, static_cast<float>(width * 4));
   const auto four_f = hn::Set(d, 4.0f);
@@ -33,12 +51,9 @@ int WarpAndBlend(const float* h, const float* u, const float* v, int n, const Ro
   auto valid_count = hn::Zero(d);
   for (size_t i = 0; i < count; i += N) {
     const auto live = hn::FirstN(d, count - i);
-    const auto vu = hn::MaskedLoad(live, d, u + i), vv = hn::MaskedLoad(live, d, v + i);
-    const auto W = hn::MulAdd(h6, vu, hn::MulAdd(h7, vv, h8));
-    const auto front = hn::Gt(W, eps);
-    const auto iw = hn::Div(one, hn::IfThenElse(front, W, one));
-    const auto x = hn::Mul(hn::MulAdd(h0, vu, hn::MulAdd(h1, vv, h2)), iw);
-    const auto y = hn::Mul(hn::MulAdd(h3, vu, hn::MulAdd(h4, vv, h5)), iw);
+    hn::Vec<decltype(d)> x, y, iw;
+    hn::Mask<decltype(d)> front;
+    H.apply(d, hn::MaskedLoad(live, d, u + i), hn::MaskedLoad(live, d, v + i), 1e-6f, x, y, iw, front);
     // Inside when all four neighbours exist (NaN fails every compare).
     const auto inside =
         hn::And(hn::And(live, front), hn::And(hn::And(hn::Ge(x, zero), hn::Lt(x, xmax)),
@@ -104,8 +119,8 @@ int WarpAndBlend(const float* h, const float* u, const float* v, int n, const Ro
       }
     }
     const auto bv = hn::Load(d, lv), bgx = hn::Load(d, lgx), bgy = hn::Load(d, lgy);
-    const auto ja = hn::Mul(hn::NegMulAdd(x, h6, h0), iw), jb = hn::Mul(hn::NegMulAdd(x, h7, h1), iw);
-    const auto jc = hn::Mul(hn::NegMulAdd(y, h6, h3), iw), jd = hn::Mul(hn::NegMulAdd(y, h7, h4), iw);
+    const auto ja = hn::Mul(hn::NegMulAdd(x, H.h[6], H.h[0]), iw), jb = hn::Mul(hn::NegMulAdd(x, H.h[7], H.h[1]), iw);
+    const auto jc = hn::Mul(hn::NegMulAdd(y, H.h[6], H.h[3]), iw), jd = hn::Mul(hn::NegMulAdd(y, H.h[7], H.h[4]), iw);
     const auto okf = hn::IfThenElseZero(inside, one);
     hn::StoreU(hn::IfThenElseZero(inside, bv), d, val + i);
     hn::StoreU(hn::IfThenElseZero(inside, hn::MulAdd(bgx, ja, hn::Mul(bgy, jc))), d, gu + i);
@@ -144,22 +159,17 @@ void ErodedLitMask(const float* g, const float* u, const float* v, int n, const 
                    float es, float et, float* out) {
   const hn::ScalableTag<float> d;
   const size_t N = hn::Lanes(d);
-  const auto g0 = hn::Set(d, g[0]), g1 = hn::Set(d, g[1]), g2 = hn::Set(d, g[2]);
-  const auto g3 = hn::Set(d, g[3]), g4 = hn::Set(d, g[4]), g5 = hn::Set(d, g[5]);
-  const auto g6 = hn::Set(d, g[6]), g7 = hn::Set(d, g[7]), g8 = hn::Set(d, g[8]);
-  const auto one = hn::Set(d, 1.0f), two = hn::Set(d, 2.0f), eps = hn::Set(d, 1e-9f);
+  const VecHomography<decltype(d)> G(d, g);
+  const auto one = hn::Set(d, 1.0f), two = hn::Set(d, 2.0f);
   const auto ves = hn::Set(d, es), vet = hn::Set(d, et);
   const auto first = hn::Set(d, lines[0]), last = hn::Set(d, lines[L - 1]);
   const auto parity = hn::Set(d, static_cast<float>(odd_lit));
   const size_t count = static_cast<size_t>(n);
   for (size_t i = 0; i < count; i += N) {
     const auto m = hn::FirstN(d, count - i);
-    const auto vu = hn::MaskedLoad(m, d, u + i), vv = hn::MaskedLoad(m, d, v + i);
-    const auto W = hn::MulAdd(g6, vu, hn::MulAdd(g7, vv, g8));
-    const auto front = hn::Gt(W, eps);
-    const auto iw = hn::Div(one, hn::IfThenElse(front, W, one));
-    const auto s = hn::Mul(hn::MulAdd(g0, vu, hn::MulAdd(g1, vv, g2)), iw);
-    const auto t = hn::Mul(hn::MulAdd(g3, vu, hn::MulAdd(g4, vv, g5)), iw);
+    hn::Vec<decltype(d)> s, t, iw;
+    hn::Mask<decltype(d)> front;
+    G.apply(d, hn::MaskedLoad(m, d, u + i), hn::MaskedLoad(m, d, v + i), 1e-9f, s, t, iw, front);
     auto cs = hn::Zero(d), ct = hn::Zero(d);
     auto ds = hn::Set(d, 1e30f), dt = hn::Set(d, 1e30f);
     for (int k = 0; k < L; ++k) {
