@@ -90,6 +90,12 @@ YAML::Node Config::lookup(const std::string& key) const {
   return cur;
 }
 
+YAML::Node Config::required(const std::string& key) const {
+  YAML::Node n = lookup(key);
+  if (!n.IsDefined() || n.IsNull()) throw ConfigError(where(key) + ": missing");
+  return n;
+}
+
 bool Config::has(const std::string& key) const {
   const YAML::Node n = lookup(key);
   return n.IsDefined() && !n.IsNull();
@@ -143,15 +149,13 @@ void Config::applyOverride(const std::string& assignment) {
 
 template <>
 bool Config::get<bool>(const std::string& key) const {
-  const YAML::Node n = lookup(key);
-  if (!n.IsDefined() || n.IsNull()) throw ConfigError(where(key) + ": missing");
+  const YAML::Node n = required(key);
   return scalarAs<bool>(n, "true or false", *this, key);
 }
 
 template <>
 double Config::get<double>(const std::string& key) const {
-  const YAML::Node n = lookup(key);
-  if (!n.IsDefined() || n.IsNull()) throw ConfigError(where(key) + ": missing");
+  const YAML::Node n = required(key);
   const double v = scalarAs<double>(n, "a number", *this, key);
   if (!std::isfinite(v)) throw ConfigError(where(key) + ": expected a finite number, got " + show(n));
   return v;
@@ -159,8 +163,7 @@ double Config::get<double>(const std::string& key) const {
 
 template <>
 int64_t Config::get<int64_t>(const std::string& key) const {
-  const YAML::Node n = lookup(key);
-  if (!n.IsDefined() || n.IsNull()) throw ConfigError(where(key) + ": missing");
+  const YAML::Node n = required(key);
   return scalarAs<int64_t>(n, "an integer", *this, key);
 }
 
@@ -173,15 +176,13 @@ int Config::get<int>(const std::string& key) const {
 
 template <>
 std::string Config::get<std::string>(const std::string& key) const {
-  const YAML::Node n = lookup(key);
-  if (!n.IsDefined() || n.IsNull()) throw ConfigError(where(key) + ": missing");
+  const YAML::Node n = required(key);
   return scalarAs<std::string>(n, "a string", *this, key);
 }
 
 template <>
 std::vector<double> Config::get<std::vector<double>>(const std::string& key) const {
-  const YAML::Node n = lookup(key);
-  if (!n.IsDefined() || n.IsNull()) throw ConfigError(where(key) + ": missing");
+  const YAML::Node n = required(key);
   if (!n.IsSequence()) throw ConfigError(where(key) + ": expected a list of numbers, got " + show(n));
   std::vector<double> out;
   for (size_t i = 0; i < n.size(); ++i) {
@@ -195,8 +196,7 @@ std::vector<double> Config::get<std::vector<double>>(const std::string& key) con
 
 template <>
 std::vector<int> Config::get<std::vector<int>>(const std::string& key) const {
-  const YAML::Node n = lookup(key);
-  if (!n.IsDefined() || n.IsNull()) throw ConfigError(where(key) + ": missing");
+  const YAML::Node n = required(key);
   if (!n.IsSequence()) throw ConfigError(where(key) + ": expected a list of integers, got " + show(n));
   std::vector<int> out;
   for (size_t i = 0; i < n.size(); ++i) out.push_back(scalarAs<int>(n[i], "an integer", *this, key + "[" + std::to_string(i) + "]"));
@@ -205,8 +205,7 @@ std::vector<int> Config::get<std::vector<int>>(const std::string& key) const {
 
 template <>
 std::vector<std::string> Config::get<std::vector<std::string>>(const std::string& key) const {
-  const YAML::Node n = lookup(key);
-  if (!n.IsDefined() || n.IsNull()) throw ConfigError(where(key) + ": missing");
+  const YAML::Node n = required(key);
   if (!n.IsSequence()) throw ConfigError(where(key) + ": expected a list of strings, got " + show(n));
   std::vector<std::string> out;
   for (size_t i = 0; i < n.size(); ++i)

@@ -62,7 +62,8 @@ class Config {
  private:
   Config(YAML::Node n, std::string file, std::string path)
       : node_(std::move(n)), file_(std::move(file)), path_(std::move(path)) {}
-  YAML::Node lookup(const std::string& key) const;  // undefined node when missing
+  YAML::Node lookup(const std::string& key) const;    // undefined node when missing
+  YAML::Node required(const std::string& key) const;  // throws "file: key: missing"
   YAML::Node node_{YAML::NodeType::Map};
   std::string file_ = "<config>";
   std::string path_;
