@@ -29,19 +29,19 @@ int CameraSampler::warp(const Mat3& P, const esm::TemplatePoints& tp, esm::Scrat
 int NormalisedSampler::warp(const Mat3& P, const esm::TemplatePoints& tp, esm::Scratch& s) const {
   float h[9], g[9];
   toTexelHomography(P, roi->x0(), roi->y0(), h);
-  toTexelHomography(camera_to_iminus * P, 0.0, 0.0, g);
+  toTexelHomography(camera_to_divisor * P, 0.0, 0.0, g);
   esm::DivisorBuffers& m = s.divisor;
   warpAndBlend(h, tp.u.data(), tp.v.data(), tp.count, roi->texels(), roi->width(), roi->height(), s.val.data(),
                s.gu.data(), s.gv.data(), s.valid.data());
   const Quad corners = esm::poseCorners(P);
   if (!m.fresh || cornerRms(corners, m.sampled_at) > resample_px) {
-    warpAndBlend(g, tp.u.data(), tp.v.data(), tp.count, iminus->texels.data(), iminus->width, iminus->height,
+    warpAndBlend(g, tp.u.data(), tp.v.data(), tp.count, divisor->texels.data(), divisor->width, divisor->height,
                  m.v.data(), m.gu.data(), m.gv.data(), m.valid.data());
     m.sampled_at = corners;
     m.fresh = true;
   }
   int n = 0;
-  const float lo = min_iminus;
+  const float lo = min_divisor;
   const float inv_mean = divisor_mean > 0.0f ? 1.0f / divisor_mean : 0.0f;
   const bool weighted = weight_by_divisor;
   float* __restrict val = s.val.data();

@@ -16,15 +16,16 @@ struct CameraSampler {
   int warp(const Mat3& P, const esm::TemplatePoints& tp, esm::Scratch& s) const;
 };
 
-/// The camera image divided by the stored all-off template I- seen through
-/// the surface pose (fiducial tracking): lit ~ I+bar/I-bar, unlit ~ 1.
+/// The camera image divided by a stored template M seen through the surface
+/// pose (fiducial tracking). M is I- (lit ~ I+bar/I-bar, unlit ~ 1), or I+ in
+/// the low-ambient fallback.
 struct NormalisedSampler {
   const FrameRoi* roi;
-  const TexelImage* iminus;  ///< I- in surface-template pixels
-  Mat3 camera_to_iminus;     ///< camera px -> I- template px (inverse surface pose, then pixel scaling)
-  float divisor_mean = 0.0f;      ///< mean of the divisor template (I-bar)
+  const TexelImage* divisor;  ///< M in surface-template pixels
+  Mat3 camera_to_divisor;     ///< camera px -> M template px (inverse surface pose, then pixel scaling)
+  float divisor_mean = 0.0f;      ///< mean of M
   bool weight_by_divisor = true;  ///< inverse-variance weights (M / mean M)^2; false: uniform
-  float min_iminus = 2.0f;        ///< darker divisor pixels are not divided by (invalid)
+  float min_divisor = 2.0f;       ///< darker divisor pixels are not divided by (invalid)
   /// The divisor is sampled again only when the pose's corners moved more than
   /// this (camera px RMS) since it was last sampled; 0 = every iteration.
   /// The pose is fixed in the surface's frame, so late ESM iterations (moves
