@@ -1,0 +1,44 @@
+#pragma once
+// The loop's LCM channel names, from the config (DESIGN sec. 2:
+// "channel names and the LCM URL come from the config, never hard-coded").
+// Pure: no LCM here, so every service and tool can share it.
+//
+//   lcm:
+//     channels: { frame: STICKIES_FRAME, truth: MY_TRUTH, ... }
+//
+// A key under lcm.channels that is not one of the names below is a
+// ConfigError naming the file and the key; so is an empty name or two
+// logical channels sharing one name.
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "util/config.h"
+
+namespace stickies {
+
+struct Channels {
+  std::string frame = "STICKIES_FRAME";
+  std::string surface = "STICKIES_SURFACE";
+  std::string fiducial = "STICKIES_FIDUCIAL";
+  std::string templates = "STICKIES_TEMPLATES";
+  std::string projector_cmd = "STICKIES_PROJECTOR_CMD";
+  std::string sim_projector = "STICKIES_SIM_PROJECTOR";
+  std::string projector_state = "STICKIES_PROJECTOR_STATE";
+  std::string truth = "STICKIES_TRUTH";
+  std::string heartbeat = "STICKIES_HEARTBEAT";
+  std::string tracking_status = "STICKIES_TRACKING_STATUS";
+  std::string mode = "STICKIES_MODE";
+  std::string run = "STICKIES_RUN";
+  std::string observer = "STICKIES_OBSERVER";
+  std::string frame_record = "STICKIES_FRAME_RECORD";
+  std::string sim_camera = "STICKIES_SIM_CAMERA";
+
+  /// (config key, member) for every channel, in the order above.
+  static const std::vector<std::pair<const char*, std::string Channels::*>>& table();
+};
+
+/// Channels from root["lcm"]["channels"] (missing keys keep their defaults).
+Channels parseChannels(const Config& root);
+
+}  // namespace stickies
