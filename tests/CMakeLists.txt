@@ -52,4 +52,21 @@ set_tests_properties(eval.tool_smoke PROPERTIES LABELS "eval")
 add_test(NAME eval.full COMMAND ${PROJECT_SOURCE_DIR}/scripts/evaluate ${CMAKE_BINARY_DIR}/test-out/eval-full)
 set_tests_properties(eval.full PROPERTIES LABELS "heavy" TIMEOUT 1800)
 
+# lcm-spy (scripts/lcm-spy) under Xvfb decodes our channels: a publisher of a
+# few stickies messages, the Spy JVM, a probe that reads its channel table,
+# and a screenshot in test-out/lcm-spy. Fails (does not skip) without java,
+# Xvfb or netpbm: scripts/setup installs them.
+add_executable(stickies-spy-publisher tools/spy_publisher.cpp)
+target_link_libraries(stickies-spy-publisher PRIVATE stickies_lcmtypes)
+if(TARGET stickies_lcmtypes_jar)
+  set(STICKIES_SPY_JAR ${CMAKE_BINARY_DIR}/lcmtypes/stickies_lcmtypes.jar)
+else()
+  set(STICKIES_SPY_JAR "")
+endif()
+add_test(NAME tools.lcm_spy_xvfb
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/lcm_spy_xvfb.sh
+          --jar "${STICKIES_SPY_JAR}" --publisher $<TARGET_FILE:stickies-spy-publisher>
+          --out ${CMAKE_BINARY_DIR}/test-out/lcm-spy)
+set_tests_properties(tools.lcm_spy_xvfb PROPERTIES LABELS "tools" TIMEOUT 120)
+
 add_subdirectory(bench)
