@@ -2,3 +2,4 @@
 # closed-loop issue. Tools that are not LCM services live here too, one
 # folder each.
 add_subdirectory(eval)
+add_subdirectory(analyze)

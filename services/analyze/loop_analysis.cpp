@@ -1,0 +1,565 @@
+#include "loop_analysis.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <numeric>
+
+#include <spdlog/spdlog.h>
+
+#include "frame_images.h"
+#include "stickies/fiducial_t.hpp"
+#include "stickies/frame_t.hpp"
+#include "stickies/heartbeat_t.hpp"
+#include "stickies/mode_t.hpp"
+#include "stickies/projector_cmd_t.hpp"
+#include "stickies/projector_state_t.hpp"
+#include "stickies/run_t.hpp"
+#include "stickies/surface_t.hpp"
+#include "stickies/templates_t.hpp"
+#include "stickies/tracking_status_t.hpp"
+#include "stickies/truth_t.hpp"
+
+namespace stickies::analyze {
+
+using nlohmann::json;
+
+double percentile(const std::vector<double>& sorted, double q) {
+  if (sorted.empty()) return NAN;
+  const double pos = q * static_cast<double>(sorted.size() - 1);
+  const size_t lo = static_cast<size_t>(std::floor(pos));
+  const size_t hi = std::min(sorted.size() - 1, lo + 1);
+  const double w = pos - static_cast<double>(lo);
+  return sorted[lo] + w * (sorted[hi] - sorted[lo]);
+}
+
+Stats computeStats(std::vector<double> v) {
+  Stats s;
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+  s.n = v.size();
+  if (v.empty()) {
+    s.mean = s.p50 = s.p95 = s.p99 = s.max = NAN;
+    return s;
+  }
+  std::sort(v.begin(), v.end());  // sorted sum: the same mean whatever the arrival order
+  s.mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+  s.p50 = percentile(v, 0.50);
+  s.p95 = percentile(v, 0.95);
+  s.p99 = percentile(v, 0.99);
+  s.max = v.back();
+  return s;
+}
+
+namespace {
+
+int64_t fingerprint(const uint8_t* d, int size) {
+  if (size < 8) return 0;
+  uint64_t h = 0;
+  for (int i = 0; i < 8; ++i) h = (h << 8) | d[i];
+  return static_cast<int64_t>(h);
+}
+
+template <typename M>
+bool decodeExact(M& m, const uint8_t* data, int size) {
+  return m.decode(data, 0, size) == size;
+}
+
+bool finite4x2(const double q[4][2]) {
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 2; ++j)
+      if (!std::isfinite(q[i][j])) return false;
+  return true;
+}
+
+void copy4x2(double dst[4][2], const double src[4][2]) {
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 2; ++j) dst[i][j] = src[i][j];
+}
+
+double rms4(const double a[4][2], const double b[4][2]) {
+  double s = 0;
+  for (int i = 0; i < 4; ++i) {
+    const double dx = a[i][0] - b[i][0], dy = a[i][1] - b[i][1];
+    s += dx * dx + dy * dy;
+  }
+  return std::sqrt(s / 4.0);
+}
+
+double ms(int64_t later, int64_t earlier) {
+  if (later <= 0 || earlier <= 0) return NAN;
+  return static_cast<double>(later - earlier) / 1000.0;
+}
+
+json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json rmsJson(const Stats& s) {
+  return {{"n", s.n}, {"mean", num(s.mean)}, {"p50", num(s.p50)}, {"p95", num(s.p95)}, {"max", num(s.max)}};
+}
+json latJson(const Stats& s) { return {{"n", s.n}, {"p50", num(s.p50)}, {"p99", num(s.p99)}, {"max", num(s.max)}}; }
+
+bool isFiducialPattern(int8_t p) { return p == frame_t::PATTERN_F || p == frame_t::PATTERN_NOT_F; }
+
+}  // namespace
+
+LoopAnalysis::LoopAnalysis(Options opt)
+    : opt_(std::move(opt)), images_(std::make_unique<FrameImages>(opt_.max_video_frames, opt_.snapshot_pool)) {}
+
+LoopAnalysis::~LoopAnalysis() = default;
+
+void LoopAnalysis::addEvent(const std::string& channel, int64_t recv_utime, const void* data, size_t size) {
+  ChannelCount& c = counts_[channel];
+  ++c.count;
+  if (size > static_cast<size_t>(std::numeric_limits<int>::max())) {
+    ++c.malformed;
+    return;
+  }
+  try {
+    handle(channel, static_cast<const uint8_t*>(data), static_cast<int>(size), recv_utime);
+  } catch (const std::exception& e) {  // e.g. bad_alloc for an absurd array size
+    ++c.malformed;
+    spdlog::warn("{}: message dropped: {}", channel, e.what());
+  }
+}
+
+void LoopAnalysis::onRun(const std::string& channel, const uint8_t* d, int n) {
+  run_t m{};
+  if (!decodeExact(m, d, n) || !std::isfinite(m.camera_fps) || !std::isfinite(m.binary_fps) ||
+      !std::isfinite(m.latency_frames)) {
+    ++counts_[channel].malformed;
+    return;
+  }
+  if (!has_run_ || m.state == run_t::STATE_START) {
+    run_["clock"] = m.clock;
+    run_["camera_fps"] = m.camera_fps;
+    run_["binary_fps"] = m.binary_fps;
+    run_["latency_frames"] = m.latency_frames;
+    run_["seed"] = m.seed;
+    run_["content_width"] = m.content_width;
+    run_["content_height"] = m.content_height;
+  }
+  if (m.state == run_t::STATE_END) {
+    ended_ = true;
+    run_["frames_at_end"] = m.frames;
+  }
+  if (!has_run_ && opt_.channels_from_run && !m.config_yaml.empty()) {
+    try {
+      Config cfg = Config::parse(m.config_yaml, "run_t.config_yaml");
+      for (const auto& o : opt_.overrides) cfg.applyOverride(o);
+      opt_.channels = parseChannels(cfg);
+    } catch (const ConfigError& e) {
+      spdlog::warn("channel names from the run's config_yaml ignored: {}", e.what());
+    }
+  }
+  has_run_ = true;
+}
+
+void LoopAnalysis::handle(const std::string& channel, const uint8_t* d, int n, int64_t /*recv_utime*/) {
+  const Channels& ch = opt_.channels;
+  auto bad = [&] { ++counts_[channel].malformed; };
+  // run_t is recognised by its fingerprint on any channel: it says what the
+  // other channels are called.
+  if (fingerprint(d, n) == run_t::getHash()) {
+    onRun(channel, d, n);
+    return;
+  }
+  if (channel == ch.run) {
+    bad();
+  } else if (channel == ch.truth) {
+    truth_t m{};
+    if (!decodeExact(m, d, n) || !std::isfinite(m.alignment_rms_px) ||
+        (m.surface_valid && !finite4x2(m.surface_corners)) || (m.fiducial_valid && !finite4x2(m.fiducial_corners)))
+      return bad();
+    Frame& f = at(m.seq);
+    if (f.has_truth) return;
+    f.has_truth = true;
+    f.t_sim_us = m.sim_time_us;
+    f.t_exposure = m.exposure_utime;
+    f.t_pattern = m.pattern;
+    f.t_cmd_seq = m.projector_cmd_seq;
+    f.t_surface_valid = m.surface_valid;
+    f.t_fiducial_valid = m.fiducial_valid;
+    copy4x2(f.t_surface, m.surface_corners);
+    copy4x2(f.t_fiducial, m.fiducial_corners);
+    f.t_alignment = m.alignment_rms_px;
+  } else if (channel == ch.frame) {
+    frame_t m{};
+    if (!decodeExact(m, d, n) || !finite4x2(m.projector_corners) || !std::isfinite(m.exposure_us) ||
+        !std::isfinite(m.gain))
+      return bad();
+    Frame& f = at(m.seq);
+    if (f.has_frame) return;
+    f.has_frame = true;
+    f.f_exposure = m.exposure_utime;
+    f.f_publish = m.publish_utime;
+    f.f_sim_us = m.sim_time_us;
+    f.f_pattern = m.pattern;
+  } else if (channel == ch.observer || channel == ch.frame_record) {
+    frame_t m{};
+    if (!decodeExact(m, d, n)) return bad();
+    std::string why;
+    const cv::Mat img = inlineImage(m, &why);
+    if (img.empty()) {
+      if (counts_[channel].malformed < 5) spdlog::warn("{}: frame {} without usable pixels: {}", channel, m.seq, why);
+      return bad();
+    }
+    if (channel == ch.observer)
+      images_->addObserver(m.seq, m.sim_time_us, img);
+    else
+      images_->addCamera(m.seq, img);
+  } else if (channel == ch.sim_camera) {
+    frame_t m{};
+    if (!decodeExact(m, d, n)) return bad();
+  } else if (channel == ch.surface) {
+    surface_t m{};
+    if (!decodeExact(m, d, n)) return bad();
+    const bool valid = m.status == surface_t::STATUS_TRACKED || m.status == surface_t::STATUS_INIT_OK;
+    if (valid && !finite4x2(m.corners)) return bad();
+    Frame& f = at(m.seq);
+    if (f.has_surface) return;
+    f.has_surface = true;
+    f.s_status = m.status;
+    f.s_input = m.input_utime;
+    f.s_publish = m.publish_utime;
+    copy4x2(f.s_corners, m.corners);
+  } else if (channel == ch.fiducial) {
+    fiducial_t m{};
+    if (!decodeExact(m, d, n)) return bad();
+    if (m.status == fiducial_t::STATUS_TRACKED && (!finite4x2(m.corners) || !finite4x2(m.surface_corners)))
+      return bad();
+    Frame& f = at(m.seq);
+    if (f.has_fiducial) return;
+    f.has_fiducial = true;
+    f.fi_status = m.status;
+    f.fi_state = m.tracking_state;
+    f.fi_input = m.input_utime;
+    f.fi_publish = m.publish_utime;
+    copy4x2(f.fi_corners, m.corners);
+    copy4x2(f.fi_surface, m.surface_corners);
+  } else if (channel == ch.projector_cmd || channel == ch.sim_projector) {
+    projector_cmd_t m{};
+    if (!decodeExact(m, d, n)) return bad();
+    if (m.mode == projector_cmd_t::MODE_TRACK && !finite4x2(m.fiducial_corners)) return bad();
+    Frame& f = at(m.seq);
+    if (channel == ch.projector_cmd) {
+      if (m.mode == projector_cmd_t::MODE_TRACK) f.cmd_track = true;
+      if (f.has_cmd) return;
+      f.has_cmd = true;
+      f.c_exposure = m.exposure_utime;
+      f.c_input = m.input_utime;
+      f.c_publish = m.publish_utime;
+      f.c_forward = m.forward_utime;
+    } else {
+      if (f.has_sim_cmd) return;
+      f.has_sim_cmd = true;
+      f.sp_exposure = m.exposure_utime;
+      f.sp_forward = m.forward_utime;
+    }
+  } else if (channel == ch.projector_state) {
+    projector_state_t m{};
+    if (!decodeExact(m, d, n)) return bad();
+    if (m.cmd_seq < 0) return;
+    Frame& f = at(m.cmd_seq);
+    if (f.has_state) return;  // idle repeats of the same command
+    f.has_state = true;
+    f.st_exposure = m.cmd_exposure_utime;
+    f.st_forward = m.cmd_forward_utime;
+  } else if (channel == ch.templates) {
+    templates_t m{};
+    if (!decodeExact(m, d, n)) return bad();
+    templates_.emplace_back(m.id, m.seq);
+  } else if (channel == ch.heartbeat) {
+    heartbeat_t m{};
+    if (!decodeExact(m, d, n)) return bad();
+  } else if (channel == ch.tracking_status) {
+    tracking_status_t m{};
+    if (!decodeExact(m, d, n)) return bad();
+  } else if (channel == ch.mode) {
+    mode_t m{};
+    if (!decodeExact(m, d, n) || !finite4x2(m.rect)) return bad();
+  }
+  // Any other channel: counted only.
+}
+
+std::vector<int64_t> LoopAnalysis::universe() const {
+  bool any_truth = false;
+  for (const auto& [seq, f] : frames_) any_truth |= f.has_truth;
+  std::vector<int64_t> out;
+  for (const auto& [seq, f] : frames_)
+    if (any_truth ? f.has_truth : f.has_frame) out.push_back(seq);
+  return out;
+}
+
+std::optional<int64_t> LoopAnalysis::firstTrackingSeq(const std::vector<int64_t>& seqs) const {
+  for (int64_t s : seqs)
+    if (isFiducialPattern(frames_.at(s).pattern())) return s;
+  return std::nullopt;
+}
+
+LoopAnalysis::Derived LoopAnalysis::derive(int64_t seq, const Frame& f, std::optional<int64_t> first_tracking,
+                                           int64_t first_exposure) const {
+  Derived d;
+  d.tracking = first_tracking && seq >= *first_tracking;
+  if (f.has_truth && f.t_sim_us >= 0)
+    d.t_s = static_cast<double>(f.t_sim_us) * 1e-6;
+  else if (f.has_frame && f.f_sim_us >= 0)
+    d.t_s = static_cast<double>(f.f_sim_us) * 1e-6;
+  else {
+    const int64_t e = f.has_truth ? f.t_exposure : f.f_exposure;
+    d.t_s = static_cast<double>(e - first_exposure) * 1e-6;
+  }
+  const bool s_ok = f.has_surface && f.s_status == surface_t::STATUS_TRACKED;
+  const bool fi_ok = f.has_fiducial && f.fi_status == fiducial_t::STATUS_TRACKED;
+  if (fi_ok) d.visual_rms = rms4(f.fi_corners, f.fi_surface);
+  if (s_ok && f.has_truth && f.t_surface_valid) d.surface_err = rms4(f.s_corners, f.t_surface);
+  if (fi_ok && f.has_truth && f.t_fiducial_valid) d.fiducial_err = rms4(f.fi_corners, f.t_fiducial);
+  if (f.has_frame) d.capture = ms(f.f_publish, f.f_exposure);
+  if (f.has_surface) {
+    d.surface = ms(f.s_publish, f.s_input);
+    if (f.has_frame) d.surface_in = ms(f.s_input, f.f_publish);
+  }
+  if (f.has_fiducial) {
+    d.fiducial = ms(f.fi_publish, f.fi_input);
+    if (f.has_surface) d.fiducial_in = ms(f.fi_input, f.s_publish);
+  }
+  if (f.has_cmd) {
+    d.controller = ms(f.c_publish, f.c_input);
+    if (f.has_fiducial) d.controller_in = ms(f.c_input, f.fi_publish);
+    const int64_t forward = f.has_state ? f.st_forward : f.has_sim_cmd ? f.sp_forward : f.c_forward;
+    d.projector = ms(forward, f.c_publish);
+  }
+  if (f.has_state)
+    d.capture_to_command = ms(f.st_forward, f.st_exposure);
+  else if (f.has_sim_cmd)
+    d.capture_to_command = ms(f.sp_forward, f.sp_exposure);
+  if (d.tracking) {
+    d.dropped = !f.has_surface || !f.has_fiducial || f.s_status == surface_t::STATUS_FRAME_DROPPED ||
+                f.fi_status == fiducial_t::STATUS_FRAME_DROPPED;
+    d.lost = (f.has_fiducial &&
+              (f.fi_state == fiducial_t::TRACKING_LOST || f.fi_status == fiducial_t::STATUS_FAILED)) ||
+             (f.has_surface && (f.s_status == surface_t::STATUS_FAILED || f.s_status == surface_t::STATUS_LOST));
+    d.bad = (f.has_truth && f.t_alignment > opt_.gap_threshold_px) || !f.cmd_track;
+  }
+  return d;
+}
+
+std::vector<std::pair<int64_t, LoopAnalysis::Derived>> LoopAnalysis::deriveAll() const {
+  const std::vector<int64_t> seqs = universe();
+  const auto first = firstTrackingSeq(seqs);
+  int64_t first_exposure = std::numeric_limits<int64_t>::max();
+  for (int64_t s : seqs) {
+    const Frame& f = frames_.at(s);
+    first_exposure = std::min(first_exposure, f.has_truth ? f.t_exposure : f.f_exposure);
+  }
+  std::vector<std::pair<int64_t, Derived>> out;
+  out.reserve(seqs.size());
+  for (int64_t s : seqs) out.emplace_back(s, derive(s, frames_.at(s), first, first_exposure));
+  return out;
+}
+
+json LoopAnalysis::report() const {
+  const auto all = deriveAll();
+  const std::vector<int64_t> seqs = universe();
+  const auto first = firstTrackingSeq(seqs);
+  bool any_truth = false;
+  for (const auto& [seq, f] : frames_) any_truth |= f.has_truth;
+
+  int64_t tracked = 0, dropped = 0, lost = 0, reinit = 0;
+  std::vector<double> align, visual, surf_err, fid_err, c2c, capture, surface, fiducial, controller, projector,
+      surface_in, fiducial_in, controller_in;
+  json gaps = json::array();
+  struct Run {
+    int64_t start_seq = 0, end_seq = 0, frames = 0;
+    double start_s = 0, end_s = 0;
+  };
+  std::optional<Run> cur;
+  auto closeGap = [&] {
+    if (!cur) return;
+    gaps.push_back({{"start_s", cur->start_s},
+                    {"end_s", cur->end_s},
+                    {"frames", cur->frames},
+                    {"start_seq", cur->start_seq},
+                    {"end_seq", cur->end_seq}});
+    cur.reset();
+  };
+  for (const auto& [seq, d] : all) {
+    if (!d.tracking) continue;
+    const Frame& f = frames_.at(seq);
+    ++tracked;
+    if (!isFiducialPattern(f.pattern())) ++reinit;
+    dropped += d.dropped;
+    lost += d.lost;
+    if (f.has_truth && f.t_alignment >= 0) align.push_back(f.t_alignment);
+    visual.push_back(d.visual_rms);
+    surf_err.push_back(d.surface_err);
+    fid_err.push_back(d.fiducial_err);
+    c2c.push_back(d.capture_to_command);
+    capture.push_back(d.capture);
+    surface.push_back(d.surface);
+    fiducial.push_back(d.fiducial);
+    controller.push_back(d.controller);
+    projector.push_back(d.projector);
+    surface_in.push_back(d.surface_in);
+    fiducial_in.push_back(d.fiducial_in);
+    controller_in.push_back(d.controller_in);
+    if (d.bad) {
+      if (!cur) cur = Run{seq, seq, 0, d.t_s, d.t_s};
+      cur->end_seq = seq;
+      cur->end_s = d.t_s;
+      ++cur->frames;
+    } else {
+      closeGap();
+    }
+  }
+  closeGap();
+
+  json r;
+  r["frames"] = static_cast<int64_t>(seqs.size());
+  r["has_truth"] = any_truth;
+  r["tracked_frames"] = tracked;
+  r["dropped_frames"] = dropped;
+  r["lost_frames"] = lost;
+  r["reinit_frames"] = reinit;
+  const Stats align_s = computeStats(align);
+  r["alignment_rms_px"] = rmsJson(align_s);
+  r["visual_rms_px"] = rmsJson(computeStats(visual));
+  r["tracking_rms_px"] = {{"surface", rmsJson(computeStats(surf_err))}, {"fiducial", rmsJson(computeStats(fid_err))}};
+  r["latency_ms"] = {
+      {"capture_to_command", latJson(computeStats(c2c))},
+      {"capture", latJson(computeStats(capture))},
+      {"surface", latJson(computeStats(surface))},
+      {"fiducial", latJson(computeStats(fiducial))},
+      {"controller", latJson(computeStats(controller))},
+      {"projector", latJson(computeStats(projector))},
+      {"surface_in", latJson(computeStats(surface_in))},
+      {"fiducial_in", latJson(computeStats(fiducial_in))},
+      {"controller_in", latJson(computeStats(controller_in))},
+  };
+  r["gap_threshold_px"] = opt_.gap_threshold_px;
+  r["gaps"] = gaps;
+
+  int64_t init_frames = 0;
+  for (int64_t s : seqs)
+    if (!first || s < *first) ++init_frames;
+  int64_t first_templates_seq = -1, best_id = std::numeric_limits<int64_t>::max();
+  for (const auto& [id, seq] : templates_)
+    if (id < best_id) best_id = id, first_templates_seq = seq;
+  r["init"] = {{"frames", init_frames},
+               {"attempts", static_cast<int64_t>(templates_.size())},
+               {"first_templates_seq", first_templates_seq},
+               {"first_tracking_seq", first ? json(*first) : json(nullptr)}};
+
+  json msgs = json::object();
+  int64_t malformed = 0;
+  for (const auto& [key, member] : Channels::table()) msgs[opt_.channels.*member] = {{"count", 0}, {"malformed", 0}};
+  for (const auto& [name, c] : counts_) {
+    msgs[name] = {{"count", c.count}, {"malformed", c.malformed}};
+    malformed += c.malformed;
+  }
+  r["messages"] = msgs;
+
+  json run = {{"clock", nullptr}, {"camera_fps", nullptr}, {"latency_frames", nullptr}, {"seed", nullptr}};
+  for (const auto& [k, v] : run_.items()) run[k] = v;
+  run["ended"] = ended_;
+  r["run"] = run;
+
+  json reasons = json::array();
+  if (tracked == 0) reasons.push_back("no tracking-phase frames");
+  if (malformed > 0) reasons.push_back(std::to_string(malformed) + " malformed messages");
+  const double bad_frac = tracked > 0 ? static_cast<double>(dropped + lost) / static_cast<double>(tracked) : 0.0;
+  if (bad_frac > opt_.ok_max_bad_fraction)
+    reasons.push_back("dropped + lost frames are " + std::to_string(dropped + lost) + " of " +
+                      std::to_string(tracked));
+  if (align_s.n > 0 && align_s.p95 > opt_.gap_threshold_px)
+    reasons.push_back("alignment RMS p95 above " + formatNumber(opt_.gap_threshold_px) + " px");
+  if (any_truth && tracked > 0 && align_s.n == 0) reasons.push_back("no valid alignment measurement");
+  r["ok"] = reasons.empty();
+  r["ok_reasons"] = reasons;
+  return r;
+}
+
+void LoopAnalysis::writeCsv(const std::filesystem::path& file) const {
+  std::ofstream out(file);
+  out << "seq,t_s,pattern,tracking,truth_surface_tl_x,truth_surface_tl_y,truth_fiducial_tl_x,truth_fiducial_tl_y,"
+         "surface_tl_x,surface_tl_y,fiducial_tl_x,fiducial_tl_y,alignment_rms,visual_rms,surface_err,fiducial_err,"
+         "capture_ms,surface_in_ms,surface_ms,fiducial_in_ms,fiducial_ms,controller_in_ms,controller_ms,projector_ms,"
+         "capture_to_command_ms,track_cmd,dropped,lost,gap\n";
+  auto v = [&](double x) {
+    if (std::isfinite(x)) {
+      char b[32];
+      std::snprintf(b, sizeof b, "%.6g", x);
+      out << b;
+    } else {
+      out << "nan";
+    }
+  };
+  for (const auto& [seq, d] : deriveAll()) {
+    const Frame& f = frames_.at(seq);
+    const bool ts = f.has_truth && f.t_surface_valid, tf = f.has_truth && f.t_fiducial_valid;
+    const bool s = f.has_surface && (f.s_status == surface_t::STATUS_TRACKED || f.s_status == surface_t::STATUS_INIT_OK);
+    const bool fi = f.has_fiducial && f.fi_status == fiducial_t::STATUS_TRACKED;
+    out << seq << ',';
+    v(d.t_s);
+    out << ',' << int(f.pattern()) << ',' << int(d.tracking);
+    const double vals[] = {ts ? f.t_surface[0][0] : NAN,
+                           ts ? f.t_surface[0][1] : NAN,
+                           tf ? f.t_fiducial[0][0] : NAN,
+                           tf ? f.t_fiducial[0][1] : NAN,
+                           s ? f.s_corners[0][0] : NAN,
+                           s ? f.s_corners[0][1] : NAN,
+                           fi ? f.fi_corners[0][0] : NAN,
+                           fi ? f.fi_corners[0][1] : NAN,
+                           (f.has_truth && f.t_alignment >= 0) ? f.t_alignment : NAN,
+                           d.visual_rms,
+                           d.surface_err,
+                           d.fiducial_err,
+                           d.capture,
+                           d.surface_in,
+                           d.surface,
+                           d.fiducial_in,
+                           d.fiducial,
+                           d.controller_in,
+                           d.controller,
+                           d.projector,
+                           d.capture_to_command};
+    for (double x : vals) {
+      out << ',';
+      v(x);
+    }
+    out << ',' << int(f.cmd_track) << ',' << int(d.dropped) << ',' << int(d.lost) << ',' << int(d.bad) << '\n';
+  }
+}
+
+void LoopAnalysis::writeOutputs(const std::filesystem::path& dir) const {
+  std::filesystem::create_directories(dir);
+  const json r = report();
+  {
+    std::ofstream out(dir / "report.json");
+    out << r.dump(2) << '\n';
+  }
+  writeCsv(dir / "frames.csv");
+  std::map<int64_t, bool> tracking;
+  for (const auto& [seq, d] : deriveAll()) tracking[seq] = d.tracking;
+  const auto prefer = [&](int64_t s) {
+    const auto it = tracking.find(s);
+    return it != tracking.end() && it->second;
+  };
+  const auto quads = [&](int64_t s) {
+    FrameImages::Quads q;
+    const auto it = frames_.find(s);
+    if (it == frames_.end()) return q;
+    const Frame& f = it->second;
+    q.surface = f.has_surface && (f.s_status == surface_t::STATUS_TRACKED || f.s_status == surface_t::STATUS_INIT_OK);
+    q.fiducial = f.has_fiducial && f.fi_status == fiducial_t::STATUS_TRACKED;
+    q.truth = f.has_truth && f.t_surface_valid;
+    copy4x2(q.surface_px, f.s_corners);
+    copy4x2(q.fiducial_px, f.fi_corners);
+    copy4x2(q.truth_px, f.t_surface);
+    return q;
+  };
+  const auto files = images_->write(dir, opt_.snapshots, prefer, quads);
+  spdlog::info("wrote report.json, frames.csv and {} images/videos to {} ({} observer, {} camera frames received)",
+               files.size(), dir.string(), images_->observerFrames(), images_->cameraFrames());
+}
+
+}  // namespace stickies::analyze
