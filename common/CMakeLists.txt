@@ -17,6 +17,7 @@ add_library(stickies_common STATIC
   tracking/loss_detector.cpp
   util/log.cpp
   util/config.cpp
+  transport/frame_ring.cpp
   util/channels.cpp
   tracking/tracking_config.cpp
   eval/protocol.cpp

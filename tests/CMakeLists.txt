@@ -15,9 +15,15 @@ add_executable(stickies-unit-tests
   unit/test_loss_detector.cpp
   unit/test_bad_input.cpp
   unit/test_config.cpp
+  unit/test_frame_ring.cpp
 )
 target_link_libraries(stickies-unit-tests PRIVATE stickies_test_support GTest::gtest_main)
 gtest_discover_tests(stickies-unit-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+# A separate writer process for the frame ring's restart tests (test_frame_ring.cpp).
+add_executable(stickies-ring-writer support/ring_writer_main.cpp)
+target_link_libraries(stickies-ring-writer PRIVATE stickies_common)
+add_dependencies(stickies-unit-tests stickies-ring-writer)
+target_compile_definitions(stickies-unit-tests PRIVATE STICKIES_RING_WRITER="$<TARGET_FILE:stickies-ring-writer>")
 
 # Counts heap allocations per tracking call: its own binary because it
 # replaces the global operator new.
