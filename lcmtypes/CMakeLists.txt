@@ -18,6 +18,11 @@ add_library(stickies_lcmtypes INTERFACE)
 add_dependencies(stickies_lcmtypes stickies_lcmtypes_gen)
 target_include_directories(stickies_lcmtypes INTERFACE ${LCM_CPP_OUT})
 target_link_libraries(stickies_lcmtypes INTERFACE PkgConfig::LCM)
+# lcm_coretypes.h decodes a double by writing it through an int64_t*: with
+# strict aliasing, GCC -O2 folds the read of a value-initialised double field
+# to its old value (truth_t{}.alignment_rms_px decoded as 0). Every user of
+# the generated types needs this.
+target_compile_options(stickies_lcmtypes INTERFACE -fno-strict-aliasing)
 
 find_package(Java COMPONENTS Development QUIET)
 find_file(LCM_JAR lcm.jar PATHS /usr/share/java NO_DEFAULT_PATH)
