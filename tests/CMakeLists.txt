@@ -76,3 +76,19 @@ add_test(NAME tools.lcm_spy_xvfb
 set_tests_properties(tools.lcm_spy_xvfb PROPERTIES LABELS "tools" TIMEOUT 120)
 
 add_subdirectory(bench)
+
+# stickies-analyze (services/analyze): a synthetic run with known values,
+# offline from lcm-logger logs and live over multicast on a test-only port
+# (udpm://239.255.76.67:7699), then the binary end to end.
+add_library(stickies_analyze_synth STATIC analyze/synth_log.cpp)
+target_include_directories(stickies_analyze_synth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/analyze)
+target_link_libraries(stickies_analyze_synth PUBLIC stickies_lcmtypes ${OpenCV_LIBS})
+add_executable(stickies-analyze-tests analyze/test_analyze.cpp)
+target_link_libraries(stickies-analyze-tests PRIVATE stickies_analyze stickies_analyze_synth GTest::gtest_main)
+gtest_discover_tests(stickies-analyze-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;analyze")
+add_executable(stickies-analyze-synth analyze/synth_main.cpp)
+target_link_libraries(stickies-analyze-synth PRIVATE stickies_analyze_synth)
+add_test(NAME analyze.tool_smoke
+  COMMAND ${CMAKE_COMMAND} -DANALYZE=$<TARGET_FILE:stickies-analyze> -DSYNTH=$<TARGET_FILE:stickies-analyze-synth>
+          -DOUT=${CMAKE_BINARY_DIR}/test-out/analyze-smoke -P ${CMAKE_CURRENT_SOURCE_DIR}/analyze/analyze_smoke.cmake)
+set_tests_properties(analyze.tool_smoke PROPERTIES LABELS "analyze")
