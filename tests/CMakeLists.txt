@@ -15,6 +15,7 @@ add_executable(stickies-unit-tests
   unit/test_loss_detector.cpp
   unit/test_bad_input.cpp
   unit/test_config.cpp
+  unit/test_controller.cpp
   unit/test_frame_ring.cpp
 )
 target_link_libraries(stickies-unit-tests PRIVATE stickies_test_support GTest::gtest_main)
