@@ -32,6 +32,8 @@ add_library(stickies_common STATIC
   rig/patterns.cpp
   rig/rig_config.cpp
   control/corner_controller.cpp control/plant_sim.cpp
+  rig/projector_timeline.cpp
+  rig/content.cpp
 )
 target_include_directories(stickies_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stickies_common PUBLIC

@@ -1,5 +1,13 @@
-# Each service is a thin main wiring common/ to LCM; they arrive with the
-# closed-loop issue. Tools that are not LCM services live here too, one
-# folder each.
+# Each service is a thin main wiring common/ to LCM (support/ holds what
+# they share). Tools that are not LCM services live here too, one folder
+# each.
+add_subdirectory(support)
+add_subdirectory(rig_sim)
+add_subdirectory(capture)
+add_subdirectory(surface_tracker)
+add_subdirectory(fiducial_tracker)
+add_subdirectory(controller)
+add_subdirectory(projector)
+add_subdirectory(supervisor)
 add_subdirectory(eval)
 add_subdirectory(analyze)

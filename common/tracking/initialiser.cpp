@@ -1,5 +1,7 @@
 #include "tracking/initialiser.h"
 
+#include <opencv2/imgproc.hpp>
+
 namespace stickies {
 
 std::string_view toString(InitFailure f) {
@@ -19,20 +21,33 @@ InitResult initialise(const InitFrames& f, const Quad& rect, const InitConfig& c
   for (const cv::Mat* m : all)
     if (m->empty() || m->type() != CV_8UC1 || m->size() != f.white.size()) return res;
   if (checkQuad(rect) != QuadStatus::kOk) return res;
+  // A pixel is marker-black when ARUCO_INV is brighter than ARUCO by a fair
+  // share of the local projector contrast (WHITE - BLACK). Both differences
+  // are smoothed first: on dark ink the contrast is a few DN, of the order
+  // of the noise, and a per-pixel decision there speckles the marker until
+  // the detector rejects it (measured in the closed loop on Graffiti: the
+  // per-pixel (WHITE + BLACK) / 2 threshold found the marker in 1 of 5
+  // static attempts and in none of 100 on the 4 Hz circle). Comparing ARUCO
+  // with ARUCO_INV (one frame apart) rather than with the WHITE / BLACK
+  // mean also tolerates motion between the four captures.
+  cv::Mat a32, ai32, w32, b32;
+  f.aruco.convertTo(a32, CV_32F);
+  f.aruco_inv.convertTo(ai32, CV_32F);
+  f.white.convertTo(w32, CV_32F);
+  f.black.convertTo(b32, CV_32F);
+  cv::Mat d = ai32 - a32, c = w32 - b32;
+  cv::GaussianBlur(d, d, cv::Size(0, 0), 1.5);
+  cv::GaussianBlur(c, c, cv::Size(0, 0), 1.5);
   res.binary.create(f.white.size(), CV_8UC1);
   int lit_pixels = 0;
+  const float min_c = static_cast<float>(cfg.min_contrast);
   for (int y = 0; y < f.white.rows; ++y) {
-    const uint8_t* w = f.white.ptr<uint8_t>(y);
-    const uint8_t* b = f.black.ptr<uint8_t>(y);
-    const uint8_t* a = f.aruco.ptr<uint8_t>(y);
-    const uint8_t* ai = f.aruco_inv.ptr<uint8_t>(y);
+    const float* dp = d.ptr<float>(y);
+    const float* cp = c.ptr<float>(y);
     uint8_t* out = res.binary.ptr<uint8_t>(y);
     for (int x = 0; x < f.white.cols; ++x) {
-      out[x] = 255;
-      if (w[x] - b[x] < cfg.min_contrast) continue;
-      ++lit_pixels;
-      const int thr2 = w[x] + b[x];  // 2 x threshold
-      if (2 * a[x] < thr2 && 2 * ai[x] > thr2) out[x] = 0;
+      if (cp[x] >= min_c) ++lit_pixels;
+      out[x] = (cp[x] > 0.25f * min_c && dp[x] > 0.3f * cp[x]) ? 0 : 255;
     }
   }
   if (lit_pixels < 64) {

@@ -1,0 +1,30 @@
+#pragma once
+// The content the projector maps onto the surface (the "sticky"): an image
+// file, or a generated test card when none is given. CV_8UC1.
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "geometry/homography.h"
+#include "geometry/quad.h"
+
+namespace stickies::rig {
+
+/// A test card: border, grid, circles and a label, so that a misplacement
+/// or a distortion is easy to see in the observer view.
+cv::Mat makeTestCard(cv::Size size);
+
+/// Loads `path` as greyscale (throws std::runtime_error naming the file when
+/// unreadable); an empty path gives makeTestCard(size).
+cv::Mat loadContent(const std::string& path, cv::Size size);
+
+/// The time-averaged projector image a person sees in tracking mode: content
+/// in the `content_share` of the binary frames that are not fiducials,
+/// F and ~F averaging to half intensity over the fiducial quad in the rest.
+/// `content_h`: content unit square -> projector px. No allocation when `out`
+/// and `scratch` already have the projector's size.
+/// `fiducial_visible` false (init / blank): only the content share is drawn.
+void composeObserverPattern(const cv::Mat& content8u, const Mat3& content_h, const Quad& fiducial, bool fiducial_visible,
+                            double content_share, cv::Size projector_size, cv::Mat& scratch, cv::Mat& out);
+
+}  // namespace stickies::rig

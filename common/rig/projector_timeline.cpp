@@ -1,0 +1,93 @@
+#include "rig/projector_timeline.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace stickies::rig {
+namespace {
+constexpr size_t kWindow = 4096;  // seqs of arrival marks kept (>> frames in flight)
+// frame_t::PATTERN_* (kept numerically equal; common/ does not include LCM types)
+constexpr int8_t kF = 0, kNotF = 1, kWhite = 2, kBlack = 3, kAruco = 4, kArucoInv = 5, kBlankPattern = 6;
+}  // namespace
+
+ProjectorTimeline::ProjectorTimeline(double latency_frames) : latency_(latency_frames), window_(kWindow, -1) {
+  if (!(latency_frames >= 0.0) || !std::isfinite(latency_frames))
+    throw std::invalid_argument("latency_frames must be finite and >= 0");
+  pending_.reserve(64);
+}
+
+bool ProjectorTimeline::arrived(int64_t seq) const { return window_[static_cast<size_t>(seq) % kWindow] == seq; }
+void ProjectorTimeline::setArrived(int64_t seq) { window_[static_cast<size_t>(seq) % kWindow] = seq; }
+
+bool ProjectorTimeline::add(const ProjectorCommand& c, double effective) {
+  if (c.seq >= 0) {
+    // A late command whose gate already timed out is still applied (at the
+    // next exposure), but a seq is never applied twice.
+    if (arrived(c.seq)) return false;
+    setArrived(c.seq);
+  }
+  ++received_;
+  if (!c.hold) {
+    Pending p{c, effective};
+    auto it = std::upper_bound(pending_.begin(), pending_.end(), p, [](const Pending& a, const Pending& b) {
+      return a.effective < b.effective || (a.effective == b.effective && a.cmd.seq < b.cmd.seq);
+    });
+    pending_.insert(it, p);
+  }
+  return true;
+}
+
+const ShownState& ProjectorTimeline::at(int64_t frame) {
+  last_frame_ = frame;
+  size_t applied = 0;
+  while (applied < pending_.size() && pending_[applied].effective <= static_cast<double>(frame) + 1e-9) {
+    const ProjectorCommand& c = pending_[applied].cmd;
+    if (c.mode != state_.mode) state_.mode_since = frame;
+    state_.mode = c.mode;
+    state_.cmd_seq = c.seq;
+    if (c.mode == ProjectorMode::kTrack) {
+      state_.fiducial = c.fiducial;
+      state_.content_h = c.content_h;
+    } else if (c.mode == ProjectorMode::kInit) {
+      state_.init_rect = c.init_rect;
+    }
+    ++applied;
+  }
+  pending_.erase(pending_.begin(), pending_.begin() + static_cast<ptrdiff_t>(applied));
+  return state_;
+}
+
+int64_t ProjectorTimeline::dueSeq(int64_t frame) const {
+  return static_cast<int64_t>(std::floor(static_cast<double>(frame) - latency_ + 1e-9));
+}
+
+bool ProjectorTimeline::ready(int64_t frame) {
+  const int64_t due = dueSeq(frame);
+  while (gate_done_ < due && arrived(gate_done_ + 1)) ++gate_done_;
+  return gate_done_ >= due;
+}
+
+int ProjectorTimeline::markTimedOut(int64_t frame) {
+  const int64_t due = dueSeq(frame);
+  int missing = 0;
+  for (int64_t s = gate_done_ + 1; s <= due; ++s)
+    if (!arrived(s)) ++missing;
+  gate_done_ = std::max(gate_done_, due);
+  timed_out_ += missing;
+  return missing;
+}
+
+int8_t patternAt(const ShownState& s, int64_t frame) {
+  switch (s.mode) {
+    case ProjectorMode::kTrack: return (frame % 2 == 0) ? kF : kNotF;
+    case ProjectorMode::kInit: {
+      static constexpr int8_t kCycle[4] = {kWhite, kBlack, kAruco, kArucoInv};
+      return kCycle[static_cast<size_t>((frame - s.mode_since) % 4)];
+    }
+    case ProjectorMode::kBlank: break;
+  }
+  return kBlankPattern;
+}
+
+}  // namespace stickies::rig

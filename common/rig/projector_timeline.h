@@ -1,0 +1,93 @@
+#pragma once
+// What the virtual projector shows at each camera exposure, given the
+// commands it has received and when each takes effect.
+//
+// Time is counted in camera frames: frame t is exposed at t / camera_fps.
+// A command carries the seq of the camera frame it descends from and takes
+// effect at frame `effective` (fractional): lock-step uses seq + latency
+// (the simulated arrival), real time the arrival on the wall clock plus the
+// device latency. The state during exposure t is the latest command with
+// effective <= t (commands are applied in order of effect; HOLD keeps the
+// state but still counts as arrived).
+//
+// Lock-step gate: frame t may be rendered once every command that is due
+// before its exposure has arrived, i.e. every seq s with s + latency <= t.
+// The pipeline answers every frame with one command (HOLD when it has nothing
+// new), so the gate only waits when a peer is slow or dead; markTimedOut()
+// lets the rig go on without it (the rig counts those).
+#include <cstdint>
+#include <vector>
+
+#include "geometry/homography.h"
+#include "geometry/quad.h"
+
+namespace stickies::rig {
+
+enum class ProjectorMode : uint8_t { kBlank, kInit, kTrack };
+
+struct ProjectorCommand {
+  int64_t seq = -1;          ///< camera frame it descends from (-1: the projector's start-up state)
+  bool hold = false;         ///< no change, only "this frame was answered"
+  ProjectorMode mode = ProjectorMode::kBlank;
+  Quad fiducial{};           ///< kTrack: fiducial corners, projector px
+  Mat3 content_h = Mat3::Identity();  ///< kTrack: content unit square -> projector px
+  Quad init_rect{};          ///< kInit: where the init frames go, projector px
+};
+
+struct ShownState {
+  ProjectorMode mode = ProjectorMode::kBlank;
+  Quad fiducial{};
+  Mat3 content_h = Mat3::Identity();
+  Quad init_rect{};
+  int64_t cmd_seq = -1;          ///< the command in effect (-1 none)
+  int64_t mode_since = 0;        ///< first frame shown in this mode (init frames cycle from here)
+};
+
+class ProjectorTimeline {
+ public:
+  /// `latency_frames` > 0: lock-step effect delay and gate.
+  explicit ProjectorTimeline(double latency_frames);
+
+  /// Records a command that takes effect at frame `effective`. Commands with
+  /// a seq older than the gate window are still applied; duplicates of a
+  /// seq already seen are ignored (false).
+  bool add(const ProjectorCommand& c, double effective);
+  /// Lock-step: adds with effective = seq + latency.
+  bool addLockstep(const ProjectorCommand& c) { return add(c, static_cast<double>(c.seq) + latency_); }
+
+  /// The state during exposure of `frame` (non-decreasing frames).
+  const ShownState& at(int64_t frame);
+
+  /// Lock-step gate for `frame`: every seq s >= 0 with s + latency <= frame arrived (or timed out).
+  bool ready(int64_t frame);
+  /// Gives up on the missing commands due before `frame`; returns how many.
+  int markTimedOut(int64_t frame);
+  /// Highest seq s that must have arrived before `frame` (-1 if none).
+  int64_t dueSeq(int64_t frame) const;
+
+  int64_t timedOut() const { return timed_out_; }
+  int64_t received() const { return received_; }
+  double latencyFrames() const { return latency_; }
+
+ private:
+  struct Pending {
+    ProjectorCommand cmd;
+    double effective;
+  };
+  bool arrived(int64_t seq) const;
+  void setArrived(int64_t seq);
+  double latency_;
+  std::vector<Pending> pending_;     ///< sorted by effective, then seq
+  std::vector<int64_t> window_;      ///< arrival marks: window_[s % size] == s
+  int64_t gate_done_ = -1;           ///< every seq <= this has arrived or timed out
+  ShownState state_;
+  int64_t last_frame_ = -1;
+  int64_t timed_out_ = 0, received_ = 0;
+};
+
+/// The pattern shown at an exposure in the given state: F / ~F alternate by
+/// frame parity in kTrack; kInit cycles WHITE, BLACK, ARUCO, ARUCO_INV from
+/// mode_since; kBlank is black. Values are frame_t::PATTERN_* codes.
+int8_t patternAt(const ShownState& s, int64_t frame);
+
+}  // namespace stickies::rig

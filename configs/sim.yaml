@@ -1,0 +1,85 @@
+# The closed loop on the virtual rig: every process, its settings and the
+# LCM contract. Run it with
+#   build/bin/stickies-supervisor --config configs/sim.yaml --set run.out=out/try
+# Any key can be overridden with --set key.sub=value (passed to every
+# service). Every key is optional unless marked; bad values are errors that
+# name this file and the key. Units: px, ms, s, Hz as named.
+
+lcm:
+  # ttl=0: nothing leaves this machine. For several hosts see
+  # configs/two_hosts.yaml (and README: LCM has no authentication).
+  url: udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304
+  # Bulk traffic (observer view, recorded frames) on its own port, so the
+  # control subscribers never receive it.
+  bulk_url: udpm://239.255.76.67:7668?ttl=0&recv_buf_size=16777216
+  # channels: {frame: STICKIES_FRAME, ...}   # names, see common/util/channels.h
+
+run:
+  duration_s: 5          # simulated seconds (rig_sim renders duration x camera_fps frames)
+  seed: 1                # noise and random motion: same seed, same run
+  out: ""                # a directory: log + report + pictures there (scripts/demo sets it)
+
+transport:
+  mode: shm              # shm: frames in a shared-memory ring; inline: pixels in STICKIES_FRAME
+  ring: /stickies_frames
+  slots: 16
+
+capture:
+  backend: sim
+  record:
+    enabled: false       # also publish the pixels on the bulk URL (STICKIES_FRAME_RECORD)
+    every: 1             # every n-th frame
+
+projector:
+  backend: sim
+  width_px: 1024
+  height_px: 768
+  # The user's rectangle (projector px, [x, y, width, height]): the init
+  # frames (WHITE, BLACK, ARUCO, ARUCO_INV) are shown there; it must land on
+  # the textured sheet.
+  init_rect_px: [351.5, 223.5, 320, 320]
+  watchdog_ms: 100       # realtime only: blank the content when commands stop
+  content:
+    image: ""            # the sticky's content; "" = a generated test card
+    width: 512
+    height: 512
+
+controller:
+  type: predictive       # paper: the paper's Smith predictor + PD; predictive: ours (docs/control.md)
+  k: 1                   # paper: dead time of the Smith predictor, frames
+  kp: 0.15               # paper: proportional gain
+  kd: 4.0                # paper: derivative gain
+  horizon_frames: 2.0    # predictive: frames from a measurement to the frame its command is seen
+
+surface_tracker:
+  roi_margin_px: 24      # pixels around the quads that are converted for ESM
+  # wait_fiducial_ms: 1000 in lockstep, 2 in realtime
+
+fiducial_tracker:
+  roi_margin_px: 24
+
+rig:
+  clock: lockstep        # lockstep (deterministic) | realtime (wall clock)
+  camera_fps: 400        # one camera frame per fiducial slot
+  binary_per_camera: 6   # binary frames per camera frame: 2400 Hz, fiducial every 6th
+  latency_frames: 1.5    # command latency in camera frames (paper: between 1 and 2)
+  lockstep_timeout_ms: 1000
+  observer_every: 13     # observer-view frames: every 13th camera frame (~30 fps)
+  # Shorthands: motion: circular | shake | spin | random | static (or a
+  # motion map), trajectory: a CSV path, texture: an image path,
+  # camera_motion: like motion.
+  motion: circular
+  # The rig model (camera, projector, plane, render): configs/rig.yaml
+  # documents every key; all default to the values there.
+  plane:
+    texture: /usr/share/doc/opencv-doc/examples/data/graf1.png
+
+tracking: {}             # tracker settings: configs/tracking.yaml documents every key
+
+services:                # started in this order by stickies-supervisor
+  - {name: rig_sim, argv: ["${bin}/stickies-rig-sim"], main: true}
+  - {name: capture, argv: ["${bin}/stickies-capture"]}
+  - {name: surface_tracker, argv: ["${bin}/stickies-surface-tracker"]}
+  - {name: fiducial_tracker, argv: ["${bin}/stickies-fiducial-tracker"]}
+  - {name: controller, argv: ["${bin}/stickies-controller"]}
+  - {name: projector, argv: ["${bin}/stickies-projector"]}

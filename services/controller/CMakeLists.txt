@@ -1,0 +1,2 @@
+add_executable(stickies-controller main.cpp)
+target_link_libraries(stickies-controller PRIVATE stickies_service_support)

@@ -1,0 +1,259 @@
+// stickies-fiducial-tracker: the projected fiducial (DESIGN sec. 5).
+// Answers every STICKIES_SURFACE with one STICKIES_FIDUCIAL: for a tracked
+// surface it normalises the frame by the warped I- and runs ESM against the
+// binary template of the frame's polarity, from the previous fiducial pose;
+// the loss detector rates each frame. Templates come from
+// STICKIES_TEMPLATES (so a restarted tracker resumes from the last ones).
+#include <optional>
+
+#include <opencv2/imgproc.hpp>
+#include <spdlog/spdlog.h>
+
+#include "stickies/fiducial_t.hpp"
+#include "stickies/surface_t.hpp"
+#include "stickies/templates_t.hpp"
+#include "stickies/tracking_status_t.hpp"
+#include "support/clock.h"
+#include "support/convert.h"
+#include "support/frame_inbox.h"
+#include "support/lcm_node.h"
+#include "support/service_main.h"
+#include "tracking/fiducial_tracker.h"
+#include "tracking/frame_roi.h"
+#include "tracking/loss_detector.h"
+#include "tracking/tracking_config.h"
+
+namespace stickies {
+namespace {
+
+/// TrackingTemplates from the message; nullopt (and why) when malformed.
+std::optional<TrackingTemplates> fromMessage(const templates_t& m, std::string* why) {
+  if (m.size < 8 || m.size > 1024 || m.n != static_cast<int32_t>(m.size) * m.size ||
+      m.iplus.size() != static_cast<size_t>(m.n) || m.iminus.size() != static_cast<size_t>(m.n)) {
+    *why = "template sizes do not match";
+    return std::nullopt;
+  }
+  TrackingTemplates t;
+  t.iplus = cv::Mat(m.size, m.size, CV_32FC1);
+  t.iminus = cv::Mat(m.size, m.size, CV_32FC1);
+  std::memcpy(t.iplus.ptr<float>(), m.iplus.data(), sizeof(float) * static_cast<size_t>(m.n));
+  std::memcpy(t.iminus.ptr<float>(), m.iminus.data(), sizeof(float) * static_cast<size_t>(m.n));
+  const cv::Size fine(m.size * TrackingTemplates::kDivisorScale, m.size * TrackingTemplates::kDivisorScale);
+  cv::resize(t.iplus, t.iplus_fine, fine, 0, 0, cv::INTER_LINEAR);
+  cv::resize(t.iminus, t.iminus_fine, fine, 0, 0, cv::INTER_LINEAR);
+  t.iplus_mean = m.iplus_mean;
+  t.iminus_mean = m.iminus_mean;
+  t.surface_corners = svc::toQuad(m.surface_corners);
+  if (!std::isfinite(t.iplus_mean) || !std::isfinite(t.iminus_mean) || !cv::checkRange(t.iplus) ||
+      !cv::checkRange(t.iminus) || !svc::allFinite(t.surface_corners) || !t.valid()) {
+    *why = "non-finite or invalid templates";
+    return std::nullopt;
+  }
+  return t;
+}
+
+class FiducialService {
+ public:
+  explicit FiducialService(const svc::ServiceContext& ctx)
+      : ctx_(ctx),
+        tcfg_(parseTrackingConfig(ctx.root.sectionOr("tracking"))),
+        ch_(parseChannels(ctx.root)),
+        lcm_(svc::parseLcmUrls(ctx.root).control),
+        heartbeat_(lcm_, ch_.heartbeat, ctx.name),
+        inbox_(kMaxW, kMaxH),
+        roi_(kMaxW, kMaxH),
+        tracker_(tcfg_.fiducial),
+        loss_(lossConfig()) {
+    margin_ = ctx.root.sectionOr("fiducial_tracker").get<int>("roi_margin_px", 24);
+    if (margin_ < 4 || margin_ > 512)
+      throw ConfigError(ctx.root.sectionOr("fiducial_tracker").where("roi_margin_px") + ": must be in [4, 512]");
+    lcm_.subscribe<frame_t>(ch_.frame, [this](const frame_t& m, int64_t rt) { onFrame(m, rt); });
+    lcm_.subscribe<surface_t>(ch_.surface, [this](const surface_t& m, int64_t) { onSurface(m); });
+    lcm_.subscribe<templates_t>(ch_.templates, [this](const templates_t& m, int64_t) { onTemplates(m); });
+  }
+
+  int run() {
+    while (!ctx_.stopRequested()) {
+      lcm_.handle(20);
+      heartbeat_.tick(progress_, last_seq_);
+    }
+    spdlog::info("fiducial_tracker: {} frames, {} tracked, {} dropped", progress_, tracked_, inbox_.dropped());
+    return 0;
+  }
+
+ private:
+  static constexpr int kMaxW = 1280, kMaxH = 1024;
+
+  LossConfig lossConfig() const {
+    LossConfig l = tcfg_.loss;
+    // image size comes with the frames; keep the configured limits otherwise
+    return l;
+  }
+
+  void onTemplates(const templates_t& m) {
+    std::string why;
+    auto t = fromMessage(m, &why);
+    if (!t || !tracker_.setTemplates(*t)) {
+      spdlog::warn("fiducial_tracker: templates {} rejected: {}", m.id, why.empty() ? "tracker refused them" : why);
+      return;
+    }
+    templates_id_ = m.id;
+    fiducial_prev_ = t->surface_corners;
+    fiducial_seq_ = m.seq;
+    loss_.reset();
+    spdlog::info("fiducial_tracker: templates {} from frame {}{}", m.id, m.seq,
+                 tracker_.lowAmbient() ? " (low ambient: fallback normalisation)" : "");
+  }
+
+  void onFrame(const frame_t& m, int64_t recv) {
+    inbox_.add(m, recv);
+    if (waiting_surface_.seq == m.seq) {
+      const surface_t s = waiting_surface_;
+      waiting_surface_.seq = -1;
+      onSurface(s);
+    }
+  }
+
+  void onSurface(const surface_t& s) {
+    const svc::FrameMeta* f = inbox_.find(s.seq);
+    if (!f) {
+      // The frame notification can trail the surface result: hold one.
+      if (waiting_surface_.seq >= 0) answer(waiting_surface_, nullptr, fiducial_t::STATUS_FRAME_DROPPED, "no frame");
+      waiting_surface_ = s;
+      if (s.seq > last_seq_ + 2) {
+        answer(s, nullptr, fiducial_t::STATUS_FRAME_DROPPED, "frame not received");
+        waiting_surface_.seq = -1;
+      }
+      return;
+    }
+    input_utime_ = svc::nowUtime();
+    if (s.status == surface_t::STATUS_INIT_OK) {
+      fiducial_prev_ = svc::toQuad(s.corners);
+      fiducial_seq_ = s.seq;
+      loss_.reset();
+      answer(s, f, fiducial_t::STATUS_SKIPPED, "initialised");
+      return;
+    }
+    if (s.status != surface_t::STATUS_TRACKED) {
+      answer(s, f, fiducial_t::STATUS_NO_SURFACE, "surface not tracked");
+      return;
+    }
+    if (!tracker_.ready() || s.templates_id != templates_id_) {
+      answer(s, f, fiducial_t::STATUS_SKIPPED, "no templates for this surface");
+      return;
+    }
+    if (!svc::isFiducialPattern(f->pattern)) {
+      answer(s, f, fiducial_t::STATUS_SKIPPED, "not a fiducial frame");
+      return;
+    }
+    const Quad surface_now = svc::toQuad(s.corners);
+    cv::Mat px = inbox_.acquire(s.seq);
+    if (px.empty()) {
+      answer(s, f, fiducial_t::STATUS_FRAME_DROPPED, "frame overwritten before it was read");
+      return;
+    }
+    const bool roi_ok = roi_.build(px, {&surface_now, &fiducial_prev_}, margin_);
+    if (!inbox_.release(s.seq)) {
+      answer(s, f, fiducial_t::STATUS_FRAME_DROPPED, "frame torn while read");
+      return;
+    }
+    if (!roi_ok) {
+      answer(s, f, fiducial_t::STATUS_FAILED, "quad outside the image");
+      return;
+    }
+    const esm::Result r = tracker_.track(roi_, svc::polarityOf(f->pattern), surface_now, fiducial_prev_);
+    esm::Result sr;
+    sr.status = s.converged ? esm::Status::kConverged : esm::Status::kMaxIterations;
+    sr.corners = surface_now;
+    sr.residual_rms = s.residual;
+    loss_.update(sr, r);
+    msg_.iterations = static_cast<int16_t>(r.iterations);
+    msg_.residual = static_cast<float>(r.residual_rms);
+    msg_.converged = r.status == esm::Status::kConverged;
+    if (!r.ok() || !svc::allFinite(r.corners)) {
+      answer(s, f, fiducial_t::STATUS_FAILED, "ESM diverged");
+      return;
+    }
+    fiducial_prev_ = r.corners;
+    fiducial_seq_ = s.seq;
+    svc::fromQuad(r.corners, msg_.corners);
+    ++tracked_;
+    answer(s, f, fiducial_t::STATUS_TRACKED, "");
+  }
+
+  void answer(const surface_t& s, const svc::FrameMeta* f, int8_t status, const char* detail) {
+    msg_.seq = s.seq;
+    msg_.exposure_utime = s.exposure_utime;
+    msg_.input_utime = input_utime_ ? input_utime_ : svc::nowUtime();
+    msg_.templates_id = templates_id_;
+    msg_.status = status;
+    msg_.detail = detail;
+    switch (loss_.state()) {
+      case TrackingState::kTracking: msg_.tracking_state = fiducial_t::TRACKING_OK; break;
+      case TrackingState::kSuspect: msg_.tracking_state = fiducial_t::TRACKING_SUSPECT; break;
+      case TrackingState::kLost: msg_.tracking_state = fiducial_t::TRACKING_LOST; break;
+    }
+    msg_.polarity = f && f->pattern == frame_t::PATTERN_NOT_F ? 1 : 0;
+    std::memcpy(msg_.surface_corners, s.corners, sizeof msg_.surface_corners);
+    if (f) std::memcpy(msg_.projector_corners, f->projector_corners, sizeof msg_.projector_corners);
+    if (status != fiducial_t::STATUS_TRACKED) {
+      msg_.iterations = 0;
+      msg_.converged = false;
+    }
+    msg_.publish_utime = svc::nowUtime();
+    lcm_.publish(ch_.fiducial, msg_);
+    input_utime_ = 0;
+    ++progress_;
+    last_seq_ = std::max(last_seq_, s.seq);
+    publishStateChange();
+  }
+
+  void publishStateChange() {
+    const TrackingState st = loss_.state();
+    if (st == last_state_ && svc::monoUs() < status_due_us_) return;
+    if (st != last_state_)
+      spdlog::info("fiducial_tracker: tracking {} ({})", toString(st), toString(loss_.reason()));
+    last_state_ = st;
+    status_due_us_ = svc::monoUs() + 500000;
+    tracking_status_t t;
+    t.utime = svc::nowUtime();
+    t.service = ctx_.name;
+    t.seq = last_seq_;
+    t.state = st == TrackingState::kLost      ? tracking_status_t::STATE_LOST
+              : st == TrackingState::kSuspect ? tracking_status_t::STATE_SUSPECT
+                                              : tracking_status_t::STATE_TRACKING;
+    t.reason = std::string(toString(loss_.reason()));
+    t.templates_id = templates_id_;
+    t.init_attempts = 0;
+    lcm_.publish(ch_.tracking_status, t);
+  }
+
+  const svc::ServiceContext& ctx_;
+  TrackingConfig tcfg_;
+  Channels ch_;
+  svc::LcmEndpoint lcm_;
+  svc::Heartbeat heartbeat_;
+  svc::FrameInbox inbox_;
+  FrameRoi roi_;
+  FiducialTracker tracker_;
+  LossDetector loss_;
+  fiducial_t msg_{};
+  surface_t waiting_surface_{};
+  int margin_ = 24;
+  int64_t templates_id_ = -1;
+  Quad fiducial_prev_{};
+  int64_t fiducial_seq_ = -1;
+  int64_t input_utime_ = 0, progress_ = 0, tracked_ = 0, last_seq_ = -1;
+  TrackingState last_state_ = TrackingState::kTracking;
+  int64_t status_due_us_ = 0;
+};
+
+}  // namespace
+}  // namespace stickies
+
+int main(int argc, char** argv) {
+  return stickies::svc::runService("fiducial_tracker", argc, argv, [](const stickies::svc::ServiceContext& ctx) {
+    stickies::FiducialService s(ctx);
+    return s.run();
+  });
+}

@@ -1,0 +1,188 @@
+// stickies-projector: the last gate before light. Every STICKIES_PROJECTOR_CMD
+// is checked (command_check.h: finite, convex, inside the projector image,
+// content homography consistent with the corners); a rejected command is
+// counted and replaced by HOLD, so the device keeps its last good state and
+// lock-step peers are still answered. Accepted commands go to the backend,
+// then STICKIES_PROJECTOR_STATE reports them with the time they left.
+//
+// At start the projector shows the init frames at projector.init_rect_px
+// (the user's rectangle), announced until the first command arrives.
+// Watchdog (projector.watchdog_ms, 0 = off; off in lock-step, where wall
+// time means nothing): in TRACK mode, no command for that long blanks the
+// content, so a dead peer never leaves a misaligned picture up.
+#include <spdlog/spdlog.h>
+
+#include "command_check.h"
+#include "projector_backend.h"
+#include "stickies/mode_t.hpp"
+#include "stickies/projector_state_t.hpp"
+#include "support/clock.h"
+#include "support/convert.h"
+#include "support/lcm_node.h"
+#include "support/service_main.h"
+
+namespace stickies {
+namespace {
+
+struct ProjectorConfig {
+  projector::CommandLimits limits;
+  Quad init_rect = rectQuad(351.5, 223.5, 320, 320);
+  double watchdog_ms = 100;
+};
+
+ProjectorConfig parseProjectorConfig(const Config& root) {
+  ProjectorConfig c;
+  const Config p = root.sectionOr("projector");
+  c.limits.width_px = p.get<double>("width_px", c.limits.width_px);
+  c.limits.height_px = p.get<double>("height_px", c.limits.height_px);
+  if (!(c.limits.width_px >= 16 && c.limits.height_px >= 16))
+    throw ConfigError(p.where("width_px") + ": projector size must be at least 16 x 16");
+  c.limits.margin_px = p.get<double>("margin_px", c.limits.margin_px);
+  if (p.has("init_rect_px")) {
+    const auto r = p.get<std::vector<double>>("init_rect_px");
+    if (r.size() != 4 || !(r[2] > 8 && r[3] > 8) || r[0] < 0 || r[1] < 0 || r[0] + r[2] > c.limits.width_px ||
+        r[1] + r[3] > c.limits.height_px)
+      throw ConfigError(p.where("init_rect_px") + ": expected [x, y, width, height] inside the projector image");
+    c.init_rect = rectQuad(r[0], r[1], r[2], r[3]);
+  }
+  const bool lockstep = root.sectionOr("rig").get<std::string>("clock", "lockstep") == "lockstep";
+  c.watchdog_ms = p.get<double>("watchdog_ms", c.watchdog_ms);
+  if (!(c.watchdog_ms >= 0)) throw ConfigError(p.where("watchdog_ms") + ": must be >= 0");
+  if (lockstep) c.watchdog_ms = 0;  // wall time means nothing in lock-step
+  return c;
+}
+
+class ProjectorService {
+ public:
+  explicit ProjectorService(const svc::ServiceContext& ctx)
+      : ctx_(ctx),
+        cfg_(parseProjectorConfig(ctx.root)),
+        ch_(parseChannels(ctx.root)),
+        lcm_(svc::parseLcmUrls(ctx.root).control),
+        heartbeat_(lcm_, ch_.heartbeat, ctx.name),
+        backend_(projector::makeProjectorBackend(ctx.root.sectionOr("projector"), lcm_, ch_)) {
+    lcm_.subscribe<projector_cmd_t>(ch_.projector_cmd, [this](const projector_cmd_t& m, int64_t) { onCommand(m); });
+    lcm_.subscribe<mode_t>(ch_.mode, [this](const mode_t& m, int64_t) { onMode(m); });
+    state_.cmd_seq = -1;
+    state_.binary_frame = -1;
+  }
+
+  int run() {
+    spdlog::info("projector: backend {}, init rectangle at ({:.1f}, {:.1f}), watchdog {} ms", backend_->describe(),
+                 cfg_.init_rect[0].x(), cfg_.init_rect[0].y(), cfg_.watchdog_ms);
+    int64_t next_announce = 0;
+    while (!ctx_.stopRequested()) {
+      const int64_t now = svc::monoUs();
+      if (state_.received == 0 && now >= next_announce) {
+        sendStartup();
+        next_announce = now + 500000;
+      }
+      if (cfg_.watchdog_ms > 0 && state_.mode == projector_cmd_t::MODE_TRACK &&
+          now - last_command_us_ > static_cast<int64_t>(cfg_.watchdog_ms * 1000)) {
+        spdlog::warn("projector: no command for {} ms: content blanked", cfg_.watchdog_ms);
+        sendLocal(projector_cmd_t::MODE_BLANK, -2);
+        ++state_.blanked;
+      }
+      lcm_.handle(cfg_.watchdog_ms > 0 ? 5 : 20);
+      heartbeat_.tick(state_.received, state_.cmd_seq);
+    }
+    spdlog::info("projector: {} received, {} applied, {} rejected, {} blanked by the watchdog", state_.received,
+                 state_.applied, state_.rejected, state_.blanked);
+    return 0;
+  }
+
+ private:
+  void sendStartup() {
+    projector_cmd_t c{};
+    c.seq = -1;
+    c.mode = projector_cmd_t::MODE_INIT;
+    c.request_id = -1;
+    svc::fromQuad(cfg_.init_rect, c.init_rect);
+    svc::fromMat3(Mat3::Identity(), c.content_h);
+    c.publish_utime = c.input_utime = c.exposure_utime = svc::nowUtime();
+    forward(c);
+  }
+
+  void sendLocal(int8_t mode, int64_t seq) {
+    projector_cmd_t c{};
+    c.seq = seq;
+    c.mode = mode;
+    c.request_id = -1;
+    svc::fromQuad(cfg_.init_rect, c.init_rect);
+    svc::fromMat3(Mat3::Identity(), c.content_h);
+    c.publish_utime = c.input_utime = c.exposure_utime = svc::nowUtime();
+    forward(c);
+  }
+
+  void onMode(const mode_t& m) {
+    if (m.mode == mode_t::MODE_BLANK) {
+      sendLocal(projector_cmd_t::MODE_BLANK, -2);
+    } else if (m.mode == mode_t::MODE_INIT) {
+      const Quad r = svc::toQuad(m.rect);
+      QuadLimits q;
+      q.image_width = cfg_.limits.width_px;
+      q.image_height = cfg_.limits.height_px;
+      projector_cmd_t c{};
+      c.seq = -2;
+      c.mode = projector_cmd_t::MODE_INIT;
+      c.request_id = m.request_id;
+      svc::fromQuad(checkQuad(r, q) == QuadStatus::kOk ? r : cfg_.init_rect, c.init_rect);
+      svc::fromMat3(Mat3::Identity(), c.content_h);
+      c.publish_utime = c.input_utime = c.exposure_utime = svc::nowUtime();
+      forward(c);
+    }
+  }
+
+  void onCommand(const projector_cmd_t& m) {
+    ++state_.received;
+    last_command_us_ = svc::monoUs();
+    const std::string why = projector::checkCommand(m, cfg_.limits);
+    if (!why.empty()) {
+      ++state_.rejected;
+      state_.last_reject = why;
+      if (state_.rejected < 10 || state_.rejected % 1000 == 0)
+        spdlog::warn("projector: command of frame {} rejected: {}", m.seq, why);
+      held_ = m;
+      held_.mode = projector_cmd_t::MODE_HOLD;  // answered, but nothing changes
+      forward(held_);
+      return;
+    }
+    forward(m);
+  }
+
+  void forward(const projector_cmd_t& m) {
+    out_ = m;
+    out_.forward_utime = svc::nowUtime();
+    if (!backend_->apply(out_)) return;
+    if (m.seq >= 0 || m.mode != projector_cmd_t::MODE_HOLD) ++state_.applied;
+    if (m.mode != projector_cmd_t::MODE_HOLD) state_.mode = m.mode;
+    if (m.mode == projector_cmd_t::MODE_TRACK)
+      std::memcpy(state_.fiducial_corners, m.fiducial_corners, sizeof state_.fiducial_corners);
+    state_.cmd_seq = m.seq;
+    state_.cmd_exposure_utime = m.exposure_utime;
+    state_.cmd_forward_utime = out_.forward_utime;
+    state_.binary_frame = backend_->binaryFrame();
+    state_.utime = svc::nowUtime();
+    lcm_.publish(ch_.projector_state, state_);
+  }
+
+  const svc::ServiceContext& ctx_;
+  ProjectorConfig cfg_;
+  Channels ch_;
+  svc::LcmEndpoint lcm_;
+  svc::Heartbeat heartbeat_;
+  std::unique_ptr<projector::ProjectorBackend> backend_;
+  projector_state_t state_{};
+  projector_cmd_t out_{}, held_{};
+  int64_t last_command_us_ = 0;
+};
+
+}  // namespace
+}  // namespace stickies
+
+int main(int argc, char** argv) {
+  return stickies::svc::runService("projector", argc, argv, [](const stickies::svc::ServiceContext& ctx) {
+    stickies::ProjectorService s(ctx);
+    return s.run();
+  });
+}

@@ -1,0 +1,27 @@
+// The sim backend: accepted commands go to stickies-rig-sim on
+// STICKIES_SIM_PROJECTOR (the virtual device's input).
+#include "projector_backend.h"
+
+namespace stickies::projector {
+namespace {
+
+class SimProjector final : public ProjectorBackend {
+ public:
+  SimProjector(svc::LcmEndpoint& lcm, std::string channel) : lcm_(lcm), channel_(std::move(channel)) {}
+  bool apply(const projector_cmd_t& cmd) override { return lcm_.publish(channel_, cmd); }
+  std::string describe() const override { return "sim (" + channel_ + ")"; }
+
+ private:
+  svc::LcmEndpoint& lcm_;
+  std::string channel_;
+};
+
+}  // namespace
+
+std::unique_ptr<ProjectorBackend> makeProjectorBackend(const Config& p, svc::LcmEndpoint& lcm, const Channels& ch) {
+  const std::string backend = p.get<std::string>("backend", "sim");
+  if (backend == "sim") return std::make_unique<SimProjector>(lcm, ch.sim_projector);
+  throw ConfigError(p.where("backend") + ": unknown projector backend '" + backend + "' (expected: sim)");
+}
+
+}  // namespace stickies::projector

@@ -1,0 +1,416 @@
+// stickies-rig-sim: the virtual world as a process (DESIGN sec. 7).
+//
+// Runs the projector's binary-frame schedule, applies the commands the
+// projector's sim backend forwards (STICKIES_SIM_PROJECTOR) at their
+// simulated arrival, renders one camera frame per fiducial slot into a
+// shared-memory ring (the virtual camera, read by stickies-capture's sim
+// backend via STICKIES_SIM_CAMERA), publishes the ground truth
+// (STICKIES_TRUTH) and, every few frames, the observer view on the bulk URL.
+//
+// Clocks (rig.clock):
+//   lockstep  frame t is rendered once every command due before its
+//             exposure (seq s with s + latency <= t) has arrived, or after
+//             rig.lockstep_timeout_ms; the result does not depend on how
+//             fast the peers are: same config + seed, same log.
+//   realtime  frames on the wall clock at rig.camera_fps; commands take
+//             effect at their wall-clock arrival plus rig.device_latency_us.
+//
+// Ground truth of the surface corners: the sheet points that the init
+// rectangle's corners lit in the ARUCO frame of the initialisation that
+// produced the templates in use (before any initialisation: the rig's
+// content rectangle). So the true alignment error is measured on the same
+// physical points the trackers anchor to.
+#include <poll.h>
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+#include <cmath>
+#include <set>
+
+#include <opencv2/core.hpp>
+#include <spdlog/spdlog.h>
+
+#include "rig/content.h"
+#include "rig/patterns.h"
+#include "rig/projector_timeline.h"
+#include "rig/renderer.h"
+#include "sim_config.h"
+#include "stickies/frame_t.hpp"
+#include "stickies/heartbeat_t.hpp"
+#include "stickies/projector_cmd_t.hpp"
+#include "stickies/run_t.hpp"
+#include "stickies/templates_t.hpp"
+#include "stickies/truth_t.hpp"
+#include "support/clock.h"
+#include "support/convert.h"
+#include "support/lcm_node.h"
+#include "support/service_main.h"
+#include "tracking/tracking_config.h"
+#include "transport/frame_ring.h"
+#include "util/channels.h"
+
+namespace stickies {
+namespace {
+
+using rig::ProjectorMode;
+
+/// Waits until the monotonic time `target_us`, dispatching LCM meanwhile.
+void waitUntil(svc::LcmEndpoint& lcm, int64_t target_us) {
+  for (;;) {
+    const int64_t now = svc::monoUs();
+    if (now >= target_us) return;
+    const int64_t rem = target_us - now;
+    pollfd p{lcm.lcm().getFileno(), POLLIN, 0};
+    timespec ts{static_cast<time_t>(rem / 1000000), static_cast<long>((rem % 1000000) * 1000)};
+    if (ppoll(&p, 1, &ts, nullptr) > 0) lcm.handle(0);
+  }
+}
+
+/// Inverse of rotationFromRpyDeg (R = Rz(yaw) Ry(pitch) Rx(roll)), degrees.
+rig::Vec3 rollPitchYawDeg(const Mat3& R) {
+  constexpr double kDeg = 180.0 / M_PI;
+  return rig::Vec3(std::atan2(R(2, 1), R(2, 2)) * kDeg, std::asin(std::clamp(-R(2, 0), -1.0, 1.0)) * kDeg,
+              std::atan2(R(1, 0), R(0, 0)) * kDeg);
+}
+
+Quad applyToQuad(const Mat3& H, const Quad& q) {
+  Quad out;
+  for (int i = 0; i < 4; ++i) out[i] = applyH(H, q[i]);
+  return out;
+}
+
+class RigProcess {
+ public:
+  RigProcess(const svc::ServiceContext& ctx, Config root)
+      : root_(std::move(root)),
+        sc_(sim::parseSimConfig(root_)),
+        ch_(parseChannels(root_)),
+        urls_(svc::parseLcmUrls(root_)),
+        tracking_(parseTrackingConfig(root_.sectionOr("tracking"))),
+        scene_(rig::buildScene(sc_.rig)),
+        renderer_(scene_, sc_.rig.render),
+        observer_renderer_(scene_, observerSettings(sc_.rig.render)),
+        timeline_(sc_.latency_frames),
+        lcm_(urls_.control),
+        bulk_(urls_.bulk),
+        heartbeat_(lcm_, ch_.heartbeat, ctx.name),
+        ctx_(ctx) {
+    cam_ = cv::Size(sc_.rig.camera.intrinsics().width_px, sc_.rig.camera.intrinsics().height_px);
+    proj_ = cv::Size(sc_.rig.projector.intrinsics().width_px, sc_.rig.projector.intrinsics().height_px);
+    ring_.emplace(transport::FrameRingWriter::create(sc_.camera_ring, sc_.ring_slots,
+                                                     static_cast<size_t>(cam_.area())));
+    pattern_.create(proj_, CV_8UC1);
+    obs_pattern_.create(proj_, CV_8UC1);
+    obs_scratch_.create(proj_, CV_8UC1);
+    obs_image_.create(cam_, CV_8UC1);
+    content_ = rig::loadContent(sc_.content_image, cv::Size(sc_.content_width, sc_.content_height));
+    frame_period_us_ = 1e6 / sc_.camera_fps;
+    lcm_.subscribe<projector_cmd_t>(ch_.sim_projector,
+                                    [this](const projector_cmd_t& m, int64_t) { onProjector(m); });
+    lcm_.subscribe<heartbeat_t>(ch_.heartbeat, [this](const heartbeat_t& m, int64_t) { seen_.insert(m.service); });
+    lcm_.subscribe<templates_t>(ch_.templates, [this](const templates_t& m, int64_t) { onTemplates(m); });
+    preparePublications();
+  }
+
+  int run() {
+    const bool lockstep = sc_.clock == "lockstep";
+    if (lockstep) waitForPeers();
+    publishRun(run_t::STATE_START, 0);
+    const int64_t frames = static_cast<int64_t>(std::llround(sc_.duration_s * sc_.camera_fps));
+    spdlog::info("rig_sim: {} frames at {} Hz ({}), latency {} frames, texture {}", frames, sc_.camera_fps, sc_.clock,
+                 sc_.latency_frames, sc_.rig.texture_path);
+    start_mono_us_ = svc::monoUs();
+    int64_t t = 0;
+    for (; t < frames && !ctx_.stopRequested(); ++t) {
+      if (lockstep) {
+        gate(t);
+      } else {
+        waitUntil(lcm_, start_mono_us_ + static_cast<int64_t>(std::llround(t * frame_period_us_)));
+      }
+      renderFrame(t);
+      lcm_.handle(0);
+      heartbeat_.tick(t + 1, t);
+      if (t > 0 && t % static_cast<int64_t>(sc_.camera_fps) == 0)
+        spdlog::info("rig_sim: {:.1f} s simulated ({} frames), {} commands timed out", t / sc_.camera_fps, t,
+                     timeline_.timedOut());
+    }
+    publishRun(run_t::STATE_END, t);
+    // Let the last messages drain so that loggers and peers see the end.
+    const int64_t until = svc::monoUs() + 300000;
+    while (svc::monoUs() < until) lcm_.handle(20);
+    spdlog::info("rig_sim: done, {} frames, {} commands received, {} timed out", t, timeline_.received(),
+                 timeline_.timedOut());
+    return 0;
+  }
+
+ private:
+  static rig::RenderSettings observerSettings(rig::RenderSettings s) {
+    s.noise = false;
+    return s;
+  }
+
+  void preparePublications() {
+    cam_msg_.transport = frame_t::TRANSPORT_SHM;
+    cam_msg_.ring = sc_.camera_ring;
+    cam_msg_.width = static_cast<int16_t>(cam_.width);
+    cam_msg_.height = static_cast<int16_t>(cam_.height);
+    cam_msg_.exposure_us = static_cast<float>(1e6 / (sc_.camera_fps * sc_.binary_per_camera));
+    cam_msg_.gain = static_cast<float>(sc_.rig.render.gain);
+    cam_msg_.data_size = 0;
+    obs_msg_ = cam_msg_;
+    obs_msg_.transport = frame_t::TRANSPORT_INLINE;
+    obs_msg_.ring.clear();
+    obs_msg_.pattern = frame_t::PATTERN_OBSERVER;
+    obs_msg_.roi_x = obs_msg_.roi_y = 0;
+    obs_msg_.roi_width = static_cast<int16_t>(cam_.width);
+    obs_msg_.roi_height = static_cast<int16_t>(cam_.height);
+    obs_msg_.data_size = cam_.area();
+    obs_msg_.data.resize(static_cast<size_t>(cam_.area()));
+  }
+
+  void waitForPeers() {
+    const int64_t deadline = svc::monoUs() + static_cast<int64_t>(sc_.start_timeout_s * 1e6);
+    auto missing = [&] {
+      std::string m;
+      for (const std::string& s : sc_.wait_for)
+        if (!seen_.count(s)) m += (m.empty() ? "" : ", ") + s;
+      if (!projector_seen_) m += std::string(m.empty() ? "" : ", ") + "projector start-up state";
+      return m;
+    };
+    while (!ctx_.stopRequested()) {
+      heartbeat_.tick(0, -1, heartbeat_t::STARTING);
+      if (missing().empty()) break;
+      if (svc::monoUs() > deadline) {
+        spdlog::warn("rig_sim: starting without {} (not heard within {} s)", missing(), sc_.start_timeout_s);
+        break;
+      }
+      lcm_.handle(50);
+    }
+    // One more moment so that every peer has its subscriptions in place.
+    const int64_t settle = svc::monoUs() + 200000;
+    while (svc::monoUs() < settle) lcm_.handle(20);
+  }
+
+  void gate(int64_t t) {
+    if (timeline_.ready(t)) return;
+    const int64_t deadline = svc::monoUs() + static_cast<int64_t>(sc_.lockstep_timeout_ms * 1000.0);
+    while (!timeline_.ready(t)) {
+      const int64_t now = svc::monoUs();
+      if (now >= deadline || ctx_.stopRequested()) {
+        const int missing = timeline_.markTimedOut(t);
+        if (timed_out_logged_++ < 20)
+          spdlog::warn("rig_sim: frame {}: {} command(s) up to seq {} did not arrive within {} ms", t, missing,
+                       timeline_.dueSeq(t), sc_.lockstep_timeout_ms);
+        return;
+      }
+      heartbeat_.tick(t, t - 1, heartbeat_t::DEGRADED);
+      lcm_.handle(static_cast<int>(std::max<int64_t>(1, std::min<int64_t>(50, (deadline - now) / 1000))));
+    }
+  }
+
+  void onProjector(const projector_cmd_t& m) {
+    rig::ProjectorCommand c;
+    c.seq = m.seq;
+    switch (m.mode) {
+      case projector_cmd_t::MODE_TRACK: c.mode = ProjectorMode::kTrack; break;
+      case projector_cmd_t::MODE_INIT: c.mode = ProjectorMode::kInit; break;
+      case projector_cmd_t::MODE_BLANK: c.mode = ProjectorMode::kBlank; break;
+      default: c.hold = true; break;
+    }
+    c.fiducial = svc::toQuad(m.fiducial_corners);
+    c.init_rect = svc::toQuad(m.init_rect);
+    c.content_h = svc::toMat3(m.content_h);
+    if (!c.hold && !(svc::allFinite(c.fiducial) && svc::allFinite(c.init_rect) && c.content_h.allFinite())) {
+      // The projector service validates; a device never shows garbage either.
+      c.hold = true;
+      ++rejected_;
+    }
+    if (m.seq < 0) {
+      projector_seen_ = true;
+      timeline_.add(c, -1e18);  // the start-up state: in effect at once
+      return;
+    }
+    if (sc_.clock == "lockstep") {
+      timeline_.addLockstep(c);
+    } else {
+      const double now_frames = (svc::monoUs() - start_mono_us_ + sc_.device_latency_us) / frame_period_us_;
+      timeline_.add(c, now_frames);
+    }
+  }
+
+  void onTemplates(const templates_t& m) {
+    // The initialisation used the ARUCO frame just before its ARUCO_INV frame.
+    for (int back = 1; back <= 4; ++back) {
+      const Anchor& a = anchors_[static_cast<size_t>((m.seq - back) % kAnchors + kAnchors) % kAnchors];
+      if (a.seq == m.seq - back && a.valid) {
+        active_anchor_ = a;
+        return;
+      }
+    }
+    spdlog::warn("rig_sim: templates {} of frame {}: no ARUCO frame recorded just before it; truth keeps the old anchor",
+                 m.id, m.seq);
+  }
+
+  void renderFrame(int64_t t) {
+    const double sim_t = t / sc_.camera_fps;
+    const rig::FrameGeometry g = scene_.at(sim_t);
+    const rig::ShownState& st = timeline_.at(t);
+    const int8_t pattern = rig::patternAt(st, t);
+    const Quad& shown = st.mode == ProjectorMode::kTrack ? st.fiducial : st.init_rect;
+    switch (pattern) {
+      case frame_t::PATTERN_F:
+      case frame_t::PATTERN_NOT_F:
+        rig::makeFiducial(pattern_, proj_, st.fiducial, svc::polarityOf(pattern), tracking_.surface.layout);
+        break;
+      case frame_t::PATTERN_WHITE: rig::makeWhite(pattern_, proj_); break;
+      case frame_t::PATTERN_ARUCO:
+      case frame_t::PATTERN_ARUCO_INV:
+        rig::makeAruco(pattern_, proj_, st.init_rect, tracking_.init.marker, pattern == frame_t::PATTERN_ARUCO_INV);
+        break;
+      default: rig::makeBlack(pattern_, proj_); break;
+    }
+    transport::FrameInfo info{t, cam_.width, cam_.height, cam_.width, static_cast<uint32_t>(cam_.area())};
+    uint8_t* px = ring_->begin(info);
+    cv::Mat out(cam_, CV_8UC1, px);
+    renderer_.render(g, pattern_, static_cast<uint64_t>(t), out);
+    const transport::SlotRef ref = ring_->commit();
+
+    if (pattern == frame_t::PATTERN_ARUCO) recordAnchor(t, g, st.init_rect);
+
+    const int64_t now = svc::nowUtime();
+    cam_msg_.seq = t;
+    cam_msg_.exposure_utime = now;
+    cam_msg_.sim_time_us = static_cast<int64_t>(std::llround(sim_t * 1e6));
+    cam_msg_.pattern = pattern;
+    cam_msg_.projector_cmd_seq = st.cmd_seq;
+    svc::fromQuad(shown, cam_msg_.projector_corners);
+    cam_msg_.slot = ref.slot;
+    cam_msg_.generation = ref.generation;
+    cam_msg_.publish_utime = svc::nowUtime();
+    lcm_.publish(ch_.sim_camera, cam_msg_);
+
+    publishTruth(t, g, st, pattern, shown, cam_msg_);
+    if (sc_.observer_every > 0 && t % sc_.observer_every == 0) publishObserver(g, st, cam_msg_);
+  }
+
+  void recordAnchor(int64_t t, const rig::FrameGeometry& g, const Quad& rect) {
+    Anchor& a = anchors_[static_cast<size_t>(t % kAnchors)];
+    a.seq = t;
+    a.valid = false;
+    if (!g.homographies.plane_visible) return;
+    const auto cam = rig::projectorToCamera(g, rect);
+    if (!cam) return;
+    a.texel = applyToQuad(g.homographies.cam_to_texel, *cam);
+    a.valid = svc::allFinite(a.texel);
+  }
+
+  void publishTruth(int64_t t, const rig::FrameGeometry& g, const rig::ShownState& st, int8_t pattern,
+                    const Quad& shown, const frame_t& cam) {
+    truth_.seq = t;
+    truth_.sim_time_us = cam.sim_time_us;
+    truth_.exposure_utime = cam.exposure_utime;
+    truth_.pattern = pattern;
+    truth_.projector_cmd_seq = st.cmd_seq;
+    Quad surface = g.surface_cam;
+    bool surface_ok = g.surface_valid;
+    if (active_anchor_.valid && g.homographies.plane_visible) {
+      surface = applyToQuad(g.homographies.cam_to_texel.inverse(), active_anchor_.texel);
+      surface_ok = svc::allFinite(surface);
+    }
+    truth_.surface_valid = surface_ok;
+    svc::fromQuad(surface, truth_.surface_corners);
+    std::optional<Quad> fid;
+    if (st.mode == ProjectorMode::kTrack) fid = rig::projectorToCamera(g, st.fiducial);
+    truth_.fiducial_valid = fid.has_value() && svc::allFinite(*fid);
+    svc::fromQuad(truth_.fiducial_valid ? *fid : Quad{}, truth_.fiducial_corners);
+    svc::fromQuad(shown, truth_.projector_corners);
+    truth_.alignment_rms_px = (truth_.fiducial_valid && surface_ok) ? cornerRms(*fid, surface) : -1.0;
+    const rig::Vec3 p = g.plane_to_world.t;
+    for (int i = 0; i < 3; ++i) truth_.plane_position_mm[i] = p[i];
+    const rig::Vec3 r = rollPitchYawDeg(g.plane_to_world.R);
+    for (int i = 0; i < 3; ++i) truth_.plane_rotation_deg[i] = r[i];
+    lcm_.publish(ch_.truth, truth_);
+  }
+
+  void publishObserver(const rig::FrameGeometry& g, const rig::ShownState& st, const frame_t& cam) {
+    if (st.mode == ProjectorMode::kTrack) {
+      rig::composeObserverPattern(content_, st.content_h, st.fiducial, true, sc_.content_share, proj_, obs_scratch_,
+                                  obs_pattern_);
+    } else {
+      // Init frames: WHITE, BLACK, ARUCO, ARUCO_INV average to a quarter-lit
+      // screen plus a half-lit rectangle in the fiducial share.
+      obs_pattern_.setTo(cv::Scalar(cvRound(255.0 * (1.0 - sc_.content_share) * 0.25)));
+    }
+    cv::Mat out(cam_, CV_8UC1, obs_msg_.data.data());
+    observer_renderer_.render(g, obs_pattern_, static_cast<uint64_t>(cam.seq), out);
+    obs_msg_.seq = cam.seq;
+    obs_msg_.exposure_utime = cam.exposure_utime;
+    obs_msg_.sim_time_us = cam.sim_time_us;
+    obs_msg_.projector_cmd_seq = cam.projector_cmd_seq;
+    std::memcpy(obs_msg_.projector_corners, cam.projector_corners, sizeof obs_msg_.projector_corners);
+    obs_msg_.publish_utime = svc::nowUtime();
+    bulk_.publish(ch_.observer, obs_msg_);
+  }
+
+  void publishRun(int8_t state, int64_t frames) {
+    run_t r;
+    r.utime = svc::nowUtime();
+    r.state = state;
+    r.frames = frames;
+    r.camera_fps = sc_.camera_fps;
+    r.binary_fps = sc_.camera_fps * sc_.binary_per_camera;
+    r.latency_frames = sc_.latency_frames;
+    r.clock = sc_.clock;
+    r.seed = sc_.seed;
+    r.content_width = static_cast<int16_t>(content_.cols);
+    r.content_height = static_cast<int16_t>(content_.rows);
+    YAML::Emitter e;
+    e << root_.node();
+    r.config_yaml = e.c_str();
+    lcm_.publish(ch_.run, r);
+  }
+
+  struct Anchor {
+    int64_t seq = -1;
+    bool valid = false;
+    Quad texel{};
+  };
+  static constexpr int64_t kAnchors = 16;
+
+  Config root_;
+  sim::SimConfig sc_;
+  Channels ch_;
+  svc::LcmUrls urls_;
+  TrackingConfig tracking_;
+  rig::Scene scene_;
+  rig::Renderer renderer_, observer_renderer_;
+  rig::ProjectorTimeline timeline_;
+  svc::LcmEndpoint lcm_, bulk_;
+  svc::Heartbeat heartbeat_;
+  const svc::ServiceContext& ctx_;
+  std::optional<transport::FrameRingWriter> ring_;
+  cv::Size cam_, proj_;
+  cv::Mat pattern_, obs_pattern_, obs_scratch_, obs_image_, content_;
+  frame_t cam_msg_, obs_msg_;
+  truth_t truth_{};
+  std::set<std::string> seen_;
+  bool projector_seen_ = false;
+  double frame_period_us_ = 2500.0;
+  int64_t start_mono_us_ = 0;
+  int timed_out_logged_ = 0;
+  int64_t rejected_ = 0;
+  std::array<Anchor, kAnchors> anchors_{};
+  Anchor active_anchor_;
+};
+
+}  // namespace
+}  // namespace stickies
+
+int main(int argc, char** argv) {
+  using namespace stickies;
+  return svc::runService("rig_sim", argc, argv, [](const svc::ServiceContext& ctx) {
+    RigProcess rig(ctx, ctx.root);
+    return rig.run();
+  });
+}

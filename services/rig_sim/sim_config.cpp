@@ -1,0 +1,100 @@
+#include "sim_config.h"
+
+#include <filesystem>
+
+namespace stickies::sim {
+namespace {
+
+std::string absolutePath(const std::string& p) {
+  return p.empty() ? p : std::filesystem::absolute(std::filesystem::path(p)).lexically_normal().string();
+}
+
+YAML::Node motionNode(const YAML::Node& v) {
+  if (v.IsMap()) return YAML::Clone(v);
+  YAML::Node m(YAML::NodeType::Map);
+  m["type"] = v.as<std::string>();
+  return m;
+}
+
+void applyShorthands(Config& root) {
+  if (!root.has("rig")) return;
+  YAML::Node rig = root.node()["rig"];  // a handle: edits go into root
+  auto take = [&](const char* key) {
+    YAML::Node v = rig[key];
+    YAML::Node copy = YAML::Clone(v);
+    rig.remove(key);
+    return copy;
+  };
+  if (rig["motion"]) {
+    const YAML::Node v = take("motion");
+    if (!v.IsMap() && !v.IsScalar()) throw ConfigError(root.where("rig.motion") + ": expected a motion name or a map");
+    rig["plane"]["motion"] = motionNode(v);
+  }
+  if (rig["trajectory"]) {
+    const YAML::Node v = take("trajectory");
+    if (!v.IsScalar()) throw ConfigError(root.where("rig.trajectory") + ": expected a CSV path");
+    YAML::Node m(YAML::NodeType::Map);
+    m["type"] = "csv";
+    m["path"] = absolutePath(v.as<std::string>());
+    rig["plane"]["motion"] = m;
+  }
+  if (rig["camera_motion"]) {
+    const YAML::Node v = take("camera_motion");
+    if (!v.IsMap() && !v.IsScalar())
+      throw ConfigError(root.where("rig.camera_motion") + ": expected a motion name or a map");
+    rig["camera"]["motion"] = motionNode(v);
+  }
+  if (rig["texture"]) {
+    const YAML::Node v = take("texture");
+    if (!v.IsScalar()) throw ConfigError(root.where("rig.texture") + ": expected an image path");
+    rig["plane"]["texture"] = absolutePath(v.as<std::string>());
+  }
+}
+
+}  // namespace
+
+SimConfig parseSimConfig(Config& root) {
+  applyShorthands(root);
+  SimConfig s;
+  const Config rig = root.sectionOr("rig");
+  s.rig = rig::parseRigConfig(rig);
+  s.clock = rig.get<std::string>("clock", s.clock);
+  if (s.clock != "lockstep" && s.clock != "realtime")
+    throw ConfigError(rig.where("clock") + ": expected lockstep or realtime, got '" + s.clock + "'");
+  s.camera_fps = rig.get<double>("camera_fps", s.camera_fps);
+  if (!(s.camera_fps > 0 && s.camera_fps <= 5000)) throw ConfigError(rig.where("camera_fps") + ": must be in (0, 5000]");
+  s.binary_per_camera = rig.get<int>("binary_per_camera", s.binary_per_camera);
+  if (s.binary_per_camera < 1) throw ConfigError(rig.where("binary_per_camera") + ": must be >= 1");
+  s.latency_frames = rig.get<double>("latency_frames", s.latency_frames);
+  if (!(s.latency_frames >= 0 && s.latency_frames <= 50))
+    throw ConfigError(rig.where("latency_frames") + ": must be in [0, 50]");
+  s.device_latency_us = rig.get<double>("device_latency_us", s.device_latency_us);
+  s.lockstep_timeout_ms = rig.get<double>("lockstep_timeout_ms", s.lockstep_timeout_ms);
+  if (!(s.lockstep_timeout_ms > 0)) throw ConfigError(rig.where("lockstep_timeout_ms") + ": must be > 0");
+  s.start_timeout_s = rig.get<double>("start_timeout_s", s.start_timeout_s);
+  s.wait_for = rig.get<std::vector<std::string>>("wait_for", s.wait_for);
+  s.camera_ring = rig.get<std::string>("camera_ring", s.camera_ring);
+  if (s.camera_ring.empty() || s.camera_ring[0] != '/' || s.camera_ring.size() > 200)
+    throw ConfigError(rig.where("camera_ring") + ": a POSIX shm name starts with '/'");
+  s.ring_slots = rig.get<int>("ring_slots", s.ring_slots);
+  if (s.ring_slots < 4 || s.ring_slots > 1024) throw ConfigError(rig.where("ring_slots") + ": must be in [4, 1024]");
+  s.observer_every = rig.get<int>("observer_every", s.observer_every);
+  if (s.observer_every < 0) throw ConfigError(rig.where("observer_every") + ": must be >= 0");
+  s.content_share = 1.0 - 1.0 / s.binary_per_camera;
+
+  const Config run = root.sectionOr("run");
+  s.duration_s = run.get<double>("duration_s", s.duration_s);
+  if (!(s.duration_s > 0)) throw ConfigError(run.where("duration_s") + ": must be > 0");
+  s.seed = run.get<int64_t>("seed", s.seed);
+  s.rig.render.seed = static_cast<uint64_t>(s.seed);
+
+  const Config content = root.sectionOr("projector").sectionOr("content");
+  s.content_image = content.get<std::string>("image", "");
+  s.content_width = content.get<int>("width", s.content_width);
+  s.content_height = content.get<int>("height", s.content_height);
+  if (s.content_width < 8 || s.content_height < 8 || s.content_width > 8192 || s.content_height > 8192)
+    throw ConfigError(content.where("width") + ": content size must be in [8, 8192]");
+  return s;
+}
+
+}  // namespace stickies::sim

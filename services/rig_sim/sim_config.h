@@ -1,0 +1,42 @@
+#pragma once
+// The rig_sim process's own settings (section "rig", next to the rig
+// model's sub-sections that common/rig/rig_config.h parses) and the
+// shorthands a user types on the command line:
+//   --set rig.motion=shake            -> rig.plane.motion = {type: shake}
+//   --set rig.motion={type: circular, radius_mm: 30}
+//   --set rig.trajectory=/path.csv    -> rig.plane.motion = {type: csv, path: ...}
+//   --set rig.camera_motion=shake     -> rig.camera.motion = {type: shake}
+//   --set rig.texture=/path/img.png   -> rig.plane.texture
+#include <string>
+#include <vector>
+
+#include "rig/rig_config.h"
+#include "util/config.h"
+
+namespace stickies::sim {
+
+struct SimConfig {
+  rig::RigConfig rig;
+  std::string clock = "lockstep";   ///< lockstep | realtime
+  double camera_fps = 400.0;        ///< Hz
+  int binary_per_camera = 6;        ///< binary frames per camera frame (fiducial every 6th: 2400 Hz)
+  double latency_frames = 1.5;      ///< command latency, camera frames (paper: between 1 and 2)
+  double device_latency_us = 0.0;   ///< realtime: added to the wall-clock arrival
+  double lockstep_timeout_ms = 1000.0;  ///< give up on a missing command after this (wall) time
+  double start_timeout_s = 20.0;    ///< lock-step: wait this long for the peers at start
+  std::vector<std::string> wait_for = {"capture", "surface_tracker", "fiducial_tracker", "controller", "projector"};
+  double duration_s = 5.0;          ///< simulated time (run.duration_s)
+  int64_t seed = 1;                 ///< run.seed: noise and random motion
+  std::string camera_ring = "/stickies_sim_camera";
+  int ring_slots = 8;
+  int observer_every = 13;          ///< camera frames per observer-view frame (0 = none): ~30 fps at 400 Hz
+  double content_share = 5.0 / 6.0; ///< share of the binary frames that show content
+  std::string content_image;        ///< projector.content.image ("" = test card)
+  int content_width = 512, content_height = 512;
+};
+
+/// Applies the shorthands above to root["rig"], then parses. ConfigError
+/// naming the file and the key for anything wrong.
+SimConfig parseSimConfig(Config& root);
+
+}  // namespace stickies::sim

@@ -1,0 +1,2 @@
+add_executable(stickies-supervisor main.cpp child_process.cpp)
+target_link_libraries(stickies-supervisor PRIVATE stickies_service_support)

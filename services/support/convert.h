@@ -1,0 +1,49 @@
+#pragma once
+// Between the message fields (double[4][2] corners, double[3][3] matrices,
+// PATTERN_* codes) and the library types. All pure and inline.
+#include <cmath>
+
+#include "geometry/homography.h"
+#include "geometry/quad.h"
+#include "stickies/frame_t.hpp"
+#include "tracking/fiducial_pattern.h"
+
+namespace stickies::svc {
+
+inline Quad toQuad(const double (&c)[4][2]) {
+  Quad q;
+  for (int i = 0; i < 4; ++i) q[i] = Vec2(c[i][0], c[i][1]);
+  return q;
+}
+inline void fromQuad(const Quad& q, double (&c)[4][2]) {
+  for (int i = 0; i < 4; ++i) c[i][0] = q[i].x(), c[i][1] = q[i].y();
+}
+inline Mat3 toMat3(const double (&m)[3][3]) {
+  Mat3 h;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) h(r, c) = m[r][c];
+  return h;
+}
+inline void fromMat3(const Mat3& h, double (&m)[3][3]) {
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m[r][c] = h(r, c);
+}
+inline bool allFinite(const Quad& q) {
+  for (const Vec2& p : q)
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y())) return false;
+  return true;
+}
+inline bool isFiducialPattern(int8_t pattern) {
+  return pattern == frame_t::PATTERN_F || pattern == frame_t::PATTERN_NOT_F;
+}
+inline Polarity polarityOf(int8_t pattern) {
+  return pattern == frame_t::PATTERN_NOT_F ? Polarity::kNotF : Polarity::kF;
+}
+/// RMS over the four corners of a - b.
+inline double cornerRmsOf(const Quad& a, const Quad& b) {
+  double s = 0.0;
+  for (int i = 0; i < 4; ++i) s += (a[i] - b[i]).squaredNorm();
+  return std::sqrt(s / 4.0);
+}
+
+}  // namespace stickies::svc

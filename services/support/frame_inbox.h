@@ -1,0 +1,72 @@
+#pragma once
+// The last few STICKIES_FRAME notifications a tracker has received, by seq,
+// and their pixels: in the shared-memory ring (TRANSPORT_SHM: a zero-copy
+// view, checked again with release()) or copied out of the message
+// (TRANSPORT_INLINE: into a preallocated full-size image; a region of
+// interest is placed where it belongs, the rest is left black).
+// The trackers never see which transport was used.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "stickies/frame_t.hpp"
+#include "transport/frame_ring.h"
+
+namespace stickies::svc {
+
+/// What a tracker needs of a frame_t, without its strings and vectors.
+struct FrameMeta {
+  int64_t seq = -1;
+  int64_t exposure_utime = 0;
+  int64_t sim_time_us = -1;
+  int64_t receive_utime = 0;
+  int8_t pattern = frame_t::PATTERN_BLANK;
+  int64_t projector_cmd_seq = -1;
+  double projector_corners[4][2] = {};
+  int width = 0, height = 0;
+  int8_t transport = frame_t::TRANSPORT_SHM;
+  transport::SlotRef ref;
+};
+
+class FrameInbox {
+ public:
+  static constexpr int kCapacity = 8;
+  /// `max_width` x `max_height`: the largest frame (inline buffers).
+  FrameInbox(int max_width, int max_height);
+
+  /// Stores the notification (and, inline, the pixels). False for a frame
+  /// that is malformed (sizes, ROI, data_size), logged and counted.
+  bool add(const frame_t& msg, int64_t receive_utime);
+  /// The stored metadata of `seq`, or null.
+  const FrameMeta* find(int64_t seq) const;
+  const FrameMeta* latest() const;
+
+  /// The pixels of `seq`; empty Mat when the frame is gone (not stored,
+  /// ring slot overwritten, ring not found). Must be followed by release().
+  cv::Mat acquire(int64_t seq);
+  /// True when the pixels used since acquire() were intact (the ring slot
+  /// was not overwritten meanwhile). False = the result must be dropped.
+  bool release(int64_t seq);
+
+  uint64_t dropped() const { return dropped_; }
+  uint64_t malformed() const { return malformed_; }
+
+ private:
+  struct Entry {
+    FrameMeta meta;
+    cv::Mat pixels;  ///< inline transport: full-size copy
+  };
+  Entry* entry(int64_t seq);
+  bool ensureRing(const std::string& name);
+  std::array<Entry, kCapacity> entries_;
+  int max_w_, max_h_;
+  std::optional<transport::FrameRingReader> ring_;
+  std::string ring_name_;
+  uint64_t dropped_ = 0, malformed_ = 0;
+  int64_t last_ring_attempt_us_ = 0;
+};
+
+}  // namespace stickies::svc

@@ -1,0 +1,40 @@
+#pragma once
+// What every service's main() shares: the flags (--config, --set, --log-level,
+// --help), loading the config with its overrides, SIGINT/SIGTERM as a stop
+// request, and turning a ConfigError or a start-up failure into one clear
+// line and a non-zero exit code instead of a crash.
+//
+//   int main(int argc, char** argv) {
+//     return svc::runService("controller", argc, argv, [](const svc::ServiceContext& ctx) {
+//       ...; while (!ctx.stopRequested()) lcm.handle(10); return 0; });
+//   }
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "util/config.h"
+
+namespace stickies::svc {
+
+struct ServiceContext {
+  std::string name;          ///< service name (heartbeat, logs)
+  std::string config_path;   ///< as given
+  std::vector<std::string> overrides;
+  Config root;               ///< the loaded config with overrides applied
+  bool stopRequested() const;
+};
+
+/// Exit codes: 0 done, 1 runtime failure, 2 bad command line or config.
+int runService(const std::string& name, int argc, char** argv,
+               const std::function<int(const ServiceContext&)>& body,
+               const std::function<void(CLI::App&)>& extra_flags = {});
+
+/// Loads `path` (YAML) and applies "key=value" overrides in order.
+Config loadConfig(const std::string& path, const std::vector<std::string>& overrides);
+
+/// Request a stop from inside the service (as SIGTERM would).
+void requestStop();
+
+}  // namespace stickies::svc

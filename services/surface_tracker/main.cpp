@@ -1,0 +1,335 @@
+// stickies-surface-tracker: initialisation and surface tracking (DESIGN
+// sec. 5). Answers every STICKIES_FRAME with one STICKIES_SURFACE.
+//
+// INIT: collects four consecutive init exposures (WHITE, BLACK, ARUCO,
+// ARUCO_INV, in that order, consecutive seqs) and runs the initialiser on
+// them, with the rectangle the projector reports it showed them at. Failure:
+// the next four frames are tried (the projector keeps cycling). Success:
+// STICKIES_TEMPLATES, then STATUS_INIT_OK with the surface corners.
+// TRACKING: ESM on the F / ~F frames with the pixel mask placed at the
+// fiducial pose of the previous frame (STICKIES_FIDUCIAL); when this tracker
+// tracked frame t-1 it waits for the fiducial pose of t-1 before tracking t
+// (up to surface_tracker.wait_fiducial_ms), so that lock-step runs are
+// deterministic. Other frames are answered STATUS_SKIPPED.
+// STICKIES_MODE with MODE_INIT starts a new initialisation.
+#include <optional>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <spdlog/spdlog.h>
+
+#include "stickies/fiducial_t.hpp"
+#include "stickies/mode_t.hpp"
+#include "stickies/surface_t.hpp"
+#include "stickies/templates_t.hpp"
+#include "stickies/tracking_status_t.hpp"
+#include "support/clock.h"
+#include "support/convert.h"
+#include "support/frame_inbox.h"
+#include "support/lcm_node.h"
+#include "support/service_main.h"
+#include "tracking/frame_roi.h"
+#include "tracking/initialiser.h"
+#include "tracking/surface_tracker.h"
+#include "tracking/tracking_config.h"
+
+namespace stickies {
+namespace {
+
+struct SurfaceServiceConfig {
+  double wait_fiducial_ms = 1000.0;
+  int roi_margin_px = 24;
+  std::string save_init_dir;  ///< write the init frames of failed attempts here (PNG), "" = off
+  int max_width = 1280, max_height = 1024;
+};
+
+SurfaceServiceConfig parseServiceConfig(const Config& root) {
+  SurfaceServiceConfig c;
+  const bool lockstep = root.sectionOr("rig").get<std::string>("clock", "lockstep") == "lockstep";
+  const Config s = root.sectionOr("surface_tracker");
+  c.wait_fiducial_ms = s.get<double>("wait_fiducial_ms", lockstep ? 1000.0 : 2.0);
+  if (!(c.wait_fiducial_ms >= 0)) throw ConfigError(s.where("wait_fiducial_ms") + ": must be >= 0");
+  c.roi_margin_px = s.get<int>("roi_margin_px", c.roi_margin_px);
+  if (c.roi_margin_px < 4 || c.roi_margin_px > 512) throw ConfigError(s.where("roi_margin_px") + ": must be in [4, 512]");
+  c.save_init_dir = s.get<std::string>("save_init_dir", "");
+  return c;
+}
+
+class SurfaceService {
+ public:
+  explicit SurfaceService(const svc::ServiceContext& ctx)
+      : ctx_(ctx),
+        cfg_(parseServiceConfig(ctx.root)),
+        tcfg_(parseTrackingConfig(ctx.root.sectionOr("tracking"))),
+        ch_(parseChannels(ctx.root)),
+        lcm_(svc::parseLcmUrls(ctx.root).control),
+        heartbeat_(lcm_, ch_.heartbeat, ctx.name),
+        inbox_(cfg_.max_width, cfg_.max_height),
+        roi_(cfg_.max_width, cfg_.max_height),
+        tracker_(tcfg_.surface) {
+    templates_id_base_ = svc::nowUtime() * 1000;
+    lcm_.subscribe<frame_t>(ch_.frame, [this](const frame_t& m, int64_t rt) { onFrame(m, rt); });
+    lcm_.subscribe<fiducial_t>(ch_.fiducial, [this](const fiducial_t& m, int64_t) { onFiducial(m); });
+    lcm_.subscribe<mode_t>(ch_.mode, [this](const mode_t& m, int64_t) { onMode(m); });
+  }
+
+  int run() {
+    spdlog::info("surface_tracker: waiting for init frames on {}", ch_.frame);
+    while (!ctx_.stopRequested()) {
+      lcm_.handle(pending_ >= 0 ? 1 : 20);
+      if (pending_ >= 0 && svc::monoUs() >= pending_deadline_us_) {
+        ++fiducial_waits_timed_out_;
+        processTracking(pending_);  // the fiducial of t-1 did not come: track with what we have
+      }
+      heartbeat_.tick(progress_, last_seq_);
+      publishStatusIfDue();
+    }
+    spdlog::info("surface_tracker: {} frames, {} initialisations, {} fiducial waits timed out, {} frames dropped",
+                 progress_, inits_, fiducial_waits_timed_out_, inbox_.dropped());
+    return 0;
+  }
+
+ private:
+  void onFrame(const frame_t& m, int64_t recv) {
+    if (!inbox_.add(m, recv)) {
+      publishStatus(m.seq, m.exposure_utime, surface_t::STATUS_FRAME_DROPPED, "malformed or unreadable frame");
+      return;
+    }
+    if (pending_ >= 0) processTracking(pending_);  // a newer frame came: do not wait any longer
+    const svc::FrameMeta& f = *inbox_.find(m.seq);
+    if (!initialised_) {
+      handleInitFrame(f);
+      return;
+    }
+    if (!svc::isFiducialPattern(f.pattern)) {
+      publishStatus(f.seq, f.exposure_utime, surface_t::STATUS_SKIPPED, "not a fiducial frame");
+      return;
+    }
+    if (tracked_seq_ == f.seq - 1 && fiducial_seq_ < f.seq - 1 && cfg_.wait_fiducial_ms > 0) {
+      pending_ = f.seq;
+      pending_deadline_us_ = svc::monoUs() + static_cast<int64_t>(cfg_.wait_fiducial_ms * 1000.0);
+      return;
+    }
+    processTracking(f.seq);
+  }
+
+  void onFiducial(const fiducial_t& m) {
+    if (m.status == fiducial_t::STATUS_TRACKED && m.seq > fiducial_seq_ && m.templates_id == templates_id_) {
+      const Quad q = svc::toQuad(m.corners);
+      if (svc::allFinite(q)) {
+        fiducial_prev_ = q;
+        fiducial_seq_ = m.seq;
+      }
+    }
+    if (pending_ >= 0 && m.seq >= pending_ - 1) processTracking(pending_);
+  }
+
+  void onMode(const mode_t& m) {
+    if (m.mode != mode_t::MODE_INIT) return;
+    spdlog::info("surface_tracker: re-initialisation requested by {} (request {})", m.source, m.request_id);
+    initialised_ = false;
+    request_id_ = m.request_id;
+    init_next_ = 0;
+    pending_ = -1;
+  }
+
+  // ---- initialisation -------------------------------------------------
+  void handleInitFrame(const svc::FrameMeta& f) {
+    static constexpr int8_t kOrder[4] = {frame_t::PATTERN_WHITE, frame_t::PATTERN_BLACK, frame_t::PATTERN_ARUCO,
+                                         frame_t::PATTERN_ARUCO_INV};
+    input_utime_ = svc::nowUtime();
+    const int idx = f.pattern == kOrder[0] ? 0 : f.pattern == kOrder[1] ? 1 : f.pattern == kOrder[2] ? 2
+                                                : f.pattern == kOrder[3] ? 3 : -1;
+    if (idx < 0) {
+      init_next_ = 0;
+      publishStatus(f.seq, f.exposure_utime, surface_t::STATUS_INIT_WAITING, "waiting for init frames");
+      return;
+    }
+    // A set is four consecutive exposures in order; anything else restarts it.
+    if (idx == 0) {
+      init_next_ = 0;
+      init_first_seq_ = f.seq;
+    }
+    if (idx != init_next_ || f.seq != init_first_seq_ + idx) {
+      init_next_ = 0;
+      publishStatus(f.seq, f.exposure_utime, surface_t::STATUS_INIT_WAITING, "init set incomplete, waiting for WHITE");
+      return;
+    }
+    cv::Mat px = inbox_.acquire(f.seq);
+    cv::Mat* dst[4] = {&init_.white, &init_.black, &init_.aruco, &init_.aruco_inv};
+    if (!px.empty()) px.copyTo(*dst[idx]);
+    if (px.empty() || !inbox_.release(f.seq)) {
+      init_next_ = 0;
+      publishStatus(f.seq, f.exposure_utime, surface_t::STATUS_FRAME_DROPPED, "init frame lost");
+      return;
+    }
+    if (idx == 2) std::memcpy(init_rect_, f.projector_corners, sizeof init_rect_);
+    init_next_ = idx + 1;
+    if (idx < 3) {
+      publishStatus(f.seq, f.exposure_utime, surface_t::STATUS_INIT_WAITING, "collecting init frames");
+      return;
+    }
+    init_next_ = 0;
+    ++init_attempts_;
+    const Quad rect = svc::toQuad(init_rect_);
+    InitResult r = initialise(init_, rect, tcfg_.init);
+    if (!r.ok() || !tracker_.setTemplates(r.templates)) {
+      const std::string why = r.ok() ? "templates rejected" : std::string(toString(r.failure));
+      spdlog::info("surface_tracker: initialisation attempt {} at frame {} failed: {}", init_attempts_, f.seq, why);
+      if (!cfg_.save_init_dir.empty() && init_attempts_ <= 3) saveInitFrames(f.seq, r.binary);
+      publishStatus(f.seq, f.exposure_utime, surface_t::STATUS_INIT_FAILED, why);
+      return;
+    }
+    ++inits_;
+    templates_id_ = templates_id_base_ + inits_;
+    publishTemplates(f.seq, r, rect);
+    initialised_ = true;
+    surface_prev_ = r.surface_corners;
+    fiducial_prev_ = r.surface_corners;  // the fiducial will be drawn at the rectangle = these corners
+    fiducial_seq_ = f.seq;
+    tracked_seq_ = -1;
+    spdlog::info("surface_tracker: initialised at frame {} after {} attempt(s) (templates {})", f.seq, init_attempts_,
+                 templates_id_);
+    init_attempts_ = 0;
+    svc::fromQuad(r.surface_corners, msg_.corners);
+    publishStatus(f.seq, f.exposure_utime, surface_t::STATUS_INIT_OK, "");
+  }
+
+  void saveInitFrames(int64_t seq, const cv::Mat& binary) const {
+    const std::string base = cfg_.save_init_dir + "/init_" + std::to_string(seq) + "_";
+    cv::imwrite(base + "white.png", init_.white);
+    cv::imwrite(base + "black.png", init_.black);
+    cv::imwrite(base + "aruco.png", init_.aruco);
+    cv::imwrite(base + "aruco_inv.png", init_.aruco_inv);
+    if (!binary.empty()) cv::imwrite(base + "binary.png", binary);
+  }
+
+  void publishTemplates(int64_t seq, const InitResult& r, const Quad& rect) {
+    templates_t t;
+    t.id = templates_id_;
+    t.seq = seq;
+    t.publish_utime = svc::nowUtime();
+    t.request_id = request_id_;
+    svc::fromQuad(rect, t.projector_rect);
+    svc::fromQuad(r.surface_corners, t.surface_corners);
+    svc::fromMat3(r.H_pc, t.h_pc);
+    const int n = r.templates.iplus.rows;
+    t.size = static_cast<int16_t>(n);
+    t.iplus_mean = r.templates.iplus_mean;
+    t.iminus_mean = r.templates.iminus_mean;
+    t.n = n * n;
+    t.iplus.assign(r.templates.iplus.ptr<float>(), r.templates.iplus.ptr<float>() + t.n);
+    t.iminus.assign(r.templates.iminus.ptr<float>(), r.templates.iminus.ptr<float>() + t.n);
+    lcm_.publish(ch_.templates, t);
+  }
+
+  // ---- tracking -------------------------------------------------------
+  void processTracking(int64_t seq) {
+    pending_ = -1;
+    const svc::FrameMeta* f = inbox_.find(seq);
+    if (!f) return;
+    input_utime_ = svc::nowUtime();
+    cv::Mat px = inbox_.acquire(seq);
+    if (px.empty()) {
+      publishStatus(seq, f->exposure_utime, surface_t::STATUS_FRAME_DROPPED, "frame overwritten before it was read");
+      return;
+    }
+    const bool roi_ok = roi_.build(px, {&surface_prev_, &fiducial_prev_}, cfg_.roi_margin_px);
+    const bool intact = inbox_.release(seq);
+    if (!intact) {
+      publishStatus(seq, f->exposure_utime, surface_t::STATUS_FRAME_DROPPED, "frame torn while read");
+      return;
+    }
+    if (!roi_ok) {
+      publishStatus(seq, f->exposure_utime, surface_t::STATUS_FAILED, "quad outside the image");
+      return;
+    }
+    const esm::Result r = tracker_.track(roi_, svc::polarityOf(f->pattern), surface_prev_, fiducial_prev_);
+    msg_.iterations = static_cast<int16_t>(r.iterations);
+    msg_.residual = static_cast<float>(r.residual_rms);
+    msg_.gain = static_cast<float>(r.gain);
+    msg_.converged = r.status == esm::Status::kConverged;
+    if (!r.ok() || !svc::allFinite(r.corners)) {
+      publishStatus(seq, f->exposure_utime, surface_t::STATUS_FAILED, "ESM diverged");
+      return;
+    }
+    surface_prev_ = r.corners;
+    tracked_seq_ = seq;
+    svc::fromQuad(r.corners, msg_.corners);
+    publishStatus(seq, f->exposure_utime, surface_t::STATUS_TRACKED, "");
+  }
+
+  void publishStatus(int64_t seq, int64_t exposure_utime, int8_t status, const char* detail) {
+    publishStatus(seq, exposure_utime, status, std::string(detail));
+  }
+  void publishStatus(int64_t seq, int64_t exposure_utime, int8_t status, const std::string& detail) {
+    msg_.seq = seq;
+    msg_.exposure_utime = exposure_utime;
+    msg_.input_utime = input_utime_ ? input_utime_ : svc::nowUtime();
+    msg_.templates_id = initialised_ || status == surface_t::STATUS_INIT_OK ? templates_id_ : -1;
+    msg_.status = status;
+    msg_.detail = detail;
+    if (status != surface_t::STATUS_TRACKED && status != surface_t::STATUS_INIT_OK) {
+      msg_.iterations = 0;
+      msg_.converged = false;
+    }
+    msg_.publish_utime = svc::nowUtime();
+    lcm_.publish(ch_.surface, msg_);
+    input_utime_ = 0;
+    ++progress_;
+    last_seq_ = seq;
+    const int8_t state = initialised_ ? tracking_status_t::STATE_TRACKING : tracking_status_t::STATE_INIT;
+    if (state != status_.state) status_due_us_ = 0;
+    status_.state = state;
+    status_.reason = status == surface_t::STATUS_INIT_FAILED ? detail : std::string();
+  }
+
+  void publishStatusIfDue() {
+    const int64_t now = svc::monoUs();
+    if (now < status_due_us_) return;
+    status_due_us_ = now + 500000;
+    status_.utime = svc::nowUtime();
+    status_.service = ctx_.name;
+    status_.seq = last_seq_;
+    status_.templates_id = initialised_ ? templates_id_ : -1;
+    status_.init_attempts = init_attempts_;
+    lcm_.publish(ch_.tracking_status, status_);
+  }
+
+  const svc::ServiceContext& ctx_;
+  SurfaceServiceConfig cfg_;
+  TrackingConfig tcfg_;
+  Channels ch_;
+  svc::LcmEndpoint lcm_;
+  svc::Heartbeat heartbeat_;
+  svc::FrameInbox inbox_;
+  FrameRoi roi_;
+  SurfaceTracker tracker_;
+  surface_t msg_{};
+  tracking_status_t status_{};
+  int64_t status_due_us_ = 0;
+
+  bool initialised_ = false;
+  InitFrames init_;
+  int init_next_ = 0;
+  int64_t init_first_seq_ = -1;
+  double init_rect_[4][2] = {};
+  int64_t init_attempts_ = 0, inits_ = 0;
+  int64_t templates_id_base_ = 0, templates_id_ = -1, request_id_ = -1;
+
+  Quad surface_prev_{}, fiducial_prev_{};
+  int64_t tracked_seq_ = -1, fiducial_seq_ = -1;
+  int64_t pending_ = -1, pending_deadline_us_ = 0;
+  int64_t input_utime_ = 0;
+  int64_t progress_ = 0, last_seq_ = -1, fiducial_waits_timed_out_ = 0;
+};
+
+}  // namespace
+}  // namespace stickies
+
+int main(int argc, char** argv) {
+  return stickies::svc::runService("surface_tracker", argc, argv, [](const stickies::svc::ServiceContext& ctx) {
+    stickies::SurfaceService s(ctx);
+    return s.run();
+  });
+}
