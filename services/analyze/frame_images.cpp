@@ -162,12 +162,11 @@ std::vector<std::string> FrameImages::write(const std::filesystem::path& dir, in
       cv::resize(src, big, cv::Size(), scale, scale, cv::INTER_NEAREST);
       cv::Mat img = toBgr(big);
       const Quads q = quads(s);
-      if (q.truth) {
-        drawQuad(img, q.truth_px, scale, cv::Scalar(255, 80, 0), 3);
-        drawQuad(img, q.truth_px, scale, cv::Scalar(255, 255, 255), 1);
-      }
+      // truth: a blue halo under the tracked quads, a thin white line over them
+      if (q.truth) drawQuad(img, q.truth_px, scale, cv::Scalar(255, 80, 0), 4);
       if (q.surface) drawQuad(img, q.surface_px, scale, cv::Scalar(0, 220, 0), 2);
       if (q.fiducial) drawQuad(img, q.fiducial_px, scale, cv::Scalar(0, 0, 255), 2);
+      if (q.truth) drawQuad(img, q.truth_px, scale, cv::Scalar(255, 255, 255), 1);
       cv::putText(img, "seq " + std::to_string(s) + "  green: tracked surface  red: tracked fiducial  white/blue: true surface",
                   cv::Point(8, 20), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
       cv::putText(img, "seq " + std::to_string(s) + "  green: tracked surface  red: tracked fiducial  white/blue: true surface",

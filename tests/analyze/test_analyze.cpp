@@ -13,6 +13,7 @@
 #include <thread>
 
 #include <lcm/lcm-cpp.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "loop_analysis.h"
 #include "sources.h"
@@ -157,7 +158,12 @@ TEST(Analyze, SyntheticRunEveryField) {
   int lines = 0;
   for (std::string l; std::getline(csv, l);) ++lines;
   EXPECT_EQ(lines, 401);
-  EXPECT_TRUE(fs::exists(dir / "out" / "observer.mp4") || fs::exists(dir / "out" / "observer.avi"));
+  const fs::path video = fs::exists(dir / "out" / "observer.mp4") ? dir / "out" / "observer.mp4" : dir / "out" / "observer.avi";
+  cv::VideoCapture cap(video.string());
+  ASSERT_TRUE(cap.isOpened()) << video;
+  int vframes = 0;
+  for (cv::Mat m; cap.read(m);) ++vframes;
+  EXPECT_EQ(vframes, 100);  // every 4th of 400 frames
   int cams = 0, obs = 0;
   for (const auto& e : fs::directory_iterator(dir / "out")) {
     const std::string n = e.path().filename().string();
