@@ -65,6 +65,7 @@ rig:
   latency_frames: 1.5    # command latency in camera frames (paper: between 1 and 2)
   lockstep_timeout_ms: 1000
   observer_every: 13     # observer-view frames: every 13th camera frame (~30 fps)
+  hold_s: 0.1            # the sheet holds still this long before moving (initialisation)
   # Shorthands: motion: circular | shake | spin | random | static (or a
   # motion map), trajectory: a CSV path, texture: an image path,
   # camera_motion: like motion.

@@ -22,7 +22,8 @@ InitResult initialise(const InitFrames& f, const Quad& rect, const InitConfig& c
     if (m->empty() || m->type() != CV_8UC1 || m->size() != f.white.size()) return res;
   if (checkQuad(rect) != QuadStatus::kOk) return res;
   // A pixel is marker-black when ARUCO_INV is brighter than ARUCO by a fair
-  // share of the local projector contrast (WHITE - BLACK). Both differences
+  // half of the local projector contrast (WHITE - BLACK; half: the outer
+  // border, lit-off against unlit, then keeps its place). Both differences
   // are smoothed first: on dark ink the contrast is a few DN, of the order
   // of the noise, and a per-pixel decision there speckles the marker until
   // the detector rejects it (measured in the closed loop on Graffiti: the
@@ -47,7 +48,7 @@ InitResult initialise(const InitFrames& f, const Quad& rect, const InitConfig& c
     uint8_t* out = res.binary.ptr<uint8_t>(y);
     for (int x = 0; x < f.white.cols; ++x) {
       if (cp[x] >= min_c) ++lit_pixels;
-      out[x] = (cp[x] > 0.25f * min_c && dp[x] > 0.3f * cp[x]) ? 0 : 255;
+      out[x] = (cp[x] > 0.25f * min_c && dp[x] > 0.5f * cp[x]) ? 0 : 255;
     }
   }
   if (lit_pixels < 64) {

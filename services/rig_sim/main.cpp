@@ -254,7 +254,7 @@ class RigProcess {
 
   void renderFrame(int64_t t) {
     const double sim_t = t / sc_.camera_fps;
-    const rig::FrameGeometry g = scene_.at(sim_t);
+    const rig::FrameGeometry g = scene_.at(std::max(0.0, sim_t - sc_.hold_s));
     const rig::ShownState& st = timeline_.at(t);
     const int8_t pattern = rig::patternAt(st, t);
     const Quad& shown = st.mode == ProjectorMode::kTrack ? st.fiducial : st.init_rect;

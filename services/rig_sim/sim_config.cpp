@@ -81,6 +81,8 @@ SimConfig parseSimConfig(Config& root) {
   s.observer_every = rig.get<int>("observer_every", s.observer_every);
   if (s.observer_every < 0) throw ConfigError(rig.where("observer_every") + ": must be >= 0");
   s.content_share = 1.0 - 1.0 / s.binary_per_camera;
+  s.hold_s = rig.get<double>("hold_s", s.hold_s);
+  if (!(s.hold_s >= 0)) throw ConfigError(rig.where("hold_s") + ": must be >= 0");
 
   const Config run = root.sectionOr("run");
   s.duration_s = run.get<double>("duration_s", s.duration_s);

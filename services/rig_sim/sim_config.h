@@ -25,6 +25,11 @@ struct SimConfig {
   double lockstep_timeout_ms = 1000.0;  ///< give up on a missing command after this (wall) time
   double start_timeout_s = 20.0;    ///< lock-step: wait this long for the peers at start
   std::vector<std::string> wait_for = {"capture", "surface_tracker", "fiducial_tracker", "controller", "projector"};
+  /// The sheet (and camera) hold still for this long before their motion
+  /// starts: a user holds the sheet still while it is initialised (the four
+  /// init captures span 10 ms; under a 4 Hz circle the marker smears and the
+  /// corners come out several px off: docs/loop.md).
+  double hold_s = 0.1;
   double duration_s = 5.0;          ///< simulated time (run.duration_s)
   int64_t seed = 1;                 ///< run.seed: noise and random motion
   std::string camera_ring = "/stickies_sim_camera";
