@@ -108,6 +108,9 @@ LoopAnalysis::LoopAnalysis(Options opt)
 LoopAnalysis::~LoopAnalysis() = default;
 
 void LoopAnalysis::addEvent(const std::string& channel, int64_t recv_utime, const void* data, size_t size) {
+  // LCM's own start-up probe: not the loop's, and whether a live subscriber
+  // sees another process's probe depends on timing.
+  if (channel == "LCM_SELF_TEST") return;
   ChannelCount& c = counts_[channel];
   ++c.count;
   if (size > static_cast<size_t>(std::numeric_limits<int>::max())) {
@@ -415,6 +418,9 @@ json LoopAnalysis::report() const {
 
   json r;
   r["frames"] = static_cast<int64_t>(seqs.size());
+  // Seqs absent between the first and last frame: messages lost on the way
+  // (a live subscriber or logger that could not keep up).
+  r["missing_seqs"] = seqs.empty() ? 0 : (seqs.back() - seqs.front() + 1) - static_cast<int64_t>(seqs.size());
   r["has_truth"] = any_truth;
   r["tracked_frames"] = tracked;
   r["dropped_frames"] = dropped;
@@ -465,6 +471,8 @@ json LoopAnalysis::report() const {
 
   json reasons = json::array();
   if (tracked == 0) reasons.push_back("no tracking-phase frames");
+  if (r["missing_seqs"].get<int64_t>() > 0)
+    reasons.push_back(std::to_string(r["missing_seqs"].get<int64_t>()) + " frames missing from the log (lost messages)");
   if (malformed > 0) reasons.push_back(std::to_string(malformed) + " malformed messages");
   const double bad_frac = tracked > 0 ? static_cast<double>(dropped + lost) / static_cast<double>(tracked) : 0.0;
   if (bad_frac > opt_.ok_max_bad_fraction)

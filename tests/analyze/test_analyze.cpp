@@ -93,6 +93,7 @@ TEST(Analyze, SyntheticRunEveryField) {
   EXPECT_EQ(r["dropped_frames"], 3);  // 100, 101 (no messages), 150 (FRAME_DROPPED)
   EXPECT_EQ(r["lost_frames"], 5);     // 300..304
   EXPECT_EQ(r["reinit_frames"], 0);
+  EXPECT_EQ(r["missing_seqs"], 0);
 
   // Hand-checkable pieces of the constructed values.
   EXPECT_EQ(t.alignment.size(), 380u);
