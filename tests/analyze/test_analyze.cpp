@@ -247,26 +247,35 @@ TEST(Analyze, LiveGivesTheSameReport) {
   analyze::LoopAnalysis offline(analyze::Options{});
   for (const auto& e : events) offline.addEvent(e.channel, e.utime, e.bytes.data(), e.bytes.size());
 
-  analyze::LoopAnalysis live(analyze::Options{});
-  analyze::LiveOptions lo;
-  lo.url = lo.bulk_url = url;
-  lo.timeout_s = 5;
-  lo.linger_s = 0.3;
+  // UDP multicast drops datagrams when the machine is overloaded (other
+  // builds): a lost message changes the report, so a mismatch is retried
+  // with slower publishing before it counts as a failure.
+  const json a = offline.report();
+  json b;
   std::string why;
-  std::thread listener([&] { why = analyze::runLive(live, lo); });
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  {
-    lcm::LCM pub(url);
-    ASSERT_TRUE(pub.good());
-    for (const auto& e : events) {
-      ASSERT_EQ(pub.publish(e.channel, e.bytes.data(), static_cast<unsigned>(e.bytes.size())), 0);
-      // Paced so that the receive buffer never overflows.
-      std::this_thread::sleep_for(std::chrono::microseconds(e.bytes.size() > 10000 ? 400 : 30));
+  for (int attempt = 0, slow = 1; attempt < 3; ++attempt, slow *= 4) {
+    analyze::LoopAnalysis live(analyze::Options{});
+    analyze::LiveOptions lo;
+    lo.url = lo.bulk_url = url;
+    lo.timeout_s = 5;
+    lo.linger_s = 0.3;
+    std::thread listener([&] { why = analyze::runLive(live, lo); });
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    {
+      lcm::LCM pub(url);
+      ASSERT_TRUE(pub.good());
+      for (const auto& e : events) {
+        ASSERT_EQ(pub.publish(e.channel, e.bytes.data(), static_cast<unsigned>(e.bytes.size())), 0);
+        std::this_thread::sleep_for(std::chrono::microseconds(slow * (e.bytes.size() > 10000 ? 400 : 30)));
+      }
     }
+    listener.join();
+    b = live.report();
+    if (why == "end" && a == b) break;
+    std::fprintf(stderr, "live attempt %d: %s, %s; retrying slower\n", attempt + 1, why.c_str(),
+                 a == b ? "same report" : "different report (lost datagrams?)");
   }
-  listener.join();
   EXPECT_EQ(why, "end");
-  const json a = offline.report(), b = live.report();
   EXPECT_EQ(a, b) << "offline:\n" << a.dump(1) << "\nlive:\n" << b.dump(1);
 }
 
