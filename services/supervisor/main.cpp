@@ -13,6 +13,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <filesystem>
 #include <fstream>
@@ -65,6 +66,7 @@ struct ServiceSpec {
   std::string name;
   std::vector<std::string> argv;
   bool main = false;
+  std::string host;  ///< "" = any host
 };
 
 std::vector<ServiceSpec> parseServices(const Config& root, const std::string& bin) {
@@ -82,10 +84,11 @@ std::vector<ServiceSpec> parseServices(const Config& root, const std::string& bi
     s.name = e["name"].as<std::string>();
     for (const auto& a : e["argv"]) s.argv.push_back(expand(a.as<std::string>(), bin));
     s.main = e["main"] && e["main"].as<bool>();
+    if (e["host"]) s.host = e["host"].as<std::string>();
     for (const auto& kv : e) {
       const std::string k = kv.first.as<std::string>();
-      if (k != "name" && k != "argv" && k != "main" && k != "enabled")
-        throw ConfigError(where + "." + k + ": unknown key (expected name, argv, main, enabled)");
+      if (k != "name" && k != "argv" && k != "main" && k != "enabled" && k != "host")
+        throw ConfigError(where + "." + k + ": unknown key (expected name, argv, main, enabled, host)");
     }
     for (const ServiceSpec& o : out)
       if (o.name == s.name) throw ConfigError(where + ".name: duplicate service name '" + s.name + "'");
@@ -98,11 +101,13 @@ int runSupervisor(int argc, char** argv) {
   CLI::App app{"stickies supervisor: starts the services of a config and stops them together"};
   std::string config_path, level = "info", bin = selfDir();
   std::vector<std::string> sets;
+  std::string host;
   bool analyze = true;
   app.add_option("--config", config_path, "YAML config (configs/sim.yaml)")->required();
   app.add_option("--set", sets, "override a config key: key.sub=value (repeatable; passed to every service)");
   app.add_option("--bin-dir", bin, "where the stickies binaries are (default: next to this one)");
   app.add_option("--log-level", level, "trace, debug, info, warn, error, off");
+  app.add_option("--host", host, "run only the services whose `host` is this name (and those without a host)");
   app.add_flag("!--no-analyze", analyze, "with run.out: do not run stickies-analyze at the end");
   try {
     app.parse(argc, argv);
@@ -121,6 +126,8 @@ int runSupervisor(int argc, char** argv) {
   try {
     root = svc::loadConfig(config_path, sets);
     specs = parseServices(root, bin);
+    std::erase_if(specs, [&](const ServiceSpec& s) { return !host.empty() && !s.host.empty() && s.host != host; });
+    if (specs.empty()) throw ConfigError(root.where("services") + ": no service for host '" + host + "'");
     out_dir = root.sectionOr("run").get<std::string>("out", "");
     urls = svc::parseLcmUrls(root);
   } catch (const std::exception& e) {
@@ -174,6 +181,8 @@ int runSupervisor(int argc, char** argv) {
   const auto isMain = [&](size_t i) { return specs[i].main; };
   std::vector<bool> reported(children.size(), false);
   bool main_done = false;
+  const bool has_main = std::any_of(specs.begin(), specs.end(), [](const ServiceSpec& s) { return s.main; });
+  if (!has_main) spdlog::info("supervisor: no main service on this host: running until SIGINT / SIGTERM");
   while (rc == 0 && !g_stop.load() && !main_done) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     for (size_t i = 0; i < started; ++i) {

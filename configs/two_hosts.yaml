@@ -1,0 +1,43 @@
+# The loop on two machines (an example: adapt the names). Host "rig" drives
+# the camera and projector (here the virtual rig) and the controller; host
+# "vision" runs the two trackers. Start one supervisor per host with the same
+# file:
+#   rig:     build/bin/stickies-supervisor --config configs/two_hosts.yaml --host rig
+#   vision:  build/bin/stickies-supervisor --config configs/two_hosts.yaml --host vision
+# Frames cross the network inside STICKIES_FRAME (transport: inline), so no
+# shared memory is needed between the hosts.
+#
+# Exposure: LCM has no authentication. With ttl=1 every machine on the local
+# network segment that joins the multicast group can read the frames and send
+# commands to the projector. Use a dedicated interface or VLAN for the rig
+# (or keep ttl=0 and one host).
+lcm:
+  url: udpm://239.255.76.67:7667?ttl=1&recv_buf_size=4194304
+  bulk_url: udpm://239.255.76.67:7668?ttl=1&recv_buf_size=16777216
+
+run:
+  duration_s: 5
+  seed: 1
+
+transport:
+  mode: inline           # pixels in the message: the trackers are on another host
+
+projector:
+  init_rect_px: [351.5, 223.5, 320, 320]
+
+controller:
+  type: predictive
+
+rig:
+  clock: lockstep
+  motion: circular
+  # the rig waits for the trackers on the other host too
+  wait_for: [capture, surface_tracker, fiducial_tracker, controller, projector]
+
+services:
+  - {name: rig_sim, host: rig, argv: ["${bin}/stickies-rig-sim"], main: true}
+  - {name: capture, host: rig, argv: ["${bin}/stickies-capture"]}
+  - {name: controller, host: rig, argv: ["${bin}/stickies-controller"]}
+  - {name: projector, host: rig, argv: ["${bin}/stickies-projector"]}
+  - {name: surface_tracker, host: vision, argv: ["${bin}/stickies-surface-tracker"]}
+  - {name: fiducial_tracker, host: vision, argv: ["${bin}/stickies-fiducial-tracker"]}
