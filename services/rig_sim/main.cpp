@@ -145,8 +145,11 @@ class RigProcess {
   }
 
  private:
+  /// A person's view: no sensor noise, and brighter than the camera's 400 us
+  /// exposure (white paper fully lit ~240 instead of ~150).
   static rig::RenderSettings observerSettings(rig::RenderSettings s) {
     s.noise = false;
+    s.gain *= 1.6;
     return s;
   }
 
