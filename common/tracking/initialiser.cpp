@@ -1,8 +1,115 @@
 #include "tracking/initialiser.h"
 
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Dense>
 #include <opencv2/imgproc.hpp>
 
 namespace stickies {
+namespace {
+
+// The marker's outer border is lit in ARUCO_INV and dark in ARUCO; outside
+// the quad both are dark. So across an outer edge D = ARUCO_INV - ARUCO steps
+// from 0 to C = WHITE - BLACK (the texture cancels pixel by pixel). Per edge
+// we fit D_i = C_i Phi(d_i / sigma), d_i the signed distance of pixel centre
+// i to the edge line (inward positive), by Gauss-Newton in the line's offsets
+// at its two ends (a, b) and the edge width sigma, on the pixels within a
+// band around the current edge, away from the corners (the neighbouring
+// edge's step is not in the model).
+struct EdgeSample {
+  double t, e, d, c;  // along the edge [0, 1], across (inward, px), D, C
+};
+
+std::optional<std::pair<Vec2, Vec2>> fitOuterEdge(const cv::Mat& D, const cv::Mat& C, const Vec2& p0, const Vec2& p1,
+                                                   const Vec2& centre, std::vector<EdgeSample>& samples) {
+  constexpr double kBand = 4.5, kTrim = 0.12;
+  const Vec2 along = p1 - p0;
+  const double len = along.norm();
+  if (!(len > 8.0)) return std::nullopt;
+  const Vec2 u = along / len;
+  Vec2 n(-u.y(), u.x());
+  if (n.dot(centre - p0) < 0) n = -n;
+  const int x0 = std::max(0, static_cast<int>(std::floor(std::min(p0.x(), p1.x()) - kBand - 1)));
+  const int x1 = std::min(D.cols - 1, static_cast<int>(std::ceil(std::max(p0.x(), p1.x()) + kBand + 1)));
+  const int y0 = std::max(0, static_cast<int>(std::floor(std::min(p0.y(), p1.y()) - kBand - 1)));
+  const int y1 = std::min(D.rows - 1, static_cast<int>(std::ceil(std::max(p0.y(), p1.y()) + kBand + 1)));
+  samples.clear();
+  for (int y = y0; y <= y1; ++y) {
+    const float* dp = D.ptr<float>(y);
+    const float* cp = C.ptr<float>(y);
+    for (int x = x0; x <= x1; ++x) {
+      const Vec2 r = Vec2(x, y) - p0;
+      const double t = r.dot(u) / len, e = r.dot(n);
+      if (t < kTrim || t > 1.0 - kTrim || std::abs(e) > kBand) continue;
+      samples.push_back({t, e, dp[x], cp[x]});
+    }
+  }
+  if (samples.size() < 32) return std::nullopt;
+  double a = 0.0, b = 0.0, sigma = 1.0;
+  constexpr double kInvSqrt2 = 0.70710678118654752, kInvSqrt2Pi = 0.39894228040143268;
+  for (int it = 0; it < 20; ++it) {
+    Eigen::Matrix3d JtJ = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d Jtr = Eigen::Vector3d::Zero();
+    for (const EdgeSample& s : samples) {
+      const double d = s.e - ((1.0 - s.t) * a + s.t * b), z = d / sigma;
+      const double Phi = 0.5 * std::erfc(-z * kInvSqrt2), phi = kInvSqrt2Pi * std::exp(-0.5 * z * z);
+      const double res = s.d - s.c * Phi;
+      // d(model)/d(a, b, sigma); model = C Phi(d / sigma), dd/da = -(1-t), dd/db = -t.
+      const double g = s.c * phi / sigma;
+      const Eigen::Vector3d J(-g * (1.0 - s.t), -g * s.t, -g * z);
+      JtJ += J * J.transpose();
+      Jtr += J * res;
+    }
+    JtJ.diagonal() *= 1.0 + 1e-9;
+    const Eigen::Vector3d step = JtJ.ldlt().solve(Jtr);
+    if (!step.allFinite()) return std::nullopt;
+    a += std::clamp(step[0], -1.0, 1.0);
+    b += std::clamp(step[1], -1.0, 1.0);
+    sigma = std::clamp(sigma + std::clamp(step[2], -0.5, 0.5), 0.3, 4.0);
+    if (step.head<2>().cwiseAbs().maxCoeff() < 1e-4) break;
+  }
+  if (!(std::abs(a) < kBand - 1.0 && std::abs(b) < kBand - 1.0)) return std::nullopt;
+  return std::make_pair(Vec2(p0 + a * n), Vec2(p1 + b * n));
+}
+
+std::optional<Vec2> intersect(const std::pair<Vec2, Vec2>& l, const std::pair<Vec2, Vec2>& m) {
+  const Vec2 r = l.second - l.first, s = m.second - m.first;
+  const double den = r.x() * s.y() - r.y() * s.x();
+  if (!(std::abs(den) > 1e-9 * r.norm() * s.norm())) return std::nullopt;
+  const Vec2 q = m.first - l.first;
+  const double k = (q.x() * s.y() - q.y() * s.x()) / den;
+  return l.first + k * r;
+}
+
+// Two passes: the band of the second is centred on the first's lines.
+std::optional<Quad> refineOuterCorners(const cv::Mat& D, const cv::Mat& C, const Quad& start) {
+  Quad q = start;
+  std::vector<EdgeSample> samples;
+  for (int pass = 0; pass < 2; ++pass) {
+    const Vec2 centre = 0.25 * (q[0] + q[1] + q[2] + q[3]);
+    std::array<std::pair<Vec2, Vec2>, 4> lines;
+    for (int k = 0; k < 4; ++k) {
+      const auto l = fitOuterEdge(D, C, q[k], q[(k + 1) % 4], centre, samples);
+      if (!l) return std::nullopt;
+      lines[k] = *l;
+    }
+    Quad next;
+    for (int k = 0; k < 4; ++k) {
+      const auto p = intersect(lines[(k + 3) % 4], lines[k]);  // the edges into and out of corner k
+      if (!p || !p->allFinite()) return std::nullopt;
+      next[k] = *p;
+    }
+    q = next;
+  }
+  for (int k = 0; k < 4; ++k)
+    if ((q[k] - start[k]).norm() > 3.0) return std::nullopt;
+  return q;
+}
+
+}  // namespace
 
 std::string_view toString(InitFailure f) {
   switch (f) {
@@ -60,16 +167,25 @@ InitResult initialise(const InitFrames& f, const Quad& rect, const InitConfig& c
     res.failure = InitFailure::kNoMarker;
     return res;
   }
+  res.aruco_corners = *corners;
+  Quad surface = *corners;
+  if (cfg.refine_edges) {
+    cv::Mat d_raw = ai32 - a32, c_raw = w32 - b32;
+    if (const auto r = refineOuterCorners(d_raw, c_raw, *corners)) {
+      surface = *r;
+      res.edges_refined = true;
+    }
+  }
   QuadLimits lim;
   lim.image_width = f.white.cols;
   lim.image_height = f.white.rows;
-  const auto H = homographyFrom4(*corners, rect);
-  auto templates = makeTemplates(f.white, f.black, *corners, cfg.template_size);
-  if (checkQuad(*corners, lim) != QuadStatus::kOk || !H || !templates) {
+  const auto H = homographyFrom4(surface, rect);
+  auto templates = makeTemplates(f.white, f.black, surface, cfg.template_size);
+  if (checkQuad(surface, lim) != QuadStatus::kOk || !H || !templates) {
     res.failure = InitFailure::kBadQuad;
     return res;
   }
-  res.surface_corners = *corners;
+  res.surface_corners = surface;
   res.H_pc = *H;
   res.templates = std::move(*templates);
   res.failure = InitFailure::kNone;

@@ -30,6 +30,10 @@ struct InitConfig {
   ArucoSpec marker;
   int template_size = 112;
   double min_contrast = 8.0;  ///< 8-bit; WHITE - BLACK below this is background
+  /// Re-fit the marker's four outer edges on the grey difference images
+  /// (ARUCO_INV - ARUCO against WHITE - BLACK, a blurred-step model per edge)
+  /// and intersect them; off = ArUco's own corners (on the binarised image).
+  bool refine_edges = true;
 };
 
 enum class InitFailure : uint8_t { kNone, kBadInput, kLowContrast, kNoMarker, kBadQuad };
@@ -39,6 +43,8 @@ struct InitResult {
   InitFailure failure = InitFailure::kBadInput;
   TrackingTemplates templates;
   Quad surface_corners{};          ///< camera px
+  Quad aruco_corners{};            ///< the detector's corners, before the edge refinement
+  bool edges_refined = false;      ///< surface_corners come from the edge fit
   Mat3 H_pc = Mat3::Identity();    ///< camera px -> projector px
   cv::Mat binary;                  ///< the binarised marker image (for pictures)
   bool ok() const { return failure == InitFailure::kNone; }
