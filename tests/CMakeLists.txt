@@ -93,3 +93,56 @@ add_test(NAME analyze.tool_smoke
   COMMAND ${CMAKE_COMMAND} -DANALYZE=$<TARGET_FILE:stickies-analyze> -DSYNTH=$<TARGET_FILE:stickies-analyze-synth>
           -DOUT=${CMAKE_BINARY_DIR}/test-out/analyze-smoke -P ${CMAKE_CURRENT_SOURCE_DIR}/analyze/analyze_smoke.cmake)
 set_tests_properties(analyze.tool_smoke PROPERTIES LABELS "analyze")
+
+# The closed loop's pieces (issue 4): the rig's projector timeline, the
+# projector's command checks, rig_sim's config and shorthands.
+add_executable(stickies-loop-unit-tests
+  loop/test_projector_timeline.cpp
+  loop/test_command_check.cpp
+  loop/test_sim_config.cpp
+  ${PROJECT_SOURCE_DIR}/services/rig_sim/sim_config.cpp
+)
+target_include_directories(stickies-loop-unit-tests PRIVATE ${PROJECT_SOURCE_DIR}/services/rig_sim)
+target_link_libraries(stickies-loop-unit-tests PRIVATE stickies_projector_check GTest::gtest_main)
+gtest_discover_tests(stickies-loop-unit-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+# The closed loop end to end (label "loop"): real processes through
+# stickies-supervisor in lock-step, stickies-analyze, bounds on report.json
+# (tests/loop/loop_run.cpp). Every test has its own LCM ports (PORT, PORT+1)
+# and shm rings (/stk_t_NAME, /stk_tc_NAME), so they run in parallel.
+add_executable(stickies-loop-run loop/loop_run.cpp)
+target_link_libraries(stickies-loop-run PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_dependencies(stickies-loop-run stickies-supervisor stickies-rig-sim stickies-capture stickies-surface-tracker
+                 stickies-fiducial-tracker stickies-controller stickies-projector stickies-analyze)
+set(STICKIES_LOOP_ARGS --bin $<TARGET_FILE_DIR:stickies-supervisor> --config ${PROJECT_SOURCE_DIR}/configs/sim.yaml
+                       --work ${CMAKE_BINARY_DIR}/test-out/loop --timeout-s 150)
+function(stickies_loop_test name mode port)
+  add_test(NAME loop.${name}
+           COMMAND stickies-loop-run ${mode} ${STICKIES_LOOP_ARGS} --name ${name} --port ${port} ${ARGN})
+  set_tests_properties(loop.${name} PROPERTIES LABELS loop TIMEOUT 240)
+endfunction()
+# Bounds: measured values (1 s, seed 1, lock-step: the same binary gives the
+# same numbers every time) with ~25% margin over the committed code of
+# 63f8cab (a working tree with the pending initialiser changes measured
+# lower: circular p50 0.49 / p95 1.39, static 0.42 / 0.72).
+# circular: measured p50 1.54, p95 2.10, tracked 395 of 400 (5 init frames).
+stickies_loop_test(circular run 7711 --max-p95 2.6 --max-p50 2.0 --max-tracking-rms 1.5)
+# static sheet: measured p50 0.89, p95 0.98, tracking p95 0.91.
+stickies_loop_test(static run 7713 --set rig.motion=static --max-p95 1.3 --max-p50 1.15 --max-tracking-rms 1.3)
+# The camera shakes (6 Hz, 15 mm) while the sheet circles: measured p50 1.56, p95 2.10.
+stickies_loop_test(camera_shake run 7715 --set rig.camera_motion=shake --max-p95 2.6 --max-p50 2.0
+                   --max-tracking-rms 1.5)
+# Pixels inline in STICKIES_FRAME instead of the shm ring: the bounds of
+# circular (with a logger that keeps up, the numbers equal shm's to the bit).
+stickies_loop_test(inline run 7717 --set transport.mode=inline --max-p95 2.6 --max-p50 2.0 --max-tracking-rms 1.5)
+# Seed 1 twice (identical reports but for wall-clock fields), seed 2 once (different).
+stickies_loop_test(determinism determinism 7719 --duration-s 0.5)
+# A bad value in the main service's section, an unknown key in another
+# service's section, a bad motion shorthand: non-zero exit within 15 s, the
+# message names the file and the key, no process left.
+stickies_loop_test(bad_camera_fps bad-config 7721 --set rig.camera_fps=-1
+                   --expect "configs/sim.yaml: rig.camera_fps: must be in (0, 5000]")
+stickies_loop_test(bad_controller_key bad-config 7723 --set controller.typo=1
+                   --expect "configs/sim.yaml: controller.typo: unknown key")
+stickies_loop_test(bad_motion bad-config 7725 --set rig.motion=wobble
+                   --expect "configs/sim.yaml: rig.plane.motion.type: unknown motion 'wobble'")

@@ -1,0 +1,389 @@
+// stickies-loop-run: the closed-loop integration tests (ctest label "loop").
+// Runs the real processes through stickies-supervisor in lock-step, then
+// stickies-analyze (no figures), and checks report.json.
+//
+//   stickies-loop-run run         --name N --port P [bounds] [--set K=V]...
+//   stickies-loop-run determinism --name N --port P [--set K=V]...
+//   stickies-loop-run bad-config  --name N --port P --expect TEXT... [--set K=V]...
+//
+// Every test has its own name: LCM ports P (control) and P+1 (bulk), shm
+// rings /stk_t_N and /stk_tc_N, output in --work/N. So tests can run in
+// parallel. After every supervisor run no process whose command line carries
+// the test's ring name may be left (the supervisor passes its --set options
+// to every child); leftovers are killed by pid and fail the test.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+int g_failures = 0;
+
+void fail(const std::string& what) {
+  ++g_failures;
+  std::cout << "FAIL: " << what << "\n";
+}
+void note(const std::string& what) { std::cout << what << "\n"; }
+
+struct Options {
+  std::string bin, config, work, name;
+  int port = 0;
+  double timeout_s = 150.0;
+  double duration_s = 1.0;
+  std::vector<std::string> sets;
+  // run bounds
+  double min_tracked_fraction = 0.9;
+  int64_t max_dropped = 0, max_lost = 0;
+  double max_p95 = -1, max_p50 = -1, max_tracking_rms = -1;
+  // bad-config
+  std::vector<std::string> expect;
+  double max_seconds = 15.0;
+};
+
+std::string ringTag(const Options& o) { return "/stk_t_" + o.name; }
+/// What identifies this test's processes: the ring option as a whole argument.
+std::string processTag(const Options& o) { return "transport.ring=" + ringTag(o) + " "; }
+
+/// The --set options every run of this test gets: its own ports, rings, duration.
+std::vector<std::string> isolation(const Options& o) {
+  const std::string q = "?ttl=0&recv_buf_size=4194304";
+  return {"lcm.url=udpm://239.255.76.67:" + std::to_string(o.port) + q,
+          "lcm.bulk_url=udpm://239.255.76.67:" + std::to_string(o.port + 1) + q,
+          "transport.ring=" + ringTag(o),
+          "rig.camera_ring=/stk_tc_" + o.name,
+          "run.duration_s=" + std::to_string(o.duration_s)};
+}
+
+struct Result {
+  int status = -1;  // waitpid status
+  bool timed_out = false;
+  double seconds = 0;
+  std::string output;  // stdout + stderr
+  bool exitedWith(int code) const { return !timed_out && WIFEXITED(status) && WEXITSTATUS(status) == code; }
+  std::string describe() const {
+    if (timed_out) return "timed out";
+    if (WIFEXITED(status)) return "exit " + std::to_string(WEXITSTATUS(status));
+    if (WIFSIGNALED(status)) return "signal " + std::to_string(WTERMSIG(status));
+    return "?";
+  }
+};
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string tail(const std::string& s, size_t n = 4000) { return s.size() > n ? "..." + s.substr(s.size() - n) : s; }
+
+/// fork + execv with output to `log`; SIGTERM at the timeout, SIGKILL 20 s later.
+Result runProcess(const std::vector<std::string>& argv, const fs::path& log, double timeout_s) {
+  Result r;
+  const auto t0 = std::chrono::steady_clock::now();
+  const pid_t pid = fork();
+  if (pid < 0) {
+    perror("fork");
+    std::exit(2);
+  }
+  if (pid == 0) {
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      dup2(fd, 1);
+      dup2(fd, 2);
+      close(fd);
+    }
+    std::vector<char*> a;
+    for (const std::string& s : argv) a.push_back(const_cast<char*>(s.c_str()));
+    a.push_back(nullptr);
+    execv(a[0], a.data());
+    perror("execv");
+    _exit(127);
+  }
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  bool termed = false;
+  for (;;) {
+    const pid_t w = waitpid(pid, &r.status, WNOHANG);
+    if (w == pid) break;
+    const double e = elapsed();
+    if (!termed && e > timeout_s) {
+      r.timed_out = true;
+      termed = true;
+      kill(pid, SIGTERM);
+    } else if (termed && e > timeout_s + 20.0) {
+      kill(pid, SIGKILL);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  r.seconds = elapsed();
+  r.output = readFile(log);
+  return r;
+}
+
+/// Processes (other than this one) whose command line contains `tag`.
+std::vector<std::pair<pid_t, std::string>> processesWith(const std::string& tag) {
+  std::vector<std::pair<pid_t, std::string>> out;
+  const pid_t self = getpid();
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator("/proc", ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.empty() || n.find_first_not_of("0123456789") != std::string::npos) continue;
+    const pid_t pid = static_cast<pid_t>(std::stol(n));
+    if (pid == self) continue;
+    std::string cmd = readFile(e.path() / "cmdline");
+    for (char& c : cmd)
+      if (c == '\0') c = ' ';
+    if (cmd.find(tag) != std::string::npos) out.emplace_back(pid, cmd);
+  }
+  return out;
+}
+
+/// Fails for, and kills, any process of this test still running.
+void checkNoLeftovers(const Options& o) {
+  // The supervisor reaps its children before it exits; allow a moment for
+  // anything reparented to finish.
+  std::vector<std::pair<pid_t, std::string>> left;
+  for (int i = 0; i < 25; ++i) {
+    left = processesWith(processTag(o));
+    if (left.empty()) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  for (const auto& [pid, cmd] : left) {
+    fail("process left behind: pid " + std::to_string(pid) + ": " + cmd.substr(0, 200));
+    kill(pid, SIGKILL);
+  }
+}
+
+void removeRings(const Options& o) {
+  std::error_code ec;
+  fs::remove("/dev/shm" + ringTag(o), ec);
+  fs::remove("/dev/shm/stk_tc_" + o.name, ec);
+}
+
+/// One supervised run into `out`, then stickies-analyze; the report (null on failure).
+json loopRun(const Options& o, const fs::path& out, const std::vector<std::string>& extra) {
+  fs::remove_all(out);
+  fs::create_directories(out);
+  std::vector<std::string> sets = isolation(o);
+  sets.push_back("run.out=" + out.string());
+  sets.insert(sets.end(), o.sets.begin(), o.sets.end());
+  sets.insert(sets.end(), extra.begin(), extra.end());
+  std::vector<std::string> argv = {o.bin + "/stickies-supervisor", "--config", o.config, "--no-analyze"};
+  for (const std::string& s : sets) argv.insert(argv.end(), {"--set", s});
+  std::string cmdline;
+  for (const std::string& a : argv) cmdline += a + " ";
+  note("run: " + cmdline);
+  const Result r = runProcess(argv, out / "supervisor.log", o.timeout_s);
+  note("supervisor: " + r.describe() + " after " + std::to_string(r.seconds) + " s");
+  checkNoLeftovers(o);
+  if (!r.exitedWith(0)) {
+    fail("supervisor " + r.describe() + "; log:\n" + tail(r.output));
+    return nullptr;
+  }
+  std::vector<std::string> a = {o.bin + "/stickies-analyze", (out / "loop.lcmlog").string(), "--config", o.config,
+                                "--out", out.string(), "--no-plot"};
+  for (const std::string& s : sets) a.insert(a.end(), {"--set", s});
+  const Result an = runProcess(a, out / "analyze.log", 120.0);
+  if (!an.exitedWith(0)) {
+    fail("stickies-analyze " + an.describe() + "; log:\n" + tail(an.output));
+    return nullptr;
+  }
+  try {
+    return json::parse(readFile(out / "report.json"));
+  } catch (const std::exception& e) {
+    fail(std::string("report.json: ") + e.what());
+    return nullptr;
+  }
+}
+
+double num(const json& j) { return j.is_number() ? j.get<double>() : NAN; }
+
+void summarise(const json& r) {
+  note("report: frames " + r["frames"].dump() + ", tracked " + r["tracked_frames"].dump() + ", dropped " +
+       r["dropped_frames"].dump() + ", lost " + r["lost_frames"].dump() + ", reinit " + r["reinit_frames"].dump() +
+       ", alignment p50 " + r["alignment_rms_px"]["p50"].dump() + " p95 " + r["alignment_rms_px"]["p95"].dump() +
+       " max " + r["alignment_rms_px"]["max"].dump() + ", tracking surface p95 " +
+       r["tracking_rms_px"]["surface"]["p95"].dump() + " fiducial p95 " +
+       r["tracking_rms_px"]["fiducial"]["p95"].dump());
+}
+
+void checkBounds(const Options& o, const json& r) {
+  summarise(r);
+  const int64_t expect_frames = std::llround(o.duration_s * 400.0);
+  const int64_t frames = r.value("frames", int64_t{0});
+  if (frames != expect_frames)
+    fail("frames " + std::to_string(frames) + ", expected " + std::to_string(expect_frames) + " (duration x 400 Hz)");
+  if (!r.value("has_truth", false)) fail("no ground truth in the log");
+  const int64_t tracked = r.value("tracked_frames", int64_t{0});
+  if (static_cast<double>(tracked) < o.min_tracked_fraction * static_cast<double>(frames))
+    fail("tracked_frames " + std::to_string(tracked) + " < " + std::to_string(o.min_tracked_fraction) + " of " +
+         std::to_string(frames));
+  if (r.value("dropped_frames", int64_t{-1}) > o.max_dropped || r.value("dropped_frames", int64_t{-1}) < 0)
+    fail("dropped_frames " + r["dropped_frames"].dump() + " > " + std::to_string(o.max_dropped));
+  if (r.value("lost_frames", int64_t{-1}) > o.max_lost || r.value("lost_frames", int64_t{-1}) < 0)
+    fail("lost_frames " + r["lost_frames"].dump() + " > " + std::to_string(o.max_lost));
+  if (r["run"].value("ended", false) != true) fail("run_t END not in the log");
+  if (r["run"].value("clock", std::string()) != "lockstep") fail("clock is not lockstep");
+  const json& a = r["alignment_rms_px"];
+  if (a.value("n", int64_t{0}) < tracked) fail("alignment measured on " + a["n"].dump() + " of the tracked frames");
+  const double p50 = num(a["p50"]), p95 = num(a["p95"]);
+  if (o.max_p95 > 0 && !(p95 <= o.max_p95))
+    fail("alignment_rms_px.p95 " + a["p95"].dump() + " > " + std::to_string(o.max_p95));
+  if (o.max_p50 > 0 && !(p50 <= o.max_p50))
+    fail("alignment_rms_px.p50 " + a["p50"].dump() + " > " + std::to_string(o.max_p50));
+  if (o.max_tracking_rms > 0) {
+    for (const char* k : {"surface", "fiducial"}) {
+      const double t = num(r["tracking_rms_px"][k]["p95"]);
+      if (!(t <= o.max_tracking_rms))
+        fail(std::string("tracking_rms_px.") + k + ".p95 " + std::to_string(t) + " > " +
+             std::to_string(o.max_tracking_rms));
+    }
+  }
+  // The deterministic channels: one frame, truth, surface and fiducial
+  // message per camera frame; commands answer (almost) every frame.
+  const json& m = r["messages"];
+  for (const char* ch : {"STICKIES_SIM_CAMERA", "STICKIES_TRUTH", "STICKIES_FRAME", "STICKIES_SURFACE"}) {
+    const int64_t n = m.contains(ch) ? m[ch].value("count", int64_t{0}) : 0;
+    if (n != frames) fail(std::string(ch) + " count " + std::to_string(n) + " != frames " + std::to_string(frames));
+  }
+  for (const auto& [ch, v] : m.items())
+    if (v.value("malformed", int64_t{0}) != 0) fail(ch + ": " + v["malformed"].dump() + " malformed messages");
+}
+
+int cmdRun(const Options& o) {
+  const json r = loopRun(o, fs::path(o.work) / o.name, {});
+  removeRings(o);
+  if (!r.is_null()) checkBounds(o, r);
+  return g_failures ? 1 : 0;
+}
+
+// ---- determinism --------------------------------------------------------
+
+// What is excluded from the comparison, and why:
+//   latency_ms                          wall-clock stage latencies
+//   messages.STICKIES_HEARTBEAT         heartbeats are sent on a wall-clock period
+//   messages.STICKIES_TRACKING_STATUS   the trackers' status is periodic on the wall clock
+//   messages.STICKIES_PROJECTOR_STATE,  the projector announces its start-up state every
+//   messages.STICKIES_SIM_PROJECTOR     0.5 s (wall) until the first command arrives
+//   messages.LCM_SELF_TEST              one per LCM instance opened while the logger listens
+// Everything else (frames, tracking, every RMS, gaps, init, the counts of
+// the per-frame channels, run) must be identical, to the last bit.
+json comparable(json r) {
+  r.erase("latency_ms");
+  for (const char* ch : {"STICKIES_HEARTBEAT", "STICKIES_TRACKING_STATUS", "STICKIES_PROJECTOR_STATE",
+                         "STICKIES_SIM_PROJECTOR", "LCM_SELF_TEST"})
+    r["messages"].erase(ch);
+  return r;
+}
+
+int cmdDeterminism(const Options& o) {
+  const fs::path base = fs::path(o.work) / o.name;
+  const json a = loopRun(o, base / "seed1_a", {"run.seed=1"});
+  const json b = loopRun(o, base / "seed1_b", {"run.seed=1"});
+  const json c = loopRun(o, base / "seed2", {"run.seed=2"});
+  removeRings(o);
+  if (a.is_null() || b.is_null() || c.is_null()) return 1;
+  summarise(a);
+  summarise(b);
+  summarise(c);
+  if (a["tracked_frames"].get<int64_t>() < a["frames"].get<int64_t>() / 2)
+    fail("the loop did not track (a run that tracks nothing would be trivially deterministic)");
+  const json ca = comparable(a), cb = comparable(b), cc = comparable(c);
+  if (ca != cb) {
+    fail("same config and seed, different reports");
+    const json patch = json::diff(ca, cb);
+    note("differences (JSON patch from run a to run b):\n" + patch.dump(1).substr(0, 6000));
+  } else {
+    note("seed 1 twice: identical reports (excluding latency_ms and the wall-clock message counts)");
+  }
+  if (ca["alignment_rms_px"] == cc["alignment_rms_px"])
+    fail("seed 1 and seed 2 give the same alignment_rms_px: the seed does not reach the run");
+  if (ca == cc) fail("seed 1 and seed 2 give identical reports");
+  if (ca["run"]["seed"] != 1 || cc["run"]["seed"] != 2) fail("run.seed not in the report");
+  return g_failures ? 1 : 0;
+}
+
+// ---- bad configs --------------------------------------------------------
+
+int cmdBadConfig(const Options& o) {
+  const fs::path out = fs::path(o.work) / o.name;
+  fs::remove_all(out);
+  fs::create_directories(out);
+  std::vector<std::string> sets = isolation(o);
+  sets.insert(sets.end(), o.sets.begin(), o.sets.end());
+  std::vector<std::string> argv = {o.bin + "/stickies-supervisor", "--config", o.config, "--no-analyze"};
+  for (const std::string& s : sets) argv.insert(argv.end(), {"--set", s});
+  const Result r = runProcess(argv, out / "supervisor.log", o.max_seconds + 30.0);
+  note("supervisor: " + r.describe() + " after " + std::to_string(r.seconds) + " s; output:\n" + tail(r.output));
+  checkNoLeftovers(o);
+  removeRings(o);
+  if (r.exitedWith(0) || r.timed_out) fail("supervisor " + r.describe() + ": expected a non-zero exit");
+  if (r.seconds > o.max_seconds)
+    fail("took " + std::to_string(r.seconds) + " s to fail, more than " + std::to_string(o.max_seconds) + " s");
+  for (const std::string& e : o.expect)
+    if (r.output.find(e) == std::string::npos) fail("the output does not contain '" + e + "'");
+  return g_failures ? 1 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"stickies closed-loop integration tests"};
+  app.require_subcommand(1);
+  Options o;
+  auto common = [&](CLI::App* s) {
+    s->add_option("--bin", o.bin, "directory of the stickies binaries")->required();
+    s->add_option("--config", o.config, "loop config (configs/sim.yaml)")->required();
+    s->add_option("--work", o.work, "output root")->required();
+    s->add_option("--name", o.name, "test name: output dir and shm ring names")->required();
+    s->add_option("--port", o.port, "control LCM port (bulk: port + 1)")->required();
+    s->add_option("--timeout-s", o.timeout_s, "per supervisor run");
+    s->add_option("--duration-s", o.duration_s, "simulated seconds");
+    s->add_option("--set", o.sets, "extra config overrides");
+  };
+  CLI::App* run = app.add_subcommand("run", "one run, bounds on report.json");
+  common(run);
+  run->add_option("--min-tracked-fraction", o.min_tracked_fraction);
+  run->add_option("--max-dropped", o.max_dropped);
+  run->add_option("--max-lost", o.max_lost);
+  run->add_option("--max-p95", o.max_p95, "alignment_rms_px.p95 bound, px");
+  run->add_option("--max-p50", o.max_p50, "alignment_rms_px.p50 bound, px");
+  run->add_option("--max-tracking-rms", o.max_tracking_rms, "tracking_rms_px.{surface,fiducial}.p95 bound, px");
+  CLI::App* det = app.add_subcommand("determinism", "seed 1 twice, seed 2 once");
+  common(det);
+  CLI::App* bad = app.add_subcommand("bad-config", "expects a quick non-zero exit naming the key");
+  common(bad);
+  bad->add_option("--expect", o.expect, "text the output must contain (repeatable)");
+  bad->add_option("--max-seconds", o.max_seconds, "it must fail within this time");
+  CLI11_PARSE(app, argc, argv);
+  signal(SIGPIPE, SIG_IGN);
+  if (o.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos) {
+    std::cerr << "--name: lower-case letters, digits and _ only\n";
+    return 2;
+  }
+  int rc = 2;
+  if (*run) rc = cmdRun(o);
+  if (*det) rc = cmdDeterminism(o);
+  if (*bad) rc = cmdBadConfig(o);
+  note(rc == 0 ? "PASS" : "FAILED (" + std::to_string(g_failures) + " check(s))");
+  return rc;
+}
