@@ -94,6 +94,9 @@ add_test(NAME analyze.tool_smoke
           -DOUT=${CMAKE_BINARY_DIR}/test-out/analyze-smoke -P ${CMAKE_CURRENT_SOURCE_DIR}/analyze/analyze_smoke.cmake)
 set_tests_properties(analyze.tool_smoke PROPERTIES LABELS "analyze")
 
+# stickies-replay: templates conversion (unit) and a recorded run replayed (loop).
+add_subdirectory(replay)
+
 # The closed loop's pieces (issue 4): the rig's projector timeline, the
 # projector's command checks, rig_sim's config and shorthands.
 add_executable(stickies-loop-unit-tests
