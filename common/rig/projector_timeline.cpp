@@ -43,6 +43,10 @@ const ShownState& ProjectorTimeline::at(int64_t frame) {
   size_t applied = 0;
   while (applied < pending_.size() && pending_[applied].effective <= static_cast<double>(frame) + 1e-9) {
     const ProjectorCommand& c = pending_[applied].cmd;
+    ++applied;
+    // A late command (its gate timed out) never replaces a newer one that is
+    // already shown; it still counted as arrived.
+    if (c.seq >= 0 && c.seq < state_.cmd_seq) continue;
     if (c.mode != state_.mode) state_.mode_since = frame;
     state_.mode = c.mode;
     state_.cmd_seq = c.seq;
@@ -52,7 +56,6 @@ const ShownState& ProjectorTimeline::at(int64_t frame) {
     } else if (c.mode == ProjectorMode::kInit) {
       state_.init_rect = c.init_rect;
     }
-    ++applied;
   }
   pending_.erase(pending_.begin(), pending_.begin() + static_cast<ptrdiff_t>(applied));
   return state_;

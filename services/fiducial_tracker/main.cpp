@@ -6,7 +6,6 @@
 // STICKIES_TEMPLATES (so a restarted tracker resumes from the last ones).
 #include <optional>
 
-#include <opencv2/imgproc.hpp>
 #include <spdlog/spdlog.h>
 
 #include "stickies/fiducial_t.hpp"
@@ -18,6 +17,7 @@
 #include "support/frame_inbox.h"
 #include "support/lcm_node.h"
 #include "support/service_main.h"
+#include "support/templates_msg.h"
 #include "tracking/fiducial_tracker.h"
 #include "tracking/frame_roi.h"
 #include "tracking/loss_detector.h"
@@ -25,32 +25,6 @@
 
 namespace stickies {
 namespace {
-
-/// TrackingTemplates from the message; nullopt (and why) when malformed.
-std::optional<TrackingTemplates> fromMessage(const templates_t& m, std::string* why) {
-  if (m.size < 8 || m.size > 1024 || m.n != static_cast<int32_t>(m.size) * m.size ||
-      m.iplus.size() != static_cast<size_t>(m.n) || m.iminus.size() != static_cast<size_t>(m.n)) {
-    *why = "template sizes do not match";
-    return std::nullopt;
-  }
-  TrackingTemplates t;
-  t.iplus = cv::Mat(m.size, m.size, CV_32FC1);
-  t.iminus = cv::Mat(m.size, m.size, CV_32FC1);
-  std::memcpy(t.iplus.ptr<float>(), m.iplus.data(), sizeof(float) * static_cast<size_t>(m.n));
-  std::memcpy(t.iminus.ptr<float>(), m.iminus.data(), sizeof(float) * static_cast<size_t>(m.n));
-  const cv::Size fine(m.size * TrackingTemplates::kDivisorScale, m.size * TrackingTemplates::kDivisorScale);
-  cv::resize(t.iplus, t.iplus_fine, fine, 0, 0, cv::INTER_LINEAR);
-  cv::resize(t.iminus, t.iminus_fine, fine, 0, 0, cv::INTER_LINEAR);
-  t.iplus_mean = m.iplus_mean;
-  t.iminus_mean = m.iminus_mean;
-  t.surface_corners = svc::toQuad(m.surface_corners);
-  if (!std::isfinite(t.iplus_mean) || !std::isfinite(t.iminus_mean) || !cv::checkRange(t.iplus) ||
-      !cv::checkRange(t.iminus) || !svc::allFinite(t.surface_corners) || !t.valid()) {
-    *why = "non-finite or invalid templates";
-    return std::nullopt;
-  }
-  return t;
-}
 
 class FiducialService {
  public:
@@ -92,7 +66,7 @@ class FiducialService {
 
   void onTemplates(const templates_t& m) {
     std::string why;
-    auto t = fromMessage(m, &why);
+    auto t = svc::templatesFromMessage(m, &why);
     if (!t || !tracker_.setTemplates(*t)) {
       spdlog::warn("fiducial_tracker: templates {} rejected: {}", m.id, why.empty() ? "tracker refused them" : why);
       return;

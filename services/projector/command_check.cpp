@@ -13,8 +13,12 @@ std::string checkQuadField(const double (&c)[4][2], const CommandLimits& l, cons
   q.image_height = l.height_px;
   q.margin = l.margin_px;
   q.min_area = l.min_area_px2;
-  switch (checkQuad(svc::toQuad(c), q)) {
-    case QuadStatus::kOk: return {};
+  const Quad quad = svc::toQuad(c);
+  switch (checkQuad(quad, q)) {
+    case QuadStatus::kOk:
+      // TL, TR, BR, BL is clockwise in image coordinates; the other order
+      // would show the content mirrored.
+      return signedArea(quad) > 0 ? std::string() : std::string(what) + " in the wrong order (mirrored)";
     case QuadStatus::kNotFinite: return std::string(what) + " not finite";
     case QuadStatus::kOutsideImage: return std::string(what) + " outside the projector image";
     default: return std::string(what) + " degenerate (too small, not convex or wrong order)";

@@ -129,6 +129,7 @@ class RigProcess {
         waitUntil(lcm_, start_mono_us_ + static_cast<int64_t>(std::llround(t * frame_period_us_)));
       }
       renderFrame(t);
+      next_frame_ = t + 1;
       lcm_.handle(0);
       heartbeat_.tick(t + 1, t);
       if (t > 0 && t % static_cast<int64_t>(sc_.camera_fps) == 0)
@@ -229,9 +230,14 @@ class RigProcess {
       c.hold = true;
       ++rejected_;
     }
-    if (m.seq < 0) {
+    if (m.seq == -1) {  // the projector's start-up state, repeated until its first command
+      if (projector_seen_) return;
       projector_seen_ = true;
-      timeline_.add(c, -1e18);  // the start-up state: in effect at once
+      timeline_.add(c, -1e18);  // in effect at once
+      return;
+    }
+    if (m.seq < -1) {  // the projector's own commands (watchdog blank, mode requests): from the next frame on
+      timeline_.add(c, static_cast<double>(next_frame_) - 1e-6);
       return;
     }
     if (sc_.clock == "lockstep") {
@@ -401,6 +407,7 @@ class RigProcess {
   bool projector_seen_ = false;
   double frame_period_us_ = 2500.0;
   int64_t start_mono_us_ = 0;
+  int64_t next_frame_ = 0;
   int timed_out_logged_ = 0;
   int64_t rejected_ = 0;
   std::array<Anchor, kAnchors> anchors_{};

@@ -1,6 +1,7 @@
 #include "sim_config.h"
 
 #include <filesystem>
+#include <set>
 
 namespace stickies::sim {
 namespace {
@@ -57,6 +58,17 @@ SimConfig parseSimConfig(Config& root) {
   applyShorthands(root);
   SimConfig s;
   const Config rig = root.sectionOr("rig");
+  static const std::set<std::string> kKnown = {
+      "camera", "projector", "plane", "render",  // the rig model (common/rig/rig_config.h)
+      "clock", "camera_fps", "binary_per_camera", "latency_frames", "device_latency_us", "lockstep_timeout_ms",
+      "start_timeout_s", "wait_for", "camera_ring", "ring_slots", "observer_every", "hold_s"};
+  for (const std::string& k : rig.keys())
+    if (!kKnown.count(k)) {
+      std::string list;
+      for (const std::string& a : kKnown) list += (list.empty() ? "" : ", ") + a;
+      throw ConfigError(rig.where(k) + ": unknown key (expected one of: " + list +
+                        ", or the shorthands motion, trajectory, texture, camera_motion)");
+    }
   s.rig = rig::parseRigConfig(rig);
   s.clock = rig.get<std::string>("clock", s.clock);
   if (s.clock != "lockstep" && s.clock != "realtime")
@@ -66,8 +78,9 @@ SimConfig parseSimConfig(Config& root) {
   s.binary_per_camera = rig.get<int>("binary_per_camera", s.binary_per_camera);
   if (s.binary_per_camera < 1) throw ConfigError(rig.where("binary_per_camera") + ": must be >= 1");
   s.latency_frames = rig.get<double>("latency_frames", s.latency_frames);
-  if (!(s.latency_frames >= 0 && s.latency_frames <= 50))
-    throw ConfigError(rig.where("latency_frames") + ": must be in [0, 50]");
+  if (!(s.latency_frames > 0 && s.latency_frames <= 50))
+    throw ConfigError(rig.where("latency_frames") +
+                      ": must be in (0, 50] (a command cannot act on the frame it was computed from)");
   s.device_latency_us = rig.get<double>("device_latency_us", s.device_latency_us);
   s.lockstep_timeout_ms = rig.get<double>("lockstep_timeout_ms", s.lockstep_timeout_ms);
   if (!(s.lockstep_timeout_ms > 0)) throw ConfigError(rig.where("lockstep_timeout_ms") + ": must be > 0");

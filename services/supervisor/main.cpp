@@ -145,10 +145,12 @@ int runSupervisor(int argc, char** argv) {
       return 2;
     }
     std::ofstream(fs::path(out_dir) / "config.yaml") << YAML::Dump(root.node()) << "\n";
+    // -m: the default 100 MB of unwritten messages overflows with inline
+    // frames on the control URL (123 MB/s at 400 Hz) on a loaded machine.
     const std::string logger = findOnPath(root.sectionOr("run").get<std::string>("logger", "lcm-logger"));
-    loggers.emplace_back("logger", std::vector<std::string>{logger, "--lcm-url=" + urls.control, "-f", "-q",
+    loggers.emplace_back("logger", std::vector<std::string>{logger, "--lcm-url=" + urls.control, "-f", "-q", "-m", "4000",
                                                             (fs::path(out_dir) / "loop.lcmlog").string()});
-    loggers.emplace_back("bulk_logger", std::vector<std::string>{logger, "--lcm-url=" + urls.bulk, "-f", "-q",
+    loggers.emplace_back("bulk_logger", std::vector<std::string>{logger, "--lcm-url=" + urls.bulk, "-f", "-q", "-m", "4000",
                                                                  (fs::path(out_dir) / "frames.lcmlog").string()});
     for (auto& l : loggers) {
       std::string err;
@@ -193,8 +195,9 @@ int runSupervisor(int argc, char** argv) {
         spdlog::info("supervisor: {} finished ({})", children[i].name(), children[i].exitReason());
         if (!children[i].exitedCleanly()) rc = 1;
       } else {
-        spdlog::error("supervisor: {} exited ({}); restarts are not configured", children[i].name(),
-                      children[i].exitReason());
+        spdlog::error("supervisor: {} exited ({}); restarts are not configured: stopping the run",
+                      children[i].name(), children[i].exitReason());
+        rc = 1;
       }
     }
   }

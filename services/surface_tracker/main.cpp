@@ -28,6 +28,7 @@
 #include "support/frame_inbox.h"
 #include "support/lcm_node.h"
 #include "support/service_main.h"
+#include "support/templates_msg.h"
 #include "tracking/frame_roi.h"
 #include "tracking/initialiser.h"
 #include "tracking/surface_tracker.h"
@@ -213,13 +214,10 @@ class SurfaceService {
     svc::fromQuad(rect, t.projector_rect);
     svc::fromQuad(r.surface_corners, t.surface_corners);
     svc::fromMat3(r.H_pc, t.h_pc);
-    const int n = r.templates.iplus.rows;
-    t.size = static_cast<int16_t>(n);
-    t.iplus_mean = r.templates.iplus_mean;
-    t.iminus_mean = r.templates.iminus_mean;
-    t.n = n * n;
-    t.iplus.assign(r.templates.iplus.ptr<float>(), r.templates.iplus.ptr<float>() + t.n);
-    t.iminus.assign(r.templates.iminus.ptr<float>(), r.templates.iminus.ptr<float>() + t.n);
+    if (!svc::templatesToMessage(r.templates, t)) {
+      spdlog::error("surface_tracker: templates of frame {} could not be encoded", seq);
+      return;
+    }
     lcm_.publish(ch_.templates, t);
   }
 

@@ -127,14 +127,13 @@ TEST(CommandCheck, NonConvexRejected) {
 }
 
 // The corner order is TL, TR, BR, BL (clockwise in image coordinates,
-// common/geometry/quad.h), and checkCommand's reason reads "degenerate (too
-// small, not convex or wrong order)". A counter-clockwise quad, with the
-// content homography that agrees with it, would show the sticky mirrored.
+// common/geometry/quad.h). A counter-clockwise quad, with the content
+// homography that agrees with it, would show the sticky mirrored.
 TEST(CommandCheck, WrongOrderRejected) {
   const Quad g = goodQuad();
   const Quad ccw{g[0], g[3], g[2], g[1]};  // TL, BL, BR, TR: mirrored about the diagonal
-  EXPECT_TRUE(Contains(check(trackCmd(ccw)), "fiducial corners degenerate"));
-  EXPECT_TRUE(Contains(check(initCmd(ccw)), "init rectangle degenerate"));
+  EXPECT_TRUE(Contains(check(trackCmd(ccw)), "fiducial corners in the wrong order"));
+  EXPECT_TRUE(Contains(check(initCmd(ccw)), "init rectangle in the wrong order"));
 }
 
 TEST(CommandCheck, OutsideTheImageRejected) {
