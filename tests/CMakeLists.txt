@@ -147,5 +147,13 @@ stickies_loop_test(bad_camera_fps bad-config 7721 --set rig.camera_fps=-1
                    --expect "configs/sim.yaml: rig.camera_fps: must be in (0, 5000]")
 stickies_loop_test(bad_controller_key bad-config 7723 --set controller.typo=1
                    --expect "configs/sim.yaml: controller.typo: unknown key")
+# lcm-logplayer of a recorded log into a live analyser = the offline report.
+add_test(NAME loop.logplayer_live
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/loop/logplayer_live.sh ${CMAKE_BINARY_DIR}/bin
+                 ${PROJECT_SOURCE_DIR}/configs/sim.yaml ${CMAKE_BINARY_DIR}/test-out/logplayer 7731)
+set_tests_properties(loop.logplayer_live PROPERTIES LABELS loop TIMEOUT 120)
 stickies_loop_test(bad_motion bad-config 7725 --set rig.motion=wobble
                    --expect "configs/sim.yaml: rig.plane.motion.type: unknown motion 'wobble'")
+
+# The supervisor with fake children (label "supervisor"): tests/supervisor.
+add_subdirectory(supervisor)

@@ -172,7 +172,12 @@ class PredictiveController final : public CornerController {
     // Least squares over tau = t - now (scaled by 1/window for conditioning)
     // with basis 1, tau, ..., tau^degree; unused degrees get an identity row
     // so that their coefficient is 0.
-    const int deg = std::min(cfg_.degree, n_ - 1);
+    // The degree grows with the history: a cubic through the first 4 noisy
+    // goals extrapolates their noise many times over (measured in the loop,
+    // static sheet: the first 6 frames after initialisation went from 0 to
+    // 7 px of misalignment before the window filled). About six goals per
+    // coefficient keep the extrapolation's noise gain small.
+    const int deg = std::min(cfg_.degree, std::min(n_ - 1, n_ / 6));
     const double scale = 1.0 / cfg_.window;
     Eigen::Matrix4d M = Eigen::Matrix4d::Zero();
     Eigen::Matrix<double, 4, 8> B = Eigen::Matrix<double, 4, 8>::Zero();

@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# lcm-logplayer of a recorded log into a running (live) stickies-analyze
+# gives the same report as the offline analysis of that log.
+#   logplayer_live.sh BIN_DIR CONFIG WORK_DIR PORT
+# Records 0.5 s of the loop (its own ports and shm names), analyses the log
+# offline, plays it with lcm-logplayer into `stickies-analyze --live` on a
+# third port, and compares every tracking and alignment field.
+set -euo pipefail
+bin=$1 config=$2 work=$3 port=$4
+rm -rf "$work"
+mkdir -p "$work"
+ctl="udpm://239.255.76.67:${port}?ttl=0&recv_buf_size=4194304"
+bulk="udpm://239.255.76.67:$((port + 1))?ttl=0&recv_buf_size=4194304"
+play="udpm://239.255.76.67:$((port + 2))?ttl=0&recv_buf_size=4194304"
+"$bin/stickies-supervisor" --config "$config" --no-analyze --log-level warn \
+  --set "lcm.url=$ctl" --set "lcm.bulk_url=$bulk" --set transport.ring=/stk_t_logplay \
+  --set rig.camera_ring=/stk_tc_logplay --set run.duration_s=0.5 --set rig.observer_every=0 \
+  --set "run.out=$work/rec"
+"$bin/stickies-analyze" "$work/rec/loop.lcmlog" --out "$work/offline" --no-plot --log-level warn
+"$bin/stickies-analyze" --live --set "lcm.url=$play" --set "lcm.bulk_url=$bulk" --out "$work/live" \
+  --no-plot --timeout-s 10 --log-level warn &
+live=$!
+trap 'kill $live 2>/dev/null || true' EXIT
+sleep 1
+lcm-logplayer --lcm-url="$play" "$work/rec/loop.lcmlog" >/dev/null
+wait $live
+trap - EXIT
+/usr/bin/python3 - "$work/offline/report.json" "$work/live/report.json" <<'PY'
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+keys = ["frames", "tracked_frames", "dropped_frames", "lost_frames", "alignment_rms_px", "visual_rms_px",
+        "tracking_rms_px", "gaps", "missing_seqs", "init"]
+bad = [k for k in keys if a.get(k) != b.get(k)]
+if a["frames"] != 200 or a["tracked_frames"] < 180:
+    sys.exit(f"unexpected offline report: {a['frames']} frames, {a['tracked_frames']} tracking")
+if bad:
+    for k in bad:
+        print(f"{k}: offline {a.get(k)} != live {b.get(k)}")
+    sys.exit("live analysis of the played log differs from the offline analysis")
+print(f"live == offline: {a['frames']} frames, alignment p50 {a['alignment_rms_px']['p50']:.3f} px")
+PY
