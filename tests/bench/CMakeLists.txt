@@ -4,3 +4,14 @@ add_executable(stickies-bench
   bench_render.cpp
 )
 target_link_libraries(stickies-bench PRIVATE stickies_test_support benchmark::benchmark)
+
+# build/bin/stickies-bench-transport: one-way latency between two processes
+# (LCM 200 B, inline frame, shm ring + notification; docs/realtime.md). The
+# smoke test (--quick: 200 messages) only checks that it runs and loses
+# nothing over LCM (200 B) and the shm ring + LCM notification (a UNIX
+# datagram is run too); it asserts no timing.
+add_executable(stickies-bench-transport bench_transport.cpp)
+target_link_libraries(stickies-bench-transport PRIVATE stickies_common PkgConfig::LCM)
+add_test(NAME bench.transport_smoke
+  COMMAND stickies-bench-transport --quick --port 7862 --modes lcm200,ring_lcm,unix200 --fail-on-loss)
+set_tests_properties(bench.transport_smoke PROPERTIES LABELS "bench" TIMEOUT 60)
