@@ -65,7 +65,8 @@ rig:
   latency_frames: 1.5    # command latency in camera frames (paper: between 1 and 2)
   lockstep_timeout_ms: 1000
   observer_every: 13     # observer-view frames: every 13th camera frame (~30 fps)
-  hold_s: 0.1            # the sheet holds still this long before moving (initialisation)
+  # hold_s: the sheet holds still this long before moving, s (initialisation;
+  # default 0.1 in lockstep, 0.5 in realtime)
   # Shorthands: motion: circular | shake | spin | random | static (or a
   # motion map), trajectory: a CSV path, texture: an image path,
   # camera_motion: like motion.
@@ -77,7 +78,17 @@ rig:
 
 tracking: {}             # tracker settings: configs/tracking.yaml documents every key
 
-services:                # started in this order by stickies-supervisor
+supervisor:              # restarts (docs/loop.md, "Supervision")
+  strategy: rest_for_one # a failed service and every later one restart; one_for_one: only it
+  max_restarts: 5        # failures allowed in period_s; one more: SAFE (projector blanked, all stopped, exit 3)
+  period_s: 10
+  backoff_initial_s: 0.05  # n-th failure in the window waits initial x 2^(n-1), capped, jitter 0.8-1.2
+  backoff_max_s: 2
+
+# started in this order by stickies-supervisor; per service also (defaults):
+# restart: permanent | transient | temporary, startup_grace_s: 3,
+# liveness_timeout_s: 1.0 (0 = off), shutdown_timeout_s: 2, cpu_affinity: [cores]
+services:
   - {name: rig_sim, argv: ["${bin}/stickies-rig-sim"], main: true}
   - {name: capture, argv: ["${bin}/stickies-capture"]}
   - {name: surface_tracker, argv: ["${bin}/stickies-surface-tracker"]}

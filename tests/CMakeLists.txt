@@ -125,19 +125,17 @@ function(stickies_loop_test name mode port)
   set_tests_properties(loop.${name} PROPERTIES LABELS loop TIMEOUT 240)
 endfunction()
 # Bounds: measured values (1 s, seed 1, lock-step: the same binary gives the
-# same numbers every time) with ~25% margin over the committed code of
-# 63f8cab (a working tree with the pending initialiser changes measured
-# lower: circular p50 0.49 / p95 1.39, static 0.42 / 0.72).
-# circular: measured p50 1.54, p95 2.10, tracked 395 of 400 (5 init frames).
-stickies_loop_test(circular run 7711 --max-p95 2.6 --max-p50 2.0 --max-tracking-rms 1.5)
-# static sheet: measured p50 0.89, p95 0.98, tracking p95 0.91.
-stickies_loop_test(static run 7713 --set rig.motion=static --max-p95 1.3 --max-p50 1.15 --max-tracking-rms 1.3)
-# The camera shakes (6 Hz, 15 mm) while the sheet circles: measured p50 1.56, p95 2.10.
-stickies_loop_test(camera_shake run 7715 --set rig.camera_motion=shake --max-p95 2.6 --max-p50 2.0
-                   --max-tracking-rms 1.5)
-# Pixels inline in STICKIES_FRAME instead of the shm ring: the bounds of
-# circular (with a logger that keeps up, the numbers equal shm's to the bit).
-stickies_loop_test(inline run 7717 --set transport.mode=inline --max-p95 2.6 --max-p50 2.0 --max-tracking-rms 1.5)
+# same numbers every time) with ~40% margin, at f69cd26.
+# circular: measured p50 0.49, p95 0.90, tracking p95 0.59, tracked 395 of 400 (5 init frames).
+stickies_loop_test(circular run 7711 --max-p95 1.3 --max-p50 0.7 --max-tracking-rms 0.9)
+# static sheet: measured p50 0.40, p95 0.60, tracking p95 0.45.
+stickies_loop_test(static run 7713 --set rig.motion=static --max-p95 0.85 --max-p50 0.6 --max-tracking-rms 0.7)
+# The camera shakes (6 Hz, 15 mm) while the sheet circles: measured p50 0.51, p95 1.04, tracking p95 0.60.
+stickies_loop_test(camera_shake run 7715 --set rig.camera_motion=shake --max-p95 1.5 --max-p50 0.75
+                   --max-tracking-rms 0.9)
+# Pixels inline in STICKIES_FRAME instead of the shm ring: measured equal to
+# circular to the bit (p50 0.49, p95 0.90) with a logger that keeps up.
+stickies_loop_test(inline run 7717 --set transport.mode=inline --max-p95 1.3 --max-p50 0.7 --max-tracking-rms 0.9)
 # Seed 1 twice (identical reports but for wall-clock fields), seed 2 once (different).
 stickies_loop_test(determinism determinism 7719 --duration-s 0.5)
 # A bad value in the main service's section, an unknown key in another

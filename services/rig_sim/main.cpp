@@ -55,11 +55,19 @@ namespace {
 
 using rig::ProjectorMode;
 
+/// Dispatches every message already waiting (handle() takes one per call:
+/// a rig that only handled one per frame fell behind its inbox by seconds
+/// when it rendered late, and every command took effect that much later).
+void drain(svc::LcmEndpoint& lcm) {
+  pollfd p{lcm.lcm().getFileno(), POLLIN, 0};
+  while (poll(&p, 1, 0) > 0 && (p.revents & POLLIN)) lcm.handle(0);
+}
+
 /// Waits until the monotonic time `target_us`, dispatching LCM meanwhile.
 void waitUntil(svc::LcmEndpoint& lcm, int64_t target_us) {
   for (;;) {
     const int64_t now = svc::monoUs();
-    if (now >= target_us) return;
+    if (now >= target_us) return drain(lcm);
     const int64_t rem = target_us - now;
     pollfd p{lcm.lcm().getFileno(), POLLIN, 0};
     timespec ts{static_cast<time_t>(rem / 1000000), static_cast<long>((rem % 1000000) * 1000)};
@@ -115,7 +123,7 @@ class RigProcess {
 
   int run() {
     const bool lockstep = sc_.clock == "lockstep";
-    if (lockstep) waitForPeers();
+    waitForPeers();  // both clocks: a frame rendered before the projector is up would be blank
     publishRun(run_t::STATE_START, 0);
     const int64_t frames = static_cast<int64_t>(std::llround(sc_.duration_s * sc_.camera_fps));
     spdlog::info("rig_sim: {} frames at {} Hz ({}), latency {} frames, texture {}", frames, sc_.camera_fps, sc_.clock,
@@ -130,7 +138,7 @@ class RigProcess {
       }
       renderFrame(t);
       next_frame_ = t + 1;
-      lcm_.handle(0);
+      drain(lcm_);
       heartbeat_.tick(t + 1, t);
       if (t > 0 && t % static_cast<int64_t>(sc_.camera_fps) == 0)
         spdlog::info("rig_sim: {:.1f} s simulated ({} frames), {} commands timed out", t / sc_.camera_fps, t,
@@ -243,8 +251,12 @@ class RigProcess {
     if (sc_.clock == "lockstep") {
       timeline_.addLockstep(c);
     } else {
-      const double now_frames = (svc::monoUs() - start_mono_us_ + sc_.device_latency_us) / frame_period_us_;
-      timeline_.add(c, now_frames);
+      // "Now" is the rig's own clock (the next frame it renders), not the
+      // wall clock: when rendering falls behind the wall clock, a wall-clock
+      // time stamp would put every command that many frames into the
+      // future and add the rig's lag to the loop's latency (measured: the
+      // fiducial stopped following the sheet in a loaded real-time run).
+      timeline_.add(c, static_cast<double>(next_frame_) - 1e-6 + sc_.device_latency_us / frame_period_us_);
     }
   }
 
@@ -385,7 +397,7 @@ class RigProcess {
     bool valid = false;
     Quad texel{};
   };
-  static constexpr int64_t kAnchors = 16;
+  static constexpr int64_t kAnchors = 1024;  // frames: the templates may come long after their ARUCO frame in real time
 
   Config root_;
   sim::SimConfig sc_;

@@ -94,7 +94,12 @@ SimConfig parseSimConfig(Config& root) {
   s.observer_every = rig.get<int>("observer_every", s.observer_every);
   if (s.observer_every < 0) throw ConfigError(rig.where("observer_every") + ": must be >= 0");
   s.content_share = 1.0 - 1.0 / s.binary_per_camera;
-  s.hold_s = rig.get<double>("hold_s", s.hold_s);
+  // Real time: the first initialisation takes ~0.1 s of wall time (first
+  // touches, the initialiser's full-frame passes) while the rig's clock
+  // runs on; a sheet that starts moving before the first TRACK command is
+  // shown has moved away from the init rectangle (measured: tracking lost
+  // 30 ms after initialisation with 0.1 s). Hold longer there.
+  s.hold_s = rig.get<double>("hold_s", s.clock == "realtime" ? 0.5 : s.hold_s);
   if (!(s.hold_s >= 0)) throw ConfigError(rig.where("hold_s") + ": must be >= 0");
 
   const Config run = root.sectionOr("run");
