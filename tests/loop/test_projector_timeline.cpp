@@ -85,9 +85,15 @@ TEST_P(TimelineGate, DueSeqIsTheLastSeqWhoseEffectPrecedesTheFrame) {
     EXPECT_GT(static_cast<double>(due + 1) + latency, static_cast<double>(t));
   }
   // The documented examples.
-  if (latency == 1.0) EXPECT_EQ(tl.dueSeq(10), 9);
-  if (latency == 1.5) EXPECT_EQ(tl.dueSeq(10), 8);
-  if (latency == 2.0) EXPECT_EQ(tl.dueSeq(10), 8);
+  if (latency == 1.0) {
+    EXPECT_EQ(tl.dueSeq(10), 9);
+  }
+  if (latency == 1.5) {
+    EXPECT_EQ(tl.dueSeq(10), 8);
+  }
+  if (latency == 2.0) {
+    EXPECT_EQ(tl.dueSeq(10), 8);
+  }
 }
 
 TEST_P(TimelineGate, OutOfOrderArrivalsOpenTheGateOnlyWhenTheHoleIsFilled) {
