@@ -21,6 +21,7 @@ const std::vector<std::pair<const char*, std::string Channels::*>>& Channels::ta
       {"observer", &Channels::observer},
       {"frame_record", &Channels::frame_record},
       {"sim_camera", &Channels::sim_camera},
+      {"supervisor", &Channels::supervisor},
   };
   return t;
 }

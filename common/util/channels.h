@@ -33,6 +33,7 @@ struct Channels {
   std::string observer = "STICKIES_OBSERVER";
   std::string frame_record = "STICKIES_FRAME_RECORD";
   std::string sim_camera = "STICKIES_SIM_CAMERA";
+  std::string supervisor = "STICKIES_SUPERVISOR";
 
   /// (config key, member) for every channel, in the order above.
   static const std::vector<std::pair<const char*, std::string Channels::*>>& table();

@@ -16,6 +16,7 @@
 #include "stickies/projector_cmd_t.hpp"
 #include "stickies/projector_state_t.hpp"
 #include "stickies/run_t.hpp"
+#include "stickies/supervisor_t.hpp"
 #include "stickies/surface_t.hpp"
 #include "stickies/templates_t.hpp"
 #include "stickies/tracking_status_t.hpp"
@@ -280,6 +281,9 @@ void LoopAnalysis::handle(const std::string& channel, const uint8_t* d, int n, i
   } else if (channel == ch.mode) {
     mode_t m{};
     if (!decodeExact(m, d, n) || !finite4x2(m.rect)) return bad();
+  } else if (channel == ch.supervisor) {
+    supervisor_t m{};
+    if (!decodeExact(m, d, n)) return bad();
   }
   // Any other channel: counted only.
 }

@@ -1,6 +1,7 @@
 #include "child_process.h"
 
 #include <fcntl.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -25,21 +26,40 @@ bool ChildProcess::start(std::string* error) {
   for (std::string& a : argv_) args.push_back(a.data());
   args.push_back(nullptr);
   const pid_t parent = getpid();
+  // SIGTERM / SIGINT blocked across fork: one sent to the new group before
+  // the child has reset the parent's handlers would be lost (the handler
+  // only sets a flag in the child's copy); it stays pending and, once
+  // unblocked with the default action, terminates the child.
+  sigset_t block, old_mask;
+  sigemptyset(&block);
+  sigaddset(&block, SIGTERM);
+  sigaddset(&block, SIGINT);
+  sigprocmask(SIG_BLOCK, &block, &old_mask);
   const pid_t pid = fork();
   if (pid < 0) {
+    sigprocmask(SIG_SETMASK, &old_mask, nullptr);
     *error = name_ + ": fork failed: " + std::strerror(errno);
     return false;
   }
   if (pid == 0) {
-    setpgid(0, 0);
-    prctl(PR_SET_PDEATHSIG, SIGTERM);
-    if (getppid() != parent) _exit(127);  // the parent died before prctl
     signal(SIGINT, SIG_DFL);
     signal(SIGTERM, SIG_DFL);
+    setpgid(0, 0);
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != parent) _exit(127);  // the parent died before prctl
+    if (!cpus_.empty()) {
+      cpu_set_t set;
+      CPU_ZERO(&set);
+      for (int c : cpus_)
+        if (c >= 0 && c < CPU_SETSIZE) CPU_SET(c, &set);
+      (void)sched_setaffinity(0, sizeof set, &set);  // not permitted / no such CPU: run unpinned
+    }
+    sigprocmask(SIG_SETMASK, &old_mask, nullptr);
     execv(args[0], args.data());
     _exit(127);
   }
   setpgid(pid, pid);  // both sides, so that signalGroup works at once
+  sigprocmask(SIG_SETMASK, &old_mask, nullptr);
   pid_ = pid;
   exited_ = false;
   exit_code_ = -1;
@@ -60,7 +80,7 @@ bool ChildProcess::poll() {
 }
 
 void ChildProcess::signalGroup(int sig) const {
-  if (pid_ > 0 && !exited_) kill(-pid_, sig);
+  if (pid_ > 0 && !exited_) ::kill(-pid_, sig);
 }
 
 void ChildProcess::stop(double timeout_s) {
@@ -76,6 +96,18 @@ void ChildProcess::stop(double timeout_s) {
     exited_ = true;
     term_signal_ = SIGKILL;
   }
+}
+
+void ChildProcess::kill() {
+  if (!running()) return;
+  signalGroup(SIGKILL);
+  int status = 0;
+  if (waitpid(pid_, &status, 0) == pid_ && WIFEXITED(status)) {
+    exit_code_ = WEXITSTATUS(status);
+  } else {
+    term_signal_ = SIGKILL;
+  }
+  exited_ = true;
 }
 
 std::string ChildProcess::exitReason() const {

@@ -1,6 +1,8 @@
 #pragma once
 // A child process started from an argv (never through a shell), in its own
-// process group, that dies with its parent (PR_SET_PDEATHSIG), and is
+// process group, that dies with its parent (PR_SET_PDEATHSIG = SIGKILL, so a
+// child that ignores SIGTERM cannot outlive a killed supervisor), optionally
+// pinned to CPUs (sched_setaffinity in the child; a refusal is ignored), and
 // stopped with SIGTERM then SIGKILL after a timeout.
 #include <sys/types.h>
 
@@ -18,6 +20,10 @@ class ChildProcess {
   bool poll();
   /// SIGTERM to the group, wait up to `timeout_s`, then SIGKILL; reaps.
   void stop(double timeout_s);
+  /// SIGKILL to the group and reap (blocking; a SIGKILLed child exits at once).
+  void kill();
+  /// CPUs for the next start (empty: inherit).
+  void setAffinity(std::vector<int> cpus) { cpus_ = std::move(cpus); }
   void signalGroup(int sig) const;
 
   bool running() const { return pid_ > 0 && !exited_; }
@@ -32,6 +38,7 @@ class ChildProcess {
  private:
   std::string name_;
   std::vector<std::string> argv_;
+  std::vector<int> cpus_;
   pid_t pid_ = -1;
   bool exited_ = false;
   int exit_code_ = -1, term_signal_ = 0;

@@ -15,8 +15,14 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <memory>
+#include <random>
 #include <thread>
 
 #include <CLI/CLI.hpp>
@@ -24,7 +30,13 @@
 
 #include "child_process.h"
 #include "support/lcm_node.h"
+#include "stickies/child_status_t.hpp"
+#include "stickies/heartbeat_t.hpp"
+#include "stickies/mode_t.hpp"
+#include "stickies/supervisor_t.hpp"
+#include "support/clock.h"
 #include "support/service_main.h"
+#include "util/channels.h"
 #include "util/log.h"
 
 namespace fs = std::filesystem;
@@ -62,33 +74,73 @@ std::string expand(std::string s, const std::string& bin) {
   return s;
 }
 
+enum class Restart { kPermanent, kTransient, kTemporary };
+
 struct ServiceSpec {
   std::string name;
   std::vector<std::string> argv;
   bool main = false;
   std::string host;  ///< "" = any host
+  Restart restart = Restart::kPermanent;
+  double startup_grace_s = 3.0, liveness_timeout_s = 1.0, shutdown_timeout_s = 2.0;
+  std::vector<int> cpus;
 };
 
 std::vector<ServiceSpec> parseServices(const Config& root, const std::string& bin) {
   const YAML::Node list = root.node()["services"];
   if (!list || !list.IsSequence() || list.size() == 0)
     throw ConfigError(root.where("services") + ": expected a list of {name, argv} entries");
+  static const std::vector<std::string> kKeys = {"name", "argv", "main", "enabled", "host", "restart",
+                                                 "startup_grace_s", "liveness_timeout_s", "shutdown_timeout_s",
+                                                 "cpu_affinity"};
   std::vector<ServiceSpec> out;
   for (size_t i = 0; i < list.size(); ++i) {
     const std::string where = root.where("services[" + std::to_string(i) + "]");
     const YAML::Node e = list[i];
     if (!e.IsMap() || !e["name"] || !e["argv"] || !e["argv"].IsSequence() || e["argv"].size() == 0)
       throw ConfigError(where + ": expected {name: ..., argv: [binary, args...]}");
+    for (const auto& kv : e) {
+      const std::string k = kv.first.as<std::string>();
+      if (std::find(kKeys.begin(), kKeys.end(), k) == kKeys.end()) {
+        std::string known;
+        for (const auto& n : kKeys) known += (known.empty() ? "" : ", ") + n;
+        throw ConfigError(where + "." + k + ": unknown key (expected " + known + ")");
+      }
+    }
     if (e["enabled"] && !e["enabled"].as<bool>()) continue;
     ServiceSpec s;
     s.name = e["name"].as<std::string>();
     for (const auto& a : e["argv"]) s.argv.push_back(expand(a.as<std::string>(), bin));
     s.main = e["main"] && e["main"].as<bool>();
     if (e["host"]) s.host = e["host"].as<std::string>();
-    for (const auto& kv : e) {
-      const std::string k = kv.first.as<std::string>();
-      if (k != "name" && k != "argv" && k != "main" && k != "enabled" && k != "host")
-        throw ConfigError(where + "." + k + ": unknown key (expected name, argv, main, enabled, host)");
+    if (e["restart"]) {
+      const std::string r = e["restart"].as<std::string>();
+      if (r == "permanent") s.restart = Restart::kPermanent;
+      else if (r == "transient") s.restart = Restart::kTransient;
+      else if (r == "temporary") s.restart = Restart::kTemporary;
+      else throw ConfigError(where + ".restart: '" + r + "' (expected permanent, transient or temporary)");
+    }
+    const auto seconds = [&](const char* key, double& v, bool allow_zero) {
+      if (!e[key]) return;
+      try {
+        v = e[key].as<double>();
+      } catch (const YAML::Exception&) {
+        throw ConfigError(where + "." + key + ": expected a number of seconds");
+      }
+      if (!std::isfinite(v) || v < 0 || (!allow_zero && v == 0))
+        throw ConfigError(where + "." + key + (allow_zero ? ": must be >= 0" : ": must be > 0"));
+    };
+    seconds("startup_grace_s", s.startup_grace_s, true);
+    seconds("liveness_timeout_s", s.liveness_timeout_s, true);
+    seconds("shutdown_timeout_s", s.shutdown_timeout_s, false);
+    if (e["cpu_affinity"]) {
+      try {
+        s.cpus = e["cpu_affinity"].as<std::vector<int>>();
+      } catch (const YAML::Exception&) {
+        throw ConfigError(where + ".cpu_affinity: expected a list of CPU numbers, e.g. [0, 1]");
+      }
+      for (int c : s.cpus)
+        if (c < 0) throw ConfigError(where + ".cpu_affinity: CPU numbers must be >= 0");
     }
     for (const ServiceSpec& o : out)
       if (o.name == s.name) throw ConfigError(where + ".name: duplicate service name '" + s.name + "'");
@@ -97,24 +149,451 @@ std::vector<ServiceSpec> parseServices(const Config& root, const std::string& bi
   return out;
 }
 
+/// supervisor: {strategy, max_restarts, period_s, backoff_initial_s, backoff_max_s}
+struct Policy {
+  bool rest_for_one = true;
+  int max_restarts = 5;
+  double period_s = 10.0, backoff_initial_s = 0.05, backoff_max_s = 2.0;
+};
+
+Policy parsePolicy(const Config& root) {
+  Policy p;
+  const Config sec = root.sectionOr("supervisor");
+  for (const std::string& k : sec.keys())
+    if (k != "strategy" && k != "max_restarts" && k != "period_s" && k != "backoff_initial_s" && k != "backoff_max_s")
+      throw ConfigError(sec.where(k) + ": unknown key (expected strategy, max_restarts, period_s, backoff_initial_s, "
+                        "backoff_max_s)");
+  const std::string st = sec.get<std::string>("strategy", "rest_for_one");
+  if (st == "one_for_one") p.rest_for_one = false;
+  else if (st != "rest_for_one") throw ConfigError(sec.where("strategy") + ": '" + st + "' (expected rest_for_one or one_for_one)");
+  p.max_restarts = sec.get<int>("max_restarts", p.max_restarts);
+  if (p.max_restarts < 0) throw ConfigError(sec.where("max_restarts") + ": must be >= 0");
+  p.period_s = sec.get<double>("period_s", p.period_s);
+  if (!(p.period_s > 0)) throw ConfigError(sec.where("period_s") + ": must be > 0");
+  p.backoff_initial_s = sec.get<double>("backoff_initial_s", p.backoff_initial_s);
+  if (!(p.backoff_initial_s >= 0)) throw ConfigError(sec.where("backoff_initial_s") + ": must be >= 0");
+  p.backoff_max_s = sec.get<double>("backoff_max_s", p.backoff_max_s);
+  if (!(p.backoff_max_s >= p.backoff_initial_s))
+    throw ConfigError(sec.where("backoff_max_s") + ": must be >= backoff_initial_s");
+  return p;
+}
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+const char* childStateName(int8_t s) {
+  switch (s) {
+    case child_status_t::STOPPED: return "STOPPED";
+    case child_status_t::STARTING: return "STARTING";
+    case child_status_t::RUNNING: return "RUNNING";
+    case child_status_t::STOPPING: return "STOPPING";
+    case child_status_t::BACKOFF: return "BACKOFF";
+    case child_status_t::EXITED: return "EXITED";
+  }
+  return "?";
+}
+const char* supervisorStateName(int8_t s) {
+  switch (s) {
+    case supervisor_t::RUNNING: return "RUNNING";
+    case supervisor_t::SAFE: return "SAFE";
+    case supervisor_t::STOPPING: return "STOPPING";
+  }
+  return "?";
+}
+
+/// One supervised child: its process, its state and what liveness knows.
+struct Child {
+  Child(ServiceSpec s, supervise::ChildProcess p) : spec(std::move(s)), proc(std::move(p)) {}
+  ServiceSpec spec;
+  supervise::ChildProcess proc;
+  int8_t state = child_status_t::STOPPED;
+  int restarts = 0;
+  std::string last_exit;
+  Clock::time_point started{}, restart_at{}, stop_deadline{};
+  bool restart_after_stop = false;
+  // liveness (heartbeats of the current pid only)
+  bool heard = false;
+  Clock::time_point last_hb{}, progress_changed{};
+  int64_t progress = 0, last_hb_utime = 0;
+};
+
+/// `stickies-supervisor --status`: listen for a second, print each supervisor's table.
+int printStatus(const std::string& url, const std::string& channel, double listen_s) {
+  svc::LcmEndpoint lcm(url);
+  std::map<std::string, supervisor_t> seen;
+  lcm.subscribe<supervisor_t>(channel, [&](const supervisor_t& m, int64_t) { seen[m.host + "/" + std::to_string(m.pid)] = m; });
+  const auto t0 = Clock::now();
+  while (secondsSince(t0) < listen_s) lcm.handle(50);
+  if (seen.empty()) {
+    std::printf("no supervisor heard on %s (%s) in %.1f s\n", channel.c_str(), url.c_str(), listen_s);
+    return 1;
+  }
+  for (const auto& [key, m] : seen) {
+    std::printf("supervisor host %s pid %d: %s%s%s\n", m.host.c_str(), m.pid, supervisorStateName(m.state),
+                m.reason.empty() ? "" : ": ", m.reason.c_str());
+    std::printf("  %-20s %-9s %8s %8s %10s  %s\n", "service", "state", "pid", "restarts", "hb age s", "last exit");
+    for (const child_status_t& c : m.children) {
+      const double age = c.last_heartbeat_utime > 0 ? (m.utime - c.last_heartbeat_utime) / 1e6 : -1;
+      char age_s[32] = "-";
+      if (age >= 0) std::snprintf(age_s, sizeof age_s, "%.2f", age);
+      std::printf("  %-20s %-9s %8d %8d %10s  %s\n", c.name.c_str(), childStateName(c.state), c.pid, c.restarts, age_s,
+                  c.last_exit.empty() ? "-" : c.last_exit.c_str());
+    }
+  }
+  return 0;
+}
+
+/// The supervision loop: children, liveness, restarts, SAFE, status.
+class Supervisor {
+ public:
+  Supervisor(std::vector<Child>& children, const Policy& policy, const Channels& ch, svc::LcmEndpoint& lcm,
+             std::string host)
+      : c_(children), policy_(policy), ch_(ch), lcm_(lcm), host_(std::move(host)), rng_(std::random_device{}()) {
+    lcm_.subscribe<heartbeat_t>(ch_.heartbeat, [this](const heartbeat_t& m, int64_t) { onHeartbeat(m); });
+  }
+
+  /// Starts every child in order; false (rc_ set) when one cannot be started.
+  bool startAll() {
+    for (size_t i = 0; i < c_.size(); ++i)
+      if (!startChild(i)) {
+        rc_ = 1;
+        reason_ = c_[i].spec.name + " could not be started";
+        return false;
+      }
+    return true;
+  }
+
+  /// Runs until the main child ends, a stop is requested, the run must stop
+  /// or SAFE; returns the exit code.
+  int run(const std::atomic<bool>& stop) {
+    has_main_ = std::any_of(c_.begin(), c_.end(), [](const Child& c) { return c.spec.main; });
+    if (!has_main_) spdlog::info("supervisor: no main service on this host: running until SIGINT / SIGTERM");
+    while (!stop.load() && !done_) {
+      lcm_.handle(10);
+      for (int k = 0; k < 200 && lcm_.handle(0) > 0; ++k) {
+      }
+      step();
+      if (changed_ || secondsSince(last_status_) >= 0.5) publishStatus();
+    }
+    if (stop.load() && !done_) reason_ = "stop requested (signal)";
+    if (safe_) return 3;
+    return rc_;
+  }
+
+  /// Stops everything in reverse order (SIGTERM, SIGKILL after each shutdown timeout).
+  void stopAll() {
+    state_ = supervisor_t::STOPPING;
+    changed_ = true;
+    publishStatus();
+    for (size_t i = c_.size(); i-- > 0;) {
+      Child& c = c_[i];
+      if (!c.proc.running()) {
+        if (c.state == child_status_t::BACKOFF) setState(i, child_status_t::STOPPED);
+        continue;
+      }
+      const auto t0 = Clock::now();
+      c.proc.stop(c.spec.shutdown_timeout_s);
+      const bool killed = secondsSince(t0) >= c.spec.shutdown_timeout_s;
+      if (killed)
+        spdlog::warn("supervisor: {} ignored SIGTERM for {:.1f} s: SIGKILLed", c.spec.name, c.spec.shutdown_timeout_s);
+      else if (!c.proc.exitedCleanly() && !c.spec.main)
+        spdlog::warn("supervisor: {} stopped ({})", c.spec.name, c.proc.exitReason());
+      c.last_exit = killed ? "SIGKILL after shutdown timeout" : c.proc.exitReason();
+      setState(i, child_status_t::STOPPED);
+      publishStatus();
+    }
+    publishStatus();
+  }
+
+  bool mainDone() const { return main_done_; }
+  bool safe() const { return safe_; }
+
+ private:
+  bool startChild(size_t i) {
+    Child& c = c_[i];
+    std::string err;
+    c.proc.setAffinity(c.spec.cpus);
+    if (!c.proc.start(&err)) {
+      spdlog::error("supervisor: {}", err);
+      c.last_exit = "cannot start: " + err;
+      setState(i, child_status_t::EXITED);
+      return false;
+    }
+    c.started = Clock::now();
+    c.heard = false;
+    c.progress = 0;
+    c.restart_after_stop = false;
+    setState(i, child_status_t::STARTING);
+    return true;
+  }
+
+  void onHeartbeat(const heartbeat_t& m) {
+    const auto now = Clock::now();
+    for (Child& c : c_) {
+      if (c.spec.name != m.service || !c.proc.running() || m.pid != c.proc.pid()) continue;
+      if (!c.heard || m.progress != c.progress) c.progress_changed = now;
+      c.heard = true;
+      c.last_hb = now;
+      c.progress = m.progress;
+      c.last_hb_utime = svc::nowUtime();
+    }
+  }
+
+  /// Liveness (docs/loop.md, "Supervision"): "" when alive, else why it is hung.
+  std::string hung(size_t i) const {
+    const Child& c = c_[i];
+    const double lt = c.spec.liveness_timeout_s;
+    if (lt <= 0 || secondsSince(c.started) < c.spec.startup_grace_s) return "";
+    // (a) heartbeats stopped arriving (SIGSTOP, deadlock, busy loop outside the event loop)
+    const double quiet = c.heard ? secondsSince(c.last_hb) : secondsSince(c.started) - c.spec.startup_grace_s;
+    if (quiet >= lt) {
+      char b[96];
+      std::snprintf(b, sizeof b, c.heard ? "hung: no heartbeat for %.2f s" : "hung: no heartbeat %.2f s after its grace", quiet);
+      return b;
+    }
+    // (b) heartbeats arrive but progress is flat while the upstream service
+    // (the previous running one in `services:` order) made progress since.
+    if (c.heard && i > 0) {
+      const Child& u = c_[i - 1];
+      const double flat = secondsSince(c.progress_changed);
+      if (u.heard && u.proc.running() && u.state == child_status_t::RUNNING && flat >= 2 * lt &&
+          u.progress_changed > c.progress_changed + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(lt))) {
+        char b[128];
+        std::snprintf(b, sizeof b, "hung: progress flat for %.2f s while %s progressed", flat, u.spec.name.c_str());
+        return b;
+      }
+    }
+    return "";
+  }
+
+  void step() {
+    const auto now = Clock::now();
+    for (size_t i = 0; i < c_.size() && !done_; ++i) {
+      Child& c = c_[i];
+      switch (c.state) {
+        case child_status_t::STARTING:
+        case child_status_t::RUNNING: {
+          if (c.proc.poll()) {
+            onExit(i, c.proc.exitReason(), c.proc.exitedCleanly(), c.proc.exitCode());
+            break;
+          }
+          if (c.state == child_status_t::STARTING && (c.heard || secondsSince(c.started) >= c.spec.startup_grace_s))
+            setState(i, child_status_t::RUNNING);
+          const std::string why = hung(i);
+          if (!why.empty()) {
+            spdlog::error("supervisor: {} (pid {}) {}: SIGKILL", c.spec.name, c.proc.pid(), why);
+            c.proc.kill();
+            onExit(i, why + " (killed)", false, -1);
+          }
+          break;
+        }
+        case child_status_t::STOPPING:
+          if (c.proc.poll() || now >= c.stop_deadline) {
+            if (c.proc.running()) {
+              spdlog::warn("supervisor: {} ignored SIGTERM for {:.1f} s: SIGKILL", c.spec.name, c.spec.shutdown_timeout_s);
+              c.proc.kill();
+            }
+            setState(i, c.restart_after_stop ? child_status_t::BACKOFF : child_status_t::STOPPED);
+          }
+          break;
+        case child_status_t::BACKOFF:
+          if (now >= c.restart_at) {
+            ++c.restarts;
+            if (!startChild(i)) {
+              rc_ = 1;
+              reason_ = c.spec.name + " could not be restarted";
+              done_ = true;
+            } else {
+              spdlog::info("supervisor: restarted {} (pid {}, restart {})", c.spec.name, c.proc.pid(), c.restarts);
+            }
+          }
+          break;
+        default:
+          break;
+      }
+    }
+  }
+
+  void stopRun(int rc, const std::string& why) {
+    spdlog::error("supervisor: {}: stopping the run", why);
+    rc_ = rc;
+    reason_ = why;
+    done_ = true;
+  }
+
+  void onExit(size_t i, const std::string& reason, bool clean, int exit_code) {
+    Child& c = c_[i];
+    c.last_exit = reason;
+    setState(i, child_status_t::EXITED);
+    if (c.spec.main) {
+      main_done_ = true;
+      done_ = true;
+      spdlog::info("supervisor: {} finished ({})", c.spec.name, reason);
+      if (!clean) rc_ = 1;
+      reason_ = c.spec.name + " finished (" + reason + ")";
+      return;
+    }
+    if (exit_code == 2)
+      return stopRun(1, c.spec.name + " exited with code 2 (bad command line or config): not restartable");
+    if (c.spec.restart == Restart::kTemporary)
+      return stopRun(1, c.spec.name + " exited (" + reason + "); restart: temporary");
+    if (c.spec.restart == Restart::kTransient && clean) {
+      spdlog::info("supervisor: {} finished ({}); restart: transient, not restarted", c.spec.name, reason);
+      return;
+    }
+    // A failure: restart intensity, then backoff.
+    const auto now = Clock::now();
+    failures_.push_back(now);
+    std::erase_if(failures_, [&](Clock::time_point t) { return std::chrono::duration<double>(now - t).count() > policy_.period_s; });
+    const int n = static_cast<int>(failures_.size());
+    if (n > policy_.max_restarts) return enterSafe(c.spec.name + " exited (" + reason + "): " + std::to_string(n) +
+                                                   " failures in " + fmtSeconds(policy_.period_s) +
+                                                   " exceed supervisor.max_restarts=" + std::to_string(policy_.max_restarts));
+    double delay = policy_.backoff_initial_s * std::pow(2.0, n - 1);
+    delay = std::min(delay, policy_.backoff_max_s);
+    delay *= std::uniform_real_distribution<double>(0.8, 1.2)(rng_);  // jitter +-20%
+    delay = std::min(delay, policy_.backoff_max_s);
+    const auto at = now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(delay));
+    std::string also;
+    c.restart_at = at;
+    setState(i, child_status_t::BACKOFF);
+    if (policy_.rest_for_one) {
+      for (size_t j = i + 1; j < c_.size(); ++j) {
+        Child& o = c_[j];
+        if (o.spec.main || o.spec.restart == Restart::kTemporary) continue;
+        if (o.state != child_status_t::STARTING && o.state != child_status_t::RUNNING && o.state != child_status_t::BACKOFF)
+          continue;
+        also += (also.empty() ? "" : ", ") + o.spec.name;
+        o.restart_at = at;
+        if (o.proc.running()) {
+          o.proc.signalGroup(SIGTERM);
+          o.stop_deadline = now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.spec.shutdown_timeout_s));
+          o.restart_after_stop = true;
+          o.last_exit = "stopped (rest_for_one after " + c.spec.name + ")";
+          setState(j, child_status_t::STOPPING);
+        } else {
+          setState(j, child_status_t::BACKOFF);
+        }
+      }
+    }
+    spdlog::warn("supervisor: {} exited ({}): restart in {:.0f} ms (failure {} of {} allowed in {} s){}", c.spec.name,
+                 reason, delay * 1e3, n, policy_.max_restarts, policy_.period_s,
+                 also.empty() ? "" : "; rest_for_one: also " + also);
+  }
+
+  static std::string fmtSeconds(double s) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g s", s);
+    return b;
+  }
+
+  void enterSafe(const std::string& why) {
+    safe_ = true;
+    done_ = true;
+    rc_ = 3;
+    reason_ = why;
+    state_ = supervisor_t::SAFE;
+    mode_t m{};
+    m.utime = svc::nowUtime();
+    m.request_id = ++mode_request_;
+    m.source = "supervisor";
+    m.mode = mode_t::MODE_BLANK;
+    for (int k = 0; k < 3; ++k) lcm_.publish(ch_.mode, m);  // UDP: a few copies; the projector blanks idempotently
+    changed_ = true;
+    publishStatus();
+    spdlog::error("supervisor: SAFE: {}; projector blank requested on {}; stopping everything", why, ch_.mode);
+    // Let the projector (stopped first, it is last in `services:`) act on it.
+    const auto t0 = Clock::now();
+    while (secondsSince(t0) < 0.1) lcm_.handle(10);
+  }
+
+  void setState(size_t i, int8_t s) {
+    Child& c = c_[i];
+    if (c.state == s) return;
+    c.state = s;
+    changed_ = true;
+    const int pid = c.proc.running() ? c.proc.pid() : 0;
+    spdlog::info("supervisor: {:<17} {:<8} pid {:<7} restarts {}{}", c.spec.name, childStateName(s), pid, c.restarts,
+                 c.last_exit.empty() ? "" : "  last exit: " + c.last_exit);
+  }
+
+  void publishStatus() {
+    supervisor_t m{};
+    m.utime = svc::nowUtime();
+    m.host = host_;
+    m.pid = static_cast<int32_t>(getpid());
+    m.state = state_;
+    m.reason = state_ == supervisor_t::RUNNING ? "" : reason_;
+    for (const Child& c : c_) {
+      child_status_t s{};
+      s.name = c.spec.name;
+      s.pid = c.proc.running() ? c.proc.pid() : 0;
+      s.state = c.state;
+      s.restarts = c.restarts;
+      s.last_exit = c.last_exit;
+      s.last_heartbeat_utime = c.heard ? c.last_hb_utime : 0;
+      s.progress = c.progress;
+      m.children.push_back(s);
+    }
+    m.num_children = static_cast<int32_t>(m.children.size());
+    lcm_.publish(ch_.supervisor, m);
+    last_status_ = Clock::now();
+    changed_ = false;
+  }
+
+  std::vector<Child>& c_;
+  Policy policy_;
+  Channels ch_;
+  svc::LcmEndpoint& lcm_;
+  std::string host_;
+  std::mt19937 rng_;
+  std::vector<Clock::time_point> failures_;
+  Clock::time_point last_status_{};
+  int8_t state_ = supervisor_t::RUNNING;
+  std::string reason_;
+  int64_t mode_request_ = 0;
+  bool changed_ = true, done_ = false, safe_ = false, main_done_ = false, has_main_ = false;
+  int rc_ = 0;
+};
+
 int runSupervisor(int argc, char** argv) {
-  CLI::App app{"stickies supervisor: starts the services of a config and stops them together"};
+  CLI::App app{"stickies supervisor: starts the services of a config, keeps them alive, stops them together"};
   std::string config_path, level = "info", bin = selfDir();
   std::vector<std::string> sets;
   std::string host;
-  bool analyze = true;
-  app.add_option("--config", config_path, "YAML config (configs/sim.yaml)")->required();
+  bool analyze = true, status = false;
+  app.add_option("--config", config_path, "YAML config (configs/sim.yaml)");
   app.add_option("--set", sets, "override a config key: key.sub=value (repeatable; passed to every service)");
   app.add_option("--bin-dir", bin, "where the stickies binaries are (default: next to this one)");
   app.add_option("--log-level", level, "trace, debug, info, warn, error, off");
   app.add_option("--host", host, "run only the services whose `host` is this name (and those without a host)");
   app.add_flag("!--no-analyze", analyze, "with run.out: do not run stickies-analyze at the end");
+  app.add_flag("--status", status, "listen for a second on STICKIES_SUPERVISOR and print the live table (no --config: default URL)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   setupLogging(level, "supervisor");
+  if (status) {
+    try {
+      svc::LcmUrls urls;
+      Channels ch;
+      if (!config_path.empty()) {
+        const Config root = svc::loadConfig(config_path, sets);
+        urls = svc::parseLcmUrls(root);
+        ch = parseChannels(root);
+      }
+      return printStatus(urls.control, ch.supervisor, 1.0);
+    } catch (const std::exception& e) {
+      spdlog::error("supervisor: {}", e.what());
+      return 2;
+    }
+  }
+  if (config_path.empty()) {
+    spdlog::error("supervisor: --config is required (or --status)");
+    return 2;
+  }
   signal(SIGINT, onSupervisorSignal);
   signal(SIGTERM, onSupervisorSignal);
   signal(SIGPIPE, SIG_IGN);
@@ -123,9 +602,13 @@ int runSupervisor(int argc, char** argv) {
   std::vector<ServiceSpec> specs;
   std::string out_dir;
   svc::LcmUrls urls;
+  Policy policy;
+  Channels channels;
   try {
     root = svc::loadConfig(config_path, sets);
     specs = parseServices(root, bin);
+    policy = parsePolicy(root);
+    channels = parseChannels(root);
     std::erase_if(specs, [&](const ServiceSpec& s) { return !host.empty() && !s.host.empty() && s.host != host; });
     if (specs.empty()) throw ConfigError(root.where("services") + ": no service for host '" + host + "'");
     out_dir = root.sectionOr("run").get<std::string>("out", "");
@@ -135,8 +618,21 @@ int runSupervisor(int argc, char** argv) {
     return 2;
   }
   const std::string abs_config = fs::absolute(config_path).string();
+  std::unique_ptr<svc::LcmEndpoint> lcm;
+  try {
+    lcm = std::make_unique<svc::LcmEndpoint>(urls.control);
+  } catch (const std::exception& e) {
+    spdlog::error("supervisor: {}", e.what());
+    return 1;
+  }
+  std::string status_host = host;
+  if (status_host.empty()) {
+    char h[256] = {};
+    gethostname(h, sizeof h - 1);
+    status_host = h;
+  }
 
-  std::vector<supervise::ChildProcess> loggers, children;
+  std::vector<supervise::ChildProcess> loggers;
   if (!out_dir.empty()) {
     std::error_code ec;
     fs::create_directories(out_dir, ec);
@@ -162,56 +658,24 @@ int runSupervisor(int argc, char** argv) {
     std::this_thread::sleep_for(std::chrono::milliseconds(300));  // loggers subscribed before anyone publishes
   }
 
+  std::vector<Child> children;
+  children.reserve(specs.size());
   for (const ServiceSpec& s : specs) {
     std::vector<std::string> a = s.argv;
     a.insert(a.end(), {"--config", abs_config, "--name", s.name, "--log-level", level});
     for (const std::string& o : sets) a.insert(a.end(), {"--set", o});
-    children.emplace_back(s.name, a);
+    children.emplace_back(s, supervise::ChildProcess(s.name, a));
   }
-  int rc = 0;
-  size_t started = 0;
-  for (auto& c : children) {
-    std::string err;
-    if (!c.start(&err)) {
-      spdlog::error("supervisor: {}", err);
-      rc = 1;
-      break;
-    }
-    ++started;
-    spdlog::info("supervisor: started {} (pid {})", c.name(), c.pid());
-  }
-  const auto isMain = [&](size_t i) { return specs[i].main; };
-  std::vector<bool> reported(children.size(), false);
-  bool main_done = false;
-  const bool has_main = std::any_of(specs.begin(), specs.end(), [](const ServiceSpec& s) { return s.main; });
-  if (!has_main) spdlog::info("supervisor: no main service on this host: running until SIGINT / SIGTERM");
-  while (rc == 0 && !g_stop.load() && !main_done) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    for (size_t i = 0; i < started; ++i) {
-      if (!children[i].poll() || reported[i]) continue;
-      reported[i] = true;
-      if (isMain(i)) {
-        main_done = true;
-        spdlog::info("supervisor: {} finished ({})", children[i].name(), children[i].exitReason());
-        if (!children[i].exitedCleanly()) rc = 1;
-      } else {
-        spdlog::error("supervisor: {} exited ({}); restarts are not configured: stopping the run",
-                      children[i].name(), children[i].exitReason());
-        rc = 1;
-      }
-    }
-  }
-  for (size_t i = started; i-- > 0;) {
-    const bool was_running = children[i].running();
-    children[i].stop(3.0);
-    if (was_running && !children[i].exitedCleanly() && !isMain(i))
-      spdlog::warn("supervisor: {} stopped ({})", children[i].name(), children[i].exitReason());
-  }
+  Supervisor sup(children, policy, channels, *lcm, status_host);
+  int rc = 1;
+  if (sup.startAll()) rc = sup.run(g_stop);
+  sup.stopAll();
   for (auto& l : loggers) {
     l.signalGroup(SIGINT);
     l.stop(3.0);
   }
-  if (!out_dir.empty() && analyze && main_done) {
+  if (sup.safe()) spdlog::error("supervisor: exit {} (SAFE)", rc);
+  if (!out_dir.empty() && analyze && sup.mainDone()) {
     std::vector<std::string> a = {bin + "/stickies-analyze", (fs::path(out_dir) / "loop.lcmlog").string(),
                                   "--config", abs_config, "--out", out_dir};
     for (const std::string& o : sets) a.insert(a.end(), {"--set", o});

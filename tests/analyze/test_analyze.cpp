@@ -300,7 +300,8 @@ TEST(Channels, DefaultsOverridesAndErrors) {
   Channels d = parseChannels(Config());
   EXPECT_EQ(d.frame, "STICKIES_FRAME");
   EXPECT_EQ(d.sim_camera, "STICKIES_SIM_CAMERA");
-  EXPECT_EQ(Channels::table().size(), 15u);
+  EXPECT_EQ(d.supervisor, "STICKIES_SUPERVISOR");
+  EXPECT_EQ(Channels::table().size(), 16u);
   Config c = Config::parse("lcm:\n  channels:\n    truth: T2\n", "sim.yaml");
   EXPECT_EQ(parseChannels(c).truth, "T2");
   EXPECT_EQ(parseChannels(c).surface, "STICKIES_SURFACE");

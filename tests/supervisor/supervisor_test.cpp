@@ -1,0 +1,449 @@
+// stickies-supervisor-test: the supervisor against real processes (ctest
+// label "supervisor"). Each case writes its own config (fake children,
+// tests/supervisor/fake_service.cpp) with its own LCM port, runs
+// stickies-supervisor, watches STICKIES_SUPERVISOR (and STICKIES_MODE), acts
+// on the children by pid, and checks what the supervisor did and how fast.
+//
+//   stickies-supervisor-test CASE --bin DIR --work DIR --port P
+//   CASE: kill9 | sigstop | crashloop | ignore_term | supervisor_kill | rest_for_one | bad_config
+//
+// Measured times are printed ("measured: ..."); bounds are generous for a
+// loaded 2-core VM.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "stickies/mode_t.hpp"
+#include "stickies/supervisor_t.hpp"
+#include "support/lcm_node.h"
+
+namespace fs = std::filesystem;
+using namespace stickies;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+int g_failures = 0;
+void fail(const std::string& what) {
+  ++g_failures;
+  std::cout << "FAIL: " << what << std::endl;
+}
+void note(const std::string& what) { std::cout << what << std::endl; }
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// A pid that is gone (or a zombie nobody reaped yet).
+bool pidGone(pid_t pid) {
+  if (pid <= 0) return true;
+  if (kill(pid, 0) != 0 && errno == ESRCH) return true;
+  const std::string stat = readFile("/proc/" + std::to_string(pid) + "/stat");
+  const size_t p = stat.rfind(')');
+  return p == std::string::npos || (p + 2 < stat.size() && (stat[p + 2] == 'Z' || stat[p + 2] == 'X'));
+}
+
+struct Harness {
+  std::string bin, work, name;
+  int port = 0;
+  fs::path dir;
+  std::string url;
+  pid_t sup = -1;
+  int status = 0;
+  bool exited = false;
+  std::unique_ptr<svc::LcmEndpoint> lcm;
+  supervisor_t last{};
+  bool have_status = false;
+  int blank_requests = 0;
+  bool saw_safe = false;
+
+  void setup() {
+    dir = fs::path(work) / name;
+    fs::create_directories(dir);
+    url = "udpm://239.255.76.67:" + std::to_string(port) + "?ttl=0&recv_buf_size=4194304";
+    lcm = std::make_unique<svc::LcmEndpoint>(url);
+    lcm->subscribe<supervisor_t>("STICKIES_SUPERVISOR", [this](const supervisor_t& m, int64_t) {
+      last = m;
+      have_status = true;
+      if (m.state == supervisor_t::SAFE) saw_safe = true;
+    });
+    lcm->subscribe<stickies::mode_t>("STICKIES_MODE", [this](const stickies::mode_t& m, int64_t) {
+      if (m.mode == stickies::mode_t::MODE_BLANK && m.source == "supervisor") ++blank_requests;
+    });
+  }
+
+  /// services: YAML list entries; supervisor: YAML map body.
+  fs::path writeConfig(const std::string& services, const std::string& supervisor) {
+    const fs::path p = dir / "config.yaml";
+    std::ofstream out(p);
+    out << "lcm:\n  url: " << url << "\n  bulk_url: udpm://239.255.76.67:" << port + 1 << "?ttl=0\n";
+    out << "supervisor: {" << supervisor << "}\n";
+    out << "services:\n" << services;
+    return p;
+  }
+  std::string fake() const { return bin + "/stickies-fake-service"; }
+
+  void start(const fs::path& config) {
+    const fs::path log = dir / "supervisor.log";
+    sup = fork();
+    if (sup == 0) {
+      const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2(fd, 1);
+      dup2(fd, 2);
+      const std::string b = bin + "/stickies-supervisor", c = config.string();
+      execl(b.c_str(), b.c_str(), "--config", c.c_str(), "--no-analyze", static_cast<char*>(nullptr));
+      _exit(127);
+    }
+  }
+  bool poll() {
+    if (!exited && waitpid(sup, &status, WNOHANG) == sup) exited = true;
+    return exited;
+  }
+  int rc() const { return exited && WIFEXITED(status) ? WEXITSTATUS(status) : -1; }
+  std::string log() const { return readFile(dir / "supervisor.log"); }
+
+  /// Pumps LCM until pred() or timeout; true when pred() held.
+  bool waitFor(const std::function<bool()>& pred, double timeout_s) {
+    const auto t0 = Clock::now();
+    while (since(t0) < timeout_s) {
+      lcm->handle(5);
+      if (pred()) return true;
+      poll();
+    }
+    return pred();
+  }
+  const child_status_t* child(const std::string& n) const {
+    for (const auto& c : last.children)
+      if (c.name == n) return &c;
+    return nullptr;
+  }
+  int32_t pidOf(const std::string& n) const {
+    const auto* c = child(n);
+    return c ? c->pid : 0;
+  }
+  bool running(const std::string& n) const {
+    const auto* c = child(n);
+    return c && c->state == child_status_t::RUNNING && c->pid > 0;
+  }
+  bool allRunning(const std::vector<std::string>& names) {
+    for (const auto& n : names)
+      if (!running(n)) return false;
+    return true;
+  }
+  /// SIGTERM the supervisor, wait for it, check no child of `pids` is left.
+  void finish(const std::vector<pid_t>& pids, int expect_rc = 130, double timeout_s = 15) {
+    if (!poll()) kill(sup, SIGTERM);
+    const auto t0 = Clock::now();
+    while (!poll() && since(t0) < timeout_s) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (!exited) {
+      fail("supervisor did not exit within " + std::to_string(timeout_s) + " s of SIGTERM");
+      kill(sup, SIGKILL);
+      waitpid(sup, &status, 0);
+      exited = true;
+    }
+    if (expect_rc >= 0 && rc() != expect_rc)
+      fail("supervisor exit " + std::to_string(rc()) + ", expected " + std::to_string(expect_rc));
+    checkGone(pids);
+  }
+  void checkGone(const std::vector<pid_t>& pids) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    for (pid_t p : pids)
+      if (!pidGone(p)) {
+        fail("child pid " + std::to_string(p) + " outlived the supervisor: killed");
+        kill(p, SIGKILL);
+      }
+  }
+  void dumpLogOnFailure() const {
+    if (g_failures) std::cout << "---- supervisor log ----\n" << log() << "------------------------" << std::endl;
+  }
+};
+
+std::string svcLine(const std::string& name, const std::string& argv, const std::string& extra = "") {
+  return "  - {name: " + name + ", argv: [" + argv + "]" + (extra.empty() ? "" : ", " + extra) + "}\n";
+}
+
+// Common child settings: quick heartbeats, short grace and liveness.
+const char* kFast = "startup_grace_s: 0.5, liveness_timeout_s: 0.6, shutdown_timeout_s: 1";
+
+std::vector<pid_t> pidsOf(const Harness& h, const std::vector<std::string>& names) {
+  std::vector<pid_t> out;
+  for (const auto& n : names) out.push_back(h.pidOf(n));
+  return out;
+}
+
+/// Kill `victim` with `sig`; wait for each of `renewed` to be RUNNING with a new pid. Returns seconds or -1.
+double killAndWaitRestart(Harness& h, const std::string& victim, int sig, const std::vector<std::string>& renewed,
+                          double timeout_s, std::map<std::string, pid_t>* old_out = nullptr) {
+  std::map<std::string, pid_t> old;
+  for (const auto& c : h.last.children) old[c.name] = c.pid;
+  if (old_out) *old_out = old;
+  const auto t0 = Clock::now();
+  kill(old[victim], sig);
+  const bool ok = h.waitFor(
+      [&] {
+        for (const auto& n : renewed) {
+          const auto* c = h.child(n);
+          if (!c || c->pid <= 0 || c->pid == old[n] ||
+              (c->state != child_status_t::RUNNING && c->state != child_status_t::STARTING))
+            return false;
+        }
+        return true;
+      },
+      timeout_s);
+  const double dt = since(t0);
+  if (!ok) {
+    fail(victim + ": not restarted within " + std::to_string(timeout_s) + " s of signal " + std::to_string(sig));
+    return -1;
+  }
+  if (!pidGone(old[victim])) fail(victim + ": old pid " + std::to_string(old[victim]) + " still there");
+  return dt;
+}
+
+int caseKill9(Harness& h) {
+  const std::string f = h.fake();
+  h.start(h.writeConfig(svcLine("main", f + ", --exit-after, 60", "main: true, cpu_affinity: [0]") +
+                            svcLine("a", f, kFast) + svcLine("b", f, kFast),
+                        "strategy: one_for_one"));
+  if (!h.waitFor([&] { return h.allRunning({"main", "a", "b"}); }, 15)) {
+    fail("children not all RUNNING within 15 s");
+    h.finish({});
+    return 1;
+  }
+  // --status: the live table from another process.
+  {
+    const fs::path out = h.dir / "status.txt";
+    const std::string cmd = h.bin + "/stickies-supervisor --status --config " + (h.dir / "config.yaml").string() +
+                            " > " + out.string() + " 2>&1";
+    const int r = std::system(cmd.c_str());
+    const std::string s = readFile(out);
+    note("--status output:\n" + s);
+    if (r != 0 || s.find("RUNNING") == std::string::npos || s.find(" a ") == std::string::npos)
+      fail("--status did not print the table");
+  }
+  double worst = 0;
+  std::map<std::string, pid_t> old;
+  for (int round = 0; round < 3; ++round) {
+    const double dt = killAndWaitRestart(h, "a", SIGKILL, {"a"}, 5, &old);
+    if (dt < 0) break;
+    worst = std::max(worst, dt);
+    note("measured: kill -9 -> new pid RUNNING in " + std::to_string(dt * 1e3) + " ms (round " +
+         std::to_string(round + 1) + ")");
+    if (h.pidOf("b") != old["b"]) fail("one_for_one restarted b too");
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  }
+  if (worst > 2.0) fail("restart took " + std::to_string(worst) + " s (bound 2 s)");
+  const auto* a = h.child("a");
+  if (!a || a->restarts != 3) fail("a: restarts " + std::to_string(a ? a->restarts : -1) + ", expected 3");
+  if (a && a->last_exit.find("signal 9") == std::string::npos) fail("a: last_exit '" + (a ? a->last_exit : "") + "'");
+  h.finish(pidsOf(h, {"main", "a", "b"}));
+  return 0;
+}
+
+int caseSigstop(Harness& h) {
+  const std::string f = h.fake();
+  h.start(h.writeConfig(svcLine("main", f + ", --exit-after, 60", "main: true") + svcLine("a", f, kFast), ""));
+  if (!h.waitFor([&] { return h.allRunning({"main", "a"}); }, 15)) {
+    fail("children not all RUNNING within 15 s");
+    h.finish({});
+    return 1;
+  }
+  for (int round = 0; round < 2; ++round) {
+    const double dt = killAndWaitRestart(h, "a", SIGSTOP, {"a"}, 5);
+    if (dt < 0) break;
+    note("measured: SIGSTOP -> detected, killed, new pid RUNNING in " + std::to_string(dt * 1e3) +
+         " ms (liveness_timeout_s 0.6, heartbeat every 0.1 s)");
+    if (dt > 0.6 + 1.0) fail("hang detection + restart took " + std::to_string(dt) + " s (bound 1.6 s)");
+    const auto* a = h.child("a");
+    if (!a || a->last_exit.find("hung") == std::string::npos) fail("a: last_exit '" + (a ? a->last_exit : "") + "'");
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  }
+  // Flat progress while heartbeats arrive and the upstream moves: hung too.
+  h.finish(pidsOf(h, {"main", "a"}));
+  return 0;
+}
+
+int caseFlat(Harness& h) {
+  const std::string f = h.fake();
+  // b's heartbeats arrive but its progress never moves while a's does: hung (rule b).
+  // c is flat too but so is its upstream (b): idle, not hung... until b is restarted.
+  h.start(h.writeConfig(svcLine("main", f + ", --exit-after, 60", "main: true") + svcLine("a", f, kFast) +
+                            svcLine("b", f + ", --flat", kFast),
+                        "strategy: one_for_one, max_restarts: 100"));
+  if (!h.waitFor([&] { return h.allRunning({"main", "a", "b"}); }, 15)) {
+    fail("children not all RUNNING within 15 s");
+    h.finish({});
+    return 1;
+  }
+  const pid_t b0 = h.pidOf("b");
+  const auto t0 = Clock::now();
+  if (!h.waitFor([&] { return h.pidOf("b") != b0 && h.pidOf("b") > 0; }, 6))
+    fail("b (flat progress, upstream moving) was not restarted within 6 s");
+  else
+    note("measured: flat progress -> restarted after " + std::to_string(since(t0)) + " s (rule: 2 x liveness)");
+  const auto* b = h.child("b");
+  if (!b || b->last_exit.find("progress flat") == std::string::npos) fail("b: last_exit '" + (b ? b->last_exit : "") + "'");
+  h.finish(pidsOf(h, {"main", "a", "b"}));
+  return 0;
+}
+
+int caseCrashloop(Harness& h) {
+  const std::string f = h.fake();
+  const auto t0 = Clock::now();
+  h.start(h.writeConfig(svcLine("main", f + ", --exit-after, 60", "main: true") +
+                            svcLine("a", f + ", --crash-at-start, 1", kFast) + svcLine("p", f, kFast),
+                        "max_restarts: 4, period_s: 10, backoff_initial_s: 0.05, backoff_max_s: 2"));
+  if (!h.waitFor([&] { return h.poll(); }, 20)) fail("supervisor did not give up within 20 s");
+  const double dt = since(t0);
+  h.waitFor([] { return false; }, 0.2);  // late status / mode messages
+  note("measured: crash loop (4 restarts allowed, backoff 0.05 s doubling) -> SAFE and exit in " + std::to_string(dt) + " s");
+  if (h.rc() != 3) fail("exit " + std::to_string(h.rc()) + ", expected 3 (SAFE)");
+  if (h.blank_requests == 0) fail("no MODE_BLANK request from the supervisor on STICKIES_MODE");
+  if (!h.saw_safe) fail("no supervisor_t with state SAFE");
+  const std::string log = h.log();
+  if (log.find("SAFE") == std::string::npos || log.find("max_restarts=4") == std::string::npos)
+    fail("the log does not say SAFE / max_restarts=4");
+  // Backoff: 0.05 + 0.1 + 0.2 + 0.4 (+-20%) before the 5th failure.
+  if (dt < 0.6) fail("gave up after " + std::to_string(dt) + " s: no backoff?");
+  h.finish(pidsOf(h, {"main", "a", "p"}), 3);
+  return 0;
+}
+
+int caseIgnoreTerm(Harness& h) {
+  const std::string f = h.fake();
+  h.start(h.writeConfig(svcLine("main", f + ", --exit-after, 60", "main: true") +
+                            svcLine("stubborn", f + ", --ignore-term", "shutdown_timeout_s: 0.7"),
+                        ""));
+  if (!h.waitFor([&] { return h.allRunning({"main", "stubborn"}); }, 15)) {
+    fail("children not all RUNNING within 15 s");
+    h.finish({});
+    return 1;
+  }
+  const pid_t p = h.pidOf("stubborn");
+  const auto t0 = Clock::now();
+  h.finish(pidsOf(h, {"main", "stubborn"}));
+  const double dt = since(t0);
+  note("measured: SIGTERM to the supervisor -> exit with the stubborn child SIGKILLed in " + std::to_string(dt) +
+       " s (shutdown_timeout_s 0.7)");
+  if (dt < 0.65) fail("stopped in " + std::to_string(dt) + " s: shutdown timeout not honoured?");
+  if (dt > 0.7 + 3.0) fail("stop took " + std::to_string(dt) + " s");
+  if (!pidGone(p)) fail("stubborn child survived");
+  if (h.log().find("SIGKILL") == std::string::npos) fail("the log does not mention the SIGKILL");
+  return 0;
+}
+
+int caseSupervisorKill(Harness& h) {
+  const std::string f = h.fake();
+  h.start(h.writeConfig(svcLine("main", f + ", --exit-after, 60", "main: true") +
+                            svcLine("stubborn", f + ", --ignore-term", kFast) + svcLine("b", f, kFast),
+                        ""));
+  if (!h.waitFor([&] { return h.allRunning({"main", "stubborn", "b"}); }, 15)) {
+    fail("children not all RUNNING within 15 s");
+    h.finish({});
+    return 1;
+  }
+  const std::vector<pid_t> pids = pidsOf(h, {"main", "stubborn", "b"});
+  kill(h.sup, SIGKILL);
+  waitpid(h.sup, &h.status, 0);
+  h.exited = true;
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  for (pid_t p : pids)
+    if (!pidGone(p)) fail("child " + std::to_string(p) + " outlived a SIGKILLed supervisor by 1 s");
+  h.checkGone(pids);
+  return 0;
+}
+
+int caseRestForOne(Harness& h) {
+  const std::string f = h.fake();
+  h.start(h.writeConfig(svcLine("main", f + ", --exit-after, 60", "main: true") + svcLine("a", f, kFast) +
+                            svcLine("b", f, kFast) + svcLine("c", f, kFast),
+                        "strategy: rest_for_one"));
+  if (!h.waitFor([&] { return h.allRunning({"main", "a", "b", "c"}); }, 15)) {
+    fail("children not all RUNNING within 15 s");
+    h.finish({});
+    return 1;
+  }
+  std::map<std::string, pid_t> old;
+  const double dt = killAndWaitRestart(h, "b", SIGKILL, {"b", "c"}, 6, &old);
+  if (dt >= 0) note("measured: kill -9 of b -> b and c RUNNING with new pids in " + std::to_string(dt * 1e3) + " ms");
+  if (h.pidOf("a") != old["a"]) fail("a (before b) was restarted");
+  if (h.pidOf("main") != old["main"]) fail("main was restarted");
+  if (!pidGone(old["c"])) fail("c's old pid is still there");
+  const auto* c = h.child("c");
+  if (!c || c->restarts != 1) fail("c: restarts " + std::to_string(c ? c->restarts : -1) + ", expected 1");
+  h.finish(pidsOf(h, {"main", "a", "b", "c"}));
+  return 0;
+}
+
+int caseBadConfig(Harness& h) {
+  const std::string f = h.fake();
+  const auto t0 = Clock::now();
+  h.start(h.writeConfig(svcLine("main", f + ", --exit-after, 60", "main: true") +
+                            svcLine("a", f + ", --crash-at-start, 2", kFast),
+                        ""));
+  if (!h.waitFor([&] { return h.poll(); }, 10)) fail("supervisor did not stop within 10 s");
+  note("measured: exit code 2 -> run stopped in " + std::to_string(since(t0)) + " s");
+  if (h.rc() != 1) fail("exit " + std::to_string(h.rc()) + ", expected 1");
+  if (h.log().find("code 2") == std::string::npos) fail("the log does not explain the exit code 2");
+  h.finish(pidsOf(h, {"main", "a"}), 1);
+  // An unknown key in a services entry: exit 2, the message names the file and the key.
+  const fs::path cfg = h.writeConfig(svcLine("main", f, "main: true, restarts: 3"), "");
+  h.exited = false;
+  h.start(cfg);
+  if (!h.waitFor([&] { return h.poll(); }, 10)) fail("supervisor did not stop on an unknown key");
+  const std::string log = h.log();
+  if (h.rc() != 2 || log.find("config.yaml: services[0].restarts: unknown key") == std::string::npos)
+    fail("unknown key: exit " + std::to_string(h.rc()) + ", log: " + log);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"supervisor tests with real processes"};
+  std::string which;
+  Harness h;
+  app.add_option("case", which, "kill9 | sigstop | flat | crashloop | ignore_term | supervisor_kill | rest_for_one | bad_config")
+      ->required();
+  app.add_option("--bin", h.bin, "directory of stickies-supervisor and stickies-fake-service")->required();
+  app.add_option("--work", h.work, "output directory")->required();
+  app.add_option("--port", h.port, "LCM port of this case")->required();
+  CLI11_PARSE(app, argc, argv);
+  signal(SIGPIPE, SIG_IGN);
+  h.name = which;
+  h.setup();
+  const std::map<std::string, std::function<int(Harness&)>> cases = {
+      {"kill9", caseKill9},          {"sigstop", caseSigstop},
+      {"flat", caseFlat},            {"crashloop", caseCrashloop},
+      {"ignore_term", caseIgnoreTerm}, {"supervisor_kill", caseSupervisorKill},
+      {"rest_for_one", caseRestForOne}, {"bad_config", caseBadConfig}};
+  const auto it = cases.find(which);
+  if (it == cases.end()) {
+    std::cerr << "unknown case " << which << "\n";
+    return 2;
+  }
+  it->second(h);
+  if (!h.exited) h.finish({}, -1);
+  h.dumpLogOnFailure();
+  std::cout << (g_failures ? "FAILED" : "PASSED") << " supervisor." << which << std::endl;
+  return g_failures ? 1 : 0;
+}
