@@ -134,8 +134,13 @@ stickies_loop_test(static run 7713 --set rig.motion=static --max-p95 0.85 --max-
 stickies_loop_test(camera_shake run 7715 --set rig.camera_motion=shake --max-p95 1.5 --max-p50 0.75
                    --max-tracking-rms 0.9)
 # Pixels inline in STICKIES_FRAME instead of the shm ring: measured equal to
-# circular to the bit (p50 0.49, p95 0.90) with a logger that keeps up.
-stickies_loop_test(inline run 7717 --set transport.mode=inline --max-p95 1.3 --max-p50 0.7 --max-tracking-rms 0.9)
+# circular to the bit (p50 0.49, p95 0.90) with a logger that keeps up. The
+# logger records 123 MB/s of pixels on the control URL here and loses a few
+# datagrams when ctest runs other tests beside it (measured: 1-29 of 400
+# frames' messages), so the log may be short by up to 5% and a few frames
+# may look dropped; the services themselves report 0 dropped.
+stickies_loop_test(inline run 7717 --set transport.mode=inline --max-p95 1.3 --max-p50 0.7 --max-tracking-rms 0.9
+                   --lossy-log --max-dropped 20)
 # Seed 1 twice (identical reports but for wall-clock fields), seed 2 once (different).
 stickies_loop_test(determinism determinism 7719 --duration-s 0.5)
 # A bad value in the main service's section, an unknown key in another

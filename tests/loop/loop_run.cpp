@@ -54,6 +54,7 @@ struct Options {
   double min_tracked_fraction = 0.9;
   int64_t max_dropped = 0, max_lost = 0;
   double max_p95 = -1, max_p50 = -1, max_tracking_rms = -1;
+  bool lossy_log = false;  ///< the log may miss messages (inline pixels on the logged control URL)
   // bad-config
   std::vector<std::string> expect;
   double max_seconds = 15.0;
@@ -263,7 +264,12 @@ void checkBounds(const Options& o, const json& r) {
   const json& m = r["messages"];
   for (const char* ch : {"STICKIES_SIM_CAMERA", "STICKIES_TRUTH", "STICKIES_FRAME", "STICKIES_SURFACE"}) {
     const int64_t n = m.contains(ch) ? m[ch].value("count", int64_t{0}) : 0;
-    if (n != frames) fail(std::string(ch) + " count " + std::to_string(n) + " != frames " + std::to_string(frames));
+    if (n == frames) continue;
+    if (o.lossy_log && n >= frames * 95 / 100)
+      std::printf("note: %s: %lld of %lld messages in the log (lcm-logger lost some)\n", ch,
+                  static_cast<long long>(n), static_cast<long long>(frames));
+    else
+      fail(std::string(ch) + " count " + std::to_string(n) + " != frames " + std::to_string(frames));
   }
   for (const auto& [ch, v] : m.items())
     if (v.value("malformed", int64_t{0}) != 0) fail(ch + ": " + v["malformed"].dump() + " malformed messages");
@@ -369,6 +375,9 @@ int main(int argc, char** argv) {
   run->add_option("--max-p95", o.max_p95, "alignment_rms_px.p95 bound, px");
   run->add_option("--max-p50", o.max_p50, "alignment_rms_px.p50 bound, px");
   run->add_option("--max-tracking-rms", o.max_tracking_rms, "tracking_rms_px.{surface,fiducial}.p95 bound, px");
+  run->add_flag("--lossy-log", o.lossy_log,
+                "accept up to 5% of the per-frame messages missing from the log (inline pixels: lcm-logger on "
+                "the control URL drops datagrams when it is starved of CPU; the loop itself is checked by the report)");
   CLI::App* det = app.add_subcommand("determinism", "seed 1 twice, seed 2 once");
   common(det);
   CLI::App* bad = app.add_subcommand("bad-config", "expects a quick non-zero exit naming the key");
