@@ -7,8 +7,10 @@
 // merged config goes to DIR/config.yaml, and stickies-analyze writes its
 // report and pictures into DIR when the run ends.
 //
-// Restart policies, liveness and re-initialisation after loss: the
-// supervisor issue (docs/ROADMAP in the README).
+// In between it keeps the children alive: restart policies, heartbeat
+// liveness, rest_for_one / one_for_one, restart intensity with backoff and
+// SAFE, status on STICKIES_SUPERVISOR (docs/loop.md, "Supervision").
+// Re-initialisation after loss and several hosts' status: issue 5, not here.
 #include <limits.h>
 #include <signal.h>
 #include <unistd.h>
@@ -20,9 +22,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <random>
+#include <sstream>
 #include <thread>
 
 #include <CLI/CLI.hpp>
@@ -201,6 +205,23 @@ const char* supervisorStateName(int8_t s) {
   return "?";
 }
 
+/// utime + stime of a process (clock ticks) and whether it is stopped (T/t); -1 when unreadable.
+long long cpuTicks(pid_t pid, bool* stopped) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t p = stat.rfind(')');
+  if (p == std::string::npos || p + 2 >= stat.size()) return -1;
+  *stopped = stat[p + 2] == 'T' || stat[p + 2] == 't';
+  std::istringstream f(stat.substr(p + 2));
+  std::string field;
+  long long utime = 0, stime = 0;
+  for (int k = 3; k <= 15 && f >> field; ++k) {  // field 3 = state, 14 = utime, 15 = stime
+    if (k == 14) utime = std::atoll(field.c_str());
+    if (k == 15) stime = std::atoll(field.c_str());
+  }
+  return utime + stime;
+}
+
 /// One supervised child: its process, its state and what liveness knows.
 struct Child {
   Child(ServiceSpec s, supervise::ChildProcess p) : spec(std::move(s)), proc(std::move(p)) {}
@@ -214,6 +235,13 @@ struct Child {
   // liveness (heartbeats of the current pid only)
   bool heard = false;
   Clock::time_point last_hb{}, progress_changed{};
+  /// CPU time (utime + stime, clock ticks) and when it last moved (rule a).
+  long long cpu_ticks = -1;
+  Clock::time_point cpu_changed{}, cpu_sampled{};
+  /// First time the upstream's progress moved since this child's own last move (rule b).
+  bool upstream_moved = false;
+  bool cpu_stopped = false;
+  Clock::time_point upstream_moved_at{};
   int64_t progress = 0, last_hb_utime = 0;
 };
 
@@ -321,6 +349,10 @@ class Supervisor {
     }
     c.started = Clock::now();
     c.heard = false;
+    c.upstream_moved = false;
+    c.cpu_ticks = -1;
+    c.cpu_stopped = false;
+    c.cpu_changed = c.cpu_sampled = c.started;
     c.progress = 0;
     c.restart_after_stop = false;
     setState(i, child_status_t::STARTING);
@@ -329,9 +361,17 @@ class Supervisor {
 
   void onHeartbeat(const heartbeat_t& m) {
     const auto now = Clock::now();
-    for (Child& c : c_) {
+    for (size_t i = 0; i < c_.size(); ++i) {
+      Child& c = c_[i];
       if (c.spec.name != m.service || !c.proc.running() || m.pid != c.proc.pid()) continue;
-      if (!c.heard || m.progress != c.progress) c.progress_changed = now;
+      if (!c.heard || m.progress != c.progress) {
+        c.progress_changed = now;
+        c.upstream_moved = false;
+        if (c.heard && i + 1 < c_.size() && !c_[i + 1].upstream_moved) {
+          c_[i + 1].upstream_moved = true;
+          c_[i + 1].upstream_moved_at = now;
+        }
+      }
       c.heard = true;
       c.last_hb = now;
       c.progress = m.progress;
@@ -346,20 +386,26 @@ class Supervisor {
     if (lt <= 0 || secondsSince(c.started) < c.spec.startup_grace_s) return "";
     // (a) heartbeats stopped arriving (SIGSTOP, deadlock, busy loop outside the event loop)
     const double quiet = c.heard ? secondsSince(c.last_hb) : secondsSince(c.started) - c.spec.startup_grace_s;
-    if (quiet >= lt) {
+    // A heartbeat can be lost (UDP, a socket buffer full of inline frames):
+    // past lt it is hung when it is also stopped or has used no CPU for lt;
+    // past 3 x lt (a busy loop outside the event loop) whatever its CPU.
+    const bool idle_cpu = c.cpu_stopped || secondsSince(c.cpu_changed) >= lt;
+    if (quiet >= 3 * lt || (quiet >= lt && idle_cpu)) {
       char b[96];
       std::snprintf(b, sizeof b, c.heard ? "hung: no heartbeat for %.2f s" : "hung: no heartbeat %.2f s after its grace", quiet);
       return b;
     }
-    // (b) heartbeats arrive but progress is flat while the upstream service
-    // (the previous running one in `services:` order) made progress since.
-    if (c.heard && i > 0) {
+    // (b) heartbeats arrive but its progress has not moved for 2 x liveness
+    // since the upstream service (the previous one in `services:` order,
+    // RUNNING) moved after the child's own last move: its input moves, it
+    // does not. 2 x: heartbeats report progress only every period.
+    if (c.heard && i > 0 && c.upstream_moved) {
       const Child& u = c_[i - 1];
-      const double flat = secondsSince(c.progress_changed);
-      if (u.heard && u.proc.running() && u.state == child_status_t::RUNNING && flat >= 2 * lt &&
-          u.progress_changed > c.progress_changed + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(lt))) {
-        char b[128];
-        std::snprintf(b, sizeof b, "hung: progress flat for %.2f s while %s progressed", flat, u.spec.name.c_str());
+      const double waited = secondsSince(c.upstream_moved_at);
+      if (u.proc.running() && u.state == child_status_t::RUNNING && waited >= 2 * lt) {
+        char b[160];
+        std::snprintf(b, sizeof b, "hung: progress flat for %.2f s while %s progressed (for %.2f s)",
+                      secondsSince(c.progress_changed), u.spec.name.c_str(), waited);
         return b;
       }
     }
@@ -379,6 +425,16 @@ class Supervisor {
           }
           if (c.state == child_status_t::STARTING && (c.heard || secondsSince(c.started) >= c.spec.startup_grace_s))
             setState(i, child_status_t::RUNNING);
+          if (now - c.cpu_sampled >= std::chrono::milliseconds(50)) {
+            c.cpu_sampled = now;
+            bool stopped = false;
+            const long long t = cpuTicks(c.proc.pid(), &stopped);
+            c.cpu_stopped = stopped;
+            if (t != c.cpu_ticks) {
+              c.cpu_ticks = t;
+              c.cpu_changed = now;
+            }
+          }
           const std::string why = hung(i);
           if (!why.empty()) {
             spdlog::error("supervisor: {} (pid {}) {}: SIGKILL", c.spec.name, c.proc.pid(), why);

@@ -277,15 +277,13 @@ int caseSigstop(Harness& h) {
     if (!a || a->last_exit.find("hung") == std::string::npos) fail("a: last_exit '" + (a ? a->last_exit : "") + "'");
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
   }
-  // Flat progress while heartbeats arrive and the upstream moves: hung too.
   h.finish(pidsOf(h, {"main", "a"}));
   return 0;
 }
 
 int caseFlat(Harness& h) {
   const std::string f = h.fake();
-  // b's heartbeats arrive but its progress never moves while a's does: hung (rule b).
-  // c is flat too but so is its upstream (b): idle, not hung... until b is restarted.
+  // b's heartbeats arrive but its progress never moves while a's (its upstream) does: hung (rule b).
   h.start(h.writeConfig(svcLine("main", f + ", --exit-after, 60", "main: true") + svcLine("a", f, kFast) +
                             svcLine("b", f + ", --flat", kFast),
                         "strategy: one_for_one, max_restarts: 100"));
