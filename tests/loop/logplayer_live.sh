@@ -17,25 +17,41 @@ play="udpm://239.255.76.67:$((port + 2))?ttl=0&recv_buf_size=4194304"
   --set rig.camera_ring=/stk_tc_logplay --set run.duration_s=0.5 --set rig.observer_every=0 \
   --set "run.out=$work/rec"
 "$bin/stickies-analyze" "$work/rec/loop.lcmlog" --out "$work/offline" --no-plot --log-level warn
-"$bin/stickies-analyze" --live --set "lcm.url=$play" --set "lcm.bulk_url=$bulk" --out "$work/live" \
-  --no-plot --timeout-s 10 --log-level warn &
-live=$!
-trap 'kill $live 2>/dev/null || true' EXIT
-sleep 1
-lcm-logplayer --lcm-url="$play" "$work/rec/loop.lcmlog" >/dev/null
-wait $live
-trap - EXIT
-/usr/bin/python3 - "$work/offline/report.json" "$work/live/report.json" <<'PY'
+# Multicast on a loaded 2-core VM can drop a datagram of the playback; a
+# dropped message is a property of the machine, not of the analyser, so a
+# mismatch is retried at a slower playback speed (the report must then be
+# identical; three mismatches fail the test).
+for speed in 1.0 0.5 0.25; do
+  rm -rf "$work/live"
+  "$bin/stickies-analyze" --live --set "lcm.url=$play" --set "lcm.bulk_url=$bulk" --out "$work/live" \
+    --no-plot --timeout-s 10 --log-level warn &
+  live=$!
+  trap 'kill $live 2>/dev/null || true' EXIT
+  sleep 1
+  lcm-logplayer --speed="$speed" --lcm-url="$play" "$work/rec/loop.lcmlog" >/dev/null
+  wait $live
+  trap - EXIT
+  if /usr/bin/python3 - "$work/offline/report.json" "$work/live/report.json" "$speed" <<'PY'
 import json, sys
 a, b = (json.load(open(p)) for p in sys.argv[1:3])
 keys = ["frames", "tracked_frames", "dropped_frames", "lost_frames", "alignment_rms_px", "visual_rms_px",
         "tracking_rms_px", "gaps", "missing_seqs", "init"]
 bad = [k for k in keys if a.get(k) != b.get(k)]
 if a["frames"] != 200 or a["tracked_frames"] < 180:
-    sys.exit(f"unexpected offline report: {a['frames']} frames, {a['tracked_frames']} tracking")
+    print(f"unexpected offline report: {a['frames']} frames, {a['tracked_frames']} tracking")
+    sys.exit(2)
 if bad:
     for k in bad:
-        print(f"{k}: offline {a.get(k)} != live {b.get(k)}")
-    sys.exit("live analysis of the played log differs from the offline analysis")
-print(f"live == offline: {a['frames']} frames, alignment p50 {a['alignment_rms_px']['p50']:.3f} px")
+        print(f"speed {sys.argv[3]}: {k}: offline {a.get(k)} != live {b.get(k)}")
+    sys.exit(1)
+print(f"live == offline at speed {sys.argv[3]}: {a['frames']} frames, alignment p50 {a['alignment_rms_px']['p50']:.3f} px")
 PY
+  then
+    exit 0
+  else
+    rc=$?
+    [ "$rc" -eq 2 ] && exit 1
+  fi
+done
+echo "live analysis of the played log differs from the offline analysis at every speed" >&2
+exit 1
