@@ -10,11 +10,11 @@
 namespace stickies::rig {
 
 cv::Mat makeTestCard(cv::Size size) {
-  cv::Mat m(size, CV_8UC1, cv::Scalar(40));
+  cv::Mat m(size, CV_8UC1, cv::Scalar(0));  // unlit between the lines: they stand out on any print
   const int w = size.width, h = size.height;
   const int step = std::max(8, std::min(w, h) / 8);
-  for (int x = step; x < w; x += step) cv::line(m, {x, 0}, {x, h - 1}, cv::Scalar(110), 1);
-  for (int y = step; y < h; y += step) cv::line(m, {0, y}, {w - 1, y}, cv::Scalar(110), 1);
+  for (int x = step; x < w; x += step) cv::line(m, {x, 0}, {x, h - 1}, cv::Scalar(170), 2);
+  for (int y = step; y < h; y += step) cv::line(m, {0, y}, {w - 1, y}, cv::Scalar(170), 2);
   const int t = std::max(2, std::min(w, h) / 40);
   cv::rectangle(m, {0, 0}, {w - 1, h - 1}, cv::Scalar(255), t);
   cv::circle(m, {w / 2, h / 2}, std::min(w, h) / 3, cv::Scalar(230), t);

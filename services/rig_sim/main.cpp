@@ -112,6 +112,9 @@ class RigProcess {
     obs_pattern_.create(proj_, CV_8UC1);
     obs_scratch_.create(proj_, CV_8UC1);
     obs_image_.create(cam_, CV_8UC1);
+    display_lut_.create(1, 256, CV_8UC1);
+    for (int i = 0; i < 256; ++i)
+      display_lut_.at<uint8_t>(i) = cv::saturate_cast<uint8_t>(255.0 * std::pow(i / 255.0, 1.0 / 2.2));
     content_ = rig::loadContent(sc_.content_image, cv::Size(sc_.content_width, sc_.content_height));
     frame_period_us_ = 1e6 / sc_.camera_fps;
     lcm_.subscribe<projector_cmd_t>(ch_.sim_projector,
@@ -154,8 +157,9 @@ class RigProcess {
   }
 
  private:
-  /// A person's view: no sensor noise, and brighter than the camera's 400 us
-  /// exposure (white paper fully lit ~240 instead of ~150).
+  /// A person's view: no sensor noise, brighter than the camera's 400 us
+  /// exposure (white paper fully lit ~240 instead of ~150), and encoded for
+  /// display with gamma 1/2.2 (the renderer's values are linear).
   static rig::RenderSettings observerSettings(rig::RenderSettings s) {
     s.noise = false;
     s.gain *= 1.6;
@@ -365,6 +369,7 @@ class RigProcess {
     }
     cv::Mat out(cam_, CV_8UC1, obs_msg_.data.data());
     observer_renderer_.render(g, obs_pattern_, static_cast<uint64_t>(cam.seq), out);
+    cv::LUT(out, display_lut_, out);  // linear radiance -> display (sRGB-like) for a person's eye
     obs_msg_.seq = cam.seq;
     obs_msg_.exposure_utime = cam.exposure_utime;
     obs_msg_.sim_time_us = cam.sim_time_us;
@@ -412,7 +417,7 @@ class RigProcess {
   const svc::ServiceContext& ctx_;
   std::optional<transport::FrameRingWriter> ring_;
   cv::Size cam_, proj_;
-  cv::Mat pattern_, obs_pattern_, obs_scratch_, obs_image_, content_;
+  cv::Mat pattern_, obs_pattern_, obs_scratch_, obs_image_, content_, display_lut_;
   frame_t cam_msg_, obs_msg_;
   truth_t truth_{};
   std::set<std::string> seen_;
