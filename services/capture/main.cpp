@@ -46,6 +46,28 @@ CaptureConfig parseCaptureConfig(const Config& root) {
   return c;
 }
 
+/// Copies the frame's rows (stride may exceed the width) into `dst`, packed.
+void copyRows(uint8_t* dst, const capture::CapturedFrame& f) {
+  for (int y = 0; y < f.height; ++y)
+    std::memcpy(dst + static_cast<size_t>(y) * f.width, f.pixels + static_cast<size_t>(y) * f.stride,
+                static_cast<size_t>(f.width));
+}
+
+/// `m` = the frame's metadata with its whole image inline. `m`'s buffers are
+/// reused, so a steady stream of one size allocates nothing.
+void setInline(frame_t& m, const capture::CapturedFrame& f) {
+  const size_t bytes = static_cast<size_t>(f.width) * f.height;
+  m = *f.meta;
+  m.ring.clear();
+  m.transport = frame_t::TRANSPORT_INLINE;
+  m.roi_x = m.roi_y = 0;
+  m.roi_width = static_cast<int16_t>(f.width);
+  m.roi_height = static_cast<int16_t>(f.height);
+  m.data_size = static_cast<int32_t>(bytes);
+  m.data.resize(bytes);
+  copyRows(m.data.data(), f);
+}
+
 int runCapture(const svc::ServiceContext& ctx) {
   const CaptureConfig cc = parseCaptureConfig(ctx.root);
   const Channels ch = parseChannels(ctx.root);
@@ -72,10 +94,7 @@ int runCapture(const svc::ServiceContext& ctx) {
         spdlog::error("capture: frame of {} bytes does not fit the ring's {} byte slots", bytes, ring->slotBytes());
         return;
       }
-      uint8_t* dst = ring->begin({f.meta->seq, f.width, f.height, f.width, static_cast<uint32_t>(bytes)});
-      for (int y = 0; y < f.height; ++y)
-        std::memcpy(dst + static_cast<size_t>(y) * f.width, f.pixels + static_cast<size_t>(y) * f.stride,
-                    static_cast<size_t>(f.width));
+      copyRows(ring->begin({f.meta->seq, f.width, f.height, f.width, static_cast<uint32_t>(bytes)}), f);
       const transport::SlotRef ref = ring->commit();
       if (!camera->stillValid()) {
         ++torn;  // the source was overwritten while copied: nobody gets this slot
@@ -86,15 +105,7 @@ int runCapture(const svc::ServiceContext& ctx) {
       out.slot = ref.slot;
       out.generation = ref.generation;
     } else {
-      out.transport = frame_t::TRANSPORT_INLINE;
-      out.roi_x = out.roi_y = 0;
-      out.roi_width = static_cast<int16_t>(f.width);
-      out.roi_height = static_cast<int16_t>(f.height);
-      out.data_size = static_cast<int32_t>(bytes);
-      out.data.resize(bytes);
-      for (int y = 0; y < f.height; ++y)
-        std::memcpy(out.data.data() + static_cast<size_t>(y) * f.width, f.pixels + static_cast<size_t>(y) * f.stride,
-                    static_cast<size_t>(f.width));
+      setInline(out, f);
       if (!camera->stillValid()) {
         ++torn;
         return;
@@ -103,17 +114,7 @@ int runCapture(const svc::ServiceContext& ctx) {
     out.publish_utime = svc::nowUtime();
     lcm.publish(ch.frame, out);  // inline frames too: the trackers listen on the control URL
     if (record_lcm && f.meta->seq % cc.record_every == 0) {
-      rec = *f.meta;
-      rec.ring.clear();
-      rec.transport = frame_t::TRANSPORT_INLINE;
-      rec.roi_x = rec.roi_y = 0;
-      rec.roi_width = static_cast<int16_t>(f.width);
-      rec.roi_height = static_cast<int16_t>(f.height);
-      rec.data_size = static_cast<int32_t>(bytes);
-      rec.data.resize(bytes);
-      for (int y = 0; y < f.height; ++y)
-        std::memcpy(rec.data.data() + static_cast<size_t>(y) * f.width, f.pixels + static_cast<size_t>(y) * f.stride,
-                    static_cast<size_t>(f.width));
+      setInline(rec, f);
       rec.publish_utime = svc::nowUtime();
       record_lcm->publish(ch.frame_record, rec);
     }
