@@ -1,3 +1,4 @@
+#include <optional>
 #include "replay.h"
 
 #include <algorithm>
@@ -196,36 +197,25 @@ Quad Replayer::fiducialForSurface(int64_t seq, int64_t input_utime) {
 bool Replayer::runSurface(const cv::Mat& px, int pattern, const Quad& surface_prev, const Quad& fiducial_prev,
                           TrackRow& row, TrackerStats& st) {
   ++st.run;
-  bool ok = roi_.build(px, {&surface_prev, &fiducial_prev}, settings_.surface_margin_px);
-  if (ok) {
-    const esm::Result r =
-        surface_tracker_.track(roi_, svc::polarityOf(static_cast<int8_t>(pattern)), surface_prev, fiducial_prev);
-    ok = r.ok() && svc::allFinite(r.corners);
-    row.iterations = r.iterations;
-    if (ok) row.replayed_corners = r.corners;
-  }
-  row.replayed = ok ? "tracked" : "failed";
-  if (ok) ++st.replayed_tracked;
-  if (ok != row.logged_tracked) ++st.status_mismatch;
-  if (ok && row.logged_tracked) {
-    row.diff_px = maxCornerDistance(row.replayed_corners, row.logged);
-    st.diffs.push_back(row.diff_px);
-    ++st.compared;
-  }
-  return ok;
+  std::optional<esm::Result> r;
+  if (roi_.build(px, {&surface_prev, &fiducial_prev}, settings_.surface_margin_px))
+    r = surface_tracker_.track(roi_, svc::polarityOf(static_cast<int8_t>(pattern)), surface_prev, fiducial_prev);
+  return compare(r, row, st);
 }
 
 bool Replayer::runFiducial(const cv::Mat& px, int pattern, const Quad& surface_now, const Quad& fiducial_prev,
                            TrackRow& row, TrackerStats& st) {
   ++st.run;
-  bool ok = roi_.build(px, {&surface_now, &fiducial_prev}, settings_.fiducial_margin_px);
-  if (ok) {
-    const esm::Result r =
-        fiducial_tracker_.track(roi_, svc::polarityOf(static_cast<int8_t>(pattern)), surface_now, fiducial_prev);
-    ok = r.ok() && svc::allFinite(r.corners);
-    row.iterations = r.iterations;
-    if (ok) row.replayed_corners = r.corners;
-  }
+  std::optional<esm::Result> r;
+  if (roi_.build(px, {&surface_now, &fiducial_prev}, settings_.fiducial_margin_px))
+    r = fiducial_tracker_.track(roi_, svc::polarityOf(static_cast<int8_t>(pattern)), surface_now, fiducial_prev);
+  return compare(r, row, st);
+}
+
+bool Replayer::compare(const std::optional<esm::Result>& r, TrackRow& row, TrackerStats& st) {
+  const bool ok = r && r->ok() && svc::allFinite(r->corners);
+  if (r) row.iterations = r->iterations;
+  if (ok) row.replayed_corners = r->corners;
   row.replayed = ok ? "tracked" : "failed";
   if (ok) ++st.replayed_tracked;
   if (ok != row.logged_tracked) ++st.status_mismatch;

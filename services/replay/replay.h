@@ -142,6 +142,9 @@ class Replayer {
                   TrackerStats& st);
   bool runFiducial(const cv::Mat& px, int pattern, const Quad& surface_now, const Quad& fiducial_prev, TrackRow& row,
                    TrackerStats& st);
+  /// Records a tracker's result (nullopt: the ROI could not be built) in the
+  /// row and the statistics; true when it tracked.
+  bool compare(const std::optional<esm::Result>& r, TrackRow& row, TrackerStats& st);
 
   const ControlLog& log_;
   Settings settings_;
