@@ -18,6 +18,7 @@
 #include "support/lcm_node.h"
 #include "support/service_main.h"
 #include "support/templates_msg.h"
+#include "support/tracker_config.h"
 #include "tracking/fiducial_tracker.h"
 #include "tracking/frame_roi.h"
 #include "tracking/loss_detector.h"
@@ -38,9 +39,7 @@ class FiducialService {
         roi_(kMaxW, kMaxH),
         tracker_(tcfg_.fiducial),
         loss_(lossConfig()) {
-    margin_ = ctx.root.sectionOr("fiducial_tracker").get<int>("roi_margin_px", 24);
-    if (margin_ < 4 || margin_ > 512)
-      throw ConfigError(ctx.root.sectionOr("fiducial_tracker").where("roi_margin_px") + ": must be in [4, 512]");
+    margin_ = svc::parseRoiMargin(ctx.root, "fiducial_tracker");
     lcm_.subscribe<frame_t>(ch_.frame, [this](const frame_t& m, int64_t rt) { onFrame(m, rt); });
     lcm_.subscribe<surface_t>(ch_.surface, [this](const surface_t& m, int64_t) { onSurface(m); });
     lcm_.subscribe<templates_t>(ch_.templates, [this](const templates_t& m, int64_t) { onTemplates(m); });

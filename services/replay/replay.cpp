@@ -1,6 +1,8 @@
 #include <optional>
 #include "replay.h"
 
+#include "support/tracker_config.h"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -51,13 +53,8 @@ Settings parseSettings(const Config& root) {
   Settings s;
   s.tracking = parseTrackingConfig(root.sectionOr("tracking"));
   s.channels = parseChannels(root);
-  const auto margin = [&](const char* section, int& out) {
-    const Config c = root.sectionOr(section);
-    out = c.get<int>("roi_margin_px", out);
-    if (out < 4 || out > 512) throw ConfigError(c.where("roi_margin_px") + ": must be in [4, 512]");
-  };
-  margin("surface_tracker", s.surface_margin_px);
-  margin("fiducial_tracker", s.fiducial_margin_px);
+  s.surface_margin_px = svc::parseRoiMargin(root, "surface_tracker");
+  s.fiducial_margin_px = svc::parseRoiMargin(root, "fiducial_tracker");
   return s;
 }
 

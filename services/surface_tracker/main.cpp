@@ -29,6 +29,7 @@
 #include "support/lcm_node.h"
 #include "support/service_main.h"
 #include "support/templates_msg.h"
+#include "support/tracker_config.h"
 #include "tracking/frame_roi.h"
 #include "tracking/initialiser.h"
 #include "tracking/surface_tracker.h"
@@ -50,8 +51,7 @@ SurfaceServiceConfig parseServiceConfig(const Config& root) {
   const Config s = root.sectionOr("surface_tracker");
   c.wait_fiducial_ms = s.get<double>("wait_fiducial_ms", lockstep ? 1000.0 : 2.0);
   if (!(c.wait_fiducial_ms >= 0)) throw ConfigError(s.where("wait_fiducial_ms") + ": must be >= 0");
-  c.roi_margin_px = s.get<int>("roi_margin_px", c.roi_margin_px);
-  if (c.roi_margin_px < 4 || c.roi_margin_px > 512) throw ConfigError(s.where("roi_margin_px") + ": must be in [4, 512]");
+  c.roi_margin_px = svc::parseRoiMargin(root, "surface_tracker");
   c.save_init_dir = s.get<std::string>("save_init_dir", "");
   return c;
 }
