@@ -160,3 +160,6 @@ stickies_loop_test(bad_motion bad-config 7725 --set rig.motion=wobble
 
 # The supervisor with fake children (label "supervisor"): tests/supervisor.
 add_subdirectory(supervisor)
+
+# The device backends against fakes (label "devices"): tests/devices.
+add_subdirectory(devices)

@@ -2,7 +2,7 @@
 // A camera as the capture service sees it: it delivers exposures, each with
 // the metadata the loop needs (seq, exposure time, what the projector showed)
 // and its pixels, valid only during the callback. Backends: sim (frames
-// rendered by stickies-rig-sim); Aravis and others with the devices issue.
+// rendered by stickies-rig-sim) and aravis (GigE Vision / USB3 Vision).
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -35,8 +35,14 @@ class CameraBackend {
   virtual uint64_t dropped() const = 0;
 };
 
-/// The backend named by capture.backend ("sim"); ConfigError for an unknown one.
+/// The backend named by capture.backend; ConfigError for an unknown one.
 std::unique_ptr<CameraBackend> makeCameraBackend(const Config& capture_section, svc::LcmEndpoint& lcm,
                                                  const Channels& channels);
+
+// One factory per backend (backend_factory.cpp picks by name).
+std::unique_ptr<CameraBackend> makeSimCamera(const Config& capture_section, svc::LcmEndpoint& lcm,
+                                             const Channels& channels);
+std::unique_ptr<CameraBackend> makeAravisCamera(const Config& capture_section, svc::LcmEndpoint& lcm,
+                                                const Channels& channels);
 
 }  // namespace stickies::capture

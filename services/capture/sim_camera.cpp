@@ -64,10 +64,8 @@ class SimCamera final : public CameraBackend {
 
 }  // namespace
 
-std::unique_ptr<CameraBackend> makeCameraBackend(const Config& capture, svc::LcmEndpoint& lcm, const Channels& ch) {
-  const std::string backend = capture.get<std::string>("backend", "sim");
-  if (backend == "sim") return std::make_unique<SimCamera>(lcm, ch);
-  throw ConfigError(capture.where("backend") + ": unknown camera backend '" + backend + "' (expected: sim)");
+std::unique_ptr<CameraBackend> makeSimCamera(const Config&, svc::LcmEndpoint& lcm, const Channels& ch) {
+  return std::make_unique<SimCamera>(lcm, ch);
 }
 
 }  // namespace stickies::capture

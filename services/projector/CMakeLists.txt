@@ -1,5 +1,5 @@
 add_library(stickies_projector_check STATIC command_check.cpp)
 target_include_directories(stickies_projector_check PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stickies_projector_check PUBLIC stickies_service_support)
-add_executable(stickies-projector main.cpp sim_projector.cpp)
+add_executable(stickies-projector main.cpp backend_factory.cpp sim_projector.cpp usb_projector.cpp window_projector.cpp)
 target_link_libraries(stickies-projector PRIVATE stickies_projector_check)

@@ -84,6 +84,7 @@ class ProjectorService {
         ++state_.blanked;
       }
       lcm_.handle(cfg_.watchdog_ms > 0 ? 5 : 20);
+      backend_->poll();
       heartbeat_.tick(state_.received, state_.cmd_seq);
     }
     spdlog::info("projector: {} received, {} applied, {} rejected, {} blanked by the watchdog", state_.received,

@@ -1,9 +1,9 @@
 #pragma once
 // A projector as the projector service drives it. apply() hands over one
 // validated command (mode, fiducial corners, content homography, init
-// rectangle); the device shows it from its next binary frame on. Backends:
-// sim (forwards to stickies-rig-sim); USB DMD board and window with the
-// devices issue.
+// rectangle); the device shows it from its next binary frame on. Backends
+// (projector.backend): sim (forwards to stickies-rig-sim), usb (a DMD
+// controller board over libusb), window (an ordinary display, for demos).
 #include <memory>
 #include <string>
 
@@ -21,10 +21,20 @@ class ProjectorBackend {
   virtual bool apply(const projector_cmd_t& cmd) = 0;
   /// Device binary frame counter, -1 when unknown.
   virtual int64_t binaryFrame() const { return -1; }
+  /// Called on every turn of the service loop (at least every 20 ms): device
+  /// events, status reads, window redraws. Never blocks for long.
+  virtual void poll() {}
   virtual std::string describe() const = 0;
 };
 
+/// The backend named by projector.backend; ConfigError for an unknown one.
 std::unique_ptr<ProjectorBackend> makeProjectorBackend(const Config& projector_section, svc::LcmEndpoint& lcm,
                                                        const Channels& channels);
+
+// One factory per backend (backend_factory.cpp picks by name).
+std::unique_ptr<ProjectorBackend> makeSimProjector(const Config& projector_section, svc::LcmEndpoint& lcm,
+                                                   const Channels& channels);
+std::unique_ptr<ProjectorBackend> makeUsbProjector(const Config& projector_section);
+std::unique_ptr<ProjectorBackend> makeWindowProjector(const Config& projector_section);
 
 }  // namespace stickies::projector

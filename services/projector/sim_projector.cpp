@@ -18,10 +18,8 @@ class SimProjector final : public ProjectorBackend {
 
 }  // namespace
 
-std::unique_ptr<ProjectorBackend> makeProjectorBackend(const Config& p, svc::LcmEndpoint& lcm, const Channels& ch) {
-  const std::string backend = p.get<std::string>("backend", "sim");
-  if (backend == "sim") return std::make_unique<SimProjector>(lcm, ch.sim_projector);
-  throw ConfigError(p.where("backend") + ": unknown projector backend '" + backend + "' (expected: sim)");
+std::unique_ptr<ProjectorBackend> makeSimProjector(const Config&, svc::LcmEndpoint& lcm, const Channels& ch) {
+  return std::make_unique<SimProjector>(lcm, ch.sim_projector);
 }
 
 }  // namespace stickies::projector

@@ -1,0 +1,6 @@
+# The device backends against fakes (label "devices"; issue 6): the Aravis
+# camera against Aravis's fake GigE camera, the USB projector against a
+# umockdev-played board, the window projector under Xvfb. One folder each.
+add_subdirectory(camera)
+add_subdirectory(usb)
+add_subdirectory(window)

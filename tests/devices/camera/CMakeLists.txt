@@ -1,0 +1,1 @@
+# Tests of the camera backend (label "devices").

@@ -1,0 +1,1 @@
+# Tests of the window backend (label "devices").
