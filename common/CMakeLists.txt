@@ -15,6 +15,7 @@ add_library(stickies_common STATIC
   tracking/aruco_marker.cpp
   tracking/initialiser.cpp
   tracking/loss_detector.cpp
+  supervision/reinit_machine.cpp
   util/log.cpp
   util/config.cpp
   transport/frame_ring.cpp

@@ -17,6 +17,7 @@ add_executable(stickies-unit-tests
   unit/test_config.cpp
   unit/test_controller.cpp
   unit/test_frame_ring.cpp
+  unit/test_reinit_machine.cpp
 )
 target_link_libraries(stickies-unit-tests PRIVATE stickies_test_support GTest::gtest_main)
 gtest_discover_tests(stickies-unit-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)

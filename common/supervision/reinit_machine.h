@@ -1,0 +1,110 @@
+#pragma once
+// Re-initialisation after a tracking loss (DESIGN sec. 8): one explicit
+// state machine, owned by one supervisor of the loop.
+//
+//   INIT(0) --templates of the start-up init--> TRACKING
+//   TRACKING --loss--> LOST --at once--> INIT(1)
+//   INIT(n) --templates answering request n--> TRACKING
+//   INIT(n) --attempt_timeout_s without an answer--> INIT(n+1)
+//   INIT(n) --fail_after_s since LOST--> FAILED (the owner enters SAFE)
+//   any state but FAILED --user request--> INIT(1)
+//
+// Loss: the fiducial tracker's detector says LOST, or `lost_after_frames`
+// consecutive frames came back untracked (surface or fiducial failed, or no
+// surface) while TRACKING. Frames that are neutral (skipped: not a fiducial
+// frame, dropped by the transport) neither count nor reset the count.
+//
+// Every INIT(n) is a new request id; a reply (templates) carrying another
+// id is late or foreign and is ignored, so a slow answer to attempt n-1
+// never ends attempt n with stale templates. Ids start at `id_base` (the
+// owner's start time in us * 1000), so they increase across restarts of the
+// owner too.
+//
+// Where the init frames are shown: odd attempts at the last quad where the
+// fiducial was tracked (the surface was there a moment ago), even attempts
+// at the configured rectangle (where a user puts the sheet back); with no
+// good quad yet, always at the rectangle.
+//
+// Time is the loop's own (camera seq / camera fps, see FrameReport), so
+// the machine is exact in lock-step runs and testable without a wall clock.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "geometry/quad.h"
+
+namespace stickies::supervision {
+
+enum class ReinitState : uint8_t { kInit, kTracking, kLost, kFailed };
+std::string_view toString(ReinitState s);
+
+struct ReinitConfig {
+  int lost_after_frames = 8;        ///< consecutive untracked frames while TRACKING -> LOST
+  double attempt_timeout_s = 0.03;  ///< loop time per attempt before a new request (and rectangle)
+  double fail_after_s = 5.0;        ///< loop time from LOST to FAILED; 0 = never fail
+  double startup_fail_after_s = 0;  ///< the same for the start-up init; 0 = never fail
+  Quad rect{};                      ///< configured init rectangle, projector px
+};
+
+/// What one fiducial-tracker answer says about frame `seq`.
+struct FrameReport {
+  enum class Kind : uint8_t { kTracked, kUntracked, kNeutral };
+  int64_t seq = -1;
+  double time_s = 0;            ///< loop time of the frame (seq / camera fps)
+  Kind kind = Kind::kNeutral;
+  bool detector_lost = false;   ///< the loss detector's verdict
+  int64_t templates_id = -1;
+  Quad projector_corners{};     ///< where the fiducial was drawn (valid when kTracked)
+};
+
+/// An instruction for the owner: show the init frames at `rect`, tagged
+/// `request_id`; or give up (FAILED).
+struct ReinitAction {
+  enum class Kind : uint8_t { kNone, kRequestInit, kFailed };
+  Kind kind = Kind::kNone;
+  int64_t request_id = -1;
+  Quad rect{};
+  std::string why;
+};
+
+class ReinitMachine {
+ public:
+  ReinitMachine(const ReinitConfig& cfg, int64_t id_base);
+
+  ReinitAction onFrame(const FrameReport& f);
+  /// A templates_t (id `templates_id`) answering `request_id` (-1: start-up).
+  ReinitAction onTemplates(int64_t templates_id, int64_t request_id);
+  /// A user asks for a re-initialisation at loop time `time_s`.
+  ReinitAction onUserRequest(double time_s, const std::string& who);
+
+  ReinitState state() const { return state_; }
+  int attempt() const { return attempt_; }           ///< n of INIT(n); 0 = start-up
+  int64_t requestId() const { return request_id_; }  ///< -1 before the first request
+  int64_t templatesId() const { return templates_id_; }
+  const std::string& reason() const { return reason_; }  ///< why the last LOST / FAILED
+  int64_t losses() const { return losses_; }
+  int64_t recoveries() const { return recoveries_; }
+  int64_t ignoredReplies() const { return ignored_; }
+  /// Loop time of the last LOST and of the last return to TRACKING.
+  double lostAt() const { return lost_at_; }
+  double recoveredAt() const { return recovered_at_; }
+
+ private:
+  ReinitAction startAttempt(double time_s, int n);
+  ReinitAction lose(double time_s, const std::string& why);
+
+  ReinitConfig cfg_;
+  int64_t next_id_;
+  ReinitState state_ = ReinitState::kInit;
+  int attempt_ = 0;
+  int64_t request_id_ = -1, templates_id_ = -1;
+  double attempt_started_ = 0, lost_at_ = -1, recovered_at_ = -1, now_ = 0;
+  bool started_clock_ = false;
+  int untracked_ = 0;
+  std::optional<Quad> last_good_;
+  std::string reason_;
+  int64_t losses_ = 0, recoveries_ = 0, ignored_ = 0;
+};
+
+}  // namespace stickies::supervision
