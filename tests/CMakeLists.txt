@@ -120,6 +120,12 @@ add_dependencies(stickies-loop-run stickies-supervisor stickies-rig-sim stickies
                  stickies-fiducial-tracker stickies-controller stickies-projector stickies-analyze)
 set(STICKIES_LOOP_ARGS --bin $<TARGET_FILE_DIR:stickies-supervisor> --config ${PROJECT_SOURCE_DIR}/configs/sim.yaml
                        --work ${CMAKE_BINARY_DIR}/test-out/loop --timeout-s 150)
+function(stickies_recover_test name port)
+  add_test(NAME loop.${name}
+           COMMAND stickies-loop-run recover ${STICKIES_LOOP_ARGS} --name ${name} --port ${port} ${ARGN})
+  set_tests_properties(loop.${name} PROPERTIES LABELS loop TIMEOUT 300)
+endfunction()
+
 function(stickies_loop_test name mode port)
   add_test(NAME loop.${name}
            COMMAND stickies-loop-run ${mode} ${STICKIES_LOOP_ARGS} --name ${name} --port ${port} ${ARGN})
@@ -158,6 +164,16 @@ add_test(NAME loop.logplayer_live
 set_tests_properties(loop.logplayer_live PROPERTIES LABELS loop TIMEOUT 120)
 stickies_loop_test(bad_motion bad-config 7725 --set rig.motion=wobble
                    --expect "configs/sim.yaml: rig.plane.motion.type: unknown motion 'wobble'")
+
+# Loss and re-initialisation (issue 5), lock-step: the sheet leaves the
+# camera's view for 0.5 s, or jumps 30 mm; the supervisor's state machine
+# re-initialises and the alignment is good (< 2 px) again within the bound of
+# the sheet being visible again. A sheet that stays away past fail_after_s:
+# FAILED, SAFE (projector blanked), exit 3.
+stickies_recover_test(recover_leave 7741 --event leave --duration-s 2.5 --max-recovery-s 0.05)
+stickies_recover_test(recover_jump 7743 --event jump --duration-s 2.0 --max-recovery-s 0.05)
+stickies_recover_test(reinit_failed 7745 --event leave --away-s 30 --duration-s 3.0 --expect-failed
+                      --set supervisor.reinit.fail_after_s=0.5)
 
 # The supervisor with fake children (label "supervisor"): tests/supervisor.
 add_subdirectory(supervisor)

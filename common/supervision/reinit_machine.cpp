@@ -1,5 +1,7 @@
 #include "supervision/reinit_machine.h"
 
+#include <algorithm>
+
 namespace stickies::supervision {
 
 std::string_view toString(ReinitState s) {
@@ -14,6 +16,19 @@ std::string_view toString(ReinitState s) {
 
 ReinitMachine::ReinitMachine(const ReinitConfig& cfg, int64_t id_base) : cfg_(cfg), next_id_(id_base) {}
 
+Quad ReinitMachine::rectAt(const Quad& where) const {
+  double x0 = cfg_.rect[0].x(), x1 = x0, y0 = cfg_.rect[0].y(), y1 = y0, cx = 0, cy = 0;
+  for (int k = 0; k < 4; ++k) {
+    x0 = std::min(x0, cfg_.rect[k].x()), x1 = std::max(x1, cfg_.rect[k].x());
+    y0 = std::min(y0, cfg_.rect[k].y()), y1 = std::max(y1, cfg_.rect[k].y());
+    cx += where[k].x() / 4, cy += where[k].y() / 4;
+  }
+  const double w = x1 - x0, h = y1 - y0;
+  const double x = std::clamp(cx - w / 2, 0.0, std::max(0.0, cfg_.projector_width - w));
+  const double y = std::clamp(cy - h / 2, 0.0, std::max(0.0, cfg_.projector_height - h));
+  return rectQuad(x, y, w, h);
+}
+
 ReinitAction ReinitMachine::startAttempt(double time_s, int n) {
   state_ = ReinitState::kInit;
   attempt_ = n;
@@ -22,7 +37,7 @@ ReinitAction ReinitMachine::startAttempt(double time_s, int n) {
   ReinitAction a;
   a.kind = ReinitAction::Kind::kRequestInit;
   a.request_id = request_id_;
-  a.rect = (n % 2 == 1 && last_good_) ? *last_good_ : cfg_.rect;
+  a.rect = (n % 2 == 1 && last_good_) ? rectAt(*last_good_) : cfg_.rect;
   return a;
 }
 
@@ -49,7 +64,11 @@ ReinitAction ReinitMachine::onFrame(const FrameReport& f) {
     case ReinitState::kTracking: {
       if (f.kind == FrameReport::Kind::kTracked && f.templates_id == templates_id_) {
         untracked_ = 0;
-        if (checkQuad(f.projector_corners) == QuadStatus::kOk) last_good_ = f.projector_corners;
+        if (!f.suspect && checkQuad(f.projector_corners) == QuadStatus::kOk) {
+          good_.push_back(f.projector_corners);
+          while (static_cast<int>(good_.size()) > cfg_.lost_after_frames) good_.pop_front();
+          last_good_ = good_.front();
+        }
       } else if (f.kind == FrameReport::Kind::kUntracked) {
         ++untracked_;
       }
@@ -90,6 +109,7 @@ ReinitAction ReinitMachine::onTemplates(int64_t templates_id, int64_t request_id
   state_ = ReinitState::kTracking;
   templates_id_ = templates_id;
   untracked_ = 0;
+  good_.clear();
   if (attempt_ > 0) {
     ++recoveries_;
     recovered_at_ = now_;

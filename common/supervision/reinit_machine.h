@@ -20,14 +20,22 @@
 // owner's start time in us * 1000), so they increase across restarts of the
 // owner too.
 //
-// Where the init frames are shown: odd attempts at the last quad where the
-// fiducial was tracked (the surface was there a moment ago), even attempts
-// at the configured rectangle (where a user puts the sheet back); with no
-// good quad yet, always at the rectangle.
+// Where the init frames are shown: odd attempts where the fiducial was last
+// tracked (the surface was there a moment ago), even attempts at the
+// configured rectangle (where a user puts the sheet back); with no good quad
+// yet, always at the rectangle. "Where the fiducial was" is taken
+// `lost_after_frames` good frames before the loss (the frames just before it
+// are often already wrong: a 30 mm jump dragged the fiducial 57 px off
+// before the detector said LOST), as the configured
+// rectangle's size centred on that quad, kept inside the projector image:
+// an axis-aligned marker, because the initialiser's corners are measured
+// there (0.14 px), and a marker drawn into the tracked quad itself came out
+// 2 px off in the loop (docs/supervision.md).
 //
 // Time is the loop's own (camera seq / camera fps, see FrameReport), so
 // the machine is exact in lock-step runs and testable without a wall clock.
 #include <cstdint>
+#include <deque>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -45,6 +53,7 @@ struct ReinitConfig {
   double fail_after_s = 5.0;        ///< loop time from LOST to FAILED; 0 = never fail
   double startup_fail_after_s = 0;  ///< the same for the start-up init; 0 = never fail
   Quad rect{};                      ///< configured init rectangle, projector px
+  double projector_width = 1024, projector_height = 768;  ///< px, to keep the moved rectangle inside
 };
 
 /// What one fiducial-tracker answer says about frame `seq`.
@@ -54,6 +63,7 @@ struct FrameReport {
   double time_s = 0;            ///< loop time of the frame (seq / camera fps)
   Kind kind = Kind::kNeutral;
   bool detector_lost = false;   ///< the loss detector's verdict
+  bool suspect = false;         ///< the loss detector doubts this frame (not a good quad)
   int64_t templates_id = -1;
   Quad projector_corners{};     ///< where the fiducial was drawn (valid when kTracked)
 };
@@ -92,6 +102,7 @@ class ReinitMachine {
 
  private:
   ReinitAction startAttempt(double time_s, int n);
+  Quad rectAt(const Quad& where) const;
   ReinitAction lose(double time_s, const std::string& why);
 
   ReinitConfig cfg_;
@@ -102,6 +113,7 @@ class ReinitMachine {
   double attempt_started_ = 0, lost_at_ = -1, recovered_at_ = -1, now_ = 0;
   bool started_clock_ = false;
   int untracked_ = 0;
+  std::deque<Quad> good_;  ///< the last lost_after_frames good quads, oldest first
   std::optional<Quad> last_good_;
   std::string reason_;
   int64_t losses_ = 0, recoveries_ = 0, ignored_ = 0;

@@ -22,6 +22,7 @@ const std::vector<std::pair<const char*, std::string Channels::*>>& Channels::ta
       {"frame_record", &Channels::frame_record},
       {"sim_camera", &Channels::sim_camera},
       {"supervisor", &Channels::supervisor},
+      {"mode_request", &Channels::mode_request},
   };
   return t;
 }

@@ -34,6 +34,10 @@ struct Channels {
   std::string frame_record = "STICKIES_FRAME_RECORD";
   std::string sim_camera = "STICKIES_SIM_CAMERA";
   std::string supervisor = "STICKIES_SUPERVISOR";
+  /// Re-initialisation requests of users (`stickies-supervisor --reinit`)
+  /// to the supervisor that owns the re-init state machine; only that one
+  /// publishes on `mode`.
+  std::string mode_request = "STICKIES_MODE_REQUEST";
 
   /// (config key, member) for every channel, in the order above.
   static const std::vector<std::pair<const char*, std::string Channels::*>>& table();

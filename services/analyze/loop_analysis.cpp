@@ -271,7 +271,10 @@ void LoopAnalysis::handle(const std::string& channel, const uint8_t* d, int n, i
   } else if (channel == ch.templates) {
     templates_t m{};
     if (!decodeExact(m, d, n)) return bad();
-    templates_.emplace_back(m.id, m.seq);
+    if (m.resume)
+      ++resumes_;  // a supervisor's republication after a restart, not an initialisation
+    else
+      templates_.emplace_back(m.id, m.seq);
   } else if (channel == ch.heartbeat) {
     heartbeat_t m{};
     if (!decodeExact(m, d, n)) return bad();
@@ -457,6 +460,7 @@ json LoopAnalysis::report() const {
   r["init"] = {{"frames", init_frames},
                {"attempts", static_cast<int64_t>(templates_.size())},
                {"first_templates_seq", first_templates_seq},
+               {"resumes", resumes_},
                {"first_tracking_seq", first ? json(*first) : json(nullptr)}};
 
   json msgs = json::object();

@@ -136,6 +136,7 @@ class LoopAnalysis {
   std::map<std::string, ChannelCount> counts_;
   std::map<int64_t, Frame> frames_;
   std::vector<std::pair<int64_t, int64_t>> templates_;  // (id, seq)
+  int64_t resumes_ = 0;  // templates republished with resume = true
   bool ended_ = false;
   bool has_run_ = false;
   nlohmann::json run_ = nlohmann::json::object();

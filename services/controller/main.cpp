@@ -6,6 +6,9 @@
 //   - a tracked frame: H_pc from the tracked fiducial corners (camera) and
 //     where they were drawn (projector), goal = H_pc(surface corners), next
 //     corners from the controller, content homography to them: TRACK;
+//   - templates republished after a restart (resume = true): the first
+//     tracked frame with them restarts the control law from where that
+//     fiducial was drawn, then as above;
 //   - anything else (init, lost, untracked, degenerate geometry): HOLD, so
 //     the projector keeps the last good state and lock-step peers go on.
 // Nothing non-finite or degenerate is ever commanded.
@@ -42,6 +45,7 @@ class ControllerService {
     lcm_.subscribe<templates_t>(ch_.templates, [this](const templates_t& m, int64_t) { onTemplates(m); });
     lcm_.subscribe<mode_t>(ch_.mode, [this](const mode_t& m, int64_t) {
       if (m.mode != mode_t::MODE_TRACK) tracking_ = false;  // INIT / BLANK: hold until new templates
+      if (m.mode == mode_t::MODE_INIT) latest_request_ = std::max(latest_request_, m.request_id);
     });
     spdlog::info("controller: {} (k {}, Kp {}, Kd {}, horizon {} frames)", ctl_->name(), ccfg_.k, ccfg_.kp, ccfg_.kd,
                  ccfg_.horizon_frames);
@@ -58,6 +62,18 @@ class ControllerService {
 
  private:
   void onTemplates(const templates_t& m) {
+    if (tracking_ && m.id == templates_id_) return;  // republished: nothing new
+    if (m.request_id < latest_request_) {
+      // An answer to an older re-init request than the last one seen: the
+      // supervisor ignores it too, and a newer answer is on its way.
+      spdlog::info("controller: templates {} answer request {}, older than request {}: ignored", m.id, m.request_id,
+                   latest_request_);
+      return;
+    }
+    if (m.resume) {
+      resume_id_ = m.id;
+      return;
+    }
     const Quad rect = svc::toQuad(m.projector_rect);
     if (checkQuad(rect, limits_) != QuadStatus::kOk) {
       spdlog::warn("controller: templates {} with an unusable init rectangle, ignored", m.id);
@@ -82,6 +98,18 @@ class ControllerService {
       last_update_seq_ = f.seq;
       publish(projector_cmd_t::MODE_TRACK, start_.rect, start_.rect);
       return;
+    }
+    if (!tracking_ && resume_id_ >= 0 && f.templates_id == resume_id_ && f.status == fiducial_t::STATUS_TRACKED &&
+        checkQuad(svc::toQuad(f.projector_corners), limits_) == QuadStatus::kOk) {
+      // Resumed after a restart: the law starts again from where this fiducial was drawn.
+      const Quad drawn = svc::toQuad(f.projector_corners);
+      ctl_->reset(drawn);
+      commanded_ = drawn;
+      tracking_ = true;
+      templates_id_ = resume_id_;
+      last_update_seq_ = f.seq - 1;
+      spdlog::info("controller: resumed with templates {} at frame {}", resume_id_, f.seq);
+      resume_id_ = -1;
     }
     if (!tracking_ || f.status != fiducial_t::STATUS_TRACKED || f.templates_id != templates_id_ ||
         f.tracking_state == fiducial_t::TRACKING_LOST) {
@@ -143,6 +171,8 @@ class ControllerService {
   Start start_;
   bool tracking_ = false;
   int64_t templates_id_ = -1;
+  int64_t latest_request_ = -1;  ///< newest MODE_INIT request id seen
+  int64_t resume_id_ = -1;       ///< templates republished for a resume, until the first tracked frame
   Quad commanded_{};
   int64_t last_update_seq_ = -1, input_utime_ = 0, progress_ = 0, last_seq_ = -1, tracked_ = 0, held_bad_ = 0;
 };

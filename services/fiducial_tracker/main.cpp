@@ -9,6 +9,7 @@
 #include <spdlog/spdlog.h>
 
 #include "stickies/fiducial_t.hpp"
+#include "stickies/mode_t.hpp"
 #include "stickies/surface_t.hpp"
 #include "stickies/templates_t.hpp"
 #include "stickies/tracking_status_t.hpp"
@@ -43,6 +44,9 @@ class FiducialService {
     lcm_.subscribe<frame_t>(ch_.frame, [this](const frame_t& m, int64_t rt) { onFrame(m, rt); });
     lcm_.subscribe<surface_t>(ch_.surface, [this](const surface_t& m, int64_t) { onSurface(m); });
     lcm_.subscribe<templates_t>(ch_.templates, [this](const templates_t& m, int64_t) { onTemplates(m); });
+    lcm_.subscribe<mode_t>(ch_.mode, [this](const mode_t& m, int64_t) {
+      if (m.mode == mode_t::MODE_INIT) latest_request_ = std::max(latest_request_, m.request_id);
+    });
   }
 
   int run() {
@@ -64,6 +68,12 @@ class FiducialService {
   }
 
   void onTemplates(const templates_t& m) {
+    if (m.id == templates_id_ && tracker_.ready()) return;  // republished: nothing new
+    if (m.request_id < latest_request_) {  // a late answer to an older re-init request
+      spdlog::info("fiducial_tracker: templates {} answer request {}, older than request {}: ignored", m.id,
+                   m.request_id, latest_request_);
+      return;
+    }
     std::string why;
     auto t = svc::templatesFromMessage(m, &why);
     if (!t || !tracker_.setTemplates(*t)) {
@@ -73,6 +83,11 @@ class FiducialService {
     templates_id_ = m.id;
     fiducial_prev_ = t->surface_corners;
     fiducial_seq_ = m.seq;
+    if (m.resume && svc::allFinite(svc::toQuad(m.resume_fiducial_corners))) {
+      // Restarted: go on from the last tracked pose, not the init marker's.
+      fiducial_prev_ = svc::toQuad(m.resume_fiducial_corners);
+      fiducial_seq_ = m.resume_seq;
+    }
     loss_.reset();
     spdlog::info("fiducial_tracker: templates {} from frame {}{}", m.id, m.seq,
                  tracker_.lowAmbient() ? " (low ambient: fallback normalisation)" : "");
@@ -105,6 +120,14 @@ class FiducialService {
       fiducial_seq_ = s.seq;
       loss_.reset();
       answer(s, f, fiducial_t::STATUS_SKIPPED, "initialised");
+      return;
+    }
+    if (s.status == surface_t::STATUS_SKIPPED) {  // not a fiducial frame (init frames, ...): neither good nor bad
+      answer(s, f, fiducial_t::STATUS_SKIPPED, "surface skipped this frame");
+      return;
+    }
+    if (s.status == surface_t::STATUS_FRAME_DROPPED) {
+      answer(s, f, fiducial_t::STATUS_FRAME_DROPPED, "surface tracker lost the frame");
       return;
     }
     if (s.status != surface_t::STATUS_TRACKED) {
@@ -212,6 +235,7 @@ class FiducialService {
   LossDetector loss_;
   fiducial_t msg_{};
   surface_t waiting_surface_{};
+  int64_t latest_request_ = -1;  ///< newest MODE_INIT request id seen
   int margin_ = 24;
   int64_t templates_id_ = -1;
   Quad fiducial_prev_{};

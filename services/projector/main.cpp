@@ -6,7 +6,10 @@
 // then STICKIES_PROJECTOR_STATE reports them with the time they left.
 //
 // At start the projector shows the init frames at projector.init_rect_px
-// (the user's rectangle), announced until the first command arrives.
+// (the user's rectangle), announced until the first command arrives. In
+// real time it first listens for projector.startup_quiet_ms (100): a
+// projector restarted under a running loop hears commands at once and must
+// not flash init frames over the tracked surface.
 // Watchdog (projector.watchdog_ms, 0 = off; off in lock-step, where wall
 // time means nothing): in TRACK mode, no command for that long blanks the
 // content, so a dead peer never leaves a misaligned picture up.
@@ -28,6 +31,7 @@ struct ProjectorConfig {
   projector::CommandLimits limits;
   Quad init_rect = rectQuad(351.5, 223.5, 320, 320);
   double watchdog_ms = 100;
+  double startup_quiet_ms = 0;  ///< listen this long for commands before announcing the init frames
 };
 
 ProjectorConfig parseProjectorConfig(const Config& root) {
@@ -48,6 +52,8 @@ ProjectorConfig parseProjectorConfig(const Config& root) {
   const bool lockstep = root.sectionOr("rig").get<std::string>("clock", "lockstep") == "lockstep";
   c.watchdog_ms = p.get<double>("watchdog_ms", c.watchdog_ms);
   if (!(c.watchdog_ms >= 0)) throw ConfigError(p.where("watchdog_ms") + ": must be >= 0");
+  c.startup_quiet_ms = p.get<double>("startup_quiet_ms", lockstep ? 0.0 : 100.0);
+  if (!(c.startup_quiet_ms >= 0)) throw ConfigError(p.where("startup_quiet_ms") + ": must be >= 0");
   if (lockstep) c.watchdog_ms = 0;  // wall time means nothing in lock-step
   return c;
 }
@@ -70,7 +76,7 @@ class ProjectorService {
   int run() {
     spdlog::info("projector: backend {}, init rectangle at ({:.1f}, {:.1f}), watchdog {} ms", backend_->describe(),
                  cfg_.init_rect[0].x(), cfg_.init_rect[0].y(), cfg_.watchdog_ms);
-    int64_t next_announce = 0;
+    int64_t next_announce = svc::monoUs() + static_cast<int64_t>(cfg_.startup_quiet_ms * 1000.0);
     while (!ctx_.stopRequested()) {
       const int64_t now = svc::monoUs();
       if (state_.received == 0 && now >= next_announce) {

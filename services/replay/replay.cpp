@@ -78,7 +78,7 @@ ControlLog readControlLog(const std::string& path, const Channels& ch) {
   ControlLog out;
   surface_t s;
   fiducial_t fd;
-  templates_t t;
+  templates_t t{};
   frame_t fr;
   auto bad = [&](const lcm::LogEvent& e) {
     ++out.malformed;

@@ -265,6 +265,7 @@ class RigProcess {
   }
 
   void onTemplates(const templates_t& m) {
+    if (m.resume) return;  // a republication after a restart: the anchor has not changed
     // The initialisation used the ARUCO frame just before its ARUCO_INV frame.
     for (int back = 1; back <= 4; ++back) {
       const Anchor& a = anchors_[static_cast<size_t>((m.seq - back) % kAnchors + kAnchors) % kAnchors];

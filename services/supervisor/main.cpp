@@ -9,8 +9,11 @@
 //
 // In between it keeps the children alive: restart policies, heartbeat
 // liveness, rest_for_one / one_for_one, restart intensity with backoff and
-// SAFE, status on STICKIES_SUPERVISOR (docs/loop.md, "Supervision").
-// Re-initialisation after loss and several hosts' status: issue 5, not here.
+// SAFE, status on STICKIES_SUPERVISOR (docs/loop.md, "Supervision"). One
+// supervisor of the loop (supervisor.reinit.owner) also runs the
+// re-initialisation after loss (reinit_driver.h); a failed re-init is SAFE.
+//   stickies-supervisor --status    the live table of every supervisor
+//   stickies-supervisor --reinit    ask the owner for a re-initialisation
 #include <limits.h>
 #include <signal.h>
 #include <unistd.h>
@@ -25,6 +28,7 @@
 #include <iterator>
 #include <map>
 #include <memory>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <thread>
@@ -33,6 +37,8 @@
 #include <spdlog/spdlog.h>
 
 #include "child_process.h"
+#include "reinit_driver.h"
+#include "resume_keeper.h"
 #include "support/lcm_node.h"
 #include "stickies/child_status_t.hpp"
 #include "stickies/heartbeat_t.hpp"
@@ -158,15 +164,17 @@ struct Policy {
   bool rest_for_one = true;
   int max_restarts = 5;
   double period_s = 10.0, backoff_initial_s = 0.05, backoff_max_s = 2.0;
+  bool resume = true;  ///< republish templates + last poses when a child restarts (resume_keeper.h)
 };
 
 Policy parsePolicy(const Config& root) {
   Policy p;
   const Config sec = root.sectionOr("supervisor");
   for (const std::string& k : sec.keys())
-    if (k != "strategy" && k != "max_restarts" && k != "period_s" && k != "backoff_initial_s" && k != "backoff_max_s")
+    if (k != "strategy" && k != "max_restarts" && k != "period_s" && k != "backoff_initial_s" && k != "backoff_max_s" &&
+        k != "reinit" && k != "resume")
       throw ConfigError(sec.where(k) + ": unknown key (expected strategy, max_restarts, period_s, backoff_initial_s, "
-                        "backoff_max_s)");
+                        "backoff_max_s, reinit, resume)");
   const std::string st = sec.get<std::string>("strategy", "rest_for_one");
   if (st == "one_for_one") p.rest_for_one = false;
   else if (st != "rest_for_one") throw ConfigError(sec.where("strategy") + ": '" + st + "' (expected rest_for_one or one_for_one)");
@@ -174,6 +182,7 @@ Policy parsePolicy(const Config& root) {
   if (p.max_restarts < 0) throw ConfigError(sec.where("max_restarts") + ": must be >= 0");
   p.period_s = sec.get<double>("period_s", p.period_s);
   if (!(p.period_s > 0)) throw ConfigError(sec.where("period_s") + ": must be > 0");
+  p.resume = sec.get<bool>("resume", p.resume);
   p.backoff_initial_s = sec.get<double>("backoff_initial_s", p.backoff_initial_s);
   if (!(p.backoff_initial_s >= 0)) throw ConfigError(sec.where("backoff_initial_s") + ": must be >= 0");
   p.backoff_max_s = sec.get<double>("backoff_max_s", p.backoff_max_s);
@@ -259,6 +268,12 @@ int printStatus(const std::string& url, const std::string& channel, double liste
   for (const auto& [key, m] : seen) {
     std::printf("supervisor host %s pid %d: %s%s%s\n", m.host.c_str(), m.pid, supervisorStateName(m.state),
                 m.reason.empty() ? "" : ": ", m.reason.c_str());
+    if (m.reinit_owner)
+      std::printf("  re-init: %s attempt %d (request %lld), %lld losses, %lld recoveries, %lld late replies ignored%s%s\n",
+                  m.reinit_state.c_str(), m.reinit_attempt, static_cast<long long>(m.reinit_request_id),
+                  static_cast<long long>(m.reinit_losses), static_cast<long long>(m.reinit_recoveries),
+                  static_cast<long long>(m.reinit_ignored), m.reinit_reason.empty() ? "" : "; last: ",
+                  m.reinit_reason.c_str());
     std::printf("  %-20s %-9s %8s %8s %10s  %s\n", "service", "state", "pid", "restarts", "hb age s", "last exit");
     for (const child_status_t& c : m.children) {
       const double age = c.last_heartbeat_utime > 0 ? (m.utime - c.last_heartbeat_utime) / 1e6 : -1;
@@ -271,13 +286,39 @@ int printStatus(const std::string& url, const std::string& channel, double liste
   return 0;
 }
 
+/// `stickies-supervisor --reinit`: one MODE_INIT request to the owner.
+int requestReinit(const std::string& url, const std::string& channel) {
+  svc::LcmEndpoint lcm(url);
+  char h[256] = {};
+  gethostname(h, sizeof h - 1);
+  mode_t m{};
+  m.utime = svc::nowUtime();
+  m.request_id = -1;  // the owner gives the attempt its own id
+  m.source = std::string("user@") + h;
+  m.mode = mode_t::MODE_INIT;
+  if (!lcm.publish(channel, m)) {
+    std::fprintf(stderr, "could not publish on %s (%s)\n", channel.c_str(), url.c_str());
+    return 1;
+  }
+  std::printf("re-initialisation requested on %s (%s)\n", channel.c_str(), url.c_str());
+  return 0;
+}
+
 /// The supervision loop: children, liveness, restarts, SAFE, status.
 class Supervisor {
  public:
   Supervisor(std::vector<Child>& children, const Policy& policy, const Channels& ch, svc::LcmEndpoint& lcm,
-             std::string host)
+             std::string host, const std::optional<supervise::ReinitSettings>& reinit)
       : c_(children), policy_(policy), ch_(ch), lcm_(lcm), host_(std::move(host)), rng_(std::random_device{}()) {
     lcm_.subscribe<heartbeat_t>(ch_.heartbeat, [this](const heartbeat_t& m, int64_t) { onHeartbeat(m); });
+    if (policy_.resume) keeper_.emplace(lcm_, ch_);
+    if (reinit) {
+      // Called from inside an LCM handler: SAFE waits for the loop (enterSafe handles LCM itself).
+      reinit_.emplace(*reinit, lcm_, ch_, [this](const std::string& why) { reinit_failed_ = why; });
+      spdlog::info("supervisor: owns re-initialisation after loss (lost after {} untracked frames, attempts of {} s, "
+                   "FAILED after {} s)", reinit->machine.lost_after_frames, reinit->machine.attempt_timeout_s,
+                   reinit->machine.fail_after_s);
+    }
   }
 
   /// Starts every child in order; false (rc_ set) when one cannot be started.
@@ -300,6 +341,7 @@ class Supervisor {
       lcm_.handle(10);
       for (int k = 0; k < 200 && lcm_.handle(0) > 0; ++k) {
       }
+      if (!reinit_failed_.empty()) enterSafe(reinit_failed_);
       step();
       if (changed_ || secondsSince(last_status_) >= 0.5) publishStatus();
     }
@@ -364,6 +406,9 @@ class Supervisor {
     for (size_t i = 0; i < c_.size(); ++i) {
       Child& c = c_[i];
       if (c.spec.name != m.service || !c.proc.running() || m.pid != c.proc.pid()) continue;
+      // A restarted child is listening once it sends its first heartbeat:
+      // hand it what it needs to resume (templates and the last poses).
+      if (!c.heard && c.restarts > 0 && keeper_) keeper_->republish();
       if (!c.heard || m.progress != c.progress) {
         c.progress_changed = now;
         c.upstream_moved = false;
@@ -544,6 +589,7 @@ class Supervisor {
   }
 
   void enterSafe(const std::string& why) {
+    if (safe_) return;
     safe_ = true;
     done_ = true;
     rc_ = 3;
@@ -580,6 +626,21 @@ class Supervisor {
     m.pid = static_cast<int32_t>(getpid());
     m.state = state_;
     m.reason = state_ == supervisor_t::RUNNING ? "" : reason_;
+    m.reinit_owner = reinit_.has_value();
+    m.reinit_attempt = 0;
+    m.reinit_request_id = m.reinit_losses = m.reinit_recoveries = m.reinit_ignored = -1;
+    if (reinit_) {
+      const auto& r = reinit_->machine();
+      m.reinit_state = std::string(supervision::toString(r.state()));
+      m.reinit_attempt = r.attempt();
+      m.reinit_request_id = r.requestId();
+      m.reinit_losses = r.losses();
+      m.reinit_recoveries = r.recoveries();
+      m.reinit_ignored = r.ignoredReplies();
+      m.reinit_reason = r.reason();
+      if (m.reinit_state != last_reinit_state_) changed_ = true;
+      last_reinit_state_ = m.reinit_state;
+    }
     for (const Child& c : c_) {
       child_status_t s{};
       s.name = c.spec.name;
@@ -608,6 +669,9 @@ class Supervisor {
   int8_t state_ = supervisor_t::RUNNING;
   std::string reason_;
   int64_t mode_request_ = 0;
+  std::optional<supervise::ReinitDriver> reinit_;
+  std::optional<supervise::ResumeKeeper> keeper_;
+  std::string last_reinit_state_, reinit_failed_;
   bool changed_ = true, done_ = false, safe_ = false, main_done_ = false, has_main_ = false;
   int rc_ = 0;
 };
@@ -617,13 +681,14 @@ int runSupervisor(int argc, char** argv) {
   std::string config_path, level = "info", bin = selfDir();
   std::vector<std::string> sets;
   std::string host;
-  bool analyze = true, status = false;
+  bool analyze = true, status = false, reinit = false;
   app.add_option("--config", config_path, "YAML config (configs/sim.yaml)");
   app.add_option("--set", sets, "override a config key: key.sub=value (repeatable; passed to every service)");
   app.add_option("--bin-dir", bin, "where the stickies binaries are (default: next to this one)");
   app.add_option("--log-level", level, "trace, debug, info, warn, error, off");
   app.add_option("--host", host, "run only the services whose `host` is this name (and those without a host)");
   app.add_flag("!--no-analyze", analyze, "with run.out: do not run stickies-analyze at the end");
+  app.add_flag("--reinit", reinit, "ask the supervisor that owns re-initialisation for one now (URL from --config, else the default)");
   app.add_flag("--status", status, "listen for a second on STICKIES_SUPERVISOR and print the live table (no --config: default URL)");
   try {
     app.parse(argc, argv);
@@ -631,7 +696,7 @@ int runSupervisor(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   setupLogging(level, "supervisor");
-  if (status) {
+  if (status || reinit) {
     try {
       svc::LcmUrls urls;
       Channels ch;
@@ -640,6 +705,7 @@ int runSupervisor(int argc, char** argv) {
         urls = svc::parseLcmUrls(root);
         ch = parseChannels(root);
       }
+      if (reinit) return requestReinit(urls.control, ch.mode_request);
       return printStatus(urls.control, ch.supervisor, 1.0);
     } catch (const std::exception& e) {
       spdlog::error("supervisor: {}", e.what());
@@ -660,6 +726,7 @@ int runSupervisor(int argc, char** argv) {
   svc::LcmUrls urls;
   Policy policy;
   Channels channels;
+  std::optional<supervise::ReinitSettings> reinit_settings;
   try {
     root = svc::loadConfig(config_path, sets);
     specs = parseServices(root, bin);
@@ -669,6 +736,8 @@ int runSupervisor(int argc, char** argv) {
     if (specs.empty()) throw ConfigError(root.where("services") + ": no service for host '" + host + "'");
     out_dir = root.sectionOr("run").get<std::string>("out", "");
     urls = svc::parseLcmUrls(root);
+    const supervise::ReinitSettings rs = supervise::parseReinitSettings(root);
+    if (rs.enabled && (rs.owner.empty() ? host.empty() : rs.owner == host)) reinit_settings = rs;
   } catch (const std::exception& e) {
     spdlog::error("supervisor: {}", e.what());
     return 2;
@@ -722,7 +791,7 @@ int runSupervisor(int argc, char** argv) {
     for (const std::string& o : sets) a.insert(a.end(), {"--set", o});
     children.emplace_back(s, supervise::ChildProcess(s.name, a));
   }
-  Supervisor sup(children, policy, channels, *lcm, status_host);
+  Supervisor sup(children, policy, channels, *lcm, status_host, reinit_settings);
   int rc = 1;
   if (sup.startAll()) rc = sup.run(g_stop);
   sup.stopAll();

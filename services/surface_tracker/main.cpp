@@ -12,6 +12,9 @@
 // (up to surface_tracker.wait_fiducial_ms), so that lock-step runs are
 // deterministic. Other frames are answered STATUS_SKIPPED.
 // STICKIES_MODE with MODE_INIT starts a new initialisation.
+// RESUME: after a restart, templates republished by the supervisor (resume
+// = true) with the last poses make it track again at once, without init
+// frames (services/supervisor/resume_keeper.h).
 #include <optional>
 
 #include <opencv2/imgcodecs.hpp>
@@ -72,6 +75,7 @@ class SurfaceService {
     lcm_.subscribe<frame_t>(ch_.frame, [this](const frame_t& m, int64_t rt) { onFrame(m, rt); });
     lcm_.subscribe<fiducial_t>(ch_.fiducial, [this](const fiducial_t& m, int64_t) { onFiducial(m); });
     lcm_.subscribe<mode_t>(ch_.mode, [this](const mode_t& m, int64_t) { onMode(m); });
+    lcm_.subscribe<templates_t>(ch_.templates, [this](const templates_t& m, int64_t) { onResume(m); });
   }
 
   int run() {
@@ -127,11 +131,32 @@ class SurfaceService {
 
   void onMode(const mode_t& m) {
     if (m.mode != mode_t::MODE_INIT) return;
+    if (m.request_id >= 0 && m.request_id <= request_id_) return;  // a repeat or an older request
     spdlog::info("surface_tracker: re-initialisation requested by {} (request {})", m.source, m.request_id);
     initialised_ = false;
     request_id_ = m.request_id;
     init_next_ = 0;
     pending_ = -1;
+  }
+
+  void onResume(const templates_t& m) {
+    if (!m.resume || initialised_) return;
+    std::string why;
+    auto t = svc::templatesFromMessage(m, &why);
+    const Quad surface = svc::toQuad(m.resume_surface_corners), fiducial = svc::toQuad(m.resume_fiducial_corners);
+    if (!t || !svc::allFinite(surface) || !svc::allFinite(fiducial) || !tracker_.setTemplates(*t)) {
+      spdlog::warn("surface_tracker: cannot resume from templates {}: {}", m.id, why.empty() ? "bad poses" : why);
+      return;
+    }
+    templates_id_ = m.id;
+    request_id_ = m.request_id;
+    initialised_ = true;
+    init_next_ = 0;
+    surface_prev_ = surface;
+    fiducial_prev_ = fiducial;
+    fiducial_seq_ = m.resume_seq;
+    tracked_seq_ = -1;
+    spdlog::info("surface_tracker: resumed from templates {} at the poses of frame {}", m.id, m.resume_seq);
   }
 
   // ---- initialisation -------------------------------------------------
@@ -206,7 +231,7 @@ class SurfaceService {
   }
 
   void publishTemplates(int64_t seq, const InitResult& r, const Quad& rect) {
-    templates_t t;
+    templates_t t{};  // zeroed: the resume fields stay false
     t.id = templates_id_;
     t.seq = seq;
     t.publish_utime = svc::nowUtime();

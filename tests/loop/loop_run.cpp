@@ -5,6 +5,12 @@
 //   stickies-loop-run run         --name N --port P [bounds] [--set K=V]...
 //   stickies-loop-run determinism --name N --port P [--set K=V]...
 //   stickies-loop-run bad-config  --name N --port P --expect TEXT... [--set K=V]...
+//   stickies-loop-run recover     --name N --port P --event leave|jump [bounds]
+//
+// recover: the sheet rests, then at --event-at-s it leaves the camera's view
+// (and comes back --away-s later) or jumps by --jump-mm; the supervisor must
+// re-initialise (or the loop follow) and the alignment be good again within
+// --max-recovery-s of the moment the sheet is visible again / jumped.
 //
 // Every test has its own name: LCM ports P (control) and P+1 (bulk), shm
 // rings /stk_t_N and /stk_tc_N, output in --work/N. So tests can run in
@@ -16,6 +22,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -58,6 +65,11 @@ struct Options {
   // bad-config
   std::vector<std::string> expect;
   double max_seconds = 15.0;
+  // recover
+  std::string event = "leave";
+  double event_at_s = 1.0, away_s = 0.5, jump_mm = 30.0, max_recovery_s = 0.05, hold_s = 0.1;
+  bool expect_reinit = true;
+  bool expect_failed = false;
 };
 
 std::string ringTag(const Options& o) { return "/stk_t_" + o.name; }
@@ -181,7 +193,10 @@ void removeRings(const Options& o) {
 }
 
 /// One supervised run into `out`, then stickies-analyze; the report (null on failure).
-json loopRun(const Options& o, const fs::path& out, const std::vector<std::string>& extra) {
+/// `expect_rc`: the supervisor's exit code (3 = SAFE); with a non-zero one
+/// no analysis is run and an empty object is returned.
+json loopRun(const Options& o, const fs::path& out, const std::vector<std::string>& extra, int expect_rc = 0,
+             std::string* log = nullptr) {
   fs::remove_all(out);
   fs::create_directories(out);
   std::vector<std::string> sets = isolation(o);
@@ -196,10 +211,12 @@ json loopRun(const Options& o, const fs::path& out, const std::vector<std::strin
   const Result r = runProcess(argv, out / "supervisor.log", o.timeout_s);
   note("supervisor: " + r.describe() + " after " + std::to_string(r.seconds) + " s");
   checkNoLeftovers(o);
-  if (!r.exitedWith(0)) {
-    fail("supervisor " + r.describe() + "; log:\n" + tail(r.output));
+  if (log) *log = r.output;
+  if (!r.exitedWith(expect_rc)) {
+    fail("supervisor " + r.describe() + " (expected exit " + std::to_string(expect_rc) + "); log:\n" + tail(r.output));
     return nullptr;
   }
+  if (expect_rc != 0) return json::object();
   std::vector<std::string> a = {o.bin + "/stickies-analyze", (out / "loop.lcmlog").string(), "--config", o.config,
                                 "--out", out.string(), "--no-plot"};
   for (const std::string& s : sets) a.insert(a.end(), {"--set", s});
@@ -329,6 +346,145 @@ int cmdDeterminism(const Options& o) {
   return g_failures ? 1 : 0;
 }
 
+// ---- loss and recovery --------------------------------------------------
+
+/// The event as a trajectory CSV (times in trajectory time; the rig adds hold_s).
+fs::path writeEventTrajectory(const Options& o, const fs::path& dir) {
+  fs::create_directories(dir);
+  const fs::path p = dir / ("event_" + o.event + ".csv");
+  std::ofstream f(p);
+  f << "t_s,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg\n";
+  const double t0 = o.event_at_s - o.hold_s, eps = 1e-4;
+  f << "0,0,0,0,0,0,0\n" << t0 << ",0,0,0,0,0,0\n";
+  if (o.event == "leave") {  // far to the side: out of the camera's view, then back to rest
+    f << t0 + eps << ",1000,0,0,0,0,0\n" << t0 + o.away_s - eps << ",1000,0,0,0,0,0\n";
+    f << t0 + o.away_s << ",0,0,0,0,0,0\n";
+  } else {  // a sudden shift within the view
+    f << t0 + eps << "," << o.jump_mm << "," << o.jump_mm / 2 << ",0,0,0,0\n";
+  }
+  f << 1000 << "," << (o.event == "leave" ? 0.0 : o.jump_mm) << "," << (o.event == "leave" ? 0.0 : o.jump_mm / 2)
+    << ",0,0,0,0\n";
+  return p;
+}
+
+struct CsvTable {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  int col(const std::string& name) const {
+    for (size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return static_cast<int>(i);
+    return -1;
+  }
+};
+
+CsvTable readCsv(const fs::path& p) {
+  CsvTable t;
+  std::ifstream in(p);
+  std::string line;
+  auto split = [](const std::string& l) {
+    std::vector<std::string> out;
+    std::stringstream ss(l);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) out.push_back(cell);
+    return out;
+  };
+  if (!std::getline(in, line)) return t;
+  t.header = split(line);
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    for (const std::string& c : split(line)) row.push_back(std::strtod(c.c_str(), nullptr));  // "nan" -> NaN
+    t.rows.push_back(std::move(row));
+  }
+  return t;
+}
+
+int cmdRecover(const Options& o) {
+  if (o.event != "leave" && o.event != "jump") {
+    std::cerr << "--event: leave or jump\n";
+    return 2;
+  }
+  const fs::path out = fs::path(o.work) / o.name;
+  const fs::path traj = writeEventTrajectory(o, fs::path(o.work) / (o.name + "_input"));
+  std::string log;
+  const json r = loopRun(o, out, {"rig.trajectory=" + traj.string(), "rig.hold_s=" + std::to_string(o.hold_s)},
+                         o.expect_failed ? 3 : 0, &log);
+  removeRings(o);
+  if (r.is_null()) return 1;
+  const bool reinit = log.find("re-init attempt 1 ") != std::string::npos;
+  const bool recovered_log = log.find("after ") != std::string::npos && log.find("attempt(s)") != std::string::npos;
+  if (o.expect_failed) {
+    if (log.find("re-init FAILED") == std::string::npos) fail("no 're-init FAILED' line in the supervisor's output");
+    if (log.find("SAFE") == std::string::npos) fail("the supervisor did not enter SAFE");
+    if (log.find("projector blank requested") == std::string::npos) fail("no projector blank on SAFE");
+    note(std::string("re-init failed as expected; SAFE: ") + (log.find("SAFE") != std::string::npos ? "yes" : "no"));
+    return g_failures ? 1 : 0;
+  }
+  summarise(r);
+  if (o.expect_reinit && !reinit) fail("the supervisor never started a re-initialisation (no 're-init attempt 1')");
+  if (o.expect_reinit && !recovered_log) fail("the supervisor never reported tracking again after a re-init");
+  const CsvTable t = readCsv(out / "frames.csv");
+  const int c_t = t.col("t_s"), c_align = t.col("alignment_rms"), c_track = t.col("track_cmd"),
+            c_fid = t.col("fiducial_err");
+  if (c_t < 0 || c_align < 0 || c_track < 0 || c_fid < 0) {
+    fail("frames.csv lacks t_s, alignment_rms, track_cmd or fiducial_err");
+    return 1;
+  }
+  // The moment the sheet is (again) where it can be found, in rig time.
+  const double visible = o.event == "leave" ? o.event_at_s + o.away_s : o.event_at_s;
+  auto good = [&](const std::vector<double>& row) {
+    return row[static_cast<size_t>(c_track)] == 1 && std::isfinite(row[static_cast<size_t>(c_fid)]) &&
+           row[static_cast<size_t>(c_align)] < 2.0;
+  };
+  // Before the event: tracking and aligned. Then the first misaligned frame
+  // at or after the event, and the first good frame once the sheet is
+  // visible again and the loss has shown.
+  int before = 0, before_good = 0;
+  double recovered = NAN, first_bad = NAN;
+  for (const auto& row : t.rows) {
+    const double ts = row[static_cast<size_t>(c_t)];
+    if (ts > 0.5 && ts < o.event_at_s - 0.01) {
+      ++before;
+      before_good += good(row);
+    }
+    if (std::isnan(first_bad) && ts >= o.event_at_s && !good(row)) first_bad = ts;
+    if (std::isnan(recovered) && ts >= visible && !std::isnan(first_bad) && good(row)) recovered = ts;
+  }
+  if (std::isnan(first_bad)) {
+    note("the loop followed the event without a single misaligned frame");
+    first_bad = recovered = o.event_at_s;
+  }
+  std::vector<double> after;
+  int after_n = 0;
+  for (const auto& row : t.rows) {
+    if (std::isnan(recovered) || row[static_cast<size_t>(c_t)] < recovered + 0.1) continue;
+    ++after_n;
+    if (good(row)) after.push_back(row[static_cast<size_t>(c_align)]);
+  }
+  if (before == 0 || before_good < before * 9 / 10)
+    fail("before the event only " + std::to_string(before_good) + " of " + std::to_string(before) + " frames aligned");
+  if (std::isnan(recovered)) {
+    fail("never aligned again after the sheet came back (t >= " + std::to_string(visible) + " s)");
+    return 1;
+  }
+  const double recovery = recovered - std::max(visible, first_bad);
+  note("event " + o.event + ": re-init " + (reinit ? "yes" : "no") + ", aligned again " +
+       std::to_string(recovery * 1000.0) + " ms after the sheet was visible again / the first misaligned frame (bound " +
+       std::to_string(o.max_recovery_s * 1000.0) + " ms)");
+  if (!(recovery <= o.max_recovery_s))
+    fail("recovery took " + std::to_string(recovery * 1000.0) + " ms > " + std::to_string(o.max_recovery_s * 1000.0) +
+         " ms");
+  if (after_n == 0 || static_cast<int>(after.size()) < after_n * 9 / 10)
+    fail("after recovery only " + std::to_string(after.size()) + " of " + std::to_string(after_n) + " frames aligned");
+  if (!after.empty()) {
+    std::sort(after.begin(), after.end());
+    const double p95 = after[std::min(after.size() - 1, after.size() * 95 / 100)];
+    note("after recovery: " + std::to_string(after.size()) + "/" + std::to_string(after_n) +
+         " frames aligned, alignment p95 " + std::to_string(p95) + " px");
+    if (!(p95 < 2.0)) fail("alignment p95 after recovery " + std::to_string(p95) + " px >= 2 px");
+  }
+  return g_failures ? 1 : 0;
+}
+
 // ---- bad configs --------------------------------------------------------
 
 int cmdBadConfig(const Options& o) {
@@ -384,6 +540,15 @@ int main(int argc, char** argv) {
   common(bad);
   bad->add_option("--expect", o.expect, "text the output must contain (repeatable)");
   bad->add_option("--max-seconds", o.max_seconds, "it must fail within this time");
+  CLI::App* rec = app.add_subcommand("recover", "a loss (the sheet leaves the view / jumps) and the recovery");
+  common(rec);
+  rec->add_option("--event", o.event, "leave | jump");
+  rec->add_option("--event-at-s", o.event_at_s, "rig time of the event, s");
+  rec->add_option("--away-s", o.away_s, "leave: how long the sheet is out of view, s");
+  rec->add_option("--jump-mm", o.jump_mm, "jump: shift in x (y: half of it), mm");
+  rec->add_option("--max-recovery-s", o.max_recovery_s, "aligned again within this time of the sheet being visible");
+  rec->add_flag("!--no-reinit", o.expect_reinit, "the loop may follow the event without a re-initialisation");
+  rec->add_flag("--expect-failed", o.expect_failed, "the re-init must fail: FAILED, SAFE, exit 3");
   CLI11_PARSE(app, argc, argv);
   signal(SIGPIPE, SIG_IGN);
   if (o.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos) {
@@ -394,6 +559,7 @@ int main(int argc, char** argv) {
   if (*run) rc = cmdRun(o);
   if (*det) rc = cmdDeterminism(o);
   if (*bad) rc = cmdBadConfig(o);
+  if (*rec) rc = cmdRecover(o);
   note(rc == 0 ? "PASS" : "FAILED (" + std::to_string(g_failures) + " check(s))");
   return rc;
 }

@@ -28,6 +28,7 @@ class ReinitTest : public ::testing::Test {
     ++seq_;
     f.kind = k;
     f.detector_lost = lost;
+    f.suspect = lost;  // as the driver reports it: LOST is not a good frame
     f.templates_id = templates;
     f.projector_corners = rectQuad(300 + seq_ * 0.01, 200, 150, 150);
     return m_.onFrame(f);
@@ -56,7 +57,11 @@ TEST_F(ReinitTest, StartupInitThenTracking) {
 
 TEST_F(ReinitTest, UntrackedFramesMakeLostThenInitAtLastGoodQuad) {
   track(20);
-  const Quad last_good = rectQuad(300 + seq_ * 0.01, 200, 150, 150);
+  // The tracked fiducial quad is 150 px wide at (300 + seq/100, 200);
+  // attempt 1 shows the configured 200 x 200 rectangle centred on the one of
+  // lost_after_frames (8) good frames before the loss.
+  const double cx = 300 + (seq_ - 7) * 0.01 + 75, cy = 275;
+  const Quad last_good = rectQuad(cx - 100, cy - 100, 200, 200);
   for (int i = 0; i < 7; ++i) ASSERT_EQ(frame(Kind::kUntracked).kind, ReinitAction::Kind::kNone);
   // Neutral frames (skipped, dropped) neither count nor reset.
   ASSERT_EQ(frame(Kind::kNeutral).kind, ReinitAction::Kind::kNone);
@@ -66,8 +71,46 @@ TEST_F(ReinitTest, UntrackedFramesMakeLostThenInitAtLastGoodQuad) {
   EXPECT_EQ(m_.attempt(), 1);
   EXPECT_EQ(a.request_id, 1001);
   EXPECT_LT(cornerRms(a.rect, last_good), 1e-9) << "attempt 1 shows the init frames where the fiducial last was";
+  EXPECT_EQ(checkQuad(a.rect), QuadStatus::kOk);
   EXPECT_EQ(m_.losses(), 1);
   EXPECT_NE(m_.reason().find("8 frames untracked"), std::string::npos) << m_.reason();
+}
+
+TEST(ReinitRect, MovedRectangleStaysInsideTheProjector) {
+  ReinitConfig c;
+  c.rect = rectQuad(100, 100, 320, 320);
+  c.projector_width = 1024;
+  c.projector_height = 768;
+  ReinitMachine m(c, 0);
+  FrameReport f;
+  f.kind = FrameReport::Kind::kTracked;
+  m.onFrame(f);
+  m.onTemplates(1, -1);
+  f.templates_id = 1;
+  f.projector_corners = rectQuad(950, 700, 60, 60);  // near the bottom-right corner
+  m.onFrame(f);
+  const ReinitAction a = m.onUserRequest(1.0, "test");
+  const Quad want = rectQuad(1024 - 320, 768 - 320, 320, 320);
+  EXPECT_LT(cornerRms(a.rect, want), 1e-9);
+}
+
+TEST_F(ReinitTest, SuspectFramesDoNotMoveTheInitRectangle) {
+  track(20);
+  const double cx = 300 + (seq_ - 7) * 0.01 + 75, cy = 275;
+  // Frames the detector doubts drag the fiducial away: they are not "good".
+  for (int i = 0; i < 4; ++i) {
+    FrameReport f;
+    f.seq = seq_;
+    f.time_s = seq_++ / kFps;
+    f.kind = Kind::kTracked;
+    f.suspect = true;
+    f.templates_id = 7;
+    f.projector_corners = rectQuad(600, 500, 150, 150);
+    ASSERT_EQ(m_.onFrame(f).kind, ReinitAction::Kind::kNone);
+  }
+  const ReinitAction a = frame(Kind::kTracked, /*lost=*/true);
+  ASSERT_EQ(a.kind, ReinitAction::Kind::kRequestInit);
+  EXPECT_LT(cornerRms(a.rect, rectQuad(cx - 100, cy - 100, 200, 200)), 1e-9);
 }
 
 TEST_F(ReinitTest, TrackedFrameResetsTheUntrackedCount) {

@@ -1,0 +1,124 @@
+#include "reinit_driver.h"
+
+#include <cstdio>
+
+#include <spdlog/spdlog.h>
+
+#include "support/clock.h"
+#include "support/convert.h"
+
+namespace stickies::supervise {
+
+ReinitSettings parseReinitSettings(const Config& root) {
+  ReinitSettings s;
+  const Config r = root.sectionOr("supervisor").sectionOr("reinit");
+  static const char* kKeys[] = {"enabled",      "owner",       "lost_after_frames", "attempt_timeout_s",
+                                "fail_after_s", "camera_fps",  "startup_fail_after_s"};
+  for (const std::string& k : r.keys())
+    if (std::find(std::begin(kKeys), std::end(kKeys), k) == std::end(kKeys))
+      throw ConfigError(r.where(k) + ": unknown key (expected enabled, owner, lost_after_frames, attempt_timeout_s, "
+                        "fail_after_s, startup_fail_after_s, camera_fps)");
+  s.enabled = r.get<bool>("enabled", s.enabled);
+  s.owner = r.get<std::string>("owner", s.owner);
+  s.camera_fps = r.get<double>("camera_fps", root.sectionOr("rig").get<double>("camera_fps", s.camera_fps));
+  if (!(s.camera_fps > 0 && s.camera_fps <= 5000)) throw ConfigError(r.where("camera_fps") + ": must be in (0, 5000]");
+  auto& m = s.machine;
+  m.lost_after_frames = r.get<int>("lost_after_frames", m.lost_after_frames);
+  if (m.lost_after_frames < 1) throw ConfigError(r.where("lost_after_frames") + ": must be >= 1");
+  m.attempt_timeout_s = r.get<double>("attempt_timeout_s", m.attempt_timeout_s);
+  if (!(m.attempt_timeout_s > 0)) throw ConfigError(r.where("attempt_timeout_s") + ": must be > 0");
+  m.fail_after_s = r.get<double>("fail_after_s", m.fail_after_s);
+  if (!(m.fail_after_s >= 0)) throw ConfigError(r.where("fail_after_s") + ": must be >= 0 (0 = never)");
+  m.startup_fail_after_s = r.get<double>("startup_fail_after_s", m.startup_fail_after_s);
+  if (!(m.startup_fail_after_s >= 0)) throw ConfigError(r.where("startup_fail_after_s") + ": must be >= 0 (0 = never)");
+  const Config p = root.sectionOr("projector");
+  std::vector<double> rect = {351.5, 223.5, 320, 320};
+  if (p.has("init_rect_px")) rect = p.get<std::vector<double>>("init_rect_px");
+  if (rect.size() != 4) throw ConfigError(p.where("init_rect_px") + ": expected [x, y, width, height]");
+  m.rect = rectQuad(rect[0], rect[1], rect[2], rect[3]);
+  m.projector_width = p.get<double>("width_px", m.projector_width);
+  m.projector_height = p.get<double>("height_px", m.projector_height);
+  return s;
+}
+
+ReinitDriver::ReinitDriver(const ReinitSettings& s, svc::LcmEndpoint& lcm, const Channels& ch, OnFailed on_failed)
+    : s_(s), lcm_(lcm), ch_(ch), on_failed_(std::move(on_failed)), machine_(s.machine, svc::nowUtime() * 1000) {
+  lcm_.subscribe<fiducial_t>(ch_.fiducial, [this](const fiducial_t& m, int64_t) { onFiducial(m); });
+  lcm_.subscribe<templates_t>(ch_.templates, [this](const templates_t& m, int64_t) {
+    const int64_t before = machine_.ignoredReplies();
+    act(machine_.onTemplates(m.id, m.request_id));
+    if (machine_.ignoredReplies() != before)
+      spdlog::info("supervisor: templates {} answer request {}, not the current one ({}): ignored", m.id, m.request_id,
+                   machine_.requestId());
+    logChange();
+  });
+  lcm_.subscribe<mode_t>(ch_.mode_request, [this](const mode_t& m, int64_t) {
+    if (m.mode != mode_t::MODE_INIT) {
+      spdlog::warn("supervisor: mode request {} from '{}' ignored (only MODE_INIT can be requested)", m.mode, m.source);
+      return;
+    }
+    spdlog::info("supervisor: re-initialisation requested by '{}'", m.source);
+    act(machine_.onUserRequest(last_time_s_, m.source.empty() ? "user" : m.source));
+    logChange();
+  });
+}
+
+void ReinitDriver::onFiducial(const fiducial_t& f) {
+  using Kind = supervision::FrameReport::Kind;
+  supervision::FrameReport r;
+  r.seq = f.seq;
+  r.time_s = static_cast<double>(f.seq) / s_.camera_fps;
+  last_time_s_ = r.time_s;
+  switch (f.status) {
+    case fiducial_t::STATUS_TRACKED: r.kind = Kind::kTracked; break;
+    case fiducial_t::STATUS_FAILED:
+    case fiducial_t::STATUS_NO_SURFACE: r.kind = Kind::kUntracked; break;
+    default: r.kind = Kind::kNeutral; break;  // skipped (not a fiducial frame), dropped by the transport
+  }
+  r.detector_lost = f.tracking_state == fiducial_t::TRACKING_LOST;
+  r.suspect = f.tracking_state != fiducial_t::TRACKING_OK;
+  r.templates_id = f.templates_id;
+  r.projector_corners = svc::toQuad(f.projector_corners);
+  act(machine_.onFrame(r));
+  logChange();
+}
+
+void ReinitDriver::act(const supervision::ReinitAction& a) {
+  using Kind = supervision::ReinitAction::Kind;
+  if (a.kind == Kind::kRequestInit) {
+    mode_t m{};
+    m.utime = svc::nowUtime();
+    m.request_id = a.request_id;
+    m.source = "supervisor";
+    m.mode = mode_t::MODE_INIT;
+    svc::fromQuad(a.rect, m.rect);
+    lcm_.publish(ch_.mode, m);
+    spdlog::info("supervisor: re-init attempt {} (request {}): init frames at ({:.0f}, {:.0f})-({:.0f}, {:.0f}){}{}",
+                 machine_.attempt(), a.request_id, a.rect[0].x(), a.rect[0].y(), a.rect[2].x(), a.rect[2].y(),
+                 a.why.empty() ? "" : " after ", a.why);
+  } else if (a.kind == Kind::kFailed) {
+    spdlog::error("supervisor: re-init FAILED: {}", a.why);
+    if (on_failed_) on_failed_(a.why);
+  }
+}
+
+void ReinitDriver::logChange() {
+  const auto st = machine_.state();
+  if (st == logged_state_ && machine_.attempt() == logged_attempt_) return;
+  if (st == supervision::ReinitState::kTracking && logged_state_ != st)
+    spdlog::info("supervisor: tracking (templates {}){}", machine_.templatesId(),
+                 machine_.attempt() > 0 ? " after " + std::to_string(machine_.attempt()) + " attempt(s)" : "");
+  logged_state_ = st;
+  logged_attempt_ = machine_.attempt();
+}
+
+std::string ReinitDriver::summary() const {
+  char b[160];
+  std::snprintf(b, sizeof b, "%s attempt %d, %lld losses, %lld recoveries, %lld late replies ignored",
+                std::string(supervision::toString(machine_.state())).c_str(), machine_.attempt(),
+                static_cast<long long>(machine_.losses()), static_cast<long long>(machine_.recoveries()),
+                static_cast<long long>(machine_.ignoredReplies()));
+  return b;
+}
+
+}  // namespace stickies::supervise

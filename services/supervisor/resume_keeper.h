@@ -1,0 +1,40 @@
+#pragma once
+// Keeps what a restarted tracker or controller needs to resume without a new
+// initialisation: the last STICKIES_TEMPLATES and the last tracked poses
+// (surface from STICKIES_SURFACE, fiducial and where it was drawn from
+// STICKIES_FIDUCIAL). When a child restarts and its first heartbeat shows it
+// is listening, republish() sends the templates again with resume = true and
+// those poses. Peers that already hold these templates ignore the message
+// (same id). Templates older than a pose's templates id are not mixed with it.
+#include <optional>
+
+#include "stickies/fiducial_t.hpp"
+#include "stickies/surface_t.hpp"
+#include "stickies/templates_t.hpp"
+#include "support/lcm_node.h"
+#include "util/channels.h"
+
+namespace stickies::supervise {
+
+class ResumeKeeper {
+ public:
+  ResumeKeeper(svc::LcmEndpoint& lcm, const Channels& ch);
+  /// Republishes the templates with the last poses; false when there is
+  /// nothing to resume from (no templates, or no pose tracked with them).
+  bool republish();
+  int64_t republished() const { return republished_; }
+
+ private:
+  svc::LcmEndpoint& lcm_;
+  Channels ch_;
+  std::optional<templates_t> templates_;
+  struct Pose {
+    int64_t seq = -1, templates_id = -1;
+    double corners[4][2] = {};
+    double projector[4][2] = {};
+  };
+  Pose surface_, fiducial_;
+  int64_t republished_ = 0;
+};
+
+}  // namespace stickies::supervise
