@@ -84,6 +84,16 @@ supervisor:              # restarts (docs/loop.md, "Supervision")
   period_s: 10
   backoff_initial_s: 0.05  # n-th failure in the window waits initial x 2^(n-1), capped, jitter 0.8-1.2
   backoff_max_s: 2
+  resume: true           # a restarted service gets the templates and the last poses again (no re-init needed)
+  reinit:                # re-initialisation after loss (docs/supervision.md); one supervisor owns it
+    # owner: hostA       # the --host that runs it; unset: the supervisor started without --host
+    lost_after_frames: 8     # untracked frames while tracking -> LOST (the loss detector can say so sooner)
+    attempt_timeout_s: 0.03  # loop time per attempt; then a new request id, at the other rectangle
+    fail_after_s: 5          # LOST this long -> FAILED -> SAFE; 0 = keep trying
+    startup_fail_after_s: 0  # the same for the start-up initialisation; 0 = wait for the user
+
+heartbeat:
+  period_s: 0.5          # every service's STICKIES_HEARTBEAT; keep liveness_timeout_s a few periods
 
 # started in this order by stickies-supervisor; per service also (defaults):
 # restart: permanent | transient | temporary, startup_grace_s: 3,

@@ -499,7 +499,7 @@ void LoopAnalysis::writeCsv(const std::filesystem::path& file) const {
   out << "seq,t_s,pattern,tracking,truth_surface_tl_x,truth_surface_tl_y,truth_fiducial_tl_x,truth_fiducial_tl_y,"
          "surface_tl_x,surface_tl_y,fiducial_tl_x,fiducial_tl_y,alignment_rms,visual_rms,surface_err,fiducial_err,"
          "capture_ms,surface_in_ms,surface_ms,fiducial_in_ms,fiducial_ms,controller_in_ms,controller_ms,projector_ms,"
-         "capture_to_command_ms,track_cmd,dropped,lost,gap\n";
+         "capture_to_command_ms,track_cmd,dropped,lost,gap,exposure_utime\n";
   auto v = [&](double x) {
     if (std::isfinite(x)) {
       char b[32];
@@ -542,7 +542,8 @@ void LoopAnalysis::writeCsv(const std::filesystem::path& file) const {
       out << ',';
       v(x);
     }
-    out << ',' << int(f.cmd_track) << ',' << int(d.dropped) << ',' << int(d.lost) << ',' << int(d.bad) << '\n';
+    out << ',' << int(f.cmd_track) << ',' << int(d.dropped) << ',' << int(d.lost) << ',' << int(d.bad) << ','
+        << (f.has_truth ? f.t_exposure : f.has_frame ? f.f_exposure : 0) << '\n';
   }
 }
 

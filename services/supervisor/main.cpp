@@ -119,6 +119,12 @@ std::vector<ServiceSpec> parseServices(const Config& root, const std::string& bi
     }
     if (e["enabled"] && !e["enabled"].as<bool>()) continue;
     ServiceSpec s;
+    // supervisor.liveness_timeout_s / startup_grace_s: the default of every service that sets none.
+    const Config sup = root.sectionOr("supervisor");
+    s.liveness_timeout_s = sup.get<double>("liveness_timeout_s", s.liveness_timeout_s);
+    if (!(s.liveness_timeout_s >= 0)) throw ConfigError(sup.where("liveness_timeout_s") + ": must be >= 0");
+    s.startup_grace_s = sup.get<double>("startup_grace_s", s.startup_grace_s);
+    if (!(s.startup_grace_s >= 0)) throw ConfigError(sup.where("startup_grace_s") + ": must be >= 0");
     s.name = e["name"].as<std::string>();
     for (const auto& a : e["argv"]) s.argv.push_back(expand(a.as<std::string>(), bin));
     s.main = e["main"] && e["main"].as<bool>();
@@ -172,9 +178,9 @@ Policy parsePolicy(const Config& root) {
   const Config sec = root.sectionOr("supervisor");
   for (const std::string& k : sec.keys())
     if (k != "strategy" && k != "max_restarts" && k != "period_s" && k != "backoff_initial_s" && k != "backoff_max_s" &&
-        k != "reinit" && k != "resume")
+        k != "reinit" && k != "resume" && k != "liveness_timeout_s" && k != "startup_grace_s")
       throw ConfigError(sec.where(k) + ": unknown key (expected strategy, max_restarts, period_s, backoff_initial_s, "
-                        "backoff_max_s, reinit, resume)");
+                        "backoff_max_s, reinit, resume, liveness_timeout_s, startup_grace_s)");
   const std::string st = sec.get<std::string>("strategy", "rest_for_one");
   if (st == "one_for_one") p.rest_for_one = false;
   else if (st != "rest_for_one") throw ConfigError(sec.where("strategy") + ": '" + st + "' (expected rest_for_one or one_for_one)");

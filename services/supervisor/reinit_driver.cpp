@@ -20,8 +20,10 @@ ReinitSettings parseReinitSettings(const Config& root) {
                         "fail_after_s, startup_fail_after_s, camera_fps)");
   s.enabled = r.get<bool>("enabled", s.enabled);
   s.owner = r.get<std::string>("owner", s.owner);
-  s.camera_fps = r.get<double>("camera_fps", root.sectionOr("rig").get<double>("camera_fps", s.camera_fps));
-  if (!(s.camera_fps > 0 && s.camera_fps <= 5000)) throw ConfigError(r.where("camera_fps") + ": must be in (0, 5000]");
+  const Config rig = root.sectionOr("rig");
+  const Config& from = r.has("camera_fps") ? r : rig;  // the loop clock: the rig's camera rate unless set here
+  s.camera_fps = from.get<double>("camera_fps", s.camera_fps);
+  if (!(s.camera_fps > 0 && s.camera_fps <= 5000)) throw ConfigError(from.where("camera_fps") + ": must be in (0, 5000]");
   auto& m = s.machine;
   m.lost_after_frames = r.get<int>("lost_after_frames", m.lost_after_frames);
   if (m.lost_after_frames < 1) throw ConfigError(r.where("lost_after_frames") + ": must be >= 1");

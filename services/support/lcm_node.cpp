@@ -21,8 +21,16 @@ LcmEndpoint::LcmEndpoint(const std::string& url) : url_(url), lcm_(url) {
   buffer_.resize(4096);
 }
 
+namespace {
+double g_default_heartbeat_period_s = 0.5;
+}
+
+void Heartbeat::setDefaultPeriod(double period_s) { g_default_heartbeat_period_s = period_s; }
+
 Heartbeat::Heartbeat(LcmEndpoint& lcm, std::string channel, std::string service, double period_s)
-    : lcm_(lcm), channel_(std::move(channel)), period_us_(static_cast<int64_t>(period_s * 1e6)) {
+    : lcm_(lcm),
+      channel_(std::move(channel)),
+      period_us_(static_cast<int64_t>((period_s < 0 ? g_default_heartbeat_period_s : period_s) * 1e6)) {
   msg_.service = std::move(service);
   msg_.pid = static_cast<int32_t>(getpid());
   char host[256] = {};

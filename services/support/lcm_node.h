@@ -100,7 +100,10 @@ class LcmEndpoint {
 /// STICKIES_HEARTBEAT at a fixed period, from the service's own loop.
 class Heartbeat {
  public:
-  Heartbeat(LcmEndpoint& lcm, std::string channel, std::string service, double period_s = 0.5);
+  /// period_s < 0: the process default (heartbeat.period_s of the config,
+  /// set by runService; 0.5 s otherwise).
+  Heartbeat(LcmEndpoint& lcm, std::string channel, std::string service, double period_s = -1);
+  static void setDefaultPeriod(double period_s);
   /// Call often (every loop round); publishes when the period has elapsed
   /// or the state changed.
   void tick(int64_t progress, int64_t last_seq, int8_t state = heartbeat_t::RUNNING);

@@ -1,5 +1,7 @@
 #include "support/service_main.h"
 
+#include "support/lcm_node.h"
+
 #include <csignal>
 
 #include <atomic>
@@ -46,6 +48,12 @@ int runService(const std::string& name, int argc, char** argv, const std::functi
   std::signal(SIGPIPE, SIG_IGN);
   try {
     ctx.root = loadConfig(ctx.config_path, ctx.overrides);
+    // heartbeat.period_s: how often every service says it is alive (the
+    // supervisor's liveness_timeout_s must be a few periods).
+    const Config hb = ctx.root.sectionOr("heartbeat");
+    const double period = hb.get<double>("period_s", 0.5);
+    if (!(period >= 0.001 && period <= 10)) throw ConfigError(hb.where("period_s") + ": must be in [0.001, 10] s");
+    Heartbeat::setDefaultPeriod(period);
   } catch (const std::exception& e) {
     spdlog::error("{}: {}", ctx.name, e.what());
     return 2;
