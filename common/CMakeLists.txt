@@ -36,6 +36,7 @@ add_library(stickies_common STATIC
   rig/projector_timeline.cpp
   rig/content.cpp
   device/projector_protocol.cpp
+  display/projector_picture.cpp display/display_sequence.cpp display/window_placement.cpp
 )
 target_include_directories(stickies_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stickies_common PUBLIC

@@ -3,3 +3,8 @@ target_include_directories(stickies_projector_check PUBLIC ${CMAKE_CURRENT_SOURC
 target_link_libraries(stickies_projector_check PUBLIC stickies_service_support)
 add_executable(stickies-projector main.cpp backend_factory.cpp sim_projector.cpp usb_projector.cpp window_projector.cpp)
 target_link_libraries(stickies-projector PRIVATE stickies_projector_check)
+# The window backend (docs/window-projector.md): Xlib, RandR (monitors), Xext (MIT-SHM).
+find_package(Threads REQUIRED)
+pkg_check_modules(WINDOW_X11 REQUIRED IMPORTED_TARGET x11 xext xrandr)
+target_sources(stickies-projector PRIVATE window_config.cpp window_x11.cpp)
+target_link_libraries(stickies-projector PRIVATE PkgConfig::WINDOW_X11 Threads::Threads)

@@ -7,7 +7,7 @@ std::unique_ptr<ProjectorBackend> makeProjectorBackend(const Config& p, svc::Lcm
   const std::string backend = p.get<std::string>("backend", "sim");
   if (backend == "sim") return makeSimProjector(p, lcm, ch);
   if (backend == "usb") return makeUsbProjector(p);
-  if (backend == "window") return makeWindowProjector(p);
+  if (backend == "window") return makeWindowProjector(p, lcm, ch);
   throw ConfigError(p.where("backend") + ": unknown projector backend '" + backend + "' (expected: sim, usb, window)");
 }
 

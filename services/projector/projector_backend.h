@@ -35,6 +35,8 @@ std::unique_ptr<ProjectorBackend> makeProjectorBackend(const Config& projector_s
 std::unique_ptr<ProjectorBackend> makeSimProjector(const Config& projector_section, svc::LcmEndpoint& lcm,
                                                    const Channels& channels);
 std::unique_ptr<ProjectorBackend> makeUsbProjector(const Config& projector_section);
-std::unique_ptr<ProjectorBackend> makeWindowProjector(const Config& projector_section);
+/// lcm / channels: for projector.window.drive_sim (the window also drives rig_sim).
+std::unique_ptr<ProjectorBackend> makeWindowProjector(const Config& projector_section, svc::LcmEndpoint& lcm,
+                                                      const Channels& channels);
 
 }  // namespace stickies::projector

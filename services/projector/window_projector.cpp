@@ -1,11 +1,173 @@
-// Placeholder until the backend lands (issue 6): selecting it is a clear
-// config error, not a silent fallback.
+// The window backend: the projector's picture on an ordinary display, for
+// demos and for checking the geometry (docs/window-projector.md).
+//
+// apply() only records the command (a copy under a mutex: the service loop
+// never waits for drawing). A refresh thread owns the X window and, at
+// projector.window.fps, shows the picture of the latest state: in
+// "sequence" the DMD's frame sequence slowed to the display (content, every
+// n-th refresh F / ~F or an init frame; the fiducial flicker is visible at
+// 60 Hz), in "average" what a person sees from a real DMD. Commands are
+// coalesced: at 400 commands/s only the one in effect at a refresh is drawn.
+// A picture that did not change is not sent again.
+//
+// drive_sim: the same accepted commands also go to stickies-rig-sim (the sim
+// backend), so the simulated loop runs while the window shows its picture.
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+
+#include "display/display_sequence.h"
+#include "display/projector_picture.h"
+#include "display/window_placement.h"
 #include "projector_backend.h"
+#include "rig/content.h"
+#include "support/convert.h"
+#include "support/service_main.h"
+#include "window_config.h"
+#include "window_x11.h"
 
 namespace stickies::projector {
+namespace {
 
-std::unique_ptr<ProjectorBackend> makeWindowProjector(const Config& p) {
-  throw ConfigError(p.where("backend") + ": the window backend is not built yet");
+using Clock = std::chrono::steady_clock;
+
+class WindowProjector final : public ProjectorBackend {
+ public:
+  WindowProjector(const WindowConfig& cfg, cv::Mat content, std::unique_ptr<ProjectorBackend> sim)
+      : cfg_(cfg),
+        window_(std::make_unique<X11Window>(cfg.window)),
+        picture_(cfg.projector, std::move(content)),
+        placement_(display::fitPlacement(cfg.projector, window_->size(), cfg.max_scale)),
+        sim_(std::move(sim)) {
+    window_img_.create(window_->size(), CV_8UC1);
+    window_img_.setTo(0);
+    window_->show(window_img_);  // black until the first refresh
+    thread_ = std::thread([this] { refreshLoop(); });
+  }
+
+  ~WindowProjector() override {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+    const int64_t n = refreshes_.load();
+    spdlog::info("projector: window: {} refreshes, {} pictures drawn ({:.2f} ms each on average), {} late", n, drawn_,
+                 drawn_ ? draw_us_ / 1000.0 / static_cast<double>(drawn_) : 0.0, late_);
+  }
+
+  bool apply(const projector_cmd_t& cmd) override {
+    if (sim_ && !sim_->apply(cmd)) return false;
+    if (cmd.mode == projector_cmd_t::MODE_HOLD || cmd.mode == projector_cmd_t::MODE_TEST) return true;
+    rig::ShownState s;
+    switch (cmd.mode) {
+      case projector_cmd_t::MODE_TRACK: s.mode = rig::ProjectorMode::kTrack; break;
+      case projector_cmd_t::MODE_INIT: s.mode = rig::ProjectorMode::kInit; break;
+      default: s.mode = rig::ProjectorMode::kBlank; break;
+    }
+    s.fiducial = svc::toQuad(cmd.fiducial_corners);
+    s.content_h = svc::toMat3(cmd.content_h);
+    s.init_rect = svc::toQuad(cmd.init_rect);
+    s.cmd_seq = cmd.seq;
+    std::lock_guard lock(mutex_);
+    // A repeated INIT (the start-up state is announced every 0.5 s) must not
+    // restart the init cycle: only a change of mode does.
+    s.mode_since = s.mode == pending_.mode ? pending_.mode_since : -1;
+    pending_ = s;
+    ++version_;
+    return true;
+  }
+
+  int64_t binaryFrame() const override { return refreshes_.load(); }
+
+  void poll() override {
+    if (closed_.exchange(false)) {
+      spdlog::warn("projector: window: the window was closed: stopping");
+      svc::requestStop();
+    }
+  }
+
+  std::string describe() const override {
+    return "window (" + window_->describe() + ", " + formatNumber(cfg_.fps) + " Hz, " +
+           (cfg_.average ? std::string("average") : "sequence, fiducial every " + std::to_string(cfg_.fiducial_every)) +
+           ", scale " + formatNumber(placement_.scale) + (sim_ ? ", also " + sim_->describe() : "") + ")";
+  }
+
+ private:
+  void refreshLoop() {
+    const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / cfg_.fps));
+    auto next = Clock::now();
+    uint64_t shown_version = ~0ull;
+    rig::PatternKind shown_kind = rig::PatternKind::kBlack;
+    rig::ShownState state;
+    for (int64_t n = 0; !stop_; ++n) {
+      uint64_t version;
+      {
+        std::lock_guard lock(mutex_);
+        if (pending_.mode_since < 0) pending_.mode_since = display::fiducialSlotOf(n, cfg_.fiducial_every);
+        state = pending_;
+        version = version_;
+      }
+      const rig::PatternKind kind =
+          cfg_.average ? rig::PatternKind::kContent : display::sequencePattern(state, n, cfg_.fiducial_every);
+      if (version != shown_version || kind != shown_kind) {
+        const auto t0 = Clock::now();
+        const cv::Mat& img = cfg_.average ? picture_.drawAverage(state) : picture_.draw(kind, state);
+        display::placeInto(img, placement_, window_->size(), window_img_);
+        window_->show(window_img_);
+        draw_us_ += std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+        ++drawn_;
+        shown_version = version;
+        shown_kind = kind;
+      }
+      if (!window_->pumpEvents()) closed_ = true;
+      refreshes_ = n + 1;
+      next += period;
+      const auto now = Clock::now();
+      if (now > next + period) {  // fell behind (a loaded machine): skip, do not race to catch up
+        ++late_;
+        next = now;
+      }
+      std::this_thread::sleep_until(next);
+    }
+  }
+
+  WindowConfig cfg_;
+  std::unique_ptr<X11Window> window_;  // used by the refresh thread only (after construction)
+  display::PictureRenderer picture_;   // refresh thread only
+  display::Placement placement_;
+  std::unique_ptr<ProjectorBackend> sim_;
+  cv::Mat window_img_;
+
+  std::mutex mutex_;
+  rig::ShownState pending_;  // the state in effect (mode_since -1: set at the next refresh)
+  uint64_t version_ = 0;
+
+  std::thread thread_;
+  std::atomic<bool> stop_{false}, closed_{false};
+  std::atomic<int64_t> refreshes_{0};
+  double draw_us_ = 0;  // refresh thread; read after join
+  int64_t drawn_ = 0, late_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<ProjectorBackend> makeWindowProjector(const Config& p, svc::LcmEndpoint& lcm, const Channels& ch) {
+  const WindowConfig cfg = parseWindowConfig(p);
+  cv::Mat content;
+  try {
+    content = rig::loadContent(cfg.content_image, cfg.content_size);
+  } catch (const std::runtime_error& e) {
+    throw ConfigError(p.sectionOr("content").where("image") + ": " + e.what());
+  }
+  std::unique_ptr<ProjectorBackend> sim = cfg.drive_sim ? makeSimProjector(p, lcm, ch) : nullptr;
+  try {
+    return std::make_unique<WindowProjector>(cfg, std::move(content), std::move(sim));
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("projector.backend window: ") + e.what());
+  }
 }
 
 }  // namespace stickies::projector

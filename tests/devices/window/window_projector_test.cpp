@@ -1,0 +1,463 @@
+// stickies-projector with projector.backend=window under Xvfb: commands go
+// in over LCM, screenshots of the display are compared with the pictures the
+// pure drawing code (common/display) renders for the same state.
+//
+//   stickies-window-projector-test CASE --projector BIN --work DIR --port P
+//
+// Cases:
+//   track        a TRACK command: every screenshot is the content warp, F or
+//                ~F (sequence at 10 Hz, fiducial every 2nd refresh), all three
+//                are seen, the lit areas end at the commanded corners
+//   bad_command  then a command the projector's check rejects: the window
+//                keeps showing the last good picture
+//   blank        then BLANK: the screen is black
+//   init         no command: the start-up init frames at projector.init_rect_px
+//   average      show: average: the time-averaged picture, static
+//   bad_setup    no X display, a bad window key: a clear line, non-zero exit
+//
+// The screen (1280 x 960) is larger than the projector (1024 x 768), so the
+// placement (scale 1.25, nearest neighbour) is checked as well.
+// Tolerances: a screenshot matches an expected picture when its mean
+// absolute difference is <= 0.5 grey levels and at most 0.05% of the pixels
+// differ by more than 64 (the same picture shifted by 3 projector px fails
+// this, checked in `track`); a corner check passes when the lit area reaches
+// each commanded corner within 1.5 screen px and nothing is lit farther than
+// 1.5 px outside the commanded quad.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <string>
+#include <thread>
+
+#include <lcm/lcm-cpp.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sys/wait.h>
+
+#include "display/projector_picture.h"
+#include "display/window_placement.h"
+#include "geometry/homography.h"
+#include "rig/content.h"
+#include "stickies/projector_cmd_t.hpp"
+#include "stickies/projector_state_t.hpp"
+#include "support/convert.h"
+#include "xvfb_session.h"
+
+namespace fs = std::filesystem;
+using namespace stickies;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+const cv::Size kProjector(1024, 768), kScreen(1280, 960);
+const Quad kInitRect = rectQuad(351.5, 223.5, 320, 320);
+constexpr double kMeanTol = 0.5, kBadPixelTol = 0.0005, kCornerTol = 1.5;
+
+[[noreturn]] void fail(const std::string& why) {
+  std::cerr << "window_projector_test: FAIL: " << why << std::endl;
+  std::exit(1);
+}
+
+double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+struct Diff {
+  double mean = 1e9;
+  double bad_fraction = 1.0;
+  bool ok() const { return mean <= kMeanTol && bad_fraction <= kBadPixelTol; }
+};
+Diff compare(const cv::Mat& a, const cv::Mat& b) {
+  cv::Mat d;
+  cv::absdiff(a, b, d);
+  Diff r;
+  r.mean = cv::mean(d)[0];
+  r.bad_fraction = cv::countNonZero(d > 64) / static_cast<double>(d.total());
+  return r;
+}
+
+/// The lit area of `mask` ends at `quad` (screen px): it reaches every
+/// corner and nothing lies outside. Returns the worst distances.
+struct CornerResult {
+  double corner_err = 0, outside = 0;
+};
+CornerResult cornerCheck(const cv::Mat& mask, const Quad& quad) {
+  std::vector<cv::Point2f> poly;
+  for (const Vec2& p : quad) poly.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()));
+  std::vector<cv::Point> lit;
+  cv::findNonZero(mask, lit);
+  if (lit.empty()) fail("corner check: nothing lit");
+  CornerResult r;
+  for (const Vec2& c : quad) {
+    double best = 1e9;
+    for (const cv::Point& p : lit) best = std::min(best, std::hypot(p.x - c.x(), p.y - c.y()));
+    r.corner_err = std::max(r.corner_err, best);
+  }
+  for (const cv::Point& p : lit)
+    r.outside = std::max(r.outside, -cv::pointPolygonTest(poly, cv::Point2f(static_cast<float>(p.x), static_cast<float>(p.y)), true));
+  return r;
+}
+
+struct Args {
+  std::string test, projector;
+  fs::path work;
+  int port = 7840;
+};
+
+class Harness {
+ public:
+  explicit Harness(const Args& a, const std::string& extra_window_yaml = "")
+      : args_(a),
+        work_((fs::create_directories(a.work / a.test), a.work / a.test)),
+        url_("udpm://239.255.76.67:" + std::to_string(a.port) + "?ttl=0"),
+        lcm_(url_),
+        renderer_(kProjector, rig::makeTestCard({512, 512})),
+        placement_(display::fitPlacement(kProjector, kScreen)) {
+    if (!lcm_.good()) fail("LCM " + url_ + " did not open");
+    lcm_.subscribe("STICKIES_PROJECTOR_STATE", &Harness::onState, this);
+    writeConfig(extra_window_yaml);
+  }
+
+  void startXvfb() { xvfb_ = std::make_unique<test::XvfbSession>(kScreen, work_); }
+
+  void startProjector() {
+    projector_ = std::make_unique<test::Child>(
+        std::vector<std::string>{args_.projector, "--config", (work_ / "config.yaml").string()}, work_ / "projector.log",
+        std::vector<std::string>{"DISPLAY=" + xvfb_->display()});
+    // Up: it announces its start-up state (INIT) on STICKIES_PROJECTOR_STATE
+    // every 0.5 s once the backend (the window) is there.
+    waitState([](const projector_state_t&) { return true; }, 20, "the projector's first state");
+    if (!xvfb_->hasWindow("stickies projector")) fail("no 'stickies projector' window on " + xvfb_->display());
+  }
+
+  void publish(const projector_cmd_t& c) { lcm_.publish("STICKIES_PROJECTOR_CMD", &c); }
+
+  /// Publishes `c` every 0.2 s until a state satisfies `pred` (UDP may drop one).
+  template <typename Pred>
+  void sendUntil(const projector_cmd_t& c, Pred pred, const std::string& what) {
+    const auto t0 = Clock::now();
+    while (secondsSince(t0) < 15) {
+      publish(c);
+      const auto t1 = Clock::now();
+      while (secondsSince(t1) < 0.2) {
+        lcm_.handleTimeout(20);
+        if (have_state_ && pred(state_)) {
+          settle();
+          return;
+        }
+      }
+    }
+    fail("no projector state with " + what + " within 15 s\n" + projectorLog());
+  }
+
+  /// The backend has the command; the window shows it from its next
+  /// refresh on (at most 1 / fps = 0.1 s later): wait 2.5 refreshes.
+  void settle() {
+    const auto t0 = Clock::now();
+    while (secondsSince(t0) < 0.25) lcm_.handleTimeout(20);
+  }
+
+  template <typename Pred>
+  void waitState(Pred pred, double timeout_s, const std::string& what) {
+    const auto t0 = Clock::now();
+    while (secondsSince(t0) < timeout_s) {
+      if (projector_ && projector_->exited()) fail("the projector exited\n" + projectorLog());
+      lcm_.handleTimeout(50);
+      if (have_state_ && pred(state_)) return;
+    }
+    fail("waited " + std::to_string(timeout_s) + " s for " + what + "\n" + projectorLog());
+  }
+
+  /// Screenshots every ~`interval_s` for `duration_s` (LCM handled meanwhile).
+  std::vector<cv::Mat> shots(double duration_s, double interval_s = 0.07) {
+    std::vector<cv::Mat> out;
+    const auto t0 = Clock::now();
+    while (secondsSince(t0) < duration_s) {
+      out.push_back(xvfb_->screenshot());
+      lcm_.handleTimeout(static_cast<int>(interval_s * 1000));
+    }
+    if (projector_->exited()) fail("the projector exited\n" + projectorLog());
+    return out;
+  }
+
+  /// The expected screen for pattern `k` in state `s`.
+  cv::Mat expected(rig::PatternKind k, const rig::ShownState& s, bool average = false) {
+    cv::Mat screen;
+    display::placeInto(average ? renderer_.drawAverage(s) : renderer_.draw(k, s), placement_, kScreen, screen);
+    return screen;
+  }
+
+  /// Every shot matches one of `candidates` (by name); returns how often each matched.
+  std::map<std::string, int> classify(const std::vector<cv::Mat>& shots,
+                                      const std::vector<std::pair<std::string, cv::Mat>>& candidates,
+                                      const std::string& label) {
+    std::map<std::string, int> seen;
+    for (size_t i = 0; i < shots.size(); ++i) {
+      std::string best;
+      Diff bd;
+      for (const auto& [name, img] : candidates) {
+        const Diff d = compare(shots[i], img);
+        if (d.mean < bd.mean) bd = d, best = name;
+      }
+      if (!bd.ok()) {
+        const fs::path p = work_ / (label + "_unmatched.png");
+        cv::imwrite(p.string(), shots[i]);
+        fail(label + ": screenshot " + std::to_string(i) + " matches none of the expected pictures (closest '" + best +
+             "': mean abs diff " + std::to_string(bd.mean) + ", " + std::to_string(100 * bd.bad_fraction) +
+             "% pixels off by > 64); saved " + p.string());
+      }
+      if (!seen.count(best)) cv::imwrite((work_ / (label + "_" + best + ".png")).string(), shots[i]);
+      ++seen[best];
+    }
+    std::cout << label << ": " << shots.size() << " screenshots:";
+    for (const auto& [k, n] : seen) std::cout << " " << k << " " << n;
+    std::cout << std::endl;
+    return seen;
+  }
+
+  const display::Placement& placement() const { return placement_; }
+  const projector_state_t& state() const { return state_; }
+  const fs::path& work() const { return work_; }
+  test::Child& projector() { return *projector_; }
+  const std::string& display() const { return xvfb_->display(); }
+
+  std::string projectorLog() const {
+    std::ifstream f(work_ / "projector.log");
+    return std::string(std::istreambuf_iterator<char>(f), {});
+  }
+
+ private:
+  void writeConfig(const std::string& extra) {
+    std::ofstream f(work_ / "config.yaml");
+    f << "lcm:\n  url: " << url_ << "\n  bulk_url: udpm://239.255.76.67:" << args_.port + 1 << "?ttl=0\n"
+      << "rig: {clock: lockstep}   # watchdog off\n"
+      << "projector:\n  backend: window\n  width_px: 1024\n  height_px: 768\n"
+      << "  init_rect_px: [351.5, 223.5, 320, 320]\n"
+      << "  window:\n    fps: 10\n    fiducial_every: 2\n"
+      << extra;
+  }
+  void onState(const lcm::ReceiveBuffer*, const std::string&, const projector_state_t* m) {
+    state_ = *m;
+    have_state_ = true;
+  }
+
+  Args args_;
+  fs::path work_;
+  std::string url_;
+  lcm::LCM lcm_;
+  display::PictureRenderer renderer_;
+  display::Placement placement_;
+  std::unique_ptr<test::XvfbSession> xvfb_;
+  std::unique_ptr<test::Child> projector_;
+  projector_state_t state_{};
+  bool have_state_ = false;
+};
+
+// A perspective quad well inside the projector image.
+const Quad kQuad = {Vec2(300, 200), Vec2(700, 230), Vec2(680, 560), Vec2(320, 600)};
+
+projector_cmd_t trackCommand(int64_t seq, const Quad& q) {
+  projector_cmd_t c{};
+  c.seq = seq;
+  c.mode = projector_cmd_t::MODE_TRACK;
+  c.request_id = -1;
+  svc::fromQuad(q, c.fiducial_corners);
+  svc::fromQuad(q, c.goal_corners);
+  svc::fromMat3(*homographyFrom4(unitSquare(), q), c.content_h);
+  svc::fromQuad(kInitRect, c.init_rect);
+  return c;
+}
+
+rig::ShownState trackState(const Quad& q) {
+  rig::ShownState s;
+  s.mode = rig::ProjectorMode::kTrack;
+  s.fiducial = q;
+  s.content_h = *homographyFrom4(unitSquare(), q);
+  return s;
+}
+
+Quad shifted(const Quad& q, double dx) {
+  Quad out = q;
+  for (Vec2& p : out) p.x() += dx;
+  return out;
+}
+
+std::vector<std::pair<std::string, cv::Mat>> trackPictures(Harness& h, const Quad& q) {
+  const rig::ShownState s = trackState(q);
+  return {{"content", h.expected(rig::PatternKind::kContent, s)},
+          {"F", h.expected(rig::PatternKind::kF, s)},
+          {"notF", h.expected(rig::PatternKind::kNotF, s)}};
+}
+
+/// Starts everything, shows kQuad, checks the three pictures and the corners.
+void runTrack(Harness& h) {
+  h.startXvfb();
+  h.startProjector();
+  h.sendUntil(trackCommand(10, kQuad), [](const projector_state_t& s) { return s.cmd_seq == 10; }, "cmd_seq 10");
+  const auto pics = trackPictures(h, kQuad);
+  const auto shots = h.shots(3.0);
+  auto seen = h.classify(shots, pics, "track");
+  for (const char* k : {"content", "F", "notF"})
+    if (!seen[k]) fail(std::string("track: no screenshot showed ") + k + " in 3 s (sequence at 10 Hz)");
+
+  // The comparison sees a 3 px misplacement.
+  const cv::Mat shotF = cv::imread((h.work() / "track_F.png").string(), cv::IMREAD_GRAYSCALE);
+  const Diff off = compare(shotF, h.expected(rig::PatternKind::kF, trackState(shifted(kQuad, 3))));
+  std::cout << "track: F against F shifted by 3 projector px: mean " << off.mean << ", " << 100 * off.bad_fraction
+            << "% pixels off" << std::endl;
+  if (off.ok()) fail("track: a 3 px shift passes the comparison (tolerance too loose)");
+
+  // Corners: F and ~F together light the whole fiducial quad; the content
+  // (test card with a lit border) fills the same quad.
+  const Quad want = display::toWindow(h.placement(), kQuad);
+  const cv::Mat shotNotF = cv::imread((h.work() / "track_notF.png").string(), cv::IMREAD_GRAYSCALE);
+  const cv::Mat shotC = cv::imread((h.work() / "track_content.png").string(), cv::IMREAD_GRAYSCALE);
+  const CornerResult fid = cornerCheck(cv::max(shotF, shotNotF) > 128, want);
+  const CornerResult con = cornerCheck(shotC > 100, want);
+  std::cout << "track: fiducial corners within " << fid.corner_err << " px, lit at most " << fid.outside
+            << " px outside; content corners within " << con.corner_err << " px, " << con.outside << " px outside"
+            << std::endl;
+  if (fid.corner_err > kCornerTol || fid.outside > kCornerTol) fail("track: the fiducial is not at the commanded corners");
+  if (con.corner_err > kCornerTol || con.outside > kCornerTol) fail("track: the content is not at the commanded corners");
+}
+
+void caseTrack(const Args& a) {
+  Harness h(a);
+  runTrack(h);
+}
+
+void caseBadCommand(const Args& a) {
+  Harness h(a);
+  runTrack(h);
+  projector_cmd_t bad = trackCommand(11, kQuad);
+  bad.fiducial_corners[1][0] = 1100;  // outside the 1024 px wide projector image, still convex
+  h.sendUntil(bad, [](const projector_state_t& s) { return s.cmd_seq == 11 && s.rejected >= 1; },
+              "cmd_seq 11 rejected");
+  std::cout << "bad_command: rejected: " << h.state().last_reject << std::endl;
+  if (h.state().last_reject.find("outside the projector image") == std::string::npos)
+    fail("bad_command: rejected for another reason than the corner outside the image");
+  auto seen = h.classify(h.shots(1.5), trackPictures(h, kQuad), "bad_command");
+  if (!seen["content"] || !(seen["F"] || seen["notF"]))
+    fail("bad_command: the window stopped cycling through the last good picture's frames");
+}
+
+void caseBlank(const Args& a) {
+  Harness h(a);
+  runTrack(h);
+  projector_cmd_t blank{};
+  blank.seq = 12;
+  blank.mode = projector_cmd_t::MODE_BLANK;
+  blank.request_id = -1;
+  h.sendUntil(blank, [](const projector_state_t& s) { return s.cmd_seq == 12 && s.mode == projector_cmd_t::MODE_BLANK; },
+              "BLANK in effect");
+  const auto shots = h.shots(1.5);
+  for (size_t i = 0; i < shots.size(); ++i) {
+    double mx = 0;
+    cv::minMaxLoc(shots[i], nullptr, &mx);
+    if (mx != 0) {
+      cv::imwrite((h.work() / "blank_unmatched.png").string(), shots[i]);
+      fail("blank: screenshot " + std::to_string(i) + " is not black (max " + std::to_string(mx) + ")");
+    }
+  }
+  std::cout << "blank: " << shots.size() << " screenshots, all black" << std::endl;
+}
+
+void caseInit(const Args& a) {
+  Harness h(a);
+  h.startXvfb();
+  h.startProjector();
+  rig::ShownState s;
+  s.mode = rig::ProjectorMode::kInit;
+  s.init_rect = kInitRect;
+  const std::vector<std::pair<std::string, cv::Mat>> pics = {
+      {"black", h.expected(rig::PatternKind::kBlack, s)},
+      {"white", h.expected(rig::PatternKind::kWhite, s)},
+      {"aruco", h.expected(rig::PatternKind::kAruco, s)},
+      {"aruco_inv", h.expected(rig::PatternKind::kArucoInv, s)}};
+  auto seen = h.classify(h.shots(3.0), pics, "init");
+  for (const char* k : {"black", "white", "aruco", "aruco_inv"})
+    if (!seen[k]) fail(std::string("init: no screenshot showed ") + k + " in 3 s");
+  const cv::Mat m = cv::imread((h.work() / "init_aruco.png").string(), cv::IMREAD_GRAYSCALE);
+  const cv::Mat mi = cv::imread((h.work() / "init_aruco_inv.png").string(), cv::IMREAD_GRAYSCALE);
+  const CornerResult r = cornerCheck(cv::max(m, mi) > 128, display::toWindow(h.placement(), kInitRect));
+  std::cout << "init: marker corners within " << r.corner_err << " px, " << r.outside << " px outside" << std::endl;
+  if (r.corner_err > kCornerTol || r.outside > kCornerTol) fail("init: the marker is not at the init rectangle");
+}
+
+void caseAverage(const Args& a) {
+  Harness h(a, "    show: average\n");
+  h.startXvfb();
+  h.startProjector();
+  h.sendUntil(trackCommand(10, kQuad), [](const projector_state_t& s) { return s.cmd_seq == 10; }, "cmd_seq 10");
+  auto seen = h.classify(h.shots(1.0), {{"average", h.expected(rig::PatternKind::kContent, trackState(kQuad), true)}},
+                         "average");
+  if (!seen["average"]) fail("average: no screenshot");
+}
+
+/// Runs the projector to its end (at most 20 s); returns the exit code.
+int runToExit(const Args& a, const fs::path& work, const std::vector<std::string>& extra, const std::string& display,
+              std::string& log) {
+  std::vector<std::string> argv = {a.projector, "--config", (work / "config.yaml").string()};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  test::Child c(argv, work / "exit.log", {"DISPLAY=" + display});
+  const auto t0 = Clock::now();
+  while (!c.exited() && secondsSince(t0) < 20) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  if (!c.exited()) fail("the projector did not exit within 20 s with " + (extra.empty() ? display : extra.back()));
+  std::ifstream f(work / "exit.log");
+  log.assign(std::istreambuf_iterator<char>(f), {});
+  return WIFEXITED(c.status()) ? WEXITSTATUS(c.status()) : 128 + WTERMSIG(c.status());
+}
+
+void expectExit(const Args& a, Harness& h, const std::vector<std::string>& extra, const std::string& display,
+                int want_code, const std::string& want_text) {
+  std::string log;
+  const int code = runToExit(a, h.work(), extra, display, log);
+  std::cout << "bad_setup: exit " << code << ": " << log;
+  if (code != want_code) fail("expected exit code " + std::to_string(want_code) + ", got " + std::to_string(code));
+  if (log.find(want_text) == std::string::npos) fail("expected '" + want_text + "' in the output");
+  for (const char* crash : {"terminate called", "Segmentation", "Aborted", "core dumped"})
+    if (log.find(crash) != std::string::npos) fail(std::string("the projector crashed: ") + crash);
+  int errors = 0;
+  for (size_t p = log.find("[error]"); p != std::string::npos; p = log.find("[error]", p + 1)) ++errors;
+  if (errors != 1) fail("expected one error line, got " + std::to_string(errors));
+}
+
+void caseBadSetup(const Args& a) {
+  Harness h(a);
+  // A display nobody serves (Xvfb's displays here are small numbers).
+  expectExit(a, h, {}, ":7851", 1, "cannot open X display ':7851'");
+  h.startXvfb();
+  expectExit(a, h, {"--set", "projector.window.show=blink"}, h.display(), 2,
+             "config.yaml: projector.window.show: expected sequence or average, got 'blink'");
+  expectExit(a, h, {"--set", "projector.window.monitor=HDMI-9"}, h.display(), 1, "no monitor 'HDMI-9'");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args a;
+  if (argc < 2) fail("usage: CASE --projector BIN --work DIR --port P");
+  a.test = argv[1];
+  for (int i = 2; i + 1 < argc; i += 2) {
+    const std::string k = argv[i], v = argv[i + 1];
+    if (k == "--projector") a.projector = v;
+    else if (k == "--work") a.work = v;
+    else if (k == "--port") a.port = std::stoi(v);
+    else fail("unknown argument " + k);
+  }
+  if (a.projector.empty() || a.work.empty()) fail("--projector and --work are required");
+  try {
+    if (a.test == "track") caseTrack(a);
+    else if (a.test == "bad_command") caseBadCommand(a);
+    else if (a.test == "blank") caseBlank(a);
+    else if (a.test == "init") caseInit(a);
+    else if (a.test == "average") caseAverage(a);
+    else if (a.test == "bad_setup") caseBadSetup(a);
+    else fail("unknown case " + a.test);
+  } catch (const std::exception& e) {
+    fail(e.what());
+  }
+  std::cout << "window_projector_test " << a.test << ": PASS" << std::endl;
+  return 0;
+}
