@@ -1,11 +1,24 @@
-// Placeholder until the backend lands (issue 6): selecting it is a clear
-// config error, not a silent fallback.
-#include "projector_backend.h"
+#include "usb_projector.h"
+
+#include "usb_command.h"
 
 namespace stickies::projector {
 
-std::unique_ptr<ProjectorBackend> makeUsbProjector(const Config& p) {
-  throw ConfigError(p.where("backend") + ": the usb backend is not built yet");
+bool UsbProjector::apply(const projector_cmd_t& cmd) {
+  // Submitting also lets the link notice completions without waiting for poll().
+  const UsbBoardLink::SendResult r = link_.send(toBoardCommand(cmd, 0));
+  return r == UsbBoardLink::SendResult::kSubmitted || r == UsbBoardLink::SendResult::kQueued;
 }
+
+int64_t UsbProjector::binaryFrame() const {
+  const auto& s = link_.status();
+  return s ? static_cast<int64_t>(s->binary_frame) : -1;
+}
+
+std::unique_ptr<UsbProjector> makeUsbProjectorFor(const Config& p) {
+  return std::make_unique<UsbProjector>(parseUsbConfig(p.sectionOr("usb")));
+}
+
+std::unique_ptr<ProjectorBackend> makeUsbProjector(const Config& p) { return makeUsbProjectorFor(p); }
 
 }  // namespace stickies::projector

@@ -6,4 +6,22 @@
 add_executable(stickies-usb-protocol-tests test_projector_protocol.cpp)
 target_link_libraries(stickies-usb-protocol-tests PRIVATE stickies_common GTest::gtest_main)
 gtest_discover_tests(stickies-usb-protocol-tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "devices.usb."
-                     PROPERTIES LABELS "unit;devices")
+                     TEST_LIST stickies_usb_protocol_tests)
+# Two labels: gtest_discover_tests' PROPERTIES splits a list, so they are set
+# by a script ctest runs after the discovered tests are declared.
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/protocol_labels.cmake)
+
+pkg_check_modules(UMOCKDEV REQUIRED IMPORTED_TARGET umockdev-1.0)
+find_program(UMOCKDEV_WRAPPER umockdev-wrapper REQUIRED)
+add_executable(stickies-usb-board-tests fake_board.cpp test_usb_projector.cpp)
+target_link_libraries(stickies-usb-board-tests PRIVATE stickies_projector_usb stickies_projector_check PkgConfig::UMOCKDEV
+                      GTest::gtest_main)
+# One ctest entry per case, each in its own umockdev-wrapper (a fresh testbed
+# and preload per process).
+foreach(case Connects CommandsArriveByteExact InvalidCommandIsNotSent StatusReachesBinaryFrame UnplugReplug MissingBoardAtStart
+        StallsAreCleared ShortAndGarbageStatusIgnored SilentBoardTimesOut SerialMustMatch ConfigErrors
+        ReplayRecordedSession RoundTripRate)
+  add_test(NAME devices.usb.board.${case}
+           COMMAND ${UMOCKDEV_WRAPPER} $<TARGET_FILE:stickies-usb-board-tests> --gtest_filter=UsbBoard.${case})
+  set_tests_properties(devices.usb.board.${case} PROPERTIES LABELS devices TIMEOUT 60)
+endforeach()

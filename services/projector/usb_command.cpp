@@ -1,0 +1,23 @@
+#include "usb_command.h"
+
+namespace stickies::projector {
+
+device::BoardCommand toBoardCommand(const projector_cmd_t& cmd, uint32_t link_seq) {
+  device::BoardCommand b;
+  b.link_seq = link_seq;
+  b.mode = static_cast<device::BoardMode>(static_cast<uint8_t>(cmd.mode));
+  b.frame_seq = cmd.seq;
+  b.request_id = cmd.request_id;
+  if (cmd.mode == projector_cmd_t::MODE_TRACK) {
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) b.content_h[3 * r + c] = static_cast<float>(cmd.content_h[r][c]);
+    for (int i = 0; i < 4; ++i)
+      for (int k = 0; k < 2; ++k) b.fiducial_corners[2 * i + k] = static_cast<float>(cmd.fiducial_corners[i][k]);
+  } else if (cmd.mode == projector_cmd_t::MODE_INIT) {
+    for (int i = 0; i < 4; ++i)
+      for (int k = 0; k < 2; ++k) b.init_rect[2 * i + k] = static_cast<float>(cmd.init_rect[i][k]);
+  }
+  return b;
+}
+
+}  // namespace stickies::projector

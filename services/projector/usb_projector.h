@@ -1,0 +1,31 @@
+#pragma once
+// The usb backend (projector.backend: usb): each accepted command goes to
+// the DMD board as one bulk OUT frame (docs/projector-protocol.md); the
+// board's status gives binaryFrame(). Configured by projector.usb
+// (usb_config.h). While the board is missing apply() returns false and
+// the service keeps running; the link reconnects by itself.
+#include <memory>
+
+#include "projector_backend.h"
+#include "usb_link.h"
+
+namespace stickies::projector {
+
+class UsbProjector final : public ProjectorBackend {
+ public:
+  explicit UsbProjector(const UsbConfig& cfg) : link_(cfg) {}
+  bool apply(const projector_cmd_t& cmd) override;
+  /// The board's counter from its last valid status, -1 while none.
+  int64_t binaryFrame() const override;
+  void poll() override { link_.poll(); }
+  std::string describe() const override { return "usb (" + link_.describe() + ")"; }
+  const UsbBoardLink& link() const { return link_; }
+
+ private:
+  UsbBoardLink link_;
+};
+
+/// makeUsbProjector's concrete type, for tests that read the link's counters.
+std::unique_ptr<UsbProjector> makeUsbProjectorFor(const Config& projector_section);
+
+}  // namespace stickies::projector
