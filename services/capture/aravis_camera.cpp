@@ -1,11 +1,390 @@
-// Placeholder until the backend lands (issue 6): selecting it is a clear
-// config error, not a silent fallback.
-#include "camera_backend.h"
+#include "aravis_camera.h"
+
+#include <poll.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <random>
+
+#include <arv.h>
+#include <spdlog/spdlog.h>
+
+#include "support/clock.h"
 
 namespace stickies::capture {
+namespace {
 
-std::unique_ptr<CameraBackend> makeAravisCamera(const Config& c, svc::LcmEndpoint&, const Channels&) {
-  throw ConfigError(c.where("backend") + ": the aravis backend is not built yet");
+constexpr int64_t kPopSliceUs = 2000;  // LCM waits at most this long behind a stream pop
+
+const char* statusName(ArvBufferStatus s) {
+  switch (s) {
+    case ARV_BUFFER_STATUS_SUCCESS: return "success";
+    case ARV_BUFFER_STATUS_CLEARED: return "cleared";
+    case ARV_BUFFER_STATUS_TIMEOUT: return "timeout";
+    case ARV_BUFFER_STATUS_MISSING_PACKETS: return "missing packets";
+    case ARV_BUFFER_STATUS_WRONG_PACKET_ID: return "wrong packet id";
+    case ARV_BUFFER_STATUS_SIZE_MISMATCH: return "size mismatch";
+    case ARV_BUFFER_STATUS_FILLING: return "filling";
+    case ARV_BUFFER_STATUS_ABORTED: return "aborted";
+    default: return "failed";
+  }
+}
+
+std::string hex(uint32_t v) {
+  char b[16];
+  std::snprintf(b, sizeof b, "0x%08x", v);
+  return b;
+}
+
+}  // namespace
+
+AravisCamera::AravisCamera(const AravisConfig& cfg, svc::LcmEndpoint& lcm, const Channels& ch)
+    : cfg_(cfg), lcm_(lcm), mapper_(makePatternMapper(cfg, lcm, ch)), status_(lcm, ch.heartbeat, "capture.camera") {
+  last_frame_us_ = svc::monoUs();
+  thread_ = std::thread([this] { worker(); });
+}
+
+AravisCamera::~AravisCamera() {
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    stop_ = true;
+    if (session_) retired_.push_back(std::move(session_));
+    if (ready_) retired_.push_back(std::move(ready_));
+  }
+  cv_.notify_all();
+  if (thread_.joinable()) thread_.join();
+  const AravisCounters c = counters();
+  spdlog::info("capture: aravis: {} frames delivered; incomplete {}, timed out {}, other failed {}, wrong format {}, "
+               "unmatched {}, id gaps {}; {} opens, {} failed, {} disconnects",
+               c.delivered, c.incomplete, c.timeouts, c.other_failed, c.wrong_format, c.unmatched, c.id_gaps, c.opens,
+               c.open_failures, c.disconnects);
+}
+
+std::string AravisCamera::describe() const {
+  return std::string("aravis (") + (cfg_.device.empty() ? "first camera found" : cfg_.device) + ", trigger " +
+         toString(cfg_.trigger) + (cfg_.trigger == TriggerMode::kHardware ? " " + cfg_.trigger_source : "") +
+         ", pattern from " + toString(cfg_.pattern_source) + ")";
+}
+
+AravisCounters AravisCamera::counters() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  return counters_;
+}
+
+uint64_t AravisCamera::dropped() const {
+  const AravisCounters c = counters();
+  return c.incomplete + c.timeouts + c.other_failed + c.wrong_format + c.unmatched + c.id_gaps;
+}
+
+std::string AravisCamera::lastError() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  return last_error_;
+}
+
+// ---- connection thread ----------------------------------------------------
+
+void AravisCamera::worker() {
+  std::mt19937 rng(std::random_device{}());
+  std::uniform_real_distribution<double> jitter(0.8, 1.2);
+  double backoff_s = cfg_.reconnect_initial_s;
+  std::string logged;  // the last failure logged: a repeat is not logged again
+  const auto trigger_period =
+      cfg_.trigger == TriggerMode::kSoftware && cfg_.software_trigger_hz > 0 ? std::chrono::nanoseconds(static_cast<int64_t>(1e9 / cfg_.software_trigger_hz))
+                                   : std::chrono::nanoseconds(0);
+  auto next_trigger = std::chrono::steady_clock::now();
+  std::unique_lock<std::mutex> lk(mu_);
+  for (;;) {
+    while (!retired_.empty()) {  // closing may block on a dead camera: not under the lock
+      std::shared_ptr<AravisSession> s = std::move(retired_.back());
+      retired_.pop_back();
+      lk.unlock();
+      s.reset();
+      lk.lock();
+    }
+    if (stop_) break;
+    if (need_open_ && !ready_) {
+      lk.unlock();
+      std::shared_ptr<AravisSession> s;
+      std::string error;
+      try {
+        s = AravisSession::open(cfg_);
+      } catch (const AravisError& e) {
+        error = e.what();
+      } catch (const std::exception& e) {
+        error = std::string("unexpected: ") + e.what();
+      }
+      lk.lock();
+      if (s) {
+        spdlog::info("capture: aravis: streaming from {}: {}x{} Mono8, exposure {} us, gain {}, trigger {}{}",
+                     s->describe(), s->width(), s->height(), formatNumber(s->exposureUs()), formatNumber(s->gain()),
+                     toString(cfg_.trigger),
+                     cfg_.trigger == TriggerMode::kHardware ? " on " + cfg_.trigger_source : std::string());
+        ++counters_.opens;
+        need_open_ = false;
+        backoff_s = cfg_.reconnect_initial_s;
+        logged.clear();
+        trigger_ = s;
+        ready_ = std::move(s);
+        next_trigger = std::chrono::steady_clock::now();
+        continue;
+      }
+      ++counters_.open_failures;
+      last_error_ = error;
+      if (error != logged)
+        spdlog::error("capture: aravis: {} (retrying with backoff up to {} s)", error,
+                      formatNumber(cfg_.reconnect_max_s));
+      logged = error;
+      const double wait_s = backoff_s * jitter(rng);
+      backoff_s = std::min(backoff_s * 2.0, cfg_.reconnect_max_s);
+      cv_.wait_for(lk, std::chrono::duration<double>(wait_s), [&] { return stop_ || !retired_.empty(); });
+      continue;
+    }
+    if (probe_) {
+      std::shared_ptr<AravisSession> s = std::move(probe_);
+      lk.unlock();
+      std::string why;
+      const bool ok = s->probe(&why);
+      lk.lock();
+      if (!ok) probe_failure_ = why.empty() ? "no answer" : why;
+      continue;
+    }
+    if (trigger_period.count() > 0 && !trigger_.expired()) {
+      if (std::chrono::steady_clock::now() >= next_trigger) {
+        std::shared_ptr<AravisSession> s = trigger_.lock();
+        lk.unlock();
+        std::string why;
+        if (s && !s->softwareTrigger(&why)) spdlog::warn("capture: aravis: TriggerSoftware failed: {}", why);
+        s.reset();
+        lk.lock();
+        next_trigger += trigger_period;
+        const auto now = std::chrono::steady_clock::now();
+        if (next_trigger < now - trigger_period * 4) next_trigger = now;  // fell behind: do not burst
+        continue;
+      }
+      cv_.wait_until(lk, next_trigger, [&] { return stop_ || !retired_.empty() || probe_ || (need_open_ && !ready_); });
+      continue;
+    }
+    cv_.wait(lk, [&] { return stop_ || !retired_.empty() || probe_ || (need_open_ && !ready_) ||
+                              (trigger_period.count() > 0 && !trigger_.expired()); });
+  }
+}
+
+// ---- spin()'s thread --------------------------------------------------------
+
+void AravisCamera::adopt() {
+  std::lock_guard<std::mutex> lk(mu_);
+  if (session_ || !ready_) return;
+  session_ = std::move(ready_);
+  have_id_ = false;
+  have_offset_ = false;
+  format_reported_ = false;
+  starved_ = false;
+  last_frame_us_ = svc::monoUs();
+}
+
+void AravisCamera::drainLcm() {
+  pollfd p{lcm_.lcm().getFileno(), POLLIN, 0};
+  while (poll(&p, 1, 0) > 0 && (p.revents & POLLIN)) lcm_.handle(0);
+}
+
+void AravisCamera::waitLcm(int64_t us) {
+  pollfd p{lcm_.lcm().getFileno(), POLLIN, 0};
+  const int ms = static_cast<int>(std::max<int64_t>(0, (us + 999) / 1000));
+  if (poll(&p, 1, ms) > 0 && (p.revents & POLLIN)) drainLcm();
+}
+
+int8_t AravisCamera::state() const {
+  std::lock_guard<std::mutex> lk(mu_);
+  if (counters_.opens == 0) return counters_.open_failures ? heartbeat_t::DEGRADED : heartbeat_t::STARTING;
+  return (session_ && !starved_) ? heartbeat_t::RUNNING : heartbeat_t::DEGRADED;
+}
+
+void AravisCamera::spin(int timeout_ms) {
+  const int64_t end = svc::monoUs() + static_cast<int64_t>(timeout_ms) * 1000;
+  for (;;) {
+    adopt();
+    drainLcm();
+    const int64_t left = end - svc::monoUs();
+    if (!session_) {
+      if (left > 0) waitLcm(std::min<int64_t>(left, 10000));
+    } else {
+      ArvBuffer* b = session_->pop(std::clamp<int64_t>(left, 0, kPopSliceUs));
+      if (b) {
+        onBuffer(b);
+        session_->push(b);
+      }
+      checkHealth();
+    }
+    if (svc::monoUs() >= end) break;
+  }
+  uint64_t delivered;
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    delivered = counters_.delivered;
+  }
+  status_.tick(static_cast<int64_t>(delivered), seq_, state());
+}
+
+void AravisCamera::onBuffer(ArvBuffer* b) {
+  const ArvBufferStatus st = arv_buffer_get_status(b);
+  if (st != ARV_BUFFER_STATUS_SUCCESS) {
+    uint64_t n;
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      if (st == ARV_BUFFER_STATUS_MISSING_PACKETS) ++counters_.incomplete;
+      else if (st == ARV_BUFFER_STATUS_TIMEOUT) ++counters_.timeouts;
+      else ++counters_.other_failed;
+      n = counters_.incomplete + counters_.timeouts + counters_.other_failed;
+    }
+    if (failed_logged_++ < 10 || n % 1000 == 0)
+      spdlog::warn("capture: aravis: frame {} dropped: buffer {} ({} failed buffers so far)", arv_buffer_get_frame_id(b),
+                   statusName(st), n);
+    return;
+  }
+  last_frame_us_ = svc::monoUs();
+  starved_ = false;
+  const ArvPixelFormat pf = arv_buffer_get_image_pixel_format(b);
+  const int w = arv_buffer_get_image_width(b), h = arv_buffer_get_image_height(b);
+  size_t size = 0;
+  const uint8_t* px = static_cast<const uint8_t*>(arv_buffer_get_image_data(b, &size));
+  int pad_x = 0, pad_y = 0;
+  arv_buffer_get_image_padding(b, &pad_x, &pad_y);
+  const int stride = w + pad_x;
+  if (pf != ARV_PIXEL_FORMAT_MONO_8 || w != session_->width() || h != session_->height() || !px ||
+      size < static_cast<size_t>(stride) * static_cast<size_t>(h - 1) + static_cast<size_t>(w)) {
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      ++counters_.wrong_format;
+      last_error_ = "the camera streams pixel format " + hex(pf) + " " + std::to_string(w) + "x" + std::to_string(h) +
+                    ", the loop needs Mono8 " + std::to_string(session_->width()) + "x" +
+                    std::to_string(session_->height());
+    }
+    if (!format_reported_) {
+      spdlog::error("capture: aravis: {} (a feature override in capture.aravis.features?): frames dropped",
+                    lastError());
+      format_reported_ = true;
+    }
+    return;
+  }
+
+  FrameFacts f;
+  f.frame_id = arv_buffer_get_frame_id(b);
+  // Frame ids: GigE Vision 1.x counts 1..65535 and wraps (0 is invalid);
+  // USB3 Vision and GigE Vision 2 extended ids are 64 bit.
+  uint64_t step = 1;
+  if (have_id_) {
+    if (session_->isGigE() && f.frame_id <= 0xffff && last_id_ <= 0xffff)
+      step = f.frame_id > last_id_ ? f.frame_id - last_id_ : f.frame_id + 65535 - last_id_;
+    else
+      step = f.frame_id > last_id_ ? f.frame_id - last_id_ : 1;
+    if (step > 1 && cfg_.pattern_source != PatternSource::kSim) {
+      std::lock_guard<std::mutex> lk(mu_);
+      counters_.id_gaps += step - 1;
+    }
+  }
+  have_id_ = true;
+  last_id_ = f.frame_id;
+  f.seq = seq_ + static_cast<int64_t>(step);  // a new session goes on from the last one's seq
+  // Host time of the device time stamp: the offset is the smallest
+  // (system - device) difference seen in this session, i.e. without the
+  // transfer delay of the frame at hand.
+  const int64_t dev_ns = static_cast<int64_t>(arv_buffer_get_timestamp(b));
+  const int64_t sys_ns = static_cast<int64_t>(arv_buffer_get_system_timestamp(b));
+  if (dev_ns != 0 && sys_ns != 0) {
+    if (!have_offset_ || sys_ns - dev_ns < offset_ns_) offset_ns_ = sys_ns - dev_ns;
+    have_offset_ = true;
+    f.exposure_utime = (dev_ns + offset_ns_) / 1000;
+  } else {
+    f.exposure_utime = sys_ns ? sys_ns / 1000 : svc::nowUtime();
+  }
+  if (cfg_.pattern_source == PatternSource::kLineStatus && session_->chunkParser() && arv_buffer_has_chunks(b)) {
+    GError* err = nullptr;
+    const gint64 v = arv_chunk_parser_get_integer_value(session_->chunkParser(), b, cfg_.line_chunk.c_str(), &err);
+    if (!err) f.lines = v;
+    g_clear_error(&err);
+  }
+
+  meta_.seq = f.seq;
+  meta_.exposure_utime = f.exposure_utime;
+  meta_.sim_time_us = -1;
+  meta_.exposure_us = static_cast<float>(session_->exposureUs());
+  meta_.gain = 1.0f;  // the configured operating point
+  bool retry = false;
+  bool ok = mapper_->map(f, meta_, &retry);
+  // sim: rig_sim's announcement and the frame race each other; give LCM a moment.
+  const int64_t until = svc::monoUs() + static_cast<int64_t>(cfg_.sim_match_wait_ms) * 1000;
+  while (!ok && retry && svc::monoUs() < until) {
+    waitLcm(1000);
+    ok = mapper_->map(f, meta_, &retry);
+  }
+  seq_ = f.seq;
+  if (!ok) {
+    std::lock_guard<std::mutex> lk(mu_);
+    if (counters_.unmatched++ % 100 == 0)
+      spdlog::warn("capture: aravis: frame id {} matches no {} metadata ({} so far): dropped", f.frame_id,
+                   toString(cfg_.pattern_source), counters_.unmatched);
+    return;
+  }
+  meta_.width = static_cast<int16_t>(w);
+  meta_.height = static_cast<int16_t>(h);
+  CapturedFrame out;
+  out.meta = &meta_;
+  out.pixels = px;
+  out.width = w;
+  out.height = h;
+  out.stride = stride;
+  if (sink_) sink_(out);
+  std::lock_guard<std::mutex> lk(mu_);
+  ++counters_.delivered;
+}
+
+void AravisCamera::checkHealth() {
+  std::string lost;
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    if (!probe_failure_.empty()) {
+      lost = "the camera does not answer (" + probe_failure_ + ")";
+      probe_failure_.clear();
+    }
+  }
+  if (lost.empty() && session_->controlLost()) lost = "the camera's control channel was lost (heartbeat failed)";
+  if (!lost.empty()) return disconnect(lost);
+  const int64_t quiet_us = svc::monoUs() - last_frame_us_;
+  if (quiet_us < static_cast<int64_t>(cfg_.frame_timeout_ms) * 1000) return;
+  // No frame for a while: a trigger line that is not driven, or a camera
+  // that is gone. Log once per silence, ask the connection thread to probe.
+  last_frame_us_ = svc::monoUs();
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    ++counters_.frame_timeouts;
+    if (!probe_) probe_ = session_;
+    if (!starved_) {
+      last_error_ = "no frame for " + std::to_string(cfg_.frame_timeout_ms) + " ms (trigger " + toString(cfg_.trigger) +
+                    (cfg_.trigger == TriggerMode::kHardware ? " on " + cfg_.trigger_source + ": is it driven?)" : ")");
+      spdlog::warn("capture: aravis: {}", last_error_);
+    }
+  }
+  starved_ = true;
+  cv_.notify_all();
+}
+
+void AravisCamera::disconnect(const std::string& why) {
+  spdlog::error("capture: aravis: camera lost: {}; reconnecting", why);
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    ++counters_.disconnects;
+    last_error_ = why;
+    retired_.push_back(std::move(session_));
+    if (probe_) probe_.reset();
+    need_open_ = true;
+  }
+  session_.reset();
+  cv_.notify_all();
+}
+
+std::unique_ptr<CameraBackend> makeAravisCamera(const Config& c, svc::LcmEndpoint& lcm, const Channels& ch) {
+  return std::make_unique<AravisCamera>(parseAravisConfig(c), lcm, ch);
 }
 
 }  // namespace stickies::capture

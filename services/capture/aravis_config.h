@@ -1,0 +1,65 @@
+#pragma once
+// capture.aravis: how the Aravis backend opens, configures and streams a
+// GigE Vision / USB3 Vision camera, and where each frame's F/~F flag comes
+// from. Every key is optional; docs/camera.md documents them. A bad value or
+// an unknown key is a ConfigError naming the file and the key.
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "util/config.h"
+
+namespace stickies::capture {
+
+enum class TriggerMode { kHardware, kSoftware, kFreeRun };
+enum class PatternSource { kProjectorState, kLineStatus, kSim };
+
+struct AravisConfig {
+  /// "" = the first camera found (discovery on every interface); else a
+  /// device id, serial number, user id, MAC or IP address. Tests use an IP
+  /// address: opening by address sends nothing but to that address.
+  std::string device;
+  int width = 640, height = 480;      ///< px, after binning
+  int offset_x = 0, offset_y = 0;     ///< px
+  int binning = 1;                    ///< 1 = off; same factor in x and y
+  double exposure_us = 400.0;         ///< ExposureTime (the paper: 400 us)
+  double gain = 16.0;                 ///< Gain, in the camera's units (the paper: 16)
+  TriggerMode trigger = TriggerMode::kHardware;
+  std::string trigger_source = "Line1";   ///< hardware: TriggerSource
+  double software_trigger_hz = 0.0;   ///< software: the backend fires TriggerSoftware at this rate; 0 = someone else does
+  double frame_rate_hz = 0.0;         ///< free_run: AcquisitionFrameRate, 0 = leave as it is
+  /// GenICam feature overrides, applied in order after the settings above:
+  /// name -> value (bool, integer, float, enumeration/string, or "!execute"
+  /// for a command).
+  std::vector<std::pair<std::string, std::string>> features;
+  int buffers = 32;                   ///< stream buffers, preallocated
+  // GigE Vision stream
+  int packet_size = 0;                ///< bytes; 0 = negotiate (arv_camera_gv_auto_packet_size)
+  bool socket_buffer_fixed = true;    ///< fixed size (else Aravis sizes it per frame)
+  int socket_buffer_bytes = 4 << 20;
+  bool packet_resend = true;
+  int packet_timeout_us = 20000;      ///< before a missing packet is asked again
+  int frame_retention_us = 100000;    ///< an incomplete frame is given up after this
+  /// The packet socket (AF_PACKET) fast path: "auto" disables it when run as
+  /// root (measured here: as root it loses frames on loopback), "on", "off".
+  std::string packet_socket = "auto";
+  // Failure handling
+  int frame_timeout_ms = 1000;        ///< no frame this long while streaming: log, probe the device
+  double reconnect_initial_s = 0.2;   ///< backoff after a failed open, doubled per failure
+  double reconnect_max_s = 5.0;
+  // What the projector showed
+  PatternSource pattern_source = PatternSource::kProjectorState;
+  int binary_per_camera = 6;          ///< projector_state: binary frames per camera frame (fiducial every Nth)
+  double binary_fps = 2400.0;         ///< projector_state: the DMD's binary frame rate, Hz
+  std::string line_chunk = "ChunkLineStatusAll";  ///< line_status: chunk feature carrying the lines
+  int line_bit = 2;                   ///< line_status: bit of the F/~F line (set = F)
+  int sim_match_wait_ms = 20;         ///< sim: wait this long for rig_sim's metadata of a frame
+};
+
+AravisConfig parseAravisConfig(const Config& capture_section);
+
+const char* toString(TriggerMode m);
+const char* toString(PatternSource s);
+
+}  // namespace stickies::capture

@@ -1,0 +1,262 @@
+// The aravis capture backend against the stock fake GigE camera
+// (arv-fake-gv-camera-0.8 on 127.0.0.1, started by each test): open,
+// configure, stream, counters; a trigger line that is not driven; a wrong
+// pixel format; no camera at all; the camera killed mid-stream and started
+// again. Plus the config checks and the F/~F mapping arithmetic.
+//
+// The camera is always opened by its address (127.0.0.1): discovery by
+// serial would broadcast on every interface, and tests send nothing beyond
+// loopback.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <functional>
+
+#include "aravis_camera.h"
+#include "aravis_config.h"
+#include "aravis_pattern.h"
+#include "fake_gv_camera.h"
+#include "stickies/projector_cmd_t.hpp"
+#include "support/clock.h"
+
+namespace stickies::capture {
+namespace {
+
+const char* kUrl = "udpm://239.255.76.67:7802?ttl=0";
+
+AravisConfig configFor(const std::string& extra) {
+  return parseAravisConfig(Config::parse("aravis:\n  device: 127.0.0.1\n  reconnect: {initial_s: 0.1, max_s: 0.5}\n" +
+                                             extra,
+                                         "test.yaml"));
+}
+
+/// Spins `cam` until `done()` or `timeout_s`; the longest spin(20) in ms.
+double spinUntil(AravisCamera& cam, const std::function<bool()>& done, double timeout_s) {
+  const int64_t end = svc::monoUs() + static_cast<int64_t>(timeout_s * 1e6);
+  double longest_ms = 0;
+  while (!done() && svc::monoUs() < end) {
+    const int64_t t0 = svc::monoUs();
+    cam.spin(20);
+    longest_ms = std::max(longest_ms, (svc::monoUs() - t0) / 1e3);
+  }
+  return longest_ms;
+}
+
+struct Seen {
+  int frames = 0, bad_size = 0, seq_jumps = 0, flat = 0;
+  int64_t last_seq = -1;
+  int64_t max_clock_error_us = 0;
+};
+
+CameraBackend::Sink recordInto(Seen& s, int w, int h) {
+  return [&s, w, h](const CapturedFrame& f) {
+    ++s.frames;
+    if (f.width != w || f.height != h || f.stride < w || !f.pixels || f.meta->width != w || f.meta->height != h)
+      ++s.bad_size;
+    if (s.last_seq >= 0 && f.meta->seq != s.last_seq + 1) ++s.seq_jumps;
+    s.last_seq = f.meta->seq;
+    // The fake's diagonal ramp: never one grey level over a whole row.
+    if (std::all_of(f.pixels, f.pixels + w, [&](uint8_t v) { return v == f.pixels[0]; })) ++s.flat;
+    s.max_clock_error_us = std::max(s.max_clock_error_us, std::abs(svc::nowUtime() - f.meta->exposure_utime));
+  };
+}
+
+TEST(AravisConfigTest, DefaultsAreThePapersOperatingPoint) {
+  const AravisConfig a = parseAravisConfig(Config::parse("backend: aravis", "t.yaml"));
+  EXPECT_EQ(a.width, 640);
+  EXPECT_EQ(a.height, 480);
+  EXPECT_DOUBLE_EQ(a.exposure_us, 400.0);
+  EXPECT_DOUBLE_EQ(a.gain, 16.0);
+  EXPECT_EQ(a.trigger, TriggerMode::kHardware);
+  EXPECT_EQ(a.trigger_source, "Line1");
+  EXPECT_EQ(a.pattern_source, PatternSource::kProjectorState);
+  EXPECT_TRUE(a.socket_buffer_fixed);
+  EXPECT_TRUE(a.packet_resend);
+}
+
+TEST(AravisConfigTest, BadValuesNameFileAndKey) {
+  auto msg = [](const std::string& y) {
+    try {
+      parseAravisConfig(Config::parse(y, "t.yaml"));
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(msg("aravis: {trigger: sometimes}").find("t.yaml: aravis.trigger: expected hardware, software or free_run"),
+            std::string::npos);
+  EXPECT_NE(msg("aravis: {pixel_format: Mono16}").find("t.yaml: aravis.pixel_format: only Mono8"), std::string::npos);
+  EXPECT_NE(msg("aravis: {exposre_us: 400}").find("t.yaml: aravis.exposre_us: unknown key"), std::string::npos);
+  EXPECT_NE(msg("aravis: {gige: {socket_buffer: big}}").find("t.yaml: aravis.gige.socket_buffer"), std::string::npos);
+  EXPECT_NE(msg("aravis: {pattern_source: guess}").find("t.yaml: aravis.pattern_source"), std::string::npos);
+  EXPECT_NE(msg("aravis: {software_trigger_hz: 100}").find("only with trigger: software"), std::string::npos);
+  EXPECT_NE(msg("aravis: {features: [a, b]}").find("t.yaml: aravis.features: expected a map"), std::string::npos);
+  const AravisConfig f = parseAravisConfig(Config::parse("aravis: {features: {ExposureAuto: 'Off', Gamma: 1.0}}", "t"));
+  ASSERT_EQ(f.features.size(), 2u);
+  EXPECT_EQ(f.features[0], (std::pair<std::string, std::string>("ExposureAuto", "Off")));
+}
+
+TEST(AravisPatternTest, ProjectorStateSlotsAndPatterns) {
+  // 2400 binary frames/s, fiducial every 6th: 400 slots/s, 2.5 ms each.
+  EXPECT_EQ(fiducialSlot(600, 1000000, 1000000, 2400.0, 6), 100);
+  EXPECT_EQ(fiducialSlot(600, 1000000, 1002500, 2400.0, 6), 101);  // one camera period later
+  EXPECT_EQ(fiducialSlot(600, 1000000, 1004999, 2400.0, 6), 101);
+  EXPECT_EQ(fiducialSlot(600, 1000000, 997500, 2400.0, 6), 99);    // exposure before the state report
+  EXPECT_EQ(patternForSlot(projector_cmd_t::MODE_TRACK, 100, 0), +frame_t::PATTERN_F);
+  EXPECT_EQ(patternForSlot(projector_cmd_t::MODE_TRACK, 101, 0), +frame_t::PATTERN_NOT_F);
+  EXPECT_EQ(patternForSlot(projector_cmd_t::MODE_INIT, 10, 10), +frame_t::PATTERN_WHITE);
+  EXPECT_EQ(patternForSlot(projector_cmd_t::MODE_INIT, 13, 10), +frame_t::PATTERN_ARUCO_INV);
+  EXPECT_EQ(patternForSlot(projector_cmd_t::MODE_INIT, 14, 10), +frame_t::PATTERN_WHITE);
+  EXPECT_EQ(patternForSlot(projector_cmd_t::MODE_BLANK, 3, 0), +frame_t::PATTERN_BLANK);
+  EXPECT_EQ(patternFromLine(0b100, 2), +frame_t::PATTERN_F);
+  EXPECT_EQ(patternFromLine(0b011, 2), +frame_t::PATTERN_NOT_F);
+  EXPECT_EQ(simFrameId(0), 1u);
+  EXPECT_EQ(simFrameId(65534), 65535u);
+  EXPECT_EQ(simFrameId(65535), 1u);
+}
+
+TEST(AravisStockFake, FreeRunStreamsMono8FramesWithSaneCounters) {
+  test::FakeGvCamera fake("STKA1");
+  ASSERT_TRUE(fake.start()) << "arv-fake-gv-camera-0.8 did not start (scripts/setup installs aravis-tools)";
+  svc::LcmEndpoint lcm(kUrl);
+  AravisCamera cam(configFor("  trigger: free_run\n  frame_rate_hz: 100\n  gain: 1\n"), lcm, Channels{});
+  Seen s;
+  cam.start(recordInto(s, 640, 480));
+  const double longest = spinUntil(cam, [&] { return s.frames >= 150; }, 20.0);
+  const AravisCounters c = cam.counters();
+  EXPECT_GE(s.frames, 150);
+  EXPECT_EQ(s.bad_size, 0);
+  EXPECT_EQ(s.flat, 0);
+  EXPECT_EQ(c.delivered, static_cast<uint64_t>(s.frames));
+  EXPECT_EQ(c.opens, 1u);
+  EXPECT_EQ(c.disconnects, 0u);
+  EXPECT_EQ(c.wrong_format, 0u);
+  // Loopback, 100 fps: a lost frame would show as a seq jump and an id gap;
+  // allow 2% for a loaded machine, and the two must agree.
+  EXPECT_LE(s.seq_jumps, s.frames / 50);
+  EXPECT_LE(c.id_gaps + c.incomplete + c.timeouts, static_cast<uint64_t>(s.frames / 50));
+  EXPECT_LT(s.max_clock_error_us, 500000) << "device time stamps mapped to the host clock";
+  EXPECT_LT(longest, 200.0) << "spin(20) must not block";
+  EXPECT_EQ(cam.dropped(), c.incomplete + c.timeouts + c.other_failed + c.wrong_format + c.unmatched + c.id_gaps);
+}
+
+TEST(AravisStockFake, SoftwareTriggerAndRegionFromConfig) {
+  test::FakeGvCamera fake("STKA2");
+  ASSERT_TRUE(fake.start());
+  svc::LcmEndpoint lcm(kUrl);
+  // The stock fake looks for triggers at 25 Hz: 20 Hz triggers are all answered.
+  AravisCamera cam(configFor("  trigger: software\n  software_trigger_hz: 20\n  width: 320\n  height: 240\n"
+                             "  offset_x: 16\n  offset_y: 8\n  gain: 2\n"),
+                   lcm, Channels{});
+  Seen s;
+  cam.start(recordInto(s, 320, 240));
+  spinUntil(cam, [&] { return s.frames >= 20; }, 15.0);
+  EXPECT_GE(s.frames, 20);
+  EXPECT_EQ(s.bad_size, 0);
+  EXPECT_EQ(cam.counters().wrong_format, 0u);
+}
+
+TEST(AravisStockFake, UndrivenHardwareTriggerIsReportedNotFatal) {
+  test::FakeGvCamera fake("STKA3");
+  ASSERT_TRUE(fake.start());
+  svc::LcmEndpoint lcm(kUrl);
+  {  // Line1 does not exist on the fake: the open fails with the list of sources.
+    AravisCamera cam(configFor("  trigger: hardware\n  trigger_source: Line1\n"), lcm, Channels{});
+    spinUntil(cam, [&] { return cam.counters().open_failures > 0; }, 10.0);
+    EXPECT_GE(cam.counters().open_failures, 1u);
+    EXPECT_NE(cam.lastError().find("TriggerSource 'Line1' is not available (the camera offers: Line0, Software)"),
+              std::string::npos)
+        << cam.lastError();
+  }
+  // Line0 exists but nothing drives it: no frames, a timeout, no disconnect.
+  AravisCamera cam(configFor("  trigger: hardware\n  trigger_source: Line0\n  frame_timeout_ms: 300\n"), lcm,
+                   Channels{});
+  Seen s;
+  cam.start(recordInto(s, 640, 480));
+  const double longest = spinUntil(cam, [&] { return cam.counters().frame_timeouts >= 2; }, 10.0);
+  EXPECT_EQ(s.frames, 0);
+  EXPECT_EQ(cam.counters().opens, 1u);
+  EXPECT_GE(cam.counters().frame_timeouts, 2u);
+  EXPECT_EQ(cam.counters().disconnects, 0u) << "the probe found the camera alive";
+  EXPECT_NE(cam.lastError().find("no frame for 300 ms (trigger hardware on Line0"), std::string::npos)
+      << cam.lastError();
+  EXPECT_LT(longest, 200.0);
+}
+
+TEST(AravisStockFake, WrongPixelFormatIsDroppedWithAClearError) {
+  test::FakeGvCamera fake("STKA4");
+  ASSERT_TRUE(fake.start());
+  svc::LcmEndpoint lcm(kUrl);
+  {  // A feature override that makes the camera stream Bayer instead of Mono8.
+    AravisCamera cam(configFor("  trigger: free_run\n  frame_rate_hz: 50\n  features: {PixelFormat: BayerGR8}\n"),
+                     lcm, Channels{});
+    Seen s;
+    cam.start(recordInto(s, 640, 480));
+    spinUntil(cam, [&] { return cam.counters().wrong_format >= 10; }, 15.0);
+    EXPECT_EQ(s.frames, 0);
+    EXPECT_GE(cam.counters().wrong_format, 10u);
+    EXPECT_GE(cam.dropped(), 10u);
+    EXPECT_NE(cam.lastError().find("the loop needs Mono8 640x480"), std::string::npos) << cam.lastError();
+  }  // released: the fake takes one controller at a time
+  // An unknown feature fails the open, naming it.
+  AravisCamera bad(configFor("  trigger: free_run\n  features: {NoSuchFeature: 3}\n"), lcm, Channels{});
+  spinUntil(bad, [&] { return bad.counters().open_failures > 0; }, 10.0);
+  EXPECT_NE(bad.lastError().find("capture.aravis.features: the camera has no feature 'NoSuchFeature'"),
+            std::string::npos)
+      << bad.lastError();
+}
+
+TEST(AravisStockFake, MissingCameraKeepsSpinningAndRetriesWithBackoff) {
+  svc::LcmEndpoint lcm(kUrl);
+  AravisCamera cam(configFor("  trigger: free_run\n"), lcm, Channels{});
+  Seen s;
+  cam.start(recordInto(s, 640, 480));
+  const int64_t t0 = svc::monoUs();
+  // Each attempt waits for the GVCP retries (~2.5 s here): 7 s give two or three.
+  const double longest = spinUntil(cam, [] { return false; }, 7.0);
+  const double elapsed_s = (svc::monoUs() - t0) / 1e6;
+  const AravisCounters c = cam.counters();
+  EXPECT_EQ(s.frames, 0);
+  EXPECT_EQ(c.opens, 0u);
+  // Backoff 0.1, 0.2, 0.4, 0.5, 0.5 ... s (x0.8-1.2) plus each attempt's own
+  // GVCP timeouts: several attempts, but not a tight loop.
+  EXPECT_GE(c.open_failures, 2u);
+  EXPECT_LE(c.open_failures, static_cast<uint64_t>(elapsed_s / 0.08) + 1);
+  EXPECT_FALSE(cam.lastError().empty());
+  EXPECT_NE(cam.lastError().find("camera '127.0.0.1' not found"), std::string::npos) << cam.lastError();
+  EXPECT_LT(longest, 200.0) << "spin() blocked while the connection thread tried to open";
+}
+
+TEST(AravisStockFake, KilledMidStreamIsReportedAndReconnectsToANewCamera) {
+  test::FakeGvCamera fake("STKA5");
+  ASSERT_TRUE(fake.start());
+  svc::LcmEndpoint lcm(kUrl);
+  AravisCamera cam(configFor("  trigger: free_run\n  frame_rate_hz: 100\n  frame_timeout_ms: 300\n"), lcm,
+                   Channels{});
+  Seen s;
+  cam.start(recordInto(s, 640, 480));
+  double longest = spinUntil(cam, [&] { return s.frames >= 50; }, 15.0);
+  ASSERT_GE(s.frames, 50);
+  fake.stop();  // SIGKILL mid-stream
+  const int64_t killed = svc::monoUs();
+  longest = std::max(longest, spinUntil(cam, [&] { return cam.counters().disconnects >= 1; }, 20.0));
+  const double detect_s = (svc::monoUs() - killed) / 1e6;
+  ASSERT_EQ(cam.counters().disconnects, 1u) << cam.lastError();
+  std::printf("disconnect detected %.2f s after the kill: %s\n", detect_s, cam.lastError().c_str());
+  const int before = s.frames;
+  const int64_t seq_before = s.last_seq;
+  // A new camera process: the backend finds it again on its own.
+  test::FakeGvCamera again("STKA6");
+  ASSERT_TRUE(again.start());
+  const int64_t restarted = svc::monoUs();
+  longest = std::max(longest, spinUntil(cam, [&] { return s.frames >= before + 50; }, 20.0));
+  EXPECT_GE(s.frames, before + 50);
+  EXPECT_EQ(cam.counters().opens, 2u);
+  EXPECT_GT(s.last_seq, seq_before) << "seq keeps growing across the reconnect";
+  std::printf("streaming again %.2f s after the new camera started\n", (svc::monoUs() - restarted) / 1e6);
+  EXPECT_LT(longest, 200.0) << "spin() must not block on a dead camera";
+}
+
+}  // namespace
+}  // namespace stickies::capture
