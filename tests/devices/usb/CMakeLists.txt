@@ -13,7 +13,11 @@ set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE
 
 pkg_check_modules(UMOCKDEV REQUIRED IMPORTED_TARGET umockdev-1.0)
 find_program(UMOCKDEV_WRAPPER umockdev-wrapper REQUIRED)
-add_executable(stickies-usb-board-tests fake_board.cpp test_usb_projector.cpp)
+add_executable(stickies-usb-board-tests fake_board.cpp test_usb_projector.cpp test_usb_service.cpp)
+# test_usb_service.cpp runs the real service against the board.
+add_dependencies(stickies-usb-board-tests stickies-projector)
+target_compile_definitions(stickies-usb-board-tests PRIVATE STICKIES_PROJECTOR_BIN="$<TARGET_FILE:stickies-projector>"
+                           STICKIES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(stickies-usb-board-tests PRIVATE stickies_projector_usb stickies_projector_check PkgConfig::UMOCKDEV
                       GTest::gtest_main)
 # One ctest entry per case, each in its own umockdev-wrapper (a fresh testbed
@@ -25,3 +29,7 @@ foreach(case Connects CommandsArriveByteExact InvalidCommandIsNotSent StatusReac
            COMMAND ${UMOCKDEV_WRAPPER} $<TARGET_FILE:stickies-usb-board-tests> --gtest_filter=UsbBoard.${case})
   set_tests_properties(devices.usb.board.${case} PROPERTIES LABELS devices TIMEOUT 60)
 endforeach()
+# stickies-projector as a child process, LCM on port 7820 (7820-7839 are this folder's).
+add_test(NAME devices.usb.service.EndToEnd
+         COMMAND ${UMOCKDEV_WRAPPER} $<TARGET_FILE:stickies-usb-board-tests> --gtest_filter=UsbService.EndToEnd)
+set_tests_properties(devices.usb.service.EndToEnd PROPERTIES LABELS devices TIMEOUT 60)

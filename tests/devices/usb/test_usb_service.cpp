@@ -1,0 +1,202 @@
+// stickies-projector itself with projector.backend=usb, as a child process
+// of this test: its libusb sees this process's umockdev testbed (the child
+// inherits LD_PRELOAD and UMOCKDEV_DIR) and talks to the fake board across
+// the process boundary. LCM on udpm port 7820 (this test's own).
+//
+// Checked: the service runs without the board (heartbeats, no crash), finds
+// it when it is plugged, forwards commands from STICKIES_PROJECTOR_CMD to
+// the board in order, reports the board's binary frame in
+// STICKIES_PROJECTOR_STATE, survives an unplug / replug while commands
+// flow, and exits 0 on SIGTERM.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <functional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <lcm/lcm-cpp.hpp>
+
+#include "fake_board.h"
+#include "geometry/homography.h"
+#include "stickies/heartbeat_t.hpp"
+#include "stickies/projector_cmd_t.hpp"
+#include "stickies/projector_state_t.hpp"
+#include "support/convert.h"
+
+extern char** environ;
+
+namespace stickies {
+namespace {
+
+using test::FakeBoard;
+using test::nowNs;
+
+const char* kUrl = "udpm://239.255.76.67:7820?ttl=0&recv_buf_size=4194304";
+
+struct Listener {
+  std::vector<projector_state_t> states;
+  int heartbeats = 0;
+  pid_t pid = 0;
+  void onState(const lcm::ReceiveBuffer*, const std::string&, const projector_state_t* m) { states.push_back(*m); }
+  void onHeartbeat(const lcm::ReceiveBuffer*, const std::string&, const heartbeat_t* m) {
+    if (m->service == "projector" && m->pid == pid) ++heartbeats;
+  }
+};
+
+projector_cmd_t track(int64_t seq) {
+  projector_cmd_t c{};
+  c.seq = seq;
+  c.mode = projector_cmd_t::MODE_TRACK;
+  c.request_id = -1;
+  const Quad q = rectQuad(300.0 + 0.5 * static_cast<double>(seq % 100), 200.0, 320.0, 300.0);
+  svc::fromQuad(q, c.fiducial_corners);
+  svc::fromQuad(q, c.goal_corners);
+  svc::fromMat3(*homographyFrom4(unitSquare(), q), c.content_h);
+  return c;
+}
+
+class Service {
+ public:
+  Service() {
+    std::vector<std::string> args = {STICKIES_PROJECTOR_BIN,
+                                     "--config",
+                                     std::string(STICKIES_SOURCE_DIR) + "/configs/sim.yaml",
+                                     "--set", "projector.backend=usb",
+                                     "--set", std::string("lcm.url=") + kUrl,
+                                     "--set", "lcm.bulk_url=udpm://239.255.76.67:7821?ttl=0",
+                                     "--set", "projector.usb.reconnect_initial_ms=20",
+                                     "--set", "projector.usb.reconnect_max_ms=200"};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    if (posix_spawn(&pid_, argv[0], nullptr, nullptr, argv.data(), environ) != 0) pid_ = -1;
+  }
+  ~Service() {
+    if (pid_ > 0 && running()) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+  }
+  pid_t pid() const { return pid_; }
+  bool running() {
+    if (exited_) return false;
+    int status = 0;
+    if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+      exited_ = true;
+      status_ = status;
+    }
+    return !exited_;
+  }
+  /// SIGTERM, then the exit code (-1 when it had to be killed).
+  int stop() {
+    if (running()) ::kill(pid_, SIGTERM);
+    const int64_t until = nowNs() + 10'000'000'000LL;
+    while (running() && nowNs() < until) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (running()) return -1;
+    return WIFEXITED(status_) ? WEXITSTATUS(status_) : -1;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  bool exited_ = false;
+  int status_ = 0;
+};
+
+TEST(UsbService, EndToEnd) {
+  FakeBoard board;
+  lcm::LCM lcm(kUrl);
+  ASSERT_TRUE(lcm.good());
+  Listener l;
+  lcm.subscribe("STICKIES_PROJECTOR_STATE", &Listener::onState, &l);
+  lcm.subscribe("STICKIES_HEARTBEAT", &Listener::onHeartbeat, &l);
+  Service svc;
+  ASSERT_GT(svc.pid(), 0);
+  l.pid = svc.pid();
+  auto spin = [&](double seconds, const std::function<bool()>& until = {}) {
+    const int64_t end = nowNs() + static_cast<int64_t>(seconds * 1e9);
+    while (nowNs() < end) {
+      lcm.handleTimeout(5);
+      if (until && until()) return true;
+    }
+    return until ? until() : false;
+  };
+
+  // No board: alive (heartbeats), nothing sent anywhere.
+  spin(1.5);
+  ASSERT_TRUE(svc.running());
+  EXPECT_GE(l.heartbeats, 2);
+  EXPECT_EQ(board.receivedCount(), 0u);
+
+  // Plugged: the start-up INIT announcement reaches the board.
+  board.plug();
+  ASSERT_TRUE(spin(5.0, [&] { return board.receivedCount() >= 1; }));
+  EXPECT_EQ(board.received()[0].command.mode, device::BoardMode::kInit);
+  EXPECT_EQ(board.received()[0].command.frame_seq, -1);
+
+  auto publishRange = [&](int64_t from, int64_t to) {
+    for (int64_t s = from; s < to; ++s) {
+      const projector_cmd_t c = track(s);
+      lcm.publish("STICKIES_PROJECTOR_CMD", &c);
+      spin(0.002);
+    }
+  };
+  auto trackSeqs = [&] {
+    std::vector<int64_t> seqs;
+    for (const auto& r : board.received())
+      if (r.error == device::WireError::kOk && r.command.mode == device::BoardMode::kTrack)
+        seqs.push_back(r.command.frame_seq);
+    return seqs;
+  };
+
+  publishRange(0, 200);
+  ASSERT_TRUE(spin(5.0, [&] { auto s = trackSeqs(); return !s.empty() && s.back() == 199; }));
+  {
+    const auto seqs = trackSeqs();
+    ASSERT_EQ(seqs.size(), 200u);  // none lost on a quiet link, none twice
+    for (int64_t i = 0; i < 200; ++i) EXPECT_EQ(seqs[static_cast<size_t>(i)], i);
+    // Field by field as the service forwarded them.
+    const auto got = board.received();
+    const projector_cmd_t want = track(150);
+    for (const auto& r : got) {
+      if (r.command.mode != device::BoardMode::kTrack || r.command.frame_seq != 150) continue;
+      for (int k = 0; k < 8; ++k) EXPECT_EQ(r.command.fiducial_corners[k], float(want.fiducial_corners[k / 2][k % 2]));
+    }
+  }
+  // The state names the board's binary frame once a status arrived.
+  ASSERT_TRUE(spin(3.0, [&] { return !l.states.empty() && l.states.back().cmd_seq == 199; }));
+  publishRange(200, 210);
+  ASSERT_TRUE(spin(3.0, [&] { return !l.states.empty() && l.states.back().cmd_seq == 209; }));
+  const projector_state_t st = l.states.back();
+  EXPECT_GE(st.binary_frame, 0);
+  EXPECT_LE(static_cast<uint64_t>(st.binary_frame), board.statusSent().back().binary_frame);
+  EXPECT_EQ(static_cast<int>(st.mode), static_cast<int>(projector_cmd_t::MODE_TRACK));
+
+  // Unplugged while commands flow: the service keeps running; replugged: they flow again.
+  board.unplug();
+  publishRange(210, 300);
+  ASSERT_TRUE(svc.running());
+  const int beats = l.heartbeats;
+  spin(1.0);
+  EXPECT_GT(l.heartbeats, beats);
+  board.plug();
+  // The last mode asked for while it was away (TRACK 299) is re-sent first.
+  ASSERT_TRUE(spin(5.0, [&] { auto s = trackSeqs(); return !s.empty() && s.back() == 299; }));
+  publishRange(300, 320);
+  ASSERT_TRUE(spin(5.0, [&] { auto s = trackSeqs(); return !s.empty() && s.back() == 319; }));
+  {
+    const auto seqs = trackSeqs();
+    for (size_t i = 1; i < seqs.size(); ++i) EXPECT_GE(seqs[i], seqs[i - 1]) << "out of order at " << i;
+  }
+  EXPECT_TRUE(svc.running());
+  EXPECT_EQ(svc.stop(), 0);
+}
+
+}  // namespace
+}  // namespace stickies
