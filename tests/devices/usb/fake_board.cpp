@@ -309,7 +309,8 @@ struct FakeBoard::Impl {
     r.recv_ns = nowNs();
     r.error = device::decodeCommand(r.bytes, r.command);
     if (r.error == device::WireError::kOk) {
-      if (r.command.link_seq != applied_link_seq + 1) faults |= device::fault::kSequenceGap;
+      // link_seq 1 opens a new session (the host reconnected): not a gap.
+      if (r.command.link_seq != applied_link_seq + 1 && r.command.link_seq != 1) faults |= device::fault::kSequenceGap;
       if (r.command.mode != device::BoardMode::kHold) mode = r.command.mode;
       applied_link_seq = r.command.link_seq;
       applied_frame_seq = r.command.frame_seq;
