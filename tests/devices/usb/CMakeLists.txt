@@ -22,14 +22,19 @@ target_link_libraries(stickies-usb-board-tests PRIVATE stickies_projector_usb st
                       GTest::gtest_main)
 # One ctest entry per case, each in its own umockdev-wrapper (a fresh testbed
 # and preload per process).
-foreach(case Connects CommandsArriveByteExact InvalidCommandIsNotSent StatusReachesBinaryFrame UnplugReplug MissingBoardAtStart
-        StallsAreCleared ShortAndGarbageStatusIgnored SilentBoardTimesOut SerialMustMatch ConfigErrors
-        ReplayRecordedSession RoundTripRate)
+# A filter that matches nothing would "pass": each entry must report exactly
+# one passed test.
+set(STICKIES_ONE_PASSED "\\[  PASSED  \\] 1 test\\.")
+foreach(case Connects CommandsArriveByteExact InvalidCommandIsNotSent StatusReachesBinaryFrame UnplugReplug
+        MissingBoardAtStart StallsAreCleared ShortAndGarbageStatusIgnored SilentBoardTimesOut SerialMustMatch
+        ConfigErrors UdevRuleAndHardwareConfigAgree ReplayRecordedSession RoundTripRate)
   add_test(NAME devices.usb.board.${case}
            COMMAND ${UMOCKDEV_WRAPPER} $<TARGET_FILE:stickies-usb-board-tests> --gtest_filter=UsbBoard.${case})
-  set_tests_properties(devices.usb.board.${case} PROPERTIES LABELS devices TIMEOUT 60)
+  set_tests_properties(devices.usb.board.${case} PROPERTIES LABELS devices TIMEOUT 60
+                       PASS_REGULAR_EXPRESSION "${STICKIES_ONE_PASSED}")
 endforeach()
 # stickies-projector as a child process, LCM on port 7820 (7820-7839 are this folder's).
 add_test(NAME devices.usb.service.EndToEnd
          COMMAND ${UMOCKDEV_WRAPPER} $<TARGET_FILE:stickies-usb-board-tests> --gtest_filter=UsbService.EndToEnd)
-set_tests_properties(devices.usb.service.EndToEnd PROPERTIES LABELS devices TIMEOUT 60)
+set_tests_properties(devices.usb.service.EndToEnd PROPERTIES LABELS devices TIMEOUT 60
+                     PASS_REGULAR_EXPRESSION "${STICKIES_ONE_PASSED}")

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <limits>
 #include <numbers>
@@ -368,6 +369,29 @@ TEST_F(UsbBoard, ConfigErrors) {
   const UsbConfig u = parseUsbConfig(Config::parse("vid: 0x1d50\npid: 0x6018\n", "hw.yaml"));
   EXPECT_EQ(u.vid, 0x1d50);
   EXPECT_EQ(u.pid, 0x6018);
+}
+
+// The udev rule, the hardware config and the defaults name the same board.
+TEST_F(UsbBoard, UdevRuleAndHardwareConfigAgree) {
+  std::ifstream rule_file(std::string(STICKIES_SOURCE_DIR) + "/configs/udev/71-stickies-dmd.rules");
+  ASSERT_TRUE(rule_file.good());
+  std::string line, rule;
+  while (std::getline(rule_file, line))
+    if (!line.empty() && line[0] != '#') rule += line;
+  char want[128];
+  const UsbConfig defaults;
+  std::snprintf(want, sizeof want, "ATTR{idVendor}==\"%04x\", ATTR{idProduct}==\"%04x\"", defaults.vid, defaults.pid);
+  EXPECT_NE(rule.find(want), std::string::npos) << rule;
+  EXPECT_NE(rule.find("SUBSYSTEM==\"usb\""), std::string::npos);
+  EXPECT_NE(rule.find("TAG+=\"uaccess\""), std::string::npos);
+  const Config hw = Config::load(std::string(STICKIES_SOURCE_DIR) + "/configs/hardware/basler_acA640-750um.yaml");
+  const Config proj = hw.section("projector");
+  EXPECT_EQ(proj.get<std::string>("backend"), "usb");
+  const UsbConfig u = parseUsbConfig(proj.section("usb"));
+  EXPECT_EQ(u.vid, defaults.vid);
+  EXPECT_EQ(u.pid, defaults.pid);
+  EXPECT_EQ(u.endpoint_out, defaults.endpoint_out);
+  EXPECT_EQ(u.endpoint_in, defaults.endpoint_in);
 }
 
 // A recorded session (an LCM log of STICKIES_PROJECTOR_CMD, written here in
