@@ -117,6 +117,7 @@ struct FakeBoard::Impl {
   size_t bad_sent = 0;
   std::map<uint8_t, int> clear_halts;
   int claims = 0;
+  uint64_t ioctls = 0, empty_reaps = 0;
   std::map<unsigned long, int> unknown_ioctls;
 
   // Runs fn on the loop thread and waits for it.
@@ -151,6 +152,7 @@ struct FakeBoard::Impl {
     UMockdevIoctlData* arg = umockdev_ioctl_client_get_arg(client);
     const std::string node = umockdev_ioctl_client_get_devnode(client);
     std::lock_guard<std::mutex> lock(mu);
+    ++ioctls;
     const bool gone = !plugged || node != devnode;  // a stale handle of an unplugged board
     auto finish = [&](long result, int err) { umockdev_ioctl_client_complete(client, result, err); };
 
@@ -258,7 +260,10 @@ struct FakeBoard::Impl {
           q->erase(it);
           break;
         }
-    if (!u) return umockdev_ioctl_client_complete(client, -1, gone ? ENODEV : EAGAIN), TRUE;
+    if (!u) {
+      ++empty_reaps;
+      return umockdev_ioctl_client_complete(client, -1, gone ? ENODEV : EAGAIN), TRUE;
+    }
     usbdevfs_urb* urb = u->get();
     urb->status = u->status;
     urb->actual_length = u->actual;
@@ -542,6 +547,14 @@ int FakeBoard::claims() const {
 int64_t FakeBoard::lastStatusNs() const {
   std::lock_guard<std::mutex> l(impl_->mu);
   return impl_->status_sent.empty() ? 0 : impl_->last_status_ns;
+}
+uint64_t FakeBoard::ioctls() const {
+  std::lock_guard<std::mutex> l(impl_->mu);
+  return impl_->ioctls;
+}
+uint64_t FakeBoard::emptyReaps() const {
+  std::lock_guard<std::mutex> l(impl_->mu);
+  return impl_->empty_reaps;
 }
 std::string FakeBoard::devnode() const {
   std::lock_guard<std::mutex> l(impl_->mu);

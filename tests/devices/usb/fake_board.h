@@ -64,6 +64,8 @@ class FakeBoard {
   int clearHalts(uint8_t endpoint) const;  ///< CLEAR_HALT ioctls seen for the endpoint
   int claims() const;                      ///< CLAIMINTERFACE ioctls seen
   int64_t lastStatusNs() const;            ///< steady clock time the last status left, 0 none
+  uint64_t ioctls() const;                 ///< usbdevfs ioctls served (each one a socket round trip)
+  uint64_t emptyReaps() const;             ///< of those, REAPURBNDELAY answered EAGAIN
   std::string devnode() const;
 
   struct Impl;

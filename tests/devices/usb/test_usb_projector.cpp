@@ -476,6 +476,7 @@ TEST_F(UsbBoard, RoundTripRate) {
   ASSERT_TRUE(pumpUntil(*p, [&] { return p->link().status().has_value(); }));
   const int n = 1000;
   std::vector<double> rtt_us;
+  const uint64_t ioctls0 = board.ioctls(), empty0 = board.emptyReaps();
   const int64_t t_start = nowNs();
   for (int i = 1; i <= n; ++i) {
     const int64_t t0 = nowNs();
@@ -486,11 +487,14 @@ TEST_F(UsbBoard, RoundTripRate) {
     rtt_us.push_back((nowNs() - t0) / 1e3);
   }
   const double rt_per_s = n / ((nowNs() - t_start) / 1e9);
+  const double ioctls_per_rt = double(board.ioctls() - ioctls0) / n;
+  const double empty_per_rt = double(board.emptyReaps() - empty0) / n;
   std::sort(rtt_us.begin(), rtt_us.end());
   const double p50 = rtt_us[n / 2], p99 = rtt_us[n * 99 / 100], worst = rtt_us.back();
 
   const int burst = 3000;
   const size_t before = board.receivedCount();
+  const uint64_t ioctls1 = board.ioctls();
   const int64_t b0 = nowNs();
   for (int i = 0; i < burst; ++i) {
     // At most 32 outstanding (in flight + queued), so that none is dropped.
@@ -499,15 +503,18 @@ TEST_F(UsbBoard, RoundTripRate) {
   }
   ASSERT_TRUE(pumpUntil(*p, [&] { return board.receivedCount() == before + burst; }, 30.0, 0));
   const double burst_per_s = burst / ((nowNs() - b0) / 1e9);
+  const double ioctls_per_cmd = double(board.ioctls() - ioctls1) / burst;
   const auto got = board.received();
   for (int i = 0; i < burst; ++i) ASSERT_EQ(got[before + i].command.frame_seq, n + i);  // in order
   const auto& st = p->link().stats();
-  std::printf("round trips: %d in sequence, %.0f /s, latency p50 %.0f us, p99 %.0f us, max %.0f us\n", n, rt_per_s,
-              p50, p99, worst);
+  std::printf("round trips: %d in sequence, %.0f /s, latency p50 %.0f us, p99 %.0f us, max %.0f us; "
+              "%.1f ioctls each (%.1f empty reaps)\n",
+              n, rt_per_s, p50, p99, worst, ioctls_per_rt, empty_per_rt);
   std::printf("burst: %d commands in %.2f s = %.0f commands/s (up to 32 outstanding, %d transfers in flight), "
               "dropped %llu\n",
               burst, burst / burst_per_s, burst_per_s, UsbConfig{}.transfers_in_flight,
               static_cast<unsigned long long>(st.commands_dropped));
+  std::printf("burst: %.1f ioctls per command\n", ioctls_per_cmd);
   EXPECT_GT(rt_per_s, 100.0);
   EXPECT_LT(p50, 10000.0);
   EXPECT_GT(burst_per_s, 200.0);
