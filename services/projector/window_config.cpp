@@ -18,11 +18,11 @@ WindowConfig parseWindowConfig(const Config& p) {
 
   const Config w = p.sectionOr("window");
   static const std::set<std::string> known = {"display", "monitor", "fullscreen", "geometry", "fps",
-                                              "show", "fiducial_every", "max_scale", "drive_sim"};
+                                              "show", "fiducial_every", "max_scale", "drive_sim", "nice"};
   for (const std::string& k : w.keys())
     if (!known.count(k))
       throw ConfigError(w.where(k) + ": unknown key (expected display, monitor, fullscreen, geometry, fps, show, "
-                                     "fiducial_every, max_scale, drive_sim)");
+                                     "fiducial_every, max_scale, drive_sim, nice)");
   c.window.display = w.get<std::string>("display", "");
   c.window.monitor = w.get<std::string>("monitor", "");
   c.window.fullscreen = w.get<bool>("fullscreen", true);
@@ -44,6 +44,8 @@ WindowConfig parseWindowConfig(const Config& p) {
   c.max_scale = w.get<double>("max_scale", c.max_scale);
   if (!(c.max_scale >= 0 && c.max_scale <= 64)) throw ConfigError(w.where("max_scale") + ": must be in [0, 64]");
   c.drive_sim = w.get<bool>("drive_sim", false);
+  c.nice = w.get<int>("nice", c.nice);
+  if (c.nice < 0 || c.nice > 19) throw ConfigError(w.where("nice") + ": must be in [0, 19]");
   return c;
 }
 

@@ -17,6 +17,7 @@
 //       fiducial_every: 6    # sequence: n (1 = fiducial slots only, 0 = content only)
 //       max_scale: 0         # cap on the fit (1: never enlarge); 0 = fit the window
 //       drive_sim: false     # also forward every command to stickies-rig-sim (sim backend)
+//       nice: 10             # the refresh thread's nice value, 0..19: the loop's processes come first
 #include <optional>
 #include <string>
 
@@ -37,6 +38,7 @@ struct WindowConfig {
   int fiducial_every = 6;
   double max_scale = 0.0;
   bool drive_sim = false;
+  int nice = 10;
 };
 
 /// Reads the projector section's window keys (and the shared size/content keys).

@@ -8,7 +8,11 @@
 // n-th refresh F / ~F or an init frame; the fiducial flicker is visible at
 // 60 Hz), in "average" what a person sees from a real DMD. Commands are
 // coalesced: at 400 commands/s only the one in effect at a refresh is drawn.
-// A picture that did not change is not sent again.
+// A picture that did not change is not sent again, and of one that did only
+// the changed rectangle. The thread runs at projector.window.nice (10): on a
+// small machine the loop's processes come first and the window may lag.
+// OpenCV runs single-threaded here (its worker pool would compete with the
+// loop for the same cores).
 //
 // drive_sim: the same accepted commands also go to stickies-rig-sim (the sim
 // backend), so the simulated loop runs while the window shows its picture.
@@ -17,6 +21,10 @@
 #include <mutex>
 #include <thread>
 
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <opencv2/core/utility.hpp>
 #include <spdlog/spdlog.h>
 
 #include "display/display_sequence.h"
@@ -42,6 +50,7 @@ class WindowProjector final : public ProjectorBackend {
         picture_(cfg.projector, std::move(content)),
         placement_(display::fitPlacement(cfg.projector, window_->size(), cfg.max_scale)),
         sim_(std::move(sim)) {
+    cv::setNumThreads(1);
     window_img_.create(window_->size(), CV_8UC1);
     window_img_.setTo(0);
     window_->show(window_img_);  // black until the first refresh
@@ -95,6 +104,8 @@ class WindowProjector final : public ProjectorBackend {
 
  private:
   void refreshLoop() {
+    if (cfg_.nice > 0 && setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), cfg_.nice) != 0)
+      spdlog::warn("projector: window: could not set the refresh thread's nice value to {}", cfg_.nice);
     const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / cfg_.fps));
     auto next = Clock::now();
     uint64_t shown_version = ~0ull;

@@ -98,6 +98,7 @@ struct X11Window::Impl {
   XShmSegmentInfo shm{};
   bool use_shm = false;
   bool shown_once = false;
+  cv::Mat last, diff;  ///< the picture on screen (CV_8UC1), to send only what changed
   Atom wm_delete = 0;
   cv::Size size;
   std::string description;
@@ -157,13 +158,13 @@ struct X11Window::Impl {
     }
   }
 
-  void put() {
+  void put(const cv::Rect& r) {
+    if (r.empty()) return;
+    const auto w = static_cast<unsigned>(r.width), h = static_cast<unsigned>(r.height);
     if (use_shm) {
-      XShmPutImage(dpy, win, gc, image, 0, 0, 0, 0, static_cast<unsigned>(size.width),
-                   static_cast<unsigned>(size.height), False);
+      XShmPutImage(dpy, win, gc, image, r.x, r.y, r.x, r.y, w, h, False);
     } else {
-      XPutImage(dpy, win, gc, image, 0, 0, 0, 0, static_cast<unsigned>(size.width),
-                static_cast<unsigned>(size.height));
+      XPutImage(dpy, win, gc, image, r.x, r.y, r.x, r.y, w, h);
     }
     XSync(dpy, False);  // the server has read the buffer: it may be rewritten
   }
@@ -226,6 +227,7 @@ X11Window::X11Window(const X11WindowSettings& s) : impl_(std::make_unique<Impl>(
   }
   m.gc = XCreateGC(m.dpy, m.win, 0, nullptr);
   m.createImage(visual, depth);
+  m.last.create(m.size, CV_8UC1);
   XMapRaised(m.dpy, m.win);
   XSync(m.dpy, False);
   m.description = "display " + name + ", " + where + " " + std::to_string(rect.width) + "x" +
@@ -240,9 +242,19 @@ cv::Size X11Window::size() const { return impl_->size; }
 void X11Window::show(const cv::Mat& gray) {
   Impl& m = *impl_;
   CV_Assert(gray.type() == CV_8UC1 && gray.size() == m.size);
+  // Only the rectangle that changed is converted and sent: a tracked quad
+  // covers a fraction of the screen, and the X server's copy is CPU time
+  // taken from the loop on a small machine.
+  cv::Rect changed(cv::Point(0, 0), m.size);
+  if (m.shown_once) {
+    cv::absdiff(gray, m.last, m.diff);
+    changed = cv::boundingRect(m.diff);
+  }
+  if (changed.empty()) return;
   cv::Mat bgra(m.size, CV_8UC4, m.image->data, static_cast<size_t>(m.image->bytes_per_line));
-  cv::cvtColor(gray, bgra, cv::COLOR_GRAY2BGRA);
-  m.put();
+  cv::cvtColor(gray(changed), bgra(changed), cv::COLOR_GRAY2BGRA);
+  gray(changed).copyTo(m.last(changed));
+  m.put(changed);
   m.shown_once = true;
 }
 
@@ -256,7 +268,7 @@ bool X11Window::pumpEvents() {
     if (e.type == ClientMessage && static_cast<Atom>(e.xclient.data.l[0]) == m.wm_delete) alive = false;
     if (e.type == DestroyNotify) alive = false;
   }
-  if (expose && m.shown_once && alive) m.put();  // the picture is still in the image buffer
+  if (expose && m.shown_once && alive) m.put(cv::Rect(cv::Point(0, 0), m.size));  // still in the image buffer
   return alive;
 }
 

@@ -56,10 +56,12 @@ const cv::Size kProjector(1024, 768), kScreen(1280, 960);
 const Quad kInitRect = rectQuad(351.5, 223.5, 320, 320);
 constexpr double kMeanTol = 0.5, kBadPixelTol = 0.0005, kCornerTol = 1.5;
 
-[[noreturn]] void fail(const std::string& why) {
-  std::cerr << "window_projector_test: FAIL: " << why << std::endl;
-  std::exit(1);
-}
+/// Thrown, not exit(): unwinding stops the projector and Xvfb of the case
+/// (a child left behind on the same LCM port would answer the next run).
+struct Failure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+[[noreturn]] void fail(const std::string& why) { throw Failure(why); }
 
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -142,20 +144,34 @@ class Harness {
       const auto t1 = Clock::now();
       while (secondsSince(t1) < 0.2) {
         lcm_.handleTimeout(20);
-        if (have_state_ && pred(state_)) {
-          settle();
-          return;
-        }
+        if (have_state_ && pred(state_)) return;
       }
     }
     fail("no projector state with " + what + " within 15 s\n" + projectorLog());
   }
 
   /// The backend has the command; the window shows it from its next
-  /// refresh on (at most 1 / fps = 0.1 s later): wait 2.5 refreshes.
-  void settle() {
+  /// refresh on (1 / fps = 0.1 s later on an idle machine; the refresh
+  /// thread runs at nice 10, so later when the machine is busy). Waits until
+  /// a screenshot matches one of `candidates`; fails after `timeout_s`.
+  void awaitPicture(const std::vector<std::pair<std::string, cv::Mat>>& candidates, const std::string& label,
+                    double timeout_s = 10) {
     const auto t0 = Clock::now();
-    while (secondsSince(t0) < 0.25) lcm_.handleTimeout(20);
+    Diff closest;
+    while (secondsSince(t0) < timeout_s) {
+      const cv::Mat shot = xvfb_->screenshot();
+      for (const auto& [name, img] : candidates) {
+        const Diff d = compare(shot, img);
+        if (d.ok()) {
+          std::cout << label << ": the picture is on screen " << secondsSince(t0) << " s after the state" << std::endl;
+          return;
+        }
+        if (d.mean < closest.mean) closest = d;
+      }
+      lcm_.handleTimeout(20);
+    }
+    fail(label + ": the expected picture did not appear within " + std::to_string(timeout_s) +
+         " s (closest: mean abs diff " + std::to_string(closest.mean) + ")\n" + projectorLog());
   }
 
   template <typename Pred>
@@ -296,6 +312,7 @@ void runTrack(Harness& h) {
   h.startProjector();
   h.sendUntil(trackCommand(10, kQuad), [](const projector_state_t& s) { return s.cmd_seq == 10; }, "cmd_seq 10");
   const auto pics = trackPictures(h, kQuad);
+  h.awaitPicture(pics, "track");
   const auto shots = h.shots(3.0);
   auto seen = h.classify(shots, pics, "track");
   for (const char* k : {"content", "F", "notF"})
@@ -351,6 +368,8 @@ void caseBlank(const Args& a) {
   blank.request_id = -1;
   h.sendUntil(blank, [](const projector_state_t& s) { return s.cmd_seq == 12 && s.mode == projector_cmd_t::MODE_BLANK; },
               "BLANK in effect");
+  rig::ShownState blank_state;  // kBlank
+  h.awaitPicture({{"black", h.expected(rig::PatternKind::kBlack, blank_state)}}, "blank");
   const auto shots = h.shots(1.5);
   for (size_t i = 0; i < shots.size(); ++i) {
     double mx = 0;
@@ -375,6 +394,7 @@ void caseInit(const Args& a) {
       {"white", h.expected(rig::PatternKind::kWhite, s)},
       {"aruco", h.expected(rig::PatternKind::kAruco, s)},
       {"aruco_inv", h.expected(rig::PatternKind::kArucoInv, s)}};
+  h.awaitPicture(pics, "init");
   auto seen = h.classify(h.shots(3.0), pics, "init");
   for (const char* k : {"black", "white", "aruco", "aruco_inv"})
     if (!seen[k]) fail(std::string("init: no screenshot showed ") + k + " in 3 s");
@@ -390,8 +410,10 @@ void caseAverage(const Args& a) {
   h.startXvfb();
   h.startProjector();
   h.sendUntil(trackCommand(10, kQuad), [](const projector_state_t& s) { return s.cmd_seq == 10; }, "cmd_seq 10");
-  auto seen = h.classify(h.shots(1.0), {{"average", h.expected(rig::PatternKind::kContent, trackState(kQuad), true)}},
-                         "average");
+  const std::vector<std::pair<std::string, cv::Mat>> pics = {
+      {"average", h.expected(rig::PatternKind::kContent, trackState(kQuad), true)}};
+  h.awaitPicture(pics, "average");
+  auto seen = h.classify(h.shots(1.0), pics, "average");
   if (!seen["average"]) fail("average: no screenshot");
 }
 
@@ -437,17 +459,17 @@ void caseBadSetup(const Args& a) {
 
 int main(int argc, char** argv) {
   Args a;
-  if (argc < 2) fail("usage: CASE --projector BIN --work DIR --port P");
-  a.test = argv[1];
-  for (int i = 2; i + 1 < argc; i += 2) {
-    const std::string k = argv[i], v = argv[i + 1];
-    if (k == "--projector") a.projector = v;
-    else if (k == "--work") a.work = v;
-    else if (k == "--port") a.port = std::stoi(v);
-    else fail("unknown argument " + k);
-  }
-  if (a.projector.empty() || a.work.empty()) fail("--projector and --work are required");
   try {
+    if (argc < 2) fail("usage: CASE --projector BIN --work DIR --port P");
+    a.test = argv[1];
+    for (int i = 2; i + 1 < argc; i += 2) {
+      const std::string k = argv[i], v = argv[i + 1];
+      if (k == "--projector") a.projector = v;
+      else if (k == "--work") a.work = v;
+      else if (k == "--port") a.port = std::stoi(v);
+      else fail("unknown argument " + k);
+    }
+    if (a.projector.empty() || a.work.empty()) fail("--projector and --work are required");
     if (a.test == "track") caseTrack(a);
     else if (a.test == "bad_command") caseBadCommand(a);
     else if (a.test == "blank") caseBlank(a);
@@ -456,7 +478,8 @@ int main(int argc, char** argv) {
     else if (a.test == "bad_setup") caseBadSetup(a);
     else fail("unknown case " + a.test);
   } catch (const std::exception& e) {
-    fail(e.what());
+    std::cerr << "window_projector_test: FAIL: " << e.what() << std::endl;
+    return 1;
   }
   std::cout << "window_projector_test " << a.test << ": PASS" << std::endl;
   return 0;
