@@ -49,6 +49,7 @@ AravisCamera::~AravisCamera() {
   {
     std::lock_guard<std::mutex> lk(mu_);
     stop_ = true;
+    if (session_ && starved_) session_->markDead();  // no frames lately: do not wait on it
     if (session_) retired_.push_back(std::move(session_));
     if (ready_) retired_.push_back(std::move(ready_));
   }
@@ -99,7 +100,10 @@ void AravisCamera::worker() {
       std::shared_ptr<AravisSession> s = std::move(retired_.back());
       retired_.pop_back();
       lk.unlock();
+      const int64_t t0 = svc::monoUs();
       s.reset();
+      if (svc::monoUs() - t0 > 200000)
+        spdlog::info("capture: aravis: closing the camera took {:.1f} s", (svc::monoUs() - t0) / 1e6);
       lk.lock();
     }
     if (stop_) break;
@@ -145,6 +149,7 @@ void AravisCamera::worker() {
       lk.unlock();
       std::string why;
       const bool ok = s->probe(&why);
+      s.reset();  // not the last owner: spin() or the retired list closes it
       lk.lock();
       if (!ok) probe_failure_ = why.empty() ? "no answer" : why;
       continue;
@@ -375,6 +380,7 @@ void AravisCamera::disconnect(const std::string& why) {
     std::lock_guard<std::mutex> lk(mu_);
     ++counters_.disconnects;
     last_error_ = why;
+    session_->markDead();
     retired_.push_back(std::move(session_));
     if (probe_) probe_.reset();
     need_open_ = true;

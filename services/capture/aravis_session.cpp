@@ -226,7 +226,7 @@ void AravisSession::onControlLost(void*, void* self) {
 AravisSession::~AravisSession() {
   if (camera_ && control_lost_handler_)
     g_signal_handler_disconnect(arv_camera_get_device(camera_), control_lost_handler_);
-  if (camera_ && acquiring_ && !control_lost_.load()) {
+  if (camera_ && acquiring_ && !control_lost_.load() && !dead_.load()) {
     GError* err = nullptr;
     arv_camera_stop_acquisition(camera_, &err);
     g_clear_error(&err);

@@ -52,6 +52,9 @@ class AravisSession {
   bool softwareTrigger(std::string* why = nullptr);
   /// GigE only: packets resent and missing since the stream started.
   void gvPacketStats(uint64_t* resent, uint64_t* missing) const;
+  /// The camera is gone: closing skips AcquisitionStop (each control
+  /// request to a dead camera waits for all its retries).
+  void markDead() { dead_.store(true); }
   /// Chunk parser for line_status (nullptr when the camera has no chunks).
   ArvChunkParser* chunkParser() const { return chunk_parser_; }
 
@@ -71,6 +74,7 @@ class AravisSession {
   ArvChunkParser* chunk_parser_ = nullptr;
   unsigned long control_lost_handler_ = 0;
   std::atomic<bool> control_lost_{false};
+  std::atomic<bool> dead_{false};
   bool acquiring_ = false;
   bool gige_ = false;
   int width_ = 0, height_ = 0;

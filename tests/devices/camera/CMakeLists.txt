@@ -5,5 +5,35 @@
 # (a) The backend against the stock arv-fake-gv-camera-0.8, started by each test.
 add_executable(stickies-camera-tests test_aravis_backend.cpp)
 target_link_libraries(stickies-camera-tests PRIVATE stickies_capture_aravis GTest::gtest_main)
+target_compile_definitions(stickies-camera-tests PRIVATE STICKIES_CAPTURE_BIN="$<TARGET_FILE:stickies-capture>")
+add_dependencies(stickies-camera-tests stickies-capture)
 gtest_discover_tests(stickies-camera-tests DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS devices RESOURCE_LOCK stickies_gige_lo TIMEOUT 90)
+
+# (b) The closed loop through the real Aravis path: rig_sim -> stickies-aravis-sim-bridge
+# (in-process fake GigE camera) -> capture (backend aravis, pattern_source sim)
+# -> trackers -> controller -> projector, under stickies-supervisor in
+# lock-step (tests/loop/loop_run.cpp). Bounds as loop.circular (the same
+# plant); measured at the first run: 400/400 frames delivered, 395 tracked,
+# 0 dropped, alignment p50 0.49 p95 0.90 px, i.e. the sim backend's figures.
+# Rings /stk_arv_loop*, LCM ports 7804-7805.
+add_dependencies(stickies-loop-run stickies-aravis-sim-bridge)
+add_test(NAME devices.camera.aravis_loop
+         COMMAND stickies-loop-run run --bin $<TARGET_FILE_DIR:stickies-supervisor>
+                 --config ${CMAKE_CURRENT_SOURCE_DIR}/aravis_sim_loop.yaml
+                 --work ${CMAKE_BINARY_DIR}/test-out/loop --timeout-s 90 --name arv_loop --port 7804
+                 --set transport.ring=/stk_arv_loop --set rig.camera_ring=/stk_arv_loopc
+                 --max-p95 1.3 --max-p50 0.7 --max-tracking-rms 0.9)
+set_tests_properties(devices.camera.aravis_loop PROPERTIES LABELS devices RESOURCE_LOCK stickies_gige_lo TIMEOUT 150
+                     FIXTURES_REQUIRED stickies_arv_rings)
+# loop_run removes its own /stk_t_* rings; these are ours.
+add_test(NAME devices.camera.remove_rings
+         COMMAND ${CMAKE_COMMAND} -E rm -f /dev/shm/stk_arv_loop /dev/shm/stk_arv_loopc)
+set_tests_properties(devices.camera.remove_rings PROPERTIES LABELS devices FIXTURES_CLEANUP stickies_arv_rings)
+
+# (c) Frame rate and latency through the fake (docs/camera.md has the
+# figures of a longer run); here briefly, as a smoke test: frames arrive.
+add_executable(stickies-aravis-bench aravis_bench.cpp)
+target_link_libraries(stickies-aravis-bench PRIVATE stickies_capture_aravis)
+add_test(NAME devices.camera.bench_smoke COMMAND stickies-aravis-bench --rates 400 --seconds 1)
+set_tests_properties(devices.camera.bench_smoke PROPERTIES LABELS devices RESOURCE_LOCK stickies_gige_lo TIMEOUT 60)

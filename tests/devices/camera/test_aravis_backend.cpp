@@ -18,6 +18,7 @@
 #include "aravis_pattern.h"
 #include "fake_gv_camera.h"
 #include "stickies/projector_cmd_t.hpp"
+#include "stickies/heartbeat_t.hpp"
 #include "support/clock.h"
 
 namespace stickies::capture {
@@ -230,6 +231,7 @@ TEST(AravisStockFake, MissingCameraKeepsSpinningAndRetriesWithBackoff) {
 
 TEST(AravisStockFake, KilledMidStreamIsReportedAndReconnectsToANewCamera) {
   test::FakeGvCamera fake("STKA5");
+  test::FakeGvCamera again("STKA6");  // started later; outlives `cam`, which closes it at the end
   ASSERT_TRUE(fake.start());
   svc::LcmEndpoint lcm(kUrl);
   AravisCamera cam(configFor("  trigger: free_run\n  frame_rate_hz: 100\n  frame_timeout_ms: 300\n"), lcm,
@@ -247,15 +249,77 @@ TEST(AravisStockFake, KilledMidStreamIsReportedAndReconnectsToANewCamera) {
   const int before = s.frames;
   const int64_t seq_before = s.last_seq;
   // A new camera process: the backend finds it again on its own.
-  test::FakeGvCamera again("STKA6");
   ASSERT_TRUE(again.start());
   const int64_t restarted = svc::monoUs();
+  longest = std::max(longest, spinUntil(cam, [&] { return s.frames >= before + 1; }, 20.0));
+  const int64_t first = svc::monoUs();
   longest = std::max(longest, spinUntil(cam, [&] { return s.frames >= before + 50; }, 20.0));
+  std::printf("first frame %.2f s after the new camera started, 49 more in %.2f s\n", (first - restarted) / 1e6,
+              (svc::monoUs() - first) / 1e6);
   EXPECT_GE(s.frames, before + 50);
   EXPECT_EQ(cam.counters().opens, 2u);
   EXPECT_GT(s.last_seq, seq_before) << "seq keeps growing across the reconnect";
   std::printf("streaming again %.2f s after the new camera started\n", (svc::monoUs() - restarted) / 1e6);
   EXPECT_LT(longest, 200.0) << "spin() must not block on a dead camera";
+}
+
+}  // namespace
+}  // namespace stickies::capture
+
+namespace stickies::capture {
+namespace {
+
+// The service with no camera: it starts, keeps its heartbeat (and the
+// camera's, DEGRADED) going, and stops cleanly on SIGTERM.
+TEST(AravisService, StartsAndHeartbeatsWithNoCamera) {
+  const std::string dir = ::testing::TempDir();
+  const std::string cfg_path = dir + "/stk_arv_nocam.yaml";
+  {
+    FILE* f = std::fopen(cfg_path.c_str(), "w");
+    ASSERT_TRUE(f);
+    std::fputs("lcm: {url: 'udpm://239.255.76.67:7808?ttl=0', bulk_url: 'udpm://239.255.76.67:7809?ttl=0'}\n"
+               "transport: {ring: /stk_arv_nocam}\n"
+               "capture: {backend: aravis, aravis: {device: 127.0.0.1, trigger: free_run}}\n",
+               f);
+    std::fclose(f);
+  }
+  svc::LcmEndpoint lcm("udpm://239.255.76.67:7808?ttl=0");
+  int service_beats = 0, camera_beats = 0, camera_degraded = 0;
+  lcm.subscribe<heartbeat_t>("STICKIES_HEARTBEAT", [&](const heartbeat_t& m, int64_t) {
+    if (m.service == "capture") ++service_beats;
+    if (m.service == "capture.camera") {
+      ++camera_beats;
+      if (m.state == heartbeat_t::DEGRADED) ++camera_degraded;
+    }
+  });
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl(STICKIES_CAPTURE_BIN, STICKIES_CAPTURE_BIN, "--config", cfg_path.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  ASSERT_GT(pid, 0);
+  const int64_t end = svc::monoUs() + 5000000;
+  while (svc::monoUs() < end) lcm.handle(50);
+  int status = 0;
+  EXPECT_EQ(waitpid(pid, &status, WNOHANG), 0) << "the service exited with no camera";
+  kill(pid, SIGTERM);
+  const int64_t t0 = svc::monoUs();
+  while (waitpid(pid, &status, WNOHANG) == 0 && svc::monoUs() - t0 < 10000000)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const double stop_s = (svc::monoUs() - t0) / 1e6;
+  if (waitpid(pid, &status, WNOHANG) == 0) {
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+    ADD_FAILURE() << "no exit 10 s after SIGTERM";
+  }
+  std::remove(cfg_path.c_str());
+  std::remove("/dev/shm/stk_arv_nocam");
+  std::printf("5 s without a camera: %d service heartbeats, %d camera heartbeats (%d DEGRADED); stopped %.2f s after "
+              "SIGTERM\n",
+              service_beats, camera_beats, camera_degraded, stop_s);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  EXPECT_GE(service_beats, 6);  // 2 Hz for 5 s
+  EXPECT_GE(camera_degraded, 3);
 }
 
 }  // namespace
