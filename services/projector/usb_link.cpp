@@ -102,6 +102,14 @@ UsbBoardLink::~UsbBoardLink() {
     }
     finishClose();
   }
+  const Stats& s = stats_;
+  spdlog::info("usb: {} connects, {} losses; commands {} sent, {} taken, {} resent, {} refused offline, {} invalid, "
+               "{} dropped, {} timeouts, {} stalls, {} errors; status {} ok, {} invalid ({} short), {} timeouts, "
+               "{} stalls, {} errors",
+               s.connects, s.disconnects, s.commands_sent, s.commands_completed, s.commands_resent,
+               s.commands_offline, s.commands_invalid, s.commands_dropped, s.command_timeouts, s.command_stalls,
+               s.command_errors, s.status_ok, s.status_invalid, s.status_short, s.status_timeouts, s.status_stalls,
+               s.status_errors);
   if (hotplug_) libusb_hotplug_deregister_callback(ctx_, hotplug_);
   // A transfer still busy here was abandoned by finishClose(); libusb owns it.
   for (OutSlot& s : out_)

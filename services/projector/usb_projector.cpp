@@ -5,7 +5,6 @@
 namespace stickies::projector {
 
 bool UsbProjector::apply(const projector_cmd_t& cmd) {
-  // Submitting also lets the link notice completions without waiting for poll().
   const UsbBoardLink::SendResult r = link_.send(toBoardCommand(cmd, 0));
   return r == UsbBoardLink::SendResult::kSubmitted || r == UsbBoardLink::SendResult::kQueued;
 }

@@ -15,7 +15,8 @@ class UsbProjector final : public ProjectorBackend {
  public:
   explicit UsbProjector(const UsbConfig& cfg) : link_(cfg) {}
   bool apply(const projector_cmd_t& cmd) override;
-  /// The board's counter from its last valid status, -1 while none.
+  /// The board's counter from its last valid status, -1 while none. As of
+  /// the last poll() that read a status: up to one service loop turn old.
   int64_t binaryFrame() const override;
   void poll() override { link_.poll(); }
   std::string describe() const override { return "usb (" + link_.describe() + ")"; }

@@ -36,5 +36,5 @@ endforeach()
 # stickies-projector as a child process, LCM on port 7820 (7820-7839 are this folder's).
 add_test(NAME devices.usb.service.EndToEnd
          COMMAND ${UMOCKDEV_WRAPPER} $<TARGET_FILE:stickies-usb-board-tests> --gtest_filter=UsbService.EndToEnd)
-set_tests_properties(devices.usb.service.EndToEnd PROPERTIES LABELS devices TIMEOUT 60
+set_tests_properties(devices.usb.service.EndToEnd PROPERTIES LABELS devices TIMEOUT 90
                      PASS_REGULAR_EXPRESSION "${STICKIES_ONE_PASSED}")

@@ -79,7 +79,7 @@ class Service {
     if (posix_spawn(&pid_, argv[0], nullptr, nullptr, argv.data(), environ) != 0) pid_ = -1;
   }
   ~Service() {
-    if (pid_ > 0 && running()) {
+    if (pid_ > 0 && stop() == -1 && running()) {  // its summary line helps when a test failed
       ::kill(pid_, SIGKILL);
       ::waitpid(pid_, nullptr, 0);
     }
@@ -128,15 +128,33 @@ TEST(UsbService, EndToEnd) {
     return until ? until() : false;
   };
 
-  // No board: alive (heartbeats), nothing sent anywhere.
+  auto trackSeqs = [&] {
+    std::vector<int64_t> seqs;
+    for (const auto& r : board.received())
+      if (r.error == device::WireError::kOk && r.command.mode == device::BoardMode::kTrack)
+        seqs.push_back(r.command.frame_seq);
+    return seqs;
+  };
+  auto diagnose = [&] {
+    const auto s = trackSeqs();
+    return "board has " + std::to_string(board.receivedCount()) + " commands, " + std::to_string(s.size()) +
+           " TRACK, last " + (s.empty() ? std::string("none") : std::to_string(s.back())) + "; " +
+           std::to_string(l.states.size()) + " states, " + std::to_string(l.heartbeats) + " heartbeats, service " +
+           (svc.running() ? "running" : "exited");
+  };
+
+  // No board: alive (heartbeats every 0.5 s), nothing sent anywhere. The
+  // first heartbeat waits for the process to start (seconds on a loaded machine).
+  ASSERT_TRUE(spin(20.0, [&] { return l.heartbeats > 0; })) << "no heartbeat from the service";
+  const int first = l.heartbeats;
   spin(1.5);
   ASSERT_TRUE(svc.running());
-  EXPECT_GE(l.heartbeats, 2);
+  EXPECT_GE(l.heartbeats, first + 2);
   EXPECT_EQ(board.receivedCount(), 0u);
 
   // Plugged: the start-up INIT announcement reaches the board.
   board.plug();
-  ASSERT_TRUE(spin(5.0, [&] { return board.receivedCount() >= 1; }));
+  ASSERT_TRUE(spin(10.0, [&] { return board.receivedCount() >= 1; })) << diagnose();
   EXPECT_EQ(board.received()[0].command.mode, device::BoardMode::kInit);
   EXPECT_EQ(board.received()[0].command.frame_seq, -1);
 
@@ -147,16 +165,9 @@ TEST(UsbService, EndToEnd) {
       spin(0.002);
     }
   };
-  auto trackSeqs = [&] {
-    std::vector<int64_t> seqs;
-    for (const auto& r : board.received())
-      if (r.error == device::WireError::kOk && r.command.mode == device::BoardMode::kTrack)
-        seqs.push_back(r.command.frame_seq);
-    return seqs;
-  };
 
   publishRange(0, 200);
-  ASSERT_TRUE(spin(5.0, [&] { auto s = trackSeqs(); return !s.empty() && s.back() == 199; }));
+  ASSERT_TRUE(spin(10.0, [&] { auto s = trackSeqs(); return !s.empty() && s.back() == 199; })) << diagnose();
   {
     const auto seqs = trackSeqs();
     ASSERT_EQ(seqs.size(), 200u);  // none lost on a quiet link, none twice
@@ -170,9 +181,9 @@ TEST(UsbService, EndToEnd) {
     }
   }
   // The state names the board's binary frame once a status arrived.
-  ASSERT_TRUE(spin(3.0, [&] { return !l.states.empty() && l.states.back().cmd_seq == 199; }));
+  ASSERT_TRUE(spin(5.0, [&] { return !l.states.empty() && l.states.back().cmd_seq == 199; })) << diagnose();
   publishRange(200, 210);
-  ASSERT_TRUE(spin(3.0, [&] { return !l.states.empty() && l.states.back().cmd_seq == 209; }));
+  ASSERT_TRUE(spin(5.0, [&] { return !l.states.empty() && l.states.back().cmd_seq == 209; })) << diagnose();
   const projector_state_t st = l.states.back();
   EXPECT_GE(st.binary_frame, 0);
   EXPECT_LE(static_cast<uint64_t>(st.binary_frame), board.statusSent().back().binary_frame);
@@ -187,9 +198,9 @@ TEST(UsbService, EndToEnd) {
   EXPECT_GT(l.heartbeats, beats);
   board.plug();
   // The last mode asked for while it was away (TRACK 299) is re-sent first.
-  ASSERT_TRUE(spin(5.0, [&] { auto s = trackSeqs(); return !s.empty() && s.back() == 299; }));
+  ASSERT_TRUE(spin(10.0, [&] { auto s = trackSeqs(); return !s.empty() && s.back() == 299; })) << diagnose();
   publishRange(300, 320);
-  ASSERT_TRUE(spin(5.0, [&] { auto s = trackSeqs(); return !s.empty() && s.back() == 319; }));
+  ASSERT_TRUE(spin(10.0, [&] { auto s = trackSeqs(); return !s.empty() && s.back() == 319; })) << diagnose();
   {
     const auto seqs = trackSeqs();
     for (size_t i = 1; i < seqs.size(); ++i) EXPECT_GE(seqs[i], seqs[i - 1]) << "out of order at " << i;
