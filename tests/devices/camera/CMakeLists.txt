@@ -5,7 +5,8 @@
 # (a) The backend against the stock arv-fake-gv-camera-0.8, started by each test.
 add_executable(stickies-camera-tests test_aravis_backend.cpp)
 target_link_libraries(stickies-camera-tests PRIVATE stickies_capture_aravis GTest::gtest_main)
-target_compile_definitions(stickies-camera-tests PRIVATE STICKIES_CAPTURE_BIN="$<TARGET_FILE:stickies-capture>")
+target_compile_definitions(stickies-camera-tests PRIVATE STICKIES_CAPTURE_BIN="$<TARGET_FILE:stickies-capture>"
+                                                    STICKIES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(stickies-camera-tests stickies-capture)
 gtest_discover_tests(stickies-camera-tests DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS devices RESOURCE_LOCK stickies_gige_lo TIMEOUT 90)

@@ -98,6 +98,24 @@ TEST(AravisConfigTest, BadValuesNameFileAndKey) {
   EXPECT_EQ(f.features[0], (std::pair<std::string, std::string>("ExposureAuto", "Off")));
 }
 
+// configs/hardware/basler_acA640-750um.yaml: the camera section parses and
+// says what the real rig needs (nothing opened: "first camera found" would
+// broadcast a discovery on every interface).
+TEST(AravisConfigTest, HardwareConfigParses) {
+  const Config root = Config::load(STICKIES_SOURCE_DIR "/configs/hardware/basler_acA640-750um.yaml");
+  EXPECT_EQ(root.section("capture").get<std::string>("backend"), "aravis");
+  EXPECT_EQ(root.section("projector").get<std::string>("backend"), "usb");
+  const AravisConfig a = parseAravisConfig(root.section("capture"));
+  EXPECT_EQ(a.trigger, TriggerMode::kHardware);
+  EXPECT_EQ(a.trigger_source, "Line1");
+  EXPECT_DOUBLE_EQ(a.exposure_us, 400.0);
+  EXPECT_DOUBLE_EQ(a.gain, 16.0);
+  EXPECT_EQ(a.pattern_source, PatternSource::kLineStatus);
+  ASSERT_GE(a.features.size(), 5u);
+  EXPECT_EQ(a.features[0].first, "LineSelector");  // in the file's order: selectors before what they select
+  EXPECT_EQ(a.features[2].first, "ChunkModeActive");
+}
+
 TEST(AravisPatternTest, ProjectorStateSlotsAndPatterns) {
   // 2400 binary frames/s, fiducial every 6th: 400 slots/s, 2.5 ms each.
   EXPECT_EQ(fiducialSlot(600, 1000000, 1000000, 2400.0, 6), 100);
