@@ -515,9 +515,11 @@ TEST_F(UsbBoard, RoundTripRate) {
               burst, burst / burst_per_s, burst_per_s, UsbConfig{}.transfers_in_flight,
               static_cast<unsigned long long>(st.commands_dropped));
   std::printf("burst: %.1f ioctls per command\n", ioctls_per_cmd);
-  EXPECT_GT(rt_per_s, 100.0);
-  EXPECT_LT(p50, 10000.0);
-  EXPECT_GT(burst_per_s, 200.0);
+  // Sanity, not a performance gate: measured 250-990 /s and 270-800 /s at
+  // load 6-9 on 2 vCPUs (docs/projector-protocol.md).
+  EXPECT_GT(rt_per_s, 50.0);
+  EXPECT_LT(p50, 20000.0);
+  EXPECT_GT(burst_per_s, 50.0);
 }
 }  // namespace
 }  // namespace stickies::projector
