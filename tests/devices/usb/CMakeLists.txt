@@ -26,7 +26,8 @@ target_link_libraries(stickies-usb-board-tests PRIVATE stickies_projector_usb st
 # one passed test.
 set(STICKIES_ONE_PASSED "\\[  PASSED  \\] 1 test\\.")
 foreach(case Connects CommandsArriveByteExact InvalidCommandIsNotSent StatusReachesBinaryFrame UnplugReplug
-        MissingBoardAtStart StallsAreCleared ShortAndGarbageStatusIgnored SilentBoardTimesOut SerialMustMatch
+        MissingBoardAtStart StallsAreCleared ShortAndGarbageStatusIgnored SilentBoardTimesOut QueueOverflowDropsOldest
+        CommandTimeouts SerialMustMatch
         ConfigErrors UdevRuleAndHardwareConfigAgree ReplayRecordedSession RoundTripRate)
   add_test(NAME devices.usb.board.${case}
            COMMAND ${UMOCKDEV_WRAPPER} $<TARGET_FILE:stickies-usb-board-tests> --gtest_filter=UsbBoard.${case})

@@ -99,7 +99,7 @@ struct FakeBoard::Impl {
   bool plugged = false;
   int devnum = 1;
   std::string devnode, syspath;
-  std::deque<std::unique_ptr<PendingUrb>> done, pending_in, discarded;
+  std::deque<std::unique_ptr<PendingUrb>> done, pending_in, pending_out, discarded;
 
   // The board's own state.
   device::BoardMode mode = device::BoardMode::kBlank;
@@ -108,6 +108,7 @@ struct FakeBoard::Impl {
   int64_t power_on_ns = 0, last_status_ns = 0;
   bool status_due = false;
   bool halted_out = false, halted_in = false, stall_next_out = false, stall_next_in = false, silent = false;
+  bool stuck = false;
   std::deque<BadReply> bad_replies;
   std::mt19937 rng{7};
 
@@ -198,15 +199,16 @@ struct FakeBoard::Impl {
       case USBDEVFS_REAPURBNDELAY: return reap(client, arg, node, gone);
       case USBDEVFS_DISCARDURB: {
         const gulong addr = *reinterpret_cast<gulong*>(arg->data);
-        for (auto it = pending_in.begin(); it != pending_in.end(); ++it)
-          if ((*it)->client_addr == addr) {
-            (*it)->status = -ENOENT;
-            (*it)->actual = 0;
-            discarded.push_back(std::move(*it));
-            pending_in.erase(it);
-            finish(0, 0);
-            return TRUE;
-          }
+        for (auto* q : {&pending_in, &pending_out})
+          for (auto it = q->begin(); it != q->end(); ++it)
+            if ((*it)->client_addr == addr) {
+              (*it)->status = -ENOENT;
+              (*it)->actual = 0;
+              discarded.push_back(std::move(*it));
+              q->erase(it);
+              finish(0, 0);
+              return TRUE;
+            }
         finish(-1, EINVAL);  // already finished: the host will reap it
         return TRUE;
       }
@@ -234,8 +236,12 @@ struct FakeBoard::Impl {
       control(*u);
       done.push_back(std::move(u));
     } else if (u->type == USBDEVFS_URB_TYPE_BULK && u->endpoint == kEpOut) {
-      command(*u);
-      done.push_back(std::move(u));
+      if (stuck) {
+        pending_out.push_back(std::move(u));
+      } else {
+        command(*u);
+        done.push_back(std::move(u));
+      }
     } else if (u->type == USBDEVFS_URB_TYPE_BULK && u->endpoint == kEpIn) {
       if (halted_in) {
         u->status = -EPIPE;
@@ -251,6 +257,11 @@ struct FakeBoard::Impl {
   }
 
   gboolean reap(UMockdevIoctlClient* client, UMockdevIoctlData* arg, const std::string& node, bool gone) {
+    while (!stuck && !pending_out.empty()) {  // unstuck: take the held commands, in order
+      command(*pending_out.front());
+      done.push_back(std::move(pending_out.front()));
+      pending_out.pop_front();
+    }
     serveStatus();
     std::unique_ptr<PendingUrb> u;
     for (auto* q : {&discarded, &done})
@@ -424,6 +435,7 @@ FakeBoard::~FakeBoard() {
       std::lock_guard<std::mutex> l(m.mu);
       m.done.clear();
       m.pending_in.clear();
+      m.pending_out.clear();
       m.discarded.clear();
     }
     g_clear_object(&m.testbed);
@@ -488,12 +500,13 @@ void FakeBoard::unplug() {
     m.plugged = false;
     // What the kernel does on disconnect: every URB in flight ends
     // -ESHUTDOWN and stays reapable; after that every ioctl fails ENODEV.
-    while (!m.pending_in.empty()) {
-      m.pending_in.front()->status = -ESHUTDOWN;
-      m.pending_in.front()->actual = 0;
-      m.done.push_back(std::move(m.pending_in.front()));
-      m.pending_in.pop_front();
-    }
+    for (auto* q : {&m.pending_in, &m.pending_out})
+      while (!q->empty()) {
+        q->front()->status = -ESHUTDOWN;
+        q->front()->actual = 0;
+        m.done.push_back(std::move(q->front()));
+        q->pop_front();
+      }
     syspath = m.syspath;
   }
   m.inLoop([&] { umockdev_testbed_remove_device(m.testbed, ("/sys" + syspath).c_str()); });
@@ -518,6 +531,10 @@ void FakeBoard::sendBadReply(BadReply kind) {
 void FakeBoard::setSilent(bool silent) {
   std::lock_guard<std::mutex> l(impl_->mu);
   impl_->silent = silent;
+}
+void FakeBoard::setStuck(bool stuck) {
+  std::lock_guard<std::mutex> l(impl_->mu);
+  impl_->stuck = stuck;
 }
 std::vector<FakeBoard::Received> FakeBoard::received() const {
   std::lock_guard<std::mutex> l(impl_->mu);

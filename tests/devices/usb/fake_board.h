@@ -56,6 +56,7 @@ class FakeBoard {
   void stallNextStatus();   ///< the next IN URB ends -EPIPE; IN stays halted until CLEAR_HALT
   void sendBadReply(BadReply kind);  ///< queued; each replaces one status
   void setSilent(bool silent);       ///< hold IN URBs unanswered
+  void setStuck(bool stuck);         ///< hold OUT URBs untaken (a wedged board); false takes them
 
   std::vector<Received> received() const;
   size_t receivedCount() const;

@@ -335,6 +335,52 @@ TEST_F(UsbBoard, SilentBoardTimesOut) {
   EXPECT_TRUE(p->link().connected());
 }
 
+bool sawGap(const FakeBoard& board) {
+  for (const auto& st : board.statusSent())
+    if (st.faults & device::fault::kSequenceGap) return true;
+  return false;
+}
+
+// More commands than transfers + queue: the oldest waiting ones are
+// dropped (counted), the newest go out in order, the board flags the gap.
+TEST_F(UsbBoard, QueueOverflowDropsOldest) {
+  auto p = connect(usbConfig("  transfers_in_flight: 2\n  queue_depth: 8\n"));
+  for (int i = 0; i < 50; ++i) ASSERT_TRUE(p->apply(trackCmd(i, 0.0)));  // no poll(): nothing completes
+  ASSERT_TRUE(pumpUntil(*p, [&] { return board.receivedCount() == 10; }));
+  pumpFor(*p, 0.05);
+  const auto got = board.received();
+  ASSERT_EQ(got.size(), 10u);
+  // 0 and 1 in flight at once, 42..49 the newest that waited.
+  EXPECT_EQ(got[0].command.frame_seq, 0);
+  EXPECT_EQ(got[1].command.frame_seq, 1);
+  for (int k = 0; k < 8; ++k) EXPECT_EQ(got[2 + k].command.frame_seq, 42 + k);
+  EXPECT_EQ(p->link().stats().commands_dropped, 40u);
+  ASSERT_TRUE(pumpUntil(*p, [&] { return p->link().status()->applied_link_seq == 50; }));
+  EXPECT_TRUE(sawGap(board));
+  EXPECT_EQ(p->link().stats().status_invalid, 0u);  // so the host got that status too
+}
+
+// A wedged board that stops taking commands: each one times out after
+// command_timeout_ms (counted), the link stays up, and the commands sent
+// once the board takes them again arrive.
+TEST_F(UsbBoard, CommandTimeouts) {
+  auto p = connect(usbConfig("  command_timeout_ms: 50\n"));
+  board.setStuck(true);
+  for (int i = 0; i < 3; ++i) ASSERT_TRUE(p->apply(trackCmd(i, 0.0)));
+  ASSERT_TRUE(pumpUntil(*p, [&] { return p->link().stats().command_timeouts == 3; }, 3.0))
+      << p->link().stats().command_timeouts;
+  EXPECT_EQ(board.receivedCount(), 0u);
+  EXPECT_TRUE(p->link().connected());
+  board.setStuck(false);
+  ASSERT_TRUE(p->apply(trackCmd(10, 0.0)));
+  ASSERT_TRUE(pumpUntil(*p, [&] { return board.receivedCount() == 1; }));
+  EXPECT_EQ(board.received()[0].command.frame_seq, 10);
+  EXPECT_EQ(board.received()[0].command.link_seq, 4u);  // 1..3 timed out: the board sees the gap
+  EXPECT_EQ(p->link().stats().commands_completed, 1u);
+  ASSERT_TRUE(pumpUntil(*p, [&] { return p->link().status()->applied_link_seq == 4; }));
+  EXPECT_TRUE(sawGap(board));
+}
+
 TEST_F(UsbBoard, SerialMustMatch) {
   board.plug();
   auto wrong = makeUsbProjectorFor(usbConfig("  serial: STK-OTHER\n"));
