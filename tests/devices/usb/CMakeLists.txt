@@ -27,7 +27,7 @@ target_link_libraries(stickies-usb-board-tests PRIVATE stickies_projector_usb st
 set(STICKIES_ONE_PASSED "\\[  PASSED  \\] 1 test\\.")
 foreach(case Connects CommandsArriveByteExact InvalidCommandIsNotSent StatusReachesBinaryFrame UnplugReplug
         MissingBoardAtStart StallsAreCleared ShortAndGarbageStatusIgnored SilentBoardTimesOut QueueOverflowDropsOldest
-        CommandTimeouts SerialMustMatch
+        CommandTimeouts SecondHostWaitsForTheInterface HotplugArrivalConnectsAtOnce SerialMustMatch
         ConfigErrors UdevRuleAndHardwareConfigAgree ReplayRecordedSession RoundTripRate)
   add_test(NAME devices.usb.board.${case}
            COMMAND ${UMOCKDEV_WRAPPER} $<TARGET_FILE:stickies-usb-board-tests> --gtest_filter=UsbBoard.${case})

@@ -119,6 +119,7 @@ struct FakeBoard::Impl {
   std::map<uint8_t, int> clear_halts;
   int claims = 0;
   uint64_t ioctls = 0, empty_reaps = 0;
+  UMockdevIoctlClient* claimed_by = nullptr;  // the open file that holds interface 0 (referenced)
   std::map<unsigned long, int> unknown_ioctls;
 
   // Runs fn on the loop thread and waits for it.
@@ -170,10 +171,24 @@ struct FakeBoard::Impl {
       case USBDEVFS_CLAIMINTERFACE:
       case USBDEVFS_DISCONNECT_CLAIM:
         if (gone) return finish(-1, ENODEV), TRUE;
+        // One claimer at a time, as the kernel: another open file gets EBUSY
+        // until the holder releases it or closes.
+        if (claimed_by && claimed_by != client && umockdev_ioctl_client_get_connected(claimed_by))
+          return finish(-1, EBUSY), TRUE;
+        if (claimed_by != client) {
+          if (claimed_by) g_object_unref(claimed_by);
+          claimed_by = static_cast<UMockdevIoctlClient*>(g_object_ref(client));
+        }
         ++claims;
         finish(0, 0);
         return TRUE;
       case USBDEVFS_RELEASEINTERFACE:
+        if (claimed_by == client) {
+          g_object_unref(claimed_by);
+          claimed_by = nullptr;
+        }
+        finish(gone ? -1 : 0, gone ? ENODEV : 0);
+        return TRUE;
       case USBDEVFS_SETINTERFACE:
       case USBDEVFS_RESET:
       case USBDEVFS_RESETEP:
@@ -437,6 +452,8 @@ FakeBoard::~FakeBoard() {
       m.pending_in.clear();
       m.pending_out.clear();
       m.discarded.clear();
+      if (m.claimed_by) g_object_unref(m.claimed_by);
+      m.claimed_by = nullptr;
     }
     g_clear_object(&m.testbed);
     g_clear_object(&m.handler);
@@ -467,6 +484,8 @@ void FakeBoard::plug() {
     m.faults = 0;
     m.status_due = false;
     m.halted_in = m.halted_out = false;
+    if (m.claimed_by) g_object_unref(m.claimed_by);
+    m.claimed_by = nullptr;
     m.power_on_ns = m.last_status_ns = nowNs();
   }
   const std::string desc = hexBytes(descriptors(m.opt.vid, m.opt.pid));

@@ -381,6 +381,37 @@ TEST_F(UsbBoard, CommandTimeouts) {
   EXPECT_TRUE(sawGap(board));
 }
 
+// A second program (here a second link) cannot claim the interface while
+// the first holds it: BUSY, retried, and it takes over once the first closes.
+TEST_F(UsbBoard, SecondHostWaitsForTheInterface) {
+  auto first = connect();
+  auto second = makeUsbProjectorFor(usbConfig());
+  pumpFor(*second, 0.3);
+  EXPECT_FALSE(second->link().connected());
+  EXPECT_GE(second->link().stats().open_attempts, 2u);
+  first.reset();
+  ASSERT_TRUE(pumpUntil(*second, [&] { return second->link().connected(); }, 3.0));
+  ASSERT_TRUE(second->apply(trackCmd(5, 0.0)));
+  ASSERT_TRUE(pumpUntil(*second, [&] { return board.receivedCount() == 1; }));
+}
+
+// With libusb hotplug (libusb 1.0.26 here has it) a board that appears is
+// opened at once, not at the next backoff retry 2 s later.
+TEST_F(UsbBoard, HotplugArrivalConnectsAtOnce) {
+  auto p = makeUsbProjectorFor(
+      Config::parse("usb:\n  reconnect_initial_ms: 2000\n  reconnect_max_ms: 2000\n", "test.yaml"));
+  ASSERT_TRUE(p->link().hotplugAvailable()) << "libusb here has no hotplug: the backoff is all there is";
+  pumpFor(*p, 0.2);  // the first attempt failed; the next retry is 2 s away
+  ASSERT_EQ(p->link().stats().open_attempts, 1u);
+  const int64_t t0 = nowNs();
+  board.plug();
+  ASSERT_TRUE(pumpUntil(*p, [&] { return p->link().connected(); }, 1.5));
+  const double ms = (nowNs() - t0) / 1e6;
+  std::printf("hotplug: connected %.1f ms after the board appeared\n", ms);
+  EXPECT_LT(ms, 1500.0);
+  EXPECT_EQ(p->link().stats().open_attempts, 2u);
+}
+
 TEST_F(UsbBoard, SerialMustMatch) {
   board.plug();
   auto wrong = makeUsbProjectorFor(usbConfig("  serial: STK-OTHER\n"));
