@@ -35,6 +35,10 @@ capture:
     frame_timeout_ms: 2000  # lock-step: the rig may wait for commands that long
     gige:
       packet_size: 8192  # loopback MTU is 64 KiB: fewer packets per frame
+      # lock-step, on a loaded test machine: the stream thread can be off
+      # the CPU for >100 ms; give a late frame 2 s rather than drop it
+      # (the fake answers no packet resend, so only waiting helps)
+      frame_retention_us: 2000000
   record:
     enabled: false       # also publish the pixels on the bulk URL (STICKIES_FRAME_RECORD)
     every: 1             # every n-th frame
