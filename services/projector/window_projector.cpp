@@ -18,6 +18,7 @@
 // backend), so the simulated loop runs while the window shows its picture.
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <mutex>
 #include <thread>
 
@@ -44,17 +45,22 @@ using Clock = std::chrono::steady_clock;
 
 class WindowProjector final : public ProjectorBackend {
  public:
+  /// Opens the window on the refresh thread and waits up to kOpenWait for
+  /// it: a failure within that time throws here (one clear line at start-up);
+  /// a display that answers slowly (a loaded machine, a remote server) does
+  /// not stall the service loop and its heartbeat, and a later failure is
+  /// thrown from poll().
   WindowProjector(const WindowConfig& cfg, cv::Mat content, std::unique_ptr<ProjectorBackend> sim)
-      : cfg_(cfg),
-        window_(std::make_unique<X11Window>(cfg.window)),
-        picture_(cfg.projector, std::move(content)),
-        placement_(display::fitPlacement(cfg.projector, window_->size(), cfg.max_scale)),
-        sim_(std::move(sim)) {
+      : cfg_(cfg), picture_(cfg.projector, std::move(content)), sim_(std::move(sim)) {
     cv::setNumThreads(1);
-    window_img_.create(window_->size(), CV_8UC1);
-    window_img_.setTo(0);
-    window_->show(window_img_);  // black until the first refresh
-    thread_ = std::thread([this] { refreshLoop(); });
+    thread_ = std::thread([this] { run(); });
+    std::unique_lock lock(mutex_);
+    opened_cv_.wait_for(lock, kOpenWait, [this] { return open_ != Open::kPending; });
+    if (open_ == Open::kFailed) {
+      lock.unlock();
+      thread_.join();
+      throw std::runtime_error(open_error_);
+    }
   }
 
   ~WindowProjector() override {
@@ -90,6 +96,10 @@ class WindowProjector final : public ProjectorBackend {
   int64_t binaryFrame() const override { return refreshes_.load(); }
 
   void poll() override {
+    if (open_failed_.exchange(false)) {
+      std::lock_guard lock(mutex_);
+      throw std::runtime_error("projector.backend window: " + open_error_);
+    }
     if (closed_.exchange(false)) {
       spdlog::warn("projector: window: the window was closed: stopping");
       svc::requestStop();
@@ -97,12 +107,44 @@ class WindowProjector final : public ProjectorBackend {
   }
 
   std::string describe() const override {
-    return "window (" + window_->describe() + ", " + formatNumber(cfg_.fps) + " Hz, " +
+    std::string where;
+    {
+      std::lock_guard lock(mutex_);
+      where = open_ == Open::kOk ? description_ : "opening the X display";
+    }
+    return "window (" + where + ", " + formatNumber(cfg_.fps) + " Hz, " +
            (cfg_.average ? std::string("average") : "sequence, fiducial every " + std::to_string(cfg_.fiducial_every)) +
-           ", scale " + formatNumber(placement_.scale) + (sim_ ? ", also " + sim_->describe() : "") + ")";
+           (sim_ ? ", also " + sim_->describe() : "") + ")";
   }
 
  private:
+  enum class Open : uint8_t { kPending, kOk, kFailed };
+  static constexpr auto kOpenWait = std::chrono::seconds(2);
+
+  void run() {
+    try {
+      window_ = std::make_unique<X11Window>(cfg_.window);
+      placement_ = display::fitPlacement(cfg_.projector, window_->size(), cfg_.max_scale);
+      window_img_.create(window_->size(), CV_8UC1);
+      window_img_.setTo(0);
+      window_->show(window_img_);  // black until the first refresh
+    } catch (const std::exception& e) {
+      std::lock_guard lock(mutex_);
+      open_ = Open::kFailed;
+      open_error_ = e.what();
+      open_failed_ = true;
+      opened_cv_.notify_all();
+      return;
+    }
+    {
+      std::lock_guard lock(mutex_);
+      open_ = Open::kOk;
+      description_ = window_->describe() + ", scale " + formatNumber(placement_.scale);
+      opened_cv_.notify_all();
+    }
+    refreshLoop();
+  }
+
   void refreshLoop() {
     if (cfg_.nice > 0 && setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), cfg_.nice) != 0)
       spdlog::warn("projector: window: could not set the refresh thread's nice value to {}", cfg_.nice);
@@ -144,15 +186,20 @@ class WindowProjector final : public ProjectorBackend {
   }
 
   WindowConfig cfg_;
-  std::unique_ptr<X11Window> window_;  // used by the refresh thread only (after construction)
-  display::PictureRenderer picture_;   // refresh thread only
+  // The refresh thread's own: the window, the pictures, where they go.
+  std::unique_ptr<X11Window> window_;
+  display::PictureRenderer picture_;
   display::Placement placement_;
-  std::unique_ptr<ProjectorBackend> sim_;
   cv::Mat window_img_;
+  std::unique_ptr<ProjectorBackend> sim_;
 
-  std::mutex mutex_;
-  rig::ShownState pending_;  // the state in effect (mode_since -1: set at the next refresh)
+  mutable std::mutex mutex_;  // guards what follows
+  rig::ShownState pending_;   // the state in effect (mode_since -1: set at the next refresh)
   uint64_t version_ = 0;
+  Open open_ = Open::kPending;
+  std::string open_error_, description_;
+  std::condition_variable opened_cv_;
+  std::atomic<bool> open_failed_{false};
 
   std::thread thread_;
   std::atomic<bool> stop_{false}, closed_{false};

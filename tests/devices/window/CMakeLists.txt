@@ -6,13 +6,17 @@
 find_package(Threads REQUIRED)
 pkg_check_modules(WINDOW_TEST_X11 REQUIRED IMPORTED_TARGET x11)
 add_executable(stickies-window-projector-test window_projector_test.cpp xvfb_session.cpp)
-target_link_libraries(stickies-window-projector-test PRIVATE stickies_service_support PkgConfig::WINDOW_TEST_X11)
-add_dependencies(stickies-window-projector-test stickies-projector)
+target_link_libraries(stickies-window-projector-test PRIVATE stickies_service_support PkgConfig::WINDOW_TEST_X11
+                      nlohmann_json::nlohmann_json)
+add_dependencies(stickies-window-projector-test stickies-projector stickies-supervisor stickies-rig-sim
+                 stickies-capture stickies-surface-tracker stickies-fiducial-tracker stickies-controller
+                 stickies-analyze)
 set(port 7840)
-foreach(case track bad_command blank init average bad_setup)
+foreach(case track bad_command blank init average bad_setup demo_loop)
   add_test(NAME devices.window.${case}
            COMMAND stickies-window-projector-test ${case} --projector $<TARGET_FILE:stickies-projector>
-                   --work ${CMAKE_BINARY_DIR}/test-out/window --port ${port})
+                   --work ${CMAKE_BINARY_DIR}/test-out/window --port ${port}
+                   --bin $<TARGET_FILE_DIR:stickies-supervisor> --source ${PROJECT_SOURCE_DIR})
   set_tests_properties(devices.window.${case} PROPERTIES LABELS devices TIMEOUT 60)
   math(EXPR port "${port} + 2")
 endforeach()

@@ -14,6 +14,10 @@
 //   init         no command: the start-up init frames at projector.init_rect_px
 //   average      show: average: the time-averaged picture, static
 //   bad_setup    no X display, a bad window key: a clear line, non-zero exit
+//   demo_loop    configs/window_demo.yaml under the supervisor (lock-step,
+//                1 s): the window backend drives rig_sim too, so the loop
+//                closes with the bounds of loop.circular, and the window
+//                shows pictures meanwhile (needs --bin, the loop's binaries)
 //
 // The screen (1280 x 960) is larger than the projector (1024 x 768), so the
 // placement (scale 1.25, nearest neighbour) is checked as well.
@@ -33,6 +37,8 @@
 #include <thread>
 
 #include <lcm/lcm-cpp.hpp>
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sys/wait.h>
@@ -102,7 +108,7 @@ CornerResult cornerCheck(const cv::Mat& mask, const Quad& quad) {
 }
 
 struct Args {
-  std::string test, projector;
+  std::string test, projector, bin, source;
   fs::path work;
   int port = 7840;
 };
@@ -209,6 +215,7 @@ class Harness {
                                       const std::vector<std::pair<std::string, cv::Mat>>& candidates,
                                       const std::string& label) {
     std::map<std::string, int> seen;
+    double worst = 0;
     for (size_t i = 0; i < shots.size(); ++i) {
       std::string best;
       Diff bd;
@@ -223,12 +230,33 @@ class Harness {
              "': mean abs diff " + std::to_string(bd.mean) + ", " + std::to_string(100 * bd.bad_fraction) +
              "% pixels off by > 64); saved " + p.string());
       }
+      worst = std::max(worst, bd.mean);
       if (!seen.count(best)) cv::imwrite((work_ / (label + "_" + best + ".png")).string(), shots[i]);
       ++seen[best];
     }
     std::cout << label << ": " << shots.size() << " screenshots:";
     for (const auto& [k, n] : seen) std::cout << " " << k << " " << n;
-    std::cout << std::endl;
+    std::cout << " (worst mean abs diff to its match " << worst << ")" << std::endl;
+    return seen;
+  }
+
+  /// classify() for at least `min_s`, then on until every picture of
+  /// `required` was seen (at most `max_s`): a busy machine takes fewer
+  /// screenshots, and a fixed count could miss a 1-in-4 refresh by chance.
+  std::map<std::string, int> classifyUntilSeen(const std::vector<std::pair<std::string, cv::Mat>>& candidates,
+                                               const std::string& label, const std::vector<std::string>& required,
+                                               double min_s = 3, double max_s = 12) {
+    const auto t0 = Clock::now();
+    std::map<std::string, int> seen = classify(shots(min_s), candidates, label);
+    auto missing = [&] {
+      for (const std::string& k : required)
+        if (!seen[k]) return k;
+      return std::string();
+    };
+    while (!missing().empty() && secondsSince(t0) < max_s)
+      for (const auto& [k, n] : classify(shots(1.0), candidates, label)) seen[k] += n;
+    if (!missing().empty())
+      fail(label + ": no screenshot showed " + missing() + " in " + std::to_string(max_s) + " s");
     return seen;
   }
 
@@ -237,6 +265,7 @@ class Harness {
   const fs::path& work() const { return work_; }
   test::Child& projector() { return *projector_; }
   const std::string& display() const { return xvfb_->display(); }
+  cv::Mat screenshot() { return xvfb_->screenshot(); }
 
   std::string projectorLog() const {
     std::ifstream f(work_ / "projector.log");
@@ -313,10 +342,7 @@ void runTrack(Harness& h) {
   h.sendUntil(trackCommand(10, kQuad), [](const projector_state_t& s) { return s.cmd_seq == 10; }, "cmd_seq 10");
   const auto pics = trackPictures(h, kQuad);
   h.awaitPicture(pics, "track");
-  const auto shots = h.shots(3.0);
-  auto seen = h.classify(shots, pics, "track");
-  for (const char* k : {"content", "F", "notF"})
-    if (!seen[k]) fail(std::string("track: no screenshot showed ") + k + " in 3 s (sequence at 10 Hz)");
+  h.classifyUntilSeen(pics, "track", {"content", "F", "notF"});
 
   // The comparison sees a 3 px misplacement.
   const cv::Mat shotF = cv::imread((h.work() / "track_F.png").string(), cv::IMREAD_GRAYSCALE);
@@ -354,9 +380,8 @@ void caseBadCommand(const Args& a) {
   std::cout << "bad_command: rejected: " << h.state().last_reject << std::endl;
   if (h.state().last_reject.find("outside the projector image") == std::string::npos)
     fail("bad_command: rejected for another reason than the corner outside the image");
-  auto seen = h.classify(h.shots(1.5), trackPictures(h, kQuad), "bad_command");
-  if (!seen["content"] || !(seen["F"] || seen["notF"]))
-    fail("bad_command: the window stopped cycling through the last good picture's frames");
+  // Still cycling through the good picture's frames (content, F, ~F), never anything else.
+  h.classifyUntilSeen(trackPictures(h, kQuad), "bad_command", {"content", "F", "notF"}, 1.5);
 }
 
 void caseBlank(const Args& a) {
@@ -395,9 +420,7 @@ void caseInit(const Args& a) {
       {"aruco", h.expected(rig::PatternKind::kAruco, s)},
       {"aruco_inv", h.expected(rig::PatternKind::kArucoInv, s)}};
   h.awaitPicture(pics, "init");
-  auto seen = h.classify(h.shots(3.0), pics, "init");
-  for (const char* k : {"black", "white", "aruco", "aruco_inv"})
-    if (!seen[k]) fail(std::string("init: no screenshot showed ") + k + " in 3 s");
+  h.classifyUntilSeen(pics, "init", {"black", "white", "aruco", "aruco_inv"});
   const cv::Mat m = cv::imread((h.work() / "init_aruco.png").string(), cv::IMREAD_GRAYSCALE);
   const cv::Mat mi = cv::imread((h.work() / "init_aruco_inv.png").string(), cv::IMREAD_GRAYSCALE);
   const CornerResult r = cornerCheck(cv::max(m, mi) > 128, display::toWindow(h.placement(), kInitRect));
@@ -455,6 +478,66 @@ void caseBadSetup(const Args& a) {
   expectExit(a, h, {"--set", "projector.window.monitor=HDMI-9"}, h.display(), 1, "no monitor 'HDMI-9'");
 }
 
+void caseDemoLoop(const Args& a) {
+  if (a.bin.empty() || a.source.empty()) fail("demo_loop needs --bin and --source");
+  Harness h(a);
+  h.startXvfb();
+  const fs::path out = h.work() / "run";
+  fs::remove_all(out);
+  // configs/window_demo.yaml as it is, but with the supervisor's liveness
+  // relaxed (10 s): under ctest -j on this 2-vCPU machine a service can miss
+  // its 1 s heartbeat while the machine is swamped, and this test is about
+  // the window backend driving the loop, not about the supervisor.
+  YAML::Node demo = YAML::LoadFile(a.source + "/configs/window_demo.yaml");
+  for (YAML::Node svc : demo["services"]) {
+    svc["liveness_timeout_s"] = 10.0;
+    svc["startup_grace_s"] = 10.0;
+  }
+  const fs::path config = h.work() / "window_demo.yaml";
+  {
+    YAML::Emitter e;
+    e << demo;
+    std::ofstream(config) << e.c_str() << "\n";
+  }
+  const std::string p = std::to_string(a.port), p1 = std::to_string(a.port + 1);
+  test::Child sup({a.bin + "/stickies-supervisor", "--config", config.string(), "--set",
+                   "run.out=" + out.string(), "--set", "run.duration_s=1", "--set", "rig.clock=lockstep", "--set",
+                   "lcm.url=udpm://239.255.76.67:" + p + "?ttl=0&recv_buf_size=4194304", "--set",
+                   "lcm.bulk_url=udpm://239.255.76.67:" + p1 + "?ttl=0&recv_buf_size=16777216", "--set",
+                   "transport.ring=/stk_win_demo", "--set", "rig.camera_ring=/stk_win_demo_cam"},
+                  h.work() / "supervisor.log", {"DISPLAY=" + h.display()});
+  // The window (1024 x 768 at 0, 0) shows pictures while the loop runs.
+  int lit_shots = 0, shots = 0;
+  const auto t0 = Clock::now();
+  while (!sup.exited() && secondsSince(t0) < 50) {
+    const cv::Mat shot = h.screenshot();
+    ++shots;
+    if (cv::countNonZero(shot(cv::Rect(0, 0, 1024, 768)) > 0) > 1000) {
+      if (!lit_shots) cv::imwrite((h.work() / "demo_loop.png").string(), shot);
+      ++lit_shots;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  if (!sup.exited()) fail("demo_loop: the supervisor did not finish within 50 s");
+  const int code = WIFEXITED(sup.status()) ? WEXITSTATUS(sup.status()) : -1;
+  std::ifstream log(h.work() / "supervisor.log");
+  const std::string text((std::istreambuf_iterator<char>(log)), {});
+  if (code != 0) fail("demo_loop: supervisor exit " + std::to_string(code) + "\n" + text.substr(text.size() > 4000 ? text.size() - 4000 : 0));
+  if (text.find("also sim (STICKIES_SIM_PROJECTOR)") == std::string::npos)
+    fail("demo_loop: the projector did not run the window backend driving rig_sim");
+  std::cout << "demo_loop: " << lit_shots << " of " << shots << " screenshots showed a picture in the window" << std::endl;
+  if (lit_shots == 0) fail("demo_loop: the window never showed a picture");
+  std::ifstream rf(out / "report.json");
+  if (!rf) fail("demo_loop: no report.json in " + out.string());
+  const nlohmann::json r = nlohmann::json::parse(rf);
+  const double p50 = r["alignment_rms_px"]["p50"], p95 = r["alignment_rms_px"]["p95"];
+  const int tracked = r["tracked_frames"], frames = r["frames"];
+  std::cout << "demo_loop: " << frames << " frames, " << tracked << " tracked, alignment p50 " << p50 << " px, p95 "
+            << p95 << " px" << std::endl;
+  // loop.circular's bounds (the same loop with the sim backend).
+  if (frames < 400 || tracked < 390 || p50 > 0.7 || p95 > 1.3) fail("demo_loop: the loop did not close as loop.circular does");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -467,6 +550,8 @@ int main(int argc, char** argv) {
       if (k == "--projector") a.projector = v;
       else if (k == "--work") a.work = v;
       else if (k == "--port") a.port = std::stoi(v);
+      else if (k == "--bin") a.bin = v;
+      else if (k == "--source") a.source = v;
       else fail("unknown argument " + k);
     }
     if (a.projector.empty() || a.work.empty()) fail("--projector and --work are required");
@@ -476,6 +561,7 @@ int main(int argc, char** argv) {
     else if (a.test == "init") caseInit(a);
     else if (a.test == "average") caseAverage(a);
     else if (a.test == "bad_setup") caseBadSetup(a);
+    else if (a.test == "demo_loop") caseDemoLoop(a);
     else fail("unknown case " + a.test);
   } catch (const std::exception& e) {
     std::cerr << "window_projector_test: FAIL: " << e.what() << std::endl;
