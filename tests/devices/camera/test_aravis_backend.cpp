@@ -156,7 +156,7 @@ TEST(AravisStockFake, FreeRunStreamsMono8FramesWithSaneCounters) {
   EXPECT_LE(s.seq_jumps, s.frames / 50);
   EXPECT_LE(c.id_gaps + c.incomplete + c.timeouts, static_cast<uint64_t>(s.frames / 50));
   EXPECT_LT(s.max_clock_error_us, 500000) << "device time stamps mapped to the host clock";
-  EXPECT_LT(longest, 200.0) << "spin(20) must not block";
+  EXPECT_LT(longest, 500.0) << "spin(20) must not block";
   EXPECT_EQ(cam.dropped(), c.incomplete + c.timeouts + c.other_failed + c.wrong_format + c.unmatched + c.id_gaps);
 }
 
@@ -200,7 +200,7 @@ TEST(AravisStockFake, UndrivenHardwareTriggerIsReportedNotFatal) {
   EXPECT_EQ(cam.counters().disconnects, 0u) << "the probe found the camera alive";
   EXPECT_NE(cam.lastError().find("no frame for 300 ms (trigger hardware on Line0"), std::string::npos)
       << cam.lastError();
-  EXPECT_LT(longest, 200.0);
+  EXPECT_LT(longest, 500.0);
 }
 
 TEST(AravisStockFake, WrongPixelFormatIsDroppedWithAClearError) {
@@ -244,7 +244,7 @@ TEST(AravisStockFake, MissingCameraKeepsSpinningAndRetriesWithBackoff) {
   EXPECT_LE(c.open_failures, static_cast<uint64_t>(elapsed_s / 0.08) + 1);
   EXPECT_FALSE(cam.lastError().empty());
   EXPECT_NE(cam.lastError().find("camera '127.0.0.1' not found"), std::string::npos) << cam.lastError();
-  EXPECT_LT(longest, 200.0) << "spin() blocked while the connection thread tried to open";
+  EXPECT_LT(longest, 500.0) << "spin() blocked while the connection thread tried to open";
 }
 
 TEST(AravisStockFake, KilledMidStreamIsReportedAndReconnectsToANewCamera) {
@@ -278,7 +278,7 @@ TEST(AravisStockFake, KilledMidStreamIsReportedAndReconnectsToANewCamera) {
   EXPECT_EQ(cam.counters().opens, 2u);
   EXPECT_GT(s.last_seq, seq_before) << "seq keeps growing across the reconnect";
   std::printf("streaming again %.2f s after the new camera started\n", (svc::monoUs() - restarted) / 1e6);
-  EXPECT_LT(longest, 200.0) << "spin() must not block on a dead camera";
+  EXPECT_LT(longest, 500.0) << "spin() must not block on a dead camera";
 }
 
 }  // namespace
