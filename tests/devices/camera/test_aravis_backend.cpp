@@ -10,6 +10,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <cstring>
+#include <thread>
 #include <chrono>
 #include <functional>
 
@@ -19,6 +22,7 @@
 #include "fake_gv_camera.h"
 #include "stickies/projector_cmd_t.hpp"
 #include "stickies/heartbeat_t.hpp"
+#include "stickies/projector_state_t.hpp"
 #include "support/clock.h"
 
 namespace stickies::capture {
@@ -158,6 +162,70 @@ TEST(AravisStockFake, FreeRunStreamsMono8FramesWithSaneCounters) {
   EXPECT_LT(s.max_clock_error_us, 500000) << "device time stamps mapped to the host clock";
   EXPECT_LT(longest, 500.0) << "spin(20) must not block";
   EXPECT_EQ(cam.dropped(), c.incomplete + c.timeouts + c.other_failed + c.wrong_format + c.unmatched + c.id_gaps);
+}
+
+// projector_state over LCM: a synthetic projector reports TRACK with a
+// binary frame counter running at 2400 Hz (a slot every 24 binary frames =
+// the fake's 100 fps), its command seq and fiducial corners; every frame
+// gets F or ~F, the corners and a command seq; after BLANK, BLANK.
+TEST(AravisStockFake, ProjectorStateGivesPatternCornersAndCommand) {
+  test::FakeGvCamera fake("STKA7");
+  ASSERT_TRUE(fake.start());
+  svc::LcmEndpoint lcm(kUrl);
+  AravisCamera cam(configFor("  trigger: free_run\n  frame_rate_hz: 100\n  pattern_source: projector_state\n"
+                             "  projector_state: {binary_per_camera: 24, binary_fps: 2400}\n"),
+                   lcm, Channels{});
+  int frames = 0, f = 0, not_f = 0, blank = 0, other = 0, bad_corners = 0, no_cmd = 0;
+  std::atomic<int> mode{projector_cmd_t::MODE_TRACK};
+  cam.start([&](const CapturedFrame& fr) {
+    ++frames;
+    const int8_t p = fr.meta->pattern;
+    if (p == frame_t::PATTERN_F) ++f;
+    else if (p == frame_t::PATTERN_NOT_F) ++not_f;
+    else if (p == frame_t::PATTERN_BLANK) ++blank;
+    else ++other;
+    if (mode.load() == projector_cmd_t::MODE_TRACK && p != frame_t::PATTERN_BLANK) {
+      if (fr.meta->projector_corners[2][0] != 600.0 || fr.meta->projector_corners[2][1] != 500.0) ++bad_corners;
+      if (fr.meta->projector_cmd_seq < 0) ++no_cmd;
+    }
+  });
+  svc::LcmEndpoint pub(kUrl);
+  std::atomic<bool> stop{false};
+  std::thread projector([&] {
+    projector_state_t st{};
+    const double quad[4][2] = {{400, 300}, {600, 300}, {600, 500}, {400, 500}};
+    std::memcpy(st.fiducial_corners, quad, sizeof quad);
+    const int64_t t0 = svc::nowUtime();
+    for (int64_t i = 0; !stop.load(); ++i) {
+      st.utime = svc::nowUtime();
+      st.binary_frame = (st.utime - t0) * 2400 / 1000000;
+      st.mode = static_cast<int8_t>(mode.load());
+      st.cmd_seq = i;
+      pub.publish("STICKIES_PROJECTOR_STATE", st);
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  });
+  spinUntil(cam, [&] { return frames >= 5; }, 10.0);  // states heard from here on
+  frames = f = not_f = blank = other = 0;
+  spinUntil(cam, [&] { return frames >= 100; }, 20.0);
+  const int track_frames = frames, track_f = f, track_not_f = not_f, track_blank = blank;
+  mode.store(projector_cmd_t::MODE_BLANK);
+  spinUntil(cam, [&] { return false; }, 0.3);  // the BLANK state arrives
+  frames = f = not_f = blank = other = 0;
+  spinUntil(cam, [&] { return frames >= 20; }, 10.0);
+  stop.store(true);
+  projector.join();
+  std::printf("TRACK: %d frames, %d F, %d ~F, %d BLANK; then BLANK: %d of %d frames\n", track_frames, track_f,
+              track_not_f, track_blank, blank, frames);
+  EXPECT_GE(track_frames, 100);
+  EXPECT_EQ(track_f + track_not_f, track_frames) << "every frame in TRACK is F or ~F";
+  EXPECT_GE(track_f, 10);
+  EXPECT_GE(track_not_f, 10);
+  EXPECT_EQ(bad_corners, 0);
+  EXPECT_EQ(no_cmd, 0);
+  EXPECT_GE(frames, 20);
+  EXPECT_EQ(blank, frames);
+  EXPECT_EQ(other, 0);
 }
 
 TEST(AravisStockFake, SoftwareTriggerAndRegionFromConfig) {
