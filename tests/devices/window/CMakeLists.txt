@@ -12,7 +12,7 @@ add_dependencies(stickies-window-projector-test stickies-projector stickies-supe
                  stickies-capture stickies-surface-tracker stickies-fiducial-tracker stickies-controller
                  stickies-analyze)
 set(port 7840)
-foreach(case track bad_command blank init average bad_setup demo_loop)
+foreach(case track bad_command blank init average bad_setup demo_loop display_lost)
   add_test(NAME devices.window.${case}
            COMMAND stickies-window-projector-test ${case} --projector $<TARGET_FILE:stickies-projector>
                    --work ${CMAKE_BINARY_DIR}/test-out/window --port ${port}

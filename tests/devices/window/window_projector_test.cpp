@@ -14,6 +14,8 @@
 //   init         no command: the start-up init frames at projector.init_rect_px
 //   average      show: average: the time-averaged picture, static
 //   bad_setup    no X display, a bad window key: a clear line, non-zero exit
+//   display_lost the X server goes away under the running projector: one
+//                line, exit 1 (the supervisor restarts it)
 //   demo_loop    configs/window_demo.yaml under the supervisor (lock-step,
 //                1 s): the window backend drives rig_sim too, so the loop
 //                closes with the bounds of loop.circular, and the window
@@ -128,6 +130,7 @@ class Harness {
   }
 
   void startXvfb() { xvfb_ = std::make_unique<test::XvfbSession>(kScreen, work_); }
+  void stopXvfb() { xvfb_->stop(); }
 
   void startProjector() {
     projector_ = std::make_unique<test::Child>(
@@ -476,6 +479,28 @@ void caseBadSetup(const Args& a) {
   expectExit(a, h, {"--set", "projector.window.show=blink"}, h.display(), 2,
              "config.yaml: projector.window.show: expected sequence or average, got 'blink'");
   expectExit(a, h, {"--set", "projector.window.monitor=HDMI-9"}, h.display(), 1, "no monitor 'HDMI-9'");
+  expectExit(a, h, {"--set", "projector.window.typo=1"}, h.display(), 2,
+             "config.yaml: projector.window.typo: unknown key");
+}
+
+/// The X server goes away under a running projector: one line, exit 1.
+void caseDisplayLost(const Args& a) {
+  Harness h(a);
+  h.startXvfb();
+  h.startProjector();
+  h.stopXvfb();
+  const auto t0 = Clock::now();
+  while (!h.projector().exited() && secondsSince(t0) < 10) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  if (!h.projector().exited()) fail("display_lost: the projector still runs 10 s after its display went away");
+  const int st = h.projector().status();
+  const int code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+  const std::string log = h.projectorLog();
+  std::cout << "display_lost: exit " << code << " after " << secondsSince(t0) << " s" << std::endl;
+  if (code != 1) fail("display_lost: expected exit 1, got " + std::to_string(code) + "\n" + log);
+  if (log.find("lost the connection to the X display; exiting") == std::string::npos)
+    fail("display_lost: no clear line in the log\n" + log);
+  for (const char* crash : {"terminate called", "Segmentation", "Aborted", "core dumped", "XIO:"})
+    if (log.find(crash) != std::string::npos) fail(std::string("display_lost: ") + crash + " in the log\n" + log);
 }
 
 void caseDemoLoop(const Args& a) {
@@ -562,6 +587,7 @@ int main(int argc, char** argv) {
     else if (a.test == "average") caseAverage(a);
     else if (a.test == "bad_setup") caseBadSetup(a);
     else if (a.test == "demo_loop") caseDemoLoop(a);
+    else if (a.test == "display_lost") caseDisplayLost(a);
     else fail("unknown case " + a.test);
   } catch (const std::exception& e) {
     std::cerr << "window_projector_test: FAIL: " << e.what() << std::endl;

@@ -51,6 +51,8 @@ class XvfbSession {
   cv::Mat screenshot();
   /// True when a top-level window named `title` is mapped.
   bool hasWindow(const std::string& title);
+  /// Stops the server (a display that goes away under its clients).
+  void stop() { server_->stop(); }
 
  private:
   cv::Size screen_;
