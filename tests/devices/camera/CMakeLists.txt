@@ -8,7 +8,7 @@ target_link_libraries(stickies-camera-tests PRIVATE stickies_capture_aravis GTes
 target_compile_definitions(stickies-camera-tests PRIVATE STICKIES_CAPTURE_BIN="$<TARGET_FILE:stickies-capture>"
                                                     STICKIES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(stickies-camera-tests stickies-capture)
-gtest_discover_tests(stickies-camera-tests DISCOVERY_TIMEOUT 60
+gtest_discover_tests(stickies-camera-tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "devices.camera."
                      PROPERTIES LABELS devices RESOURCE_LOCK stickies_gige_lo TIMEOUT 90)
 
 # (b) The closed loop through the real Aravis path: rig_sim -> stickies-aravis-sim-bridge
