@@ -14,6 +14,8 @@
 //   init         no command: the start-up init frames at projector.init_rect_px
 //   average      show: average: the time-averaged picture, static
 //   bad_setup    no X display, a bad window key: a clear line, non-zero exit
+//   monitor      fullscreen on monitor RIGHT of two RandR monitors on one
+//                2048 x 768 screen: the picture on the right, black on the left
 //   display_lost the X server goes away under the running projector: one
 //                line, exit 1 (the supervisor restarts it)
 //   demo_loop    configs/window_demo.yaml under the supervisor (lock-step,
@@ -129,7 +131,8 @@ class Harness {
     writeConfig(extra_window_yaml);
   }
 
-  void startXvfb() { xvfb_ = std::make_unique<test::XvfbSession>(kScreen, work_); }
+  void startXvfb(cv::Size screen = kScreen) { xvfb_ = std::make_unique<test::XvfbSession>(screen, work_); }
+  test::XvfbSession& xvfb() { return *xvfb_; }
   void stopXvfb() { xvfb_->stop(); }
 
   void startProjector() {
@@ -483,6 +486,27 @@ void caseBadSetup(const Args& a) {
              "config.yaml: projector.window.typo: unknown key");
 }
 
+/// Fullscreen on a chosen monitor: a 2048 x 768 screen split into two RandR
+/// monitors; monitor RIGHT gets the picture (scale 1), LEFT stays black.
+void caseMonitor(const Args& a) {
+  Harness h(a, "    monitor: RIGHT\n    show: average\n");
+  h.startXvfb({2048, 768});
+  h.xvfb().addMonitor("LEFT", {0, 0, 1024, 768});
+  h.xvfb().addMonitor("RIGHT", {1024, 0, 1024, 768});
+  h.startProjector();
+  const std::string log = h.projectorLog();
+  if (log.find("'RIGHT' 1024x768+1024+0, fullscreen") == std::string::npos)
+    fail("monitor: the projector did not pick monitor RIGHT\n" + log);
+  h.sendUntil(trackCommand(10, kQuad), [](const projector_state_t& s) { return s.cmd_seq == 10; }, "cmd_seq 10");
+  // Expected: the 1024 x 768 picture at x = 1024, black on the left monitor.
+  display::PictureRenderer r(kProjector, rig::makeTestCard({512, 512}));
+  cv::Mat want(768, 2048, CV_8UC1, cv::Scalar(0));
+  r.drawAverage(trackState(kQuad)).copyTo(want(cv::Rect(1024, 0, 1024, 768)));
+  h.awaitPicture({{"right", want}}, "monitor");
+  const auto seen = h.classify(h.shots(1.0), {{"right", want}}, "monitor");
+  if (!seen.count("right")) fail("monitor: no screenshot");
+}
+
 /// The X server goes away under a running projector: one line, exit 1.
 void caseDisplayLost(const Args& a) {
   Harness h(a);
@@ -588,6 +612,7 @@ int main(int argc, char** argv) {
     else if (a.test == "bad_setup") caseBadSetup(a);
     else if (a.test == "demo_loop") caseDemoLoop(a);
     else if (a.test == "display_lost") caseDisplayLost(a);
+    else if (a.test == "monitor") caseMonitor(a);
     else fail("unknown case " + a.test);
   } catch (const std::exception& e) {
     std::cerr << "window_projector_test: FAIL: " << e.what() << std::endl;

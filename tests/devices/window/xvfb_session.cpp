@@ -16,6 +16,7 @@
 // X headers last: they define None, Status, True, ... as macros.
 #include <X11/Xlib.h>
 #include <X11/Xutil.h>
+#include <X11/extensions/Xrandr.h>
 
 namespace stickies::test {
 namespace fs = std::filesystem;
@@ -93,8 +94,10 @@ XvfbSession::XvfbSession(cv::Size screen, const fs::path& work) : screen_(screen
       const int log = open((work / "xvfb.log").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       if (log >= 0) dup2(log, 1), dup2(log, 2);
       dup2(fds[1], 3);
+      // -noreset: the server keeps its state (RandR monitors) when its last
+      // client disconnects, e.g. between two screenshots.
       execl(xvfb.c_str(), xvfb.c_str(), "-displayfd", "3", "-screen", "0", geometry.c_str(), "-nolisten", "tcp",
-            static_cast<char*>(nullptr));
+            "-noreset", static_cast<char*>(nullptr));
       _exit(127);
     }
     close(fds[1]);
@@ -135,6 +138,21 @@ cv::Mat XvfbSession::screenshot() {
   XDestroyImage(img);
   XCloseDisplay(d);
   return out;
+}
+
+void XvfbSession::addMonitor(const std::string& name, const cv::Rect& rect) {
+  Display* d = XOpenDisplay(display_.c_str());
+  if (!d) throw std::runtime_error("addMonitor: cannot open " + display_);
+  XRRMonitorInfo* m = XRRAllocateMonitor(d, 0);
+  m->name = XInternAtom(d, name.c_str(), False);
+  m->primary = False;
+  m->automatic = False;
+  m->x = rect.x, m->y = rect.y, m->width = rect.width, m->height = rect.height;
+  m->mwidth = rect.width / 4, m->mheight = rect.height / 4;  // ~100 dpi; only the px matter here
+  XRRSetMonitor(d, DefaultRootWindow(d), m);
+  XSync(d, False);
+  XFree(m);
+  XCloseDisplay(d);
 }
 
 bool XvfbSession::hasWindow(const std::string& title) {

@@ -51,6 +51,10 @@ class XvfbSession {
   cv::Mat screenshot();
   /// True when a top-level window named `title` is mapped.
   bool hasWindow(const std::string& title);
+  /// Defines a RandR 1.5 monitor `name` over `rect` (screen px), without an
+  /// output, as `xrandr --setmonitor NAME WxH+X+Y none` does: a second
+  /// "monitor" on one Xvfb screen.
+  void addMonitor(const std::string& name, const cv::Rect& rect);
   /// Stops the server (a display that goes away under its clients).
   void stop() { server_->stop(); }
 
