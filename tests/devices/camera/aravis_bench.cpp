@@ -15,7 +15,7 @@
 // (the fake's trigger is a flag). Nothing is asserted on timing: ctest runs
 // it briefly as a smoke test; docs/camera.md has the figures.
 //
-//   stickies-aravis-bench [--rates 400,750,1000] [--seconds 5] [--packet-size 8192]
+//   stickies-aravis-bench [--rates 400,750,1000] [--seconds 5] [--packet-size 8192] [--grid-hz 5000]
 #include <time.h>
 
 #include <algorithm>
@@ -142,7 +142,7 @@ Result run(double rate, double seconds, int packet_size, double grid_hz) {
 
 int main(int argc, char** argv) {
   std::vector<double> rates = {400, 750, 1000};
-  double seconds = 5.0, grid_hz = 20000.0;
+  double seconds = 5.0, grid_hz = 5000.0;
   int packet_size = 8192;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
