@@ -342,7 +342,8 @@ bool UsbBoardLink::tryOpen() {
 std::string UsbBoardLink::openOne(libusb_device* dev, const libusb_device_descriptor& d) {
   libusb_device_handle* h = nullptr;
   if (const int r = libusb_open(dev, &h); r != 0)
-    return "open failed: " + usbError(r) + (r == LIBUSB_ERROR_ACCESS ? " (install configs/udev/71-stickies-dmd.rules)" : "");
+    return "open failed: " + usbError(r) +
+           (r == LIBUSB_ERROR_ACCESS ? " (install configs/udev/71-stickies-dmd.rules)" : "");
   if (!cfg_.serial.empty()) {
     const auto serial = d.iSerialNumber ? readString(h, d.iSerialNumber, cfg_.control_timeout_ms) : std::nullopt;
     if (!serial || *serial != cfg_.serial) {

@@ -497,7 +497,8 @@ void FakeBoard::plug() {
                              "\nE: SUBSYSTEM=usb\nE: DEVTYPE=usb_device\nE: DEVNAME=" + devnode +
                              "\nE: BUSNUM=001\nE: DEVNUM=" + devnode.substr(devnode.size() - 3) +
                              "\nE: PRODUCT=" + std::string(vid) + "/" + pid + "/100" +
-                             "\nA: busnum=1\\n\nA: devnum=" + num + "\\n\nA: speed=480\\n\nA: bConfigurationValue=1\\n" +
+                             "\nA: busnum=1\\n\nA: devnum=" + num +
+                             "\\n\nA: speed=480\\n\nA: bConfigurationValue=1\\n" +
                              "\nA: idVendor=" + vid + "\\n\nA: idProduct=" + pid + "\\n\nA: serial=" + m.opt.serial +
                              "\\n\nH: descriptors=" + desc + "\n";
   // The handler first, so that the device node answers from the moment it appears.

@@ -15,8 +15,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <functional>
+#include <map>
 #include <string>
 #include <thread>
 #include <vector>
@@ -158,9 +161,11 @@ TEST(UsbService, EndToEnd) {
   EXPECT_EQ(board.received()[0].command.mode, device::BoardMode::kInit);
   EXPECT_EQ(board.received()[0].command.frame_seq, -1);
 
+  std::map<int64_t, int64_t> published_ns;  // seq -> when it left this process (steady clock, as the board's)
   auto publishRange = [&](int64_t from, int64_t to) {
     for (int64_t s = from; s < to; ++s) {
       const projector_cmd_t c = track(s);
+      published_ns[s] = nowNs();
       lcm.publish("STICKIES_PROJECTOR_CMD", &c);
       spin(0.002);
     }
@@ -172,6 +177,16 @@ TEST(UsbService, EndToEnd) {
     const auto seqs = trackSeqs();
     ASSERT_EQ(seqs.size(), 200u);  // none lost on a quiet link, none twice
     for (int64_t i = 0; i < 200; ++i) EXPECT_EQ(seqs[static_cast<size_t>(i)], i);
+    // LCM publish -> service -> libusb -> umockdev -> board, one clock.
+    std::vector<double> us;
+    for (const auto& r : board.received()) {
+      if (r.command.mode != device::BoardMode::kTrack) continue;
+      us.push_back(static_cast<double>(r.recv_ns - published_ns.at(r.command.frame_seq)) / 1e3);
+    }
+    std::sort(us.begin(), us.end());
+    std::printf("LCM command to board: p50 %.0f us, p99 %.0f us, max %.0f us (%zu commands, 1 every 2 ms)\n",
+                us[us.size() / 2], us[us.size() * 99 / 100], us.back(), us.size());
+    EXPECT_GT(us.front(), 0.0);
     // Field by field as the service forwarded them.
     const auto got = board.received();
     const projector_cmd_t want = track(150);
