@@ -37,6 +37,7 @@ capture:
     trigger: hardware      # FrameStart, TriggerMode On, rising edge
     trigger_source: Line1  # the opto-coupled input, wired to the board's camera trigger (every 6th binary frame)
     buffers: 32
+    stream_priority: realtime   # Aravis' stream thread SCHED_FIFO (root, CAP_SYS_NICE or rtkit)
     frame_timeout_ms: 1000 # no trigger this long: logged, the camera probed
     reconnect: {initial_s: 0.2, max_s: 5}
     # F/~F per frame from the board's phase output wired to GPIO Line3,

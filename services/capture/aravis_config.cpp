@@ -54,7 +54,8 @@ AravisConfig parseAravisConfig(const Config& capture) {
   AravisConfig a;
   const Config c = capture.sectionOr("aravis");
   checkKeys(c, {"device", "width", "height", "offset_x", "offset_y", "binning", "pixel_format", "exposure_us", "gain",
-                "trigger", "trigger_source", "software_trigger_hz", "frame_rate_hz", "features", "buffers", "gige",
+                "trigger", "trigger_source", "software_trigger_hz", "frame_rate_hz", "features", "buffers",
+                "stream_priority", "gige",
                 "frame_timeout_ms", "reconnect", "pattern_source", "projector_state", "line_status", "sim"});
   a.device = c.get<std::string>("device", a.device);
   a.width = intIn(c, "width", a.width, 1, 16384);
@@ -95,6 +96,10 @@ AravisConfig parseAravisConfig(const Config& capture) {
     }
   }
   a.buffers = intIn(c, "buffers", a.buffers, 2, 1024);
+  a.stream_priority = c.get<std::string>("stream_priority", a.stream_priority);
+  if (a.stream_priority != "normal" && a.stream_priority != "high" && a.stream_priority != "realtime")
+    throw ConfigError(c.where("stream_priority") + ": expected normal, high or realtime, got '" + a.stream_priority +
+                      "'");
 
   const Config g = c.sectionOr("gige");
   checkKeys(g, {"packet_size", "socket_buffer", "socket_buffer_bytes", "packet_resend", "packet_timeout_us",

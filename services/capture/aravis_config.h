@@ -34,6 +34,9 @@ struct AravisConfig {
   /// for a command).
   std::vector<std::pair<std::string, std::string>> features;
   int buffers = 32;                   ///< stream buffers, preallocated
+  /// Aravis' stream thread: "normal", "high" (nice -10) or "realtime"
+  /// (SCHED_FIFO 10, through rtkit when not root); a failure is logged, not fatal.
+  std::string stream_priority = "normal";
   // GigE Vision stream
   int packet_size = 0;                ///< bytes; 0 = negotiate (arv_camera_gv_auto_packet_size)
   bool socket_buffer_fixed = true;    ///< fixed size (else Aravis sizes it per frame)

@@ -1,10 +1,15 @@
 #include "aravis_session.h"
 
+#include <pthread.h>
+#include <sched.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
+#include <cstdint>
 #include <cstring>
 
 #include <arv.h>
+#include <spdlog/spdlog.h>
 
 namespace stickies::capture {
 namespace {
@@ -99,6 +104,25 @@ void configureTrigger(ArvCamera* cam, const AravisConfig& c) {
   }
 }
 
+/// Aravis' stream thread, at its start: the priority asked for, directly
+/// (root or CAP_SYS_NICE), else through rtkit as Aravis does it.
+void onStreamEvent(void* user_data, ArvStreamCallbackType type, ArvBuffer*) {
+  if (type != ARV_STREAM_CALLBACK_TYPE_INIT) return;
+  const bool realtime = reinterpret_cast<intptr_t>(user_data) == 2;
+  bool ok;
+  if (realtime) {
+    sched_param sp{};
+    sp.sched_priority = 10;
+    ok = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0 || arv_make_thread_realtime(10);
+  } else {
+    ok = setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), -10) == 0 || arv_make_thread_high_priority(-10);
+  }
+  if (!ok)
+    spdlog::warn("capture: aravis: could not make the stream thread {} (needs root, CAP_SYS_NICE or rtkit): it runs "
+                 "at normal priority",
+                 realtime ? "real-time" : "high priority");
+}
+
 void setStreamProperty(ArvStream* s, const char* name, int value) {
   if (!g_object_class_find_property(G_OBJECT_GET_CLASS(s), name))
     throw AravisError(std::string("this Aravis has no stream option '") + name + "'");
@@ -191,7 +215,9 @@ std::unique_ptr<AravisSession> AravisSession::open(const AravisConfig& c) {
   }
   const guint payload = arv_camera_get_payload(cam, &err);
   check(err, "reading the payload size");
-  s->stream_ = arv_camera_create_stream(cam, nullptr, nullptr, &err);
+  const intptr_t priority = c.stream_priority == "realtime" ? 2 : c.stream_priority == "high" ? 1 : 0;
+  s->stream_ = priority ? arv_camera_create_stream(cam, &onStreamEvent, reinterpret_cast<void*>(priority), &err)
+                        : arv_camera_create_stream(cam, nullptr, nullptr, &err);
   if (!s->stream_) throw AravisError("creating the stream: " + take(err));
   if (ARV_IS_GV_STREAM(s->stream_)) {
     setStreamProperty(s->stream_, "socket-buffer",

@@ -16,6 +16,7 @@
 // it briefly as a smoke test; docs/camera.md has the figures.
 //
 //   stickies-aravis-bench [--rates 400,750,1000] [--seconds 5] [--packet-size 8192] [--grid-hz 5000]
+//                         [--stream-priority normal|high|realtime]
 #include <time.h>
 
 #include <algorithm>
@@ -68,7 +69,7 @@ struct Result {
   std::vector<double> grid_us, path_us, total_us;
 };
 
-Result run(double rate, double seconds, int packet_size, double grid_hz) {
+Result run(double rate, double seconds, int packet_size, double grid_hz, const std::string& priority) {
   using namespace stickies;
   Result r;
   r.rate = rate;
@@ -84,7 +85,7 @@ Result run(double rate, double seconds, int packet_size, double grid_hz) {
 
   std::ostringstream y;
   y << "aravis:\n  device: 127.0.0.1\n  trigger: software\n  gain: 1\n  buffers: 64\n  frame_timeout_ms: 5000\n"
-    << "  gige: {packet_size: " << packet_size << "}\n";
+    << "  stream_priority: " << priority << "\n  gige: {packet_size: " << packet_size << "}\n";
   const capture::AravisConfig cfg = capture::parseAravisConfig(Config::parse(y.str(), "bench"));
   svc::LcmEndpoint lcm("udpm://239.255.76.67:7806?ttl=0");
   std::optional<capture::AravisCamera> cam;
@@ -144,11 +145,13 @@ int main(int argc, char** argv) {
   std::vector<double> rates = {400, 750, 1000};
   double seconds = 5.0, grid_hz = 5000.0;
   int packet_size = 8192;
+  std::string priority = "normal";
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--seconds") seconds = std::stod(v);
     else if (a == "--packet-size") packet_size = std::stoi(v);
     else if (a == "--grid-hz") grid_hz = std::stod(v);
+    else if (a == "--stream-priority") priority = v;
     else if (a == "--rates") {
       rates.clear();
       std::stringstream ss(v);
@@ -160,13 +163,13 @@ int main(int argc, char** argv) {
     }
   }
   spdlog::set_level(spdlog::level::warn);
-  std::printf("640x480 Mono8, packet size %d, fake trigger grid %.0f Hz, %.1f s per rate\n", packet_size, grid_hz,
-              seconds);
+  std::printf("640x480 Mono8, packet size %d, fake trigger grid %.0f Hz, stream thread %s, %.1f s per rate\n",
+              packet_size, grid_hz, priority.c_str(), seconds);
   std::printf("%8s %8s %9s %7s %8s %8s | %-23s | %-23s | %-23s\n", "rate", "fps", "triggers", "merged", "frames",
               "dropped", "grid us p50/p99/max", "path us p50/p99/max", "total us p50/p99/max");
   int failures = 0;
   for (double rate : rates) {
-    const Result r = run(rate, seconds, packet_size, grid_hz);
+    const Result r = run(rate, seconds, packet_size, grid_hz, priority);
     std::printf("%8.0f %8.1f %9lld %7lld %8lld %8lld | %6.0f %7.0f %8.0f | %6.0f %7.0f %8.0f | %6.0f %7.0f %8.0f\n",
                 r.rate, r.fps, static_cast<long long>(r.triggers), static_cast<long long>(r.merged),
                 static_cast<long long>(r.delivered), static_cast<long long>(r.dropped), pct(r.grid_us, 50),

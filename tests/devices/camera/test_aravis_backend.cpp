@@ -96,6 +96,8 @@ TEST(AravisConfigTest, BadValuesNameFileAndKey) {
   EXPECT_NE(msg("aravis: {gige: {socket_buffer: big}}").find("t.yaml: aravis.gige.socket_buffer"), std::string::npos);
   EXPECT_NE(msg("aravis: {pattern_source: guess}").find("t.yaml: aravis.pattern_source"), std::string::npos);
   EXPECT_NE(msg("aravis: {software_trigger_hz: 100}").find("only with trigger: software"), std::string::npos);
+  EXPECT_NE(msg("aravis: {stream_priority: max}").find("t.yaml: aravis.stream_priority: expected normal, high or realtime"),
+            std::string::npos);
   EXPECT_NE(msg("aravis: {features: [a, b]}").find("t.yaml: aravis.features: expected a map"), std::string::npos);
   const AravisConfig f = parseAravisConfig(Config::parse("aravis: {features: {ExposureAuto: 'Off', Gamma: 1.0}}", "t"));
   ASSERT_EQ(f.features.size(), 2u);
@@ -143,7 +145,8 @@ TEST(AravisStockFake, FreeRunStreamsMono8FramesWithSaneCounters) {
   test::FakeGvCamera fake("STKA1");
   ASSERT_TRUE(fake.start()) << "arv-fake-gv-camera-0.8 did not start (scripts/setup installs aravis-tools)";
   svc::LcmEndpoint lcm(kUrl);
-  AravisCamera cam(configFor("  trigger: free_run\n  frame_rate_hz: 100\n  gain: 1\n"), lcm, Channels{});
+  AravisCamera cam(configFor("  trigger: free_run\n  frame_rate_hz: 100\n  gain: 1\n  stream_priority: high\n"), lcm,
+                   Channels{});
   Seen s;
   cam.start(recordInto(s, 640, 480));
   const double longest = spinUntil(cam, [&] { return s.frames >= 150; }, 20.0);
