@@ -19,6 +19,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <filesystem>
 #include <mutex>
 #include <thread>
 
@@ -213,6 +214,10 @@ class WindowProjector final : public ProjectorBackend {
 std::unique_ptr<ProjectorBackend> makeWindowProjector(const Config& p, svc::LcmEndpoint& lcm, const Channels& ch) {
   const WindowConfig cfg = parseWindowConfig(p);
   cv::Mat content;
+  // A missing file is said in one line (imread would add an OpenCV warning).
+  if (!cfg.content_image.empty() && !std::filesystem::is_regular_file(cfg.content_image))
+    throw ConfigError(p.sectionOr("content").where("image") + ": cannot read content image '" + cfg.content_image +
+                      "' (no such file)");
   try {
     content = rig::loadContent(cfg.content_image, cfg.content_size);
   } catch (const std::runtime_error& e) {

@@ -484,6 +484,8 @@ void caseBadSetup(const Args& a) {
   expectExit(a, h, {"--set", "projector.window.monitor=HDMI-9"}, h.display(), 1, "no monitor 'HDMI-9'");
   expectExit(a, h, {"--set", "projector.window.typo=1"}, h.display(), 2,
              "config.yaml: projector.window.typo: unknown key");
+  expectExit(a, h, {"--set", "projector.content.image=/nonexistent.png"}, h.display(), 2,
+             "config.yaml: projector.content.image: cannot read content image '/nonexistent.png'");
 }
 
 /// Fullscreen on a chosen monitor: a 2048 x 768 screen split into two RandR
