@@ -141,6 +141,29 @@ TEST(AravisPatternTest, ProjectorStateSlotsAndPatterns) {
   EXPECT_EQ(simFrameId(65535), 1u);
 }
 
+// line_status: the chunk's line bit decides F/~F; a frame without the chunk
+// falls back to the projector state (none heard: BLANK) and is counted.
+TEST(AravisPatternTest, LineStatusMapperUsesTheLineBit) {
+  svc::LcmEndpoint lcm(kUrl);
+  const AravisConfig cfg =
+      parseAravisConfig(Config::parse("aravis: {pattern_source: line_status, line_status: {bit: 3}}", "t"));
+  const auto mapper = makePatternMapper(cfg, lcm, Channels{});
+  frame_t meta{};
+  bool retry = true;
+  FrameFacts f;
+  f.lines = 0b1000;
+  ASSERT_TRUE(mapper->map(f, meta, &retry));
+  EXPECT_FALSE(retry);
+  EXPECT_EQ(meta.pattern, +frame_t::PATTERN_F);
+  f.lines = 0b0111;
+  ASSERT_TRUE(mapper->map(f, meta, &retry));
+  EXPECT_EQ(meta.pattern, +frame_t::PATTERN_NOT_F);
+  f.lines.reset();
+  ASSERT_TRUE(mapper->map(f, meta, &retry));
+  EXPECT_EQ(meta.pattern, +frame_t::PATTERN_BLANK);
+  EXPECT_EQ(mapper->unmatched(), 1u);
+}
+
 TEST(AravisStockFake, FreeRunStreamsMono8FramesWithSaneCounters) {
   test::FakeGvCamera fake("STKA1");
   ASSERT_TRUE(fake.start()) << "arv-fake-gv-camera-0.8 did not start (scripts/setup installs aravis-tools)";
