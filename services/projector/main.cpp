@@ -64,6 +64,7 @@ class ProjectorService {
     lcm_.subscribe<projector_cmd_t>(ch_.projector_cmd, [this](const projector_cmd_t& m, int64_t) { onCommand(m); });
     lcm_.subscribe<mode_t>(ch_.mode, [this](const mode_t& m, int64_t) { onMode(m); });
     state_.cmd_seq = -1;
+    state_.mode = projector_cmd_t::MODE_BLANK;  // what a device shows before its first command
     state_.binary_frame = -1;
   }
 
@@ -77,11 +78,14 @@ class ProjectorService {
         sendStartup();
         next_announce = now + 500000;
       }
-      if (cfg_.watchdog_ms > 0 && state_.mode == projector_cmd_t::MODE_TRACK &&
+      // Once per silence: a backend that refuses the BLANK (usb board unplugged)
+      // leaves the mode at TRACK, and this must not fire on every loop turn.
+      if (cfg_.watchdog_ms > 0 && state_.mode == projector_cmd_t::MODE_TRACK && !watchdog_fired_ &&
           now - last_command_us_ > static_cast<int64_t>(cfg_.watchdog_ms * 1000)) {
         spdlog::warn("projector: no command for {} ms: content blanked", cfg_.watchdog_ms);
         sendLocal(projector_cmd_t::MODE_BLANK, -2);
         ++state_.blanked;
+        watchdog_fired_ = true;
       }
       lcm_.handle(cfg_.watchdog_ms > 0 ? 5 : 20);
       backend_->poll();
@@ -137,6 +141,7 @@ class ProjectorService {
   void onCommand(const projector_cmd_t& m) {
     ++state_.received;
     last_command_us_ = svc::monoUs();
+    watchdog_fired_ = false;
     const std::string why = projector::checkCommand(m, cfg_.limits);
     if (!why.empty()) {
       ++state_.rejected;
@@ -176,6 +181,7 @@ class ProjectorService {
   projector_state_t state_{};
   projector_cmd_t out_{}, held_{};
   int64_t last_command_us_ = 0;
+  bool watchdog_fired_ = false;  // blanked for the current silence already
 };
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <signal.h>
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -18,6 +19,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <functional>
 #include <map>
 #include <string>
@@ -41,7 +43,10 @@ namespace {
 using test::FakeBoard;
 using test::nowNs;
 
-const char* kUrl = "udpm://239.255.76.67:7820?ttl=0&recv_buf_size=4194304";
+// Each test its own pair of ports (7820-7839 are this folder's).
+std::string lcmUrl(int port) {
+  return "udpm://239.255.76.67:" + std::to_string(port) + "?ttl=0&recv_buf_size=4194304";
+}
 
 struct Listener {
   std::vector<projector_state_t> states;
@@ -67,19 +72,28 @@ projector_cmd_t track(int64_t seq) {
 
 class Service {
  public:
-  Service() {
+  /// `log`: where its stdout and stderr go ("" = inherited).
+  Service(int port, const std::vector<std::string>& extra = {}, const std::string& log = "") {
     std::vector<std::string> args = {STICKIES_PROJECTOR_BIN,
                                      "--config",
                                      std::string(STICKIES_SOURCE_DIR) + "/configs/sim.yaml",
                                      "--set", "projector.backend=usb",
-                                     "--set", std::string("lcm.url=") + kUrl,
-                                     "--set", "lcm.bulk_url=udpm://239.255.76.67:7821?ttl=0",
+                                     "--set", "lcm.url=" + lcmUrl(port),
+                                     "--set", "lcm.bulk_url=" + lcmUrl(port + 1),
                                      "--set", "projector.usb.reconnect_initial_ms=20",
                                      "--set", "projector.usb.reconnect_max_ms=200"};
+    for (const auto& e : extra) args.insert(args.end(), {"--set", e});
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
-    if (posix_spawn(&pid_, argv[0], nullptr, nullptr, argv.data(), environ) != 0) pid_ = -1;
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    if (!log.empty()) {
+      posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      posix_spawn_file_actions_adddup2(&actions, 1, 2);
+    }
+    if (posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ) != 0) pid_ = -1;
+    posix_spawn_file_actions_destroy(&actions);
   }
   ~Service() {
     if (pid_ > 0 && stop() == -1 && running()) {  // its summary line helps when a test failed
@@ -114,12 +128,12 @@ class Service {
 
 TEST(UsbService, EndToEnd) {
   FakeBoard board;
-  lcm::LCM lcm(kUrl);
+  lcm::LCM lcm(lcmUrl(7820));
   ASSERT_TRUE(lcm.good());
   Listener l;
   lcm.subscribe("STICKIES_PROJECTOR_STATE", &Listener::onState, &l);
   lcm.subscribe("STICKIES_HEARTBEAT", &Listener::onHeartbeat, &l);
-  Service svc;
+  Service svc(7820);
   ASSERT_GT(svc.pid(), 0);
   l.pid = svc.pid();
   auto spin = [&](double seconds, const std::function<bool()>& until = {}) {
@@ -224,5 +238,62 @@ TEST(UsbService, EndToEnd) {
   EXPECT_EQ(svc.stop(), 0);
 }
 
+
+size_t countLines(const std::string& path, const std::string& what) {
+  std::ifstream f(path);
+  std::string line;
+  size_t n = 0;
+  while (std::getline(f, line)) n += line.find(what) != std::string::npos;
+  return n;
+}
+
+// Real time (the watchdog on): the board missing at start, then present,
+// then pulled while the controller has gone quiet. Each state change is
+// logged once: no line repeated per loop turn or per retry.
+TEST(UsbService, LogsOncePerStateChange) {
+  FakeBoard board;
+  const std::string log = "/tmp/stk_usb_service_" + std::to_string(::getpid()) + ".log";
+  lcm::LCM lcm(lcmUrl(7822));
+  ASSERT_TRUE(lcm.good());
+  Listener l;
+  lcm.subscribe("STICKIES_HEARTBEAT", &Listener::onHeartbeat, &l);
+  Service svc(7822, {"rig.clock=realtime", "projector.watchdog_ms=100"}, log);
+  ASSERT_GT(svc.pid(), 0);
+  l.pid = svc.pid();
+  auto spin = [&](double seconds, const std::function<bool()>& until = {}) {
+    const int64_t end = nowNs() + static_cast<int64_t>(seconds * 1e9);
+    while (nowNs() < end) {
+      lcm.handleTimeout(5);
+      if (until && until()) return true;
+    }
+    return until ? until() : false;
+  };
+  ASSERT_TRUE(spin(20.0, [&] { return l.heartbeats > 0; })) << "no heartbeat from the service";
+  spin(1.5);  // no board: ~10 retries at up to 200 ms
+  board.plug();
+  ASSERT_TRUE(spin(10.0, [&] { return board.receivedCount() >= 1; }));
+  for (int64_t s = 0; s < 20; ++s) {
+    const projector_cmd_t c = track(s);
+    lcm.publish("STICKIES_PROJECTOR_CMD", &c);
+    spin(0.0025);
+  }
+  ASSERT_TRUE(spin(10.0, [&] {
+    const auto r = board.received();
+    return !r.empty() && r.back().command.frame_seq == 19;
+  }));
+  board.unplug();  // and no more commands: the watchdog blanks, the board cannot take it
+  spin(1.5);
+  ASSERT_TRUE(svc.running());
+  EXPECT_EQ(svc.stop(), 0);
+  EXPECT_EQ(countLines(log, "content blanked"), 1u);
+  EXPECT_EQ(countLines(log, "not on the bus"), 1u);
+  EXPECT_EQ(countLines(log, "connected: bus 1"), 1u);
+  EXPECT_EQ(countLines(log, "lost: gone"), 1u);
+  EXPECT_LE(countLines(log, "not available"), 3u);  // one line per distinct reason
+  EXPECT_LE(countLines(log, "[warning]"), 8u);
+  std::ifstream f(log);
+  std::printf("%s", std::string(std::istreambuf_iterator<char>(f), {}).c_str());
+  std::remove(log.c_str());
+}
 }  // namespace
 }  // namespace stickies
