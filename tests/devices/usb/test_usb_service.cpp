@@ -1,0 +1,299 @@
+// stickies-projector itself with projector.backend=usb, as a child process
+// of this test: its libusb sees this process's umockdev testbed (the child
+// inherits LD_PRELOAD and UMOCKDEV_DIR) and talks to the fake board across
+// the process boundary. LCM on udpm port 7820 (this test's own).
+//
+// Checked: the service runs without the board (heartbeats, no crash), finds
+// it when it is plugged, forwards commands from STICKIES_PROJECTOR_CMD to
+// the board in order, reports the board's binary frame in
+// STICKIES_PROJECTOR_STATE, survives an unplug / replug while commands
+// flow, and exits 0 on SIGTERM.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <lcm/lcm-cpp.hpp>
+
+#include "fake_board.h"
+#include "geometry/homography.h"
+#include "stickies/heartbeat_t.hpp"
+#include "stickies/projector_cmd_t.hpp"
+#include "stickies/projector_state_t.hpp"
+#include "support/convert.h"
+
+extern char** environ;
+
+namespace stickies {
+namespace {
+
+using test::FakeBoard;
+using test::nowNs;
+
+// Each test its own pair of ports (7820-7839 are this folder's).
+std::string lcmUrl(int port) {
+  return "udpm://239.255.76.67:" + std::to_string(port) + "?ttl=0&recv_buf_size=4194304";
+}
+
+struct Listener {
+  std::vector<projector_state_t> states;
+  int heartbeats = 0;
+  pid_t pid = 0;
+  void onState(const lcm::ReceiveBuffer*, const std::string&, const projector_state_t* m) { states.push_back(*m); }
+  void onHeartbeat(const lcm::ReceiveBuffer*, const std::string&, const heartbeat_t* m) {
+    if (m->service == "projector" && m->pid == pid) ++heartbeats;
+  }
+};
+
+projector_cmd_t track(int64_t seq) {
+  projector_cmd_t c{};
+  c.seq = seq;
+  c.mode = projector_cmd_t::MODE_TRACK;
+  c.request_id = -1;
+  const Quad q = rectQuad(300.0 + 0.5 * static_cast<double>(seq % 100), 200.0, 320.0, 300.0);
+  svc::fromQuad(q, c.fiducial_corners);
+  svc::fromQuad(q, c.goal_corners);
+  svc::fromMat3(*homographyFrom4(unitSquare(), q), c.content_h);
+  return c;
+}
+
+class Service {
+ public:
+  /// `log`: where its stdout and stderr go ("" = inherited).
+  Service(int port, const std::vector<std::string>& extra = {}, const std::string& log = "") {
+    std::vector<std::string> args = {STICKIES_PROJECTOR_BIN,
+                                     "--config",
+                                     std::string(STICKIES_SOURCE_DIR) + "/configs/sim.yaml",
+                                     "--set", "projector.backend=usb",
+                                     "--set", "lcm.url=" + lcmUrl(port),
+                                     "--set", "lcm.bulk_url=" + lcmUrl(port + 1),
+                                     "--set", "projector.usb.reconnect_initial_ms=20",
+                                     "--set", "projector.usb.reconnect_max_ms=200"};
+    for (const auto& e : extra) args.insert(args.end(), {"--set", e});
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    if (!log.empty()) {
+      posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      posix_spawn_file_actions_adddup2(&actions, 1, 2);
+    }
+    if (posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ) != 0) pid_ = -1;
+    posix_spawn_file_actions_destroy(&actions);
+  }
+  ~Service() {
+    if (pid_ > 0 && stop() == -1 && running()) {  // its summary line helps when a test failed
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+  }
+  pid_t pid() const { return pid_; }
+  bool running() {
+    if (exited_) return false;
+    int status = 0;
+    if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+      exited_ = true;
+      status_ = status;
+    }
+    return !exited_;
+  }
+  /// SIGTERM, then the exit code (-1 when it had to be killed).
+  int stop() {
+    if (running()) ::kill(pid_, SIGTERM);
+    const int64_t until = nowNs() + 10'000'000'000LL;
+    while (running() && nowNs() < until) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (running()) return -1;
+    return WIFEXITED(status_) ? WEXITSTATUS(status_) : -1;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  bool exited_ = false;
+  int status_ = 0;
+};
+
+TEST(UsbService, EndToEnd) {
+  FakeBoard board;
+  lcm::LCM lcm(lcmUrl(7820));
+  ASSERT_TRUE(lcm.good());
+  Listener l;
+  lcm.subscribe("STICKIES_PROJECTOR_STATE", &Listener::onState, &l);
+  lcm.subscribe("STICKIES_HEARTBEAT", &Listener::onHeartbeat, &l);
+  Service svc(7820);
+  ASSERT_GT(svc.pid(), 0);
+  l.pid = svc.pid();
+  auto spin = [&](double seconds, const std::function<bool()>& until = {}) {
+    const int64_t end = nowNs() + static_cast<int64_t>(seconds * 1e9);
+    while (nowNs() < end) {
+      lcm.handleTimeout(5);
+      if (until && until()) return true;
+    }
+    return until ? until() : false;
+  };
+
+  auto trackSeqs = [&] {
+    std::vector<int64_t> seqs;
+    for (const auto& r : board.received())
+      if (r.error == device::WireError::kOk && r.command.mode == device::BoardMode::kTrack)
+        seqs.push_back(r.command.frame_seq);
+    return seqs;
+  };
+  auto diagnose = [&] {
+    const auto s = trackSeqs();
+    return "board has " + std::to_string(board.receivedCount()) + " commands, " + std::to_string(s.size()) +
+           " TRACK, last " + (s.empty() ? std::string("none") : std::to_string(s.back())) + "; " +
+           std::to_string(l.states.size()) + " states, " + std::to_string(l.heartbeats) + " heartbeats, service " +
+           (svc.running() ? "running" : "exited");
+  };
+
+  // No board: alive (heartbeats every 0.5 s), nothing sent anywhere. The
+  // first heartbeat waits for the process to start (seconds on a loaded machine).
+  ASSERT_TRUE(spin(20.0, [&] { return l.heartbeats > 0; })) << "no heartbeat from the service";
+  const int first = l.heartbeats;
+  spin(1.5);
+  ASSERT_TRUE(svc.running());
+  EXPECT_GE(l.heartbeats, first + 2);
+  EXPECT_EQ(board.receivedCount(), 0u);
+
+  // Plugged: the start-up INIT announcement reaches the board.
+  board.plug();
+  ASSERT_TRUE(spin(10.0, [&] { return board.receivedCount() >= 1; })) << diagnose();
+  EXPECT_EQ(board.received()[0].command.mode, device::BoardMode::kInit);
+  EXPECT_EQ(board.received()[0].command.frame_seq, -1);
+
+  std::map<int64_t, int64_t> published_ns;  // seq -> when it left this process (steady clock, as the board's)
+  auto publishRange = [&](int64_t from, int64_t to) {
+    for (int64_t s = from; s < to; ++s) {
+      const projector_cmd_t c = track(s);
+      published_ns[s] = nowNs();
+      lcm.publish("STICKIES_PROJECTOR_CMD", &c);
+      spin(0.002);
+    }
+  };
+
+  publishRange(0, 200);
+  ASSERT_TRUE(spin(10.0, [&] { auto s = trackSeqs(); return !s.empty() && s.back() == 199; })) << diagnose();
+  {
+    const auto seqs = trackSeqs();
+    ASSERT_EQ(seqs.size(), 200u);  // none lost on a quiet link, none twice
+    for (int64_t i = 0; i < 200; ++i) EXPECT_EQ(seqs[static_cast<size_t>(i)], i);
+    // LCM publish -> service -> libusb -> umockdev -> board, one clock.
+    std::vector<double> us;
+    for (const auto& r : board.received()) {
+      if (r.command.mode != device::BoardMode::kTrack) continue;
+      us.push_back(static_cast<double>(r.recv_ns - published_ns.at(r.command.frame_seq)) / 1e3);
+    }
+    std::sort(us.begin(), us.end());
+    std::printf("LCM command to board: p50 %.0f us, p99 %.0f us, max %.0f us (%zu commands, 1 every 2 ms)\n",
+                us[us.size() / 2], us[us.size() * 99 / 100], us.back(), us.size());
+    EXPECT_GT(us.front(), 0.0);
+    // Field by field as the service forwarded them.
+    const auto got = board.received();
+    const projector_cmd_t want = track(150);
+    for (const auto& r : got) {
+      if (r.command.mode != device::BoardMode::kTrack || r.command.frame_seq != 150) continue;
+      for (int k = 0; k < 8; ++k) EXPECT_EQ(r.command.fiducial_corners[k], float(want.fiducial_corners[k / 2][k % 2]));
+    }
+  }
+  // The state names the board's binary frame once a status arrived.
+  ASSERT_TRUE(spin(5.0, [&] { return !l.states.empty() && l.states.back().cmd_seq == 199; })) << diagnose();
+  publishRange(200, 210);
+  ASSERT_TRUE(spin(5.0, [&] { return !l.states.empty() && l.states.back().cmd_seq == 209; })) << diagnose();
+  const projector_state_t st = l.states.back();
+  EXPECT_GE(st.binary_frame, 0);
+  EXPECT_LE(static_cast<uint64_t>(st.binary_frame), board.statusSent().back().binary_frame);
+  EXPECT_EQ(static_cast<int>(st.mode), static_cast<int>(projector_cmd_t::MODE_TRACK));
+
+  // Unplugged while commands flow: the service keeps running; replugged: they flow again.
+  board.unplug();
+  publishRange(210, 300);
+  ASSERT_TRUE(svc.running());
+  const int beats = l.heartbeats;
+  spin(1.0);
+  EXPECT_GT(l.heartbeats, beats);
+  board.plug();
+  // The last mode asked for while it was away (TRACK 299) is re-sent first.
+  ASSERT_TRUE(spin(10.0, [&] { auto s = trackSeqs(); return !s.empty() && s.back() == 299; })) << diagnose();
+  publishRange(300, 320);
+  ASSERT_TRUE(spin(10.0, [&] { auto s = trackSeqs(); return !s.empty() && s.back() == 319; })) << diagnose();
+  {
+    const auto seqs = trackSeqs();
+    for (size_t i = 1; i < seqs.size(); ++i) EXPECT_GE(seqs[i], seqs[i - 1]) << "out of order at " << i;
+  }
+  EXPECT_TRUE(svc.running());
+  EXPECT_EQ(svc.stop(), 0);
+}
+
+
+size_t countLines(const std::string& path, const std::string& what) {
+  std::ifstream f(path);
+  std::string line;
+  size_t n = 0;
+  while (std::getline(f, line)) n += line.find(what) != std::string::npos;
+  return n;
+}
+
+// Real time (the watchdog on): the board missing at start, then present,
+// then pulled while the controller has gone quiet. Each state change is
+// logged once: no line repeated per loop turn or per retry.
+TEST(UsbService, LogsOncePerStateChange) {
+  FakeBoard board;
+  const std::string log = "/tmp/stk_usb_service_" + std::to_string(::getpid()) + ".log";
+  lcm::LCM lcm(lcmUrl(7822));
+  ASSERT_TRUE(lcm.good());
+  Listener l;
+  lcm.subscribe("STICKIES_HEARTBEAT", &Listener::onHeartbeat, &l);
+  Service svc(7822, {"rig.clock=realtime", "projector.watchdog_ms=100"}, log);
+  ASSERT_GT(svc.pid(), 0);
+  l.pid = svc.pid();
+  auto spin = [&](double seconds, const std::function<bool()>& until = {}) {
+    const int64_t end = nowNs() + static_cast<int64_t>(seconds * 1e9);
+    while (nowNs() < end) {
+      lcm.handleTimeout(5);
+      if (until && until()) return true;
+    }
+    return until ? until() : false;
+  };
+  ASSERT_TRUE(spin(20.0, [&] { return l.heartbeats > 0; })) << "no heartbeat from the service";
+  spin(1.5);  // no board: ~10 retries at up to 200 ms
+  board.plug();
+  ASSERT_TRUE(spin(10.0, [&] { return board.receivedCount() >= 1; }));
+  for (int64_t s = 0; s < 20; ++s) {
+    const projector_cmd_t c = track(s);
+    lcm.publish("STICKIES_PROJECTOR_CMD", &c);
+    spin(0.0025);
+  }
+  ASSERT_TRUE(spin(10.0, [&] {
+    const auto r = board.received();
+    return !r.empty() && r.back().command.frame_seq == 19;
+  }));
+  board.unplug();  // and no more commands: the watchdog blanks, the board cannot take it
+  spin(1.5);
+  ASSERT_TRUE(svc.running());
+  EXPECT_EQ(svc.stop(), 0);
+  EXPECT_EQ(countLines(log, "content blanked"), 1u);
+  EXPECT_EQ(countLines(log, "not on the bus"), 1u);
+  EXPECT_EQ(countLines(log, "connected: bus 1"), 1u);
+  EXPECT_EQ(countLines(log, "lost: gone"), 1u);
+  EXPECT_LE(countLines(log, "not available"), 3u);  // one line per distinct reason
+  EXPECT_LE(countLines(log, "[warning]"), 8u);
+  std::ifstream f(log);
+  std::printf("%s", std::string(std::istreambuf_iterator<char>(f), {}).c_str());
+  std::remove(log.c_str());
+}
+}  // namespace
+}  // namespace stickies
