@@ -281,7 +281,7 @@ void LoopAnalysis::handle(const std::string& channel, const uint8_t* d, int n, i
   } else if (channel == ch.tracking_status) {
     tracking_status_t m{};
     if (!decodeExact(m, d, n)) return bad();
-  } else if (channel == ch.mode) {
+  } else if (channel == ch.mode || channel == ch.mode_request) {
     mode_t m{};
     if (!decodeExact(m, d, n) || !finite4x2(m.rect)) return bad();
   } else if (channel == ch.supervisor) {

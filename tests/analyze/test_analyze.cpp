@@ -301,7 +301,8 @@ TEST(Channels, DefaultsOverridesAndErrors) {
   EXPECT_EQ(d.frame, "STICKIES_FRAME");
   EXPECT_EQ(d.sim_camera, "STICKIES_SIM_CAMERA");
   EXPECT_EQ(d.supervisor, "STICKIES_SUPERVISOR");
-  EXPECT_EQ(Channels::table().size(), 16u);
+  EXPECT_EQ(d.mode_request, "STICKIES_MODE_REQUEST");
+  EXPECT_EQ(Channels::table().size(), 17u);
   Config c = Config::parse("lcm:\n  channels:\n    truth: T2\n", "sim.yaml");
   EXPECT_EQ(parseChannels(c).truth, "T2");
   EXPECT_EQ(parseChannels(c).surface, "STICKIES_SURFACE");
