@@ -88,7 +88,8 @@ supervisor:              # restarts (docs/loop.md, "Supervision")
   reinit:                # re-initialisation after loss (docs/supervision.md); one supervisor owns it
     # owner: hostA       # the --host that runs it; unset: the supervisor started without --host
     lost_after_frames: 8     # untracked frames while tracking -> LOST (the loss detector can say so sooner)
-    attempt_timeout_s: 0.03  # loop time per attempt; then a new request id, at the other rectangle
+    stall_frames: 40         # frames of any kind without a tracked one -> LOST (e.g. a blanked projector)
+    attempt_timeout_s: 0.1   # loop time per attempt (> the init round trip: 0.03 livelocked in real time); then a new request id, at the other rectangle
     fail_after_s: 5          # LOST this long -> FAILED -> SAFE; 0 = keep trying
     startup_fail_after_s: 0  # the same for the start-up initialisation; 0 = wait for the user
 

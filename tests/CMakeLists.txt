@@ -170,9 +170,9 @@ stickies_loop_test(bad_motion bad-config 7725 --set rig.motion=wobble
 # re-initialises and the alignment is good (< 2 px) again within the bound of
 # the sheet being visible again. A sheet that stays away past fail_after_s:
 # FAILED, SAFE (projector blanked), exit 3.
-stickies_recover_test(recover_leave 7741 --event leave --duration-s 2.5 --max-recovery-s 0.05)
-stickies_recover_test(recover_jump 7743 --event jump --duration-s 2.0 --max-recovery-s 0.05)
-stickies_recover_test(reinit_failed 7745 --event leave --away-s 30 --duration-s 3.0 --expect-failed
+stickies_recover_test(recover_leave 7761 --event leave --duration-s 2.5 --max-recovery-s 0.05)
+stickies_recover_test(recover_jump 7763 --event jump --duration-s 2.0 --max-recovery-s 0.05)
+stickies_recover_test(reinit_failed 7765 --event leave --away-s 30 --duration-s 3.0 --expect-failed
                       --set supervisor.reinit.fail_after_s=0.5)
 
 # The supervisor with fake children (label "supervisor"): tests/supervisor.

@@ -30,9 +30,12 @@ bool ProjectorTimeline::add(const ProjectorCommand& c, double effective) {
   ++received_;
   if (!c.hold) {
     Pending p{c, effective};
-    auto it = std::upper_bound(pending_.begin(), pending_.end(), p, [](const Pending& a, const Pending& b) {
-      return a.effective < b.effective || (a.effective == b.effective && a.cmd.seq < b.cmd.seq);
-    });
+    // Equal effect times keep their arrival order, as a device applies them:
+    // a TRACK that arrived before the projector's own INIT must not override
+    // it (ordering them by seq did: in real time the first re-init attempt
+    // never showed its init frames).
+    auto it = std::upper_bound(pending_.begin(), pending_.end(), p,
+                               [](const Pending& a, const Pending& b) { return a.effective < b.effective; });
     pending_.insert(it, p);
   }
   return true;

@@ -46,7 +46,7 @@ ReinitAction ReinitMachine::lose(double time_s, const std::string& why) {
   reason_ = why;
   lost_at_ = time_s;
   ++losses_;
-  untracked_ = 0;
+  untracked_ = since_tracked_ = 0;
   ReinitAction a = startAttempt(time_s, 1);
   a.why = why;
   return a;
@@ -62,8 +62,10 @@ ReinitAction ReinitMachine::onFrame(const FrameReport& f) {
     case ReinitState::kFailed:
     case ReinitState::kLost: return {};
     case ReinitState::kTracking: {
+      ++since_tracked_;
       if (f.kind == FrameReport::Kind::kTracked && f.templates_id == templates_id_) {
         untracked_ = 0;
+        since_tracked_ = 0;
         if (!f.suspect && checkQuad(f.projector_corners) == QuadStatus::kOk) {
           good_.push_back(f.projector_corners);
           while (static_cast<int>(good_.size()) > cfg_.lost_after_frames) good_.pop_front();
@@ -75,6 +77,8 @@ ReinitAction ReinitMachine::onFrame(const FrameReport& f) {
       if (f.detector_lost && f.templates_id == templates_id_) return lose(f.time_s, "loss detector");
       if (untracked_ >= cfg_.lost_after_frames)
         return lose(f.time_s, std::to_string(untracked_) + " frames untracked");
+      if (since_tracked_ >= cfg_.stall_frames)
+        return lose(f.time_s, "no tracked frame for " + std::to_string(since_tracked_) + " frames");
       return {};
     }
     case ReinitState::kInit: {
@@ -108,7 +112,7 @@ ReinitAction ReinitMachine::onTemplates(int64_t templates_id, int64_t request_id
   }
   state_ = ReinitState::kTracking;
   templates_id_ = templates_id;
-  untracked_ = 0;
+  untracked_ = since_tracked_ = 0;
   good_.clear();
   if (attempt_ > 0) {
     ++recoveries_;

@@ -12,7 +12,9 @@
 // Loss: the fiducial tracker's detector says LOST, or `lost_after_frames`
 // consecutive frames came back untracked (surface or fiducial failed, or no
 // surface) while TRACKING. Frames that are neutral (skipped: not a fiducial
-// frame, dropped by the transport) neither count nor reset the count.
+// frame, dropped by the transport) neither count nor reset the count; but
+// `stall_frames` frames of any kind without a tracked one is a loss too (a
+// blanked projector shows no fiducial: every frame is "skipped").
 //
 // Every INIT(n) is a new request id; a reply (templates) carrying another
 // id is late or foreign and is ignored, so a slow answer to attempt n-1
@@ -49,7 +51,8 @@ std::string_view toString(ReinitState s);
 
 struct ReinitConfig {
   int lost_after_frames = 8;        ///< consecutive untracked frames while TRACKING -> LOST
-  double attempt_timeout_s = 0.03;  ///< loop time per attempt before a new request (and rectangle)
+  int stall_frames = 40;            ///< frames of any kind without a tracked one while TRACKING -> LOST
+  double attempt_timeout_s = 0.1;   ///< loop time per attempt before a new request (and rectangle)
   double fail_after_s = 5.0;        ///< loop time from LOST to FAILED; 0 = never fail
   double startup_fail_after_s = 0;  ///< the same for the start-up init; 0 = never fail
   Quad rect{};                      ///< configured init rectangle, projector px
@@ -112,7 +115,7 @@ class ReinitMachine {
   int64_t request_id_ = -1, templates_id_ = -1;
   double attempt_started_ = 0, lost_at_ = -1, recovered_at_ = -1, now_ = 0;
   bool started_clock_ = false;
-  int untracked_ = 0;
+  int untracked_ = 0, since_tracked_ = 0;
   std::deque<Quad> good_;  ///< the last lost_after_frames good quads, oldest first
   std::optional<Quad> last_good_;
   std::string reason_;

@@ -97,8 +97,9 @@ class ProjectorService {
       backend_->poll();
       heartbeat_.tick(state_.received, state_.cmd_seq);
     }
-    spdlog::info("projector: {} received, {} applied, {} rejected, {} blanked by the watchdog", state_.received,
-                 state_.applied, state_.rejected, state_.blanked);
+    spdlog::info("projector: {} received, {} applied, {} rejected, {} blanked by the watchdog, {} stale TRACK held "
+                 "during re-initialisation", state_.received, state_.applied, state_.rejected, state_.blanked,
+                 held_for_init_);
     return 0;
   }
 
@@ -129,6 +130,13 @@ class ProjectorService {
     if (m.mode == mode_t::MODE_BLANK) {
       sendLocal(projector_cmd_t::MODE_BLANK, -2);
     } else if (m.mode == mode_t::MODE_INIT) {
+      if (m.request_id >= 0 && m.request_id <= init_request_) return;  // a repeat or an older request
+      // Until the controller answers this request (its first TRACK after the
+      // new templates carries the request id), TRACK commands are stale: they
+      // were computed before the request and would end the init frames early
+      // (seen in real time: the first attempt never got its four frames).
+      initialising_ = true;
+      init_request_ = std::max(init_request_, m.request_id);
       const Quad r = svc::toQuad(m.rect);
       QuadLimits q;
       q.image_width = cfg_.limits.width_px;
@@ -147,6 +155,17 @@ class ProjectorService {
   void onCommand(const projector_cmd_t& m) {
     ++state_.received;
     last_command_us_ = svc::monoUs();
+    if (watchdog_fired_ && state_.mode == projector_cmd_t::MODE_BLANK && have_last_track_ && !initialising_) {
+      // Commands are back after a silence that blanked the content: show the
+      // last good state again, so the trackers have a fiducial to find (the
+      // controller only holds until they do; measured: a restarted surface
+      // tracker under one_for_one never resumed while the content stayed blank).
+      projector_cmd_t again = last_track_;
+      again.seq = -2;
+      again.publish_utime = again.input_utime = svc::nowUtime();
+      forward(again);
+      spdlog::info("projector: commands are back: last TRACK state shown again");
+    }
     watchdog_fired_ = false;
     const std::string why = projector::checkCommand(m, cfg_.limits);
     if (!why.empty()) {
@@ -159,6 +178,16 @@ class ProjectorService {
       forward(held_);
       return;
     }
+    if (initialising_ && m.mode == projector_cmd_t::MODE_TRACK) {
+      if (m.request_id != init_request_) {
+        ++held_for_init_;
+        held_ = m;
+        held_.mode = projector_cmd_t::MODE_HOLD;
+        forward(held_);
+        return;
+      }
+      initialising_ = false;  // the answer to the request: tracking again
+    }
     forward(m);
   }
 
@@ -168,8 +197,11 @@ class ProjectorService {
     if (!backend_->apply(out_)) return;
     if (m.seq >= 0 || m.mode != projector_cmd_t::MODE_HOLD) ++state_.applied;
     if (m.mode != projector_cmd_t::MODE_HOLD) state_.mode = m.mode;
-    if (m.mode == projector_cmd_t::MODE_TRACK)
+    if (m.mode == projector_cmd_t::MODE_TRACK) {
       std::memcpy(state_.fiducial_corners, m.fiducial_corners, sizeof state_.fiducial_corners);
+      last_track_ = m;
+      have_last_track_ = true;
+    }
     state_.cmd_seq = m.seq;
     state_.cmd_exposure_utime = m.exposure_utime;
     state_.cmd_forward_utime = out_.forward_utime;
@@ -187,6 +219,11 @@ class ProjectorService {
   projector_state_t state_{};
   projector_cmd_t out_{}, held_{};
   int64_t last_command_us_ = 0;
+  bool initialising_ = false;     ///< a MODE_INIT request is showing its init frames
+  projector_cmd_t last_track_{};  ///< the last TRACK command applied
+  bool have_last_track_ = false;
+  int64_t init_request_ = -1;     ///< the newest MODE_INIT request id
+  int64_t held_for_init_ = 0;     ///< stale TRACK commands held while initialising
   bool watchdog_fired_ = false;  // blanked for the current silence already
 };
 

@@ -150,7 +150,10 @@ class RigProcess {
     publishRun(run_t::STATE_END, t);
     // Let the last messages drain so that loggers and peers see the end.
     const int64_t until = svc::monoUs() + 300000;
-    while (svc::monoUs() < until) lcm_.handle(20);
+    while (svc::monoUs() < until) {
+      lcm_.handle(10);
+      heartbeat_.tick(t, t - 1);  // still alive (heartbeat.period_s may be short)
+    }
     spdlog::info("rig_sim: done, {} frames, {} commands received, {} timed out", t, timeline_.received(),
                  timeline_.timedOut());
     return 0;
@@ -205,7 +208,10 @@ class RigProcess {
     }
     // One more moment so that every peer has its subscriptions in place.
     const int64_t settle = svc::monoUs() + 200000;
-    while (svc::monoUs() < settle) lcm_.handle(20);
+    while (svc::monoUs() < settle) {
+      lcm_.handle(10);
+      heartbeat_.tick(0, -1, heartbeat_t::STARTING);
+    }
   }
 
   void gate(int64_t t) {

@@ -12,12 +12,12 @@ namespace stickies::supervise {
 ReinitSettings parseReinitSettings(const Config& root) {
   ReinitSettings s;
   const Config r = root.sectionOr("supervisor").sectionOr("reinit");
-  static const char* kKeys[] = {"enabled",      "owner",       "lost_after_frames", "attempt_timeout_s",
-                                "fail_after_s", "camera_fps",  "startup_fail_after_s"};
+  static const char* kKeys[] = {"enabled",      "owner",      "lost_after_frames",    "attempt_timeout_s",
+                                "fail_after_s", "camera_fps", "startup_fail_after_s", "stall_frames"};
   for (const std::string& k : r.keys())
     if (std::find(std::begin(kKeys), std::end(kKeys), k) == std::end(kKeys))
       throw ConfigError(r.where(k) + ": unknown key (expected enabled, owner, lost_after_frames, attempt_timeout_s, "
-                        "fail_after_s, startup_fail_after_s, camera_fps)");
+                        "fail_after_s, startup_fail_after_s, camera_fps, stall_frames)");
   s.enabled = r.get<bool>("enabled", s.enabled);
   s.owner = r.get<std::string>("owner", s.owner);
   const Config rig = root.sectionOr("rig");
@@ -27,6 +27,8 @@ ReinitSettings parseReinitSettings(const Config& root) {
   auto& m = s.machine;
   m.lost_after_frames = r.get<int>("lost_after_frames", m.lost_after_frames);
   if (m.lost_after_frames < 1) throw ConfigError(r.where("lost_after_frames") + ": must be >= 1");
+  m.stall_frames = r.get<int>("stall_frames", m.stall_frames);
+  if (m.stall_frames < 1) throw ConfigError(r.where("stall_frames") + ": must be >= 1");
   m.attempt_timeout_s = r.get<double>("attempt_timeout_s", m.attempt_timeout_s);
   if (!(m.attempt_timeout_s > 0)) throw ConfigError(r.where("attempt_timeout_s") + ": must be > 0");
   m.fail_after_s = r.get<double>("fail_after_s", m.fail_after_s);

@@ -15,7 +15,7 @@
 //       enabled: true
 //       owner: hostA
 //       lost_after_frames: 8      # untracked frames while TRACKING -> LOST
-//       attempt_timeout_s: 0.03   # per attempt (loop time), then a new request
+//       attempt_timeout_s: 0.1    # per attempt (loop time), then a new request
 //       fail_after_s: 5           # LOST -> FAILED -> SAFE; 0 = keep trying
 //       startup_fail_after_s: 0   # the same for the start-up init; 0 = wait
 //       camera_fps: 400           # loop clock; default rig.camera_fps, else 400

@@ -414,13 +414,138 @@ int caseBadConfig(Harness& h) {
   return 0;
 }
 
+/// Runs `argv` to completion; its stdout + stderr.
+std::string runCapture(const std::vector<std::string>& argv, int* rc) {
+  int fds[2];
+  if (pipe(fds) != 0) return "";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    dup2(fds[1], 1);
+    dup2(fds[1], 2);
+    close(fds[0]);
+    std::vector<char*> a;
+    for (const auto& x : argv) a.push_back(const_cast<char*>(x.c_str()));
+    a.push_back(nullptr);
+    execv(a[0], a.data());
+    _exit(127);
+  }
+  close(fds[1]);
+  std::string out;
+  char buf[4096];
+  for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) > 0;) out.append(buf, static_cast<size_t>(n));
+  close(fds[0]);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  *rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return out;
+}
+
+/// Two supervisors on one machine, one per host name, sharing one config:
+/// each runs its share, they see each other's status, only the configured
+/// owner runs re-initialisation (and answers --reinit), and one dying does
+/// not touch the other's children.
+int caseTwoHosts(Harness& h) {
+  const std::string f = h.fake();
+  const fs::path cfg = h.writeConfig(svcLine("main", f + ", --exit-after, 60", "main: true, host: hostA") +
+                                         svcLine("a", f, std::string(kFast) + ", host: hostA") +
+                                         svcLine("b", f, std::string(kFast) + ", host: hostB"),
+                                     "reinit: {owner: hostA}");
+  std::map<std::string, supervisor_t> by_host;
+  int init_requests = 0;
+  h.lcm->subscribe<supervisor_t>("STICKIES_SUPERVISOR",
+                                 [&](const supervisor_t& m, int64_t) { by_host[m.host] = m; });
+  h.lcm->subscribe<stickies::mode_t>("STICKIES_MODE", [&](const stickies::mode_t& m, int64_t) {
+    if (m.mode == stickies::mode_t::MODE_INIT && m.source == "supervisor" && m.request_id > 0) ++init_requests;
+  });
+  const std::string sup = h.bin + "/stickies-supervisor", c = cfg.string();
+  auto startHost = [&](const std::string& host, const fs::path& log) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2(fd, 1);
+      dup2(fd, 2);
+      execl(sup.c_str(), sup.c_str(), "--config", c.c_str(), "--no-analyze", "--host", host.c_str(),
+            static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    return pid;
+  };
+  h.sup = startHost("hostA", h.dir / "supervisor.log");
+  const pid_t sup_b = startHost("hostB", h.dir / "supervisor_b.log");
+  auto childRunning = [&](const std::string& host, const std::string& name) {
+    const auto it = by_host.find(host);
+    if (it == by_host.end()) return false;
+    for (const auto& ch : it->second.children)
+      if (ch.name == name && ch.state == child_status_t::RUNNING && ch.pid > 0) return true;
+    return false;
+  };
+  if (!h.waitFor([&] { return childRunning("hostA", "main") && childRunning("hostA", "a") && childRunning("hostB", "b"); },
+                 15)) {
+    fail("the two supervisors did not both report their children RUNNING within 15 s");
+  } else {
+    const supervisor_t& A = by_host["hostA"];
+    const supervisor_t& B = by_host["hostB"];
+    if (A.num_children != 2 || B.num_children != 1)
+      fail("shares: hostA runs " + std::to_string(A.num_children) + " (want 2), hostB " +
+           std::to_string(B.num_children) + " (want 1)");
+    if (!A.reinit_owner || B.reinit_owner) fail("re-init owner: want hostA only");
+    if (A.reinit_state != "INIT") fail("hostA re-init state '" + A.reinit_state + "', expected INIT (start-up)");
+    // --status from a third process prints both tables.
+    int rc = 0;
+    const std::string st = runCapture({sup, "--status", "--config", c}, &rc);
+    if (rc != 0 || st.find("supervisor host hostA") == std::string::npos ||
+        st.find("supervisor host hostB") == std::string::npos || st.find("re-init: INIT") == std::string::npos)
+      fail("--status (exit " + std::to_string(rc) + ") does not show both hosts and the re-init line:\n" + st);
+    // --reinit: the owner (only) turns it into a MODE_INIT request of its own.
+    const std::string rq = runCapture({sup, "--reinit", "--config", c}, &rc);
+    if (rc != 0) fail("--reinit exit " + std::to_string(rc) + ": " + rq);
+    if (!h.waitFor([&] { return init_requests >= 1; }, 5)) fail("no MODE_INIT request after --reinit");
+    h.waitFor([] { return false; }, 0.5);  // a second one would come now
+    if (init_requests != 1) fail(std::to_string(init_requests) + " MODE_INIT requests, expected 1 (the owner's)");
+    if (!h.waitFor([&] { return by_host["hostA"].reinit_attempt == 1 && by_host["hostA"].reinit_request_id > 0; }, 3))
+      fail("hostA's status does not show re-init attempt 1");
+    const std::string log_b = readFile(h.dir / "supervisor_b.log");
+    if (log_b.find("re-initialisation requested") != std::string::npos) fail("hostB acted on --reinit");
+    note("two supervisors: hostA (owner) and hostB seen, --status shows both, --reinit -> 1 request by hostA");
+    // hostB dies: hostA's children keep their pids; hostB's child goes with it.
+    const pid_t a_pid = h.pidOf("a"), b_child = [&] {
+      for (const auto& ch : by_host["hostB"].children)
+        if (ch.name == "b") return static_cast<pid_t>(ch.pid);
+      return pid_t{0};
+    }();
+    const int32_t a_before = [&] {
+      for (const auto& ch : by_host["hostA"].children)
+        if (ch.name == "a") return ch.pid;
+      return 0;
+    }();
+    (void)a_pid;
+    kill(sup_b, SIGKILL);
+    waitpid(sup_b, nullptr, 0);
+    h.waitFor([] { return false; }, 1.0);
+    if (b_child > 0 && !pidGone(b_child)) {
+      fail("hostB's child outlived its supervisor");
+      kill(b_child, SIGKILL);
+    }
+    int32_t a_after = 0;
+    for (const auto& ch : by_host["hostA"].children)
+      if (ch.name == "a") a_after = ch.pid;
+    if (a_after != a_before || a_before == 0) fail("hostA's child a changed when hostB died");
+  }
+  kill(sup_b, SIGKILL);
+  waitpid(sup_b, nullptr, WNOHANG);
+  std::vector<pid_t> pids;
+  for (const auto& ch : by_host["hostA"].children) pids.push_back(ch.pid);
+  h.finish(pids);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"supervisor tests with real processes"};
   std::string which;
   Harness h;
-  app.add_option("case", which, "kill9 | sigstop | flat | crashloop | ignore_term | supervisor_kill | rest_for_one | bad_config")
+  app.add_option("case", which, "kill9 | sigstop | flat | crashloop | ignore_term | supervisor_kill | rest_for_one | bad_config | two_hosts")
       ->required();
   app.add_option("--bin", h.bin, "directory of stickies-supervisor and stickies-fake-service")->required();
   app.add_option("--work", h.work, "output directory")->required();
@@ -433,7 +558,8 @@ int main(int argc, char** argv) {
       {"kill9", caseKill9},          {"sigstop", caseSigstop},
       {"flat", caseFlat},            {"crashloop", caseCrashloop},
       {"ignore_term", caseIgnoreTerm}, {"supervisor_kill", caseSupervisorKill},
-      {"rest_for_one", caseRestForOne}, {"bad_config", caseBadConfig}};
+      {"rest_for_one", caseRestForOne}, {"bad_config", caseBadConfig},
+      {"two_hosts", caseTwoHosts}};
   const auto it = cases.find(which);
   if (it == cases.end()) {
     std::cerr << "unknown case " << which << "\n";

@@ -122,6 +122,15 @@ TEST_F(ReinitTest, TrackedFrameResetsTheUntrackedCount) {
   EXPECT_EQ(m_.state(), ReinitState::kTracking);
 }
 
+TEST_F(ReinitTest, NeutralFramesOnlyIsAStall) {
+  track(5);
+  // A blank projector: every frame is skipped (neutral). 39 are tolerated, the 40th is a loss.
+  for (int i = 0; i < 39; ++i) ASSERT_EQ(frame(Kind::kNeutral).kind, ReinitAction::Kind::kNone);
+  const ReinitAction a = frame(Kind::kNeutral);
+  EXPECT_EQ(a.kind, ReinitAction::Kind::kRequestInit);
+  EXPECT_NE(m_.reason().find("no tracked frame for 40 frames"), std::string::npos) << m_.reason();
+}
+
 TEST_F(ReinitTest, DetectorLossIsImmediate) {
   track(5);
   const ReinitAction a = frame(Kind::kTracked, /*lost=*/true);
