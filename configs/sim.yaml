@@ -54,6 +54,7 @@ controller:
 surface_tracker:
   roi_margin_px: 24      # pixels around the quads that are converted for ESM
   # wait_fiducial_ms: 1000 in lockstep, 2 in realtime
+  # opencv_threads: 1    # OpenCV worker threads for the initialiser (1: measured 10-20 ms per re-init, vs 70-100 ms with the pool)
 
 fiducial_tracker:
   roi_margin_px: 24

@@ -138,12 +138,15 @@ InitResult initialise(const InitFrames& f, const Quad& rect, const InitConfig& c
   // static attempts and in none of 100 on the 4 Hz circle). Comparing ARUCO
   // with ARUCO_INV (one frame apart) rather than with the WHITE / BLACK
   // mean also tolerates motion between the four captures.
-  cv::Mat a32, ai32, w32, b32;
+  // Scratch kept per thread: 7 MB of fresh float images per call cost page
+  // faults on every re-initialisation (first touches are slow on these VMs).
+  thread_local cv::Mat a32, ai32, w32, b32, d, c;
   f.aruco.convertTo(a32, CV_32F);
   f.aruco_inv.convertTo(ai32, CV_32F);
   f.white.convertTo(w32, CV_32F);
   f.black.convertTo(b32, CV_32F);
-  cv::Mat d = ai32 - a32, c = w32 - b32;
+  cv::subtract(ai32, a32, d);
+  cv::subtract(w32, b32, c);
   cv::GaussianBlur(d, d, cv::Size(0, 0), 1.5);
   cv::GaussianBlur(c, c, cv::Size(0, 0), 1.5);
   res.binary.create(f.white.size(), CV_8UC1);
@@ -170,7 +173,9 @@ InitResult initialise(const InitFrames& f, const Quad& rect, const InitConfig& c
   res.aruco_corners = *corners;
   Quad surface = *corners;
   if (cfg.refine_edges) {
-    cv::Mat d_raw = ai32 - a32, c_raw = w32 - b32;
+    thread_local cv::Mat d_raw, c_raw;
+    cv::subtract(ai32, a32, d_raw);
+    cv::subtract(w32, b32, c_raw);
     if (const auto r = refineOuterCorners(d_raw, c_raw, *corners)) {
       surface = *r;
       res.edges_refined = true;

@@ -17,6 +17,7 @@
 // frames (services/supervisor/resume_keeper.h).
 #include <optional>
 
+#include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include <spdlog/spdlog.h>
@@ -72,6 +73,12 @@ class SurfaceService {
         roi_(cfg_.max_width, cfg_.max_height),
         tracker_(tcfg_.surface) {
     templates_id_base_ = svc::nowUtime() * 1000;
+    // OpenCV's thread pool (the initialiser's blur and ArUco detection) on a
+    // 2-core machine shared with the whole loop: workers wake late and fight
+    // the other services. surface_tracker.opencv_threads (default 1).
+    const int threads = ctx.root.sectionOr("surface_tracker").get<int>("opencv_threads", 1);
+    if (threads < 0) throw ConfigError(ctx.root.sectionOr("surface_tracker").where("opencv_threads") + ": must be >= 0");
+    cv::setNumThreads(threads);
     lcm_.subscribe<frame_t>(ch_.frame, [this](const frame_t& m, int64_t rt) { onFrame(m, rt); });
     lcm_.subscribe<fiducial_t>(ch_.fiducial, [this](const fiducial_t& m, int64_t) { onFiducial(m); });
     lcm_.subscribe<mode_t>(ch_.mode, [this](const mode_t& m, int64_t) { onMode(m); });
@@ -198,8 +205,11 @@ class SurfaceService {
     init_next_ = 0;
     ++init_attempts_;
     const Quad rect = svc::toQuad(init_rect_);
+    const int64_t t_init = svc::monoUs();
     InitResult r = initialise(init_, rect, tcfg_.init);
-    if (!r.ok() || !tracker_.setTemplates(r.templates)) {
+    const bool set_ok = r.ok() && tracker_.setTemplates(r.templates);
+    last_init_ms_ = (svc::monoUs() - t_init) / 1000.0;
+    if (!set_ok) {
       const std::string why = r.ok() ? "templates rejected" : std::string(toString(r.failure));
       spdlog::info("surface_tracker: initialisation attempt {} at frame {} failed: {}", init_attempts_, f.seq, why);
       if (!cfg_.save_init_dir.empty() && init_attempts_ <= 3) saveInitFrames(f.seq, r.binary);
@@ -214,8 +224,8 @@ class SurfaceService {
     fiducial_prev_ = r.surface_corners;  // the fiducial will be drawn at the rectangle = these corners
     fiducial_seq_ = f.seq;
     tracked_seq_ = -1;
-    spdlog::info("surface_tracker: initialised at frame {} after {} attempt(s) (templates {})", f.seq, init_attempts_,
-                 templates_id_);
+    spdlog::info("surface_tracker: initialised at frame {} after {} attempt(s) (templates {}; initialiser {:.1f} ms)",
+                 f.seq, init_attempts_, templates_id_, last_init_ms_);
     init_attempts_ = 0;
     svc::fromQuad(r.surface_corners, msg_.corners);
     publishStatus(f.seq, f.exposure_utime, surface_t::STATUS_INIT_OK, "");
@@ -338,6 +348,7 @@ class SurfaceService {
   int64_t init_first_seq_ = -1;
   double init_rect_[4][2] = {};
   int64_t init_attempts_ = 0, inits_ = 0;
+  double last_init_ms_ = 0;  ///< wall time of the last initialise() + setTemplates()
   int64_t templates_id_base_ = 0, templates_id_ = -1, request_id_ = -1;
 
   Quad surface_prev_{}, fiducial_prev_{};
