@@ -1,5 +1,16 @@
 include(GoogleTest)
 
+# gtest_discover_tests(... PROPERTIES LABELS "a;b") applies only the first
+# label; this discovers the tests and gives every one of them all `labels`
+# (an include file that runs after the discovered tests are declared).
+function(stickies_discover_tests target)
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 TEST_LIST ${target}_discovered)
+  string(REPLACE ";" "\\;" labels "${ARGN}")
+  set(f ${CMAKE_CURRENT_BINARY_DIR}/${target}_labels.cmake)
+  file(WRITE ${f} "if(${target}_discovered)\n  set_tests_properties(\${${target}_discovered} PROPERTIES LABELS \"${labels}\")\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${f})
+endfunction()
+
 add_library(stickies_test_support STATIC support/synthetic.cpp support/naive_esm.cpp)
 target_include_directories(stickies_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(stickies_test_support PUBLIC stickies_common)
@@ -47,7 +58,7 @@ gtest_discover_tests(stickies-lcmtypes-tests DISCOVERY_TIMEOUT 60 PROPERTIES LAB
 # The small evaluation (issue 3): procedural texture, few trials.
 add_executable(stickies-eval-tests unit/test_eval.cpp)
 target_link_libraries(stickies-eval-tests PRIVATE stickies_test_support GTest::gtest_main)
-gtest_discover_tests(stickies-eval-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;eval")
+stickies_discover_tests(stickies-eval-tests unit eval)
 
 # The tool end to end on tiny settings: files and figures come out.
 add_test(NAME eval.tool_smoke
@@ -87,7 +98,7 @@ target_include_directories(stickies_analyze_synth PUBLIC ${CMAKE_CURRENT_SOURCE_
 target_link_libraries(stickies_analyze_synth PUBLIC stickies_lcmtypes ${OpenCV_LIBS})
 add_executable(stickies-analyze-tests analyze/test_analyze.cpp)
 target_link_libraries(stickies-analyze-tests PRIVATE stickies_analyze stickies_analyze_synth GTest::gtest_main)
-gtest_discover_tests(stickies-analyze-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;analyze")
+stickies_discover_tests(stickies-analyze-tests unit analyze)
 add_executable(stickies-analyze-synth analyze/synth_main.cpp)
 target_link_libraries(stickies-analyze-synth PRIVATE stickies_analyze_synth)
 add_test(NAME analyze.tool_smoke

@@ -3,7 +3,7 @@
 # must reproduce the logged corners (loop; own LCM ports and shm names).
 add_executable(stickies-replay-tests test_templates_msg.cpp)
 target_link_libraries(stickies-replay-tests PRIVATE stickies_test_support stickies_service_support GTest::gtest_main)
-gtest_discover_tests(stickies-replay-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;replay")
+stickies_discover_tests(stickies-replay-tests unit replay)
 
 add_test(NAME replay.loop_logged_inputs
   COMMAND ${CMAKE_COMMAND} -DSUPERVISOR=$<TARGET_FILE:stickies-supervisor> -DREPLAY=$<TARGET_FILE:stickies-replay>
