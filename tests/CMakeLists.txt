@@ -5,7 +5,7 @@ include(GoogleTest)
 # (an include file that runs after the discovered tests are declared).
 function(stickies_discover_tests target)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 TEST_LIST ${target}_discovered)
-  string(REPLACE ";" "\\;" labels "${ARGN}")
+  set(labels "${ARGN}")  # a ;-list, written as is: one quoted list argument in the include file
   set(f ${CMAKE_CURRENT_BINARY_DIR}/${target}_labels.cmake)
   file(WRITE ${f} "if(${target}_discovered)\n  set_tests_properties(\${${target}_discovered} PROPERTIES LABELS \"${labels}\")\nendif()\n")
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${f})
