@@ -34,6 +34,10 @@ rig:
   # the rig waits for the trackers on the other host too
   wait_for: [capture, surface_tracker, fiducial_tracker, controller, projector]
 
+supervisor:
+  reinit:
+    owner: rig             # the supervisor that runs re-initialisation after loss (the other one only reports)
+
 services:
   - {name: rig_sim, host: rig, argv: ["${bin}/stickies-rig-sim"], main: true}
   - {name: capture, host: rig, argv: ["${bin}/stickies-capture"]}
