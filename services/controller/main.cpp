@@ -21,6 +21,7 @@
 #include "stickies/templates_t.hpp"
 #include "support/clock.h"
 #include "support/convert.h"
+#include "support/projector_geometry.h"
 #include "support/lcm_node.h"
 #include "support/service_main.h"
 
@@ -36,9 +37,9 @@ class ControllerService {
         ch_(parseChannels(ctx.root)),
         lcm_(svc::parseLcmUrls(ctx.root).control),
         heartbeat_(lcm_, ch_.heartbeat, ctx.name) {
-    const Config p = ctx.root.sectionOr("projector");
-    limits_.image_width = p.get<double>("width_px", 1024);
-    limits_.image_height = p.get<double>("height_px", 768);
+    const svc::ProjectorGeometry g = svc::parseProjectorGeometry(ctx.root);
+    limits_.image_width = g.width_px;
+    limits_.image_height = g.height_px;
     limits_.margin = 0.0;
     limits_.min_area = 100.0;
     lcm_.subscribe<fiducial_t>(ch_.fiducial, [this](const fiducial_t& m, int64_t) { onFiducial(m); });

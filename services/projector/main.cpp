@@ -21,6 +21,7 @@
 #include "stickies/projector_state_t.hpp"
 #include "support/clock.h"
 #include "support/convert.h"
+#include "support/projector_geometry.h"
 #include "support/lcm_node.h"
 #include "support/service_main.h"
 
@@ -29,7 +30,7 @@ namespace {
 
 struct ProjectorConfig {
   projector::CommandLimits limits;
-  Quad init_rect = rectQuad(351.5, 223.5, 320, 320);
+  Quad init_rect{};  ///< projector.init_rect_px (support/projector_geometry.h)
   double watchdog_ms = 100;
   double startup_quiet_ms = 0;  ///< listen this long for commands before announcing the init frames
 };
@@ -37,18 +38,11 @@ struct ProjectorConfig {
 ProjectorConfig parseProjectorConfig(const Config& root) {
   ProjectorConfig c;
   const Config p = root.sectionOr("projector");
-  c.limits.width_px = p.get<double>("width_px", c.limits.width_px);
-  c.limits.height_px = p.get<double>("height_px", c.limits.height_px);
-  if (!(c.limits.width_px >= 16 && c.limits.height_px >= 16))
-    throw ConfigError(p.where("width_px") + ": projector size must be at least 16 x 16");
+  const svc::ProjectorGeometry g = svc::parseProjectorGeometry(root);
+  c.limits.width_px = g.width_px;
+  c.limits.height_px = g.height_px;
+  c.init_rect = g.init_rect;
   c.limits.margin_px = p.get<double>("margin_px", c.limits.margin_px);
-  if (p.has("init_rect_px")) {
-    const auto r = p.get<std::vector<double>>("init_rect_px");
-    if (r.size() != 4 || !(r[2] > 8 && r[3] > 8) || r[0] < 0 || r[1] < 0 || r[0] + r[2] > c.limits.width_px ||
-        r[1] + r[3] > c.limits.height_px)
-      throw ConfigError(p.where("init_rect_px") + ": expected [x, y, width, height] inside the projector image");
-    c.init_rect = rectQuad(r[0], r[1], r[2], r[3]);
-  }
   const bool lockstep = root.sectionOr("rig").get<std::string>("clock", "lockstep") == "lockstep";
   c.watchdog_ms = p.get<double>("watchdog_ms", c.watchdog_ms);
   if (!(c.watchdog_ms >= 0)) throw ConfigError(p.where("watchdog_ms") + ": must be >= 0");

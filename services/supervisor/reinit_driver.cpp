@@ -6,6 +6,7 @@
 
 #include "support/clock.h"
 #include "support/convert.h"
+#include "support/projector_geometry.h"
 
 namespace stickies::supervise {
 
@@ -35,27 +36,15 @@ ReinitSettings parseReinitSettings(const Config& root) {
   if (!(m.fail_after_s >= 0)) throw ConfigError(r.where("fail_after_s") + ": must be >= 0 (0 = never)");
   m.startup_fail_after_s = r.get<double>("startup_fail_after_s", m.startup_fail_after_s);
   if (!(m.startup_fail_after_s >= 0)) throw ConfigError(r.where("startup_fail_after_s") + ": must be >= 0 (0 = never)");
-  const Config p = root.sectionOr("projector");
-  std::vector<double> rect = {351.5, 223.5, 320, 320};
-  if (p.has("init_rect_px")) rect = p.get<std::vector<double>>("init_rect_px");
-  if (rect.size() != 4) throw ConfigError(p.where("init_rect_px") + ": expected [x, y, width, height]");
-  m.rect = rectQuad(rect[0], rect[1], rect[2], rect[3]);
-  m.projector_width = p.get<double>("width_px", m.projector_width);
-  m.projector_height = p.get<double>("height_px", m.projector_height);
+  const svc::ProjectorGeometry g = svc::parseProjectorGeometry(root);
+  m.rect = g.init_rect;
+  m.projector_width = g.width_px;
+  m.projector_height = g.height_px;
   return s;
 }
 
 ReinitDriver::ReinitDriver(const ReinitSettings& s, svc::LcmEndpoint& lcm, const Channels& ch, OnFailed on_failed)
     : s_(s), lcm_(lcm), ch_(ch), on_failed_(std::move(on_failed)), machine_(s.machine, svc::nowUtime() * 1000) {
-  lcm_.subscribe<fiducial_t>(ch_.fiducial, [this](const fiducial_t& m, int64_t) { onFiducial(m); });
-  lcm_.subscribe<templates_t>(ch_.templates, [this](const templates_t& m, int64_t) {
-    const int64_t before = machine_.ignoredReplies();
-    act(machine_.onTemplates(m.id, m.request_id));
-    if (machine_.ignoredReplies() != before)
-      spdlog::info("supervisor: templates {} answer request {}, not the current one ({}): ignored", m.id, m.request_id,
-                   machine_.requestId());
-    logChange();
-  });
   lcm_.subscribe<mode_t>(ch_.mode_request, [this](const mode_t& m, int64_t) {
     if (m.mode != mode_t::MODE_INIT) {
       spdlog::warn("supervisor: mode request {} from '{}' ignored (only MODE_INIT can be requested)", m.mode, m.source);
@@ -65,6 +54,15 @@ ReinitDriver::ReinitDriver(const ReinitSettings& s, svc::LcmEndpoint& lcm, const
     act(machine_.onUserRequest(last_time_s_, m.source.empty() ? "user" : m.source));
     logChange();
   });
+}
+
+void ReinitDriver::onTemplates(const templates_t& m) {
+  const int64_t before = machine_.ignoredReplies();
+  act(machine_.onTemplates(m.id, m.request_id));
+  if (machine_.ignoredReplies() != before)
+    spdlog::info("supervisor: templates {} answer request {}, not the current one ({}): ignored", m.id, m.request_id,
+                 machine_.requestId());
+  logChange();
 }
 
 void ReinitDriver::onFiducial(const fiducial_t& f) {
