@@ -325,6 +325,17 @@ class Supervisor {
                    "FAILED after {} s)", reinit->machine.lost_after_frames, reinit->machine.attempt_timeout_s,
                    reinit->machine.fail_after_s);
     }
+    // One subscription (one decode per message) for both readers of these channels.
+    if (keeper_ || reinit_) {
+      lcm_.subscribe<fiducial_t>(ch_.fiducial, [this](const fiducial_t& m, int64_t) {
+        if (keeper_) keeper_->onFiducial(m);
+        if (reinit_) reinit_->onFiducial(m);
+      });
+      lcm_.subscribe<templates_t>(ch_.templates, [this](const templates_t& m, int64_t) {
+        if (keeper_) keeper_->onTemplates(m);
+        if (reinit_) reinit_->onTemplates(m);
+      });
+    }
   }
 
   /// Starts every child in order; false (rc_ set) when one cannot be started.

@@ -3,8 +3,8 @@
 // machine (common/supervision/reinit_machine.h) from the loop's messages
 // and turns its actions into STICKIES_MODE requests.
 //
-//   STICKIES_FIDUCIAL      -> one FrameReport per frame (loop time = seq / camera fps)
-//   STICKIES_TEMPLATES     -> replies (request_id)
+//   STICKIES_FIDUCIAL      -> one FrameReport per frame (loop time = seq / camera fps)  } fed by the
+//   STICKIES_TEMPLATES     -> replies (request_id)                                     } supervisor
 //   STICKIES_MODE_REQUEST  -> a user's request (stickies-supervisor --reinit)
 //   STICKIES_MODE          <- MODE_INIT with the attempt's request id and rectangle
 //
@@ -49,11 +49,14 @@ class ReinitDriver {
   ReinitDriver(const ReinitSettings& s, svc::LcmEndpoint& lcm, const Channels& ch, OnFailed on_failed);
 
   const supervision::ReinitMachine& machine() const { return machine_; }
+  /// The supervisor's one subscription to each channel feeds these (the
+  /// resume keeper reads the same messages: decoded once for both).
+  void onFiducial(const fiducial_t& f);
+  void onTemplates(const templates_t& m);
   /// One line for the console and the status message.
   std::string summary() const;
 
  private:
-  void onFiducial(const fiducial_t& f);
   void act(const supervision::ReinitAction& a);
   void logChange();
 

@@ -9,23 +9,25 @@
 namespace stickies::supervise {
 
 ResumeKeeper::ResumeKeeper(svc::LcmEndpoint& lcm, const Channels& ch) : lcm_(lcm), ch_(ch) {
-  lcm_.subscribe<templates_t>(ch_.templates, [this](const templates_t& m, int64_t) {
-    if (m.resume) return;  // our own (or another supervisor's) republication
-    templates_ = m;
-  });
   lcm_.subscribe<surface_t>(ch_.surface, [this](const surface_t& m, int64_t) {
     if (m.status != surface_t::STATUS_TRACKED || m.seq < surface_.seq) return;
     surface_.seq = m.seq;
     surface_.templates_id = m.templates_id;
     std::memcpy(surface_.corners, m.corners, sizeof surface_.corners);
   });
-  lcm_.subscribe<fiducial_t>(ch_.fiducial, [this](const fiducial_t& m, int64_t) {
-    if (m.status != fiducial_t::STATUS_TRACKED || m.seq < fiducial_.seq) return;
-    fiducial_.seq = m.seq;
-    fiducial_.templates_id = m.templates_id;
-    std::memcpy(fiducial_.corners, m.corners, sizeof fiducial_.corners);
-    std::memcpy(fiducial_.projector, m.projector_corners, sizeof fiducial_.projector);
-  });
+}
+
+void ResumeKeeper::onTemplates(const templates_t& m) {
+  if (m.resume) return;  // our own (or another supervisor's) republication
+  templates_ = m;
+}
+
+void ResumeKeeper::onFiducial(const fiducial_t& m) {
+  if (m.status != fiducial_t::STATUS_TRACKED || m.seq < fiducial_.seq) return;
+  fiducial_.seq = m.seq;
+  fiducial_.templates_id = m.templates_id;
+  std::memcpy(fiducial_.corners, m.corners, sizeof fiducial_.corners);
+  std::memcpy(fiducial_.projector, m.projector_corners, sizeof fiducial_.projector);
 }
 
 bool ResumeKeeper::republish() {

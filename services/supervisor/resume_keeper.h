@@ -19,6 +19,10 @@ namespace stickies::supervise {
 class ResumeKeeper {
  public:
   ResumeKeeper(svc::LcmEndpoint& lcm, const Channels& ch);
+  /// The supervisor's subscriptions feed these (STICKIES_TEMPLATES and
+  /// STICKIES_FIDUCIAL are shared with the re-init driver).
+  void onTemplates(const templates_t& m);
+  void onFiducial(const fiducial_t& m);
   /// Republishes the templates with the last poses; false when there is
   /// nothing to resume from (no templates, or no pose tracked with them).
   bool republish();
