@@ -17,8 +17,10 @@ add_library(stickies_common STATIC
   tracking/loss_detector.cpp
   supervision/reinit_machine.cpp
   util/log.cpp
+  util/alloc_counter.cpp
   util/config.cpp
   transport/frame_ring.cpp
+  transport/local_bus.cpp
   util/channels.cpp
   tracking/tracking_config.cpp
   eval/protocol.cpp

@@ -29,6 +29,7 @@ add_executable(stickies-unit-tests
   unit/test_controller.cpp
   unit/test_frame_ring.cpp
   unit/test_reinit_machine.cpp
+  unit/test_local_bus.cpp
 )
 target_link_libraries(stickies-unit-tests PRIVATE stickies_test_support GTest::gtest_main)
 gtest_discover_tests(stickies-unit-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
@@ -43,6 +44,12 @@ target_compile_definitions(stickies-unit-tests PRIVATE STICKIES_RING_WRITER="$<T
 add_executable(stickies-alloc-tests unit/test_allocations.cpp)
 target_link_libraries(stickies-alloc-tests PRIVATE stickies_test_support GTest::gtest_main)
 gtest_discover_tests(stickies-alloc-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+# svc::LcmEndpoint over real LCM with the local bus (every message once, no
+# allocation on the steady path) and the process allocation counter.
+add_executable(stickies-endpoint-tests unit/test_lcm_endpoint.cpp)
+target_link_libraries(stickies-endpoint-tests PRIVATE stickies_service_support GTest::gtest_main)
+gtest_discover_tests(stickies-endpoint-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # The virtual rig (common/rig): models, homographies, trajectories, renderer, config.
 add_executable(stickies-rig-tests unit/test_rig.cpp)

@@ -278,6 +278,7 @@ void LoopAnalysis::handle(const std::string& channel, const uint8_t* d, int n, i
   } else if (channel == ch.heartbeat) {
     heartbeat_t m{};
     if (!decodeExact(m, d, n)) return bad();
+    beats_[m.service].push_back(Beat{m.utime, m.progress, m.last_seq, m.heap_allocs, m.cpu_us, m.pid, m.rss_kb, m.state});
   } else if (channel == ch.tracking_status) {
     tracking_status_t m{};
     if (!decodeExact(m, d, n)) return bad();
@@ -289,6 +290,53 @@ void LoopAnalysis::handle(const std::string& channel, const uint8_t* d, int n, i
     if (!decodeExact(m, d, n)) return bad();
   }
   // Any other channel: counted only.
+}
+
+nlohmann::json LoopAnalysis::servicesJson(std::optional<int64_t> first_tracking) const {
+  // Per service, over its last process (the pid of its last heartbeat): the
+  // steady window runs from its first RUNNING heartbeat at least
+  // kSettleFrames after the loop started tracking (start-up, templates and
+  // the first frames' warm-up are over) to its last RUNNING heartbeat.
+  // Allocations per frame = allocations / progress over that window.
+  constexpr int64_t kSettleFrames = 100;
+  json out = json::object();
+  for (const auto& [name, beats] : beats_) {
+    if (beats.empty()) continue;
+    const int32_t pid = beats.back().pid;
+    int64_t pids = 0;
+    for (size_t i = 0; i < beats.size(); ++i)
+      if (i == 0 || beats[i].pid != beats[i - 1].pid) ++pids;
+    const Beat* a = nullptr;
+    const Beat* b = nullptr;
+    for (const Beat& x : beats) {
+      if (x.pid != pid || x.state != heartbeat_t::RUNNING) continue;
+      if (!a) {
+        const bool settled = first_tracking ? x.last_seq >= *first_tracking + kSettleFrames : true;
+        if (settled) a = &x;
+      }
+      b = &x;
+    }
+    json j = {{"heartbeats", static_cast<int64_t>(beats.size())}, {"processes", pids}, {"steady", nullptr}};
+    if (a && b && b->utime > a->utime) {
+      const double secs = static_cast<double>(b->utime - a->utime) * 1e-6;
+      const int64_t frames = b->progress - a->progress;
+      json st = {{"seconds", secs}, {"progress", frames}, {"cpu_pct", static_cast<double>(b->cpu_us - a->cpu_us) * 1e-4 / secs},
+                 {"rss_kb_start", a->rss_kb}, {"rss_kb_end", b->rss_kb}};
+      if (a->heap_allocs >= 0 && b->heap_allocs >= 0) {
+        const int64_t allocs = b->heap_allocs - a->heap_allocs;
+        st["allocations"] = allocs;
+        st["allocations_per_s"] = static_cast<double>(allocs) / secs;
+        st["allocations_per_frame"] = frames > 0 ? json(static_cast<double>(allocs) / static_cast<double>(frames)) : json(nullptr);
+      } else {
+        st["allocations"] = nullptr;  // not counted (sanitizer build)
+        st["allocations_per_s"] = nullptr;
+        st["allocations_per_frame"] = nullptr;
+      }
+      j["steady"] = st;
+    }
+    out[name] = j;
+  }
+  return out;
 }
 
 std::vector<int64_t> LoopAnalysis::universe() const {
@@ -462,6 +510,8 @@ json LoopAnalysis::report() const {
                {"first_templates_seq", first_templates_seq},
                {"resumes", resumes_},
                {"first_tracking_seq", first ? json(*first) : json(nullptr)}};
+
+  r["services"] = servicesJson(first);
 
   json msgs = json::object();
   int64_t malformed = 0;

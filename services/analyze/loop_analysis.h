@@ -132,8 +132,17 @@ class LoopAnalysis {
   std::optional<int64_t> firstTrackingSeq(const std::vector<int64_t>& seqs) const;
   Derived derive(int64_t seq, const Frame& f, std::optional<int64_t> first_tracking, int64_t first_exposure) const;
 
+  /// One heartbeat, for the per-service resource table (report "services").
+  struct Beat {
+    int64_t utime = 0, progress = 0, last_seq = -1, heap_allocs = -1, cpu_us = 0;
+    int32_t pid = 0, rss_kb = -1;
+    int8_t state = 0;
+  };
+  nlohmann::json servicesJson(std::optional<int64_t> first_tracking) const;
+
   Options opt_;
   std::map<std::string, ChannelCount> counts_;
+  std::map<std::string, std::vector<Beat>> beats_;  // by service name
   std::map<int64_t, Frame> frames_;
   std::vector<std::pair<int64_t, int64_t>> templates_;  // (id, seq)
   int64_t resumes_ = 0;  // templates republished with resume = true

@@ -188,16 +188,9 @@ void AravisCamera::adopt() {
   last_frame_us_ = svc::monoUs();
 }
 
-void AravisCamera::drainLcm() {
-  pollfd p{lcm_.lcm().getFileno(), POLLIN, 0};
-  while (poll(&p, 1, 0) > 0 && (p.revents & POLLIN)) lcm_.handle(0);
-}
+void AravisCamera::drainLcm() { lcm_.drain(); }
 
-void AravisCamera::waitLcm(int64_t us) {
-  pollfd p{lcm_.lcm().getFileno(), POLLIN, 0};
-  const int ms = static_cast<int>(std::max<int64_t>(0, (us + 999) / 1000));
-  if (poll(&p, 1, ms) > 0 && (p.revents & POLLIN)) drainLcm();
-}
+void AravisCamera::waitLcm(int64_t us) { lcm_.wait(us); }
 
 int8_t AravisCamera::state() const {
   std::lock_guard<std::mutex> lk(mu_);

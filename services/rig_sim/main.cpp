@@ -58,20 +58,14 @@ using rig::ProjectorMode;
 /// Dispatches every message already waiting (handle() takes one per call:
 /// a rig that only handled one per frame fell behind its inbox by seconds
 /// when it rendered late, and every command took effect that much later).
-void drain(svc::LcmEndpoint& lcm) {
-  pollfd p{lcm.lcm().getFileno(), POLLIN, 0};
-  while (poll(&p, 1, 0) > 0 && (p.revents & POLLIN)) lcm.handle(0);
-}
+void drain(svc::LcmEndpoint& lcm) { lcm.drain(); }
 
 /// Waits until the monotonic time `target_us`, dispatching LCM meanwhile.
 void waitUntil(svc::LcmEndpoint& lcm, int64_t target_us) {
   for (;;) {
     const int64_t now = svc::monoUs();
     if (now >= target_us) return drain(lcm);
-    const int64_t rem = target_us - now;
-    pollfd p{lcm.lcm().getFileno(), POLLIN, 0};
-    timespec ts{static_cast<time_t>(rem / 1000000), static_cast<long>((rem % 1000000) * 1000)};
-    if (ppoll(&p, 1, &ts, nullptr) > 0) lcm.handle(0);
+    lcm.wait(target_us - now);
   }
 }
 

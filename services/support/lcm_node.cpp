@@ -1,8 +1,17 @@
 #include "support/lcm_node.h"
 
+#include <fcntl.h>
+#include <poll.h>
+#include <time.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+
 #include <stdexcept>
+
+#include "util/alloc_counter.h"
 
 namespace stickies::svc {
 
@@ -11,14 +20,97 @@ LcmUrls parseLcmUrls(const Config& root) {
   const Config s = root.sectionOr("lcm");
   u.control = s.get<std::string>("url", u.control);
   u.bulk = s.get<std::string>("bulk_url", u.bulk);
+  u.local_bus = s.get<std::string>("local_bus", u.local_bus);
+  if (u.local_bus != "auto" && u.local_bus != "off" && (u.local_bus.empty() || u.local_bus[0] != '/'))
+    throw ConfigError(s.where("local_bus") + ": expected auto, off or an absolute directory, got '" + u.local_bus + "'");
   if (u.control.empty()) throw ConfigError(s.where("url") + ": empty LCM URL");
   if (u.bulk.empty()) throw ConfigError(s.where("bulk_url") + ": empty LCM URL");
   return u;
 }
 
-LcmEndpoint::LcmEndpoint(const std::string& url) : url_(url), lcm_(url) {
+namespace {
+std::string g_default_local_bus = "off";
+}
+
+void LcmEndpoint::setDefaultLocalBus(const std::string& mode) { g_default_local_bus = mode; }
+
+std::string LcmEndpoint::localBusDir(const std::string& url, const std::string& mode) {
+  if (mode == "off" || mode.empty()) return "";
+  if (mode != "auto") return mode;
+  // One bus per URL (group, port, options), so runs on other ports never
+  // cross, as with LCM itself.
+  const uint64_t h = transport::fnv1a64(reinterpret_cast<const uint8_t*>(url.data()), url.size());
+  char name[64];
+  std::snprintf(name, sizeof name, "/dev/shm/stickies-bus-%016llx", static_cast<unsigned long long>(h));
+  return name;
+}
+
+LcmEndpoint::LcmEndpoint(const std::string& url, const std::string& local_bus) : url_(url), lcm_(url) {
   if (!lcm_.good()) throw std::runtime_error("cannot open LCM at '" + url + "'");
   buffer_.resize(4096);
+  const std::string dir = localBusDir(url, local_bus.empty() ? g_default_local_bus : local_bus);
+  if (!dir.empty()) {
+    try {
+      bus_ = std::make_unique<transport::LocalBus>(dir);
+    } catch (const std::exception& e) {
+      spdlog::warn("local bus off (LCM only): {}", e.what());
+    }
+  }
+}
+
+int LcmEndpoint::drainLocal() {
+  int n = 0;
+  transport::LocalBus::Datagram d;
+  while (bus_->receive(d)) {
+    const int64_t now = nowUtime();
+    for (auto& sub : subs_) {
+      if (sub->channel.size() != d.channel_len || sub->channel.compare(0, d.channel_len, d.channel, d.channel_len) != 0)
+        continue;
+      if (sub->firstCopy(d.data, d.size, transport::DuplicateFilter::kLocal)) sub->deliver(d.data, d.size, now);
+    }
+    ++n;
+  }
+  return n;
+}
+
+int LcmEndpoint::handle(int timeout_ms) {
+  if (!bus_) return lcm_.handleTimeout(timeout_ms);
+  // Both paths every time: the LCM copies must not queue up behind a busy
+  // local stream (the duplicate filter only remembers the last messages).
+  if (const int n = drain()) return n;
+  pollfd fds[2] = {{lcm_.getFileno(), POLLIN, 0}, {bus_->fd(), POLLIN, 0}};
+  const int r = ::poll(fds, 2, timeout_ms < 0 ? -1 : timeout_ms);
+  if (r < 0) return errno == EINTR ? 0 : -1;
+  return r == 0 ? 0 : drain();
+}
+
+int LcmEndpoint::drain() {
+  int n = 0;
+  for (;;) {
+    int round = bus_ ? drainLocal() : 0;
+    pollfd p{lcm_.getFileno(), POLLIN, 0};
+    if (::poll(&p, 1, 0) > 0 && (p.revents & POLLIN)) {
+      if (lcm_.handle() != 0) return n;
+      ++round;
+    }
+    if (round == 0) return n;
+    n += round;
+  }
+}
+
+int LcmEndpoint::wait(int64_t timeout_us) {
+  if (const int n = drain()) return n;
+  pollfd fds[2] = {{lcm_.getFileno(), POLLIN, 0}, {bus_ ? bus_->fd() : -1, POLLIN, 0}};
+  const int64_t t = timeout_us < 0 ? 0 : timeout_us;
+  const timespec ts{static_cast<time_t>(t / 1000000), static_cast<long>((t % 1000000) * 1000)};
+  if (::ppoll(fds, bus_ ? 2 : 1, &ts, nullptr) <= 0) return 0;
+  return drain();
+}
+
+uint64_t LcmEndpoint::duplicatesDropped() const {
+  uint64_t n = 0;
+  for (const auto& s : subs_) n += s->filter.dropped();
+  return n;
 }
 
 namespace {
@@ -39,6 +131,28 @@ Heartbeat::Heartbeat(LcmEndpoint& lcm, std::string channel, std::string service,
   msg_.progress = 0;
   msg_.last_seq = -1;
   msg_.state = heartbeat_t::STARTING;
+  msg_.heap_allocs = -1;
+  msg_.cpu_us = 0;
+  msg_.rss_kb = -1;
+  statm_fd_ = ::open("/proc/self/statm", O_RDONLY | O_CLOEXEC);
+  page_kb_ = sysconf(_SC_PAGESIZE) / 1024;
+}
+
+Heartbeat::~Heartbeat() {
+  if (statm_fd_ >= 0) ::close(statm_fd_);
+}
+
+int32_t Heartbeat::residentKb() const {
+  // pread into a stack buffer: no allocation, one syscall.
+  if (statm_fd_ < 0) return -1;
+  char buf[128];
+  const ssize_t n = ::pread(statm_fd_, buf, sizeof buf - 1, 0);
+  if (n <= 0) return -1;
+  buf[n] = 0;
+  char* p = buf;
+  std::strtol(p, &p, 10);  // size
+  const long resident = std::strtol(p, nullptr, 10);
+  return static_cast<int32_t>(resident * page_kb_);
 }
 
 void Heartbeat::tick(int64_t progress, int64_t last_seq, int8_t state) {
@@ -49,6 +163,11 @@ void Heartbeat::tick(int64_t progress, int64_t last_seq, int8_t state) {
   msg_.progress = progress;
   msg_.last_seq = last_seq;
   msg_.state = state;
+  msg_.heap_allocs = heapAllocations();
+  timespec cpu{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu);
+  msg_.cpu_us = static_cast<int64_t>(cpu.tv_sec) * 1000000 + cpu.tv_nsec / 1000;
+  msg_.rss_kb = residentKb();
   lcm_.publish(channel_, msg_);
 }
 

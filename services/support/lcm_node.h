@@ -20,24 +20,36 @@
 
 #include "stickies/heartbeat_t.hpp"
 #include "support/clock.h"
+#include "transport/local_bus.h"
 #include "util/channels.h"
 #include "util/config.h"
 
 namespace stickies::svc {
 
-/// The control and bulk LCM URLs of a config (lcm.url, lcm.bulk_url).
+/// The control and bulk LCM URLs of a config (lcm.url, lcm.bulk_url) and
+/// the same-host fast path (lcm.local_bus: "auto" = a directory in /dev/shm
+/// named after the URL, "off", or an absolute directory; see
+/// transport/local_bus.h and docs/realtime.md).
 struct LcmUrls {
   std::string control = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304";
   std::string bulk = "udpm://239.255.76.67:7668?ttl=0&recv_buf_size=16777216";
+  std::string local_bus = "auto";
 };
 LcmUrls parseLcmUrls(const Config& root);
 
 class LcmEndpoint {
  public:
   /// Throws std::runtime_error naming the URL when LCM cannot be opened.
-  explicit LcmEndpoint(const std::string& url);
+  /// `local_bus`: "auto", "off" or a directory (see LcmUrls); "" = the
+  /// process default (setDefaultLocalBus; "off" unless runService set it).
+  explicit LcmEndpoint(const std::string& url, const std::string& local_bus = "");
   lcm::LCM& lcm() { return lcm_; }
   const std::string& url() const { return url_; }
+  static void setDefaultLocalBus(const std::string& mode);
+  /// The bus directory for `url` under `mode`; "" when off.
+  static std::string localBusDir(const std::string& url, const std::string& mode);
+  /// The local bus, or null when off.
+  const transport::LocalBus* localBus() const { return bus_.get(); }
 
   /// Encodes into a reused buffer and publishes; false (logged) on failure.
   template <typename Msg>
@@ -46,6 +58,9 @@ class LcmEndpoint {
     if (n < 0) return false;
     if (buffer_.size() < static_cast<size_t>(n)) buffer_.resize(static_cast<size_t>(n));
     if (msg.encode(buffer_.data(), 0, n) != n) return false;
+    // Local peers first: the LCM send delivers to every process on the URL
+    // inside the syscall, and the local copy is the one the receiver uses.
+    if (bus_) bus_->publish(channel, buffer_.data(), static_cast<size_t>(n));
     if (lcm_.publish(channel, buffer_.data(), static_cast<unsigned>(n)) != 0) {
       spdlog::warn("LCM publish on {} failed", channel);
       return false;
@@ -61,37 +76,66 @@ class LcmEndpoint {
     sub->handler = std::move(handler);
     sub->channel = channel;
     sub->malformed = &malformed_;
-    lcm_.subscribe(channel, &Typed<Msg>::onMessage, sub.get());
+    sub->dedup = bus_ && bus_->join(channel);
+    // The C API: lcm::LCM's C++ dispatch builds a std::string of the channel
+    // name for every message, a heap allocation for names longer than 15
+    // characters (STICKIES_FIDUCIAL, STICKIES_SIM_CAMERA, ...).
+    lcm_subscribe(lcm_.getUnderlyingLCM(), channel.c_str(), &Typed<Msg>::onMessage, sub.get());
+    // LCM opens its receive socket lazily, on the first handle(): until
+    // then, messages sent to this process are lost. Open it now.
+    (void)lcm_.getFileno();
     subs_.push_back(std::move(sub));
   }
 
   /// Waits up to `timeout_ms` for messages and dispatches them; returns the
   /// number of dispatch rounds (0 on timeout), -1 on an LCM error.
-  int handle(int timeout_ms) { return lcm_.handleTimeout(timeout_ms); }
+  int handle(int timeout_ms);
+  /// Dispatches every message already waiting (LCM and local), without
+  /// blocking; returns how many.
+  int drain();
+  /// Waits up to `timeout_us` (ppoll: microsecond resolution) for a message,
+  /// then drains; returns how many were dispatched (0 on timeout).
+  int wait(int64_t timeout_us);
   uint64_t malformed() const { return malformed_; }
+  /// Second copies dropped (the local bus and LCM both delivered them).
+  uint64_t duplicatesDropped() const;
 
  private:
   struct Sub {
     virtual ~Sub() = default;
+    virtual void deliver(const uint8_t* data, size_t n, int64_t recv_utime) = 0;
+    /// Drops the second copy of a message that came both ways.
+    bool firstCopy(const void* data, size_t n, transport::DuplicateFilter::Path path) {
+      return !dedup || filter.firstCopy(static_cast<const uint8_t*>(data), n, path);
+    }
+    std::string channel;
+    bool dedup = false;
+    transport::DuplicateFilter filter;
   };
   template <typename Msg>
   struct Typed : Sub {
     Msg msg;
     std::function<void(const Msg&, int64_t)> handler;
-    std::string channel;
     uint64_t* malformed = nullptr;
-    void onMessage(const lcm::ReceiveBuffer* rb, const std::string&) {
-      if (msg.decode(rb->data, 0, static_cast<int>(rb->data_size)) < 0) {
-        ++*malformed;
-        if (*malformed < 10 || *malformed % 1000 == 0)
-          spdlog::warn("{}: malformed message ({} bytes) dropped ({} so far)", channel, rb->data_size, *malformed);
+    static void onMessage(const lcm_recv_buf_t* rb, const char*, void* user) {
+      auto* self = static_cast<Typed*>(user);
+      if (!self->firstCopy(rb->data, rb->data_size, transport::DuplicateFilter::kLcm)) return;
+      self->deliver(static_cast<const uint8_t*>(rb->data), rb->data_size, rb->recv_utime);
+    }
+    void deliver(const uint8_t* data, size_t n, int64_t recv_utime) override {
+      if (msg.decode(data, 0, static_cast<int>(n)) < 0) {
+        const uint64_t count = ++*malformed;
+        if (count < 10 || count % 1000 == 0)
+          spdlog::warn("{}: malformed message ({} bytes) dropped ({} so far)", channel, n, count);
         return;
       }
-      handler(msg, rb->recv_utime);
+      handler(msg, recv_utime);
     }
   };
+  int drainLocal();
   std::string url_;
   lcm::LCM lcm_;
+  std::unique_ptr<transport::LocalBus> bus_;
   std::vector<uint8_t> buffer_;
   std::vector<std::unique_ptr<Sub>> subs_;
   uint64_t malformed_ = 0;
@@ -103,6 +147,9 @@ class Heartbeat {
   /// period_s < 0: the process default (heartbeat.period_s of the config,
   /// set by runService; 0.5 s otherwise).
   Heartbeat(LcmEndpoint& lcm, std::string channel, std::string service, double period_s = -1);
+  ~Heartbeat();
+  Heartbeat(const Heartbeat&) = delete;
+  Heartbeat& operator=(const Heartbeat&) = delete;
   static void setDefaultPeriod(double period_s);
   /// Call often (every loop round); publishes when the period has elapsed
   /// or the state changed.
@@ -114,6 +161,9 @@ class Heartbeat {
   heartbeat_t msg_;
   int64_t period_us_;
   int64_t next_us_ = 0;
+  int statm_fd_ = -1;
+  long page_kb_ = 4;
+  int32_t residentKb() const;
 };
 
 }  // namespace stickies::svc

@@ -2,8 +2,14 @@
 
 #include "support/lcm_node.h"
 
-#include <csignal>
+#include <sched.h>
+#include <sys/mman.h>
 
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+
+#include <algorithm>
 #include <atomic>
 #include <exception>
 
@@ -16,6 +22,29 @@ namespace {
 std::atomic<bool> g_stop{false};
 extern "C" void onServiceSignal(int) { g_stop.store(true); }
 }  // namespace
+
+/// realtime.priority (SCHED_FIFO priority, 0 = normal scheduling) and
+/// realtime.mlockall: used when permitted, a warning when not (an
+/// unprivileged user without RLIMIT_RTPRIO / RLIMIT_MEMLOCK).
+/// realtime.services: the service names that apply them (default: every
+/// service started with this config), e.g. the pipeline but not rig_sim.
+static void applyRealtime(const Config& root, const std::string& name) {
+  const Config rt = root.sectionOr("realtime");
+  const auto only = rt.get<std::vector<std::string>>("services", {});
+  if (!only.empty() && std::find(only.begin(), only.end(), name) == only.end()) return;
+  const int prio = rt.get<int>("priority", 0);
+  if (prio < 0 || prio > 99) throw ConfigError(rt.where("priority") + ": SCHED_FIFO priority must be 0 (off) to 99");
+  const bool lock = rt.get<bool>("mlockall", false);
+  if (prio > 0) {
+    sched_param sp{};
+    sp.sched_priority = prio;
+    // RESET_ON_FORK: what this process starts (the supervisor's children) chooses its own.
+    if (sched_setscheduler(0, SCHED_FIFO | SCHED_RESET_ON_FORK, &sp) != 0)
+      spdlog::warn("{}: SCHED_FIFO {} not permitted ({}); normal scheduling", name, prio, std::strerror(errno));
+  }
+  if (lock && mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
+    spdlog::warn("{}: mlockall not permitted ({}); pages may fault", name, std::strerror(errno));
+}
 
 bool ServiceContext::stopRequested() const { return g_stop.load(std::memory_order_relaxed); }
 void requestStop() { g_stop.store(true); }
@@ -54,6 +83,8 @@ int runService(const std::string& name, int argc, char** argv, const std::functi
     const double period = hb.get<double>("period_s", 0.5);
     if (!(period >= 0.001 && period <= 10)) throw ConfigError(hb.where("period_s") + ": must be in [0.001, 10] s");
     Heartbeat::setDefaultPeriod(period);
+    LcmEndpoint::setDefaultLocalBus(parseLcmUrls(ctx.root).local_bus);
+    applyRealtime(ctx.root, ctx.name);
   } catch (const std::exception& e) {
     spdlog::error("{}: {}", ctx.name, e.what());
     return 2;
