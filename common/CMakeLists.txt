@@ -37,6 +37,9 @@ add_library(stickies_common STATIC
   rig/content.cpp
   device/projector_protocol.cpp
   display/projector_picture.cpp display/display_sequence.cpp display/window_placement.cpp
+  content/image_source.cpp content/video_file_source.cpp content/animation_source.cpp
+  content/wav_file.cpp content/audio_spectrum_source.cpp content/annotation_overlay.cpp
+  content/bitplane_sequence.cpp content/observer_picture.cpp content/content_config.cpp
 )
 target_include_directories(stickies_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stickies_common PUBLIC

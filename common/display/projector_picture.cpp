@@ -29,6 +29,12 @@ PictureRenderer::PictureRenderer(cv::Size size, cv::Mat content8u, PictureStyle 
   scratch_.create(size_, CV_8UC1);
 }
 
+void PictureRenderer::setContent(const cv::Mat& content8u) {
+  if (content8u.empty() || content8u.type() != CV_8UC1)
+    throw std::invalid_argument("PictureRenderer::setContent: content must be a non-empty CV_8UC1 image");
+  content8u.copyTo(content_);
+}
+
 const cv::Mat& PictureRenderer::draw(rig::PatternKind k, const rig::ShownState& s) {
   using rig::PatternKind;
   const bool track = s.mode == rig::ProjectorMode::kTrack;

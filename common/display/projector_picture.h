@@ -49,6 +49,11 @@ class PictureRenderer {
 
   cv::Size projectorSize() const { return size_; }
 
+  /// Replaces the content (a frame of a moving content source,
+  /// common/content): CV_8UC1, any size; copied, no allocation when the
+  /// size does not change.
+  void setContent(const cv::Mat& content8u);
+
  private:
   cv::Size size_;
   cv::Mat content_;

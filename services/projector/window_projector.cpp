@@ -27,8 +27,10 @@
 #include <unistd.h>
 
 #include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
 #include <spdlog/spdlog.h>
 
+#include "content/content_config.h"
 #include "display/display_sequence.h"
 #include "display/projector_picture.h"
 #include "display/window_placement.h"
@@ -51,8 +53,12 @@ class WindowProjector final : public ProjectorBackend {
   /// a display that answers slowly (a loaded machine, a remote server) does
   /// not stall the service loop and its heartbeat, and a later failure is
   /// thrown from poll().
-  WindowProjector(const WindowConfig& cfg, cv::Mat content, std::unique_ptr<ProjectorBackend> sim)
-      : cfg_(cfg), picture_(cfg.projector, std::move(content)), sim_(std::move(sim)) {
+  /// `source`: a moving content (projector.content.source video, animation,
+  /// audio_spectrum), shown in grey at the wall time since start; null: the
+  /// still `content`.
+  WindowProjector(const WindowConfig& cfg, cv::Mat content, std::unique_ptr<ProjectorBackend> sim,
+                  std::unique_ptr<content::ContentSource> source = nullptr)
+      : cfg_(cfg), picture_(cfg.projector, std::move(content)), sim_(std::move(sim)), source_(std::move(source)) {
     cv::setNumThreads(1);
     thread_ = std::thread([this] { run(); });
     std::unique_lock lock(mutex_);
@@ -154,6 +160,7 @@ class WindowProjector final : public ProjectorBackend {
     uint64_t shown_version = ~0ull;
     rig::PatternKind shown_kind = rig::PatternKind::kBlack;
     rig::ShownState state;
+    const auto start = Clock::now();
     for (int64_t n = 0; !stop_; ++n) {
       uint64_t version;
       {
@@ -164,7 +171,14 @@ class WindowProjector final : public ProjectorBackend {
       }
       const rig::PatternKind kind =
           cfg_.average ? rig::PatternKind::kContent : display::sequencePattern(state, n, cfg_.fiducial_every);
-      if (version != shown_version || kind != shown_kind) {
+      bool content_moved = false;
+      if (source_ && state.mode == rig::ProjectorMode::kTrack && (cfg_.average || kind == rig::PatternKind::kContent)) {
+        cv::cvtColor(source_->frameAt(std::chrono::duration<double>(Clock::now() - start).count()), grey_,
+                     cv::COLOR_BGR2GRAY);
+        picture_.setContent(grey_);
+        content_moved = true;
+      }
+      if (version != shown_version || kind != shown_kind || content_moved) {
         const auto t0 = Clock::now();
         const cv::Mat& img = cfg_.average ? picture_.drawAverage(state) : picture_.draw(kind, state);
         display::placeInto(img, placement_, window_->size(), window_img_);
@@ -193,6 +207,8 @@ class WindowProjector final : public ProjectorBackend {
   display::Placement placement_;
   cv::Mat window_img_;
   std::unique_ptr<ProjectorBackend> sim_;
+  std::unique_ptr<content::ContentSource> source_;
+  cv::Mat grey_;
 
   mutable std::mutex mutex_;  // guards what follows
   rig::ShownState pending_;   // the state in effect (mode_since -1: set at the next refresh)
@@ -223,9 +239,14 @@ std::unique_ptr<ProjectorBackend> makeWindowProjector(const Config& p, svc::LcmE
   } catch (const std::runtime_error& e) {
     throw ConfigError(p.sectionOr("content").where("image") + ": " + e.what());
   }
+  // Moving content (common/content); the still image above stays the path for source: image.
+  const Config content_cfg = p.sectionOr("content");
+  const content::ContentSpec spec = content::parseContentSpec(content_cfg);
+  std::unique_ptr<content::ContentSource> source;
+  if (spec.source != "image") source = content::openContent(spec, content_cfg);
   std::unique_ptr<ProjectorBackend> sim = cfg.drive_sim ? makeSimProjector(p, lcm, ch) : nullptr;
   try {
-    return std::make_unique<WindowProjector>(cfg, std::move(content), std::move(sim));
+    return std::make_unique<WindowProjector>(cfg, std::move(content), std::move(sim), std::move(source));
   } catch (const ConfigError&) {
     throw;
   } catch (const std::runtime_error& e) {

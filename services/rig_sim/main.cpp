@@ -29,8 +29,10 @@
 #include <set>
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 #include <spdlog/spdlog.h>
 
+#include "content/content_config.h"
 #include "rig/content.h"
 #include "rig/patterns.h"
 #include "rig/projector_timeline.h"
@@ -98,7 +100,7 @@ class RigProcess {
         tracking_(parseTrackingConfig(root_.sectionOr("tracking"))),
         scene_(rig::buildScene(sc_.rig)),
         renderer_(scene_, sc_.rig.render),
-        observer_renderer_(scene_, observerSettings(sc_.rig.render)),
+        observer_renderer_(scene_, observerSettings(sc_.rig.render, sc_)),
         timeline_(sc_.latency_frames),
         lcm_(urls_.control),
         bulk_(urls_.bulk),
@@ -116,6 +118,7 @@ class RigProcess {
     for (int i = 0; i < 256; ++i)
       display_lut_.at<uint8_t>(i) = cv::saturate_cast<uint8_t>(255.0 * std::pow(i / 255.0, 1.0 / 2.2));
     content_ = rig::loadContent(sc_.content_image, cv::Size(sc_.content_width, sc_.content_height));
+    setUpContent();
     frame_period_us_ = 1e6 / sc_.camera_fps;
     lcm_.subscribe<projector_cmd_t>(ch_.sim_projector,
                                     [this](const projector_cmd_t& m, int64_t) { onProjector(m); });
@@ -163,10 +166,38 @@ class RigProcess {
   /// A person's view: no sensor noise, brighter than the camera's 400 us
   /// exposure (white paper fully lit ~240 instead of ~150), and encoded for
   /// display with gamma 1/2.2 (the renderer's values are linear).
-  static rig::RenderSettings observerSettings(rig::RenderSettings s) {
+  static rig::RenderSettings observerSettings(rig::RenderSettings s, const sim::SimConfig& sc) {
     s.noise = false;
-    s.gain *= 1.6;
+    s.gain *= sc.observer_gain;
+    if (sc.observer_ambient_dn >= 0) {  // a darker room is darker off the sheet too
+      if (s.ambient_dn > 0) s.background_dn *= sc.observer_ambient_dn / s.ambient_dn;
+      s.ambient_dn = sc.observer_ambient_dn;
+    }
     return s;
+  }
+
+  /// The content of the observer view (projector.content, common/content):
+  /// the static grey image of before (source image, sequence grey: the
+  /// path the tests know), a grey frame of another source, or the colour
+  /// average of a binary frame sequence. Only the observer view changes:
+  /// the camera's frames do not depend on the content.
+  void setUpContent() {
+    const Config c = root_.sectionOr("projector").sectionOr("content");
+    spec_ = content::parseContentSpec(c);
+    if (spec_.source != "image" || spec_.colour()) source_ = content::openContent(spec_, c);
+    if (spec_.colour()) {
+      picture_.emplace(proj_, content::sequenceOf(spec_, c, sc_.binary_per_camera), tracking_.surface.layout,
+                       spec_.contrast);
+      overlay_ = content::AnnotationOverlay(spec_.anchors, spec_.anchor_radius_px);
+      for (cv::Mat& m : obs_channels_) m.create(cam_, CV_8UC1);
+      obs_msg_data_px_ = 3;
+      const content::BitplaneSequence& q = picture_->sequence();
+      spdlog::info("rig_sim: observer in colour, sequence {} ({} binary frames, {} fiducial slots, {} levels per "
+                   "channel, peak light R {:.3f} G {:.3f} B {:.3f} of full)",
+                   spec_.sequence_name, q.size(), q.fiducialSlots(), q.levels(2), q.peakLight(2), q.peakLight(1),
+                   q.peakLight(0));
+    }
+    if (source_) spdlog::info("rig_sim: content {}", source_->describe());
   }
 
   void preparePublications() {
@@ -184,8 +215,8 @@ class RigProcess {
     obs_msg_.roi_x = obs_msg_.roi_y = 0;
     obs_msg_.roi_width = static_cast<int16_t>(cam_.width);
     obs_msg_.roi_height = static_cast<int16_t>(cam_.height);
-    obs_msg_.data_size = cam_.area();
-    obs_msg_.data.resize(static_cast<size_t>(cam_.area()));
+    obs_msg_.data_size = obs_msg_data_px_ * cam_.area();  // 3: BGR (the analyser takes it)
+    obs_msg_.data.resize(static_cast<size_t>(obs_msg_.data_size));
   }
 
   void waitForPeers() {
@@ -366,6 +397,45 @@ class RigProcess {
   }
 
   void publishObserver(const rig::FrameGeometry& g, const rig::ShownState& st, const frame_t& cam) {
+    const double content_t = static_cast<double>(cam.sim_time_us) * 1e-6;
+    if (picture_) {
+      renderColourObserver(g, st, cam, content_t);
+    } else {
+      if (source_ && st.mode == ProjectorMode::kTrack) cv::cvtColor(source_->frameAt(content_t), content_, cv::COLOR_BGR2GRAY);
+      renderGreyObserver(g, st, cam);
+    }
+    obs_msg_.seq = cam.seq;
+    obs_msg_.exposure_utime = cam.exposure_utime;
+    obs_msg_.sim_time_us = cam.sim_time_us;
+    obs_msg_.projector_cmd_seq = cam.projector_cmd_seq;
+    std::memcpy(obs_msg_.projector_corners, cam.projector_corners, sizeof obs_msg_.projector_corners);
+    obs_msg_.publish_utime = svc::nowUtime();
+    bulk_.publish(ch_.observer, obs_msg_);
+  }
+
+  /// One render per colour channel (the texture is one reflectance for all
+  /// three; each channel is lit by its plane of the averaged sequence).
+  void renderColourObserver(const rig::FrameGeometry& g, const rig::ShownState& st, const frame_t& cam,
+                            double content_t) {
+    const content::BitplaneSequence& q = picture_->sequence();
+    const std::array<cv::Mat, 3>* planes = nullptr;
+    if (st.mode == ProjectorMode::kTrack) {
+      const Quad* texels = active_anchor_.valid ? &active_anchor_.texel : nullptr;
+      planes = &picture_->track(source_->frameAt(content_t), st.content_h, st.fiducial, &overlay_, texels);
+    } else if (st.mode == ProjectorMode::kInit) {
+      // WHITE, BLACK, ARUCO, ARUCO_INV in the fiducial slots: about a quarter lit on average.
+      planes = &picture_->uniform(0.25 * q.fiducialSlots() / q.size() * spec_.contrast.fiducial_level);
+    } else {
+      planes = &picture_->uniform(0.0);
+    }
+    for (size_t c = 0; c < 3; ++c)
+      observer_renderer_.render(g, (*planes)[c], static_cast<uint64_t>(cam.seq), obs_channels_[c]);
+    cv::Mat out(cam_, CV_8UC3, obs_msg_.data.data());
+    cv::merge(obs_channels_.data(), 3, out);
+    cv::LUT(out, display_lut_, out);
+  }
+
+  void renderGreyObserver(const rig::FrameGeometry& g, const rig::ShownState& st, const frame_t& cam) {
     if (st.mode == ProjectorMode::kTrack) {
       rig::composeObserverPattern(content_, st.content_h, st.fiducial, true, sc_.content_share, proj_, obs_scratch_,
                                   obs_pattern_);
@@ -377,13 +447,6 @@ class RigProcess {
     cv::Mat out(cam_, CV_8UC1, obs_msg_.data.data());
     observer_renderer_.render(g, obs_pattern_, static_cast<uint64_t>(cam.seq), out);
     cv::LUT(out, display_lut_, out);  // linear radiance -> display (sRGB-like) for a person's eye
-    obs_msg_.seq = cam.seq;
-    obs_msg_.exposure_utime = cam.exposure_utime;
-    obs_msg_.sim_time_us = cam.sim_time_us;
-    obs_msg_.projector_cmd_seq = cam.projector_cmd_seq;
-    std::memcpy(obs_msg_.projector_corners, cam.projector_corners, sizeof obs_msg_.projector_corners);
-    obs_msg_.publish_utime = svc::nowUtime();
-    bulk_.publish(ch_.observer, obs_msg_);
   }
 
   void publishRun(int8_t state, int64_t frames) {
@@ -426,6 +489,12 @@ class RigProcess {
   cv::Size cam_, proj_;
   cv::Mat pattern_, obs_pattern_, obs_scratch_, obs_image_, content_, display_lut_;
   frame_t cam_msg_, obs_msg_;
+  content::ContentSpec spec_;
+  std::unique_ptr<content::ContentSource> source_;       ///< null: the static grey content_
+  std::optional<content::ObserverPicture> picture_;      ///< colour observer (a sequence is configured)
+  content::AnnotationOverlay overlay_;
+  std::array<cv::Mat, 3> obs_channels_;
+  int obs_msg_data_px_ = 1;                              ///< bytes per observer px: 1 grey, 3 BGR
   truth_t truth_{};
   std::set<std::string> seen_;
   bool projector_seen_ = false;

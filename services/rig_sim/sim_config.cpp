@@ -61,7 +61,8 @@ SimConfig parseSimConfig(Config& root) {
   static const std::set<std::string> kKnown = {
       "camera", "projector", "plane", "render",  // the rig model (common/rig/rig_config.h)
       "clock", "camera_fps", "binary_per_camera", "latency_frames", "device_latency_us", "lockstep_timeout_ms",
-      "start_timeout_s", "wait_for", "camera_ring", "ring_slots", "observer_every", "hold_s"};
+      "start_timeout_s", "wait_for", "camera_ring", "ring_slots", "observer_every", "hold_s", "observer_gain",
+      "observer_ambient_dn"};
   for (const std::string& k : rig.keys())
     if (!kKnown.count(k)) {
       std::string list;
@@ -93,6 +94,10 @@ SimConfig parseSimConfig(Config& root) {
   if (s.ring_slots < 4 || s.ring_slots > 1024) throw ConfigError(rig.where("ring_slots") + ": must be in [4, 1024]");
   s.observer_every = rig.get<int>("observer_every", s.observer_every);
   if (s.observer_every < 0) throw ConfigError(rig.where("observer_every") + ": must be >= 0");
+  s.observer_gain = rig.get<double>("observer_gain", s.observer_gain);
+  if (!(s.observer_gain > 0 && s.observer_gain <= 100)) throw ConfigError(rig.where("observer_gain") + ": must be in (0, 100]");
+  s.observer_ambient_dn = rig.get<double>("observer_ambient_dn", s.observer_ambient_dn);
+  if (!(s.observer_ambient_dn <= 255)) throw ConfigError(rig.where("observer_ambient_dn") + ": must be <= 255 (< 0: the camera's)");
   s.content_share = 1.0 - 1.0 / s.binary_per_camera;
   // Real time: the first initialisation takes ~0.1 s of wall time (first
   // touches, the initialiser's full-frame passes) while the rig's clock

@@ -38,6 +38,11 @@ struct SimConfig {
   double content_share = 5.0 / 6.0; ///< share of the binary frames that show content
   std::string content_image;        ///< projector.content.image ("" = test card)
   int content_width = 512, content_height = 512;
+  /// The observer view's exposure (a person's eye adapts: the colour
+  /// sequences put out less light than the grey path) and ambient light
+  /// (a room darker than the camera's operating point); < 0: the camera's.
+  double observer_gain = 1.6;
+  double observer_ambient_dn = -1.0;
 };
 
 /// Applies the shorthands above to root["rig"], then parses. ConfigError

@@ -1,0 +1,2 @@
+add_executable(stickies-app-assets main.cpp)
+target_link_libraries(stickies-app-assets PRIVATE stickies_common CLI11::CLI11)

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# ctest apps.*: one application (scripts/app NAME) for a short run on its own
+# LCM ports and shm names, outputs under the build tree; checks that the
+# observer video, the snapshots and the strip exist, the observer view is in
+# colour, and the content stayed on the surface (the loop's true alignment
+# error, fiducial vs surface corners, from the rig's ground truth; the
+# content is warped by the same homography).
+#   app_smoke.sh SOURCE_DIR BUILD_DIR NAME PORT DURATION_S MAX_P95_PX
+set -euo pipefail
+src=$1 build=$2 name=$3 port=$4 duration=$5 max_p95=$6
+export STICKIES_OUT_ROOT="$build/test-out/apps-$name" STICKIES_APP_NO_SETUP=1 STICKIES_BIN="$build/bin"
+rm -rf "$STICKIES_OUT_ROOT"
+cd "$src"
+q='?ttl=0&recv_buf_size=4194304'
+scripts/app "$name" --set run.duration_s="$duration" \
+  --set "lcm.url=udpm://239.255.76.67:$port$q" --set "lcm.bulk_url=udpm://239.255.76.67:$((port + 1))?ttl=0&recv_buf_size=16777216" \
+  --set transport.ring=/stk_ct_app_$name --set rig.camera_ring=/stk_ct_appcam_$name
+out="$STICKIES_OUT_ROOT/apps/$name"
+/usr/bin/python3 - "$out" "$max_p95" <<'PY'
+import glob, json, sys
+from PIL import Image
+out, max_p95 = sys.argv[1], float(sys.argv[2])
+bad = []
+videos = glob.glob(f"{out}/observer.mp4") + glob.glob(f"{out}/observer.avi")
+if not videos: bad.append("no observer video")
+shots = glob.glob(f"{out}/observer_*.png")
+if len(shots) < 2: bad.append(f"{len(shots)} observer snapshots")
+for p in shots[:1]:
+    im = Image.open(p)
+    if im.mode != "RGB": bad.append(f"{p}: observer view not in colour ({im.mode})")
+    else:
+        px = im.convert("RGB").getdata()
+        if sum(1 for r, g, b in px if max(r, g, b) - min(r, g, b) > 30) < 200: bad.append(f"{p}: no coloured content")
+try: Image.open(f"{out}/strip.png")
+except Exception as e: bad.append(f"strip.png: {e}")
+r = json.load(open(f"{out}/report.json"))
+a = r["alignment_rms_px"]
+print(f"{out}: frames {r['frames']}, tracked {r['tracked_frames']}, lost {r['lost_frames']}, alignment p50 {a['p50']:.2f} p95 {a['p95']:.2f} px")
+if r["tracked_frames"] < 0.8 * r["frames"]: bad.append(f"tracked {r['tracked_frames']} of {r['frames']} frames")
+if not a["p95"] <= max_p95: bad.append(f"alignment p95 {a['p95']:.2f} px > {max_p95} px: content not on the surface")
+for b in bad: print("FAIL:", b)
+sys.exit(1 if bad else 0)
+PY
