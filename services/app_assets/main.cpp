@@ -6,11 +6,15 @@
 //       generated animation with a frame counter: the "video on paper".
 //   stickies-app-assets guitar IN.png OUT.png [--outside R]
 //       the print IN cut to a guitar's outline (body, waist, neck, sound
-//       hole); outside it the reflectance is scaled by R (a dark stand):
+//       hole; a landscape print is turned upright first); outside it the
+//       reflectance is scaled by R (a dark stand):
 //       a non-rectangular textured surface for the audio visualiser.
 //   stickies-app-assets frame OUT.png [--size PX]
 //       black content with a thin border: the map app's content, so that
 //       only the annotations and the content's edge are lit.
+//   stickies-app-assets frames VIDEO OUT_PREFIX [--every N]
+//       every N-th frame of a video as OUT_PREFIX_<index>.png (to look at
+//       an observer video; no ffmpeg needed).
 #include <cstdio>
 #include <iostream>
 
@@ -56,6 +60,7 @@ int makeGuitar(const std::string& in, const std::string& out, double outside) {
     std::cerr << "stickies-app-assets: cannot read texture '" << in << "'\n";
     return 1;
   }
+  if (tex.cols > tex.rows) cv::rotate(tex, tex, cv::ROTATE_90_CLOCKWISE);  // a guitar stands upright
   const int w = tex.cols, h = tex.rows;
   auto P = [&](double x, double y) { return cv::Point(static_cast<int>(x * w), static_cast<int>(y * h)); };
   auto S = [&](double rx, double ry) { return cv::Size(static_cast<int>(rx * w), static_cast<int>(ry * h)); };
@@ -90,6 +95,20 @@ int makeFrame(const std::string& out, int size) {
   return 0;
 }
 
+int extractFrames(const std::string& video, const std::string& prefix, int every) {
+  cv::VideoCapture cap(video);
+  if (!cap.isOpened()) {
+    std::cerr << "stickies-app-assets: cannot open video '" << video << "'\n";
+    return 1;
+  }
+  cv::Mat f;
+  int i = 0, written = 0;
+  for (; cap.read(f); ++i)
+    if (i % every == 0 && cv::imwrite(prefix + "_" + std::to_string(i) + ".png", f)) ++written;
+  std::cout << video << ": " << i << " frames, " << written << " written\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -110,7 +129,13 @@ int main(int argc, char** argv) {
   auto* frame = app.add_subcommand("frame", "black content with a border");
   frame->add_option("out", out, "output image")->required();
   frame->add_option("--size", size, "square size, px")->check(CLI::Range(16, 8192));
+  int every = 10;
+  auto* frames = app.add_subcommand("frames", "every n-th frame of a video as PNG");
+  frames->add_option("video", in, "video file")->required();
+  frames->add_option("prefix", out, "output prefix")->required();
+  frames->add_option("--every", every, "take every n-th frame")->check(CLI::Range(1, 100000));
   CLI11_PARSE(app, argc, argv);
+  if (*frames) return extractFrames(in, out, every);
   if (*video) return makeVideo(out, seconds, fps, size);
   if (*guitar) return makeGuitar(in, out, outside);
   return makeFrame(out, size);
