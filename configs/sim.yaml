@@ -43,6 +43,10 @@ projector:
     image: ""            # the sticky's content; "" = a generated test card
     width: 512
     height: 512
+    # source: image      # image | video | animation | audio_spectrum (video:, audio: name the file)
+    # sequence: grey     # grey (the observer in grey, as before) | paper4 | bitplanes24 | [R7, G7, ..., F, ...]
+    # content_level / fiducial_level: 1.0, annotations: {anchors: [{label, texel: [x, y], colour}]}
+    # every key: docs/content.md; the applications' overlays: configs/apps/
 
 controller:
   type: predictive       # paper: the paper's Smith predictor + PD; predictive: ours (docs/control.md)
@@ -66,6 +70,7 @@ rig:
   latency_frames: 1.5    # command latency in camera frames (paper: between 1 and 2)
   lockstep_timeout_ms: 1000
   observer_every: 13     # observer-view frames: every 13th camera frame (~30 fps)
+  # observer_gain: 1.6   # the observer's exposure; observer_ambient_dn: its room light (< 0: the camera's 60)
   # hold_s: the sheet holds still this long before moving, s (initialisation;
   # default 0.1 in lockstep, 0.5 in realtime)
   # Shorthands: motion: circular | shake | spin | random | static (or a

@@ -14,7 +14,12 @@ cd "$src"
 q='?ttl=0&recv_buf_size=4194304'
 scripts/app "$name" --set run.duration_s="$duration" \
   --set "lcm.url=udpm://239.255.76.67:$port$q" --set "lcm.bulk_url=udpm://239.255.76.67:$((port + 1))?ttl=0&recv_buf_size=16777216" \
-  --set transport.ring=/stk_ct_app_$name --set rig.camera_ring=/stk_ct_appcam_$name
+  --set transport.ring=/stk_ct_app_$name --set rig.camera_ring=/stk_ct_appcam_$name \
+  --set supervisor.startup_grace_s=30 --set supervisor.liveness_timeout_s=10
+# (Lock-step: the result does not depend on speed, but on a 2-core machine at
+# load 15 rig_sim took 5 s of wall time for 0.6 s of CPU to start, past the
+# default 3 s grace, and was killed as hung: the liveness check is not what
+# this test is about.)
 out="$STICKIES_OUT_ROOT/apps/$name"
 /usr/bin/python3 - "$out" "$max_p95" <<'PY'
 import glob, json, sys
