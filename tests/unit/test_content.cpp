@@ -22,6 +22,7 @@
 #include "content/image_source.h"
 #include "content/observer_picture.h"
 #include "content/video_file_source.h"
+#include "display/projector_picture.h"
 #include "geometry/homography.h"
 #include "rig/patterns.h"
 #include "rig/renderer.h"
@@ -330,4 +331,23 @@ TEST(ObserverPicture, ContentLightAndTheFiducialVeil) {
   const double veil = 255.0 * 0.5 * q.fiducialAverage(true, false);
   EXPECT_NEAR(planes[2].at<uint8_t>(120, 160), content + veil, 1.5);
   EXPECT_NEAR(planes[2].at<uint8_t>(10, 10), 0, 0.5);  // outside content and fiducial
+}
+
+// The window backend shows a moving source by replacing the picture's content.
+TEST(ContentSources, PictureRendererTakesANewContentFrame) {
+  const cv::Size proj(200, 150);
+  display::PictureRenderer pic(proj, cv::Mat(32, 32, CV_8UC1, cv::Scalar(40)));
+  rig::ShownState s;
+  s.mode = rig::ProjectorMode::kTrack;
+  const auto h = homographyFrom4(rectQuad(0, 0, 1, 1), rectQuad(50.5, 40.5, 100, 70));
+  ASSERT_TRUE(h);
+  s.content_h = *h;
+  EXPECT_EQ(pic.draw(rig::PatternKind::kContent, s).at<uint8_t>(75, 100), 40);
+  AnimationSource anim(cv::Size(32, 32));
+  cv::Mat grey;
+  cv::cvtColor(anim.frameAt(0.5), grey, cv::COLOR_BGR2GRAY);
+  grey.setTo(cv::Scalar(200));
+  pic.setContent(grey);
+  EXPECT_EQ(pic.draw(rig::PatternKind::kContent, s).at<uint8_t>(75, 100), 200);
+  EXPECT_THROW(pic.setContent(anim.frameAt(0.5)), std::invalid_argument);  // BGR: convert first
 }
