@@ -31,6 +31,7 @@ add_library(stickies_common STATIC
   rig/render_kernels.cpp
   rig/renderer.cpp
   rig/patterns.cpp
+  rig/pattern_canvas.cpp
   rig/rig_config.cpp
   control/corner_controller.cpp control/plant_sim.cpp
   rig/projector_timeline.cpp

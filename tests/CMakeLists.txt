@@ -45,7 +45,7 @@ target_link_libraries(stickies-alloc-tests PRIVATE stickies_test_support GTest::
 gtest_discover_tests(stickies-alloc-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # The virtual rig (common/rig): models, homographies, trajectories, renderer, config.
-add_executable(stickies-rig-tests unit/test_rig.cpp)
+add_executable(stickies-rig-tests unit/test_rig.cpp unit/test_render_fast_paths.cpp)
 target_link_libraries(stickies-rig-tests PRIVATE stickies_test_support GTest::gtest_main)
 target_compile_definitions(stickies-rig-tests PRIVATE STICKIES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(stickies-rig-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)

@@ -32,6 +32,7 @@
 #include <spdlog/spdlog.h>
 
 #include "rig/content.h"
+#include "rig/pattern_canvas.h"
 #include "rig/patterns.h"
 #include "rig/projector_timeline.h"
 #include "rig/renderer.h"
@@ -99,6 +100,7 @@ class RigProcess {
         scene_(rig::buildScene(sc_.rig)),
         renderer_(scene_, sc_.rig.render),
         observer_renderer_(scene_, observerSettings(sc_.rig.render)),
+        canvas_(cv::Size(sc_.rig.projector.intrinsics().width_px, sc_.rig.projector.intrinsics().height_px)),
         timeline_(sc_.latency_frames),
         lcm_(urls_.control),
         bulk_(urls_.bulk),
@@ -108,7 +110,6 @@ class RigProcess {
     proj_ = cv::Size(sc_.rig.projector.intrinsics().width_px, sc_.rig.projector.intrinsics().height_px);
     ring_.emplace(transport::FrameRingWriter::create(sc_.camera_ring, sc_.ring_slots,
                                                      static_cast<size_t>(cam_.area())));
-    pattern_.create(proj_, CV_8UC1);
     obs_pattern_.create(proj_, CV_8UC1);
     obs_scratch_.create(proj_, CV_8UC1);
     obs_image_.create(cam_, CV_8UC1);
@@ -290,22 +291,24 @@ class RigProcess {
     const rig::ShownState& st = timeline_.at(t);
     const int8_t pattern = rig::patternAt(st, t);
     const Quad& shown = st.mode == ProjectorMode::kTrack ? st.fiducial : st.init_rect;
+    // The canvas draws the same pixels as rig::makeFiducial etc., in spans
+    // and clearing only what the last pattern lit (tests/unit/test_render_fast_paths.cpp).
     switch (pattern) {
       case frame_t::PATTERN_F:
       case frame_t::PATTERN_NOT_F:
-        rig::makeFiducial(pattern_, proj_, st.fiducial, svc::polarityOf(pattern), tracking_.surface.layout);
+        canvas_.fiducial(st.fiducial, svc::polarityOf(pattern), tracking_.surface.layout);
         break;
-      case frame_t::PATTERN_WHITE: rig::makeWhite(pattern_, proj_); break;
+      case frame_t::PATTERN_WHITE: canvas_.white(); break;
       case frame_t::PATTERN_ARUCO:
       case frame_t::PATTERN_ARUCO_INV:
-        rig::makeAruco(pattern_, proj_, st.init_rect, tracking_.init.marker, pattern == frame_t::PATTERN_ARUCO_INV);
+        canvas_.aruco(st.init_rect, tracking_.init.marker, pattern == frame_t::PATTERN_ARUCO_INV);
         break;
-      default: rig::makeBlack(pattern_, proj_); break;
+      default: canvas_.black(); break;
     }
     transport::FrameInfo info{t, cam_.width, cam_.height, cam_.width, static_cast<uint32_t>(cam_.area())};
     uint8_t* px = ring_->begin(info);
     cv::Mat out(cam_, CV_8UC1, px);
-    renderer_.render(g, pattern_, static_cast<uint64_t>(t), out);
+    renderer_.render(g, canvas_.image(), static_cast<uint64_t>(t), out);
     const transport::SlotRef ref = ring_->commit();
 
     if (pattern == frame_t::PATTERN_ARUCO) recordAnchor(t, g, st.init_rect);
@@ -418,13 +421,14 @@ class RigProcess {
   TrackingConfig tracking_;
   rig::Scene scene_;
   rig::Renderer renderer_, observer_renderer_;
+  rig::PatternCanvas canvas_;  ///< the camera frame's projector image
   rig::ProjectorTimeline timeline_;
   svc::LcmEndpoint lcm_, bulk_;
   svc::Heartbeat heartbeat_;
   const svc::ServiceContext& ctx_;
   std::optional<transport::FrameRingWriter> ring_;
   cv::Size cam_, proj_;
-  cv::Mat pattern_, obs_pattern_, obs_scratch_, obs_image_, content_, display_lut_;
+  cv::Mat obs_pattern_, obs_scratch_, obs_image_, content_, display_lut_;
   frame_t cam_msg_, obs_msg_;
   truth_t truth_{};
   std::set<std::string> seen_;

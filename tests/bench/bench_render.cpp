@@ -3,7 +3,11 @@
 // the fiducial F placed at the true surface corners. Budget: <= 1 ms on one
 // core, so that the rig can keep up with a 400 Hz loop with time to spare.
 #include <benchmark/benchmark.h>
+#include <time.h>
 
+#include <functional>
+
+#include "rig/pattern_canvas.h"
 #include "rig/patterns.h"
 #include "rig/renderer.h"
 #include "rig/rig_config.h"
@@ -64,5 +68,101 @@ void BM_SceneAt(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_SceneAt);
+
+// rig_sim's camera frame before the render: the projector image of the
+// exposed binary frame. Tracking alternates F and ~F and the controller moves
+// the quad every frame, so each iteration draws a new quad (0.01 px steps).
+// The previous path (rig::makeFiducial: clear 1024x768, classify every pixel
+// of the box) is measured in the same run: `ref_us` (thread CPU time per
+// pattern) and `speedup` = ref_us / this benchmark's CPU time per pattern.
+double threadCpuUs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e6 + ts.tv_nsec * 1e-3;
+}
+
+struct PatternScene {
+  Scene scene = buildScene(parseRigConfig(Config{}));
+  FrameGeometry g = scene.at(0.0);
+  Quad fid = *cameraToProjector(g, g.surface_cam);
+  cv::Size size{scene.projector().intrinsics().width_px, scene.projector().intrinsics().height_px};
+  Quad at(int64_t i) const {
+    Quad q = fid;
+    for (Vec2& p : q) p += Vec2(0.01 * static_cast<double>(i % 100), 0.007 * static_cast<double>(i % 100));
+    return q;
+  }
+  static Polarity polarity(int64_t i) { return i % 2 == 0 ? Polarity::kF : Polarity::kNotF; }
+};
+
+// CPU us per call of f(i), over enough calls for ~50 ms.
+double referenceUs(const std::function<void(int64_t)>& f) {
+  int64_t n = 0;
+  const double t0 = threadCpuUs();
+  double t = t0;
+  while (t - t0 < 50000.0 || n < 10) {
+    f(n++);
+    t = threadCpuUs();
+  }
+  return (t - t0) / static_cast<double>(n);
+}
+
+void BM_FiducialPatternReference(benchmark::State& state) {
+  const PatternScene ps;
+  cv::Mat pattern;
+  int64_t i = 0;
+  for (auto _ : state) {
+    makeFiducial(pattern, ps.size, ps.at(i), PatternScene::polarity(i));
+    benchmark::DoNotOptimize(pattern.data);
+    ++i;
+  }
+}
+BENCHMARK(BM_FiducialPatternReference)->Unit(benchmark::kMicrosecond);
+
+void BM_FiducialPatternCanvas(benchmark::State& state) {
+  const PatternScene ps;
+  cv::Mat pattern;
+  const double ref = referenceUs([&](int64_t i) { makeFiducial(pattern, ps.size, ps.at(i), PatternScene::polarity(i)); });
+  PatternCanvas canvas(ps.size);
+  int64_t i = 0;
+  const double t0 = threadCpuUs();
+  for (auto _ : state) {
+    canvas.fiducial(ps.at(i), PatternScene::polarity(i), FiducialLayout());
+    benchmark::DoNotOptimize(canvas.image().data);
+    ++i;
+  }
+  const double us = (threadCpuUs() - t0) / static_cast<double>(std::max<int64_t>(1, i));
+  state.counters["ref_us"] = ref;
+  state.counters["speedup"] = ref / us;
+}
+BENCHMARK(BM_FiducialPatternCanvas)->Unit(benchmark::kMicrosecond);
+
+// The whole camera frame of rig_sim without LCM: pattern + render (default
+// config: 4 projector samples, blur, noise). Reference: makeFiducial + the
+// same render, measured in the same run (`ref_us`, `speedup`); `frames_per_s`
+// = 1e6 / CPU us per frame, the single-threaded render throughput.
+void BM_CameraFrame(benchmark::State& state) {
+  PatternScene ps;
+  RigConfig cfg = parseRigConfig(Config{});
+  Renderer renderer(ps.scene, cfg.render);
+  cv::Mat pattern, out(480, 640, CV_8UC1);
+  const double ref = referenceUs([&](int64_t i) {
+    makeFiducial(pattern, ps.size, ps.at(i), PatternScene::polarity(i));
+    renderer.render(ps.g, pattern, static_cast<uint64_t>(i), out);
+  });
+  PatternCanvas canvas(ps.size);
+  int64_t i = 0;
+  const double t0 = threadCpuUs();
+  for (auto _ : state) {
+    canvas.fiducial(ps.at(i), PatternScene::polarity(i), FiducialLayout());
+    renderer.render(ps.g, canvas.image(), static_cast<uint64_t>(i), out);
+    benchmark::DoNotOptimize(out.data);
+    ++i;
+  }
+  const double us = (threadCpuUs() - t0) / static_cast<double>(std::max<int64_t>(1, i));
+  state.counters["ref_us"] = ref;
+  state.counters["speedup"] = ref / us;
+  state.counters["frames_per_s"] = 1e6 / us;
+}
+BENCHMARK(BM_CameraFrame)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

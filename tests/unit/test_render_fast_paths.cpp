@@ -1,0 +1,103 @@
+// The fast paths of rig_sim's camera frame against their references, on
+// seeded random scenes: PatternCanvas (span-drawn fiducial, dirty-area
+// clearing) must give the same bytes as patterns.h's make* functions.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "geometry/homography.h"
+#include "rig/pattern_canvas.h"
+#include "rig/patterns.h"
+#include "tracking/aruco_marker.h"
+#include "tracking/fiducial_pattern.h"
+
+namespace {
+
+using namespace stickies;
+using namespace stickies::rig;
+
+const cv::Size kProjector(1024, 768);
+
+// A random quad: a rotated, scaled, perspective-distorted square somewhere
+// around (and sometimes partly or wholly outside) the projector image; one
+// in eight is four independent random points (often non-convex: the
+// homography's pole then crosses rows of the box, the per-pixel fallback).
+Quad randomQuad(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Quad q;
+  if (rng() % 8 == 0) {
+    for (Vec2& p : q) p = Vec2(-200 + 1424 * u(rng), -200 + 1168 * u(rng));
+    return q;
+  }
+  const double cx = -100 + 1224 * u(rng), cy = -100 + 968 * u(rng);
+  const double side = 2 + 500 * u(rng) * u(rng), a = 6.283 * u(rng);
+  const double c = std::cos(a), s = std::sin(a);
+  const Vec2 unit[4] = {Vec2(-1, -1), Vec2(1, -1), Vec2(1, 1), Vec2(-1, 1)};
+  for (int i = 0; i < 4; ++i) {
+    // Each corner moved by up to 40 % of the side: strong perspective.
+    const double x = unit[i].x() * (1 + 0.4 * (2 * u(rng) - 1)), y = unit[i].y() * (1 + 0.4 * (2 * u(rng) - 1));
+    q[static_cast<size_t>(i)] = Vec2(cx + 0.5 * side * (c * x - s * y), cy + 0.5 * side * (s * x + c * y));
+  }
+  return q;
+}
+
+int differingPixels(const cv::Mat& a, const cv::Mat& b) {
+  cv::Mat d;
+  cv::compare(a, b, d, cv::CMP_NE);
+  return cv::countNonZero(d);
+}
+
+// 600 random patterns in a random order, so that each is drawn over what
+// the previous one left (the dirty-area clearing is exercised): exactly equal.
+TEST(RigPatternCanvas, MatchesThePatternFunctionsExactly) {
+  std::mt19937_64 rng(20261214);
+  const FiducialLayout layouts[2] = {FiducialLayout(), FiducialLayout({0.0, 0.1, 0.3, 0.45, 0.5, 0.7, 0.9, 1.0})};
+  const ArucoSpec spec;
+  PatternCanvas canvas(kProjector);
+  cv::Mat ref;
+  int fiducials = 0, non_empty = 0;
+  for (int i = 0; i < 600; ++i) {
+    const int kind = static_cast<int>(rng() % 16);
+    const Quad q = randomQuad(rng);
+    if (kind == 0) {
+      canvas.white();
+      makeWhite(ref, kProjector);
+    } else if (kind == 1) {
+      canvas.black();
+      makeBlack(ref, kProjector);
+    } else if (kind == 2) {
+      const bool inv = rng() % 2 == 0;
+      EXPECT_EQ(canvas.aruco(q, spec, inv), makeAruco(ref, kProjector, q, spec, inv));
+    } else {
+      const Polarity p = rng() % 2 == 0 ? Polarity::kF : Polarity::kNotF;
+      const FiducialLayout& layout = layouts[rng() % 4 == 0 ? 1 : 0];
+      canvas.fiducial(q, p, layout);
+      makeFiducial(ref, kProjector, q, p, layout);
+      ++fiducials;
+      non_empty += cv::countNonZero(ref) > 0;
+    }
+    ASSERT_EQ(differingPixels(canvas.image(), ref), 0) << "pattern " << i << " kind " << kind;
+  }
+  // The scenes are not trivial: most fiducials land (partly) in the image.
+  EXPECT_GT(fiducials, 400);
+  EXPECT_GT(non_empty, fiducials / 2);
+}
+
+// Quads whose grid lines pass exactly through pixel centres (integer
+// corners of an axis-aligned square with lines at multiples of 1/6 of a
+// side of 6k px): the spans' boundary pixels are exactly on a line, where
+// only the reference's own arithmetic decides.
+TEST(RigPatternCanvas, LinesThroughPixelCentresMatchTheReference) {
+  PatternCanvas canvas(kProjector);
+  cv::Mat ref;
+  for (int k = 1; k <= 60; ++k) {
+    const Quad q = rectQuad(100 + k, 50 + 2 * k, 6.0 * k, 6.0 * k);
+    for (const Polarity p : {Polarity::kF, Polarity::kNotF}) {
+      canvas.fiducial(q, p, FiducialLayout());
+      makeFiducial(ref, kProjector, q, p);
+      ASSERT_EQ(differingPixels(canvas.image(), ref), 0) << "side " << 6 * k;
+    }
+  }
+}
+
+}  // namespace
