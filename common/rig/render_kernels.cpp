@@ -269,6 +269,49 @@ void SensorRow(const float* const* rows, const float* w, int r, const float* gau
   }
 }
 
+// The first half of SensorRow (same operations).
+void SensorPrepare(const float* const* rows, const float* w, int r, bool with_noise, float shot, float read2,
+                   float* s_out, float* sigma_out, size_t n) {
+  const hn::ScalableTag<float> d;
+  const size_t N = hn::Lanes(d);
+  const auto vshot = hn::Set(d, shot), vread2 = hn::Set(d, read2), zero = hn::Zero(d);
+  const float* centre = rows[r];
+  size_t x = 0;
+  for (; x + N <= n; x += N) {
+    auto s = hn::Mul(hn::Set(d, w[0]), hn::LoadU(d, centre + x));
+    for (int k = 1; k <= r; ++k)
+      s = hn::MulAdd(hn::Set(d, w[k]), hn::Add(hn::LoadU(d, rows[r - k] + x), hn::LoadU(d, rows[r + k] + x)), s);
+    hn::StoreU(s, d, s_out + x);
+    if (with_noise) hn::StoreU(hn::Sqrt(hn::Max(hn::MulAdd(vshot, s, vread2), zero)), d, sigma_out + x);
+  }
+  for (; x < n; ++x) {
+    float s = w[0] * centre[x];
+    for (int k = 1; k <= r; ++k) s += w[k] * (rows[r - k][x] + rows[r + k][x]);
+    s_out[x] = s;
+    if (with_noise) sigma_out[x] = std::sqrt(std::max(shot * s + read2, 0.0f));
+  }
+}
+
+// The second half of SensorRow (same operations), from SensorPrepare's output.
+void SensorRowUniform(const float* s_in, const float* sigma, const float* gauss, uint8_t* out, size_t n) {
+  const hn::ScalableTag<float> d;
+  const hn::Rebind<uint8_t, decltype(d)> d8;
+  const size_t N = hn::Lanes(d);
+  const auto zero = hn::Zero(d);
+  size_t x = 0;
+  for (; x + N <= n; x += N) {
+    auto s = hn::LoadU(d, s_in + x);
+    if (gauss) s = hn::MulAdd(hn::LoadU(d, sigma + x), hn::LoadU(d, gauss + x), s);
+    const auto q = hn::NearestInt(hn::Min(hn::Max(s, zero), hn::Set(d, 255.0f)));
+    hn::StoreU(hn::DemoteTo(d8, q), d8, out + x);
+  }
+  for (; x < n; ++x) {
+    float s = s_in[x];
+    if (gauss) s += sigma[x] * gauss[x];
+    out[x] = static_cast<uint8_t>(std::lrint(std::clamp(s, 0.0f, 255.0f)));
+  }
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace stickies::rig::kernels
 HWY_AFTER_NAMESPACE();
@@ -278,6 +321,8 @@ namespace stickies::rig::kernels {
 HWY_EXPORT(GeometryRowKernel);
 HWY_EXPORT(BlurRow);
 HWY_EXPORT(SensorRow);
+HWY_EXPORT(SensorPrepare);
+HWY_EXPORT(SensorRowUniform);
 
 void geometryRow(const GeometryRow& p, float* out, size_t n) { HWY_DYNAMIC_DISPATCH(GeometryRowKernel)(p, out, n); }
 
@@ -288,6 +333,15 @@ void blurRow(const float* in, const float* w, int r, float* out, size_t n) {
 void sensorRow(const float* const* rows, const float* w, int r, const float* gauss, float shot, float read2,
                uint8_t* out, size_t n) {
   HWY_DYNAMIC_DISPATCH(SensorRow)(rows, w, r, gauss, shot, read2, out, n);
+}
+
+void sensorPrepare(const float* const* rows, const float* w, int r, bool with_noise, float shot, float read2,
+                   float* s, float* sigma, size_t n) {
+  HWY_DYNAMIC_DISPATCH(SensorPrepare)(rows, w, r, with_noise, shot, read2, s, sigma, n);
+}
+
+void sensorRowUniform(const float* s, const float* sigma, const float* gauss, uint8_t* out, size_t n) {
+  HWY_DYNAMIC_DISPATCH(SensorRowUniform)(s, sigma, gauss, out, n);
 }
 }  // namespace stickies::rig::kernels
 #endif

@@ -61,4 +61,14 @@ void blurRow(const float* in, const float* w, int r, float* out, size_t n);
 void sensorRow(const float* const* rows, const float* w, int r, const float* gauss, float shot, float read2,
                uint8_t* out, size_t n);
 
+/// sensorRow split in two for rows whose whole blur window is background
+/// (most rows): sensorPrepare writes, per x, the blurred signal s and, when
+/// `with_noise`, the noise's standard deviation sqrt(max(shot s + read2, 0))
+/// (computed once per frame setting, not per row); sensorRowUniform then
+/// gives exactly the bytes sensorRow gives for those rows: the same
+/// operations in the same order, only the per-row work left.
+void sensorPrepare(const float* const* rows, const float* w, int r, bool with_noise, float shot, float read2,
+                   float* s, float* sigma, size_t n);
+void sensorRowUniform(const float* s, const float* sigma, const float* gauss, uint8_t* out, size_t n);
+
 }  // namespace stickies::rig::kernels

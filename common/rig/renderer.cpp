@@ -66,6 +66,7 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings)
   ring_.assign(static_cast<size_t>(taps) * static_cast<size_t>(width_), 0.0f);
   row_.assign(static_cast<size_t>(width_ + 2 * radius_), 0.0f);
   row_ptrs_.assign(static_cast<size_t>(taps), nullptr);
+  ring_bg_.assign(static_cast<size_t>(taps), 0);
   const size_t lanes = kernels::GeometryScratch::kScratchLanes;
   const size_t padded = (static_cast<size_t>(width_) + lanes - 1) / lanes * lanes;
   scratch_i_.assign(5 * padded, -1);
@@ -94,6 +95,22 @@ void Renderer::updateLight() {
   unlit_ = static_cast<float>(s_.gain * s_.ambient_dn);
   per_level_ = static_cast<float>(s_.gain * s_.projector_dn / 255.0);
   background_ = static_cast<float>(s_.gain * s_.background_dn);
+  // A background row through the same kernels as any row (so its bytes are
+  // the same as before this shortcut existed).
+  const size_t w = static_cast<size_t>(width_);
+  bg_row_.assign(w, background_);
+  if (radius_ > 0) {
+    float* row = row_.data() + radius_;
+    std::fill(row_.begin(), row_.end(), background_);
+    kernels::blurRow(row, weights_.data(), radius_, bg_row_.data(), w);
+  }
+  std::fill(row_ptrs_.begin(), row_ptrs_.end(), bg_row_.data());
+  bg_signal_.assign(w, 0.0f);
+  bg_sigma_.assign(w, 0.0f);
+  kernels::sensorPrepare(row_ptrs_.data(), weights_.data(), radius_, s_.noise,
+                         static_cast<float>(s_.shot_noise_dn_per_electron),
+                         static_cast<float>(s_.read_noise_dn * s_.read_noise_dn), bg_signal_.data(), bg_sigma_.data(),
+                         w);
 }
 
 int Renderer::chooseLevel(const FrameGeometry& g) const {
@@ -113,10 +130,11 @@ int Renderer::chooseLevel(const FrameGeometry& g) const {
   return std::clamp(level, 0, scene_.plane().levels() - 1);
 }
 
-void Renderer::renderRow(int y, const Mat3& ht, const Mat3& hp, bool lit, const cv::Mat& pattern, float* dst) {
+bool Renderer::sheetSpan(int y, int& x0, int& x1) const {
   // Only the columns where the sheet can be go through the kernel; the rest
   // of the row is background (most of a frame with the default sheet).
-  int x0 = 0, x1 = width_;
+  x0 = 0;
+  x1 = width_;
   if (span_valid_) {
     double lo = 1e30, hi = -1e30;
     for (int i = 0; i < 4; ++i) {  // convex quad: the row meets it in one interval
@@ -136,6 +154,11 @@ void Renderer::renderRow(int y, const Mat3& ht, const Mat3& hp, bool lit, const 
     x0 = lo > hi ? 0 : std::clamp(static_cast<int>(std::floor(lo)) - 2, 0, width_);
     x1 = lo > hi ? 0 : std::clamp(static_cast<int>(std::ceil(hi)) + 3, x0, width_);
   }
+  return x1 > x0;
+}
+
+void Renderer::renderRow(int y, int x0, int x1, const Mat3& ht, const Mat3& hp, bool lit, const cv::Mat& pattern,
+                         float* dst) {
   std::fill(dst, dst + x0, background_);
   std::fill(dst + x1, dst + width_, background_);
   if (x1 <= x0) return;
@@ -229,12 +252,19 @@ void Renderer::render(const FrameGeometry& g, const cv::Mat& pattern, uint64_t f
   const size_t wz = static_cast<size_t>(W);
   auto ringRow = [&](int y) { return ring_.data() + static_cast<size_t>(y % taps) * wz; };
   auto produce = [&](int y) {
+    int x0 = 0, x1 = 0;
+    const bool sheet = sheetSpan(y, x0, x1) || !s_.background_shortcut;
+    ring_bg_[static_cast<size_t>(y % taps)] = !sheet;
+    if (!sheet) {  // all background: the row every frame has
+      std::copy(bg_row_.begin(), bg_row_.end(), ringRow(y));
+      return;
+    }
     if (r == 0) {
-      renderRow(y, ht, hp, lit, pat, ringRow(y));
+      renderRow(y, x0, x1, ht, hp, lit, pat, ringRow(y));
       return;
     }
     float* row = row_.data() + r;
-    renderRow(y, ht, hp, lit, pat, row);
+    renderRow(y, x0, x1, ht, hp, lit, pat, row);
     for (int k = 1; k <= r; ++k) {  // replicate the border for the horizontal pass
       row[-k] = row[0];
       row[W - 1 + k] = row[W - 1];
@@ -242,9 +272,18 @@ void Renderer::render(const FrameGeometry& g, const cv::Mat& pattern, uint64_t f
     kernels::blurRow(row, weights_.data(), r, ringRow(y), wz);
   };
   auto emit = [&](int j) {
-    for (int k = -r; k <= r; ++k) row_ptrs_[static_cast<size_t>(k + r)] = ringRow(std::clamp(j + k, 0, H - 1));
+    bool all_bg = true;
+    for (int k = -r; k <= r; ++k) {
+      const int yy = std::clamp(j + k, 0, H - 1);
+      row_ptrs_[static_cast<size_t>(k + r)] = ringRow(yy);
+      all_bg = all_bg && ring_bg_[static_cast<size_t>(yy % taps)];
+    }
     const float* gauss = s_.noise ? gauss_.data() + (rng.next() >> 48) : nullptr;  // offset in [0, 2^16)
-    kernels::sensorRow(row_ptrs_.data(), weights_.data(), r, gauss, shot, read2, out.ptr<uint8_t>(j), wz);
+    if (all_bg) {
+      kernels::sensorRowUniform(bg_signal_.data(), bg_sigma_.data(), gauss, out.ptr<uint8_t>(j), wz);
+    } else {
+      kernels::sensorRow(row_ptrs_.data(), weights_.data(), r, gauss, shot, read2, out.ptr<uint8_t>(j), wz);
+    }
   };
   for (int y = 0; y < H; ++y) {
     produce(y);

@@ -45,6 +45,11 @@ struct RenderSettings {
   /// Projector samples per camera pixel: 1 (nearest at the pixel centre) or
   /// 4 (2x2 at +-1/4 px, averaged: projected edges keep sub-pixel position).
   int projector_samples = 4;
+  /// Rows whose blur window holds only background skip the geometry and
+  /// blur kernels (same bytes: tests/unit/test_render_fast_paths.cpp).
+  /// false: every row through every kernel, the reference the shortcut is
+  /// tested and benchmarked against. Not a config key.
+  bool background_shortcut = true;
 };
 
 /// Throws std::invalid_argument naming the field for an unusable value.
@@ -70,8 +75,10 @@ class Renderer {
   int lastTextureLevel() const { return last_level_; }
 
  private:
-  void renderRow(int y, const Mat3& cam_to_texel, const Mat3& cam_to_proj, bool lit, const cv::Mat& pattern,
-                 float* dst);
+  /// The columns [x0, x1) of row y where the sheet can be; false when none.
+  bool sheetSpan(int y, int& x0, int& x1) const;
+  void renderRow(int y, int x0, int x1, const Mat3& cam_to_texel, const Mat3& cam_to_proj, bool lit,
+                 const cv::Mat& pattern, float* dst);
   int chooseLevel(const FrameGeometry& g) const;
   void updateLight();  // the light constants from gain, A, P, B
 
@@ -87,6 +94,13 @@ class Renderer {
   std::vector<int32_t> scratch_i_;     ///< texel and projector offsets of one row
   std::vector<float> scratch_f_;       ///< bilinear weights of one row
   kernels::GeometryScratch scratch_;
+  // Rows whose whole blur window is background (most of a frame): their
+  // horizontally blurred row, and the sensor's signal and noise sigma, are
+  // the same every frame (kernels::sensorPrepare), so such a row costs only
+  // the noise. Remade when the light changes (setGain).
+  std::vector<float> bg_row_;          ///< horizontally blurred background row (width_)
+  std::vector<float> bg_signal_, bg_sigma_;
+  std::vector<uint8_t> ring_bg_;       ///< per ring row: it holds bg_row_
   float unlit_ = 0.0f, per_level_ = 0.0f, background_ = 0.0f;  ///< g A, g P / 255, g B
   cv::Mat pattern_copy_;               ///< word-aligned copy of an odd pattern (rarely used)
   int level_ = 0;

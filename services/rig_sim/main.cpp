@@ -155,8 +155,8 @@ class RigProcess {
       lcm_.handle(10);
       heartbeat_.tick(t, t - 1);  // still alive (heartbeat.period_s may be short)
     }
-    spdlog::info("rig_sim: done, {} frames, {} commands received, {} timed out", t, timeline_.received(),
-                 timeline_.timedOut());
+    spdlog::info("rig_sim: done, {} frames, {} commands received, {} timed out, observer view deferred {} times", t,
+                 timeline_.received(), timeline_.timedOut(), observer_deferred_);
     return 0;
   }
 
@@ -326,7 +326,35 @@ class RigProcess {
     lcm_.publish(ch_.sim_camera, cam_msg_);
 
     publishTruth(t, g, st, pattern, shown, cam_msg_);
-    if (sc_.observer_every > 0 && t % sc_.observer_every == 0) publishObserver(g, st, cam_msg_);
+    if (sc_.observer_every > 0 && t % sc_.observer_every == 0) observer_due_ = true;
+    if (observer_due_ && observerFits(t)) {
+      const int64_t t0 = svc::monoUs();
+      publishObserver(g, st, cam_msg_);
+      observer_us_ = 0.8 * observer_us_ + 0.2 * static_cast<double>(svc::monoUs() - t0);
+      observer_due_ = false;
+    }
+  }
+
+  /// Real time: the observer view (~3 ms of CPU per view, ~7x a camera
+  /// frame; tests/bench BM_ObserverView) is drawn when it ends before the
+  /// next camera frame is due, else on a later frame, so that it does not
+  /// make camera frames late; after observer_every frames of waiting it is
+  /// drawn anyway (at worst half the configured rate). Lock-step: always on
+  /// its frame (deterministic).
+  bool observerFits(int64_t t) {
+    if (sc_.clock == "lockstep") return true;
+    if (observer_waited_ >= sc_.observer_every) {
+      observer_waited_ = 0;
+      return true;
+    }
+    const int64_t next_due = start_mono_us_ + static_cast<int64_t>(std::llround((t + 1) * frame_period_us_));
+    if (svc::monoUs() + static_cast<int64_t>(observer_us_) <= next_due) {
+      observer_waited_ = 0;
+      return true;
+    }
+    ++observer_waited_;
+    ++observer_deferred_;
+    return false;
   }
 
   void recordAnchor(int64_t t, const rig::FrameGeometry& g, const Quad& rect) {
@@ -438,6 +466,10 @@ class RigProcess {
   int64_t next_frame_ = 0;
   int timed_out_logged_ = 0;
   int64_t rejected_ = 0;
+  bool observer_due_ = false;     ///< an observer view is owed (real time: deferred while frames are due)
+  double observer_us_ = 0.0;      ///< recent observer-view cost, us (smoothed)
+  int observer_waited_ = 0;       ///< frames the owed view has waited
+  int64_t observer_deferred_ = 0;
   std::array<Anchor, kAnchors> anchors_{};
   Anchor active_anchor_;
 };

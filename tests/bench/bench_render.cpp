@@ -7,6 +7,8 @@
 
 #include <functional>
 
+#include "geometry/homography.h"
+#include "rig/content.h"
 #include "rig/pattern_canvas.h"
 #include "rig/patterns.h"
 #include "rig/renderer.h"
@@ -17,6 +19,28 @@ namespace {
 using namespace stickies;
 using namespace stickies::rig;
 
+// Thread CPU time, us: the machine is shared, wall time is not ours.
+double threadCpuUs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e6 + ts.tv_nsec * 1e-3;
+}
+
+// CPU us per call of f(i), over enough calls for ~50 ms.
+double referenceUs(const std::function<void(int64_t)>& f) {
+  int64_t n = 0;
+  const double t0 = threadCpuUs();
+  double t = t0;
+  while (t - t0 < 50000.0 || n < 10) {
+    f(n++);
+    t = threadCpuUs();
+  }
+  return (t - t0) / static_cast<double>(n);
+}
+
+// `ref_us` / `speedup`: the same frame with RenderSettings::background_shortcut
+// off (every row through every kernel, the previous renderer), measured in
+// the same run.
 void renderFrame(benchmark::State& state, int projector_samples, double sheet_width_mm = 0.0) {
   RigConfig cfg = parseRigConfig(Config{});
   cfg.render.projector_samples = projector_samples;
@@ -32,13 +56,21 @@ void renderFrame(benchmark::State& state, int projector_samples, double sheet_wi
   const auto& pk = scene.projector().intrinsics();
   cv::Mat pattern, out(480, 640, CV_8UC1);
   makeFiducial(pattern, cv::Size(pk.width_px, pk.height_px), *fid, Polarity::kF);
+  RenderSettings ref_s = cfg.render;
+  ref_s.background_shortcut = false;
+  Renderer reference(scene, ref_s);
+  const double ref = referenceUs([&](int64_t i) { reference.render(g, pattern, static_cast<uint64_t>(i), out); });
   uint64_t seq = 0;
+  const double t0 = threadCpuUs();
   for (auto _ : state) {
     renderer.render(g, pattern, seq++, out);
     benchmark::DoNotOptimize(out.data);
     benchmark::ClobberMemory();
   }
+  const double us = (threadCpuUs() - t0) / static_cast<double>(std::max<uint64_t>(1, seq));
   state.SetItemsProcessed(state.iterations() * 640 * 480);
+  state.counters["ref_us"] = ref;
+  state.counters["speedup"] = ref / us;
 }
 
 // The default config (2x2 projector supersampling).
@@ -75,12 +107,6 @@ BENCHMARK(BM_SceneAt);
 // The previous path (rig::makeFiducial: clear 1024x768, classify every pixel
 // of the box) is measured in the same run: `ref_us` (thread CPU time per
 // pattern) and `speedup` = ref_us / this benchmark's CPU time per pattern.
-double threadCpuUs() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e6 + ts.tv_nsec * 1e-3;
-}
-
 struct PatternScene {
   Scene scene = buildScene(parseRigConfig(Config{}));
   FrameGeometry g = scene.at(0.0);
@@ -93,18 +119,6 @@ struct PatternScene {
   }
   static Polarity polarity(int64_t i) { return i % 2 == 0 ? Polarity::kF : Polarity::kNotF; }
 };
-
-// CPU us per call of f(i), over enough calls for ~50 ms.
-double referenceUs(const std::function<void(int64_t)>& f) {
-  int64_t n = 0;
-  const double t0 = threadCpuUs();
-  double t = t0;
-  while (t - t0 < 50000.0 || n < 10) {
-    f(n++);
-    t = threadCpuUs();
-  }
-  return (t - t0) / static_cast<double>(n);
-}
 
 void BM_FiducialPatternReference(benchmark::State& state) {
   const PatternScene ps;
@@ -137,17 +151,21 @@ void BM_FiducialPatternCanvas(benchmark::State& state) {
 BENCHMARK(BM_FiducialPatternCanvas)->Unit(benchmark::kMicrosecond);
 
 // The whole camera frame of rig_sim without LCM: pattern + render (default
-// config: 4 projector samples, blur, noise). Reference: makeFiducial + the
-// same render, measured in the same run (`ref_us`, `speedup`); `frames_per_s`
+// config: 4 projector samples, blur, noise). Reference: the previous path,
+// makeFiducial + the render without the background shortcut, measured in the
+// same run (`ref_us`, `speedup`); `frames_per_s`
 // = 1e6 / CPU us per frame, the single-threaded render throughput.
 void BM_CameraFrame(benchmark::State& state) {
   PatternScene ps;
   RigConfig cfg = parseRigConfig(Config{});
   Renderer renderer(ps.scene, cfg.render);
+  RenderSettings ref_s = cfg.render;
+  ref_s.background_shortcut = false;
+  Renderer reference(ps.scene, ref_s);
   cv::Mat pattern, out(480, 640, CV_8UC1);
   const double ref = referenceUs([&](int64_t i) {
     makeFiducial(pattern, ps.size, ps.at(i), PatternScene::polarity(i));
-    renderer.render(ps.g, pattern, static_cast<uint64_t>(i), out);
+    reference.render(ps.g, pattern, static_cast<uint64_t>(i), out);
   });
   PatternCanvas canvas(ps.size);
   int64_t i = 0;
@@ -164,5 +182,26 @@ void BM_CameraFrame(benchmark::State& state) {
   state.counters["frames_per_s"] = 1e6 / us;
 }
 BENCHMARK(BM_CameraFrame)->Unit(benchmark::kMicrosecond);
+
+// rig_sim's observer view (every rig.observer_every-th frame): the
+// time-averaged projector image (content warp + fiducial share) and a
+// noise-free render. cv threads as the process has them (the default pool).
+void BM_ObserverView(benchmark::State& state) {
+  PatternScene ps;
+  RigConfig cfg = parseRigConfig(Config{});
+  RenderSettings s = cfg.render;
+  s.noise = false;
+  Renderer renderer(ps.scene, s);
+  const cv::Mat content = makeTestCard({512, 512});
+  const Mat3 content_h = *homographyFrom4(unitSquare(), ps.fid);
+  cv::Mat scratch, pattern, out(480, 640, CV_8UC1);
+  uint64_t i = 0;
+  for (auto _ : state) {
+    composeObserverPattern(content, content_h, ps.fid, true, 0.5, ps.size, scratch, pattern);
+    renderer.render(ps.g, pattern, i++, out);
+    benchmark::DoNotOptimize(out.data);
+  }
+}
+BENCHMARK(BM_ObserverView)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

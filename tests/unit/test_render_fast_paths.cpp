@@ -1,13 +1,19 @@
 // The fast paths of rig_sim's camera frame against their references, on
 // seeded random scenes: PatternCanvas (span-drawn fiducial, dirty-area
-// clearing) must give the same bytes as patterns.h's make* functions.
+// clearing) must give the same bytes as patterns.h's make* functions, and
+// the renderer's background-row shortcut the same bytes as every row
+// through every kernel (RenderSettings::background_shortcut = false).
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "geometry/homography.h"
+#include "rig/camera_model.h"
 #include "rig/pattern_canvas.h"
 #include "rig/patterns.h"
+#include "rig/plane.h"
+#include "rig/renderer.h"
+#include "rig/scene.h"
 #include "tracking/aruco_marker.h"
 #include "tracking/fiducial_pattern.h"
 
@@ -98,6 +104,68 @@ TEST(RigPatternCanvas, LinesThroughPixelCentresMatchTheReference) {
       ASSERT_EQ(differingPixels(canvas.image(), ref), 0) << "side " << 6 * k;
     }
   }
+}
+
+// 40 seeded random scenes: sheet pose (some partly outside the image or
+// seen at a grazing angle), camera size (odd widths exercise the kernels'
+// scalar tails), blur, noise, projector samples, gain, a fiducial on a
+// random quad; the shortcut changes no byte. Per scene the share of
+// background-only rows is checked to be non-trivial overall.
+TEST(RigRendererShortcut, BackgroundRowsGiveTheSameBytes) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  cv::RNG cvrng(11);
+  cv::Mat tex(240, 300, CV_32FC1);
+  cvrng.fill(tex, cv::RNG::UNIFORM, 0.0, 1.0);
+  const double blurs[3] = {0.0, 0.6, 1.5};
+  const cv::Size cams[3] = {{640, 480}, {333, 251}, {650, 470}};
+  int background_rows = 0, rows = 0;
+  for (int i = 0; i < 40; ++i) {
+    const cv::Size cs = cams[i % 3];
+    const Vec3 centre(100.0, 0.0, 0.0);
+    const RigidTransform device_to_world{lookAtRotation(centre, Vec3(0.0, 0.0, 600.0)), centre};
+    const PinholeModel cam(Intrinsics::fromSensor(cs.width, cs.height, 3.5, 4.8 * 640.0 / cs.width),
+                           device_to_world.inverse());
+    const RigidTransform pose{rotationFromRpyDeg(-40 + 80 * u(rng), -60 + 120 * u(rng), 360 * u(rng)),
+                              Vec3(-120 + 240 * u(rng), -90 + 180 * u(rng), 450 + 300 * u(rng))};
+    const Scene scene(TexturedPlane(tex, 160 + 150 * u(rng)), pose, cam, defaultProjector());
+    RenderSettings s;
+    s.blur_sigma_px = blurs[rng() % 3];
+    s.noise = rng() % 4 != 0;
+    s.projector_samples = rng() % 2 == 0 ? 1 : 4;
+    s.seed = rng();
+    RenderSettings ref_s = s;
+    ref_s.background_shortcut = false;
+    Renderer fast(scene, s), ref(scene, ref_s);
+    if (rng() % 3 == 0) {
+      const double gain = 0.5 + 2.0 * u(rng);
+      fast.setGain(gain);
+      ref.setGain(gain);
+    }
+    std::mt19937_64 qrng(rng());
+    cv::Mat pattern, a, b;
+    makeFiducial(pattern, kProjector, randomQuad(qrng), Polarity::kF);
+    const FrameGeometry g = scene.at(0.0);
+    for (uint64_t seq : {uint64_t{0}, uint64_t{9}}) {
+      fast.render(g, pattern, seq, a);
+      ref.render(g, pattern, seq, b);
+      ASSERT_EQ(differingPixels(a, b), 0) << "scene " << i << " seq " << seq;
+    }
+    // Background-only rows: constant apart from noise; count rows without any
+    // value off the background's range to see that the shortcut was taken.
+    cv::Mat clean_img;
+    RenderSettings c = s;
+    c.noise = false;
+    Renderer(scene, c).render(g, pattern, 0, clean_img);
+    for (int y = 0; y < clean_img.rows; ++y) {
+      double lo = 0, hi = 0;
+      cv::minMaxLoc(clean_img.row(y), &lo, &hi);
+      background_rows += lo == hi;
+      ++rows;
+    }
+  }
+  EXPECT_GT(background_rows, rows / 5) << "the scenes hardly have background rows: the test tests little";
+  EXPECT_LT(background_rows, rows * 9 / 10);
 }
 
 }  // namespace
