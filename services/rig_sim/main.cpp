@@ -34,6 +34,7 @@
 
 #include "content/content_config.h"
 #include "rig/content.h"
+#include "rig/pattern_canvas.h"
 #include "rig/patterns.h"
 #include "rig/projector_timeline.h"
 #include "rig/renderer.h"
@@ -95,6 +96,7 @@ class RigProcess {
         scene_(rig::buildScene(sc_.rig)),
         renderer_(scene_, sc_.rig.render),
         observer_renderer_(scene_, observerSettings(sc_.rig.render, sc_)),
+        canvas_(cv::Size(sc_.rig.projector.intrinsics().width_px, sc_.rig.projector.intrinsics().height_px)),
         timeline_(sc_.latency_frames),
         lcm_(urls_.control),
         bulk_(urls_.bulk),
@@ -104,7 +106,6 @@ class RigProcess {
     proj_ = cv::Size(sc_.rig.projector.intrinsics().width_px, sc_.rig.projector.intrinsics().height_px);
     ring_.emplace(transport::FrameRingWriter::create(sc_.camera_ring, sc_.ring_slots,
                                                      static_cast<size_t>(cam_.area())));
-    pattern_.create(proj_, CV_8UC1);
     obs_pattern_.create(proj_, CV_8UC1);
     obs_scratch_.create(proj_, CV_8UC1);
     obs_image_.create(cam_, CV_8UC1);
@@ -151,8 +152,8 @@ class RigProcess {
       lcm_.handle(10);
       heartbeat_.tick(t, t - 1);  // still alive (heartbeat.period_s may be short)
     }
-    spdlog::info("rig_sim: done, {} frames, {} commands received, {} timed out", t, timeline_.received(),
-                 timeline_.timedOut());
+    spdlog::info("rig_sim: done, {} frames, {} commands received, {} timed out, observer view deferred {} times", t,
+                 timeline_.received(), timeline_.timedOut(), observer_deferred_);
     return 0;
   }
 
@@ -315,22 +316,24 @@ class RigProcess {
     const rig::ShownState& st = timeline_.at(t);
     const int8_t pattern = rig::patternAt(st, t);
     const Quad& shown = st.mode == ProjectorMode::kTrack ? st.fiducial : st.init_rect;
+    // The canvas draws the same pixels as rig::makeFiducial etc., in spans
+    // and clearing only what the last pattern lit (tests/unit/test_render_fast_paths.cpp).
     switch (pattern) {
       case frame_t::PATTERN_F:
       case frame_t::PATTERN_NOT_F:
-        rig::makeFiducial(pattern_, proj_, st.fiducial, svc::polarityOf(pattern), tracking_.surface.layout);
+        canvas_.fiducial(st.fiducial, svc::polarityOf(pattern), tracking_.surface.layout);
         break;
-      case frame_t::PATTERN_WHITE: rig::makeWhite(pattern_, proj_); break;
+      case frame_t::PATTERN_WHITE: canvas_.white(); break;
       case frame_t::PATTERN_ARUCO:
       case frame_t::PATTERN_ARUCO_INV:
-        rig::makeAruco(pattern_, proj_, st.init_rect, tracking_.init.marker, pattern == frame_t::PATTERN_ARUCO_INV);
+        canvas_.aruco(st.init_rect, tracking_.init.marker, pattern == frame_t::PATTERN_ARUCO_INV);
         break;
-      default: rig::makeBlack(pattern_, proj_); break;
+      default: canvas_.black(); break;
     }
     transport::FrameInfo info{t, cam_.width, cam_.height, cam_.width, static_cast<uint32_t>(cam_.area())};
     uint8_t* px = ring_->begin(info);
     cv::Mat out(cam_, CV_8UC1, px);
-    renderer_.render(g, pattern_, static_cast<uint64_t>(t), out);
+    renderer_.render(g, canvas_.image(), static_cast<uint64_t>(t), out);
     const transport::SlotRef ref = ring_->commit();
 
     if (pattern == frame_t::PATTERN_ARUCO) recordAnchor(t, g, st.init_rect);
@@ -348,7 +351,35 @@ class RigProcess {
     lcm_.publish(ch_.sim_camera, cam_msg_);
 
     publishTruth(t, g, st, pattern, shown, cam_msg_);
-    if (sc_.observer_every > 0 && t % sc_.observer_every == 0) publishObserver(g, st, cam_msg_);
+    if (sc_.observer_every > 0 && t % sc_.observer_every == 0) observer_due_ = true;
+    if (observer_due_ && observerFits(t)) {
+      const int64_t t0 = svc::monoUs();
+      publishObserver(g, st, cam_msg_);
+      observer_us_ = 0.8 * observer_us_ + 0.2 * static_cast<double>(svc::monoUs() - t0);
+      observer_due_ = false;
+    }
+  }
+
+  /// Real time: the observer view (~3 ms of CPU per view, ~7x a camera
+  /// frame; tests/bench BM_ObserverView) is drawn when it ends before the
+  /// next camera frame is due, else on a later frame, so that it does not
+  /// make camera frames late; after observer_every frames of waiting it is
+  /// drawn anyway (at worst half the configured rate). Lock-step: always on
+  /// its frame (deterministic).
+  bool observerFits(int64_t t) {
+    if (sc_.clock == "lockstep") return true;
+    if (observer_waited_ >= sc_.observer_every) {
+      observer_waited_ = 0;
+      return true;
+    }
+    const int64_t next_due = start_mono_us_ + static_cast<int64_t>(std::llround((t + 1) * frame_period_us_));
+    if (svc::monoUs() + static_cast<int64_t>(observer_us_) <= next_due) {
+      observer_waited_ = 0;
+      return true;
+    }
+    ++observer_waited_;
+    ++observer_deferred_;
+    return false;
   }
 
   void recordAnchor(int64_t t, const rig::FrameGeometry& g, const Quad& rect) {
@@ -475,13 +506,14 @@ class RigProcess {
   TrackingConfig tracking_;
   rig::Scene scene_;
   rig::Renderer renderer_, observer_renderer_;
+  rig::PatternCanvas canvas_;  ///< the camera frame's projector image
   rig::ProjectorTimeline timeline_;
   svc::LcmEndpoint lcm_, bulk_;
   svc::Heartbeat heartbeat_;
   const svc::ServiceContext& ctx_;
   std::optional<transport::FrameRingWriter> ring_;
   cv::Size cam_, proj_;
-  cv::Mat pattern_, obs_pattern_, obs_scratch_, obs_image_, content_, display_lut_;
+  cv::Mat obs_pattern_, obs_scratch_, obs_image_, content_, display_lut_;
   frame_t cam_msg_, obs_msg_;
   content::ContentSpec spec_;
   std::unique_ptr<content::ContentSource> source_;       ///< null: the static grey content_
@@ -497,6 +529,10 @@ class RigProcess {
   int64_t next_frame_ = 0;
   int timed_out_logged_ = 0;
   int64_t rejected_ = 0;
+  bool observer_due_ = false;     ///< an observer view is owed (real time: deferred while frames are due)
+  double observer_us_ = 0.0;      ///< recent observer-view cost, us (smoothed)
+  int observer_waited_ = 0;       ///< frames the owed view has waited
+  int64_t observer_deferred_ = 0;
   std::array<Anchor, kAnchors> anchors_{};
   Anchor active_anchor_;
 };

@@ -1,0 +1,171 @@
+// The fast paths of rig_sim's camera frame against their references, on
+// seeded random scenes: PatternCanvas (span-drawn fiducial, dirty-area
+// clearing) must give the same bytes as patterns.h's make* functions, and
+// the renderer's background-row shortcut the same bytes as every row
+// through every kernel (RenderSettings::background_shortcut = false).
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "geometry/homography.h"
+#include "rig/camera_model.h"
+#include "rig/pattern_canvas.h"
+#include "rig/patterns.h"
+#include "rig/plane.h"
+#include "rig/renderer.h"
+#include "rig/scene.h"
+#include "tracking/aruco_marker.h"
+#include "tracking/fiducial_pattern.h"
+
+namespace {
+
+using namespace stickies;
+using namespace stickies::rig;
+
+const cv::Size kProjector(1024, 768);
+
+// A random quad: a rotated, scaled, perspective-distorted square somewhere
+// around (and sometimes partly or wholly outside) the projector image; one
+// in eight is four independent random points (often non-convex: the
+// homography's pole then crosses rows of the box, the per-pixel fallback).
+Quad randomQuad(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Quad q;
+  if (rng() % 8 == 0) {
+    for (Vec2& p : q) p = Vec2(-200 + 1424 * u(rng), -200 + 1168 * u(rng));
+    return q;
+  }
+  const double cx = -100 + 1224 * u(rng), cy = -100 + 968 * u(rng);
+  const double side = 2 + 500 * u(rng) * u(rng), a = 6.283 * u(rng);
+  const double c = std::cos(a), s = std::sin(a);
+  const Vec2 unit[4] = {Vec2(-1, -1), Vec2(1, -1), Vec2(1, 1), Vec2(-1, 1)};
+  for (int i = 0; i < 4; ++i) {
+    // Each corner moved by up to 40 % of the side: strong perspective.
+    const double x = unit[i].x() * (1 + 0.4 * (2 * u(rng) - 1)), y = unit[i].y() * (1 + 0.4 * (2 * u(rng) - 1));
+    q[static_cast<size_t>(i)] = Vec2(cx + 0.5 * side * (c * x - s * y), cy + 0.5 * side * (s * x + c * y));
+  }
+  return q;
+}
+
+int differingPixels(const cv::Mat& a, const cv::Mat& b) {
+  cv::Mat d;
+  cv::compare(a, b, d, cv::CMP_NE);
+  return cv::countNonZero(d);
+}
+
+// 600 random patterns in a random order, so that each is drawn over what
+// the previous one left (the dirty-area clearing is exercised): exactly equal.
+TEST(RigPatternCanvas, MatchesThePatternFunctionsExactly) {
+  std::mt19937_64 rng(20261214);
+  const FiducialLayout layouts[2] = {FiducialLayout(), FiducialLayout({0.0, 0.1, 0.3, 0.45, 0.5, 0.7, 0.9, 1.0})};
+  const ArucoSpec spec;
+  PatternCanvas canvas(kProjector);
+  cv::Mat ref;
+  int fiducials = 0, non_empty = 0;
+  for (int i = 0; i < 600; ++i) {
+    const int kind = static_cast<int>(rng() % 16);
+    const Quad q = randomQuad(rng);
+    if (kind == 0) {
+      canvas.white();
+      makeWhite(ref, kProjector);
+    } else if (kind == 1) {
+      canvas.black();
+      makeBlack(ref, kProjector);
+    } else if (kind == 2) {
+      const bool inv = rng() % 2 == 0;
+      EXPECT_EQ(canvas.aruco(q, spec, inv), makeAruco(ref, kProjector, q, spec, inv));
+    } else {
+      const Polarity p = rng() % 2 == 0 ? Polarity::kF : Polarity::kNotF;
+      const FiducialLayout& layout = layouts[rng() % 4 == 0 ? 1 : 0];
+      canvas.fiducial(q, p, layout);
+      makeFiducial(ref, kProjector, q, p, layout);
+      ++fiducials;
+      non_empty += cv::countNonZero(ref) > 0;
+    }
+    ASSERT_EQ(differingPixels(canvas.image(), ref), 0) << "pattern " << i << " kind " << kind;
+  }
+  // The scenes are not trivial: most fiducials land (partly) in the image.
+  EXPECT_GT(fiducials, 400);
+  EXPECT_GT(non_empty, fiducials / 2);
+}
+
+// Quads whose grid lines pass exactly through pixel centres (integer
+// corners of an axis-aligned square with lines at multiples of 1/6 of a
+// side of 6k px): the spans' boundary pixels are exactly on a line, where
+// only the reference's own arithmetic decides.
+TEST(RigPatternCanvas, LinesThroughPixelCentresMatchTheReference) {
+  PatternCanvas canvas(kProjector);
+  cv::Mat ref;
+  for (int k = 1; k <= 60; ++k) {
+    const Quad q = rectQuad(100 + k, 50 + 2 * k, 6.0 * k, 6.0 * k);
+    for (const Polarity p : {Polarity::kF, Polarity::kNotF}) {
+      canvas.fiducial(q, p, FiducialLayout());
+      makeFiducial(ref, kProjector, q, p);
+      ASSERT_EQ(differingPixels(canvas.image(), ref), 0) << "side " << 6 * k;
+    }
+  }
+}
+
+// 40 seeded random scenes: sheet pose (some partly outside the image or
+// seen at a grazing angle), camera size (odd widths exercise the kernels'
+// scalar tails), blur, noise, projector samples, gain, a fiducial on a
+// random quad; the shortcut changes no byte. Per scene the share of
+// background-only rows is checked to be non-trivial overall.
+TEST(RigRendererShortcut, BackgroundRowsGiveTheSameBytes) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  cv::RNG cvrng(11);
+  cv::Mat tex(240, 300, CV_32FC1);
+  cvrng.fill(tex, cv::RNG::UNIFORM, 0.0, 1.0);
+  const double blurs[3] = {0.0, 0.6, 1.5};
+  const cv::Size cams[3] = {{640, 480}, {333, 251}, {650, 470}};
+  int background_rows = 0, rows = 0;
+  for (int i = 0; i < 40; ++i) {
+    const cv::Size cs = cams[i % 3];
+    const Vec3 centre(100.0, 0.0, 0.0);
+    const RigidTransform device_to_world{lookAtRotation(centre, Vec3(0.0, 0.0, 600.0)), centre};
+    const PinholeModel cam(Intrinsics::fromSensor(cs.width, cs.height, 3.5, 4.8 * 640.0 / cs.width),
+                           device_to_world.inverse());
+    const RigidTransform pose{rotationFromRpyDeg(-40 + 80 * u(rng), -60 + 120 * u(rng), 360 * u(rng)),
+                              Vec3(-120 + 240 * u(rng), -90 + 180 * u(rng), 450 + 300 * u(rng))};
+    const Scene scene(TexturedPlane(tex, 160 + 150 * u(rng)), pose, cam, defaultProjector());
+    RenderSettings s;
+    s.blur_sigma_px = blurs[rng() % 3];
+    s.noise = rng() % 4 != 0;
+    s.projector_samples = rng() % 2 == 0 ? 1 : 4;
+    s.seed = rng();
+    RenderSettings ref_s = s;
+    ref_s.background_shortcut = false;
+    Renderer fast(scene, s), ref(scene, ref_s);
+    if (rng() % 3 == 0) {
+      const double gain = 0.5 + 2.0 * u(rng);
+      fast.setGain(gain);
+      ref.setGain(gain);
+    }
+    std::mt19937_64 qrng(rng());
+    cv::Mat pattern, a, b;
+    makeFiducial(pattern, kProjector, randomQuad(qrng), Polarity::kF);
+    const FrameGeometry g = scene.at(0.0);
+    for (uint64_t seq : {uint64_t{0}, uint64_t{9}}) {
+      fast.render(g, pattern, seq, a);
+      ref.render(g, pattern, seq, b);
+      ASSERT_EQ(differingPixels(a, b), 0) << "scene " << i << " seq " << seq;
+    }
+    // Background-only rows: constant apart from noise; count rows without any
+    // value off the background's range to see that the shortcut was taken.
+    cv::Mat clean_img;
+    RenderSettings c = s;
+    c.noise = false;
+    Renderer(scene, c).render(g, pattern, 0, clean_img);
+    for (int y = 0; y < clean_img.rows; ++y) {
+      double lo = 0, hi = 0;
+      cv::minMaxLoc(clean_img.row(y), &lo, &hi);
+      background_rows += lo == hi;
+      ++rows;
+    }
+  }
+  EXPECT_GT(background_rows, rows / 5) << "the scenes hardly have background rows: the test tests little";
+  EXPECT_LT(background_rows, rows * 9 / 10);
+}
+
+}  // namespace
