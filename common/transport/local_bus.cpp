@@ -117,6 +117,7 @@ LocalBus::Channel& LocalBus::channelFor(const std::string& name) {
     if (c->name == name) return *c;
   auto c = std::make_unique<Channel>();
   c->name = name;
+  c->dir = dir_ + "/ch/" + name;
   c->peers.reserve(kMaxPeers);
   channels_.push_back(std::move(c));
   return *channels_.back();
@@ -125,8 +126,7 @@ LocalBus::Channel& LocalBus::channelFor(const std::string& name) {
 void LocalBus::refresh(Channel& c) {
   c.peers.clear();
   if (c.dir_fd < 0) {
-    const std::string cdir = dir_ + "/ch/" + c.name;
-    c.dir_fd = ::open(cdir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    c.dir_fd = ::open(c.dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (c.dir_fd < 0) return;  // nobody joined yet
   }
   if (::lseek(c.dir_fd, 0, SEEK_SET) != 0) return;

@@ -74,7 +74,7 @@ class LocalBus {
 
  private:
   struct Channel {
-    std::string name;
+    std::string name, dir;  // dir: <bus>/ch/<name>, built once
     int dir_fd = -1;
     int64_t next_refresh_us = 0;
     std::vector<sockaddr_un> peers;  // capacity kMaxPeers, reserved once

@@ -211,20 +211,21 @@ class FiducialService {
       spdlog::info("fiducial_tracker: tracking {} ({})", toString(st), toString(loss_.reason()));
     last_state_ = st;
     status_due_us_ = svc::monoUs() + 500000;
-    tracking_status_t t;
+    tracking_status_t& t = status_msg_;  // kept: its strings reuse their buffers
     t.utime = svc::nowUtime();
     t.service = ctx_.name;
     t.seq = last_seq_;
     t.state = st == TrackingState::kLost      ? tracking_status_t::STATE_LOST
               : st == TrackingState::kSuspect ? tracking_status_t::STATE_SUSPECT
                                               : tracking_status_t::STATE_TRACKING;
-    t.reason = std::string(toString(loss_.reason()));
+    t.reason = toString(loss_.reason());
     t.templates_id = templates_id_;
     t.init_attempts = 0;
     lcm_.publish(ch_.tracking_status, t);
   }
 
   const svc::ServiceContext& ctx_;
+  tracking_status_t status_msg_{};
   TrackingConfig tcfg_;
   Channels ch_;
   svc::LcmEndpoint lcm_;
