@@ -10,8 +10,10 @@
 # Exposure: LCM has no authentication. With ttl=1 every machine on the local
 # network segment that joins the multicast group can read the frames and send
 # commands to the projector. Use a dedicated interface or VLAN for the rig
-# (or keep ttl=0 and one host).
+# (or keep ttl=0 and one host); docs/reliability.md, "Network exposure".
 lcm:
+  # The explicit opt-in: without it a URL with ttl > 0 is a config error.
+  multi_host: true
   url: udpm://239.255.76.67:7667?ttl=1&recv_buf_size=4194304
   bulk_url: udpm://239.255.76.67:7668?ttl=1&recv_buf_size=16777216
 

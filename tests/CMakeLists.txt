@@ -191,3 +191,39 @@ add_subdirectory(supervisor)
 
 # The device backends against fakes (label "devices"): tests/devices.
 add_subdirectory(devices)
+
+# Security (issue 8, label "security"; docs/reliability.md): LCM stays on the
+# machine unless a config opts in, the supervisor uses no shell and refuses
+# config paths outside --allowed-config-dir.
+add_executable(stickies-security-tests security/test_security.cpp
+                                       ${PROJECT_SOURCE_DIR}/services/supervisor/child_process.cpp)
+target_include_directories(stickies-security-tests PRIVATE ${PROJECT_SOURCE_DIR}/services/supervisor)
+target_compile_definitions(stickies-security-tests PRIVATE STICKIES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(stickies-security-tests PRIVATE stickies_service_support GTest::gtest_main)
+stickies_discover_tests(stickies-security-tests security)
+add_test(NAME security.allowed_config_dir_refuses
+         COMMAND stickies-supervisor --allowed-config-dir ${CMAKE_BINARY_DIR} --config ${PROJECT_SOURCE_DIR}/configs/sim.yaml)
+add_test(NAME security.allowed_config_dir_refuses_dotdot
+         COMMAND stickies-supervisor --allowed-config-dir ${PROJECT_SOURCE_DIR}/configs
+                 --config ${PROJECT_SOURCE_DIR}/configs/../tests/CMakeLists.txt)
+set_tests_properties(security.allowed_config_dir_refuses security.allowed_config_dir_refuses_dotdot PROPERTIES
+                     LABELS security PASS_REGULAR_EXPRESSION "outside the allowed config folders")
+# Accepted: --status with the config from the allowed folder (1 s of listening on port 8030; no
+# supervisor answers there, and the message shows the config was read).
+add_test(NAME security.allowed_config_dir_accepts
+         COMMAND stickies-supervisor --allowed-config-dir ${PROJECT_SOURCE_DIR}/configs/ --status
+                 --config ${PROJECT_SOURCE_DIR}/configs/sim.yaml --set lcm.url=udpm://239.255.76.67:8030?ttl=0)
+set_tests_properties(security.allowed_config_dir_accepts PROPERTIES LABELS security
+                     PASS_REGULAR_EXPRESSION "no supervisor heard on STICKIES_SUPERVISOR [(]udpm://239.255.76.67:8030")
+
+# Soak (issue 8, label "soak"; docs/reliability.md): the injection points and
+# publish counters, then a short real-time soak with faults (scripts/soak
+# --check: every fault survived, no fd growth, no record lost).
+add_executable(stickies-soak-tests soak/test_soak_support.cpp)
+target_link_libraries(stickies-soak-tests PRIVATE stickies_service_support GTest::gtest_main)
+stickies_discover_tests(stickies-soak-tests soak)
+add_test(NAME soak.short
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/soak --minutes 0.5 --seed 1 --port 8010
+                 --bin $<TARGET_FILE_DIR:stickies-supervisor> --config ${PROJECT_SOURCE_DIR}/configs/sim.yaml
+                 --out ${CMAKE_BINARY_DIR}/test-out/soak --check)
+set_tests_properties(soak.short PROPERTIES LABELS soak TIMEOUT 400)

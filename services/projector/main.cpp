@@ -43,6 +43,11 @@ ProjectorConfig parseProjectorConfig(const Config& root) {
   c.limits.height_px = g.height_px;
   c.init_rect = g.init_rect;
   c.limits.margin_px = p.get<double>("margin_px", c.limits.margin_px);
+  c.limits.max_condition = p.get<double>("max_condition", c.limits.max_condition);
+  if (!(c.limits.max_condition == 0 || c.limits.max_condition >= 1))
+    throw ConfigError(p.where("max_condition") + ": must be >= 1 (0 = off)");
+  c.limits.max_corner_step_px = p.get<double>("max_corner_step_px", c.limits.max_corner_step_px);
+  if (!(c.limits.max_corner_step_px >= 0)) throw ConfigError(p.where("max_corner_step_px") + ": must be >= 0 (0 = off)");
   const bool lockstep = root.sectionOr("rig").get<std::string>("clock", "lockstep") == "lockstep";
   c.watchdog_ms = p.get<double>("watchdog_ms", c.watchdog_ms);
   if (!(c.watchdog_ms >= 0)) throw ConfigError(p.where("watchdog_ms") + ": must be >= 0");
@@ -60,7 +65,8 @@ class ProjectorService {
         ch_(parseChannels(ctx.root)),
         lcm_(svc::parseLcmUrls(ctx.root).control),
         heartbeat_(lcm_, ch_.heartbeat, ctx.name),
-        backend_(projector::makeProjectorBackend(ctx.root.sectionOr("projector"), lcm_, ch_)) {
+        backend_(projector::makeProjectorBackend(ctx.root.sectionOr("projector"), lcm_, ch_)),
+        gate_(cfg_.limits) {
     lcm_.subscribe<projector_cmd_t>(ch_.projector_cmd, [this](const projector_cmd_t& m, int64_t) { onCommand(m); });
     lcm_.subscribe<mode_t>(ch_.mode, [this](const mode_t& m, int64_t) { onMode(m); });
     state_.cmd_seq = -1;
@@ -94,6 +100,11 @@ class ProjectorService {
     spdlog::info("projector: {} received, {} applied, {} rejected, {} blanked by the watchdog, {} stale TRACK held "
                  "during re-initialisation", state_.received, state_.applied, state_.rejected, state_.blanked,
                  held_for_init_);
+    spdlog::info("projector: rejected by reason: geometry {}, conditioning {}, speed {}, request {}; largest corner "
+                 "step accepted {:.2f} px/frame (limit {}), largest condition {:.2f} (limit {})",
+                 state_.rejected_geometry, state_.rejected_conditioning, state_.rejected_speed,
+                 state_.rejected_request, gate_.maxStepSeen(), cfg_.limits.max_corner_step_px,
+                 gate_.maxConditionSeen(), cfg_.limits.max_condition);
     return 0;
   }
 
@@ -121,6 +132,7 @@ class ProjectorService {
   }
 
   void onMode(const mode_t& m) {
+    gate_.noteRequest(m.request_id);
     if (m.mode == mode_t::MODE_BLANK) {
       sendLocal(projector_cmd_t::MODE_BLANK, -2);
     } else if (m.mode == mode_t::MODE_INIT) {
@@ -161,9 +173,13 @@ class ProjectorService {
       spdlog::info("projector: commands are back: last TRACK state shown again");
     }
     watchdog_fired_ = false;
-    const std::string why = projector::checkCommand(m, cfg_.limits);
+    const std::string why = gate_.check(m);
     if (!why.empty()) {
       ++state_.rejected;
+      state_.rejected_geometry = gate_.rejected(projector::Reject::kGeometry);
+      state_.rejected_conditioning = gate_.rejected(projector::Reject::kConditioning);
+      state_.rejected_speed = gate_.rejected(projector::Reject::kSpeed);
+      state_.rejected_request = gate_.rejected(projector::Reject::kRequest);
       state_.last_reject = why;
       if (state_.rejected < 10 || state_.rejected % 1000 == 0)
         spdlog::warn("projector: command of frame {} rejected: {}", m.seq, why);
@@ -189,6 +205,7 @@ class ProjectorService {
     out_ = m;
     out_.forward_utime = svc::nowUtime();
     if (!backend_->apply(out_)) return;
+    gate_.applied(m);
     if (m.seq >= 0 || m.mode != projector_cmd_t::MODE_HOLD) ++state_.applied;
     if (m.mode != projector_cmd_t::MODE_HOLD) state_.mode = m.mode;
     if (m.mode == projector_cmd_t::MODE_TRACK) {
@@ -210,6 +227,7 @@ class ProjectorService {
   svc::LcmEndpoint lcm_;
   svc::Heartbeat heartbeat_;
   std::unique_ptr<projector::ProjectorBackend> backend_;
+  projector::CommandGate gate_;
   projector_state_t state_{};
   projector_cmd_t out_{}, held_{};
   int64_t last_command_us_ = 0;

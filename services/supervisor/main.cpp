@@ -693,13 +693,40 @@ class Supervisor {
   int rc_ = 0;
 };
 
+// --allowed-config-dir: the config decides which programs run (services[].argv),
+// so a supervisor started by something else (a launcher, a web UI) can be
+// told to accept only the folders an administrator owns.
+bool configPathAllowed(const std::string& config_path, const std::vector<std::string>& allowed, std::string* why) {
+  std::error_code ec;
+  const fs::path cfg = fs::weakly_canonical(fs::absolute(config_path), ec);
+  if (ec) {
+    *why = "--config '" + config_path + "': cannot resolve: " + ec.message();
+    return false;
+  }
+  std::string list;
+  for (const std::string& d : allowed) {
+    fs::path dir = fs::weakly_canonical(fs::absolute(d), ec);
+    if (ec) continue;
+    if (dir.filename().empty()) dir = dir.parent_path();  // "configs/"
+    list += (list.empty() ? "" : ", ") + dir.string();
+    const auto [end, _] = std::mismatch(dir.begin(), dir.end(), cfg.begin(), cfg.end());
+    if (end == dir.end() && cfg != dir) return true;
+  }
+  *why = "--config '" + config_path + "' (" + cfg.string() + ") is outside the allowed config folders (" +
+         (list.empty() ? "none resolvable" : list) + ", --allowed-config-dir)";
+  return false;
+}
+
 int runSupervisor(int argc, char** argv) {
   CLI::App app{"stickies supervisor: starts the services of a config, keeps them alive, stops them together"};
   std::string config_path, level = "info", bin = selfDir();
   std::vector<std::string> sets;
   std::string host;
+  std::vector<std::string> allowed_dirs;
   bool analyze = true, status = false, reinit = false;
   app.add_option("--config", config_path, "YAML config (configs/sim.yaml)");
+  app.add_option("--allowed-config-dir", allowed_dirs,
+                 "refuse a --config outside this folder (repeatable; symbolic links and .. resolved first)");
   app.add_option("--set", sets, "override a config key: key.sub=value (repeatable; passed to every service)");
   app.add_option("--bin-dir", bin, "where the stickies binaries are (default: next to this one)");
   app.add_option("--log-level", level, "trace, debug, info, warn, error, off");
@@ -713,6 +740,13 @@ int runSupervisor(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   setupLogging(level, "supervisor");
+  if (!config_path.empty() && !allowed_dirs.empty()) {
+    std::string why;
+    if (!configPathAllowed(config_path, allowed_dirs, &why)) {
+      spdlog::error("supervisor: {}", why);
+      return 2;
+    }
+  }
   if (status || reinit) {
     try {
       svc::LcmUrls urls;
@@ -753,6 +787,9 @@ int runSupervisor(int argc, char** argv) {
     if (specs.empty()) throw ConfigError(root.where("services") + ": no service for host '" + host + "'");
     out_dir = root.sectionOr("run").get<std::string>("out", "");
     urls = svc::parseLcmUrls(root);
+    // scripts/soak: what the supervisor publishes is counted like the services' (support/publish_counts.h).
+    svc::PublishCounts::setProcessDefaults(root.sectionOr("lcm").get<std::string>("publish_counts_dir", ""),
+                                           "supervisor");
     const supervise::ReinitSettings rs = supervise::parseReinitSettings(root);
     if (rs.enabled && (rs.owner.empty() ? host.empty() : rs.owner == host)) reinit_settings = rs;
   } catch (const std::exception& e) {

@@ -13,12 +13,42 @@ LcmUrls parseLcmUrls(const Config& root) {
   u.bulk = s.get<std::string>("bulk_url", u.bulk);
   if (u.control.empty()) throw ConfigError(s.where("url") + ": empty LCM URL");
   if (u.bulk.empty()) throw ConfigError(s.where("bulk_url") + ": empty LCM URL");
+  if (!s.get<bool>("multi_host", false)) {
+    for (const auto& [key, url] : {std::pair<const char*, const std::string*>{"url", &u.control}, {"bulk_url", &u.bulk}})
+      if (lcmUrlTtl(*url) > 0)
+        throw ConfigError(s.where(key) + ": ttl=" + std::to_string(lcmUrlTtl(*url)) +
+                          " sends the loop's messages to other machines, and LCM has no authentication (anyone on "
+                          "the group can command the projector); set lcm.multi_host: true to allow it "
+                          "(configs/two_hosts.yaml, docs/reliability.md)");
+  }
   return u;
+}
+
+int lcmUrlTtl(const std::string& url) {
+  const size_t q = url.find('?');
+  if (q == std::string::npos) return 0;
+  size_t i = q + 1;
+  while (i < url.size()) {
+    size_t amp = url.find('&', i);
+    if (amp == std::string::npos) amp = url.size();
+    const std::string kv = url.substr(i, amp - i);
+    if (kv.rfind("ttl=", 0) == 0) {
+      try {
+        return std::stoi(kv.substr(4));
+      } catch (const std::exception&) {
+        return 255;  // unreadable: assume the worst
+      }
+    }
+    i = amp + 1;
+  }
+  return 0;
 }
 
 LcmEndpoint::LcmEndpoint(const std::string& url) : url_(url), lcm_(url) {
   if (!lcm_.good()) throw std::runtime_error("cannot open LCM at '" + url + "'");
   buffer_.resize(4096);
+  if (!PublishCounts::processDir().empty())
+    counts_ = std::make_unique<PublishCounts>(PublishCounts::processDir(), PublishCounts::processService(), url);
 }
 
 namespace {

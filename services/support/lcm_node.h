@@ -20,17 +20,23 @@
 
 #include "stickies/heartbeat_t.hpp"
 #include "support/clock.h"
+#include "support/fault_injection.h"
+#include "support/publish_counts.h"
 #include "util/channels.h"
 #include "util/config.h"
 
 namespace stickies::svc {
 
 /// The control and bulk LCM URLs of a config (lcm.url, lcm.bulk_url).
+/// A URL whose ttl is above 0 reaches other machines, and LCM has no
+/// authentication: it is a ConfigError unless lcm.multi_host is true.
 struct LcmUrls {
   std::string control = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304";
   std::string bulk = "udpm://239.255.76.67:7668?ttl=0&recv_buf_size=16777216";
 };
 LcmUrls parseLcmUrls(const Config& root);
+/// The ttl of an LCM URL ("...?ttl=N&..."); 0 when absent (LCM's default).
+int lcmUrlTtl(const std::string& url);
 
 class LcmEndpoint {
  public:
@@ -50,6 +56,7 @@ class LcmEndpoint {
       spdlog::warn("LCM publish on {} failed", channel);
       return false;
     }
+    if (counts_) counts_->count(channel);
     return true;
   }
 
@@ -81,6 +88,7 @@ class LcmEndpoint {
     std::string channel;
     uint64_t* malformed = nullptr;
     void onMessage(const lcm::ReceiveBuffer* rb, const std::string&) {
+      if (faults::active() && faults::intercept()) return;  // scripts/soak only (faults.enabled)
       if (msg.decode(rb->data, 0, static_cast<int>(rb->data_size)) < 0) {
         ++*malformed;
         if (*malformed < 10 || *malformed % 1000 == 0)
@@ -95,6 +103,7 @@ class LcmEndpoint {
   std::vector<uint8_t> buffer_;
   std::vector<std::unique_ptr<Sub>> subs_;
   uint64_t malformed_ = 0;
+  std::unique_ptr<PublishCounts> counts_;  ///< lcm.publish_counts_dir set: what this endpoint published
 };
 
 /// STICKIES_HEARTBEAT at a fixed period, from the service's own loop.

@@ -54,6 +54,9 @@ int runService(const std::string& name, int argc, char** argv, const std::functi
     const double period = hb.get<double>("period_s", 0.5);
     if (!(period >= 0.001 && period <= 10)) throw ConfigError(hb.where("period_s") + ": must be in [0.001, 10] s");
     Heartbeat::setDefaultPeriod(period);
+    // scripts/soak: injected faults (off unless faults.enabled) and publish counts.
+    faults::configure(ctx.root);
+    PublishCounts::setProcessDefaults(ctx.root.sectionOr("lcm").get<std::string>("publish_counts_dir", ""), ctx.name);
   } catch (const std::exception& e) {
     spdlog::error("{}: {}", ctx.name, e.what());
     return 2;

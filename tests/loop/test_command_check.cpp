@@ -213,5 +213,156 @@ TEST(CommandCheck, UnknownModeRejected) {
   }
 }
 
+
+// ---- CommandGate: conditioning, corner speed, request ids, counts (issue 8) ----
+
+namespace gate {
+
+projector_cmd_t at(int64_t seq, const Quad& q) {
+  projector_cmd_t c = trackCmd(q);
+  c.seq = seq;
+  return c;
+}
+
+Quad shifted(const Quad& q, double dx, double dy) {
+  Quad r = q;
+  for (auto& p : r) p += Vec2(dx, dy);
+  return r;
+}
+
+// Accepts (and applies) or returns why not.
+std::string offer(CommandGate& g, const projector_cmd_t& c) {
+  std::string why = g.check(c);
+  if (why.empty()) g.applied(c);
+  return why;
+}
+
+}  // namespace gate
+
+TEST(CommandGate, IllConditionedContentHomographyRejected) {
+  CommandGate g(kLimits);
+  // The perspective quad of trackCmd() and a 4:3 rectangle are well conditioned.
+  EXPECT_LT(contentCondition(trackCmd()), 3.0);
+  EXPECT_NEAR(contentCondition(trackCmd(rectQuad(0.0, 0.0, 400.0, 300.0))), 4.0 / 3.0, 1e-9);
+  // A 400 x 5 px strip (area 2000 px^2, convex, inside): condition 80.
+  const Quad strip = rectQuad(300.0, 300.0, 400.0, 5.0);
+  EXPECT_NEAR(contentCondition(trackCmd(strip)), 80.0, 1e-6);
+  EXPECT_TRUE(Contains(g.check(trackCmd(strip)), "ill-conditioned"));
+  // A quad nearly collapsed to a triangle (bottom edge 4 px of a 400 px top).
+  const Quad tri{Vec2(300, 300), Vec2(700, 300), Vec2(502, 500), Vec2(498, 500)};
+  EXPECT_GT(contentCondition(trackCmd(tri)), kLimits.max_condition);
+  EXPECT_TRUE(Contains(g.check(trackCmd(tri)), "ill-conditioned"));
+  EXPECT_EQ(g.rejected(Reject::kConditioning), 2);
+  EXPECT_EQ(g.rejectedTotal(), 2);
+  // Off: 0.
+  CommandLimits off = kLimits;
+  off.max_condition = 0;
+  EXPECT_EQ(checkCommand(trackCmd(strip), off), "");
+}
+
+TEST(CommandGate, CornerSpeedLimited) {
+  CommandLimits l = kLimits;
+  l.max_corner_step_px = 40.0;
+  CommandGate g(l);
+  const Quad q = goodQuad();
+  EXPECT_EQ(gate::offer(g, gate::at(10, q)), "");  // the first TRACK may be anywhere
+  EXPECT_EQ(gate::offer(g, gate::at(11, gate::shifted(q, 30.0, 0.0))), "");
+  // 50 px in one frame: too fast; the reference stays at the last accepted command.
+  EXPECT_TRUE(Contains(g.check(gate::at(12, gate::shifted(q, 80.0, 0.0))), "px per frame"));
+  EXPECT_EQ(g.rejected(Reject::kSpeed), 1);
+  // The same 50 px over two frames is 25 px per frame.
+  EXPECT_EQ(gate::offer(g, gate::at(13, gate::shifted(q, 80.0, 0.0))), "");
+  // One corner alone moving 41 px (the quad stays convex).
+  Quad one = gate::shifted(q, 80.0, 0.0);
+  one[2] += Vec2(41.0, 0.0);
+  EXPECT_TRUE(Contains(g.check(gate::at(14, one)), "px per frame"));
+  // A seq gap counts at most max_step_frames frames.
+  const Quad far = rectQuad(520.0, 223.5, 320.0, 320.0);  // 168.5 px right of q
+  projector_cmd_t late = gate::at(1013, far);
+  l.max_step_frames = 4;  // 168.5 / 4 = 42 > 40
+  CommandGate g4(l);
+  EXPECT_EQ(gate::offer(g4, gate::at(10, q)), "");
+  EXPECT_TRUE(Contains(g4.check(late), "px per frame"));
+  l.max_step_frames = 5;  // 168.5 / 5 = 33.7
+  CommandGate g5(l);
+  EXPECT_EQ(gate::offer(g5, gate::at(10, q)), "");
+  EXPECT_EQ(g5.check(late), "");
+  EXPECT_NEAR(g5.maxStepSeen(), 168.5 / 5.0, 1e-9);
+}
+
+TEST(CommandGate, JumpsAllowedAfterInitBlankAndForTheCurrentRequest) {
+  CommandGate g(kLimits);  // 40 px per frame
+  const Quad q = goodQuad(), far = rectQuad(600.0, 300.0, 320.0, 320.0);
+  EXPECT_EQ(gate::offer(g, gate::at(10, q)), "");
+  EXPECT_NE(g.check(gate::at(11, far)), "");  // 248.5 px in one frame
+  // An INIT shown (the projector's own, from a mode_t request): the next TRACK starts afresh.
+  g.noteRequest(7);
+  EXPECT_EQ(gate::offer(g, initCmd(goodQuad())), "");
+  EXPECT_EQ(gate::offer(g, gate::at(12, far)), "");
+  // A BLANK (the watchdog, SAFE) likewise.
+  EXPECT_NE(g.check(gate::at(13, q)), "");
+  projector_cmd_t blank{};
+  blank.mode = projector_cmd_t::MODE_BLANK;
+  blank.request_id = -1;
+  EXPECT_EQ(gate::offer(g, blank), "");
+  EXPECT_EQ(gate::offer(g, gate::at(14, q)), "");
+  // The controller's first TRACK after re-initialisation carries the current request id.
+  projector_cmd_t answer = gate::at(15, far);
+  answer.request_id = 7;
+  EXPECT_EQ(gate::offer(g, answer), "");
+  projector_cmd_t old = gate::at(16, q);
+  old.request_id = 6;  // an older request does not open the gate
+  EXPECT_TRUE(Contains(g.check(old), "px per frame"));
+  // HOLD keeps the reference.
+  projector_cmd_t hold{};
+  hold.mode = projector_cmd_t::MODE_HOLD;
+  hold.seq = 17;
+  EXPECT_EQ(gate::offer(g, hold), "");
+  EXPECT_TRUE(Contains(g.check(gate::at(17, q)), "px per frame"));
+}
+
+TEST(CommandGate, ModeChangesNeedTheCurrentRequestId) {
+  CommandGate g(kLimits);
+  projector_cmd_t init = initCmd(goodQuad());
+  init.request_id = -1;
+  EXPECT_TRUE(Contains(g.check(init), "request id"));  // no request seen yet
+  g.noteRequest(1000);
+  g.noteRequest(999);  // ids only grow
+  EXPECT_EQ(g.currentRequest(), 1000);
+  init.request_id = 999;
+  EXPECT_TRUE(Contains(g.check(init), "request id"));
+  init.request_id = 1000;
+  EXPECT_EQ(g.check(init), "");
+  // TEST is not a mode the projector service shows at all (a board test pattern).
+  projector_cmd_t test{};
+  test.mode = projector_cmd_t::MODE_TEST;
+  test.request_id = 1000;
+  EXPECT_TRUE(Contains(g.check(test), "unknown mode"));
+  // BLANK is the safe state: always accepted.
+  projector_cmd_t blank{};
+  blank.mode = projector_cmd_t::MODE_BLANK;
+  blank.request_id = 3;
+  EXPECT_EQ(g.check(blank), "");
+  EXPECT_EQ(g.rejected(Reject::kRequest), 2);
+  EXPECT_EQ(g.rejected(Reject::kGeometry), 1);
+}
+
+TEST(CommandGate, CountsByReason) {
+  CommandGate g(kLimits);
+  projector_cmd_t nan = trackCmd();
+  nan.fiducial_corners[0][0] = kNaN;
+  EXPECT_NE(g.check(nan), "");
+  EXPECT_NE(g.check(trackCmd(rectQuad(300.0, 300.0, 400.0, 5.0))), "");
+  EXPECT_EQ(gate::offer(g, gate::at(1, goodQuad())), "");
+  EXPECT_NE(g.check(gate::at(2, rectQuad(600.0, 300.0, 320.0, 320.0))), "");
+  projector_cmd_t init = initCmd(goodQuad());
+  EXPECT_NE(g.check(init), "");
+  EXPECT_EQ(g.rejected(Reject::kGeometry), 1);
+  EXPECT_EQ(g.rejected(Reject::kConditioning), 1);
+  EXPECT_EQ(g.rejected(Reject::kSpeed), 1);
+  EXPECT_EQ(g.rejected(Reject::kRequest), 1);
+  EXPECT_EQ(g.rejectedTotal(), 4);
+  EXPECT_STREQ(rejectName(Reject::kSpeed), "speed");
+}
 }  // namespace
 }  // namespace stickies::projector
