@@ -4,6 +4,7 @@
 #include <sched.h>
 #include <signal.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -54,6 +55,7 @@ bool ChildProcess::start(std::string* error) {
         if (c >= 0 && c < CPU_SETSIZE) CPU_SET(c, &set);
       (void)sched_setaffinity(0, sizeof set, &set);  // not permitted / no such CPU: run unpinned
     }
+    if (nice_ != 0) (void)setpriority(PRIO_PROCESS, 0, nice_);  // not permitted: the inherited priority
     sigprocmask(SIG_SETMASK, &old_mask, nullptr);
     execv(args[0], args.data());
     _exit(127);

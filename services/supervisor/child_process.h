@@ -24,6 +24,8 @@ class ChildProcess {
   void kill();
   /// CPUs for the next start (empty: inherit).
   void setAffinity(std::vector<int> cpus) { cpus_ = std::move(cpus); }
+  /// Nice value for the next start (0: inherit); a refusal (no CAP_SYS_NICE) is ignored.
+  void setNice(int nice) { nice_ = nice; }
   void signalGroup(int sig) const;
 
   bool running() const { return pid_ > 0 && !exited_; }
@@ -39,6 +41,7 @@ class ChildProcess {
   std::string name_;
   std::vector<std::string> argv_;
   std::vector<int> cpus_;
+  int nice_ = 0;
   pid_t pid_ = -1;
   bool exited_ = false;
   int exit_code_ = -1, term_signal_ = 0;

@@ -693,6 +693,27 @@ class Supervisor {
   int rc_ = 0;
 };
 
+// The loggers' URL: the loop's, with a receive buffer of at least 32 MB (the
+// kernel caps it at net.core.rmem_max). scripts/soak found lcm-logger losing
+// 0.3 % of the control messages with 4 MB at load 11-19 on 2 cores: bursts of
+// 2-8 consecutive messages while the logger was not scheduled for a while.
+std::string loggerUrl(const std::string& url) {
+  constexpr long long kMin = 32LL << 20;
+  const std::string key = "recv_buf_size=";
+  const size_t k = url.find(key);
+  if (k == std::string::npos) return url + (url.find('?') == std::string::npos ? "?" : "&") + key + std::to_string(kMin);
+  const size_t end = url.find('&', k);
+  const std::string v = url.substr(k + key.size(), end == std::string::npos ? std::string::npos : end - k - key.size());
+  long long n = 0;
+  try {
+    n = std::stoll(v);
+  } catch (const std::exception&) {
+    n = 0;
+  }
+  if (n >= kMin) return url;
+  return url.substr(0, k + key.size()) + std::to_string(kMin) + (end == std::string::npos ? "" : url.substr(end));
+}
+
 // --allowed-config-dir: the config decides which programs run (services[].argv),
 // so a supervisor started by something else (a launcher, a web UI) can be
 // told to accept only the folders an administrator owns.
@@ -774,6 +795,7 @@ int runSupervisor(int argc, char** argv) {
   Config root;
   std::vector<ServiceSpec> specs;
   std::string out_dir;
+  int logger_nice = -10;  // run.logger_nice, see the loggers below
   svc::LcmUrls urls;
   Policy policy;
   Channels channels;
@@ -786,6 +808,9 @@ int runSupervisor(int argc, char** argv) {
     std::erase_if(specs, [&](const ServiceSpec& s) { return !host.empty() && !s.host.empty() && s.host != host; });
     if (specs.empty()) throw ConfigError(root.where("services") + ": no service for host '" + host + "'");
     out_dir = root.sectionOr("run").get<std::string>("out", "");
+    logger_nice = root.sectionOr("run").get<int>("logger_nice", logger_nice);
+    if (logger_nice < -20 || logger_nice > 19)
+      throw ConfigError(root.sectionOr("run").where("logger_nice") + ": must be in [-20, 19]");
     urls = svc::parseLcmUrls(root);
     // scripts/soak: what the supervisor publishes is counted like the services' (support/publish_counts.h).
     svc::PublishCounts::setProcessDefaults(root.sectionOr("lcm").get<std::string>("publish_counts_dir", ""),
@@ -823,12 +848,18 @@ int runSupervisor(int argc, char** argv) {
     // -m: the default 100 MB of unwritten messages overflows with inline
     // frames on the control URL (123 MB/s at 400 Hz) on a loaded machine.
     const std::string logger = findOnPath(root.sectionOr("run").get<std::string>("logger", "lcm-logger"));
-    loggers.emplace_back("logger", std::vector<std::string>{logger, "--lcm-url=" + urls.control, "-f", "-q", "-m", "4000",
-                                                            (fs::path(out_dir) / "loop.lcmlog").string()});
-    loggers.emplace_back("bulk_logger", std::vector<std::string>{logger, "--lcm-url=" + urls.bulk, "-f", "-q", "-m", "4000",
+    loggers.emplace_back("logger", std::vector<std::string>{logger, "--lcm-url=" + loggerUrl(urls.control), "-f", "-q",
+                                                            "-m", "4000", (fs::path(out_dir) / "loop.lcmlog").string()});
+    loggers.emplace_back("bulk_logger", std::vector<std::string>{logger, "--lcm-url=" + loggerUrl(urls.bulk), "-f", "-q", "-m", "4000",
                                                                  (fs::path(out_dir) / "frames.lcmlog").string()});
+    // run.logger_nice (-10): lcm-logger must be scheduled before LCM's 2000
+    // receive buffers fill (about 0.6 s of the loop's traffic); at load 10-19
+    // on 2 cores it was not, and lost 0.3-0.6 % of the messages in bursts
+    // (scripts/soak). Lowering the nice value needs root or CAP_SYS_NICE;
+    // without it the loggers run at the supervisor's priority.
     for (auto& l : loggers) {
       std::string err;
+      l.setNice(logger_nice);
       if (!l.start(&err)) {
         spdlog::error("supervisor: {}", err);
         return 1;
