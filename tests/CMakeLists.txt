@@ -225,5 +225,10 @@ stickies_discover_tests(stickies-soak-tests soak)
 add_test(NAME soak.short
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/soak --minutes 0.5 --seed 1 --port 8010
                  --bin $<TARGET_FILE_DIR:stickies-supervisor> --config ${PROJECT_SOURCE_DIR}/configs/sim.yaml
-                 --out ${CMAKE_BINARY_DIR}/test-out/soak --check)
+                 --out ${CMAKE_BINARY_DIR}/test-out/soak --check --max-lost-fraction 0.01)
 set_tests_properties(soak.short PROPERTIES LABELS soak TIMEOUT 400)
+# The loop as nobody (setpriv when run as root): shm, LCM and recording need no privilege.
+add_test(NAME security.unprivileged_loop
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/security/unprivileged_loop.sh $<TARGET_FILE_DIR:stickies-supervisor>
+                 ${PROJECT_SOURCE_DIR}/configs/sim.yaml ${CMAKE_BINARY_DIR}/test-out/unprivileged 8032)
+set_tests_properties(security.unprivileged_loop PROPERTIES LABELS security TIMEOUT 200)
