@@ -10,6 +10,8 @@
 // flow, and exits 0 on SIGTERM.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include <signal.h>
 #include <fcntl.h>
 #include <spawn.h>
@@ -63,7 +65,10 @@ projector_cmd_t track(int64_t seq) {
   c.seq = seq;
   c.mode = projector_cmd_t::MODE_TRACK;
   c.request_id = -1;
-  const Quad q = rectQuad(300.0 + 0.5 * static_cast<double>(seq % 100), 200.0, 320.0, 300.0);
+  // A triangle wave (0.5 px per frame, back and forth): the projector's gate
+  // rejects corners faster than projector.max_corner_step_px (40 px per
+  // frame), and the old sawtooth jumped 49.5 px back every 100 frames.
+  const Quad q = rectQuad(300.0 + 0.5 * static_cast<double>(std::abs(seq % 200 - 100)), 200.0, 320.0, 300.0);
   svc::fromQuad(q, c.fiducial_corners);
   svc::fromQuad(q, c.goal_corners);
   svc::fromMat3(*homographyFrom4(unitSquare(), q), c.content_h);
