@@ -10,8 +10,6 @@
 // flow, and exits 0 on SIGTERM.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
-
 #include <signal.h>
 #include <fcntl.h>
 #include <spawn.h>
@@ -21,6 +19,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <map>
