@@ -693,13 +693,61 @@ class Supervisor {
   int rc_ = 0;
 };
 
+// The loggers' URL: the loop's, with a receive buffer of at least 32 MB (the
+// kernel caps it at net.core.rmem_max). scripts/soak found lcm-logger losing
+// 0.3 % of the control messages with 4 MB at load 11-19 on 2 cores: bursts of
+// 2-8 consecutive messages while the logger was not scheduled for a while.
+std::string loggerUrl(const std::string& url) {
+  constexpr long long kMin = 32LL << 20;
+  const std::string key = "recv_buf_size=";
+  const size_t k = url.find(key);
+  if (k == std::string::npos) return url + (url.find('?') == std::string::npos ? "?" : "&") + key + std::to_string(kMin);
+  const size_t end = url.find('&', k);
+  const std::string v = url.substr(k + key.size(), end == std::string::npos ? std::string::npos : end - k - key.size());
+  long long n = 0;
+  try {
+    n = std::stoll(v);
+  } catch (const std::exception&) {
+    n = 0;
+  }
+  if (n >= kMin) return url;
+  return url.substr(0, k + key.size()) + std::to_string(kMin) + (end == std::string::npos ? "" : url.substr(end));
+}
+
+// --allowed-config-dir: the config decides which programs run (services[].argv),
+// so a supervisor started by something else (a launcher, a web UI) can be
+// told to accept only the folders an administrator owns.
+bool configPathAllowed(const std::string& config_path, const std::vector<std::string>& allowed, std::string* why) {
+  std::error_code ec;
+  const fs::path cfg = fs::weakly_canonical(fs::absolute(config_path), ec);
+  if (ec) {
+    *why = "--config '" + config_path + "': cannot resolve: " + ec.message();
+    return false;
+  }
+  std::string list;
+  for (const std::string& d : allowed) {
+    fs::path dir = fs::weakly_canonical(fs::absolute(d), ec);
+    if (ec) continue;
+    if (dir.filename().empty()) dir = dir.parent_path();  // "configs/"
+    list += (list.empty() ? "" : ", ") + dir.string();
+    const auto [end, _] = std::mismatch(dir.begin(), dir.end(), cfg.begin(), cfg.end());
+    if (end == dir.end() && cfg != dir) return true;
+  }
+  *why = "--config '" + config_path + "' (" + cfg.string() + ") is outside the allowed config folders (" +
+         (list.empty() ? "none resolvable" : list) + ", --allowed-config-dir)";
+  return false;
+}
+
 int runSupervisor(int argc, char** argv) {
   CLI::App app{"stickies supervisor: starts the services of a config, keeps them alive, stops them together"};
   std::string config_path, level = "info", bin = selfDir();
   std::vector<std::string> sets;
   std::string host;
+  std::vector<std::string> allowed_dirs;
   bool analyze = true, status = false, reinit = false;
   app.add_option("--config", config_path, "YAML config (configs/sim.yaml)");
+  app.add_option("--allowed-config-dir", allowed_dirs,
+                 "refuse a --config outside this folder (repeatable; symbolic links and .. resolved first)");
   app.add_option("--set", sets, "override a config key: key.sub=value (repeatable; passed to every service)");
   app.add_option("--bin-dir", bin, "where the stickies binaries are (default: next to this one)");
   app.add_option("--log-level", level, "trace, debug, info, warn, error, off");
@@ -713,6 +761,13 @@ int runSupervisor(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   setupLogging(level, "supervisor");
+  if (!config_path.empty() && !allowed_dirs.empty()) {
+    std::string why;
+    if (!configPathAllowed(config_path, allowed_dirs, &why)) {
+      spdlog::error("supervisor: {}", why);
+      return 2;
+    }
+  }
   if (status || reinit) {
     try {
       svc::LcmUrls urls;
@@ -740,6 +795,7 @@ int runSupervisor(int argc, char** argv) {
   Config root;
   std::vector<ServiceSpec> specs;
   std::string out_dir;
+  int logger_nice = -10;  // run.logger_nice, see the loggers below
   svc::LcmUrls urls;
   Policy policy;
   Channels channels;
@@ -752,7 +808,13 @@ int runSupervisor(int argc, char** argv) {
     std::erase_if(specs, [&](const ServiceSpec& s) { return !host.empty() && !s.host.empty() && s.host != host; });
     if (specs.empty()) throw ConfigError(root.where("services") + ": no service for host '" + host + "'");
     out_dir = root.sectionOr("run").get<std::string>("out", "");
+    logger_nice = root.sectionOr("run").get<int>("logger_nice", logger_nice);
+    if (logger_nice < -20 || logger_nice > 19)
+      throw ConfigError(root.sectionOr("run").where("logger_nice") + ": must be in [-20, 19]");
     urls = svc::parseLcmUrls(root);
+    // scripts/soak: what the supervisor publishes is counted like the services' (support/publish_counts.h).
+    svc::PublishCounts::setProcessDefaults(root.sectionOr("lcm").get<std::string>("publish_counts_dir", ""),
+                                           "supervisor");
     const supervise::ReinitSettings rs = supervise::parseReinitSettings(root);
     if (rs.enabled && (rs.owner.empty() ? host.empty() : rs.owner == host)) reinit_settings = rs;
   } catch (const std::exception& e) {
@@ -786,12 +848,18 @@ int runSupervisor(int argc, char** argv) {
     // -m: the default 100 MB of unwritten messages overflows with inline
     // frames on the control URL (123 MB/s at 400 Hz) on a loaded machine.
     const std::string logger = findOnPath(root.sectionOr("run").get<std::string>("logger", "lcm-logger"));
-    loggers.emplace_back("logger", std::vector<std::string>{logger, "--lcm-url=" + urls.control, "-f", "-q", "-m", "4000",
-                                                            (fs::path(out_dir) / "loop.lcmlog").string()});
-    loggers.emplace_back("bulk_logger", std::vector<std::string>{logger, "--lcm-url=" + urls.bulk, "-f", "-q", "-m", "4000",
+    loggers.emplace_back("logger", std::vector<std::string>{logger, "--lcm-url=" + loggerUrl(urls.control), "-f", "-q",
+                                                            "-m", "4000", (fs::path(out_dir) / "loop.lcmlog").string()});
+    loggers.emplace_back("bulk_logger", std::vector<std::string>{logger, "--lcm-url=" + loggerUrl(urls.bulk), "-f", "-q", "-m", "4000",
                                                                  (fs::path(out_dir) / "frames.lcmlog").string()});
+    // run.logger_nice (-10): lcm-logger must be scheduled before LCM's 2000
+    // receive buffers fill (about 0.6 s of the loop's traffic); at load 10-19
+    // on 2 cores it was not, and lost 0.3-0.6 % of the messages in bursts
+    // (scripts/soak). Lowering the nice value needs root or CAP_SYS_NICE;
+    // without it the loggers run at the supervisor's priority.
     for (auto& l : loggers) {
       std::string err;
+      l.setNice(logger_nice);
       if (!l.start(&err)) {
         spdlog::error("supervisor: {}", err);
         return 1;

@@ -20,6 +20,8 @@
 
 #include "stickies/heartbeat_t.hpp"
 #include "support/clock.h"
+#include "support/fault_injection.h"
+#include "support/publish_counts.h"
 #include "transport/local_bus.h"
 #include "util/channels.h"
 #include "util/config.h"
@@ -30,12 +32,16 @@ namespace stickies::svc {
 /// the same-host fast path (lcm.local_bus: "auto" = a directory in /dev/shm
 /// named after the URL, "off", or an absolute directory; see
 /// transport/local_bus.h and docs/realtime.md).
+/// A URL whose ttl is above 0 reaches other machines, and LCM has no
+/// authentication: it is a ConfigError unless lcm.multi_host is true.
 struct LcmUrls {
   std::string control = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304";
   std::string bulk = "udpm://239.255.76.67:7668?ttl=0&recv_buf_size=16777216";
   std::string local_bus = "auto";
 };
 LcmUrls parseLcmUrls(const Config& root);
+/// The ttl of an LCM URL ("...?ttl=N&..."); 0 when absent (LCM's default).
+int lcmUrlTtl(const std::string& url);
 
 class LcmEndpoint {
  public:
@@ -65,6 +71,7 @@ class LcmEndpoint {
       spdlog::warn("LCM publish on {} failed", channel);
       return false;
     }
+    if (counts_) counts_->count(channel);
     return true;
   }
 
@@ -122,7 +129,9 @@ class LcmEndpoint {
       if (!self->firstCopy(rb->data, rb->data_size, transport::DuplicateFilter::kLcm)) return;
       self->deliver(static_cast<const uint8_t*>(rb->data), rb->data_size, rb->recv_utime);
     }
+    /// Once per message, whichever path brought it first.
     void deliver(const uint8_t* data, size_t n, int64_t recv_utime) override {
+      if (faults::active() && faults::intercept()) return;  // scripts/soak only (faults.enabled)
       if (msg.decode(data, 0, static_cast<int>(n)) < 0) {
         const uint64_t count = ++*malformed;
         if (count < 10 || count % 1000 == 0)
@@ -139,6 +148,7 @@ class LcmEndpoint {
   std::vector<uint8_t> buffer_;
   std::vector<std::unique_ptr<Sub>> subs_;
   uint64_t malformed_ = 0;
+  std::unique_ptr<PublishCounts> counts_;  ///< lcm.publish_counts_dir set: what this endpoint published
 };
 
 /// STICKIES_HEARTBEAT at a fixed period, from the service's own loop.

@@ -85,6 +85,9 @@ int runService(const std::string& name, int argc, char** argv, const std::functi
     Heartbeat::setDefaultPeriod(period);
     LcmEndpoint::setDefaultLocalBus(parseLcmUrls(ctx.root).local_bus);
     applyRealtime(ctx.root, ctx.name);
+    // scripts/soak: injected faults (off unless faults.enabled) and publish counts.
+    faults::configure(ctx.root);
+    PublishCounts::setProcessDefaults(ctx.root.sectionOr("lcm").get<std::string>("publish_counts_dir", ""), ctx.name);
   } catch (const std::exception& e) {
     spdlog::error("{}: {}", ctx.name, e.what());
     return 2;
