@@ -242,7 +242,8 @@ class RigProcess {
 
   void gate(int64_t t) {
     if (timeline_.ready(t)) return;
-    const int64_t deadline = svc::monoUs() + static_cast<int64_t>(sc_.lockstep_timeout_ms * 1000.0);
+    const int64_t wait_start = svc::monoUs();
+    const int64_t deadline = wait_start + static_cast<int64_t>(sc_.lockstep_timeout_ms * 1000.0);
     while (!timeline_.ready(t)) {
       const int64_t now = svc::monoUs();
       if (now >= deadline || ctx_.stopRequested()) {
@@ -252,7 +253,11 @@ class RigProcess {
                        timeline_.dueSeq(t), sc_.lockstep_timeout_ms);
         return;
       }
-      heartbeat_.tick(t, t - 1, heartbeat_t::DEGRADED);
+      // Waiting for the command is lock-step's normal beat; DEGRADED only
+      // when a peer is slow. (Flipping the state every frame made the
+      // heartbeat, which publishes on a state change, go out ~275 times a
+      // second to every process on the URL.)
+      heartbeat_.tick(t, t - 1, now - wait_start > 100000 ? heartbeat_t::DEGRADED : heartbeat_t::RUNNING);
       lcm_.handle(static_cast<int>(std::max<int64_t>(1, std::min<int64_t>(50, (deadline - now) / 1000))));
     }
   }
