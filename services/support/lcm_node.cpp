@@ -88,6 +88,35 @@ LcmEndpoint::LcmEndpoint(const std::string& url, const std::string& local_bus) :
   }
 }
 
+bool LcmEndpoint::publishBytes(const std::string& channel, const uint8_t* data, size_t n) {
+  // Local peers first: the LCM send delivers to every process on the URL
+  // inside the syscall, and the local copy is the one the receiver uses.
+  if (bus_) bus_->publish(channel, data, n);
+  if (lcm_.publish(channel, data, static_cast<unsigned>(n)) != 0) {
+    spdlog::warn("LCM publish on {} failed", channel);
+    return false;
+  }
+  if (counts_) counts_->count(channel);
+  return true;
+}
+
+void LcmEndpoint::Raw::onMessage(const lcm_recv_buf_t* rb, const char*, void* user) {
+  auto* self = static_cast<Raw*>(user);
+  if (!self->firstCopy(rb->data, rb->data_size, transport::DuplicateFilter::kLcm)) return;
+  self->deliver(static_cast<const uint8_t*>(rb->data), rb->data_size, rb->recv_utime);
+}
+
+void LcmEndpoint::subscribeBytes(const std::string& channel,
+                                 std::function<void(const uint8_t*, size_t, int64_t)> handler) {
+  auto sub = std::make_unique<Raw>();
+  sub->handler = std::move(handler);
+  sub->channel = channel;
+  sub->dedup = bus_ && bus_->join(channel);
+  lcm_subscribe(lcm_.getUnderlyingLCM(), channel.c_str(), &Raw::onMessage, sub.get());
+  (void)lcm_.getFileno();
+  subs_.push_back(std::move(sub));
+}
+
 int LcmEndpoint::drainLocal() {
   int n = 0;
   transport::LocalBus::Datagram d;

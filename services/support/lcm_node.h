@@ -64,16 +64,15 @@ class LcmEndpoint {
     if (n < 0) return false;
     if (buffer_.size() < static_cast<size_t>(n)) buffer_.resize(static_cast<size_t>(n));
     if (msg.encode(buffer_.data(), 0, n) != n) return false;
-    // Local peers first: the LCM send delivers to every process on the URL
-    // inside the syscall, and the local copy is the one the receiver uses.
-    if (bus_) bus_->publish(channel, buffer_.data(), static_cast<size_t>(n));
-    if (lcm_.publish(channel, buffer_.data(), static_cast<unsigned>(n)) != 0) {
-      spdlog::warn("LCM publish on {} failed", channel);
-      return false;
-    }
-    if (counts_) counts_->count(channel);
-    return true;
+    return publishBytes(channel, buffer_.data(), static_cast<size_t>(n));
   }
+
+  /// Publishes an encoded message (local peers, LCM, publish counts).
+  bool publishBytes(const std::string& channel, const uint8_t* data, size_t n);
+
+  /// Handler gets the raw bytes of each message once (whichever path
+  /// brought it first) and the receive time; for tools and benchmarks.
+  void subscribeBytes(const std::string& channel, std::function<void(const uint8_t*, size_t, int64_t)> handler);
 
   /// Handler gets the decoded message (owned by the subscription, valid
   /// during the call) and the receive time (us since the epoch).
@@ -140,6 +139,11 @@ class LcmEndpoint {
       }
       handler(msg, recv_utime);
     }
+  };
+  struct Raw : Sub {
+    std::function<void(const uint8_t*, size_t, int64_t)> handler;
+    static void onMessage(const lcm_recv_buf_t* rb, const char*, void* user);
+    void deliver(const uint8_t* data, size_t n, int64_t recv_utime) override { handler(data, n, recv_utime); }
   };
   int drainLocal();
   std::string url_;

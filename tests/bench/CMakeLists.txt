@@ -11,7 +11,7 @@ target_link_libraries(stickies-bench PRIVATE stickies_test_support benchmark::be
 # nothing over LCM (200 B) and the shm ring + LCM notification (a UNIX
 # datagram is run too); it asserts no timing.
 add_executable(stickies-bench-transport bench_transport.cpp)
-target_link_libraries(stickies-bench-transport PRIVATE stickies_common PkgConfig::LCM)
+target_link_libraries(stickies-bench-transport PRIVATE stickies_service_support PkgConfig::LCM)
 add_test(NAME bench.transport_smoke
-  COMMAND stickies-bench-transport --quick --port 7862 --modes lcm200,ring_lcm,unix200 --fail-on-loss)
+  COMMAND stickies-bench-transport --quick --port 7862 --modes lcm200,ring_lcm,unix200,bus200 --fail-on-loss)
 set_tests_properties(bench.transport_smoke PROPERTIES LABELS "bench" TIMEOUT 60)

@@ -22,10 +22,17 @@
 //   unix200    a 200-byte datagram on a UNIX socketpair (an alternative
 //              notification path for co-located processes, not LCM)
 //   ring_unix  the shm ring + a 200-byte UNIX datagram notification
+//   ep_lcm200  200 bytes through svc::LcmEndpoint with the local bus off
+//              (LCM alone, the services' code path)
+//   bus200     the same with the local bus on (services/support/lcm_node.h:
+//              a UNIX datagram to the receiver AND the LCM message; the
+//              receiver keeps the first copy; a second one reaching the
+//              handler counts as a bad payload)
 // Each row also gives how late the sender's clock_nanosleep woke up (the
 // floor any paced process on this machine sees).
 //
-// Exit status: 0, or 1 if --fail-on-loss and lcm200 / ring_lcm lost any.
+// Exit status: 0, or 1 if --fail-on-loss and lcm200 / ring_lcm / ep_lcm200 /
+// bus200 lost any or had bad payloads.
 #include <sys/mman.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
@@ -41,11 +48,13 @@
 #include <cstring>
 #include <ctime>
 #include <lcm/lcm-cpp.hpp>
+#include <filesystem>
 #include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "support/lcm_node.h"
 #include "transport/frame_ring.h"
 
 namespace {
@@ -85,6 +94,12 @@ std::string lcmUrl(int port, bool big) {
 
 bool usesRing(const std::string& m) { return m == "ring_lcm" || m == "ring_unix"; }
 bool usesUnix(const std::string& m) { return m == "unix200" || m == "ring_unix"; }
+// svc::LcmEndpoint, as the services use it: with the local bus (bus200) or
+// without (ep_lcm200, LCM alone through the same code).
+bool usesEndpoint(const std::string& m) { return m == "bus200" || m == "ep_lcm200"; }
+std::string busFor(const std::string& mode, const std::string& ring) {
+  return mode == "bus200" ? "/dev/shm" + ring + "_bus" : "off";
+}
 
 // ---- sender (the child) ----------------------------------------------------
 int runSender(const std::string& mode, int port, int count, double rate, int unix_fd, const std::string& ring) {
@@ -93,6 +108,9 @@ int runSender(const std::string& mode, int port, int count, double rate, int uni
     std::fprintf(stderr, "sender: LCM init failed\n");
     return 2;
   }
+  std::optional<stickies::svc::LcmEndpoint> ep;
+  if (usesEndpoint(mode)) ep.emplace(lcmUrl(port, false), busFor(mode, ring));
+  const std::string channel = "BENCH";
   std::vector<uint8_t> src(kFrame);
   for (int i = 0; i < kFrame; ++i) src[static_cast<size_t>(i)] = static_cast<uint8_t>((i * 7) ^ (i >> 9));
   std::vector<uint8_t> msg(mode == "lcm_frame" ? sizeof(Header) + kFrame : kSmall, 0);
@@ -128,6 +146,8 @@ int runSender(const std::string& mode, int port, int count, double rate, int uni
     std::memcpy(msg.data(), &h, sizeof h);
     if (usesUnix(mode)) {
       if (send(unix_fd, msg.data(), msg.size(), 0) < 0) std::perror("sender: send");
+    } else if (ep) {
+      ep->publishBytes(channel, msg.data(), msg.size());
     } else {
       lcm.publish("BENCH", msg.data(), static_cast<unsigned>(msg.size()));
     }
@@ -182,7 +202,10 @@ struct Receiver {
       ++row->bad;
       return;
     }
-    if (seen[static_cast<size_t>(h.seq)]) return;
+    if (seen[static_cast<size_t>(h.seq)]) {
+      if (usesEndpoint(mode)) ++row->bad;  // the endpoint must have dropped the second copy
+      return;
+    }
     seen[static_cast<size_t>(h.seq)] = 1;
     ++row->received;
     if (h.seq < kWarmup) return;  // first use of every ring slot / socket buffer page: start-up, not steady state
@@ -205,8 +228,12 @@ Row runMode(const char* self, const std::string& mode, int port, int count, doub
   rx.ring = ring;
   rx.mode = mode;
   lcm::LCM lcm(lcmUrl(port, mode == "lcm_frame"));
+  std::optional<stickies::svc::LcmEndpoint> ep;
   int sv[2] = {-1, -1};
-  if (usesUnix(mode)) {
+  if (usesEndpoint(mode)) {
+    ep.emplace(lcmUrl(port, false), busFor(mode, ring));
+    ep->subscribeBytes("BENCH", [&rx](const uint8_t* d, size_t n, int64_t) { rx.onBytes(d, n); });
+  } else if (usesUnix(mode)) {
     if (socketpair(AF_UNIX, SOCK_DGRAM, 0, sv) != 0) {
       std::perror("socketpair");
       std::exit(2);
@@ -247,6 +274,8 @@ Row runMode(const char* self, const std::string& mode, int port, int count, doub
         rx.onBytes(buf.data(), static_cast<size_t>(n));
         got = 1;
       }
+    } else if (ep) {
+      got = ep->handle(100);
     } else {
       got = lcm.handleTimeout(100);
     }
@@ -265,6 +294,8 @@ Row runMode(const char* self, const std::string& mode, int port, int count, doub
   if (!child_done) waitpid(pid, nullptr, 0);
   if (sv[0] >= 0) close(sv[0]);
   if (usesRing(mode)) shm_unlink(ring.c_str());
+  ep.reset();
+  if (mode == "bus200") std::filesystem::remove_all(busFor(mode, ring));
   return row;
 }
 
@@ -276,7 +307,7 @@ int main(int argc, char** argv) {
   int count = 4000, port = 7860;
   double rate = 400;
   bool fail_on_loss = false;
-  std::string modes = "lcm200,lcm_frame,ring_lcm,unix200,ring_unix";
+  std::string modes = "lcm200,lcm_frame,ring_lcm,unix200,ring_unix,ep_lcm200,bus200";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -295,7 +326,7 @@ int main(int argc, char** argv) {
     else {
       std::printf(
           "usage: %s [--count N (4000)] [--rate HZ (400)] [--port P (7860)] [--quick (200 messages)]\n"
-          "          [--modes lcm200,lcm_frame,ring_lcm,unix200,ring_unix] [--fail-on-loss]\n",
+          "          [--modes lcm200,lcm_frame,ring_lcm,unix200,ring_unix,ep_lcm200,bus200] [--fail-on-loss]\n",
           argv[0]);
       return a == "--help" || a == "-h" ? 0 : 2;
     }
@@ -308,7 +339,8 @@ int main(int argc, char** argv) {
   std::stringstream ss(modes);
   for (std::string m; std::getline(ss, m, ',');) list.push_back(m);
   for (const std::string& m : list)
-    if (m != "lcm200" && m != "lcm_frame" && m != "ring_lcm" && m != "unix200" && m != "ring_unix") {
+    if (m != "lcm200" && m != "lcm_frame" && m != "ring_lcm" && m != "unix200" && m != "ring_unix" &&
+        !usesEndpoint(m)) {
       std::fprintf(stderr, "unknown mode %s\n", m.c_str());
       return 2;
     }
@@ -331,7 +363,7 @@ int main(int argc, char** argv) {
                 pct(r.lat_us, 50), pct(r.lat_us, 99), pct(r.lat_us, 100), mean, pct(r.late_us, 50),
                 pct(r.late_us, 99), r.bad ? "  (bad payloads!)" : "");
     std::fflush(stdout);
-    if ((m == "lcm200" || m == "ring_lcm") && (lost > 0 || r.bad > 0)) ++failures;
+    if ((m == "lcm200" || m == "ring_lcm" || usesEndpoint(m)) && (lost > 0 || r.bad > 0)) ++failures;
   }
   std::printf("wake_*: how late the sender's clock_nanosleep woke up (us).\n");
   return fail_on_loss && failures ? 1 : 0;
