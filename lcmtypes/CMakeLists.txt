@@ -11,7 +11,9 @@ add_custom_command(
   OUTPUT ${LCM_HEADERS}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${LCM_CPP_OUT}
   COMMAND ${LCM_GEN} --cpp --cpp-hpath ${LCM_CPP_OUT} ${STICKIES_LCM_FILES}
-  DEPENDS ${STICKIES_LCM_FILES}
+  # lcm-gen's decoders trust string lengths and array counts: harden_decode.cmake.
+  COMMAND ${CMAKE_COMMAND} -DDIR=${LCM_CPP_OUT} -P ${CMAKE_CURRENT_SOURCE_DIR}/harden_decode.cmake
+  DEPENDS ${STICKIES_LCM_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/harden_decode.cmake
   COMMENT "lcm-gen --cpp lcmtypes/*.lcm")
 add_custom_target(stickies_lcmtypes_gen DEPENDS ${LCM_HEADERS})
 add_library(stickies_lcmtypes INTERFACE)

@@ -21,6 +21,7 @@
 #include "stickies/templates_t.hpp"
 #include "stickies/tracking_status_t.hpp"
 #include "stickies/truth_t.hpp"
+#include "support/lcm_decode.h"
 
 namespace stickies::analyze {
 
@@ -63,7 +64,7 @@ int64_t fingerprint(const uint8_t* d, int size) {
 
 template <typename M>
 bool decodeExact(M& m, const uint8_t* data, int size) {
-  return m.decode(data, 0, size) == size;
+  return size >= 0 && svc::decodeMessage(m, data, static_cast<size_t>(size)) == size;
 }
 
 bool finite4x2(const double q[4][2]) {

@@ -14,6 +14,7 @@
 
 #include "stickies/run_t.hpp"
 #include "support/convert.h"
+#include "support/lcm_decode.h"
 #include "support/templates_msg.h"
 
 namespace stickies::replay {
@@ -24,7 +25,7 @@ constexpr int kMaxW = 1280, kMaxH = 1024;
 
 template <typename Msg>
 bool decodeEvent(const lcm::LogEvent& e, Msg& m) {
-  return e.datalen >= 0 && m.decode(e.data, 0, static_cast<int>(e.datalen)) >= 0;
+  return e.datalen >= 0 && svc::decodeMessage(m, e.data, static_cast<size_t>(e.datalen)) >= 0;
 }
 
 double maxCornerDistance(const Quad& a, const Quad& b) {

@@ -20,6 +20,7 @@
 
 #include "stickies/heartbeat_t.hpp"
 #include "support/clock.h"
+#include "support/lcm_decode.h"
 #include "util/channels.h"
 #include "util/config.h"
 
@@ -81,7 +82,7 @@ class LcmEndpoint {
     std::string channel;
     uint64_t* malformed = nullptr;
     void onMessage(const lcm::ReceiveBuffer* rb, const std::string&) {
-      if (msg.decode(rb->data, 0, static_cast<int>(rb->data_size)) < 0) {
+      if (decodeMessage(msg, rb->data, rb->data_size) < 0) {
         ++*malformed;
         if (*malformed < 10 || *malformed % 1000 == 0)
           spdlog::warn("{}: malformed message ({} bytes) dropped ({} so far)", channel, rb->data_size, *malformed);
