@@ -1,4 +1,5 @@
 #include "aravis_camera.h"
+#include "aravis_frame_check.h"
 
 #include <poll.h>
 
@@ -255,9 +256,10 @@ void AravisCamera::onBuffer(ArvBuffer* b) {
   const uint8_t* px = static_cast<const uint8_t*>(arv_buffer_get_image_data(b, &size));
   int pad_x = 0, pad_y = 0;
   arv_buffer_get_image_padding(b, &pad_x, &pad_y);
-  const int stride = w + pad_x;
-  if (pf != ARV_PIXEL_FORMAT_MONO_8 || w != session_->width() || h != session_->height() || !px ||
-      size < static_cast<size_t>(stride) * static_cast<size_t>(h - 1) + static_cast<size_t>(w)) {
+  const BufferCheck check = checkMono8Buffer(BufferFacts{static_cast<uint32_t>(pf), w, h, pad_x, pad_y, px != nullptr, size},
+                                             ARV_PIXEL_FORMAT_MONO_8, session_->width(), session_->height());
+  const int stride = check.stride;
+  if (!check.ok) {
     {
       std::lock_guard<std::mutex> lk(mu_);
       ++counters_.wrong_format;

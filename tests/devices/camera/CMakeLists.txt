@@ -38,3 +38,8 @@ add_executable(stickies-aravis-bench aravis_bench.cpp)
 target_link_libraries(stickies-aravis-bench PRIVATE stickies_capture_aravis)
 add_test(NAME devices.camera.bench_smoke COMMAND stickies-aravis-bench --rates 400 --seconds 1)
 set_tests_properties(devices.camera.bench_smoke PROPERTIES LABELS devices RESOURCE_LOCK stickies_gige_lo TIMEOUT 60)
+
+# (d) The backend's buffer and config checks without a camera (unit).
+add_executable(stickies-camera-check-tests test_frame_check.cpp)
+target_link_libraries(stickies-camera-check-tests PRIVATE stickies_capture_aravis GTest::gtest_main)
+stickies_discover_tests(stickies-camera-check-tests unit devices)
