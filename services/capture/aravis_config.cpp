@@ -89,7 +89,8 @@ AravisConfig parseAravisConfig(const Config& capture) {
     const YAML::Node f = c.node()["features"];
     if (!f.IsMap()) throw ConfigError(c.where("features") + ": expected a map of GenICam feature name -> value");
     for (const auto& kv : f) {
-      const std::string name = kv.first.as<std::string>();
+      if (!kv.first.IsScalar()) throw ConfigError(c.where("features") + ": a feature name must be a string");
+      const std::string name = kv.first.Scalar();
       if (!kv.second.IsScalar())
         throw ConfigError(c.where("features") + "." + name + ": expected a scalar value");
       a.features.emplace_back(name, kv.second.Scalar());

@@ -20,6 +20,15 @@ YAML::Node motionNode(const YAML::Node& v) {
 void applyShorthands(Config& root) {
   if (!root.has("rig")) return;
   YAML::Node rig = root.node()["rig"];  // a handle: edits go into root
+  // yaml-cpp throws its own exception (naming no file) for operator[] on a
+  // scalar or a list: found by tests/fuzz (fuzz.config).
+  if (!rig.IsMap()) throw ConfigError(root.where("rig") + ": expected a map");
+  auto subMap = [&](const char* key) {
+    const YAML::Node n = rig[key];
+    if (n.IsDefined() && !n.IsNull() && !n.IsMap())
+      throw ConfigError(root.where(std::string("rig.") + key) + ": expected a map");
+    return rig[key];
+  };
   auto take = [&](const char* key) {
     YAML::Node v = rig[key];
     YAML::Node copy = YAML::Clone(v);
@@ -29,7 +38,7 @@ void applyShorthands(Config& root) {
   if (rig["motion"]) {
     const YAML::Node v = take("motion");
     if (!v.IsMap() && !v.IsScalar()) throw ConfigError(root.where("rig.motion") + ": expected a motion name or a map");
-    rig["plane"]["motion"] = motionNode(v);
+    subMap("plane")["motion"] = motionNode(v);
   }
   if (rig["trajectory"]) {
     const YAML::Node v = take("trajectory");
@@ -37,18 +46,18 @@ void applyShorthands(Config& root) {
     YAML::Node m(YAML::NodeType::Map);
     m["type"] = "csv";
     m["path"] = absolutePath(v.as<std::string>());
-    rig["plane"]["motion"] = m;
+    subMap("plane")["motion"] = m;
   }
   if (rig["camera_motion"]) {
     const YAML::Node v = take("camera_motion");
     if (!v.IsMap() && !v.IsScalar())
       throw ConfigError(root.where("rig.camera_motion") + ": expected a motion name or a map");
-    rig["camera"]["motion"] = motionNode(v);
+    subMap("camera")["motion"] = motionNode(v);
   }
   if (rig["texture"]) {
     const YAML::Node v = take("texture");
     if (!v.IsScalar()) throw ConfigError(root.where("rig.texture") + ": expected an image path");
-    rig["plane"]["texture"] = absolutePath(v.as<std::string>());
+    subMap("plane")["texture"] = absolutePath(v.as<std::string>());
   }
 }
 

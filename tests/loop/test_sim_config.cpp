@@ -246,5 +246,17 @@ TEST(SimConfig, UnknownRigKeyNamesTheKey) {
   EXPECT_TRUE(Names(errorOf({"rig.typo=1"}), "rig.typo"));
 }
 
+// Bug (found by tests/fuzz, fuzz.config): a rig section, rig.plane or
+// rig.camera that is not a map made the shorthands throw yaml-cpp's
+// InvalidNode ("operator[] call on a scalar"), which names no file.
+TEST(SimConfig, RigSectionsThatAreNotMaps) {
+  const std::string f(kFile);
+  EXPECT_EQ(errorOf({}, "rig: 5\n"), f + ": rig: expected a map");
+  EXPECT_EQ(errorOf({}, "rig: [1, 2]\n"), f + ": rig: expected a map");
+  EXPECT_EQ(errorOf({"rig.motion=shake"}, "rig:\n  plane: 3\n"), f + ": rig.plane: expected a map");
+  EXPECT_EQ(errorOf({"rig.texture=a.png"}, "rig:\n  plane: [1]\n"), f + ": rig.plane: expected a map");
+  EXPECT_EQ(errorOf({"rig.camera_motion=shake"}, "rig:\n  camera: x\n"), f + ": rig.camera: expected a map");
+}
+
 }  // namespace
 }  // namespace stickies::sim

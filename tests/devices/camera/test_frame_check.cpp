@@ -1,11 +1,14 @@
 // The checks of the Aravis backend without a camera (found by tests/fuzz):
-// a buffer of the wrong size, format or padding (aravis_frame_check.h).
+// a buffer of the wrong size, format or padding (aravis_frame_check.h) and
+// the capture.aravis config.
 #include <gtest/gtest.h>
 
 #include <climits>
 #include <cstdint>
 
+#include "aravis_config.h"
 #include "aravis_frame_check.h"
+#include "util/config.h"
 
 namespace stickies {
 namespace {
@@ -43,6 +46,18 @@ TEST(CameraBufferCheck, CameraBufferExactFitAcceptedOneByteShortRefused) {
   b.pixel_format = kMono8;
   b.height = 479;
   EXPECT_FALSE(checkMono8Buffer(b, kMono8, 640, 480).ok);
+}
+
+// Bug: a feature name that is not a string (a YAML complex key) threw
+// yaml-cpp's BadConversion, which names no file (fuzz.config).
+TEST(CameraConfig, FeatureNameMustBeAString) {
+  const Config c = Config::parse("capture:\n  aravis:\n    features:\n      ? [a, b]\n      : 1\n", "cam.yaml");
+  try {
+    capture::parseAravisConfig(c.section("capture"));
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("cam.yaml: capture.aravis.features", 0), 0u) << e.what();
+  }
 }
 
 }  // namespace
