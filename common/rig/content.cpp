@@ -31,7 +31,14 @@ cv::Mat makeTestCard(cv::Size size) {
 
 cv::Mat loadContent(const std::string& path, cv::Size size) {
   if (path.empty()) return makeTestCard(size);
-  cv::Mat m = cv::imread(path, cv::IMREAD_GRAYSCALE);
+  cv::Mat m;
+  try {
+    m = cv::imread(path, cv::IMREAD_GRAYSCALE);
+  } catch (const cv::Exception& e) {
+    // A header promising more than CV_IO_MAX_IMAGE_PIXELS (2^30) throws
+    // instead of returning empty (found by tests/fuzz, fuzz.content_image).
+    throw std::runtime_error("cannot read content image '" + path + "': " + e.err);
+  }
   if (m.empty()) throw std::runtime_error("cannot read content image '" + path + "'");
   return m;
 }

@@ -15,7 +15,8 @@ namespace stickies::rig {
 cv::Mat makeTestCard(cv::Size size);
 
 /// Loads `path` as greyscale (throws std::runtime_error naming the file when
-/// unreadable); an empty path gives makeTestCard(size).
+/// unreadable, corrupt or larger than OpenCV's 2^30 pixels); an empty path
+/// gives makeTestCard(size).
 cv::Mat loadContent(const std::string& path, cv::Size size);
 
 /// The time-averaged projector image a person sees in tracking mode: content

@@ -38,7 +38,13 @@ cv::Mat makeQuads(const cv::Mat& padded) {
 }  // namespace
 
 cv::Mat loadReflectance(const std::string& path, TextureEncoding encoding) {
-  const cv::Mat raw = cv::imread(path, cv::IMREAD_UNCHANGED);
+  cv::Mat raw;
+  try {
+    raw = cv::imread(path, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    // A header promising more than CV_IO_MAX_IMAGE_PIXELS throws (tests/fuzz, fuzz.content_image).
+    throw std::runtime_error(path + ": cannot read the image: " + e.err);
+  }
   if (raw.empty()) throw std::runtime_error(path + ": cannot read the image (missing, or not a format OpenCV reads)");
   double scale = 1.0;
   switch (raw.depth()) {

@@ -17,6 +17,7 @@
 
 #include "geometry/homography.h"
 #include "rig/camera_model.h"
+#include "rig/content.h"
 #include "rig/patterns.h"
 #include "rig/plane.h"
 #include "rig/render_kernels.h"
@@ -808,6 +809,24 @@ TEST(RigConfig, BadValuesNameTheKey) {
   EXPECT_NE(errorOf([&] { parseRigConfig(Config::parse("plane: {motion: {type: csv, path: " + bad + "}}", "rig.yaml")); })
                 .find("rig.yaml: plane.motion.path: " + bad + ":3:"),
             std::string::npos);
+}
+
+// Bug (found by tests/fuzz, fuzz.content_image): an image whose header
+// promises more than OpenCV's 2^30 pixels made imread throw cv::Exception,
+// which is not a std::runtime_error and names no file: the service died
+// with "Assertion failed: pixels <= CV_IO_MAX_IMAGE_PIXELS".
+TEST(Content, HugeImageHeaderIsAnErrorNamingTheFile) {
+  TempDir dir;
+  const std::string path = dir.file("huge.pgm", "P5\n99999 99999\n255\n");
+  for (int which = 0; which < 2; ++which) {
+    try {
+      if (which == 0) rig::loadContent(path, cv::Size(64, 48));
+      else rig::loadReflectance(path);
+      ADD_FAILURE() << "no error";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace
