@@ -192,3 +192,7 @@ add_subdirectory(supervisor)
 
 # The device backends against fakes (label "devices"): tests/devices.
 add_subdirectory(devices)
+
+# Fuzz targets (label "fuzz", a short deterministic run each) and the tests
+# of what they found: tests/fuzz, docs/fuzzing.md.
+add_subdirectory(fuzz)
