@@ -115,7 +115,13 @@ Config Config::sectionOr(const std::string& key) const {
 
 std::vector<std::string> Config::keys() const {
   std::vector<std::string> out;
-  for (const auto& kv : node_) out.push_back(kv.first.as<std::string>());
+  for (const auto& kv : node_) {
+    // A complex key ("? [a, b]: 1") is not a scalar: as<std::string> threw
+    // yaml-cpp's BadConversion, naming no file (tests/fuzz, fuzz.config).
+    if (!kv.first.IsScalar())
+      throw ConfigError((path_.empty() ? file_ : where("")) + ": a key must be a plain name, got " + show(kv.first));
+    out.push_back(kv.first.Scalar());
+  }
   return out;
 }
 

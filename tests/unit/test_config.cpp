@@ -15,6 +15,24 @@ std::string errorOf(const std::function<void()>& f) {
   }
   return "";
 }
+// Bug (found by tests/fuzz, fuzz.config, after 843754 mutations): a complex
+// key made keys() (every parser's unknown-key check) throw yaml-cpp's
+// BadConversion, which names no file.
+TEST(Config, ComplexKeyIsAnErrorNamingTheFile) {
+  try {
+    Config::parse("? [a, b]\n: 1\n", "k.yaml").keys();
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("k.yaml: a key must be a plain name", 0), 0u) << e.what();
+  }
+  try {
+    Config::parse("rig:\n  ? [a]\n  : 1\n", "k.yaml").section("rig").keys();
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("k.yaml: rig: a key must be a plain name", 0), 0u) << e.what();
+  }
+}
+
 }  // namespace
 
 TEST(Config, TypedAccessAndOverrides) {
