@@ -21,6 +21,7 @@
 #include "stickies/heartbeat_t.hpp"
 #include "support/clock.h"
 #include "support/fault_injection.h"
+#include "support/lcm_decode.h"
 #include "support/publish_counts.h"
 #include "transport/local_bus.h"
 #include "util/channels.h"
@@ -131,7 +132,7 @@ class LcmEndpoint {
     /// Once per message, whichever path brought it first.
     void deliver(const uint8_t* data, size_t n, int64_t recv_utime) override {
       if (faults::active() && faults::intercept()) return;  // scripts/soak only (faults.enabled)
-      if (msg.decode(data, 0, static_cast<int>(n)) < 0) {
+      if (decodeMessage(msg, data, n) < 0) {
         const uint64_t count = ++*malformed;
         if (count < 10 || count % 1000 == 0)
           spdlog::warn("{}: malformed message ({} bytes) dropped ({} so far)", channel, n, count);
