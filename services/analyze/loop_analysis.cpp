@@ -301,8 +301,11 @@ nlohmann::json LoopAnalysis::servicesJson(std::optional<int64_t> first_tracking)
   // Allocations per frame = allocations / progress over that window.
   constexpr int64_t kSettleFrames = 100;
   json out = json::object();
-  for (const auto& [name, beats] : beats_) {
-    if (beats.empty()) continue;
+  for (const auto& [name, arrived] : beats_) {
+    if (arrived.empty()) continue;
+    // In publication order, whatever order the log or a live subscriber saw.
+    std::vector<Beat> beats = arrived;
+    std::stable_sort(beats.begin(), beats.end(), [](const Beat& x, const Beat& y) { return x.utime < y.utime; });
     const int32_t pid = beats.back().pid;
     int64_t pids = 0;
     for (size_t i = 0; i < beats.size(); ++i)

@@ -185,6 +185,12 @@ class ProjectorService {
         spdlog::warn("projector: command of frame {} rejected: {}", m.seq, why);
       held_ = m;
       held_.mode = projector_cmd_t::MODE_HOLD;  // answered, but nothing changes
+      // The rejected geometry (NaN, a bow-tie, a jump) never reaches the
+      // backend, not even in a HOLD: it carries the last forwarded state's.
+      std::memcpy(held_.fiducial_corners, out_.fiducial_corners, sizeof held_.fiducial_corners);
+      std::memcpy(held_.content_h, out_.content_h, sizeof held_.content_h);
+      std::memcpy(held_.init_rect, out_.init_rect, sizeof held_.init_rect);
+      std::memcpy(held_.goal_corners, out_.goal_corners, sizeof held_.goal_corners);
       forward(held_);
       return;
     }

@@ -165,7 +165,7 @@ TEST(DuplicateFilter, ACopyOlderThanTheWindowIsDelivered) {
   // messages behind is delivered again (services ignore an old seq).
   DuplicateFilter f(4);
   std::vector<std::vector<uint8_t>> m;
-  for (int i = 0; i < 6; ++i) m.push_back(bytes("m" + std::to_string(i)));
+  for (int i = 0; i < 6; ++i) m.push_back({static_cast<uint8_t>('m'), static_cast<uint8_t>('0' + i)});
   for (auto& x : m) EXPECT_TRUE(f.firstCopy(x.data(), x.size(), DuplicateFilter::kLocal));
   EXPECT_TRUE(f.firstCopy(m[0].data(), m[0].size(), DuplicateFilter::kLcm));
   EXPECT_FALSE(f.firstCopy(m[5].data(), m[5].size(), DuplicateFilter::kLcm));

@@ -22,6 +22,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
 #include <string>
 #include <thread>
@@ -249,6 +250,74 @@ size_t countLines(const std::string& path, const std::string& what) {
   size_t n = 0;
   while (std::getline(f, line)) n += line.find(what) != std::string::npos;
   return n;
+}
+
+// Garbage from the controller side (NaN, Inf, a bow-tie, a jump far beyond
+// projector.max_corner_step_px) between good commands: the board receives
+// only finite, convex, slowly moving fiducial corners, and a homography
+// that is finite, whatever the mode of the command (a rejected command is
+// answered with a HOLD that carries the last good geometry).
+TEST(UsbService, GarbageGeometryNeverReachesTheBoard) {
+  FakeBoard board;
+  lcm::LCM lcm(lcmUrl(7824));
+  ASSERT_TRUE(lcm.good());
+  Listener l;
+  lcm.subscribe("STICKIES_HEARTBEAT", &Listener::onHeartbeat, &l);
+  Service svc(7824);
+  ASSERT_GT(svc.pid(), 0);
+  l.pid = svc.pid();
+  auto spin = [&](double seconds, const std::function<bool()>& until = {}) {
+    const int64_t end = nowNs() + static_cast<int64_t>(seconds * 1e9);
+    while (nowNs() < end) {
+      lcm.handleTimeout(5);
+      if (until && until()) return true;
+    }
+    return until ? until() : false;
+  };
+  ASSERT_TRUE(spin(20.0, [&] { return l.heartbeats > 0; })) << "no heartbeat from the service";
+  board.plug();
+  ASSERT_TRUE(spin(10.0, [&] { return board.receivedCount() >= 1; }));
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  int bad_sent = 0;
+  for (int64_t s = 0; s < 120; ++s) {
+    projector_cmd_t c = track(s);
+    switch (s % 6) {
+      case 1: c.fiducial_corners[2][0] = nan; ++bad_sent; break;
+      case 3: c.content_h[1][1] = inf; ++bad_sent; break;
+      case 4:  // TL and TR swapped: a bow-tie
+        std::swap(c.fiducial_corners[0][0], c.fiducial_corners[1][0]);
+        ++bad_sent;
+        break;
+      case 5:
+        for (auto& p : c.fiducial_corners) p[0] += 500.0;  // a 500 px jump in one frame
+        ++bad_sent;
+        break;
+      default: break;
+    }
+    lcm.publish("STICKIES_PROJECTOR_CMD", &c);
+    spin(0.002);
+  }
+  ASSERT_TRUE(spin(10.0, [&] {
+    const auto r = board.received();
+    return !r.empty() && r.back().command.frame_seq >= 119;
+  })) << "the board got " << board.receivedCount() << " commands";
+  int track_cmds = 0;
+  for (const auto& r : board.received()) {
+    if (r.error != device::WireError::kOk) continue;
+    const auto& cmd = r.command;
+    for (float v : cmd.fiducial_corners) ASSERT_TRUE(std::isfinite(v)) << "frame " << cmd.frame_seq;
+    for (float v : cmd.content_h) ASSERT_TRUE(std::isfinite(v)) << "frame " << cmd.frame_seq;
+    for (float v : cmd.init_rect) ASSERT_TRUE(std::isfinite(v)) << "frame " << cmd.frame_seq;
+    if (cmd.mode != device::BoardMode::kTrack) continue;
+    ++track_cmds;
+    Quad q;
+    for (int k = 0; k < 4; ++k) q[k] = Eigen::Vector2d(cmd.fiducial_corners[2 * k], cmd.fiducial_corners[2 * k + 1]);
+    EXPECT_EQ(checkQuad(q), QuadStatus::kOk) << "frame " << cmd.frame_seq;
+    EXPECT_LT(cmd.fiducial_corners[0], 400.0f) << "frame " << cmd.frame_seq << ": the 500 px jump got through";
+  }
+  EXPECT_GE(track_cmds, 40);  // the good ones (every 6th + 2 of 6) went through
+  EXPECT_GT(bad_sent, 60);
+  EXPECT_EQ(svc.stop(), 0);
 }
 
 // Real time (the watchdog on): the board missing at start, then present,
