@@ -85,8 +85,11 @@ LocalBus::LocalBus(const std::string& dir, int refresh_ms) : dir_(dir), refresh_
   }
   // Room for a burst: a tracker that is busy for a few frames must not make
   // its publishers' datagrams fail (they would still arrive over LCM).
-  const int rcv = 1 << 20;
-  (void)::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &rcv, sizeof rcv);
+  const int rcv = 4 << 20, snd = 2 << 20;
+  if (::setsockopt(fd_, SOL_SOCKET, SO_RCVBUFFORCE, &rcv, sizeof rcv) != 0)
+    (void)::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &rcv, sizeof rcv);
+  if (::setsockopt(fd_, SOL_SOCKET, SO_SNDBUFFORCE, &snd, sizeof snd) != 0)
+    (void)::setsockopt(fd_, SOL_SOCKET, SO_SNDBUF, &snd, sizeof snd);
   send_buf_.resize(1 + 255 + kMaxPayload);
   recv_buf_.resize(1 + 255 + kMaxPayload + 1);
 }

@@ -15,8 +15,10 @@
 // A publisher lists ch/<channel>/ at most every `refresh_ms` and sends to
 // each entry; an entry whose socket is gone (the process died) is removed.
 // Datagram: [1 byte channel length][channel][payload]. A message larger than
-// kMaxPayload, a full receive buffer or an unknown peer fall back to LCM
-// alone; nothing is lost, only the fast path.
+// kMaxPayload (or than the kernel allows), a full receive buffer or an
+// unknown peer fall back to LCM alone; nothing is lost, only the fast path
+// (and, for that one message, the order relative to the publisher's next
+// ones: see kMaxPayload).
 //
 // No heap allocation per message after a channel's first use. Not
 // thread-safe: one thread publishes and receives (the service's loop).
@@ -32,7 +34,12 @@ namespace stickies::transport {
 
 class LocalBus {
  public:
-  static constexpr size_t kMaxPayload = 60 * 1024;
+  /// Large enough for templates_t (~100 KB): a message that cannot go by
+  /// the bus would be overtaken by the publisher's later small ones, and
+  /// lock-step runs rely on one publisher's messages arriving in order. The
+  /// kernel caps a datagram at the socket's send buffer: SO_SNDBUFFORCE
+  /// when permitted, else 2 x net.core.wmem_max (~416 KB by default).
+  static constexpr size_t kMaxPayload = 1024 * 1024;
   static constexpr size_t kMaxPeers = 32;
 
   /// Opens (creating `dir` if needed, mode 0770) and binds this instance's

@@ -309,10 +309,12 @@ int cmdRun(const Options& o) {
 //   messages.STICKIES_SIM_PROJECTOR     0.5 s (wall) until the first command arrives
 //   messages.LCM_SELF_TEST              one per LCM instance opened while the logger listens
 //   messages.STICKIES_SUPERVISOR        the supervisor's status: 2 Hz on the wall clock + changes
+//   services                            CPU, RSS and allocations from heartbeats (wall clock)
 // Everything else (frames, tracking, every RMS, gaps, init, the counts of
 // the per-frame channels, run) must be identical, to the last bit.
 json comparable(json r) {
   r.erase("latency_ms");
+  r.erase("services");
   for (const char* ch : {"STICKIES_HEARTBEAT", "STICKIES_TRACKING_STATUS", "STICKIES_PROJECTOR_STATE",
                          "STICKIES_SIM_PROJECTOR", "LCM_SELF_TEST", "STICKIES_SUPERVISOR"})
     r["messages"].erase(ch);

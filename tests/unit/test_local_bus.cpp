@@ -64,7 +64,7 @@ TEST(LocalBus, TooLargeOrUnjoinedFallsBackToZeroPeers) {
   ASSERT_TRUE(sub.join("CH"));
   std::vector<uint8_t> big(LocalBus::kMaxPayload + 1, 7);
   EXPECT_EQ(pub.publish("CH", big.data(), big.size()), 0);
-  std::vector<uint8_t> max(LocalBus::kMaxPayload, 9);
+  std::vector<uint8_t> max(200 * 1024, 9);  // a templates_t-sized message (~100 KB) goes by the bus
   EXPECT_EQ(pub.publish("CH", max.data(), max.size()), 1);
   LocalBus::Datagram d;
   ASSERT_TRUE(sub.receive(d));
