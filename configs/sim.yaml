@@ -53,7 +53,8 @@ controller:
   k: 1                   # paper: dead time of the Smith predictor, frames
   kp: 0.15               # paper: proportional gain
   kd: 4.0                # paper: derivative gain
-  horizon_frames: 2.0    # predictive: frames from a measurement to the frame its command is seen
+  # horizon_frames: frames from a measurement to the frame its command is seen (predictive);
+  #   default 2.0 in lockstep (rig.latency_frames 1.5), 1.0 in realtime (the rig applies a command from its next frame)
 
 surface_tracker:
   roi_margin_px: 24      # pixels around the quads that are converted for ESM

@@ -28,11 +28,27 @@ QuadLimits commandLimits(const Config& root) {
   return l;
 }
 
+/// controller.horizon_frames when the config has none: 2.0 in lock-step
+/// (the rig applies a command rig.latency_frames = 1.5 frames after its
+/// frame), 1.0 in real time, where the rig applies a command from its next
+/// frame and, at 400 fps on this machine, the command of frame t arrives
+/// before frame t+1 (capture-to-command p50 1.3-1.7 ms < 2.5 ms). Measured
+/// (scripts/bench-loop --seconds 5 --fps 400, circular): horizon 2.0 gave
+/// alignment p50 1.55 px, 1.5 gave 0.88, 1.0 gave 0.56. At rates where the
+/// command misses the next frame, set it in the config (docs/control.md).
+control::ControllerConfig controllerConfig(const Config& root) {
+  const Config c = root.sectionOr("controller");
+  control::ControllerConfig cfg = control::parseControllerConfig(c);
+  const bool realtime = root.sectionOr("rig").get<std::string>("clock", "lockstep") == "realtime";
+  if (realtime && !c.has("horizon_frames")) cfg.horizon_frames = 1.0;
+  return cfg;
+}
+
 class ControllerService {
  public:
   explicit ControllerService(const svc::ServiceContext& ctx)
       : ctx_(ctx),
-        ccfg_(control::parseControllerConfig(ctx.root.sectionOr("controller"))),
+        ccfg_(controllerConfig(ctx.root)),
         logic_(ccfg_, commandLimits(ctx.root)),
         ch_(parseChannels(ctx.root)),
         lcm_(svc::parseLcmUrls(ctx.root).control),
