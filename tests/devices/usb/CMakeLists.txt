@@ -34,8 +34,8 @@ foreach(case Connects CommandsArriveByteExact InvalidCommandIsNotSent StatusReac
   set_tests_properties(devices.usb.board.${case} PROPERTIES LABELS devices TIMEOUT 60
                        PASS_REGULAR_EXPRESSION "${STICKIES_ONE_PASSED}")
 endforeach()
-# stickies-projector as a child process, LCM on ports 7820-7823 (7820-7839 are this folder's).
-foreach(case EndToEnd LogsOncePerStateChange)
+# stickies-projector as a child process, LCM on ports 7820-7825 (7820-7839 are this folder's).
+foreach(case EndToEnd LogsOncePerStateChange GarbageGeometryNeverReachesTheBoard)
   add_test(NAME devices.usb.service.${case}
            COMMAND ${UMOCKDEV_WRAPPER} $<TARGET_FILE:stickies-usb-board-tests> --gtest_filter=UsbService.${case})
   set_tests_properties(devices.usb.service.${case} PROPERTIES LABELS devices TIMEOUT 90

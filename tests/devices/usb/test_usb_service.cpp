@@ -75,6 +75,17 @@ projector_cmd_t track(int64_t seq) {
   return c;
 }
 
+/// Handles `lcm` for `seconds`, or until `until` holds (checked after every
+/// round); returns whether it held at the end (false without a condition).
+bool spinLcm(lcm::LCM& lcm, double seconds, const std::function<bool()>& until) {
+  const int64_t end = nowNs() + static_cast<int64_t>(seconds * 1e9);
+  while (nowNs() < end) {
+    lcm.handleTimeout(5);
+    if (until && until()) return true;
+  }
+  return until ? until() : false;
+}
+
 class Service {
  public:
   /// `log`: where its stdout and stderr go ("" = inherited).
@@ -141,14 +152,7 @@ TEST(UsbService, EndToEnd) {
   Service svc(7820);
   ASSERT_GT(svc.pid(), 0);
   l.pid = svc.pid();
-  auto spin = [&](double seconds, const std::function<bool()>& until = {}) {
-    const int64_t end = nowNs() + static_cast<int64_t>(seconds * 1e9);
-    while (nowNs() < end) {
-      lcm.handleTimeout(5);
-      if (until && until()) return true;
-    }
-    return until ? until() : false;
-  };
+  auto spin = [&](double seconds, const std::function<bool()>& until = {}) { return spinLcm(lcm, seconds, until); };
 
   auto trackSeqs = [&] {
     std::vector<int64_t> seqs;
@@ -266,14 +270,7 @@ TEST(UsbService, GarbageGeometryNeverReachesTheBoard) {
   Service svc(7824);
   ASSERT_GT(svc.pid(), 0);
   l.pid = svc.pid();
-  auto spin = [&](double seconds, const std::function<bool()>& until = {}) {
-    const int64_t end = nowNs() + static_cast<int64_t>(seconds * 1e9);
-    while (nowNs() < end) {
-      lcm.handleTimeout(5);
-      if (until && until()) return true;
-    }
-    return until ? until() : false;
-  };
+  auto spin = [&](double seconds, const std::function<bool()>& until = {}) { return spinLcm(lcm, seconds, until); };
   ASSERT_TRUE(spin(20.0, [&] { return l.heartbeats > 0; })) << "no heartbeat from the service";
   board.plug();
   ASSERT_TRUE(spin(10.0, [&] { return board.receivedCount() >= 1; }));
@@ -333,14 +330,7 @@ TEST(UsbService, LogsOncePerStateChange) {
   Service svc(7822, {"rig.clock=realtime", "projector.watchdog_ms=100"}, log);
   ASSERT_GT(svc.pid(), 0);
   l.pid = svc.pid();
-  auto spin = [&](double seconds, const std::function<bool()>& until = {}) {
-    const int64_t end = nowNs() + static_cast<int64_t>(seconds * 1e9);
-    while (nowNs() < end) {
-      lcm.handleTimeout(5);
-      if (until && until()) return true;
-    }
-    return until ? until() : false;
-  };
+  auto spin = [&](double seconds, const std::function<bool()>& until = {}) { return spinLcm(lcm, seconds, until); };
   ASSERT_TRUE(spin(20.0, [&] { return l.heartbeats > 0; })) << "no heartbeat from the service";
   spin(1.5);  // no board: ~10 retries at up to 200 ms
   board.plug();
