@@ -1,5 +1,12 @@
 include(GoogleTest)
 
+# RUN_SERIAL on the closed-loop tests, the real-time soak and lcm-spy's JVM:
+# each of them starts six or more processes plus lcm-logger, and when two
+# ran side by side with the rest of the suite on two cores, lcm-logger lost
+# a record now and then (a full-suite run at 58d6cf7: one TRUTH message
+# missing in loop.camera_shake and in devices.window.demo_loop, while the
+# same six tests passed 3 rounds of -j4 alone). They assert complete logs.
+
 # gtest_discover_tests(... PROPERTIES LABELS "a;b") applies only the first
 # label; this discovers the tests and gives every one of them all `labels`
 # (an include file that runs after the discovered tests are declared).
@@ -99,7 +106,7 @@ add_test(NAME tools.lcm_spy_xvfb
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/lcm_spy_xvfb.sh
           --jar "${STICKIES_SPY_JAR}" --publisher $<TARGET_FILE:stickies-spy-publisher>
           --out ${CMAKE_BINARY_DIR}/test-out/lcm-spy)
-set_tests_properties(tools.lcm_spy_xvfb PROPERTIES LABELS "tools" TIMEOUT 120)
+set_tests_properties(tools.lcm_spy_xvfb PROPERTIES LABELS "tools" TIMEOUT 120 RUN_SERIAL TRUE)
 
 add_subdirectory(bench)
 
@@ -147,13 +154,13 @@ set(STICKIES_LOOP_ARGS --bin $<TARGET_FILE_DIR:stickies-supervisor> --config ${P
 function(stickies_recover_test name port)
   add_test(NAME loop.${name}
            COMMAND stickies-loop-run recover ${STICKIES_LOOP_ARGS} --name ${name} --port ${port} ${ARGN})
-  set_tests_properties(loop.${name} PROPERTIES LABELS loop TIMEOUT 300)
+  set_tests_properties(loop.${name} PROPERTIES LABELS loop TIMEOUT 300 RUN_SERIAL TRUE)
 endfunction()
 
 function(stickies_loop_test name mode port)
   add_test(NAME loop.${name}
            COMMAND stickies-loop-run ${mode} ${STICKIES_LOOP_ARGS} --name ${name} --port ${port} ${ARGN})
-  set_tests_properties(loop.${name} PROPERTIES LABELS loop TIMEOUT 240)
+  set_tests_properties(loop.${name} PROPERTIES LABELS loop TIMEOUT 240 RUN_SERIAL TRUE)
 endfunction()
 # Bounds: measured values (1 s, seed 1, lock-step: the same binary gives the
 # same numbers every time) with ~40% margin, at f69cd26.
@@ -185,7 +192,7 @@ stickies_loop_test(bad_controller_key bad-config 7723 --set controller.typo=1
 add_test(NAME loop.logplayer_live
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/loop/logplayer_live.sh ${CMAKE_BINARY_DIR}/bin
                  ${PROJECT_SOURCE_DIR}/configs/sim.yaml ${CMAKE_BINARY_DIR}/test-out/logplayer 7731)
-set_tests_properties(loop.logplayer_live PROPERTIES LABELS loop TIMEOUT 120)
+set_tests_properties(loop.logplayer_live PROPERTIES LABELS loop TIMEOUT 120 RUN_SERIAL TRUE)
 stickies_loop_test(bad_motion bad-config 7725 --set rig.motion=wobble
                    --expect "configs/sim.yaml: rig.plane.motion.type: unknown motion 'wobble'")
 
@@ -210,7 +217,7 @@ add_subdirectory(devices)
 # surface); every app at its full length is heavy. Ports 7960-7969.
 set(STICKIES_APP_SMOKE ${PROJECT_SOURCE_DIR}/tests/apps/app_smoke.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 add_test(NAME apps.paper_video_short COMMAND ${STICKIES_APP_SMOKE} paper_video 7960 1.0 1.5)
-set_tests_properties(apps.paper_video_short PROPERTIES LABELS "apps;loop" TIMEOUT 300)
+set_tests_properties(apps.paper_video_short PROPERTIES LABELS "apps;loop" TIMEOUT 300 RUN_SERIAL TRUE)
 set(port 7962)
 foreach(app paper_video book_animation map_annotations guitar_visualiser)
   add_test(NAME apps.${app}_full COMMAND ${STICKIES_APP_SMOKE} ${app} ${port} 3.0 2.0)
@@ -252,7 +259,7 @@ add_test(NAME soak.short
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/soak --minutes 0.5 --seed 1 --port 8010
                  --bin $<TARGET_FILE_DIR:stickies-supervisor> --config ${PROJECT_SOURCE_DIR}/configs/sim.yaml
                  --out ${CMAKE_BINARY_DIR}/test-out/soak --check --max-lost-fraction 0.01)
-set_tests_properties(soak.short PROPERTIES LABELS soak TIMEOUT 400)
+set_tests_properties(soak.short PROPERTIES LABELS soak TIMEOUT 400 RUN_SERIAL TRUE)
 # The loop as nobody (setpriv when run as root): shm, LCM and recording need no privilege.
 add_test(NAME security.unprivileged_loop
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/security/unprivileged_loop.sh $<TARGET_FILE_DIR:stickies-supervisor>
