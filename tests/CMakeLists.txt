@@ -108,6 +108,16 @@ add_test(NAME tools.lcm_spy_xvfb
           --out ${CMAKE_BINARY_DIR}/test-out/lcm-spy)
 set_tests_properties(tools.lcm_spy_xvfb PROPERTIES LABELS "tools" TIMEOUT 120 RUN_SERIAL TRUE)
 
+# lcm-logger through scripts/lcm-logger keeps every message of a burst that
+# LCM's 30-message subscription queue drops (services/lcm_queue).
+add_executable(stickies-lcm-burst tools/lcm_burst.cpp)
+target_link_libraries(stickies-lcm-burst PRIVATE PkgConfig::LCM)
+add_dependencies(stickies-lcm-burst stickies-lcm-queue)
+add_test(NAME tools.lcm_logger_complete
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/lcm_logger_complete.sh $<TARGET_FILE:stickies-lcm-burst>
+          ${CMAKE_BINARY_DIR}/lib ${CMAKE_BINARY_DIR}/test-out/lcm-logger 7797)
+set_tests_properties(tools.lcm_logger_complete PROPERTIES LABELS "tools" TIMEOUT 60)
+
 add_subdirectory(bench)
 
 # stickies-analyze (services/analyze): a synthetic run with known values,
@@ -201,8 +211,8 @@ stickies_loop_test(bad_motion bad-config 7725 --set rig.motion=wobble
 # re-initialises and the alignment is good (< 2 px) again within the bound of
 # the sheet being visible again. A sheet that stays away past fail_after_s:
 # FAILED, SAFE (projector blanked), exit 3.
-stickies_recover_test(recover_leave 7761 --event leave --duration-s 2.5 --max-recovery-s 0.05)
-stickies_recover_test(recover_jump 7763 --event jump --duration-s 2.0 --max-recovery-s 0.05)
+stickies_recover_test(recover_leave 7761 --event leave --duration-s 2.5 --max-recovery-s 0.05 --max-p95 1.0)
+stickies_recover_test(recover_jump 7763 --event jump --duration-s 2.0 --max-recovery-s 0.05 --max-p95 1.0)
 stickies_recover_test(reinit_failed 7765 --event leave --away-s 30 --duration-s 3.0 --expect-failed
                       --set supervisor.reinit.fail_after_s=0.5)
 

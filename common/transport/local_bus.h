@@ -105,7 +105,8 @@ class LocalBus {
 class DuplicateFilter {
  public:
   enum Path : uint8_t { kLcm = 1, kLocal = 2 };
-  explicit DuplicateFilter(size_t window = 256);
+  static constexpr size_t kDefaultWindow = 256;
+  explicit DuplicateFilter(size_t window = kDefaultWindow);
   /// True when this is the first copy (deliver it), false when the other
   /// path already delivered it (drop it).
   bool firstCopy(const uint8_t* data, size_t n, Path path);

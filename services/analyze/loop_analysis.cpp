@@ -22,6 +22,7 @@
 #include "stickies/tracking_status_t.hpp"
 #include "stickies/truth_t.hpp"
 #include "support/lcm_decode.h"
+#include "support/publish_counts.h"
 
 namespace stickies::analyze {
 
@@ -237,6 +238,7 @@ void LoopAnalysis::handle(const std::string& channel, const uint8_t* d, int n, i
     f.has_fiducial = true;
     f.fi_status = m.status;
     f.fi_state = m.tracking_state;
+    f.fi_converged = m.converged;
     f.fi_input = m.input_utime;
     f.fi_publish = m.publish_utime;
     copy4x2(f.fi_corners, m.corners);
@@ -343,6 +345,45 @@ nlohmann::json LoopAnalysis::servicesJson(std::optional<int64_t> first_tracking)
   return out;
 }
 
+json LoopAnalysis::logJson() const {
+  json j = {{"publish_counts", nullptr}, {"records_missing", nullptr}, {"records_missing_total", nullptr}};
+  if (opt_.publish_counts_dir.empty()) return j;
+  std::vector<svc::PublishCounts::Count> counts;
+  try {
+    counts = svc::PublishCounts::readDir(opt_.publish_counts_dir);
+  } catch (const std::exception& e) {
+    spdlog::warn("log completeness not known: {}", e.what());
+    return j;
+  }
+  // Per URL: a URL none of whose channels is in the logs read was not
+  // recorded here (the bulk URL without frames.lcmlog), so it is left out.
+  std::map<std::string, std::map<std::string, uint64_t>> by_url;
+  for (const auto& c : counts) by_url[c.url][c.channel] += c.count;
+  std::map<std::string, int64_t> published;
+  for (const auto& [url, chans] : by_url) {
+    bool recorded = false;
+    for (const auto& [ch, n] : chans) recorded |= counts_.count(ch) > 0;
+    if (!recorded) continue;
+    for (const auto& [ch, n] : chans) published[ch] += static_cast<int64_t>(n);
+  }
+  json pub = json::object(), missing = json::object();
+  int64_t total = 0;
+  for (const auto& [ch, n] : published) {
+    const auto it = counts_.find(ch);
+    const int64_t logged = it == counts_.end() ? 0 : it->second.count;
+    pub[ch] = n;
+    // More in the log than published: a second publisher outside the counts
+    // (lcm-logplayer, a tool); not a loss.
+    const int64_t m = std::max<int64_t>(0, n - logged);
+    missing[ch] = m;
+    total += m;
+  }
+  j["publish_counts"] = pub;
+  j["records_missing"] = missing;
+  j["records_missing_total"] = total;
+  return j;
+}
+
 std::vector<int64_t> LoopAnalysis::universe() const {
   bool any_truth = false;
   for (const auto& [seq, f] : frames_) any_truth |= f.has_truth;
@@ -395,12 +436,23 @@ LoopAnalysis::Derived LoopAnalysis::derive(int64_t seq, const Frame& f, std::opt
   else if (f.has_sim_cmd)
     d.capture_to_command = ms(f.sp_forward, f.sp_exposure);
   if (d.tracking) {
-    d.dropped = !f.has_surface || !f.has_fiducial || f.s_status == surface_t::STATUS_FRAME_DROPPED ||
-                f.fi_status == fiducial_t::STATUS_FRAME_DROPPED;
+    // The loop's own answers, not the log's completeness: the fiducial
+    // tracker's or the controller's record of this seq means every stage
+    // before it handled the frame, whichever records the logger missed.
+    d.dropped = (f.has_surface && f.s_status == surface_t::STATUS_FRAME_DROPPED) ||
+                (f.has_fiducial && f.fi_status == fiducial_t::STATUS_FRAME_DROPPED) || (!f.has_fiducial && !f.has_cmd);
     d.lost = (f.has_fiducial &&
               (f.fi_state == fiducial_t::TRACKING_LOST || f.fi_status == fiducial_t::STATUS_FAILED)) ||
              (f.has_surface && (f.s_status == surface_t::STATUS_FAILED || f.s_status == surface_t::STATUS_LOST));
     d.bad = (f.has_truth && f.t_alignment > opt_.gap_threshold_px) || !f.cmd_track;
+    d.tracked = fi_ok && f.fi_state != fiducial_t::TRACKING_LOST;
+    // What was shown at this exposure is the command truth_t names; its own
+    // record says whether it was TRACK content. A command missing from the
+    // log counts as TRACK: the figure may be too high, never too low.
+    if (f.has_truth && f.t_cmd_seq >= 0 && f.t_alignment > opt_.gap_threshold_px) {
+      const auto it = frames_.find(f.t_cmd_seq);
+      d.misaligned_shown = it == frames_.end() || !it->second.has_cmd || it->second.cmd_track;
+    }
   }
   return d;
 }
@@ -426,7 +478,7 @@ json LoopAnalysis::report() const {
   bool any_truth = false;
   for (const auto& [seq, f] : frames_) any_truth |= f.has_truth;
 
-  int64_t tracked = 0, dropped = 0, lost = 0, reinit = 0;
+  int64_t phase = 0, tracked = 0, dropped = 0, lost = 0, reinit = 0, misaligned_shown = 0;
   std::vector<double> align, visual, surf_err, fid_err, c2c, capture, surface, fiducial, controller, projector,
       surface_in, fiducial_in, controller_in;
   json gaps = json::array();
@@ -447,7 +499,9 @@ json LoopAnalysis::report() const {
   for (const auto& [seq, d] : all) {
     if (!d.tracking) continue;
     const Frame& f = frames_.at(seq);
-    ++tracked;
+    ++phase;
+    tracked += d.tracked;
+    misaligned_shown += d.misaligned_shown;
     if (!isFiducialPattern(f.pattern())) ++reinit;
     dropped += d.dropped;
     lost += d.lost;
@@ -481,7 +535,9 @@ json LoopAnalysis::report() const {
   // (a live subscriber or logger that could not keep up).
   r["missing_seqs"] = seqs.empty() ? 0 : (seqs.back() - seqs.front() + 1) - static_cast<int64_t>(seqs.size());
   r["has_truth"] = any_truth;
+  r["tracking_phase_frames"] = phase;
   r["tracked_frames"] = tracked;
+  r["misaligned_shown_frames"] = misaligned_shown;
   r["dropped_frames"] = dropped;
   r["lost_frames"] = lost;
   r["reinit_frames"] = reinit;
@@ -525,6 +581,7 @@ json LoopAnalysis::report() const {
     malformed += c.malformed;
   }
   r["messages"] = msgs;
+  r["log"] = logJson();
 
   json run = {{"clock", nullptr}, {"camera_fps", nullptr}, {"latency_frames", nullptr}, {"seed", nullptr}};
   for (const auto& [k, v] : run_.items()) run[k] = v;
@@ -532,17 +589,19 @@ json LoopAnalysis::report() const {
   r["run"] = run;
 
   json reasons = json::array();
-  if (tracked == 0) reasons.push_back("no tracking-phase frames");
+  if (phase == 0) reasons.push_back("no tracking-phase frames");
   if (r["missing_seqs"].get<int64_t>() > 0)
     reasons.push_back(std::to_string(r["missing_seqs"].get<int64_t>()) + " frames missing from the log (lost messages)");
   if (malformed > 0) reasons.push_back(std::to_string(malformed) + " malformed messages");
-  const double bad_frac = tracked > 0 ? static_cast<double>(dropped + lost) / static_cast<double>(tracked) : 0.0;
+  const double bad_frac = phase > 0 ? static_cast<double>(dropped + lost) / static_cast<double>(phase) : 0.0;
   if (bad_frac > opt_.ok_max_bad_fraction)
     reasons.push_back("dropped + lost frames are " + std::to_string(dropped + lost) + " of " +
-                      std::to_string(tracked));
+                      std::to_string(phase));
+  const int64_t log_missing = r["log"]["records_missing_total"].is_number() ? r["log"]["records_missing_total"].get<int64_t>() : 0;
+  if (log_missing > 0) reasons.push_back(std::to_string(log_missing) + " records published but not in the log");
   if (align_s.n > 0 && align_s.p95 > opt_.gap_threshold_px)
     reasons.push_back("alignment RMS p95 above " + formatNumber(opt_.gap_threshold_px) + " px");
-  if (any_truth && tracked > 0 && align_s.n == 0) reasons.push_back("no valid alignment measurement");
+  if (any_truth && phase > 0 && align_s.n == 0) reasons.push_back("no valid alignment measurement");
   r["ok"] = reasons.empty();
   r["ok_reasons"] = reasons;
   return r;
@@ -553,7 +612,7 @@ void LoopAnalysis::writeCsv(const std::filesystem::path& file) const {
   out << "seq,t_s,pattern,tracking,truth_surface_tl_x,truth_surface_tl_y,truth_fiducial_tl_x,truth_fiducial_tl_y,"
          "surface_tl_x,surface_tl_y,fiducial_tl_x,fiducial_tl_y,alignment_rms,visual_rms,surface_err,fiducial_err,"
          "capture_ms,surface_in_ms,surface_ms,fiducial_in_ms,fiducial_ms,controller_in_ms,controller_ms,projector_ms,"
-         "capture_to_command_ms,track_cmd,dropped,lost,gap,exposure_utime\n";
+         "capture_to_command_ms,track_cmd,dropped,lost,gap,exposure_utime,tracked,misaligned_shown\n";
   auto v = [&](double x) {
     if (std::isfinite(x)) {
       char b[32];
@@ -597,7 +656,8 @@ void LoopAnalysis::writeCsv(const std::filesystem::path& file) const {
       v(x);
     }
     out << ',' << int(f.cmd_track) << ',' << int(d.dropped) << ',' << int(d.lost) << ',' << int(d.bad) << ','
-        << (f.has_truth ? f.t_exposure : f.has_frame ? f.f_exposure : 0) << '\n';
+        << (f.has_truth ? f.t_exposure : f.has_frame ? f.f_exposure : 0) << ',' << int(d.tracked) << ','
+        << int(d.misaligned_shown) << '\n';
   }
 }
 

@@ -8,7 +8,11 @@
 // Events are joined by the camera frame seq every message carries. The
 // frames of the run are the truth_t seqs (the rig rendered them); without
 // any truth_t (hardware) the frame_t seqs. The tracking phase is every frame
-// from the first one whose pattern is F or ~F on.
+// from the first one whose pattern is F or ~F on; a frame is tracked when
+// the fiducial tracker tracked it and its loss detector did not say LOST.
+// A frame is dropped when the loop itself says so (a stage answered
+// FRAME_DROPPED, or no stage after capture answered it): a record missing
+// from the log is a log gap (log.records_missing), not a dropped frame.
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -36,6 +40,9 @@ struct Options {
   double gap_threshold_px = 2.0;       // a tracking frame with alignment RMS above this is in a gap
   /// ok: dropped + lost frames at most this fraction of the tracking frames.
   double ok_max_bad_fraction = 0.01;
+  /// lcm.publish_counts_dir of the run (support/publish_counts.h): what each
+  /// process published per channel, for log.records_missing; "" = unknown.
+  std::string publish_counts_dir;
   /// Images (observer video, snapshots): frames kept in memory at most.
   int max_video_frames = 3000;
   int snapshot_pool = 24;
@@ -94,6 +101,7 @@ class LoopAnalysis {
     // fiducial_t
     bool has_fiducial = false;
     int8_t fi_status = -1, fi_state = -1;
+    bool fi_converged = false;
     int64_t fi_input = 0, fi_publish = 0;
     double fi_corners[4][2]{}, fi_surface[4][2]{};
     // projector_cmd_t answering this frame (first one; any_track over all)
@@ -117,6 +125,8 @@ class LoopAnalysis {
     double capture = NAN, surface_in = NAN, surface = NAN, fiducial_in = NAN, fiducial = NAN,
            controller_in = NAN, controller = NAN, projector = NAN, capture_to_command = NAN;
     bool dropped = false, lost = false, bad = false;
+    bool tracked = false;         // the fiducial tracker tracked this frame and its loss detector trusts it
+    bool misaligned_shown = false;  // TRACK content was shown at this exposure, more than gap_threshold_px off
   };
   /// Every frame of the run (see the top of this file), in seq order.
   std::vector<std::pair<int64_t, Derived>> deriveAll() const;
@@ -139,6 +149,8 @@ class LoopAnalysis {
     int8_t state = 0;
   };
   nlohmann::json servicesJson(std::optional<int64_t> first_tracking) const;
+  /// "log": what the publishers counted against what the log holds, per channel.
+  nlohmann::json logJson() const;
 
   Options opt_;
   std::map<std::string, ChannelCount> counts_;

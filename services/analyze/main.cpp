@@ -79,6 +79,9 @@ int main(int argc, char** argv) {
                  "loop config (YAML; lcm.url, lcm.bulk_url, lcm.channels.*). Default: built-in names, then the "
                  "run_t.config_yaml of the run")
       ->check(CLI::ExistingFile);
+  app.add_option("--publish-counts", opt.publish_counts_dir,
+                 "lcm.publish_counts_dir of the run, for log.records_missing; default: publish_counts/ next to LOG, "
+                 "else the config's lcm.publish_counts_dir");
   app.add_option("--set", overrides, "KEY=VALUE override of the config (repeatable)");
   app.add_option("--out", out_dir, "output directory")->required();
   app.add_flag("--live", live, "subscribe to the loop instead of reading a log");
@@ -110,6 +113,13 @@ int main(int argc, char** argv) {
     const Config lcm = cfg.sectionOr("lcm");
     lo.url = lcm.get<std::string>("url", "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304");
     lo.bulk_url = lcm.get<std::string>("bulk_url", "udpm://239.255.76.67:7668?ttl=0&recv_buf_size=16777216");
+    if (opt.publish_counts_dir.empty()) {
+      const fs::path guess = log_path.empty() ? fs::path() : fs::path(log_path).parent_path() / "publish_counts";
+      if (!guess.empty() && fs::is_directory(guess))
+        opt.publish_counts_dir = guess.string();
+      else
+        opt.publish_counts_dir = lcm.get<std::string>("publish_counts_dir", "");
+    }
   } catch (const ConfigError& e) {
     spdlog::error("{}", e.what());
     return 2;
@@ -143,9 +153,11 @@ int main(int argc, char** argv) {
   }
   if (!no_plot) runPlot(python, plot_script, out_dir);
   const auto r = analysis.report();
-  spdlog::info("frames {}, tracking {}, dropped {}, lost {}, alignment p95 {} px, gaps {}, ok {}",
-               r["frames"].get<int64_t>(), r["tracked_frames"].get<int64_t>(), r["dropped_frames"].get<int64_t>(),
-               r["lost_frames"].get<int64_t>(), r["alignment_rms_px"]["p95"].dump(), r["gaps"].size(),
-               r["ok"].get<bool>());
+  spdlog::info("frames {}, tracking phase {}, tracked {}, dropped {}, lost {}, misaligned shown {}, alignment p95 {} px, "
+               "gaps {}, log records missing {}, ok {}",
+               r["frames"].get<int64_t>(), r["tracking_phase_frames"].get<int64_t>(), r["tracked_frames"].get<int64_t>(),
+               r["dropped_frames"].get<int64_t>(), r["lost_frames"].get<int64_t>(),
+               r["misaligned_shown_frames"].get<int64_t>(), r["alignment_rms_px"]["p95"].dump(), r["gaps"].size(),
+               r["log"]["records_missing_total"].dump(), r["ok"].get<bool>());
   return (fail_if_not_ok && !r["ok"].get<bool>()) ? 3 : 0;
 }

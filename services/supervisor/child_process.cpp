@@ -26,6 +26,20 @@ bool ChildProcess::start(std::string* error) {
   std::vector<char*> args;
   for (std::string& a : argv_) args.push_back(a.data());
   args.push_back(nullptr);
+  // The child's environment is built here, before fork: after fork only
+  // async-signal-safe calls are allowed (setenv may allocate).
+  std::vector<std::string> env_strings;
+  for (char** e = environ; *e; ++e) {
+    const std::string kv = *e;
+    const std::string name = kv.substr(0, kv.find('='));
+    bool replaced = false;
+    for (const auto& [n, v] : env_) replaced |= n == name;
+    if (!replaced) env_strings.push_back(kv);
+  }
+  for (const auto& [n, v] : env_) env_strings.push_back(n + "=" + v);
+  std::vector<char*> envp;
+  for (std::string& s : env_strings) envp.push_back(s.data());
+  envp.push_back(nullptr);
   const pid_t parent = getpid();
   // SIGTERM / SIGINT blocked across fork: one sent to the new group before
   // the child has reset the parent's handlers would be lost (the handler
@@ -57,7 +71,7 @@ bool ChildProcess::start(std::string* error) {
     }
     if (nice_ != 0) (void)setpriority(PRIO_PROCESS, 0, nice_);  // not permitted: the inherited priority
     sigprocmask(SIG_SETMASK, &old_mask, nullptr);
-    execv(args[0], args.data());
+    execve(args[0], args.data(), envp.data());
     _exit(127);
   }
   setpgid(pid, pid);  // both sides, so that signalGroup works at once
@@ -67,6 +81,15 @@ bool ChildProcess::start(std::string* error) {
   exit_code_ = -1;
   term_signal_ = 0;
   return true;
+}
+
+void ChildProcess::setEnv(const std::string& name, const std::string& value) {
+  for (auto& [n, v] : env_)
+    if (n == name) {
+      v = value;
+      return;
+    }
+  env_.emplace_back(name, value);
 }
 
 bool ChildProcess::poll() {

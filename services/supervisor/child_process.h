@@ -7,6 +7,7 @@
 #include <sys/types.h>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace stickies::supervise {
@@ -26,6 +27,9 @@ class ChildProcess {
   void setAffinity(std::vector<int> cpus) { cpus_ = std::move(cpus); }
   /// Nice value for the next start (0: inherit); a refusal (no CAP_SYS_NICE) is ignored.
   void setNice(int nice) { nice_ = nice; }
+  /// An environment variable for the next start, on top of the inherited
+  /// environment (the same name again replaces the earlier value).
+  void setEnv(const std::string& name, const std::string& value);
   void signalGroup(int sig) const;
 
   bool running() const { return pid_ > 0 && !exited_; }
@@ -42,6 +46,7 @@ class ChildProcess {
   std::vector<std::string> argv_;
   std::vector<int> cpus_;
   int nice_ = 0;
+  std::vector<std::pair<std::string, std::string>> env_;
   pid_t pid_ = -1;
   bool exited_ = false;
   int exit_code_ = -1, term_signal_ = 0;

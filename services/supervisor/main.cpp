@@ -23,6 +23,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -694,9 +695,10 @@ class Supervisor {
 };
 
 // The loggers' URL: the loop's, with a receive buffer of at least 32 MB (the
-// kernel caps it at net.core.rmem_max). scripts/soak found lcm-logger losing
-// 0.3 % of the control messages with 4 MB at load 11-19 on 2 cores: bursts of
-// 2-8 consecutive messages while the logger was not scheduled for a while.
+// kernel caps it at net.core.rmem_max), so that the socket holds what
+// arrives while LCM's receive thread is not scheduled. (The records the
+// loggers used to lose were dropped later, in LCM's per-subscription queue:
+// see run.logger_queue_capacity below.)
 std::string loggerUrl(const std::string& url) {
   constexpr long long kMin = 32LL << 20;
   const std::string key = "recv_buf_size=";
@@ -795,7 +797,9 @@ int runSupervisor(int argc, char** argv) {
   Config root;
   std::vector<ServiceSpec> specs;
   std::string out_dir;
+  std::string auto_counts_dir;  // OUT/publish_counts when run.out sets it, emptied at start
   int logger_nice = -10;  // run.logger_nice, see the loggers below
+  int logger_queue = 65536;  // run.logger_queue_capacity, see the loggers below
   svc::LcmUrls urls;
   Policy policy;
   Channels channels;
@@ -811,10 +815,22 @@ int runSupervisor(int argc, char** argv) {
     logger_nice = root.sectionOr("run").get<int>("logger_nice", logger_nice);
     if (logger_nice < -20 || logger_nice > 19)
       throw ConfigError(root.sectionOr("run").where("logger_nice") + ": must be in [-20, 19]");
+    logger_queue = root.sectionOr("run").get<int>("logger_queue_capacity", logger_queue);
+    if (logger_queue < 30)
+      throw ConfigError(root.sectionOr("run").where("logger_queue_capacity") +
+                        ": must be at least 30 (LCM's own per-subscription queue)");
     urls = svc::parseLcmUrls(root);
     // scripts/soak: what the supervisor publishes is counted like the services' (support/publish_counts.h).
-    svc::PublishCounts::setProcessDefaults(root.sectionOr("lcm").get<std::string>("publish_counts_dir", ""),
-                                           "supervisor");
+    // With run.out, every process counts what it publishes (publish_counts_dir
+    // defaults to OUT/publish_counts), so that stickies-analyze can say how
+    // many records the log misses per channel (log.records_missing).
+    std::string counts_dir = root.sectionOr("lcm").get<std::string>("publish_counts_dir", "");
+    if (counts_dir.empty() && !out_dir.empty()) {
+      counts_dir = (fs::absolute(out_dir) / "publish_counts").string();
+      auto_counts_dir = counts_dir;
+      sets.push_back("lcm.publish_counts_dir=" + counts_dir);
+    }
+    svc::PublishCounts::setProcessDefaults(counts_dir, "supervisor");
     const supervise::ReinitSettings rs = supervise::parseReinitSettings(root);
     if (rs.enabled && (rs.owner.empty() ? host.empty() : rs.owner == host)) reinit_settings = rs;
   } catch (const std::exception& e) {
@@ -845,6 +861,14 @@ int runSupervisor(int argc, char** argv) {
       return 2;
     }
     std::ofstream(fs::path(out_dir) / "config.yaml") << YAML::Dump(root.node()) << "\n";
+    if (!auto_counts_dir.empty()) {
+      fs::remove_all(auto_counts_dir, ec);  // counts of an earlier run into the same folder
+      fs::create_directories(auto_counts_dir, ec);
+      if (ec) {
+        spdlog::error("supervisor: cannot create '{}': {}", auto_counts_dir, ec.message());
+        return 2;
+      }
+    }
     // -m: the default 100 MB of unwritten messages overflows with inline
     // frames on the control URL (123 MB/s at 400 Hz) on a loaded machine.
     const std::string logger = findOnPath(root.sectionOr("run").get<std::string>("logger", "lcm-logger"));
@@ -852,14 +876,29 @@ int runSupervisor(int argc, char** argv) {
                                                             "-m", "4000", (fs::path(out_dir) / "loop.lcmlog").string()});
     loggers.emplace_back("bulk_logger", std::vector<std::string>{logger, "--lcm-url=" + loggerUrl(urls.bulk), "-f", "-q", "-m", "4000",
                                                                  (fs::path(out_dir) / "frames.lcmlog").string()});
-    // run.logger_nice (-10): lcm-logger must be scheduled before LCM's 2000
-    // receive buffers fill (about 0.6 s of the loop's traffic); at load 10-19
-    // on 2 cores it was not, and lost 0.3-0.6 % of the messages in bursts
-    // (scripts/soak). Lowering the nice value needs root or CAP_SYS_NICE;
-    // without it the loggers run at the supervisor's priority.
+    // run.logger_nice (-10): a logger scheduled sooner keeps its queue
+    // shorter. Lowering the nice value needs root or CAP_SYS_NICE; without it
+    // the loggers run at the supervisor's priority, and the deeper queue
+    // below is what keeps the log complete.
+    // run.logger_queue_capacity: LCM queues at most 30 messages per
+    // subscription between its receive thread and lcm_handle(), then drops
+    // them silently; lcm-logger never raises that, so a logger not scheduled
+    // for ~11 ms of the loop's traffic lost records. The preload module
+    // gives its subscription a deeper queue (services/lcm_queue).
+    const fs::path queue_module = fs::path(bin) / ".." / "lib" / "libstickies-lcm-queue.so";
+    const bool have_module = fs::exists(queue_module);
+    if (!have_module)
+      spdlog::warn("supervisor: {} not found: lcm-logger keeps LCM's 30-message queue and may lose records under load",
+                   queue_module.string());
+    const char* preload = std::getenv("LD_PRELOAD");
     for (auto& l : loggers) {
       std::string err;
       l.setNice(logger_nice);
+      if (have_module) {
+        l.setEnv("LD_PRELOAD", fs::weakly_canonical(queue_module).string() +
+                                   (preload && *preload ? std::string(":") + preload : std::string()));
+        l.setEnv("STICKIES_LCM_QUEUE_CAPACITY", std::to_string(logger_queue));
+      }
       if (!l.start(&err)) {
         spdlog::error("supervisor: {}", err);
         return 1;

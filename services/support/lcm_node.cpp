@@ -112,7 +112,7 @@ void LcmEndpoint::subscribeBytes(const std::string& channel,
   sub->handler = std::move(handler);
   sub->channel = channel;
   sub->dedup = bus_ && bus_->join(channel);
-  lcm_subscribe(lcm_.getUnderlyingLCM(), channel.c_str(), &Raw::onMessage, sub.get());
+  deepenQueue(lcm_subscribe(lcm_.getUnderlyingLCM(), channel.c_str(), &Raw::onMessage, sub.get()));
   (void)lcm_.getFileno();
   subs_.push_back(std::move(sub));
 }

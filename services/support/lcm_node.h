@@ -87,7 +87,7 @@ class LcmEndpoint {
     // The C API: lcm::LCM's C++ dispatch builds a std::string of the channel
     // name for every message, a heap allocation for names longer than 15
     // characters (STICKIES_FIDUCIAL, STICKIES_SIM_CAMERA, ...).
-    lcm_subscribe(lcm_.getUnderlyingLCM(), channel.c_str(), &Typed<Msg>::onMessage, sub.get());
+    deepenQueue(lcm_subscribe(lcm_.getUnderlyingLCM(), channel.c_str(), &Typed<Msg>::onMessage, sub.get()));
     // LCM opens its receive socket lazily, on the first handle(): until
     // then, messages sent to this process are lost. Open it now.
     (void)lcm_.getFileno();
@@ -147,6 +147,17 @@ class LcmEndpoint {
     void deliver(const uint8_t* data, size_t n, int64_t recv_utime) override { handler(data, n, recv_utime); }
   };
   int drainLocal();
+  /// LCM drops the 31st message queued for a subscription that has not been
+  /// dispatched yet (silently, in user space); a process descheduled for a
+  /// few ms on a loaded machine lost messages that way. The deeper queue
+  /// stays within the duplicate filter's window, so that a late LCM copy of
+  /// a message the local bus delivered is still recognised.
+  static constexpr int kQueueCapacity = 256;
+  static_assert(kQueueCapacity <= static_cast<int>(transport::DuplicateFilter::kDefaultWindow),
+                "a queued LCM copy must stay within the duplicate filter's window");
+  static void deepenQueue(lcm_subscription_t* sub) {
+    if (sub) lcm_subscription_set_queue_capacity(sub, kQueueCapacity);
+  }
   std::string url_;
   lcm::LCM lcm_;
   std::unique_ptr<transport::LocalBus> bus_;

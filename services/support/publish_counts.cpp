@@ -4,9 +4,13 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
 
 #include <spdlog/spdlog.h>
@@ -63,6 +67,33 @@ void PublishCounts::count(const std::string& channel) {
   std::strncpy(entries_[used_].channel, channel.c_str(), sizeof(entries_[0].channel) - 1);
   entries_[used_].count = 1;
   ++used_;
+}
+
+std::vector<PublishCounts::Count> PublishCounts::readDir(const std::string& dir) {
+  std::vector<Count> out;
+  std::error_code ec;
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+    if (e.path().extension() == ".counts") files.push_back(e.path());
+  if (ec) throw std::runtime_error("publish counts: cannot list '" + dir + "': " + ec.message());
+  std::sort(files.begin(), files.end());
+  const size_t bytes = kUrlBytes + sizeof(Entry) * kMaxChannels;
+  for (const auto& f : files) {
+    std::ifstream in(f, std::ios::binary);
+    const std::vector<char> data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (data.size() != bytes)
+      throw std::runtime_error("publish counts: '" + f.string() + "' has " + std::to_string(data.size()) +
+                               " bytes, expected " + std::to_string(bytes));
+    const std::string url(data.data(), strnlen(data.data(), kUrlBytes));
+    for (int i = 0; i < kMaxChannels; ++i) {
+      Entry e;
+      std::memcpy(&e, data.data() + kUrlBytes + i * sizeof(Entry), sizeof e);
+      const size_t len = strnlen(e.channel, sizeof e.channel);
+      if (len == 0) continue;
+      out.push_back({url, std::string(e.channel, len), e.count});
+    }
+  }
+  return out;
 }
 
 }  // namespace stickies::svc

@@ -12,6 +12,7 @@
 //   kMaxChannels x { char channel[56]; uint64_t count; }   channel "" = unused
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace stickies::svc {
 
@@ -24,6 +25,16 @@ class PublishCounts {
   PublishCounts(const PublishCounts&) = delete;
   PublishCounts& operator=(const PublishCounts&) = delete;
   void count(const std::string& channel);
+
+  /// One (URL, channel) total of one counts file.
+  struct Count {
+    std::string url, channel;
+    uint64_t count = 0;
+  };
+  /// Every count in every DIR/*.counts file (the files of processes that
+  /// were killed included); throws std::runtime_error naming a file that is
+  /// not of the layout above.
+  static std::vector<Count> readDir(const std::string& dir);
 
   /// lcm.publish_counts_dir and the service name, set once by runService.
   static void setProcessDefaults(const std::string& dir, const std::string& service);

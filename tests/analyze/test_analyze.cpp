@@ -17,7 +17,9 @@
 
 #include "loop_analysis.h"
 #include "sources.h"
+#include "stickies/surface_t.hpp"
 #include "stickies/truth_t.hpp"
+#include "support/publish_counts.h"
 #include "synth_log.h"
 #include "util/channels.h"
 
@@ -89,7 +91,12 @@ TEST(Analyze, SyntheticRunEveryField) {
   const json r = offlineReport({}, &t, dir, &a);
 
   EXPECT_EQ(r["frames"], 400);
-  EXPECT_EQ(r["tracked_frames"], 380);
+  EXPECT_EQ(r["tracking_phase_frames"], 380);
+  // Tracked: the fiducial tracked it and the loss detector trusts it; not
+  // 100, 101 (no answer), 150 (dropped), 300..304 (FAILED).
+  EXPECT_EQ(r["tracked_frames"], 372);
+  // 3 px at 200..219 while the TRACK commands of 198..217 were shown.
+  EXPECT_EQ(r["misaligned_shown_frames"], 20);
   EXPECT_EQ(r["dropped_frames"], 3);  // 100, 101 (no messages), 150 (FRAME_DROPPED)
   EXPECT_EQ(r["lost_frames"], 5);     // 300..304
   EXPECT_EQ(r["reinit_frames"], 0);
@@ -175,6 +182,67 @@ TEST(Analyze, SyntheticRunEveryField) {
   EXPECT_EQ(obs, 3);
 }
 
+// A record the logger missed is a gap in the log, not a frame the loop
+// dropped: the fiducial tracker's answer for the same seq shows that the
+// surface tracker handled it.
+TEST(Analyze, RecordMissingFromTheLogIsNotADroppedFrame) {
+  synth::Truth t;
+  auto events = synth::makeEvents({}, &t);
+  int removed = 0;
+  std::erase_if(events, [&](const synth::Event& e) {
+    if (e.channel != "STICKIES_SURFACE") return false;
+    surface_t m;
+    if (m.decode(e.bytes.data(), 0, static_cast<int>(e.bytes.size())) < 0) return false;
+    if (m.seq < 250 || m.seq >= 260) return false;
+    ++removed;
+    return true;
+  });
+  ASSERT_EQ(removed, 10);
+  analyze::LoopAnalysis a(analyze::Options{});
+  for (const auto& e : events) a.addEvent(e.channel, e.utime, e.bytes.data(), e.bytes.size());
+  const json r = a.report();
+  EXPECT_EQ(r["dropped_frames"], 3) << "only the loop's own drops: 100, 101, 150";
+  EXPECT_EQ(r["tracked_frames"], 372);
+}
+
+// log.records_missing: what the publishers counted (support/publish_counts.h)
+// minus what the log holds, per channel; a URL with no channel in the log
+// (the bulk URL when its log was not read) is left out.
+TEST(Analyze, RecordsMissingFromThePublishersCounts) {
+  const fs::path dir = tempDir("counts");
+  synth::Truth t;
+  const auto events = synth::makeEvents({}, &t);
+  std::map<std::string, int64_t> logged;
+  for (const auto& e : events) ++logged[e.channel];
+  {
+    svc::PublishCounts rig(dir.string(), "rig_sim", "udpm://239.255.76.67:7667?ttl=0");
+    for (int64_t i = 0; i < logged["STICKIES_TRUTH"] + 7; ++i) rig.count("STICKIES_TRUTH");
+    svc::PublishCounts surface(dir.string(), "surface_tracker", "udpm://239.255.76.67:7667?ttl=0");
+    for (int64_t i = 0; i < logged["STICKIES_SURFACE"]; ++i) surface.count("STICKIES_SURFACE");
+    svc::PublishCounts other(dir.string(), "tool", "udpm://239.255.76.67:9999?ttl=0");
+    for (int i = 0; i < 50; ++i) other.count("SOME_OTHER_CHANNEL");
+  }
+  analyze::Options opt;
+  opt.publish_counts_dir = dir.string();
+  analyze::LoopAnalysis a(opt);
+  for (const auto& e : events) a.addEvent(e.channel, e.utime, e.bytes.data(), e.bytes.size());
+  const json r = a.report();
+  const json& log = r["log"];
+  EXPECT_EQ(log["publish_counts"]["STICKIES_TRUTH"], logged["STICKIES_TRUTH"] + 7);
+  EXPECT_EQ(log["records_missing"]["STICKIES_TRUTH"], 7);
+  EXPECT_EQ(log["records_missing"]["STICKIES_SURFACE"], 0);
+  EXPECT_FALSE(log["records_missing"].contains("SOME_OTHER_CHANNEL")) << log.dump();
+  EXPECT_EQ(log["records_missing_total"], 7);
+  EXPECT_FALSE(r["ok"].get<bool>());
+  bool named = false;
+  for (const auto& why : r["ok_reasons"]) named |= why.get<std::string>().find("not in the log") != std::string::npos;
+  EXPECT_TRUE(named) << r["ok_reasons"].dump();
+
+  analyze::LoopAnalysis unknown(analyze::Options{});
+  EXPECT_TRUE(unknown.report()["log"]["records_missing"].is_null()) << "no counts: unknown, not 0";
+  fs::remove_all(dir);
+}
+
 TEST(Analyze, ArrivalOrderDoesNotChangeTheReport) {
   synth::Truth t;
   auto events = synth::makeEvents({}, &t);
@@ -194,7 +262,7 @@ TEST(Analyze, ChannelNamesFromTheRunConfig) {
   synth::Truth t;
   const json r = offlineReport(spec, &t, dir);
   EXPECT_EQ(r["frames"], 400);
-  EXPECT_EQ(r["tracked_frames"], 380);
+  EXPECT_EQ(r["tracked_frames"], 372);
   EXPECT_EQ(r["messages"]["MY_TRUTH"]["count"], 401);
   EXPECT_EQ(r["messages"]["MY_TRUTH"]["malformed"], 1);
   expectRms(r["alignment_rms_px"], t.alignment, "alignment");

@@ -40,8 +40,13 @@ try: Image.open(f"{out}/strip.png")
 except Exception as e: bad.append(f"strip.png: {e}")
 r = json.load(open(f"{out}/report.json"))
 a = r["alignment_rms_px"]
-print(f"{out}: frames {r['frames']}, tracked {r['tracked_frames']}, lost {r['lost_frames']}, alignment p50 {a['p50']:.2f} p95 {a['p95']:.2f} px")
-if r["tracked_frames"] < 0.8 * r["frames"]: bad.append(f"tracked {r['tracked_frames']} of {r['frames']} frames")
+print(f"{out}: frames {r['frames']}, tracking phase {r['tracking_phase_frames']}, tracked {r['tracked_frames']}, "
+      f"lost {r['lost_frames']}, misaligned shown {r['misaligned_shown_frames']}, alignment p50 {a['p50']:.2f} p95 {a['p95']:.2f} px")
+# Lock-step: initialisation takes the first few frames (5 of 400 in every
+# app's run); after it the fiducial is tracked on every frame.
+if r["tracking_phase_frames"] < 0.95 * r["frames"]: bad.append(f"tracking phase {r['tracking_phase_frames']} of {r['frames']} frames")
+if r["tracked_frames"] < r["tracking_phase_frames"]: bad.append(f"tracked {r['tracked_frames']} of {r['tracking_phase_frames']} tracking-phase frames")
+if r["misaligned_shown_frames"] != 0: bad.append(f"{r['misaligned_shown_frames']} frames showed content more than 2 px off")
 if not a["p95"] <= max_p95: bad.append(f"alignment p95 {a['p95']:.2f} px > {max_p95} px: content not on the surface")
 for b in bad: print("FAIL:", b)
 sys.exit(1 if bad else 0)

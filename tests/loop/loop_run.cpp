@@ -59,7 +59,7 @@ struct Options {
   std::vector<std::string> sets;
   // run bounds
   double min_tracked_fraction = 0.9;
-  int64_t max_dropped = 0, max_lost = 0;
+  int64_t max_dropped = 0, max_lost = 0, max_misaligned_shown = 0;
   double max_p95 = -1, max_p50 = -1, max_tracking_rms = -1;
   bool lossy_log = false;  ///< the log may miss messages (inline pixels on the logged control URL)
   // bad-config
@@ -236,7 +236,9 @@ json loopRun(const Options& o, const fs::path& out, const std::vector<std::strin
 double num(const json& j) { return j.is_number() ? j.get<double>() : NAN; }
 
 void summarise(const json& r) {
-  note("report: frames " + r["frames"].dump() + ", tracked " + r["tracked_frames"].dump() + ", dropped " +
+  note("report: frames " + r["frames"].dump() + ", tracking phase " + r["tracking_phase_frames"].dump() +
+       ", tracked " + r["tracked_frames"].dump() + ", misaligned shown " + r["misaligned_shown_frames"].dump() +
+       ", log records missing " + r["log"]["records_missing_total"].dump() + ", dropped " +
        r["dropped_frames"].dump() + ", lost " + r["lost_frames"].dump() + ", reinit " + r["reinit_frames"].dump() +
        ", alignment p50 " + r["alignment_rms_px"]["p50"].dump() + " p95 " + r["alignment_rms_px"]["p95"].dump() +
        " max " + r["alignment_rms_px"]["max"].dump() + ", tracking surface p95 " +
@@ -259,6 +261,20 @@ void checkBounds(const Options& o, const json& r) {
     fail("dropped_frames " + r["dropped_frames"].dump() + " > " + std::to_string(o.max_dropped));
   if (r.value("lost_frames", int64_t{-1}) > o.max_lost || r.value("lost_frames", int64_t{-1}) < 0)
     fail("lost_frames " + r["lost_frames"].dump() + " > " + std::to_string(o.max_lost));
+  const int64_t shown = r.value("misaligned_shown_frames", int64_t{-1});
+  if (shown < 0 || shown > o.max_misaligned_shown)
+    fail("misaligned_shown_frames " + r["misaligned_shown_frames"].dump() + " > " +
+         std::to_string(o.max_misaligned_shown));
+  // The publishers' own counts against the log (log.records_missing).
+  const json& lg = r["log"];
+  if (!lg["records_missing_total"].is_number()) {
+    fail("log.records_missing unknown: no publish counts in the run");
+  } else if (lg["records_missing_total"].get<int64_t>() > 0) {
+    if (o.lossy_log)
+      note("note: the log misses records: " + lg["records_missing"].dump());
+    else
+      fail("the log misses records the loop published: " + lg["records_missing"].dump());
+  }
   if (r["run"].value("ended", false) != true) fail("run_t END not in the log");
   if (r["run"].value("clock", std::string()) != "lockstep") fail("clock is not lockstep");
   const json& a = r["alignment_rms_px"];
@@ -310,11 +326,13 @@ int cmdRun(const Options& o) {
 //   messages.LCM_SELF_TEST              one per LCM instance opened while the logger listens
 //   messages.STICKIES_SUPERVISOR        the supervisor's status: 2 Hz on the wall clock + changes
 //   services                            CPU, RSS and allocations from heartbeats (wall clock)
+//   log.publish_counts                  what was published, the wall-clock channels included
 // Everything else (frames, tracking, every RMS, gaps, init, the counts of
 // the per-frame channels, run) must be identical, to the last bit.
 json comparable(json r) {
   r.erase("latency_ms");
   r.erase("services");
+  r["log"].erase("publish_counts");  // heartbeats, status and state messages are on the wall clock
   for (const char* ch : {"STICKIES_HEARTBEAT", "STICKIES_TRACKING_STATUS", "STICKIES_PROJECTOR_STATE",
                          "STICKIES_SIM_PROJECTOR", "LCM_SELF_TEST", "STICKIES_SUPERVISOR"})
     r["messages"].erase(ch);
@@ -455,13 +473,6 @@ int cmdRecover(const Options& o) {
     note("the loop followed the event without a single misaligned frame");
     first_bad = recovered = o.event_at_s;
   }
-  std::vector<double> after;
-  int after_n = 0;
-  for (const auto& row : t.rows) {
-    if (std::isnan(recovered) || row[static_cast<size_t>(c_t)] < recovered + 0.1) continue;
-    ++after_n;
-    if (good(row)) after.push_back(row[static_cast<size_t>(c_align)]);
-  }
   if (before == 0 || before_good < before * 9 / 10)
     fail("before the event only " + std::to_string(before_good) + " of " + std::to_string(before) + " frames aligned");
   if (std::isnan(recovered)) {
@@ -475,14 +486,39 @@ int cmdRecover(const Options& o) {
   if (!(recovery <= o.max_recovery_s))
     fail("recovery took " + std::to_string(recovery * 1000.0) + " ms > " + std::to_string(o.max_recovery_s * 1000.0) +
          " ms");
-  if (after_n == 0 || static_cast<int>(after.size()) < after_n * 9 / 10)
-    fail("after recovery only " + std::to_string(after.size()) + " of " + std::to_string(after_n) + " frames aligned");
+  // Every frame from the recovery to the end of the run: TRACK content, the
+  // fiducial tracked, true alignment under 2 px; and no misaligned TRACK
+  // content shown once the sheet is back.
+  const int c_shown = t.col("misaligned_shown");
+  int after_n = 0, after_bad = 0, shown_after = 0;
+  double first_bad_after = NAN;
+  std::vector<double> after;
+  for (const auto& row : t.rows) {
+    const double ts = row[static_cast<size_t>(c_t)];
+    if (c_shown >= 0 && ts >= visible + o.max_recovery_s && row[static_cast<size_t>(c_shown)] == 1) ++shown_after;
+    if (ts < recovered) continue;
+    ++after_n;
+    const double a = row[static_cast<size_t>(c_align)];
+    after.push_back(std::isfinite(a) ? a : INFINITY);
+    if (!good(row)) {
+      ++after_bad;
+      if (std::isnan(first_bad_after)) first_bad_after = ts;
+    }
+  }
+  if (c_shown < 0) fail("frames.csv lacks misaligned_shown");
+  if (after_n == 0) fail("no frames after the recovery");
+  if (after_bad > 0)
+    fail(std::to_string(after_bad) + " of " + std::to_string(after_n) +
+         " frames after the recovery not aligned (the first at t = " + std::to_string(first_bad_after) + " s)");
+  if (shown_after > 0)
+    fail(std::to_string(shown_after) + " frames showed TRACK content more than 2 px off after the sheet was back");
   if (!after.empty()) {
     std::sort(after.begin(), after.end());
     const double p95 = after[std::min(after.size() - 1, after.size() * 95 / 100)];
-    note("after recovery: " + std::to_string(after.size()) + "/" + std::to_string(after_n) +
-         " frames aligned, alignment p95 " + std::to_string(p95) + " px");
-    if (!(p95 < 2.0)) fail("alignment p95 after recovery " + std::to_string(p95) + " px >= 2 px");
+    note("after recovery: " + std::to_string(after_n - after_bad) + "/" + std::to_string(after_n) +
+         " frames aligned, alignment p95 " + std::to_string(p95) + " px over all of them");
+    if (o.max_p95 > 0 && !(p95 <= o.max_p95))
+      fail("alignment p95 after recovery " + std::to_string(p95) + " px > " + std::to_string(o.max_p95));
   }
   return g_failures ? 1 : 0;
 }
@@ -530,6 +566,8 @@ int main(int argc, char** argv) {
   run->add_option("--min-tracked-fraction", o.min_tracked_fraction);
   run->add_option("--max-dropped", o.max_dropped);
   run->add_option("--max-lost", o.max_lost);
+  run->add_option("--max-misaligned-shown", o.max_misaligned_shown,
+                  "frames in which TRACK content was shown more than 2 px off");
   run->add_option("--max-p95", o.max_p95, "alignment_rms_px.p95 bound, px");
   run->add_option("--max-p50", o.max_p50, "alignment_rms_px.p50 bound, px");
   run->add_option("--max-tracking-rms", o.max_tracking_rms, "tracking_rms_px.{surface,fiducial}.p95 bound, px");
@@ -549,6 +587,7 @@ int main(int argc, char** argv) {
   rec->add_option("--away-s", o.away_s, "leave: how long the sheet is out of view, s");
   rec->add_option("--jump-mm", o.jump_mm, "jump: shift in x (y: half of it), mm");
   rec->add_option("--max-recovery-s", o.max_recovery_s, "aligned again within this time of the sheet being visible");
+  rec->add_option("--max-p95", o.max_p95, "alignment p95 over every frame after the recovery, px");
   rec->add_flag("!--no-reinit", o.expect_reinit, "the loop may follow the event without a re-initialisation");
   rec->add_flag("--expect-failed", o.expect_failed, "the re-init must fail: FAILED, SAFE, exit 3");
   CLI11_PARSE(app, argc, argv);

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -84,9 +85,47 @@ TEST(PublishCounts, SurviveKill9) {
 }
 
 TEST(PublishCounts, DisabledWithoutADir) {
-  PublishCounts c("", "svc", "u");
-  c.count("A");  // no file, no crash
-  SUCCEED();
+  const fs::path d = fs::temp_directory_path() / ("stickies-counts-off-" + std::to_string(getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  const fs::path cwd = fs::current_path();
+  fs::current_path(d);  // a relative path, had one been built from "", would land here
+  {
+    PublishCounts c("", "svc", "u");
+    for (int i = 0; i < 100; ++i) c.count("A");
+  }
+  fs::current_path(cwd);
+  EXPECT_TRUE(fs::is_empty(d)) << "an empty lcm.publish_counts_dir wrote a file";
+  EXPECT_TRUE(PublishCounts::readDir(d.string()).empty());
+  fs::remove_all(d);
+}
+
+TEST(PublishCounts, ReadDirSumsEveryFileAndRejectsAForeignOne) {
+  const fs::path d = fs::temp_directory_path() / ("stickies-counts-read-" + std::to_string(getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  {
+    PublishCounts a(d.string(), "svc", "udpm://x:1");
+    PublishCounts b(d.string(), "svc", "udpm://x:2");
+    for (int i = 0; i < 3; ++i) a.count("A");
+    b.count("B");
+  }
+  auto counts = PublishCounts::readDir(d.string());
+  ASSERT_EQ(counts.size(), 2u);
+  std::sort(counts.begin(), counts.end(), [](const auto& x, const auto& y) { return x.channel < y.channel; });
+  EXPECT_EQ(counts[0].channel, "A");
+  EXPECT_EQ(counts[0].url, "udpm://x:1");
+  EXPECT_EQ(counts[0].count, 3u);
+  EXPECT_EQ(counts[1].channel, "B");
+  EXPECT_EQ(counts[1].count, 1u);
+  std::ofstream(d / "bogus.counts") << "short";
+  try {
+    PublishCounts::readDir(d.string());
+    ADD_FAILURE() << "a truncated counts file was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("bogus.counts"), std::string::npos) << e.what();
+  }
+  fs::remove_all(d);
 }
 
 TEST(FaultInjection, OffByDefaultThenSwitchedBySignals) {
