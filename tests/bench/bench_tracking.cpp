@@ -275,7 +275,9 @@ void runEcc(benchmark::State& state, EccInput which) {
     }
     benchmark::DoNotOptimize(warp.data);
   }
+  // ECC's mask is fixed on the input, so this is its template pixel count at the start warp.
   state.counters["pixels"] = cv::countNonZero(eccTemplateMask(in_mask, warp0));
+  state.counters["start_rms_px"] = cornerRms(eccCorners(warp0, box), f.c.surface_truth);
   state.counters["final_rms_px"] = cornerRms(eccCorners(warp, box), f.c.surface_truth);
   state.counters["threw"] = threw;
 }
