@@ -4,6 +4,8 @@
 usage: scripts/plot_eval.py OUT_DIR   (Debian's /usr/bin/python3 with python3-matplotlib)
 Reads rms_surface.csv, rms_fiducial.csv, convergence.csv; writes PNGs beside them.
 Curves are means over textures and polarities (paper: per method and sigma).
+Convergence bars are the headline figures: over all trials of a condition
+(fiducial_converged counts a trial whose surface diverged as not converged).
 """
 import csv
 import sys
@@ -16,6 +18,12 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 STYLE = {"baseline": "--", "proposed": "-", "refined": ":"}
+# refined runs the surface tracker twice (its curves hold both passes).
+LABEL = {"refined": "refined (2 passes)"}
+
+
+def label(method):
+    return LABEL.get(method, method)
 
 
 def read(path):
@@ -49,7 +57,8 @@ def plot_rms(ax, cs, title):
     sigmas = sorted({k[1] for k in cs})
     for (method, ss), ys in sorted(cs.items()):
         c = colors[sigmas.index(ss) % len(colors)]
-        ax.plot(range(len(ys)), ys, STYLE.get(method, "-"), color=c, label=f"{method}, $\\sigma_s$={ss:g}")
+        ax.plot(range(len(ys)), ys, STYLE.get(method, "-"), color=c,
+                label=f"{label(method)}, $\\sigma_s$={ss:g}")
     ax.set_yscale("log")
     ax.set_xlabel("iteration")
     ax.set_ylabel("mean RMS corner error [px]")
@@ -111,7 +120,7 @@ def main():
         fig, ax = plt.subplots(figsize=(6.4, 4.2))
         t = conv_table(conv, False, "surface_converged")
         plot_conv(ax, t, [(m, None) for m in methods], sigmas_s, "surface convergence, no interference",
-                  lambda g: g[0])
+                  lambda g: label(g[0]))
         save(fig, "cfreq_surface_no_interference.png")
 
     if sigmas_f:
@@ -124,22 +133,22 @@ def main():
         # One panel per method, one bar colour per sigma_f (or texture).
         for key, name, what, by_tex in (
                 ("surface_converged", "cfreq_surface.png", "surface", False),
-                ("fiducial_converged", "cfreq_fiducial.png", "fiducial", False),
+                ("fiducial_converged", "cfreq_fiducial.png", "fiducial, of all trials", False),
                 ("surface_converged", "cfreq_surface_by_texture.png", "surface", True),
-                ("fiducial_converged", "cfreq_fiducial_by_texture.png", "fiducial", True)):
+                ("fiducial_converged", "cfreq_fiducial_by_texture.png", "fiducial, of all trials", True)):
             fig, axes = plt.subplots(1, len(methods), figsize=(4.2 * len(methods), 3.8), squeeze=False,
                                      sharey=True)
             t = conv_table(conv, True, key, by_texture=by_tex)
             for ax, m in zip(axes[0], methods):
                 if by_tex:
                     groups = [(m, tex) for tex in textures]
-                    label = lambda g: g[1]  # noqa: E731
-                    title = f"{m}: {what} per texture"
+                    group_label = lambda g: g[1]  # noqa: E731
+                    title = f"{label(m)}: {what} per texture"
                 else:
                     groups = [(m, sf) for sf in sigmas_f]
-                    label = lambda g: f"$\\sigma_f$={g[1]:g}"  # noqa: E731
-                    title = f"{m}: {what}"
-                plot_conv(ax, t, groups, sigmas_s, title, label)
+                    group_label = lambda g: f"$\\sigma_f$={g[1]:g}"  # noqa: E731
+                    title = f"{label(m)}: {what}"
+                plot_conv(ax, t, groups, sigmas_s, title, group_label)
                 if ax is not axes[0][0]:
                     ax.set_ylabel("")
             save(fig, name)

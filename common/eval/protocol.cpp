@@ -137,6 +137,9 @@ Dataset renderDataset(const Protocol& p, const rig::RigConfig& rig_cfg, const Te
   return d;
 }
 
+// Final worse than start, or a bail-out (whatever corners it returned).
+bool diverged(const TrialCurve& c) { return c.bailed_out || !(c.rms.back() <= c.rms.front()); }
+
 struct Condition {
   Method method;
   int polarity;  ///< 0 F, 1 ~F, -1 no interference
@@ -176,12 +179,6 @@ class TrackerCache {
   std::vector<Slot> slots_;
 };
 
-std::vector<double> rmsCurve(const esm::Result& r, const Quad& truth, int iterations) {
-  std::vector<double> c(static_cast<size_t>(iterations) + 1);
-  for (int k = 0; k <= iterations; ++k) c[static_cast<size_t>(k)] = cornerRms(r.corners_by_iteration[static_cast<size_t>(k)], truth);
-  return c;
-}
-
 ResultRow runCondition(const Protocol& p, const Dataset& d, const std::string& tex_name, size_t tex_index,
                        const Condition& c, TrackerCache& cache, FrameRoi& roi) {
   ResultRow row;
@@ -192,7 +189,8 @@ ResultRow runCondition(const Protocol& p, const Dataset& d, const std::string& t
   row.sigma_f = row.interference ? p.sigma_f[c.f] : std::numeric_limits<double>::quiet_NaN();
   row.sigma_s = p.sigma_s[c.s];
   row.trials = p.trials;
-  std::vector<std::vector<double>> surface_curves, fiducial_curves;
+  std::vector<Trial> trials;
+  trials.reserve(static_cast<size_t>(p.trials));
   // The same trial stream for both methods: the same captures and starts.
   const uint64_t cond_key = (static_cast<uint64_t>(c.polarity + 1) << 16) ^ (c.f << 8) ^ c.s;
   for (int t = 0; t < p.trials; ++t) {
@@ -215,58 +213,88 @@ ResultRow runCondition(const Protocol& p, const Dataset& d, const std::string& t
     }
     TrackerCache::Slot& slot = cache.get(c.method, k);
     roi.buildFull(*image);
+    Trial trial;
     esm::Result s = slot.surface->track(roi, pol, start, start);
-    surface_curves.push_back(rmsCurve(s, d.surface_truth, p.iterations));
+    trial.surface = trialCurve(s, d.surface_truth, p.iterations);
     if (c.method == Method::kRefined) {
       // Place the mask at the fiducial found from the first surface
       // estimate, and track the surface again from that estimate. The curve
-      // is both passes end to end (2 x iterations updates).
+      // is both passes end to end (2 x iterations updates); a bail-out of
+      // either pass fails the trial.
       const esm::Result f1 = slot.fiducial->track(roi, pol, s.corners, s.corners);
       if (f1.ok()) s = slot.surface->track(roi, pol, s.corners, f1.corners);
-      const std::vector<double> second = rmsCurve(s, d.surface_truth, p.iterations);
-      surface_curves.back().insert(surface_curves.back().end(), second.begin() + 1, second.end());
+      const TrialCurve second = trialCurve(s, d.surface_truth, p.iterations);
+      trial.surface.rms.insert(trial.surface.rms.end(), second.rms.begin() + 1, second.rms.end());
+      trial.surface.bailed_out = trial.surface.bailed_out || second.bailed_out;
     }
-    if (row.interference && surface_curves.back().back() <= surface_curves.back().front()) {
+    if (row.interference && !diverged(trial.surface)) {
       const esm::Result f = slot.fiducial->track(roi, pol, s.corners, s.corners);
-      fiducial_curves.push_back(rmsCurve(f, fid_truth, p.iterations));
+      trial.fiducial = trialCurve(f, fid_truth, p.iterations);
     }
+    trials.push_back(std::move(trial));
   }
-  row.surface = summarise(surface_curves, p.surface_converged_px);
-  if (row.interference) {
-    // Over the trials whose surface did not diverge; converged_of_all also
-    // counts the others as failures.
-    row.fiducial = summarise(fiducial_curves, p.fiducial_converged_px);
-    row.fiducial->converged_of_all = row.fiducial->converged * fiducial_curves.size() / p.trials;
-  }
+  ConditionStats st = summariseCondition(trials, row.interference, p.surface_converged_px, p.fiducial_converged_px);
+  row.surface = std::move(st.surface);
+  row.fiducial = std::move(st.fiducial);
   return row;
 }
 
 }  // namespace
 
-CurveStats summarise(const std::vector<std::vector<double>>& curves, double converged_px) {
+TrialCurve trialCurve(const esm::Result& r, const Quad& truth, int iterations) {
+  TrialCurve c;
+  c.rms.resize(static_cast<size_t>(iterations) + 1);
+  for (int k = 0; k <= iterations; ++k)
+    c.rms[static_cast<size_t>(k)] = cornerRms(r.corners_by_iteration[static_cast<size_t>(k)], truth);
+  c.bailed_out = !r.ok();
+  return c;
+}
+
+CurveStats summarise(const std::vector<TrialCurve>& curves, double converged_px, int trials) {
   CurveStats s;
-  s.trials = static_cast<int>(curves.size());
-  if (curves.empty()) return s;
-  const size_t len = curves.front().size();
+  s.tracked = static_cast<int>(curves.size());
+  s.trials = trials > 0 ? trials : s.tracked;
+  if (curves.empty()) {
+    s.final_rms_median = std::numeric_limits<double>::quiet_NaN();
+    return s;
+  }
+  const size_t len = curves.front().rms.size();
   s.rms_by_iteration.assign(len, 0.0);
-  int kept = 0, conv = 0, div = 0;
+  int kept = 0, conv = 0, div = 0, bail = 0;
   std::vector<double> finals;
   for (const auto& c : curves) {
-    finals.push_back(c.back());
-    const bool diverged = !(c.back() <= c.front());
-    div += diverged;
-    conv += c.back() < converged_px;
-    if (diverged) continue;
+    const bool d = diverged(c);
+    finals.push_back(c.bailed_out ? std::numeric_limits<double>::infinity() : c.rms.back());
+    div += d;
+    bail += c.bailed_out;
+    conv += !c.bailed_out && c.rms.back() < converged_px;
+    if (d) continue;
     ++kept;
-    for (size_t i = 0; i < len; ++i) s.rms_by_iteration[i] += c[i];
+    for (size_t i = 0; i < len; ++i) s.rms_by_iteration[i] += c.rms[i];
   }
   for (double& v : s.rms_by_iteration) v = kept ? v / kept : std::numeric_limits<double>::quiet_NaN();
   std::sort(finals.begin(), finals.end());
   const size_t n = finals.size();
   s.final_rms_median = n % 2 ? finals[n / 2] : 0.5 * (finals[n / 2 - 1] + finals[n / 2]);
   s.converged = static_cast<double>(conv) / s.trials;
+  s.converged_given_surface = static_cast<double>(conv) / s.tracked;
   s.diverged = static_cast<double>(div) / s.trials;
+  s.bailed_out = static_cast<double>(bail) / s.trials;
   return s;
+}
+
+ConditionStats summariseCondition(const std::vector<Trial>& trials, bool interference, double surface_converged_px,
+                                  double fiducial_converged_px) {
+  std::vector<TrialCurve> surface, fiducial;
+  for (const Trial& t : trials) {
+    surface.push_back(t.surface);
+    if (t.fiducial) fiducial.push_back(*t.fiducial);
+  }
+  const int n = static_cast<int>(trials.size());
+  ConditionStats st;
+  st.surface = summarise(surface, surface_converged_px, n);
+  if (interference) st.fiducial = summarise(fiducial, fiducial_converged_px, n);
+  return st;
 }
 
 std::vector<ResultRow> run(const Protocol& p, const rig::RigConfig& rig, const Progress& progress) {

@@ -13,11 +13,14 @@ namespace {
 
 nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
-nlohmann::json curveJson(const CurveStats& c) {
+nlohmann::json curveJson(const CurveStats& c, bool fiducial) {
   nlohmann::json j;
   j["trials"] = c.trials;
+  j["tracked"] = c.tracked;
   j["converged"] = c.converged;
+  if (fiducial) j["converged_given_surface"] = num(c.converged_given_surface);
   j["diverged"] = c.diverged;
+  j["bailed_out"] = c.bailed_out;
   j["final_rms_median"] = num(c.final_rms_median);
   nlohmann::json arr = nlohmann::json::array();
   for (double v : c.rms_by_iteration) arr.push_back(num(v));
@@ -48,6 +51,7 @@ Headline headline(const std::vector<ResultRow>& rows, Method m, bool interferenc
     h.surface_converged += r.surface.converged;
     if (r.fiducial) {
       h.fiducial_converged += r.fiducial->converged;
+      h.fiducial_converged_given_surface += r.fiducial->converged_given_surface;
       h.fiducial_median += r.fiducial->final_rms_median;
     }
     ++h.rows;
@@ -55,6 +59,7 @@ Headline headline(const std::vector<ResultRow>& rows, Method m, bool interferenc
   if (h.rows) {
     h.surface_converged /= h.rows;
     h.fiducial_converged /= h.rows;
+    h.fiducial_converged_given_surface /= h.rows;
     h.fiducial_median /= h.rows;
   }
   return h;
@@ -71,10 +76,9 @@ void writeOutputs(const std::string& dir, const Protocol& p, const std::vector<R
     j["sigma_f"] = r.interference ? nlohmann::json(r.sigma_f) : nlohmann::json(nullptr);
     j["sigma_s"] = r.sigma_s;
     j["trials"] = r.trials;
-    j["surface"] = curveJson(r.surface);
+    j["surface"] = curveJson(r.surface, false);
     if (r.fiducial) {
-      j["fiducial"] = curveJson(*r.fiducial);
-      j["fiducial"]["converged_of_all"] = r.fiducial->converged_of_all;
+      j["fiducial"] = curveJson(*r.fiducial, true);
     } else {
       j["fiducial"] = nullptr;
     }
@@ -119,16 +123,16 @@ void writeOutputs(const std::string& dir, const Protocol& p, const std::vector<R
   {
     std::ofstream f = open(dir + "/convergence.csv");
     f << "method,texture,polarity,interference,sigma_f,sigma_s,trials,surface_converged,surface_diverged,"
-         "surface_final_median_px,fiducial_trials,fiducial_converged,fiducial_converged_of_all,fiducial_diverged,"
-         "fiducial_final_median_px\n";
+         "surface_bailed_out,surface_final_median_px,fiducial_tracked,fiducial_converged,"
+         "fiducial_converged_given_surface,fiducial_diverged,fiducial_bailed_out,fiducial_final_median_px\n";
     for (const ResultRow& r : rows) {
       f << key(r) << "," << r.trials << "," << r.surface.converged << "," << r.surface.diverged << ","
-        << r.surface.final_rms_median;
+        << r.surface.bailed_out << "," << r.surface.final_rms_median;
       if (r.fiducial)
-        f << "," << r.fiducial->trials << "," << r.fiducial->converged << "," << r.fiducial->converged_of_all << ","
-          << r.fiducial->diverged << "," << r.fiducial->final_rms_median;
+        f << "," << r.fiducial->tracked << "," << r.fiducial->converged << "," << r.fiducial->converged_given_surface
+          << "," << r.fiducial->diverged << "," << r.fiducial->bailed_out << "," << r.fiducial->final_rms_median;
       else
-        f << ",,,,,";
+        f << ",,,,,,";
       f << "\n";
     }
   }
@@ -142,8 +146,11 @@ void writeOutputs(const std::string& dir, const Protocol& p, const std::vector<R
      << " iterations, seed " << p.seed << ", " << std::setprecision(0) << seconds << " s.\n\n"
      << std::setprecision(2);
   md << "Converged: final RMS < " << p.surface_converged_px << " px (surface), < " << p.fiducial_converged_px
-     << " px (fiducial, over the trials whose surface did not diverge). Values are means over textures and "
-        "polarities.\n\n";
+     << " px (fiducial), and the tracker did not bail out (ESM status invalid or diverged). Frequencies divide by "
+        "all trials, as the paper does: a trial whose surface diverged (final > initial, or a bail-out) has no "
+        "fiducial tracking and counts as not converged. 'given surface' divides the fiducial's by the trials whose "
+        "surface did not diverge. `refined` runs two passes (proposed, the fiducial, the mask at that fiducial, the "
+        "surface again): twice the tracking work. Values are means over textures and polarities.\n\n";
   for (const bool interf : {true, false}) {
     bool any = false;
     for (const auto& r : rows) any |= r.interference == interf;
@@ -152,13 +159,17 @@ void writeOutputs(const std::string& dir, const Protocol& p, const std::vector<R
     md << "| method | sigma_f |";
     for (double s : p.sigma_s) md << " surface conv. (sigma_s=" << std::setprecision(0) << s << ")"
                                   << std::setprecision(2) << " |";
-    if (interf)
+    if (interf) {
       for (double s : p.sigma_s)
         md << " fiducial conv. (sigma_s=" << std::setprecision(0) << s << ")" << std::setprecision(2) << " |";
+      for (double s : p.sigma_s)
+        md << " fiducial conv. given surface (sigma_s=" << std::setprecision(0) << s << ")" << std::setprecision(2)
+           << " |";
+    }
     if (interf) md << " fiducial median px (sigma_s=" << std::setprecision(0) << p.sigma_s.front()
                    << std::setprecision(2) << ") |";
     md << "\n|---|---|";
-    for (size_t i = 0; i < p.sigma_s.size() * (interf ? 2 : 1) + (interf ? 1 : 0); ++i) md << "---|";
+    for (size_t i = 0; i < p.sigma_s.size() * (interf ? 3 : 1) + (interf ? 1 : 0); ++i) md << "---|";
     md << "\n";
     for (Method m : p.methods) {
       const std::vector<double> fs = interf ? p.sigma_f : std::vector<double>{0.0};
@@ -167,6 +178,8 @@ void writeOutputs(const std::string& dir, const Protocol& p, const std::vector<R
         for (double s : p.sigma_s) md << " " << headline(rows, m, interf, f, s).surface_converged << " |";
         if (interf) {
           for (double s : p.sigma_s) md << " " << headline(rows, m, interf, f, s).fiducial_converged << " |";
+          for (double s : p.sigma_s)
+            md << " " << headline(rows, m, interf, f, s).fiducial_converged_given_surface << " |";
           md << " " << headline(rows, m, interf, f, p.sigma_s.front()).fiducial_median << " |";
         }
         md << "\n";

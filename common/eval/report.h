@@ -15,7 +15,10 @@ void writeOutputs(const std::string& dir, const Protocol& p, const std::vector<R
 /// Mean of a row statistic over textures and polarities, for the headline
 /// table: rows matching (method, interference, sigma_f, sigma_s).
 struct Headline {
-  double surface_converged = 0, fiducial_converged = 0, fiducial_median = 0;
+  double surface_converged = 0;
+  double fiducial_converged = 0;                ///< over all trials (the paper's figure)
+  double fiducial_converged_given_surface = 0;  ///< over the trials whose surface did not diverge
+  double fiducial_median = 0;
   int rows = 0;
 };
 Headline headline(const std::vector<ResultRow>& rows, Method m, bool interference, double sigma_f, double sigma_s);

@@ -68,7 +68,10 @@ int main(int argc, char** argv) {
   app.add_option("--iterations", p.iterations, "ESM iterations (surface and fiducial)")
       ->capture_default_str()
       ->check(CLI::Range(1, esm::kMaxIterations));
-  app.add_option("--methods", methods, "comma list of baseline, proposed (the paper's), refined (ours)")
+  app.add_option("--methods", methods,
+                 "comma list of baseline (plain ESM), proposed (the paper's), refined (ours: two passes, proposed, "
+                 "then the surface again with the mask at the fiducial found from the first estimate; twice the "
+                 "tracking work)")
       ->capture_default_str();
   app.add_option("--cases", cases, "all | interference | no-interference")->capture_default_str();
   app.add_option("--seed", p.seed, "same seed, same results")->capture_default_str();

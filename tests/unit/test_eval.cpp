@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "eval/protocol.h"
+#include "tracking/esm.h"
 #include "synthetic.h"
 
 using namespace stickies;
@@ -94,11 +95,117 @@ TEST(Eval, BadInputIsAClearError) {
 
 TEST(Eval, SummaryStatistics) {
   // Two trials: one converges (3 -> 0.5), one diverges (2 -> 4).
-  const auto s = eval::summarise({{3.0, 1.0, 0.5}, {2.0, 3.0, 4.0}}, 1.0);
+  const auto s = eval::summarise({{{3.0, 1.0, 0.5}}, {{2.0, 3.0, 4.0}}}, 1.0);
   EXPECT_EQ(s.trials, 2);
   EXPECT_DOUBLE_EQ(s.converged, 0.5);
   EXPECT_DOUBLE_EQ(s.diverged, 0.5);
   ASSERT_EQ(s.rms_by_iteration.size(), 3u);
   EXPECT_DOUBLE_EQ(s.rms_by_iteration[2], 0.5);  // the diverged trial is not averaged
   EXPECT_DOUBLE_EQ(s.final_rms_median, 2.25);
+}
+
+namespace {
+// What a tracker that stops at once returns: its start corners at every
+// iteration, with the given status.
+esm::Result stoppedAtStart(const Quad& start, esm::Status status) {
+  esm::Result r;
+  r.status = status;
+  r.corners = start;
+  r.corners_by_iteration.fill(start);
+  return r;
+}
+Quad square(double x0, double y0) {
+  return {Vec2(x0, y0), Vec2(x0 + 100, y0), Vec2(x0 + 100, y0 + 100), Vec2(x0, y0 + 100)};
+}
+}  // namespace
+
+TEST(Eval, BailOutIsNotConverged) {
+  // The start is 0.3 px from the truth: below both thresholds, and the final
+  // error equals the initial one (not worse), so counting corners alone would
+  // call these trials converged and not diverged.
+  const Quad truth = square(100, 100), start = square(100.3, 100);
+  for (const esm::Status st : {esm::Status::kInvalid, esm::Status::kDiverged}) {
+    const eval::TrialCurve c = eval::trialCurve(stoppedAtStart(start, st), truth, 15);
+    EXPECT_TRUE(c.bailed_out) << esm::toString(st);
+    ASSERT_EQ(c.rms.size(), 16u);
+    EXPECT_NEAR(c.rms.back(), 0.3, 1e-9);
+    const auto s = eval::summarise({c}, 1.0);
+    EXPECT_DOUBLE_EQ(s.converged, 0.0) << esm::toString(st);
+    EXPECT_DOUBLE_EQ(s.diverged, 1.0) << esm::toString(st);
+    EXPECT_DOUBLE_EQ(s.bailed_out, 1.0) << esm::toString(st);
+  }
+  // The same corners from a tracker that ran: converged.
+  const eval::TrialCurve ok = eval::trialCurve(stoppedAtStart(start, esm::Status::kConverged), truth, 15);
+  EXPECT_FALSE(ok.bailed_out);
+  EXPECT_DOUBLE_EQ(eval::summarise({ok}, 1.0).converged, 1.0);
+}
+
+TEST(Eval, FiducialConvergenceDividesByAllTrials) {
+  // Four trials: two surfaces diverge (the fiducial is not tracked), one
+  // surface bails out at its start (not tracked either), one tracks and its
+  // fiducial converges.
+  auto curve = [](double first, double last, bool bailed_out) {
+    eval::TrialCurve c;
+    c.rms = {first, last};
+    c.bailed_out = bailed_out;
+    return c;
+  };
+  eval::Trial good, lost, bailed;
+  good.surface = curve(3.0, 0.5, false);
+  good.fiducial = curve(2.0, 0.4, false);
+  lost.surface = curve(3.0, 5.0, false);
+  bailed.surface = curve(0.4, 0.4, true);
+  const auto st = eval::summariseCondition({good, lost, lost, bailed}, true, 1.0, 1.5);
+  EXPECT_EQ(st.surface.trials, 4);
+  EXPECT_DOUBLE_EQ(st.surface.converged, 0.25);
+  EXPECT_DOUBLE_EQ(st.surface.diverged, 0.75);
+  EXPECT_DOUBLE_EQ(st.surface.bailed_out, 0.25);
+  ASSERT_TRUE(st.fiducial.has_value());
+  EXPECT_EQ(st.fiducial->trials, 4);
+  EXPECT_EQ(st.fiducial->tracked, 1);
+  EXPECT_DOUBLE_EQ(st.fiducial->converged, 0.25);  // the headline: over all trials
+  EXPECT_DOUBLE_EQ(st.fiducial->converged_given_surface, 1.0);
+  EXPECT_FALSE(eval::summariseCondition({lost}, false, 1.0, 1.5).fiducial.has_value());
+}
+
+TEST(Eval, TrackersThatBailOutCountAsFailures) {
+  // The real trackers, made to stop at once (more pixels required than any
+  // template has): each returns its start corners. With sigma_s = sigma_f =
+  // 0.3 px those starts are within the convergence thresholds.
+  eval::Protocol p = smallProtocol(writeTexture(24));
+  p.sigma_f = {0.3};
+  p.sigma_s = {0.3};
+  p.trials = 8;
+  p.captures = 2;
+  p.methods = {eval::Method::kBaseline, eval::Method::kProposed, eval::Method::kRefined};
+  p.surface.min_pixels = 1 << 30;
+  for (const auto& r : eval::run(p, rig::RigConfig{})) {
+    SCOPED_TRACE(std::string(eval::toString(r.method)) + " " + r.polarity);
+    EXPECT_EQ(r.surface.trials, 8);
+    EXPECT_DOUBLE_EQ(r.surface.converged, 0.0);
+    EXPECT_DOUBLE_EQ(r.surface.bailed_out, 1.0);
+    EXPECT_DOUBLE_EQ(r.surface.diverged, 1.0);
+    if (r.fiducial) {
+      EXPECT_EQ(r.fiducial->tracked, 0);  // no surface: the fiducial is not tracked
+      EXPECT_DOUBLE_EQ(r.fiducial->converged, 0.0);
+    }
+  }
+  // The surface tracks, the fiducial tracker bails out.
+  p = smallProtocol(writeTexture(24));
+  p.sigma_f = {0.3};
+  p.sigma_s = {0.3};
+  p.trials = 8;
+  p.captures = 2;
+  p.methods = {eval::Method::kProposed};
+  p.no_interference = false;
+  p.fiducial.min_pixels = 1 << 30;
+  for (const auto& r : eval::run(p, rig::RigConfig{})) {
+    SCOPED_TRACE(r.polarity);
+    ASSERT_TRUE(r.fiducial.has_value());
+    EXPECT_GT(r.surface.converged, 0.5);
+    EXPECT_GT(r.fiducial->tracked, 0);
+    EXPECT_DOUBLE_EQ(r.fiducial->converged, 0.0);
+    EXPECT_DOUBLE_EQ(r.fiducial->converged_given_surface, 0.0);
+    EXPECT_DOUBLE_EQ(r.fiducial->bailed_out * r.fiducial->trials, r.fiducial->tracked);
+  }
 }
