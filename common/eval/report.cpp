@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -45,23 +46,32 @@ std::string sf(const ResultRow& r) {
 
 Headline headline(const std::vector<ResultRow>& rows, Method m, bool interference, double sigma_f, double sigma_s) {
   Headline h;
+  double conv_trials = 0.0;
+  int tracked = 0;
   for (const ResultRow& r : rows) {
     if (r.method != m || r.interference != interference || r.sigma_s != sigma_s) continue;
     if (interference && r.sigma_f != sigma_f) continue;
     h.surface_converged += r.surface.converged;
     if (r.fiducial) {
       h.fiducial_converged += r.fiducial->converged;
-      h.fiducial_converged_given_surface += r.fiducial->converged_given_surface;
-      h.fiducial_median += r.fiducial->final_rms_median;
+      // Pooled over the rows: converged / tracked trials.
+      conv_trials += r.fiducial->converged * r.fiducial->trials;
+      tracked += r.fiducial->tracked;
+      // NaN: no trial of the row tracked the fiducial (its surface always
+      // diverged); that row has no median to average.
+      if (!std::isnan(r.fiducial->final_rms_median)) {
+        h.fiducial_median += r.fiducial->final_rms_median;
+        ++h.median_rows;
+      }
     }
     ++h.rows;
   }
   if (h.rows) {
     h.surface_converged /= h.rows;
     h.fiducial_converged /= h.rows;
-    h.fiducial_converged_given_surface /= h.rows;
-    h.fiducial_median /= h.rows;
   }
+  h.fiducial_converged_given_surface = tracked ? conv_trials / tracked : std::numeric_limits<double>::quiet_NaN();
+  h.fiducial_median = h.median_rows ? h.fiducial_median / h.median_rows : std::numeric_limits<double>::quiet_NaN();
   return h;
 }
 
@@ -166,8 +176,8 @@ void writeOutputs(const std::string& dir, const Protocol& p, const std::vector<R
         md << " fiducial conv. given surface (sigma_s=" << std::setprecision(0) << s << ")" << std::setprecision(2)
            << " |";
     }
-    if (interf) md << " fiducial median px (sigma_s=" << std::setprecision(0) << p.sigma_s.front()
-                   << std::setprecision(2) << ") |";
+    if (interf) md << " fiducial median px, tracked trials (sigma_s=" << std::setprecision(0)
+                   << p.sigma_s.front() << std::setprecision(2) << ") |";
     md << "\n|---|---|";
     for (size_t i = 0; i < p.sigma_s.size() * (interf ? 3 : 1) + (interf ? 1 : 0); ++i) md << "---|";
     md << "\n";

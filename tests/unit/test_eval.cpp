@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <limits>
 
 #include <opencv2/imgcodecs.hpp>
 
 #include "eval/protocol.h"
+#include "eval/report.h"
 #include "tracking/esm.h"
 #include "synthetic.h"
 
@@ -208,4 +210,31 @@ TEST(Eval, TrackersThatBailOutCountAsFailures) {
     EXPECT_DOUBLE_EQ(r.fiducial->converged_given_surface, 0.0);
     EXPECT_DOUBLE_EQ(r.fiducial->bailed_out * r.fiducial->trials, r.fiducial->tracked);
   }
+}
+
+TEST(Eval, HeadlineMeansOverAllTrials) {
+  // Two textures of 10 trials: one tracks every fiducial (8 converge), the
+  // other loses every surface (nothing tracked, no median).
+  auto row = [](const char* tex, int tracked, int converged, double median) {
+    eval::ResultRow r;
+    r.method = eval::Method::kBaseline;
+    r.texture = tex;
+    r.polarity = "F";
+    r.interference = true;
+    r.sigma_f = r.sigma_s = 2;
+    r.trials = 10;
+    r.fiducial = eval::CurveStats{};
+    r.fiducial->trials = 10;
+    r.fiducial->tracked = tracked;
+    r.fiducial->converged = converged / 10.0;
+    r.fiducial->converged_given_surface = tracked ? static_cast<double>(converged) / tracked : 0.0;
+    r.fiducial->final_rms_median = median;
+    return r;
+  };
+  const auto h = eval::headline({row("a", 10, 8, 0.4), row("b", 0, 0, std::numeric_limits<double>::quiet_NaN())},
+                                eval::Method::kBaseline, true, 2, 2);
+  EXPECT_EQ(h.rows, 2);
+  EXPECT_DOUBLE_EQ(h.fiducial_converged, 0.4);
+  EXPECT_DOUBLE_EQ(h.fiducial_converged_given_surface, 0.8);
+  EXPECT_DOUBLE_EQ(h.fiducial_median, 0.4);
 }
