@@ -37,6 +37,7 @@ add_library(stickies_common STATIC
   rig/rig_config.cpp
   control/corner_controller.cpp control/plant_sim.cpp
   rig/projector_timeline.cpp
+  rig/shown_alignment.cpp
   rig/content.cpp
   device/projector_protocol.cpp
   display/projector_picture.cpp display/display_sequence.cpp display/window_placement.cpp

@@ -4,7 +4,8 @@ paper's figures 15-18):
 
   corners_x.png  x of the upper-left surface and fiducial corners vs time, truth and tracked
   corners_y.png  the same for y
-  rms.png        alignment RMS (truth: fiducial vs surface) and visual RMS (tracked) vs time
+  rms.png        alignment RMS (truth: fiducial vs surface) at the exposures and as shown
+                 (over each command's binary frames), and visual RMS (tracked) vs time
   stages.png     per-stage processing time, stacked, over 400 consecutive tracking frames
 
 usage: /usr/bin/python3 scripts/plot_loop.py DIR   (DIR holds frames.csv; figures go there)
@@ -108,11 +109,15 @@ def rms(c, out, suffix, threshold):
     fig, ax = plt.subplots(figsize=(10, 4.2))
     shade_init(ax, c)
     t = c["t_s"]
-    ax.plot(t, c["alignment_rms"], color="tab:blue", lw=1.0, label="alignment RMS (truth)")
+    ax.plot(t, c["alignment_rms"], color="tab:blue", lw=1.0, label="alignment RMS (truth, at the exposure)")
+    shown = c.get("alignment_shown")  # absent in the frames.csv of older runs
+    if shown:
+        ax.plot(t, shown, color="tab:purple", lw=1.0, alpha=0.8,
+                label="alignment RMS (truth, as shown: over the command's binary frames)")
     ax.plot(t, c["visual_rms"], color="tab:orange", lw=0.8, alpha=0.85, label="visual RMS (tracked corners)")
     if threshold:
         ax.axhline(threshold, color="k", lw=0.6, ls=":", label="gap threshold %g px" % threshold)
-    vals = [v for v in c["alignment_rms"] + c["visual_rms"] if not math.isnan(v)]
+    vals = [v for v in c["alignment_rms"] + c["visual_rms"] + (shown or []) if not math.isnan(v)]
     if vals:
         s = sorted(vals)
         top = max(s[min(len(s) - 1, int(0.995 * len(s)))] * 1.3, (threshold or 0) * 1.5, 0.5)

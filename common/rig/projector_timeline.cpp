@@ -41,16 +41,20 @@ bool ProjectorTimeline::add(const ProjectorCommand& c, double effective) {
   return true;
 }
 
-const ShownState& ProjectorTimeline::at(int64_t frame) {
-  last_frame_ = frame;
+const ShownState& ProjectorTimeline::atTime(double frame) {
+  // A change between exposures shows from the next exposure on in the
+  // camera (init frames cycle from there), the same as when only the
+  // exposures were asked for.
+  const int64_t exposure = static_cast<int64_t>(std::ceil(frame - 1e-9));
+  last_frame_ = exposure;
   size_t applied = 0;
-  while (applied < pending_.size() && pending_[applied].effective <= static_cast<double>(frame) + 1e-9) {
+  while (applied < pending_.size() && pending_[applied].effective <= frame + 1e-9) {
     const ProjectorCommand& c = pending_[applied].cmd;
     ++applied;
     // A late command (its gate timed out) never replaces a newer one that is
     // already shown; it still counted as arrived.
     if (c.seq >= 0 && c.seq < state_.cmd_seq) continue;
-    if (c.mode != state_.mode) state_.mode_since = frame;
+    if (c.mode != state_.mode) state_.mode_since = exposure;
     state_.mode = c.mode;
     state_.cmd_seq = c.seq;
     if (c.mode == ProjectorMode::kTrack) {

@@ -40,7 +40,7 @@ struct ShownState {
   Mat3 content_h = Mat3::Identity();
   Quad init_rect{};
   int64_t cmd_seq = -1;          ///< the command in effect (-1 none)
-  int64_t mode_since = 0;        ///< first frame shown in this mode (init frames cycle from here)
+  int64_t mode_since = 0;        ///< first exposure shown in this mode (init frames cycle from here)
 };
 
 class ProjectorTimeline {
@@ -56,7 +56,11 @@ class ProjectorTimeline {
   bool addLockstep(const ProjectorCommand& c) { return add(c, static_cast<double>(c.seq) + latency_); }
 
   /// The state during exposure of `frame` (non-decreasing frames).
-  const ShownState& at(int64_t frame);
+  const ShownState& at(int64_t frame) { return atTime(static_cast<double>(frame)); }
+  /// The state shown at time `frame` (camera frames, fractional: the
+  /// binary frames between exposures); non-decreasing times, mixed freely
+  /// with at(). mode_since is the first exposure at or after the change.
+  const ShownState& atTime(double frame);
 
   /// Lock-step gate for `frame`: every seq s >= 0 with s + latency <= frame arrived (or timed out).
   bool ready(int64_t frame);

@@ -187,6 +187,16 @@ void LoopAnalysis::handle(const std::string& channel, const uint8_t* d, int n, i
     copy4x2(f.t_surface, m.surface_corners);
     copy4x2(f.t_fiducial, m.fiducial_corners);
     f.t_alignment = m.alignment_rms_px;
+    // Display intervals by command seq; the projector's own commands (seq < 0)
+    // can repeat a seq, so they cannot be told apart and are left out.
+    for (int i = 0; i < m.shown_n; ++i) {
+      const size_t k = static_cast<size_t>(i);
+      if (m.shown_cmd_seq[k] < 0 || !std::isfinite(m.shown_alignment_rms_px[k]) ||
+          !std::isfinite(m.shown_alignment_max_px[k]))
+        continue;
+      shown_.try_emplace(m.shown_cmd_seq[k],
+                         Shown{m.shown_binary_frames[k], m.shown_alignment_rms_px[k], m.shown_alignment_max_px[k]});
+    }
   } else if (channel == ch.frame) {
     frame_t m{};
     if (!decodeExact(m, d, n) || !finite4x2(m.projector_corners) || !std::isfinite(m.exposure_us) ||
@@ -343,6 +353,16 @@ nlohmann::json LoopAnalysis::servicesJson(std::optional<int64_t> first_tracking)
   return out;
 }
 
+double LoopAnalysis::shownPx(const Frame& f) const {
+  const auto it = f.has_truth ? shown_.find(f.t_cmd_seq) : shown_.end();
+  return it != shown_.end() && it->second.rms >= 0 ? it->second.rms : NAN;
+}
+
+double LoopAnalysis::shownMaxPx(const Frame& f) const {
+  const auto it = f.has_truth ? shown_.find(f.t_cmd_seq) : shown_.end();
+  return it != shown_.end() && it->second.max >= 0 ? it->second.max : NAN;
+}
+
 std::vector<int64_t> LoopAnalysis::universe() const {
   bool any_truth = false;
   for (const auto& [seq, f] : frames_) any_truth |= f.has_truth;
@@ -487,6 +507,10 @@ json LoopAnalysis::report() const {
   r["reinit_frames"] = reinit;
   const Stats align_s = computeStats(align);
   r["alignment_rms_px"] = rmsJson(align_s);
+  std::vector<double> shown;  // as a person sees it: over the display interval of each tracking frame's command
+  for (const auto& [seq, d] : all)
+    if (d.tracking) shown.push_back(shownPx(frames_.at(seq)));
+  r["alignment_shown_px"] = rmsJson(computeStats(shown));
   r["visual_rms_px"] = rmsJson(computeStats(visual));
   r["tracking_rms_px"] = {{"surface", rmsJson(computeStats(surf_err))}, {"fiducial", rmsJson(computeStats(fid_err))}};
   r["latency_ms"] = {
@@ -553,7 +577,8 @@ void LoopAnalysis::writeCsv(const std::filesystem::path& file) const {
   out << "seq,t_s,pattern,tracking,truth_surface_tl_x,truth_surface_tl_y,truth_fiducial_tl_x,truth_fiducial_tl_y,"
          "surface_tl_x,surface_tl_y,fiducial_tl_x,fiducial_tl_y,alignment_rms,visual_rms,surface_err,fiducial_err,"
          "capture_ms,surface_in_ms,surface_ms,fiducial_in_ms,fiducial_ms,controller_in_ms,controller_ms,projector_ms,"
-         "capture_to_command_ms,track_cmd,dropped,lost,gap,exposure_utime\n";
+         "capture_to_command_ms,track_cmd,dropped,lost,gap,exposure_utime"
+         ",alignment_shown,alignment_shown_max\n";
   auto v = [&](double x) {
     if (std::isfinite(x)) {
       char b[32];
@@ -597,7 +622,12 @@ void LoopAnalysis::writeCsv(const std::filesystem::path& file) const {
       v(x);
     }
     out << ',' << int(f.cmd_track) << ',' << int(d.dropped) << ',' << int(d.lost) << ',' << int(d.bad) << ','
-        << (f.has_truth ? f.t_exposure : f.has_frame ? f.f_exposure : 0) << '\n';
+        << (f.has_truth ? f.t_exposure : f.has_frame ? f.f_exposure : 0);
+    out << ',';
+    v(shownPx(f));
+    out << ',';
+    v(shownMaxPx(f));
+    out << '\n';
   }
 }
 

@@ -144,6 +144,16 @@ class LoopAnalysis {
   std::map<std::string, ChannelCount> counts_;
   std::map<std::string, std::vector<Beat>> beats_;  // by service name
   std::map<int64_t, Frame> frames_;
+  /// truth_t.shown_*: each command's display interval by its seq (the
+  /// alignment as a person sees it, over every binary frame it was shown).
+  struct Shown {
+    int32_t binary_frames = 0;
+    double rms = -1, max = -1;
+  };
+  std::map<int64_t, Shown> shown_;
+  /// RMS over the display interval of the command a frame's exposure saw; NaN if unknown or not measurable.
+  double shownPx(const Frame& f) const;
+  double shownMaxPx(const Frame& f) const;
   std::vector<std::pair<int64_t, int64_t>> templates_;  // (id, seq)
   int64_t resumes_ = 0;  // templates republished with resume = true
   bool ended_ = false;

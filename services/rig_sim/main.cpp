@@ -38,6 +38,7 @@
 #include "rig/patterns.h"
 #include "rig/projector_timeline.h"
 #include "rig/renderer.h"
+#include "rig/shown_alignment.h"
 #include "sim_config.h"
 #include "stickies/frame_t.hpp"
 #include "stickies/heartbeat_t.hpp"
@@ -98,6 +99,7 @@ class RigProcess {
         observer_renderer_(scene_, observerSettings(sc_.rig.render, sc_)),
         canvas_(cv::Size(sc_.rig.projector.intrinsics().width_px, sc_.rig.projector.intrinsics().height_px)),
         timeline_(sc_.latency_frames),
+        shown_(sc_.binary_per_camera, sc_.camera_fps, sc_.hold_s),
         lcm_(urls_.control),
         bulk_(urls_.bulk),
         heartbeat_(lcm_, ch_.heartbeat, ctx.name),
@@ -120,6 +122,13 @@ class RigProcess {
     lcm_.subscribe<heartbeat_t>(ch_.heartbeat, [this](const heartbeat_t& m, int64_t) { seen_.insert(m.service); });
     lcm_.subscribe<templates_t>(ch_.templates, [this](const templates_t& m, int64_t) { onTemplates(m); });
     preparePublications();
+    // At most one display interval ends per binary frame: no allocation per frame.
+    const size_t per_frame = static_cast<size_t>(sc_.binary_per_camera);
+    shown_ended_.reserve(per_frame);
+    truth_.shown_cmd_seq.reserve(per_frame);
+    truth_.shown_binary_frames.reserve(per_frame);
+    truth_.shown_alignment_rms_px.reserve(per_frame);
+    truth_.shown_alignment_max_px.reserve(per_frame);
   }
 
   int run() {
@@ -316,6 +325,12 @@ class RigProcess {
   }
 
   void renderFrame(int64_t t) {
+    // The binary frames shown since the last exposure, before the timeline
+    // moves on to this one (every command effective before it has arrived:
+    // the gate in lock-step, the rig's own clock in real time).
+    shown_ended_.clear();
+    if (t > 0)
+      shown_.measure(t - 1, scene_, timeline_, truth_anchor_.valid ? &truth_anchor_.texel : nullptr, shown_ended_);
     const double sim_t = t / sc_.camera_fps;
     const rig::FrameGeometry g = scene_.at(std::max(0.0, sim_t - sc_.hold_s));
     const rig::ShownState& st = timeline_.at(t);
@@ -405,12 +420,11 @@ class RigProcess {
     truth_.exposure_utime = cam.exposure_utime;
     truth_.pattern = pattern;
     truth_.projector_cmd_seq = st.cmd_seq;
-    Quad surface = g.surface_cam;
-    bool surface_ok = g.surface_valid;
-    if (active_anchor_.valid && g.homographies.plane_visible) {
-      surface = applyToQuad(g.homographies.cam_to_texel.inverse(), active_anchor_.texel);
-      surface_ok = svc::allFinite(surface);
-    }
+    const rig::SurfaceTruth surface_truth =
+        rig::trueSurfaceCorners(g, active_anchor_.valid ? &active_anchor_.texel : nullptr);
+    const Quad& surface = surface_truth.corners;
+    const bool surface_ok = surface_truth.valid;
+    truth_anchor_ = active_anchor_;  // the binary frames until the next exposure are measured on the same points
     truth_.surface_valid = surface_ok;
     svc::fromQuad(surface, truth_.surface_corners);
     std::optional<Quad> fid;
@@ -423,6 +437,17 @@ class RigProcess {
     for (int i = 0; i < 3; ++i) truth_.plane_position_mm[i] = p[i];
     const rig::Vec3 r = rollPitchYawDeg(g.plane_to_world.R);
     for (int i = 0; i < 3; ++i) truth_.plane_rotation_deg[i] = r[i];
+    truth_.shown_n = static_cast<int16_t>(shown_ended_.size());
+    truth_.shown_cmd_seq.clear();
+    truth_.shown_binary_frames.clear();
+    truth_.shown_alignment_rms_px.clear();
+    truth_.shown_alignment_max_px.clear();
+    for (const rig::ShownInterval& iv : shown_ended_) {
+      truth_.shown_cmd_seq.push_back(iv.cmd_seq);
+      truth_.shown_binary_frames.push_back(iv.binary_frames);
+      truth_.shown_alignment_rms_px.push_back(iv.rms_px);
+      truth_.shown_alignment_max_px.push_back(iv.max_px);
+    }
     lcm_.publish(ch_.truth, truth_);
   }
 
@@ -513,6 +538,8 @@ class RigProcess {
   rig::Renderer renderer_, observer_renderer_;
   rig::PatternCanvas canvas_;  ///< the camera frame's projector image
   rig::ProjectorTimeline timeline_;
+  rig::ShownAlignment shown_;                   ///< the alignment over every binary frame of the display
+  std::vector<rig::ShownInterval> shown_ended_;  ///< display intervals that ended since the last exposure
   svc::LcmEndpoint lcm_, bulk_;
   svc::Heartbeat heartbeat_;
   const svc::ServiceContext& ctx_;
@@ -540,6 +567,7 @@ class RigProcess {
   int64_t observer_deferred_ = 0;
   std::array<Anchor, kAnchors> anchors_{};
   Anchor active_anchor_;
+  Anchor truth_anchor_;  ///< the anchor of the last published truth
 };
 
 }  // namespace

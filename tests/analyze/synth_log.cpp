@@ -167,6 +167,24 @@ std::vector<Event> makeEvents(const Spec& spec, Truth* truth) {
     put(tr.projector_corners, rect(400, 300, 200, 150));
     tr.alignment_rms_px = a;
     tr.plane_position_mm[2] = 1000;
+    // As in lock-step with latency 1.5: command c is shown from c + 1.5 to
+    // c + 2.5, so its display interval is reported by the truth of c + 3;
+    // its RMS is the exposure alignment of the frame that saw it (c + 2)
+    // plus 0.25 px. Frame 250 reports none, 251 both 247 and 248.
+    auto shownOf = [&](int c) {  // -1 for a command seen in an init frame, as the rig has it
+      const int f = c + 2;
+      if (f < spec.init_frames) return -1.0;
+      return (f >= 200 && f < 220 ? 3.0 : 0.5 + 0.125 * (f % 5)) + 0.25;
+    };
+    for (int c = s - 3 - (s == 251); c <= s - 3 && s != 250; ++c) {
+      if (c < 0) continue;
+      tr.shown_cmd_seq.push_back(c);
+      tr.shown_binary_frames.push_back(6);
+      tr.shown_alignment_rms_px.push_back(shownOf(c));
+      tr.shown_alignment_max_px.push_back(shownOf(c) < 0 ? -1.0 : shownOf(c) + 0.1);
+    }
+    tr.shown_n = static_cast<int16_t>(tr.shown_cmd_seq.size());
+    if (tracking) t.shown.push_back(s + 1 < spec.frames ? shownOf(s - 2) : NAN);
     if (s == 70) {  // a NaN twin first: malformed, the good one still counts
       truth_t bad = tr;
       bad.alignment_rms_px = NAN;

@@ -4,7 +4,8 @@
 //
 // 400 frames at 400 Hz: 20 initialisation frames (WHITE, BLACK, ARUCO,
 // ARUCO_INV; templates at seq 15 and 19), then F/~F. Alignment error
-// 0.5..1.0 px (pattern of 5) except a 3 px stretch at seq 200..219. Frames
+// 0.5..1.0 px (pattern of 5) except a 3 px stretch at seq 200..219; as
+// shown (over the command's display interval) 0.25 px more. Frames
 // 100 and 101 have no surface/fiducial/command (dropped), 150 is
 // FRAME_DROPPED with a HOLD command, 300..304 are LOST (fiducial FAILED,
 // HOLD). Three malformed messages (a wrong fingerprint on the surface
@@ -36,6 +37,7 @@ struct Spec {
 struct Truth {
   std::map<std::string, int64_t> count, malformed;  // per channel
   std::vector<double> alignment, visual, surface_err, fiducial_err;  // tracking phase
+  std::vector<double> shown;  // alignment_shown_px per tracking frame (NaN: its command's interval not reported)
   std::map<std::string, std::vector<double>> stage_ms;               // latency_ms keys
 };
 

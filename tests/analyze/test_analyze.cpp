@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -104,6 +105,13 @@ TEST(Analyze, SyntheticRunEveryField) {
   EXPECT_NEAR(r["tracking_rms_px"]["fiducial"]["max"].get<double>(), 0.4, 1e-9);
   expectRms(r["alignment_rms_px"], t.alignment, "alignment");
   expectRms(r["visual_rms_px"], t.visual, "visual");
+  // As shown: every tracking frame but the last (its command's interval had not ended).
+  std::vector<double> shown;
+  for (double v : t.shown)
+    if (!std::isnan(v)) shown.push_back(v);
+  EXPECT_EQ(shown.size(), 379u);
+  EXPECT_DOUBLE_EQ(r["alignment_shown_px"]["max"].get<double>(), 3.25);
+  expectRms(r["alignment_shown_px"], shown, "alignment as shown");
   expectRms(r["tracking_rms_px"]["surface"], t.surface_err, "tracking surface");
   expectRms(r["tracking_rms_px"]["fiducial"], t.fiducial_err, "tracking fiducial");
 
@@ -159,6 +167,22 @@ TEST(Analyze, SyntheticRunEveryField) {
   int lines = 0;
   for (std::string l; std::getline(csv, l);) ++lines;
   EXPECT_EQ(lines, 401);
+  {  // the as-shown columns: frame 250 (command 248, reported with 247 by frame 251) and the last frame (none)
+    std::ifstream c2(dir / "out" / "frames.csv");
+    std::string header, row, r250, r399;
+    std::getline(c2, header);
+    EXPECT_NE(header.find(",alignment_shown,alignment_shown_max"), std::string::npos) << header;
+    while (std::getline(c2, row)) {
+      if (row.rfind("250,", 0) == 0) r250 = row;
+      if (row.rfind("399,", 0) == 0) r399 = row;
+    }
+    const double a250 = 0.5 + 0.125 * (250 % 5) + 0.25;
+    char want[64];
+    std::snprintf(want, sizeof want, ",%.6g,%.6g", a250, a250 + 0.1);
+    EXPECT_TRUE(r250.size() > std::strlen(want) && r250.compare(r250.size() - std::strlen(want), std::string::npos, want) == 0)
+        << r250 << " should end with " << want;
+    EXPECT_TRUE(r399.size() > 8 && r399.compare(r399.size() - 8, 8, ",nan,nan") == 0) << r399;
+  }
   const fs::path video = fs::exists(dir / "out" / "observer.mp4") ? dir / "out" / "observer.mp4" : dir / "out" / "observer.avi";
   cv::VideoCapture cap(video.string());
   ASSERT_TRUE(cap.isOpened()) << video;

@@ -1,11 +1,14 @@
 // rig::ProjectorTimeline (common/rig/projector_timeline.h): the lock-step
 // gate, when commands take effect, HOLD, duplicates, time-outs, late
-// commands, and the pattern shown at an exposure.
+// commands, and the pattern shown at an exposure; rig::ShownAlignment
+// (common/rig/shown_alignment.h): the true alignment over every binary frame.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "rig/projector_timeline.h"
+#include "rig/scene.h"
+#include "rig/shown_alignment.h"
 #include "stickies/frame_t.hpp"
 
 namespace stickies::rig {
@@ -341,6 +344,139 @@ TEST(ProjectorTimeline, TrackKeepsTheInitRectAndInitKeepsTheFiducial) {
   const ShownState& i = tl.at(3);
   EXPECT_DOUBLE_EQ(i.fiducial[0].x(), 123.0);
   EXPECT_DOUBLE_EQ(i.init_rect[0].x(), 310.0);
+}
+
+// ---- between exposures: binary frames ----------------------------------
+
+TEST(ProjectorTimeline, BinaryFramesSeeTheCommandFromItsEffectOn) {
+  ProjectorTimeline tl(1.5);
+  tl.addLockstep(track(0, 100.0));  // effect 1.5
+  tl.addLockstep(init(1, square(300.0, 200.0, 300.0)));  // effect 2.5
+  EXPECT_EQ(tl.atTime(1.0).cmd_seq, -1);
+  EXPECT_EQ(tl.atTime(1.0 + 2.0 / 6.0).cmd_seq, -1);
+  EXPECT_EQ(tl.atTime(1.5).cmd_seq, 0);
+  EXPECT_EQ(tl.at(2).cmd_seq, 0);
+  EXPECT_EQ(tl.atTime(2.0 + 2.0 / 6.0).cmd_seq, 0);
+  const ShownState& i = tl.atTime(2.5);
+  EXPECT_EQ(i.cmd_seq, 1);
+  EXPECT_EQ(i.mode_since, 3) << "the first exposure in INIT, as without the binary frames";
+  EXPECT_EQ(patternAt(tl.at(3), 3), kWhite);
+}
+
+/// The rig's order per camera frame t: the binary frames since exposure
+/// t - 1, then exposure t (its alignment), then the pipeline's command for
+/// t, exact at t's exposure (fiducial = the projector pixels that light the
+/// true surface corners then). `exposure[t]` is the alignment at exposure t.
+struct Loop {
+  Scene scene;
+  ProjectorTimeline tl{1.5};
+  ShownAlignment shown{6, 400.0, 0.0};
+  std::vector<ShownInterval> ended;
+  std::vector<double> exposure;
+  std::vector<std::vector<double>> binary;  // binary[t]: e at t + k / 6
+
+  explicit Loop(Trajectory motion)
+      : scene(TexturedPlane(cv::Mat(640, 800, CV_32FC1, cv::Scalar(1.0)), 200.0),
+              RigidTransform{Mat3::Identity(), Vec3(0, 0, 600)}, defaultCamera(), defaultProjector(),
+              std::move(motion)) {}
+
+  void run(int64_t frames) {
+    for (int64_t t = 0; t < frames; ++t) {
+      if (t > 0) {
+        shown.measure(t - 1, scene, tl, nullptr, ended);
+        binary.push_back(shown.binaryErrors());
+      }
+      const FrameGeometry g = scene.at(static_cast<double>(t) / 400.0);
+      exposure.push_back(trueAlignmentPx(g, tl.at(t), nullptr));
+      ProjectorCommand c = track(t);
+      c.fiducial = *cameraToProjector(g, g.surface_cam);
+      tl.addLockstep(c);
+    }
+  }
+};
+
+TEST(ShownAlignment, StaticSheetPerfectCommandIsZeroAtEveryBinaryFrame) {
+  Loop l(Trajectory::still());
+  l.run(40);
+  // The start-up state (BLANK) until 1.5: binary frames 0 .. 8 of the display.
+  ASSERT_FALSE(l.ended.empty());
+  EXPECT_EQ(l.ended[0].cmd_seq, -1);
+  EXPECT_EQ(l.ended[0].binary_frames, 9);
+  EXPECT_EQ(l.ended[0].rms_px, -1.0) << "nothing shown in TRACK";
+  for (int64_t t = 2; t < 39; ++t)
+    for (double e : l.binary[static_cast<size_t>(t)]) {
+      // Two homographies there and back: 1e-6 px (FiducialAtSurfaceCornersHasTruthAtSurfaceCorners).
+      EXPECT_GE(e, 0.0) << "frame " << t;
+      EXPECT_LT(e, 1e-6) << "frame " << t;
+    }
+  // Every command after it: shown 6 binary frames, from seq + 1.5 to seq + 2.5; the last ended at 38.5 is seq 36.
+  ASSERT_EQ(l.ended.size(), 38u);
+  for (size_t i = 1; i < l.ended.size(); ++i) {
+    EXPECT_EQ(l.ended[i].cmd_seq, static_cast<int64_t>(i) - 1);
+    EXPECT_EQ(l.ended[i].binary_frames, 6);
+    EXPECT_LT(l.ended[i].rms_px, 1e-6);
+    EXPECT_LT(l.ended[i].max_px, 1e-6);
+  }
+}
+
+// The sheet slides in its own plane at a constant 200 mm/s (0.5 mm per
+// camera frame), so the plane, and with it where a projector pixel lands,
+// does not change: the fiducial of command s stays at the true surface
+// corners of exposure s while the surface moves on. To first order the
+// error after a lag of d frames is d * e1, e1 the corners' RMS motion per
+// frame. Command s is shown at binary frames s + 1.5 + k / 6, k = 0..5:
+//   at the exposure (s + 2):     2 e1
+//   as shown (RMS over k):       e1 sqrt(mean_k (1.5 + k/6)^2) = e1 sqrt(811 / 216) = 1.93769 e1
+//   as shown (max, k = 5):       (2.5 - 1/6) e1 = 2.33333 e1
+// Tolerance 0.5 %: the camera (toed in by 9.5 deg) sees the motion through
+// a homography, whose change of scale over the ~1.5 mm of a lag is far
+// below that (measured deviation: see the assertion messages).
+TEST(ShownAlignment, SheetAtConstantVelocityGivesTheLagOfEachBinaryFrame) {
+  Loop l(Trajectory::fromSamples({TimedPose{0.0, {}}, TimedPose{1.0, {Vec3(200.0, 0.0, 0.0)}}}));
+  l.run(60);
+  const double mean_sq = 811.0 / 216.0;
+  int checked = 0;
+  for (const ShownInterval& iv : l.ended) {
+    if (iv.cmd_seq < 10 || iv.cmd_seq > 50) continue;
+    const int64_t s = iv.cmd_seq;
+    const FrameGeometry a = l.scene.at(s / 400.0), b = l.scene.at((s + 1) / 400.0);
+    const double e1 = cornerRms(a.surface_cam, b.surface_cam);
+    ASSERT_GT(e1, 0.3);  // ~0.6 px per frame at this geometry
+    EXPECT_EQ(iv.binary_frames, 6);
+    const double at_exposure = l.exposure[static_cast<size_t>(s + 2)];
+    EXPECT_NEAR(at_exposure, 2.0 * e1, 0.005 * 2.0 * e1) << "seq " << s;
+    EXPECT_NEAR(iv.rms_px, std::sqrt(mean_sq) * e1, 0.005 * iv.rms_px) << "seq " << s << ", e1 " << e1;
+    EXPECT_NEAR(iv.max_px, (2.5 - 1.0 / 6.0) * e1, 0.005 * iv.max_px) << "seq " << s;
+    // As shown is below the exposure's figure here: the exposure sits past the interval's middle (2.0 vs 1.5..2.33).
+    EXPECT_LT(iv.rms_px, at_exposure);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 41);
+  // Binary frame 0 of each interval is the exposure itself: the same number.
+  for (size_t t = 0; t + 1 < l.exposure.size(); ++t) EXPECT_EQ(l.binary[t][0], l.exposure[t]) << "frame " << t;
+}
+
+TEST(ShownAlignment, HeldCommandSpansItsWholeDisplayAndInitIsNotMeasured) {
+  Loop l(Trajectory::still());
+  // By hand instead of Loop::run: command 0 exact, 1 and 2 HOLD, 3 INIT, 4 TRACK.
+  const FrameGeometry g = l.scene.at(0.0);
+  ProjectorCommand c0 = track(0);
+  c0.fiducial = *cameraToProjector(g, g.surface_cam);
+  l.tl.addLockstep(c0);
+  l.tl.addLockstep(hold(1));
+  l.tl.addLockstep(hold(2));
+  l.tl.addLockstep(init(3, square(300.0, 200.0, 300.0)));
+  c0.seq = 4;
+  l.tl.addLockstep(c0);
+  for (int64_t t = 0; t < 8; ++t) l.shown.measure(t, l.scene, l.tl, nullptr, l.ended);
+  ASSERT_EQ(l.ended.size(), 3u);  // start-up, 0 (held), 3; 4 is still shown at 8
+  EXPECT_EQ(l.ended[1].cmd_seq, 0);
+  EXPECT_EQ(l.ended[1].binary_frames, 18) << "1.5 .. 4.5: three camera frames";
+  EXPECT_LT(l.ended[1].rms_px, 1e-6);
+  EXPECT_EQ(l.ended[2].cmd_seq, 3);
+  EXPECT_EQ(l.ended[2].binary_frames, 6);
+  EXPECT_EQ(l.ended[2].rms_px, -1.0);
+  EXPECT_EQ(l.ended[2].max_px, -1.0);
 }
 
 }  // namespace
