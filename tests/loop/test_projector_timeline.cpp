@@ -430,7 +430,8 @@ TEST(ShownAlignment, StaticSheetPerfectCommandIsZeroAtEveryBinaryFrame) {
 //   as shown (max, k = 5):       (2.5 - 1/6) e1 = 2.33333 e1
 // Tolerance 0.5 %: the camera (toed in by 9.5 deg) sees the motion through
 // a homography, whose change of scale over the ~1.5 mm of a lag is far
-// below that (measured deviation: see the assertion messages).
+// below that (measured: at most 0.018 % off the three first-order values;
+// e1 0.594..0.600 px, e.g. seq 30: exposure 1.194, shown 1.157, max 1.393 px).
 TEST(ShownAlignment, SheetAtConstantVelocityGivesTheLagOfEachBinaryFrame) {
   Loop l(Trajectory::fromSamples({TimedPose{0.0, {}}, TimedPose{1.0, {Vec3(200.0, 0.0, 0.0)}}}));
   l.run(60);
