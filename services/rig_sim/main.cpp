@@ -327,10 +327,14 @@ class RigProcess {
   void renderFrame(int64_t t) {
     // The binary frames shown since the last exposure, before the timeline
     // moves on to this one (every command effective before it has arrived:
-    // the gate in lock-step, the rig's own clock in real time).
+    // the gate in lock-step, the rig's own clock in real time). Against the
+    // newest anchor: templates arrive with the first TRACK command made from
+    // them, which is shown before the next exposure (with the anchor of the
+    // last exposure that command measured 24 px, the distance from the
+    // content rectangle to the init rectangle, at the start of every run).
     shown_ended_.clear();
     if (t > 0)
-      shown_.measure(t - 1, scene_, timeline_, truth_anchor_.valid ? &truth_anchor_.texel : nullptr, shown_ended_);
+      shown_.measure(t - 1, scene_, timeline_, active_anchor_.valid ? &active_anchor_.texel : nullptr, shown_ended_);
     const double sim_t = t / sc_.camera_fps;
     const rig::FrameGeometry g = scene_.at(std::max(0.0, sim_t - sc_.hold_s));
     const rig::ShownState& st = timeline_.at(t);
@@ -424,7 +428,6 @@ class RigProcess {
         rig::trueSurfaceCorners(g, active_anchor_.valid ? &active_anchor_.texel : nullptr);
     const Quad& surface = surface_truth.corners;
     const bool surface_ok = surface_truth.valid;
-    truth_anchor_ = active_anchor_;  // the binary frames until the next exposure are measured on the same points
     truth_.surface_valid = surface_ok;
     svc::fromQuad(surface, truth_.surface_corners);
     std::optional<Quad> fid;
@@ -567,7 +570,6 @@ class RigProcess {
   int64_t observer_deferred_ = 0;
   std::array<Anchor, kAnchors> anchors_{};
   Anchor active_anchor_;
-  Anchor truth_anchor_;  ///< the anchor of the last published truth
 };
 
 }  // namespace
