@@ -68,6 +68,9 @@ def title_suffix(d):
             parts.append("%g fps" % run["camera_fps"])
         if a.get("p50") is not None:
             parts.append("alignment p50 %.2f px, p95 %.2f px" % (a["p50"], a["p95"]))
+        s = r.get("alignment_shown_px", {})
+        if s.get("p50") is not None:
+            parts.append("as shown p50 %.2f, p95 %.2f" % (s["p50"], s["p95"]))
         return " (" + ", ".join(parts) + ")" if parts else ""
     except (OSError, ValueError):
         return ""
@@ -109,12 +112,12 @@ def rms(c, out, suffix, threshold):
     fig, ax = plt.subplots(figsize=(10, 4.2))
     shade_init(ax, c)
     t = c["t_s"]
-    ax.plot(t, c["alignment_rms"], color="tab:blue", lw=1.0, label="alignment RMS (truth, at the exposure)")
+    ax.plot(t, c["alignment_rms"], color="tab:blue", lw=1.0, zorder=3, label="alignment RMS (truth, at the exposure)")
     shown = c.get("alignment_shown")  # absent in the frames.csv of older runs
     if shown:
-        ax.plot(t, shown, color="tab:purple", lw=1.0, alpha=0.8,
+        ax.plot(t, shown, color="tab:purple", lw=1.0, zorder=4,
                 label="alignment RMS (truth, as shown: over the command's binary frames)")
-    ax.plot(t, c["visual_rms"], color="tab:orange", lw=0.8, alpha=0.85, label="visual RMS (tracked corners)")
+    ax.plot(t, c["visual_rms"], color="tab:orange", lw=0.8, alpha=0.6, zorder=2, label="visual RMS (tracked corners)")
     if threshold:
         ax.axhline(threshold, color="k", lw=0.6, ls=":", label="gap threshold %g px" % threshold)
     vals = [v for v in c["alignment_rms"] + c["visual_rms"] + (shown or []) if not math.isnan(v)]
