@@ -186,9 +186,12 @@ TEST(Analyze, SyntheticRunEveryField) {
     const double a250 = 0.5 + 0.125 * (250 % 5) + 0.25;
     char want[64];
     std::snprintf(want, sizeof want, ",%.6g,%.6g", a250, a250 + 0.1);
-    EXPECT_TRUE(r250.size() > std::strlen(want) && r250.compare(r250.size() - std::strlen(want), std::string::npos, want) == 0)
-        << r250 << " should end with " << want;
-    EXPECT_TRUE(r399.size() > 8 && r399.compare(r399.size() - 8, 8, ",nan,nan") == 0) << r399;
+    // tracked, misaligned_shown follow the two as-shown columns.
+    EXPECT_NE(header.find(",alignment_shown,alignment_shown_max,tracked,misaligned_shown"), std::string::npos) << header;
+    const std::string want250 = std::string(want) + ",1,0";
+    EXPECT_TRUE(r250.size() > want250.size() && r250.compare(r250.size() - want250.size(), std::string::npos, want250) == 0)
+        << r250 << " should end with " << want250;
+    EXPECT_TRUE(r399.size() > 12 && r399.compare(r399.size() - 12, 12, ",nan,nan,1,0") == 0) << r399;
   }
   const fs::path video = fs::exists(dir / "out" / "observer.mp4") ? dir / "out" / "observer.mp4" : dir / "out" / "observer.avi";
   cv::VideoCapture cap(video.string());
