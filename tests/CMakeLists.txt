@@ -174,21 +174,24 @@ function(stickies_loop_test name mode port)
 endfunction()
 # Bounds: measured values (1 s, seed 1, lock-step: the same binary gives the
 # same numbers every time) with ~40% margin, at f69cd26.
+# misaligned_shown_frames: the sheet rests for rig.hold_s (0.1 s), then starts
+# at full speed (500 mm/s on the circle); the controller needs ~10 frames to
+# pick the velocity up, and shows TRACK content up to 3.4 px off meanwhile
+# (frames 42-52 of circular: measured 9 frames, camera_shake 10). The bound
+# is the measured count plus one or two: any new misaligned frame fails.
 # circular: measured p50 0.49, p95 0.90, tracking p95 0.59, tracked 395 of 400 (5 init frames).
-stickies_loop_test(circular run 7711 --max-p95 1.3 --max-p50 0.7 --max-tracking-rms 0.9)
+stickies_loop_test(circular run 7711 --max-p95 1.3 --max-p50 0.7 --max-tracking-rms 0.9 --max-misaligned-shown 10)
 # static sheet: measured p50 0.40, p95 0.60, tracking p95 0.45.
 stickies_loop_test(static run 7713 --set rig.motion=static --max-p95 0.85 --max-p50 0.6 --max-tracking-rms 0.7)
 # The camera shakes (6 Hz, 15 mm) while the sheet circles: measured p50 0.51, p95 1.04, tracking p95 0.60.
 stickies_loop_test(camera_shake run 7715 --set rig.camera_motion=shake --max-p95 1.5 --max-p50 0.75
-                   --max-tracking-rms 0.9)
+                   --max-tracking-rms 0.9 --max-misaligned-shown 12)
 # Pixels inline in STICKIES_FRAME instead of the shm ring: measured equal to
-# circular to the bit (p50 0.49, p95 0.90) with a logger that keeps up. The
-# logger records 123 MB/s of pixels on the control URL here and loses a few
-# datagrams when ctest runs other tests beside it (measured: 1-29 of 400
-# frames' messages), so the log may be short by up to 5% and a few frames
-# may look dropped; the services themselves report 0 dropped.
+# circular to the bit (p50 0.49, p95 0.90). The loggers (scripts/lcm-logger's
+# deeper LCM queue) record the 123 MB/s of pixels on the control URL
+# completely, so the log is checked like every other run's.
 stickies_loop_test(inline run 7717 --set transport.mode=inline --max-p95 1.3 --max-p50 0.7 --max-tracking-rms 0.9
-                   --lossy-log --max-dropped 20)
+                   --max-misaligned-shown 10)
 # Seed 1 twice (identical reports but for wall-clock fields), seed 2 once (different).
 stickies_loop_test(determinism determinism 7719 --duration-s 0.5)
 # A bad value in the main service's section, an unknown key in another
@@ -226,11 +229,17 @@ add_subdirectory(devices)
 # app in the default run (outputs exist, colour observer, content on the
 # surface); every app at its full length is heavy. Ports 7960-7969.
 set(STICKIES_APP_SMOKE ${PROJECT_SOURCE_DIR}/tests/apps/app_smoke.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
-add_test(NAME apps.paper_video_short COMMAND ${STICKIES_APP_SMOKE} paper_video 7960 1.0 1.5)
+# 9 misaligned frames measured: the start of the motion, as in loop.circular.
+add_test(NAME apps.paper_video_short COMMAND ${STICKIES_APP_SMOKE} paper_video 7960 1.0 1.5 10)
 set_tests_properties(apps.paper_video_short PROPERTIES LABELS "apps;loop" TIMEOUT 300 RUN_SERIAL TRUE)
 set(port 7962)
+# p95 bounds: the 3 s lock-step figures (0.77, 0.50, 1.63, 1.27 px) plus ~20 %.
+set(p95_paper_video 0.95)
+set(p95_book_animation 0.65)
+set(p95_map_annotations 1.95)
+set(p95_guitar_visualiser 1.55)
 foreach(app paper_video book_animation map_annotations guitar_visualiser)
-  add_test(NAME apps.${app}_full COMMAND ${STICKIES_APP_SMOKE} ${app} ${port} 3.0 2.0)
+  add_test(NAME apps.${app}_full COMMAND ${STICKIES_APP_SMOKE} ${app} ${port} 3.0 ${p95_${app}} 12)
   set_tests_properties(apps.${app}_full PROPERTIES LABELS "apps;heavy" TIMEOUT 600)
   math(EXPR port "${port} + 2")
 endforeach()

@@ -797,7 +797,6 @@ int runSupervisor(int argc, char** argv) {
   Config root;
   std::vector<ServiceSpec> specs;
   std::string out_dir;
-  std::string auto_counts_dir;  // OUT/publish_counts when run.out sets it, emptied at start
   int logger_nice = -10;  // run.logger_nice, see the loggers below
   int logger_queue = 65536;  // run.logger_queue_capacity, see the loggers below
   svc::LcmUrls urls;
@@ -827,8 +826,11 @@ int runSupervisor(int argc, char** argv) {
     std::string counts_dir = root.sectionOr("lcm").get<std::string>("publish_counts_dir", "");
     if (counts_dir.empty() && !out_dir.empty()) {
       counts_dir = (fs::absolute(out_dir) / "publish_counts").string();
-      auto_counts_dir = counts_dir;
       sets.push_back("lcm.publish_counts_dir=" + counts_dir);
+      std::error_code ec;
+      fs::remove_all(counts_dir, ec);  // the counts of an earlier run into the same folder
+      fs::create_directories(counts_dir, ec);
+      if (ec) throw std::runtime_error("cannot create '" + counts_dir + "': " + ec.message());
     }
     svc::PublishCounts::setProcessDefaults(counts_dir, "supervisor");
     const supervise::ReinitSettings rs = supervise::parseReinitSettings(root);
@@ -861,14 +863,6 @@ int runSupervisor(int argc, char** argv) {
       return 2;
     }
     std::ofstream(fs::path(out_dir) / "config.yaml") << YAML::Dump(root.node()) << "\n";
-    if (!auto_counts_dir.empty()) {
-      fs::remove_all(auto_counts_dir, ec);  // counts of an earlier run into the same folder
-      fs::create_directories(auto_counts_dir, ec);
-      if (ec) {
-        spdlog::error("supervisor: cannot create '{}': {}", auto_counts_dir, ec.message());
-        return 2;
-      }
-    }
     // -m: the default 100 MB of unwritten messages overflows with inline
     // frames on the control URL (123 MB/s at 400 Hz) on a loaded machine.
     const std::string logger = findOnPath(root.sectionOr("run").get<std::string>("logger", "lcm-logger"));
@@ -919,6 +913,10 @@ int runSupervisor(int argc, char** argv) {
   int rc = 1;
   if (sup.startAll()) rc = sup.run(g_stop);
   sup.stopAll();
+  // The last messages (the final status above, the services' last words)
+  // are still in flight or in the loggers' queues: give the loggers time to
+  // write them before they are told to stop.
+  if (!loggers.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(300));
   for (auto& l : loggers) {
     l.signalGroup(SIGINT);
     l.stop(3.0);

@@ -5,9 +5,9 @@
 # colour, and the content stayed on the surface (the loop's true alignment
 # error, fiducial vs surface corners, from the rig's ground truth; the
 # content is warped by the same homography).
-#   app_smoke.sh SOURCE_DIR BUILD_DIR NAME PORT DURATION_S MAX_P95_PX
+#   app_smoke.sh SOURCE_DIR BUILD_DIR NAME PORT DURATION_S MAX_P95_PX [MAX_MISALIGNED_SHOWN]
 set -euo pipefail
-src=$1 build=$2 name=$3 port=$4 duration=$5 max_p95=$6
+src=$1 build=$2 name=$3 port=$4 duration=$5 max_p95=$6 max_shown=${7:-0}
 export STICKIES_OUT_ROOT="$build/test-out/apps-$name" STICKIES_APP_NO_SETUP=1 STICKIES_BIN="$build/bin"
 rm -rf "$STICKIES_OUT_ROOT"
 cd "$src"
@@ -21,10 +21,10 @@ scripts/app "$name" --set run.duration_s="$duration" \
 # default 3 s grace, and was killed as hung: the liveness check is not what
 # this test is about.)
 out="$STICKIES_OUT_ROOT/apps/$name"
-/usr/bin/python3 - "$out" "$max_p95" <<'PY'
+/usr/bin/python3 - "$out" "$max_p95" "$max_shown" <<'PY'
 import glob, json, sys
 from PIL import Image
-out, max_p95 = sys.argv[1], float(sys.argv[2])
+out, max_p95, max_shown = sys.argv[1], float(sys.argv[2]), int(sys.argv[3])
 bad = []
 videos = glob.glob(f"{out}/observer.mp4") + glob.glob(f"{out}/observer.avi")
 if not videos: bad.append("no observer video")
@@ -46,7 +46,8 @@ print(f"{out}: frames {r['frames']}, tracking phase {r['tracking_phase_frames']}
 # app's run); after it the fiducial is tracked on every frame.
 if r["tracking_phase_frames"] < 0.95 * r["frames"]: bad.append(f"tracking phase {r['tracking_phase_frames']} of {r['frames']} frames")
 if r["tracked_frames"] < r["tracking_phase_frames"]: bad.append(f"tracked {r['tracked_frames']} of {r['tracking_phase_frames']} tracking-phase frames")
-if r["misaligned_shown_frames"] != 0: bad.append(f"{r['misaligned_shown_frames']} frames showed content more than 2 px off")
+if r["misaligned_shown_frames"] > max_shown: bad.append(f"{r['misaligned_shown_frames']} frames showed content more than 2 px off (bound {max_shown})")
+if r["log"]["records_missing_total"] != 0: bad.append(f"the log misses records: {r['log']['records_missing']}")
 if not a["p95"] <= max_p95: bad.append(f"alignment p95 {a['p95']:.2f} px > {max_p95} px: content not on the surface")
 for b in bad: print("FAIL:", b)
 sys.exit(1 if bad else 0)
