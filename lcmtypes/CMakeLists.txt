@@ -17,8 +17,12 @@ add_custom_command(
   COMMENT "lcm-gen --cpp lcmtypes/*.lcm")
 add_custom_target(stickies_lcmtypes_gen DEPENDS ${LCM_HEADERS})
 add_library(stickies_lcmtypes INTERFACE)
+add_library(stickies::lcmtypes ALIAS stickies_lcmtypes)
 add_dependencies(stickies_lcmtypes stickies_lcmtypes_gen)
-target_include_directories(stickies_lcmtypes INTERFACE ${LCM_CPP_OUT})
+# Installed and exported as stickies::lcmtypes (cmake/StickiesInstall.cmake).
+set_target_properties(stickies_lcmtypes PROPERTIES EXPORT_NAME lcmtypes)
+target_include_directories(stickies_lcmtypes INTERFACE $<BUILD_INTERFACE:${LCM_CPP_OUT}>
+                                                       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(stickies_lcmtypes INTERFACE PkgConfig::LCM)
 # lcm_coretypes.h decodes a double by writing it through an int64_t*: with
 # strict aliasing, GCC -O2 folds the read of a value-initialised double field
@@ -44,4 +48,12 @@ if(Java_JAVAC_EXECUTABLE AND Java_JAR_EXECUTABLE AND LCM_JAR)
   add_custom_target(stickies_lcmtypes_jar ALL DEPENDS ${STICKIES_TYPES_JAR})
 else()
   message(STATUS "javac or lcm.jar not found: the lcm-spy jar of our types is not built")
+endif()
+
+# Installed: the contract (.lcm) and its generated C++ headers, for
+# downstream projects (find_package(stickies), cmake/StickiesInstall.cmake).
+install(FILES ${STICKIES_LCM_FILES} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/stickies/lcmtypes)
+install(FILES ${LCM_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/stickies)
+if(TARGET stickies_lcmtypes_jar)
+  install(FILES ${STICKIES_TYPES_JAR} DESTINATION ${CMAKE_INSTALL_DATADIR}/java)
 endif()

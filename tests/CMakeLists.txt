@@ -269,3 +269,6 @@ set_tests_properties(security.unprivileged_loop PROPERTIES LABELS security TIMEO
 # Fuzz targets (label "fuzz", a short deterministic run each) and the tests
 # of what they found: tests/fuzz, docs/fuzzing.md.
 add_subdirectory(fuzz)
+
+# Install, find_package(stickies) from another project (label "ecosystem"): tests/ecosystem.
+add_subdirectory(ecosystem)

@@ -1,0 +1,37 @@
+# cmake -DBUILD=<stickies build dir> -DSRC=<source dir> -DOUT=<scratch dir> -P install_find_package.cmake
+# Installs the build into OUT/prefix, then configures, builds and runs
+# tests/ecosystem/downstream against it (find_package(stickies), stickies::lcmtypes).
+# Also checks that the install holds the services and not the test binaries.
+file(REMOVE_RECURSE ${OUT})
+set(prefix ${OUT}/prefix)
+
+function(run)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "failed (${rc}): ${ARGN}\n${out}\n${err}")
+  endif()
+  set(run_out "${out}" PARENT_SCOPE)
+endfunction()
+
+run(${CMAKE_COMMAND} --install ${BUILD} --prefix ${prefix})
+
+foreach(f bin/stickies-supervisor bin/stickies-surface-tracker bin/stickies-analyze
+          include/stickies/frame_t.hpp include/stickies/lcmtypes/frame_t.lcm
+          share/stickies/configs/sim.yaml share/stickies/scripts/lcm-spy)
+  if(NOT EXISTS ${prefix}/${f})
+    message(FATAL_ERROR "not installed: ${prefix}/${f}")
+  endif()
+endforeach()
+file(GLOB unwanted ${prefix}/bin/*test* ${prefix}/bin/*fuzz* ${prefix}/bin/*fake* ${prefix}/bin/*bench*)
+if(unwanted)
+  message(FATAL_ERROR "test binaries installed: ${unwanted}")
+endif()
+
+run(${CMAKE_COMMAND} -S ${SRC}/tests/ecosystem/downstream -B ${OUT}/downstream-build -G Ninja
+    -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix})
+run(${CMAKE_COMMAND} --build ${OUT}/downstream-build)
+run(${OUT}/downstream-build/downstream)
+message(STATUS "${run_out}")
+if(NOT run_out MATCHES "downstream ok")
+  message(FATAL_ERROR "downstream printed: ${run_out}")
+endif()
