@@ -3,7 +3,9 @@ add_executable(stickies-bench
   bench_tracking.cpp
   bench_render.cpp
 )
-target_link_libraries(stickies-bench PRIVATE stickies_test_support benchmark::benchmark)
+# cv::findTransformECC (the ECC baseline) is in OpenCV's video module, needed only here.
+find_package(OpenCV 4 REQUIRED COMPONENTS video)
+target_link_libraries(stickies-bench PRIVATE stickies_test_support benchmark::benchmark opencv_video)
 
 # build/bin/stickies-bench-transport: one-way latency between two processes
 # (LCM 200 B, inline frame, shm ring + notification; docs/realtime.md). The
