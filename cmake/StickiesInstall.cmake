@@ -29,7 +29,8 @@ set(STICKIES_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/stickies)
 install(TARGETS stickies_lcmtypes EXPORT stickiesTargets)
 install(EXPORT stickiesTargets NAMESPACE stickies:: DESTINATION ${STICKIES_CMAKE_DIR})
 configure_package_config_file(${CMAKE_CURRENT_LIST_DIR}/stickiesConfig.cmake.in
-                              ${CMAKE_BINARY_DIR}/stickiesConfig.cmake INSTALL_DESTINATION ${STICKIES_CMAKE_DIR})
+                              ${CMAKE_BINARY_DIR}/stickiesConfig.cmake INSTALL_DESTINATION ${STICKIES_CMAKE_DIR}
+                              PATH_VARS STICKIES_PYTHON_INSTALL_DIR)
 # 0.x: a minor version may change the messages, so only the same minor matches.
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/stickiesConfigVersion.cmake
                                  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)

@@ -1,5 +1,6 @@
-# The LCM contract: C++ headers (header-only target `stickies_lcmtypes`) and,
-# where javac exists, a jar that lcm-spy loads to decode our channels.
+# The LCM contract: C++ headers (header-only target `stickies_lcmtypes`), the
+# Python package `stickies` and, where javac exists, a jar that lcm-spy loads
+# to decode our channels.
 file(GLOB STICKIES_LCM_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.lcm)
 set(LCM_CPP_OUT ${CMAKE_BINARY_DIR}/lcmtypes/cpp)
 set(LCM_HEADERS)
@@ -30,6 +31,27 @@ target_link_libraries(stickies_lcmtypes INTERFACE PkgConfig::LCM)
 # the generated types needs this.
 target_compile_options(stickies_lcmtypes INTERFACE -fno-strict-aliasing)
 
+# Python: the stickies package (lcm-gen --python), plain `struct` code; only
+# LCM I/O needs Python's `lcm` module (docs/lcm-tools.md).
+set(LCM_PY_OUT ${CMAKE_BINARY_DIR}/lcmtypes/python)
+set(LCM_PY_FILES ${LCM_PY_OUT}/stickies/__init__.py)
+foreach(lcm_file ${STICKIES_LCM_FILES})
+  get_filename_component(type_name ${lcm_file} NAME_WE)
+  list(APPEND LCM_PY_FILES ${LCM_PY_OUT}/stickies/${type_name}.py)
+endforeach()
+add_custom_command(
+  OUTPUT ${LCM_PY_FILES}
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${LCM_PY_OUT}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${LCM_PY_OUT}
+  COMMAND ${LCM_GEN} --python --ppath ${LCM_PY_OUT} ${STICKIES_LCM_FILES}
+  # lcm-gen's byte arrays start as a str, which its encode() refuses: fix_python.cmake.
+  COMMAND ${CMAKE_COMMAND} -DDIR=${LCM_PY_OUT} -P ${CMAKE_CURRENT_SOURCE_DIR}/fix_python.cmake
+  DEPENDS ${STICKIES_LCM_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/fix_python.cmake
+  COMMENT "lcm-gen --python lcmtypes/*.lcm")
+add_custom_target(stickies_lcmtypes_py ALL DEPENDS ${LCM_PY_FILES})
+set(STICKIES_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
+    "Where the Python package `stickies` is installed, relative to the prefix")
+
 find_package(Java COMPONENTS Development QUIET)
 find_file(LCM_JAR lcm.jar PATHS /usr/share/java NO_DEFAULT_PATH)
 if(Java_JAVAC_EXECUTABLE AND Java_JAR_EXECUTABLE AND LCM_JAR)
@@ -50,10 +72,11 @@ else()
   message(STATUS "javac or lcm.jar not found: the lcm-spy jar of our types is not built")
 endif()
 
-# Installed: the contract (.lcm) and its generated C++ headers, for
+# Installed: the contract (.lcm), its generated C++ headers and Python package, for
 # downstream projects (find_package(stickies), cmake/StickiesInstall.cmake).
 install(FILES ${STICKIES_LCM_FILES} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/stickies/lcmtypes)
 install(FILES ${LCM_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/stickies)
+install(FILES ${LCM_PY_FILES} DESTINATION ${STICKIES_PYTHON_INSTALL_DIR}/stickies)
 if(TARGET stickies_lcmtypes_jar)
   install(FILES ${STICKIES_TYPES_JAR} DESTINATION ${CMAKE_INSTALL_DATADIR}/java)
 endif()

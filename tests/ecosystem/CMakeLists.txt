@@ -1,7 +1,18 @@
 # How stickies fits other projects (label "ecosystem"): installed into a
 # scratch prefix, it is found and used by a downstream CMake project. Needs
 # the installed targets built (scripts/test builds everything).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME ecosystem.install_find_package
-  COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DSRC=${PROJECT_SOURCE_DIR}
+  COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DSRC=${PROJECT_SOURCE_DIR} -DPYTHON=${Python3_EXECUTABLE}
           -DOUT=${CMAKE_BINARY_DIR}/test-out/ecosystem-install -P ${CMAKE_CURRENT_SOURCE_DIR}/install_find_package.cmake)
 set_tests_properties(ecosystem.install_find_package PROPERTIES LABELS "ecosystem" TIMEOUT 120)
+
+# The generated Python package (lcm-gen --python, build/lcmtypes/python) and
+# the C++ types agree byte for byte, both ways (python_roundtrip.py).
+add_executable(stickies-lcm-recode lcm_recode.cpp)
+target_link_libraries(stickies-lcm-recode PRIVATE stickies_lcmtypes)
+add_dependencies(stickies-lcm-recode stickies_lcmtypes_py)
+add_test(NAME ecosystem.python_roundtrip
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python_roundtrip.py $<TARGET_FILE:stickies-lcm-recode>
+          ${CMAKE_BINARY_DIR}/lcmtypes/python ${CMAKE_BINARY_DIR}/test-out/ecosystem-python)
+set_tests_properties(ecosystem.python_roundtrip PROPERTIES LABELS "ecosystem" TIMEOUT 60)
