@@ -38,6 +38,22 @@ pkg_check_modules(ARAVIS REQUIRED IMPORTED_TARGET aravis-0.8)
 pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)
 find_program(LCM_GEN lcm-gen REQUIRED)
 
+# STICKIES_VERSION (stickies_version.h, target stickies_version): what every
+# binary's --version prints. The git part is taken at configure time.
+set(STICKIES_VERSION_STRING ${PROJECT_VERSION})
+find_package(Git QUIET)
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} -C ${PROJECT_SOURCE_DIR} describe --always --dirty
+                  OUTPUT_VARIABLE STICKIES_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET
+                  RESULT_VARIABLE git_rc)
+  if(git_rc EQUAL 0 AND STICKIES_GIT_DESCRIBE)
+    set(STICKIES_VERSION_STRING "${PROJECT_VERSION} (git ${STICKIES_GIT_DESCRIBE})")
+  endif()
+endif()
+configure_file(cmake/stickies_version.h.in ${CMAKE_BINARY_DIR}/generated/stickies_version.h @ONLY)
+add_library(stickies_version INTERFACE)
+target_include_directories(stickies_version INTERFACE ${CMAKE_BINARY_DIR}/generated)
+
 add_subdirectory(lcmtypes)
 add_subdirectory(common)
 add_subdirectory(services)

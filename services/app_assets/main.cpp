@@ -24,6 +24,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "content/animation_source.h"
+#include "stickies_version.h"
 
 namespace {
 
@@ -134,6 +135,7 @@ int main(int argc, char** argv) {
   frames->add_option("video", in, "video file")->required();
   frames->add_option("prefix", out, "output prefix")->required();
   frames->add_option("--every", every, "take every n-th frame")->check(CLI::Range(1, 100000));
+  app.set_version_flag("--version", "stickies-app-assets " STICKIES_VERSION);
   CLI11_PARSE(app, argc, argv);
   if (*frames) return extractFrames(in, out, every);
   if (*video) return makeVideo(out, seconds, fps, size);

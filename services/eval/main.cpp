@@ -18,6 +18,7 @@
 #include "eval/protocol.h"
 #include "eval/report.h"
 #include "rig/rig_config.h"
+#include "stickies_version.h"
 #include "tracking/tracking_config.h"
 #include "util/config.h"
 #include "util/log.h"
@@ -78,6 +79,7 @@ int main(int argc, char** argv) {
   app.add_option("--threads", p.threads, "worker threads")->capture_default_str()->check(CLI::Range(1, 256));
   app.add_option("--out", out_dir, "output directory")->capture_default_str();
   app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off")->capture_default_str();
+  app.set_version_flag("--version", "stickies-eval " STICKIES_VERSION);
   CLI11_PARSE(app, argc, argv);
   if (!setupLogging(log_level, "eval")) {
     spdlog::error("unknown --log-level '{}'", log_level);

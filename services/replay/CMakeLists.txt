@@ -5,4 +5,4 @@ target_include_directories(stickies_replay PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stickies_replay PUBLIC stickies_service_support nlohmann_json::nlohmann_json PkgConfig::LCM)
 
 add_executable(stickies-replay main.cpp)
-target_link_libraries(stickies-replay PRIVATE stickies_replay CLI11::CLI11)
+target_link_libraries(stickies-replay PRIVATE stickies_replay stickies_version CLI11::CLI11)

@@ -13,6 +13,7 @@
 #include <spdlog/spdlog.h>
 
 #include "replay.h"
+#include "stickies_version.h"
 #include "util/log.h"
 
 namespace fs = std::filesystem;
@@ -62,6 +63,7 @@ int main(int argc, char** argv) {
                  "exit 3 when less than this fraction of the tracked frames is in the recording")
       ->check(CLI::Range(0.0, 1.0));
   app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off")->capture_default_str();
+  app.set_version_flag("--version", "stickies-replay " STICKIES_VERSION);
   CLI11_PARSE(app, argc, argv);
   if (!setupLogging(log_level, "replay")) {
     spdlog::error("unknown --log-level '{}'", log_level);

@@ -5,3 +5,4 @@ add_library(stickies_service_support STATIC lcm_node.cpp service_main.cpp frame_
             fault_injection.cpp publish_counts.cpp)
 target_include_directories(stickies_service_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(stickies_service_support PUBLIC stickies_common stickies_lcmtypes CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(stickies_service_support PRIVATE stickies_version)  # service_main.cpp: --version

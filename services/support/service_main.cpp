@@ -12,9 +12,11 @@
 #include <algorithm>
 #include <atomic>
 #include <exception>
+#include <filesystem>
 
 #include <spdlog/spdlog.h>
 
+#include "stickies_version.h"
 #include "util/log.h"
 
 namespace stickies::svc {
@@ -65,6 +67,9 @@ int runService(const std::string& name, int argc, char** argv, const std::functi
   app.add_option("--set", ctx.overrides, "override a config key: key.sub=value (repeatable)");
   app.add_option("--log-level", level, "trace, debug, info, warn, error, off");
   app.add_option("--name", ctx.name, "service name in heartbeats and logs");
+  // Named as installed (stickies-rig-sim), not by service name (rig_sim).
+  const std::string program = argc > 0 ? std::filesystem::path(argv[0]).filename().string() : "stickies " + name;
+  app.set_version_flag("--version", program + " " STICKIES_VERSION);
   if (extra_flags) extra_flags(app);
   try {
     app.parse(argc, argv);

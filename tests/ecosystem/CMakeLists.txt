@@ -16,3 +16,14 @@ add_test(NAME ecosystem.python_roundtrip
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python_roundtrip.py $<TARGET_FILE:stickies-lcm-recode>
           ${CMAKE_BINARY_DIR}/lcmtypes/python ${CMAKE_BINARY_DIR}/test-out/ecosystem-python)
 set_tests_properties(ecosystem.python_roundtrip PROPERTIES LABELS "ecosystem" TIMEOUT 60)
+
+# Every installed program answers --version with the project version
+# (stickies_version.h). Not yet stickies-analyze and stickies-supervisor:
+# their mains are being changed elsewhere and get set_version_flag then.
+set(STICKIES_VERSIONED_PROGRAMS ${STICKIES_INSTALLED_PROGRAMS})
+list(REMOVE_ITEM STICKIES_VERSIONED_PROGRAMS stickies-analyze stickies-supervisor)
+string(REPLACE ";" "," versioned "${STICKIES_VERSIONED_PROGRAMS}")
+add_test(NAME ecosystem.version_flags
+  COMMAND ${CMAKE_COMMAND} -DBIN=$<TARGET_FILE_DIR:stickies-rig-sim> "-DPROGRAMS=${versioned}"
+          -DVERSION=${PROJECT_VERSION} -P ${CMAKE_CURRENT_SOURCE_DIR}/version_flags.cmake)
+set_tests_properties(ecosystem.version_flags PROPERTIES LABELS "ecosystem" TIMEOUT 120)
