@@ -107,6 +107,13 @@ add_test(NAME tools.lcm_spy_xvfb
           --jar "${STICKIES_SPY_JAR}" --publisher $<TARGET_FILE:stickies-spy-publisher>
           --out ${CMAKE_BINARY_DIR}/test-out/lcm-spy)
 set_tests_properties(tools.lcm_spy_xvfb PROPERTIES LABELS "tools" TIMEOUT 120 RUN_SERIAL TRUE)
+# scripts/lcm-logplayer-gui under Xvfb plays a log of 40 heartbeats (written
+# with the generated Python types) that lcm-logger records byte for byte.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME tools.lcm_logplayer_gui_xvfb
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/lcm_logplayer_gui_xvfb.sh --python ${Python3_EXECUTABLE}
+          --pydir ${CMAKE_BINARY_DIR}/lcmtypes/python --out ${CMAKE_BINARY_DIR}/test-out/lcm-logplayer-gui)
+set_tests_properties(tools.lcm_logplayer_gui_xvfb PROPERTIES LABELS "tools" TIMEOUT 120 RUN_SERIAL TRUE)
 
 add_subdirectory(bench)
 
