@@ -5,4 +5,5 @@ add_library(stickies_service_support STATIC lcm_node.cpp service_main.cpp frame_
             fault_injection.cpp publish_counts.cpp)
 target_include_directories(stickies_service_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(stickies_service_support PUBLIC stickies_common stickies_lcmtypes CLI11::CLI11 spdlog::spdlog)
-target_link_libraries(stickies_service_support PRIVATE stickies_version)  # service_main.cpp: --version
+# stickies_version.h: --version (service_main.cpp, and any main that links this).
+target_link_libraries(stickies_service_support PUBLIC stickies_version)
