@@ -24,6 +24,10 @@ foreach(f bin/stickies-supervisor bin/stickies-surface-tracker bin/stickies-anal
     message(FATAL_ERROR "not installed: ${prefix}/${f}")
   endif()
 endforeach()
+# The LCM queue module, where the build has it (services/lcm_queue).
+if(EXISTS ${BUILD}/lib/libstickies-lcm-queue.so AND NOT EXISTS ${prefix}/lib/stickies/libstickies-lcm-queue.so)
+  message(FATAL_ERROR "not installed: ${prefix}/lib/stickies/libstickies-lcm-queue.so")
+endif()
 file(GLOB unwanted ${prefix}/bin/*test* ${prefix}/bin/*fuzz* ${prefix}/bin/*fake* ${prefix}/bin/*bench*)
 if(unwanted)
   message(FATAL_ERROR "test binaries installed: ${unwanted}")
