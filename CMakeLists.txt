@@ -11,7 +11,11 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+include(GNUInstallDirs)
 
+# Off: only the services, tools and LCM types are built, and neither
+# GoogleTest nor Google Benchmark is needed (a packager's build).
+option(BUILD_TESTING "Build the tests and benchmarks (needs GoogleTest and Google Benchmark)" ON)
 option(STICKIES_WERROR "Treat warnings as errors (CI turns this on)" OFF)
 add_compile_options(-Wall -Wextra)
 if(STICKIES_WERROR)
@@ -19,13 +23,12 @@ if(STICKIES_WERROR)
 endif()
 
 find_package(PkgConfig REQUIRED)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d video aruco videoio)
+# OpenCV's video module is only for the ECC baseline of tests/bench.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d aruco videoio)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(spdlog REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(GTest REQUIRED)
-find_package(benchmark REQUIRED)
 find_package(hwy REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
@@ -35,9 +38,30 @@ pkg_check_modules(ARAVIS REQUIRED IMPORTED_TARGET aravis-0.8)
 pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)
 find_program(LCM_GEN lcm-gen REQUIRED)
 
+# STICKIES_VERSION (stickies_version.h, target stickies_version): what every
+# binary's --version prints. The git part is taken at configure time.
+set(STICKIES_VERSION_STRING ${PROJECT_VERSION})
+find_package(Git QUIET)
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} -C ${PROJECT_SOURCE_DIR} describe --always --dirty
+                  OUTPUT_VARIABLE STICKIES_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET
+                  RESULT_VARIABLE git_rc)
+  if(git_rc EQUAL 0 AND STICKIES_GIT_DESCRIBE)
+    set(STICKIES_VERSION_STRING "${PROJECT_VERSION} (git ${STICKIES_GIT_DESCRIBE})")
+  endif()
+endif()
+configure_file(cmake/stickies_version.h.in ${CMAKE_BINARY_DIR}/generated/stickies_version.h @ONLY)
+add_library(stickies_version INTERFACE)
+target_include_directories(stickies_version INTERFACE ${CMAKE_BINARY_DIR}/generated)
+
 add_subdirectory(lcmtypes)
 add_subdirectory(common)
 add_subdirectory(services)
+include(cmake/StickiesInstall.cmake)
 
-enable_testing()
-add_subdirectory(tests)
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+  find_package(benchmark REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
