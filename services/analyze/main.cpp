@@ -20,6 +20,7 @@
 #include "util/channels.h"
 #include "util/config.h"
 #include "util/log.h"
+#include "stickies_version.h"
 
 #ifndef STICKIES_SOURCE_DIR
 #define STICKIES_SOURCE_DIR "."
@@ -95,6 +96,7 @@ int main(int argc, char** argv) {
   app.add_flag("--no-plot", no_plot, "do not run the figure script");
   app.add_flag("--fail-if-not-ok", fail_if_not_ok, "exit 3 when report.json says ok: false");
   app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off")->capture_default_str();
+  app.set_version_flag("--version", "stickies-analyze " STICKIES_VERSION);
   CLI11_PARSE(app, argc, argv);
   if (!setupLogging(log_level, "analyze")) {
     spdlog::error("unknown --log-level '{}'", log_level);

@@ -49,6 +49,7 @@
 #include "support/service_main.h"
 #include "util/channels.h"
 #include "util/log.h"
+#include "stickies_version.h"
 
 namespace fs = std::filesystem;
 namespace stickies {
@@ -757,6 +758,7 @@ int runSupervisor(int argc, char** argv) {
   app.add_flag("!--no-analyze", analyze, "with run.out: do not run stickies-analyze at the end");
   app.add_flag("--reinit", reinit, "ask the supervisor that owns re-initialisation for one now (URL from --config, else the default)");
   app.add_flag("--status", status, "listen for a second on STICKIES_SUPERVISOR and print the live table (no --config: default URL)");
+  app.set_version_flag("--version", "stickies-supervisor " STICKIES_VERSION);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -879,7 +881,9 @@ int runSupervisor(int argc, char** argv) {
     // them silently; lcm-logger never raises that, so a logger not scheduled
     // for ~11 ms of the loop's traffic lost records. The preload module
     // gives its subscription a deeper queue (services/lcm_queue).
-    const fs::path queue_module = fs::path(bin) / ".." / "lib" / "libstickies-lcm-queue.so";
+    fs::path queue_module = fs::path(bin) / ".." / "lib" / "libstickies-lcm-queue.so";  // the build tree
+    if (!fs::exists(queue_module))
+      queue_module = fs::path(bin) / ".." / STICKIES_INSTALL_LIBDIR / "stickies" / "libstickies-lcm-queue.so";
     const bool have_module = fs::exists(queue_module);
     if (!have_module)
       spdlog::warn("supervisor: {} not found: lcm-logger keeps LCM's 30-message queue and may lose records under load",

@@ -17,10 +17,8 @@ add_test(NAME ecosystem.python_roundtrip
 set_tests_properties(ecosystem.python_roundtrip PROPERTIES LABELS "ecosystem" TIMEOUT 60)
 
 # Every installed program answers --version with the project version
-# (stickies_version.h). Not yet stickies-analyze and stickies-supervisor:
-# their mains are being changed elsewhere and get set_version_flag then.
+# (stickies_version.h).
 set(STICKIES_VERSIONED_PROGRAMS ${STICKIES_INSTALLED_PROGRAMS})
-list(REMOVE_ITEM STICKIES_VERSIONED_PROGRAMS stickies-analyze stickies-supervisor)
 string(REPLACE ";" "," versioned "${STICKIES_VERSIONED_PROGRAMS}")
 add_test(NAME ecosystem.version_flags
   COMMAND ${CMAKE_COMMAND} -DBIN=$<TARGET_FILE_DIR:stickies-rig-sim> "-DPROGRAMS=${versioned}"
