@@ -236,8 +236,9 @@ add_subdirectory(devices)
 # app in the default run (outputs exist, colour observer, content on the
 # surface); every app at its full length is heavy. Ports 7960-7969.
 set(STICKIES_APP_SMOKE ${PROJECT_SOURCE_DIR}/tests/apps/app_smoke.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
-# 9 misaligned frames measured: the start of the motion, as in loop.circular.
-add_test(NAME apps.paper_video_short COMMAND ${STICKIES_APP_SMOKE} paper_video 7960 1.0 1.5 10)
+# Measured (lock-step, 1 s): p95 0.90 px, 9 misaligned frames (the start of
+# the motion, as in loop.circular); bounds ~20 % and one frame above.
+add_test(NAME apps.paper_video_short COMMAND ${STICKIES_APP_SMOKE} paper_video 7960 1.0 1.1 10)
 set_tests_properties(apps.paper_video_short PROPERTIES LABELS "apps;loop" TIMEOUT 300 RUN_SERIAL TRUE)
 set(port 7962)
 # p95 bounds: the 3 s lock-step figures (0.77, 0.50, 1.63, 1.27 px) plus ~20 %.
