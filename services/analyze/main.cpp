@@ -20,6 +20,7 @@
 #include "util/channels.h"
 #include "util/config.h"
 #include "util/log.h"
+#include "stickies_version.h"
 
 #ifndef STICKIES_SOURCE_DIR
 #define STICKIES_SOURCE_DIR "."
@@ -79,6 +80,9 @@ int main(int argc, char** argv) {
                  "loop config (YAML; lcm.url, lcm.bulk_url, lcm.channels.*). Default: built-in names, then the "
                  "run_t.config_yaml of the run")
       ->check(CLI::ExistingFile);
+  app.add_option("--publish-counts", opt.publish_counts_dir,
+                 "lcm.publish_counts_dir of the run, for log.records_missing; default: publish_counts/ next to LOG, "
+                 "else the config's lcm.publish_counts_dir");
   app.add_option("--set", overrides, "KEY=VALUE override of the config (repeatable)");
   app.add_option("--out", out_dir, "output directory")->required();
   app.add_flag("--live", live, "subscribe to the loop instead of reading a log");
@@ -92,6 +96,7 @@ int main(int argc, char** argv) {
   app.add_flag("--no-plot", no_plot, "do not run the figure script");
   app.add_flag("--fail-if-not-ok", fail_if_not_ok, "exit 3 when report.json says ok: false");
   app.add_option("--log-level", log_level, "trace|debug|info|warn|error|off")->capture_default_str();
+  app.set_version_flag("--version", "stickies-analyze " STICKIES_VERSION);
   CLI11_PARSE(app, argc, argv);
   if (!setupLogging(log_level, "analyze")) {
     spdlog::error("unknown --log-level '{}'", log_level);
@@ -110,6 +115,13 @@ int main(int argc, char** argv) {
     const Config lcm = cfg.sectionOr("lcm");
     lo.url = lcm.get<std::string>("url", "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304");
     lo.bulk_url = lcm.get<std::string>("bulk_url", "udpm://239.255.76.67:7668?ttl=0&recv_buf_size=16777216");
+    if (opt.publish_counts_dir.empty()) {
+      const fs::path guess = log_path.empty() ? fs::path() : fs::path(log_path).parent_path() / "publish_counts";
+      if (!guess.empty() && fs::is_directory(guess))
+        opt.publish_counts_dir = guess.string();
+      else
+        opt.publish_counts_dir = lcm.get<std::string>("publish_counts_dir", "");
+    }
   } catch (const ConfigError& e) {
     spdlog::error("{}", e.what());
     return 2;
@@ -143,9 +155,11 @@ int main(int argc, char** argv) {
   }
   if (!no_plot) runPlot(python, plot_script, out_dir);
   const auto r = analysis.report();
-  spdlog::info("frames {}, tracking {}, dropped {}, lost {}, alignment p95 {} px, gaps {}, ok {}",
-               r["frames"].get<int64_t>(), r["tracked_frames"].get<int64_t>(), r["dropped_frames"].get<int64_t>(),
-               r["lost_frames"].get<int64_t>(), r["alignment_rms_px"]["p95"].dump(), r["gaps"].size(),
-               r["ok"].get<bool>());
+  spdlog::info("frames {}, tracking phase {}, tracked {}, dropped {}, lost {}, misaligned shown {}, alignment p95 {} px, "
+               "gaps {}, log records missing {}, ok {}",
+               r["frames"].get<int64_t>(), r["tracking_phase_frames"].get<int64_t>(), r["tracked_frames"].get<int64_t>(),
+               r["dropped_frames"].get<int64_t>(), r["lost_frames"].get<int64_t>(),
+               r["misaligned_shown_frames"].get<int64_t>(), r["alignment_rms_px"]["p95"].dump(), r["gaps"].size(),
+               r["log"]["records_missing_total"].dump(), r["ok"].get<bool>());
   return (fail_if_not_ok && !r["ok"].get<bool>()) ? 3 : 0;
 }
