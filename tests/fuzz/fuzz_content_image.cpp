@@ -4,7 +4,7 @@
 // plus a missing file and a directory. Invariants: the only failure is
 // std::runtime_error naming the file; an accepted content image is a
 // non-empty CV_8UC1, an accepted texture a non-empty float image in [0, 1].
-// OPENCV_IO_MAX_IMAGE_PIXELS is lowered to 2^22 here so that a small file
+// OPENCV_IO_MAX_IMAGE_PIXELS is lowered to 2^22 (below) so that a small file
 // promising a 30000 x 30000 image costs milliseconds, not gigabytes (the
 // services keep OpenCV's default, 2^30: docs/fuzzing.md).
 #include "fuzz_file.h"
@@ -12,13 +12,37 @@
 #include "rig/content.h"
 #include "rig/plane.h"
 
+#include <unistd.h>
+
+#include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <string>
+#include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 
 namespace {
-// Before OpenCV reads it (once, at the first imread).
-const bool kPixelLimit = [] { return setenv("OPENCV_IO_MAX_IMAGE_PIXELS", "4194304", 1) == 0; }();
+// OpenCV reads the limit in a static initialiser of libopencv_imgcodecs,
+// which runs before this binary's own: a setenv here comes too late (the
+// libFuzzer + ASan run timed out on "P5 9999 99999", a 2 GB image from a
+// 20-byte file). So without the variable the binary sets it and runs itself
+// again, with the same arguments (/proc/self/cmdline).
+constexpr const char* kPixels = "4194304";
+const bool kPixelLimit = [] {
+  const char* v = std::getenv("OPENCV_IO_MAX_IMAGE_PIXELS");
+  if (v && std::string(v) == kPixels) return true;
+  std::ifstream in("/proc/self/cmdline", std::ios::binary);
+  std::vector<std::string> args;
+  for (std::string a; std::getline(in, a, '\0');) args.push_back(a);
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  setenv("OPENCV_IO_MAX_IMAGE_PIXELS", kPixels, 1);
+  if (!args.empty()) execv("/proc/self/exe", argv.data());
+  std::fprintf(stderr, "fuzz_content_image: cannot run itself again with OPENCV_IO_MAX_IMAGE_PIXELS=%s\n", kPixels);
+  std::abort();
+}();
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -62,5 +86,6 @@ std::vector<std::string> stickies::fuzz::seeds() {
   s.push_back("M");
   s.push_back("D");
   s.push_back("P5\n99999 99999\n255\n");  // a header that promises far more than the file holds
+  s.push_back("P5\n9999 99999\n2255\n");  // 1e9 16-bit pixels: under 2^30, refused only by the lowered limit
   return s;
 }

@@ -39,6 +39,22 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define STICKIES_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define STICKIES_SANITIZED 1
+#endif
+#endif
+// The waits, the startup grace and the bounds that include a process start
+// are this many times longer in a sanitizer build (scripts/test --sanitize,
+// --tsan): there a process takes 0.7 s to start instead of a few ms.
+#ifdef STICKIES_SANITIZED
+constexpr double kSlow = 4.0;
+#else
+constexpr double kSlow = 1.0;
+#endif
+
 int g_failures = 0;
 void fail(const std::string& what) {
   ++g_failures;
@@ -125,7 +141,7 @@ struct Harness {
   /// Pumps LCM until pred() or timeout; true when pred() held.
   bool waitFor(const std::function<bool()>& pred, double timeout_s) {
     const auto t0 = Clock::now();
-    while (since(t0) < timeout_s) {
+    while (since(t0) < timeout_s * kSlow) {
       lcm->handle(5);
       if (pred()) return true;
       poll();
@@ -154,7 +170,7 @@ struct Harness {
   void finish(const std::vector<pid_t>& pids, int expect_rc = 130, double timeout_s = 15) {
     if (!poll()) kill(sup, SIGTERM);
     const auto t0 = Clock::now();
-    while (!poll() && since(t0) < timeout_s) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    while (!poll() && since(t0) < timeout_s * kSlow) std::this_thread::sleep_for(std::chrono::milliseconds(10));
     if (!exited) {
       fail("supervisor did not exit within " + std::to_string(timeout_s) + " s of SIGTERM");
       kill(sup, SIGKILL);
@@ -182,8 +198,12 @@ std::string svcLine(const std::string& name, const std::string& argv, const std:
   return "  - {name: " + name + ", argv: [" + argv + "]" + (extra.empty() ? "" : ", " + extra) + "}\n";
 }
 
-// Common child settings: quick heartbeats, short grace and liveness.
-const char* kFast = "startup_grace_s: 0.5, liveness_timeout_s: 0.6, shutdown_timeout_s: 1";
+// Common child settings: quick heartbeats, short grace and liveness. Both
+// are kSlow times longer under sanitizers: an ASan fake service needs 0.7 s
+// to start on an idle core, and on a loaded one it missed 0.6 s of liveness.
+const double kLiveness = 0.6 * kSlow;
+const std::string kFast = "startup_grace_s: " + std::to_string(0.5 * kSlow) +
+                          ", liveness_timeout_s: " + std::to_string(kLiveness) + ", shutdown_timeout_s: 1";
 
 std::vector<pid_t> pidsOf(const Harness& h, const std::vector<std::string>& names) {
   std::vector<pid_t> out;
@@ -251,7 +271,7 @@ int caseKill9(Harness& h) {
     if (h.pidOf("b") != old["b"]) fail("one_for_one restarted b too");
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
   }
-  if (worst > 2.0) fail("restart took " + std::to_string(worst) + " s (bound 2 s)");
+  if (worst > 2.0 * kSlow) fail("restart took " + std::to_string(worst) + " s (bound " + std::to_string(2.0 * kSlow) + " s)");
   const auto* a = h.child("a");
   if (!a || a->restarts != 3) fail("a: restarts " + std::to_string(a ? a->restarts : -1) + ", expected 3");
   if (a && a->last_exit.find("signal 9") == std::string::npos) fail("a: last_exit '" + (a ? a->last_exit : "") + "'");
@@ -271,8 +291,10 @@ int caseSigstop(Harness& h) {
     const double dt = killAndWaitRestart(h, "a", SIGSTOP, {"a"}, 5);
     if (dt < 0) break;
     note("measured: SIGSTOP -> detected, killed, new pid RUNNING in " + std::to_string(dt * 1e3) +
-         " ms (liveness_timeout_s 0.6, heartbeat every 0.1 s)");
-    if (dt > 0.6 + 1.0) fail("hang detection + restart took " + std::to_string(dt) + " s (bound 1.6 s)");
+         " ms (liveness_timeout_s " + std::to_string(kLiveness) + ", heartbeat every 0.1 s)");
+    if (dt > kLiveness + 1.0 * kSlow)
+      fail("hang detection + restart took " + std::to_string(dt) + " s (bound " + std::to_string(kLiveness + 1.0 * kSlow) +
+           " s)");
     const auto* a = h.child("a");
     if (!a || a->last_exit.find("hung") == std::string::npos) fail("a: last_exit '" + (a ? a->last_exit : "") + "'");
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
@@ -343,7 +365,7 @@ int caseIgnoreTerm(Harness& h) {
   note("measured: SIGTERM to the supervisor -> exit with the stubborn child SIGKILLed in " + std::to_string(dt) +
        " s (shutdown_timeout_s 0.7)");
   if (dt < 0.65) fail("stopped in " + std::to_string(dt) + " s: shutdown timeout not honoured?");
-  if (dt > 0.7 + 3.0) fail("stop took " + std::to_string(dt) + " s");
+  if (dt > 0.7 + 3.0 * kSlow) fail("stop took " + std::to_string(dt) + " s");
   if (!pidGone(p)) fail("stubborn child survived");
   if (h.log().find("SIGKILL") == std::string::npos) fail("the log does not mention the SIGKILL");
   return 0;
