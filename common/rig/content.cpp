@@ -1,5 +1,7 @@
 #include "rig/content.h"
 
+#include <array>
+#include <fstream>
 #include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
@@ -29,8 +31,16 @@ cv::Mat makeTestCard(cv::Size size) {
   return m;
 }
 
+bool isDicomFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::array<char, 132> head{};
+  if (!in.read(head.data(), head.size())) return false;
+  return std::string(head.data() + 128, 4) == "DICM";
+}
+
 cv::Mat loadContent(const std::string& path, cv::Size size) {
   if (path.empty()) return makeTestCard(size);
+  if (isDicomFile(path)) throw std::runtime_error("cannot read content image '" + path + "': DICOM is not supported");
   cv::Mat m;
   try {
     m = cv::imread(path, cv::IMREAD_GRAYSCALE);

@@ -19,6 +19,12 @@ cv::Mat makeTestCard(cv::Size size);
 /// gives makeTestCard(size).
 cv::Mat loadContent(const std::string& path, cv::Size size);
 
+/// True when `path` has the DICOM signature ("DICM" at byte 128). OpenCV
+/// hands such a file to libgdcm, whose reader aborts the process on an
+/// assertion when the file is malformed; no content or texture is DICOM, so
+/// loadContent and loadReflectance refuse these files before imread.
+bool isDicomFile(const std::string& path);
+
 /// The time-averaged projector image a person sees in tracking mode: content
 /// in the `content_share` of the binary frames that are not fiducials,
 /// F and ~F averaging to half intensity over the fiducial quad in the rest.

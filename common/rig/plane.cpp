@@ -9,6 +9,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "rig/content.h"
+
 namespace stickies::rig {
 namespace {
 
@@ -38,6 +40,7 @@ cv::Mat makeQuads(const cv::Mat& padded) {
 }  // namespace
 
 cv::Mat loadReflectance(const std::string& path, TextureEncoding encoding) {
+  if (isDicomFile(path)) throw std::runtime_error(path + ": cannot read the image: DICOM is not supported");
   cv::Mat raw;
   try {
     raw = cv::imread(path, cv::IMREAD_UNCHANGED);

@@ -87,5 +87,8 @@ std::vector<std::string> stickies::fuzz::seeds() {
   s.push_back("D");
   s.push_back("P5\n99999 99999\n255\n");  // a header that promises far more than the file holds
   s.push_back("P5\n9999 99999\n2255\n");  // 1e9 16-bit pixels: under 2^30, refused only by the lowered limit
+  std::string dicom = "P5";  // libgdcm aborted on this malformed DICOM (libFuzzer): refused before imread
+  dicom.resize(124, '\0');
+  s.push_back(dicom + "T\n3cDICM");
   return s;
 }

@@ -829,4 +829,25 @@ TEST(Content, HugeImageHeaderIsAnErrorNamingTheFile) {
   }
 }
 
+// Bug (found by scripts/fuzz, libFuzzer content_image): 128 bytes, then
+// "DICM" made OpenCV pass the file to libgdcm, whose reader failed the
+// assertion `is.good()` and aborted the process (projector or rig_sim).
+TEST(Content, MalformedDicomIsAnErrorNotAnAbort) {
+  TempDir dir;
+  std::string bytes = "P5";
+  bytes.resize(124, '\0');
+  bytes += "T\n3cDICM";
+  const std::string path = dir.file("bad.dcm", bytes);
+  EXPECT_TRUE(rig::isDicomFile(path));
+  for (int which = 0; which < 2; ++which) {
+    try {
+      if (which == 0) rig::loadContent(path, cv::Size(64, 48));
+      else rig::loadReflectance(path);
+      ADD_FAILURE() << "no error";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace
