@@ -8,7 +8,7 @@ include(CMakePackageConfigHelpers)
 
 set(STICKIES_INSTALLED_PROGRAMS
     stickies-supervisor stickies-rig-sim stickies-capture stickies-aravis-sim-bridge
-    stickies-surface-tracker stickies-fiducial-tracker stickies-controller stickies-projector
+    stickies-surface-tracker stickies-fiducial-tracker stickies-controller stickies-projector stickies-projector-window
     stickies-eval stickies-analyze stickies-replay stickies-app-assets)
 install(TARGETS ${STICKIES_INSTALLED_PROGRAMS} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The LCM queue module is built by services/lcm_queue where present.

@@ -1,4 +1,17 @@
-# Pure library code: geometry, tracking, and (later) the virtual rig. No LCM.
+# Pure library code, no LCM, in three libraries by what they read:
+#   stickies_common   the loop's code (geometry, tracking, control, transport,
+#                     supervision, the device protocol): OpenCV
+#                     core, imgproc, calib3d and aruco only;
+#   stickies_rig      the virtual rig, the evaluation protocol and what a
+#                     display shows when (display/, built on rig/patterns):
+#                     reads textures (imgcodecs);
+#   stickies_content  what the projector shows: images, video, sound
+#                     (imgcodecs, videoio).
+# imgcodecs and videoio pull in GDAL, GStreamer and FFmpeg, ~220 shared
+# libraries that cost a process 0.1-0.3 s to load; the pipeline services
+# (capture, the trackers, the controller, the sim and usb projector) link
+# stickies_common only, so a restarted one is listening within milliseconds
+# (docs/startup.md).
 add_library(stickies_common STATIC
   geometry/quad.cpp
   geometry/homography.cpp
@@ -17,37 +30,37 @@ add_library(stickies_common STATIC
   tracking/loss_detector.cpp
   supervision/reinit_machine.cpp
   util/log.cpp
+  util/pgm.cpp
   util/alloc_counter.cpp
   util/config.cpp
   transport/frame_ring.cpp
   transport/local_bus.cpp
   util/channels.cpp
   tracking/tracking_config.cpp
-  eval/protocol.cpp
-  eval/report.cpp
-  rig/pose.cpp
-  rig/camera_model.cpp
-  rig/plane.cpp
-  rig/trajectory.cpp
-  rig/scene.cpp
-  rig/render_kernels.cpp
-  rig/renderer.cpp
-  rig/patterns.cpp
-  rig/pattern_canvas.cpp
-  rig/rig_config.cpp
   control/corner_controller.cpp control/plant_sim.cpp
-  rig/projector_timeline.cpp
-  rig/shown_alignment.cpp
-  rig/content.cpp
   device/projector_protocol.cpp
+)
+target_include_directories(stickies_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(stickies_common PUBLIC
+  Eigen3::Eigen opencv_core opencv_imgproc opencv_calib3d opencv_aruco spdlog::spdlog hwy::hwy yaml-cpp)
+# The hot loops are float; let the compiler contract a*b+c.
+target_compile_options(stickies_common PRIVATE -ffp-contract=fast -fopenmp-simd)
+target_link_libraries(stickies_common PUBLIC nlohmann_json::nlohmann_json)
+
+add_library(stickies_rig STATIC
+  rig/pose.cpp rig/camera_model.cpp rig/plane.cpp rig/trajectory.cpp rig/scene.cpp
+  rig/render_kernels.cpp rig/renderer.cpp rig/patterns.cpp rig/pattern_canvas.cpp
+  rig/rig_config.cpp rig/projector_timeline.cpp rig/shown_alignment.cpp rig/content.cpp
+  eval/protocol.cpp eval/report.cpp
   display/projector_picture.cpp display/display_sequence.cpp display/window_placement.cpp
+)
+target_link_libraries(stickies_rig PUBLIC stickies_common opencv_imgcodecs)
+target_compile_options(stickies_rig PRIVATE -ffp-contract=fast -fopenmp-simd)
+
+add_library(stickies_content STATIC
   content/image_source.cpp content/video_file_source.cpp content/animation_source.cpp
   content/wav_file.cpp content/audio_spectrum_source.cpp content/annotation_overlay.cpp
   content/bitplane_sequence.cpp content/observer_picture.cpp content/content_config.cpp
 )
-target_include_directories(stickies_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(stickies_common PUBLIC
-  Eigen3::Eigen ${OpenCV_LIBS} spdlog::spdlog hwy::hwy yaml-cpp)
-# The hot loops are float; let the compiler contract a*b+c.
-target_compile_options(stickies_common PRIVATE -ffp-contract=fast -fopenmp-simd)
-target_link_libraries(stickies_common PUBLIC nlohmann_json::nlohmann_json)
+target_link_libraries(stickies_content PUBLIC stickies_rig opencv_imgcodecs opencv_videoio)
+target_compile_options(stickies_content PRIVATE -ffp-contract=fast -fopenmp-simd)

@@ -20,7 +20,7 @@ endfunction()
 
 add_library(stickies_test_support STATIC support/synthetic.cpp support/naive_esm.cpp)
 target_include_directories(stickies_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(stickies_test_support PUBLIC stickies_common)
+target_link_libraries(stickies_test_support PUBLIC stickies_content)
 
 # Unit tests of common/: one binary, one ctest entry per test case.
 add_executable(stickies-unit-tests
@@ -37,6 +37,7 @@ add_executable(stickies-unit-tests
   unit/test_frame_ring.cpp
   unit/test_reinit_machine.cpp
   unit/test_local_bus.cpp
+  unit/test_pgm.cpp
 )
 target_link_libraries(stickies-unit-tests PRIVATE stickies_test_support GTest::gtest_main)
 gtest_discover_tests(stickies-unit-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
@@ -155,7 +156,7 @@ add_executable(stickies-loop-unit-tests
   ${PROJECT_SOURCE_DIR}/services/rig_sim/sim_config.cpp
 )
 target_include_directories(stickies-loop-unit-tests PRIVATE ${PROJECT_SOURCE_DIR}/services/rig_sim)
-target_link_libraries(stickies-loop-unit-tests PRIVATE stickies_projector_check GTest::gtest_main)
+target_link_libraries(stickies-loop-unit-tests PRIVATE stickies_projector_check stickies_rig GTest::gtest_main)
 gtest_discover_tests(stickies-loop-unit-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # The closed loop end to end (label "loop"): real processes through

@@ -1,7 +1,7 @@
 # stickies-analyze: the closed loop's report from an lcm-logger log or live.
 add_library(stickies_analyze STATIC loop_analysis.cpp frame_images.cpp sources.cpp)
 target_include_directories(stickies_analyze PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(stickies_analyze PUBLIC stickies_common stickies_lcmtypes stickies_service_support nlohmann_json::nlohmann_json)
+target_link_libraries(stickies_analyze PUBLIC stickies_common opencv_imgcodecs opencv_videoio stickies_lcmtypes stickies_service_support nlohmann_json::nlohmann_json)
 
 add_executable(stickies-analyze main.cpp)
 target_link_libraries(stickies-analyze PRIVATE stickies_analyze CLI11::CLI11)

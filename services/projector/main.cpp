@@ -249,7 +249,10 @@ class ProjectorService {
 }  // namespace stickies
 
 int main(int argc, char** argv) {
-  return stickies::svc::runService("projector", argc, argv, [](const stickies::svc::ServiceContext& ctx) {
+  return stickies::svc::runService("projector", argc, argv, [argv](const stickies::svc::ServiceContext& ctx) {
+    // Before anything opens a socket: the window backend is another binary.
+    if (stickies::projector::needsWindowBinary(ctx.root.sectionOr("projector")))
+      stickies::projector::execWindowProjector(argv);
     stickies::ProjectorService s(ctx);
     return s.run();
   });

@@ -39,4 +39,11 @@ std::unique_ptr<ProjectorBackend> makeUsbProjector(const Config& projector_secti
 std::unique_ptr<ProjectorBackend> makeWindowProjector(const Config& projector_section, svc::LcmEndpoint& lcm,
                                                       const Channels& channels);
 
+/// True in stickies-projector when the config asks for the window backend,
+/// which only stickies-projector-window has (services/projector/CMakeLists.txt).
+bool needsWindowBinary(const Config& projector_section);
+/// Replaces this process by stickies-projector-window from the same folder,
+/// with the same argv (and pid). Returns only by throwing std::runtime_error.
+[[noreturn]] void execWindowProjector(char** argv);
+
 }  // namespace stickies::projector

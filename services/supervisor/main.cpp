@@ -428,6 +428,11 @@ class Supervisor {
       // A restarted child is listening once it sends its first heartbeat:
       // hand it what it needs to resume (templates and the last poses).
       if (!c.heard && c.restarts > 0 && keeper_) keeper_->republish();
+      // Exec to the event loop (its first heartbeat is sent from there): how
+      // long a restarted stage is away (docs/startup.md; scripts/startup-times).
+      if (!c.heard)
+        spdlog::info("supervisor: {} listening {:.1f} ms after exec (start {})", c.spec.name,
+                     1e3 * secondsSince(c.started), c.restarts);
       if (!c.heard || m.progress != c.progress) {
         c.progress_changed = now;
         c.upstream_moved = false;

@@ -18,7 +18,6 @@
 #include <optional>
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include <spdlog/spdlog.h>
 
@@ -38,6 +37,7 @@
 #include "tracking/initialiser.h"
 #include "tracking/surface_tracker.h"
 #include "tracking/tracking_config.h"
+#include "util/pgm.h"
 
 namespace stickies {
 namespace {
@@ -45,7 +45,7 @@ namespace {
 struct SurfaceServiceConfig {
   double wait_fiducial_ms = 1000.0;
   int roi_margin_px = 24;
-  std::string save_init_dir;  ///< write the init frames of failed attempts here (PNG), "" = off
+  std::string save_init_dir;  ///< write the init frames of failed attempts here (PGM), "" = off
   int max_width = 1280, max_height = 1024;
 };
 
@@ -233,11 +233,17 @@ class SurfaceService {
 
   void saveInitFrames(int64_t seq, const cv::Mat& binary) const {
     const std::string base = cfg_.save_init_dir + "/init_" + std::to_string(seq) + "_";
-    cv::imwrite(base + "white.png", init_.white);
-    cv::imwrite(base + "black.png", init_.black);
-    cv::imwrite(base + "aruco.png", init_.aruco);
-    cv::imwrite(base + "aruco_inv.png", init_.aruco_inv);
-    if (!binary.empty()) cv::imwrite(base + "binary.png", binary);
+    // PGM, not PNG: imgcodecs would add ~120 shared libraries to this
+    // process's start-up (docs/startup.md). A dump that fails is said, not fatal.
+    try {
+      writePgm(base + "white.pgm", init_.white);
+      writePgm(base + "black.pgm", init_.black);
+      writePgm(base + "aruco.pgm", init_.aruco);
+      writePgm(base + "aruco_inv.pgm", init_.aruco_inv);
+      if (!binary.empty()) writePgm(base + "binary.pgm", binary);
+    } catch (const std::exception& e) {
+      spdlog::warn("surface_tracker: save_init_dir: {}", e.what());
+    }
   }
 
   void publishTemplates(int64_t seq, const InitResult& r, const Quad& rect) {

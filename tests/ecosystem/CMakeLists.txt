@@ -24,3 +24,10 @@ add_test(NAME ecosystem.version_flags
   COMMAND ${CMAKE_COMMAND} -DBIN=$<TARGET_FILE_DIR:stickies-rig-sim> "-DPROGRAMS=${versioned}"
           -DVERSION=${PROJECT_VERSION} -P ${CMAKE_CURRENT_SOURCE_DIR}/version_flags.cmake)
 set_tests_properties(ecosystem.version_flags PROPERTIES LABELS "ecosystem" TIMEOUT 120)
+
+# The pipeline services stay slim (no image/video I/O libraries: restarts in
+# milliseconds), and the window backend's binary is said to be missing when it is.
+add_test(NAME ecosystem.slim_pipeline
+  COMMAND ${CMAKE_COMMAND} -DBIN=$<TARGET_FILE_DIR:stickies-projector> -DOUT=${CMAKE_BINARY_DIR}/test-out/slim-pipeline
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/slim_pipeline.cmake)
+set_tests_properties(ecosystem.slim_pipeline PROPERTIES LABELS "ecosystem" TIMEOUT 60)

@@ -6,9 +6,9 @@
 find_package(Threads REQUIRED)
 pkg_check_modules(WINDOW_TEST_X11 REQUIRED IMPORTED_TARGET x11 xrandr)
 add_executable(stickies-window-projector-test window_projector_test.cpp xvfb_session.cpp)
-target_link_libraries(stickies-window-projector-test PRIVATE stickies_service_support PkgConfig::WINDOW_TEST_X11
+target_link_libraries(stickies-window-projector-test PRIVATE stickies_service_support stickies_content PkgConfig::WINDOW_TEST_X11
                       nlohmann_json::nlohmann_json)
-add_dependencies(stickies-window-projector-test stickies-projector stickies-supervisor stickies-rig-sim
+add_dependencies(stickies-window-projector-test stickies-projector stickies-projector-window stickies-supervisor stickies-rig-sim
                  stickies-capture stickies-surface-tracker stickies-fiducial-tracker stickies-controller
                  stickies-analyze)
 set(port 7840)
@@ -26,5 +26,5 @@ endforeach()
 
 # The pure drawing code (common/display): unit tests.
 add_executable(stickies-display-tests test_display.cpp)
-target_link_libraries(stickies-display-tests PRIVATE stickies_common GTest::gtest_main)
+target_link_libraries(stickies-display-tests PRIVATE stickies_rig GTest::gtest_main)
 gtest_discover_tests(stickies-display-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
