@@ -22,7 +22,7 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/configs DESTINATION ${CMAKE_INSTALL_DATA
 install(PROGRAMS
         scripts/app scripts/bench-loop scripts/demo scripts/evaluate scripts/experiment scripts/faults
         scripts/install-udev scripts/lcm-logger scripts/lcm-logplayer-gui scripts/lcm-spy scripts/reliability scripts/run-loop scripts/soak
-        scripts/plot_eval.py scripts/plot_loop.py
+        scripts/startup-times scripts/plot_eval.py scripts/plot_loop.py
         DESTINATION ${CMAKE_INSTALL_DATADIR}/stickies/scripts)
 
 set(STICKIES_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/stickies)

@@ -29,6 +29,7 @@ add_library(stickies_common STATIC
   tracking/initialiser.cpp
   tracking/loss_detector.cpp
   supervision/reinit_machine.cpp
+  supervision/progress_watch.cpp
   util/log.cpp
   util/pgm.cpp
   util/alloc_counter.cpp

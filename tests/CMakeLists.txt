@@ -38,6 +38,7 @@ add_executable(stickies-unit-tests
   unit/test_reinit_machine.cpp
   unit/test_local_bus.cpp
   unit/test_pgm.cpp
+  unit/test_progress_watch.cpp
 )
 target_link_libraries(stickies-unit-tests PRIVATE stickies_test_support GTest::gtest_main)
 gtest_discover_tests(stickies-unit-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)

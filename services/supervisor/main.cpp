@@ -38,6 +38,7 @@
 #include <spdlog/spdlog.h>
 
 #include "child_process.h"
+#include "hang_watch.h"
 #include "reinit_driver.h"
 #include "resume_keeper.h"
 #include "support/lcm_node.h"
@@ -173,6 +174,9 @@ struct Policy {
   int max_restarts = 5;
   double period_s = 10.0, backoff_initial_s = 0.05, backoff_max_s = 2.0;
   bool resume = true;  ///< republish templates + last poses when a child restarts (resume_keeper.h)
+  /// Frame-rate hang detection (hang_watch.h); hang_after_s 0 = off.
+  supervision::ProgressWatchConfig hang{};
+  bool hang_watch = true;
 };
 
 Policy parsePolicy(const Config& root) {
@@ -180,9 +184,11 @@ Policy parsePolicy(const Config& root) {
   const Config sec = root.sectionOr("supervisor");
   for (const std::string& k : sec.keys())
     if (k != "strategy" && k != "max_restarts" && k != "period_s" && k != "backoff_initial_s" && k != "backoff_max_s" &&
-        k != "reinit" && k != "resume" && k != "liveness_timeout_s" && k != "startup_grace_s")
+        k != "reinit" && k != "resume" && k != "liveness_timeout_s" && k != "startup_grace_s" && k != "hang_inputs" &&
+        k != "hang_after_ms")
       throw ConfigError(sec.where(k) + ": unknown key (expected strategy, max_restarts, period_s, backoff_initial_s, "
-                        "backoff_max_s, reinit, resume, liveness_timeout_s, startup_grace_s)");
+                        "backoff_max_s, reinit, resume, liveness_timeout_s, startup_grace_s, hang_inputs, "
+                        "hang_after_ms)");
   const std::string st = sec.get<std::string>("strategy", "rest_for_one");
   if (st == "one_for_one") p.rest_for_one = false;
   else if (st != "rest_for_one") throw ConfigError(sec.where("strategy") + ": '" + st + "' (expected rest_for_one or one_for_one)");
@@ -191,6 +197,12 @@ Policy parsePolicy(const Config& root) {
   p.period_s = sec.get<double>("period_s", p.period_s);
   if (!(p.period_s > 0)) throw ConfigError(sec.where("period_s") + ": must be > 0");
   p.resume = sec.get<bool>("resume", p.resume);
+  p.hang.hang_inputs = sec.get<int>("hang_inputs", p.hang.hang_inputs);
+  if (p.hang.hang_inputs < 1) throw ConfigError(sec.where("hang_inputs") + ": must be >= 1");
+  const double hang_ms = sec.get<double>("hang_after_ms", 1e3 * p.hang.hang_after_s);
+  if (!(hang_ms >= 0) || !std::isfinite(hang_ms)) throw ConfigError(sec.where("hang_after_ms") + ": must be >= 0 (0 = off)");
+  p.hang.hang_after_s = hang_ms / 1e3;
+  p.hang_watch = hang_ms > 0;
   p.backoff_initial_s = sec.get<double>("backoff_initial_s", p.backoff_initial_s);
   if (!(p.backoff_initial_s >= 0)) throw ConfigError(sec.where("backoff_initial_s") + ": must be >= 0");
   p.backoff_max_s = sec.get<double>("backoff_max_s", p.backoff_max_s);
@@ -320,6 +332,14 @@ class Supervisor {
       : c_(children), policy_(policy), ch_(ch), lcm_(lcm), host_(std::move(host)), rng_(std::random_device{}()) {
     lcm_.subscribe<heartbeat_t>(ch_.heartbeat, [this](const heartbeat_t& m, int64_t) { onHeartbeat(m); });
     if (policy_.resume) keeper_.emplace(lcm_, ch_);
+    if (policy_.hang_watch) {
+      std::vector<std::string> names;
+      for (const Child& c : c_) names.push_back(c.spec.name);
+      hang_watch_.emplace(policy_.hang, names, lcm_, ch_);
+      if (hang_watch_->watched() > 0)
+        spdlog::info("supervisor: {} stages watched for hangs ({} inputs unanswered for {:.0f} ms, then /proc)",
+                     hang_watch_->watched(), policy_.hang.hang_inputs, 1e3 * policy_.hang.hang_after_s);
+    }
     if (reinit) {
       // Called from inside an LCM handler: SAFE waits for the loop (enterSafe handles LCM itself).
       reinit_.emplace(*reinit, lcm_, ch_, [this](const std::string& why) { reinit_failed_ = why; });
@@ -410,6 +430,7 @@ class Supervisor {
     }
     c.started = Clock::now();
     c.heard = false;
+    if (hang_watch_) hang_watch_->reset(c.spec.name);
     c.upstream_moved = false;
     c.cpu_ticks = -1;
     c.cpu_stopped = false;
@@ -504,7 +525,9 @@ class Supervisor {
               c.cpu_changed = now;
             }
           }
-          const std::string why = hung(i);
+          std::string why = hung(i);
+          // Frame rate, once it listens (before that it is still loading).
+          if (why.empty() && hang_watch_ && c.heard) why = hang_watch_->check(c.spec.name, c.proc.pid());
           if (!why.empty()) {
             spdlog::error("supervisor: {} (pid {}) {}: SIGKILL", c.spec.name, c.proc.pid(), why);
             c.proc.kill();
@@ -695,6 +718,7 @@ class Supervisor {
   int64_t mode_request_ = 0;
   std::optional<supervise::ReinitDriver> reinit_;
   std::optional<supervise::ResumeKeeper> keeper_;
+  std::optional<supervise::HangWatch> hang_watch_;  ///< frame-rate hangs; off with hang_after_ms: 0
   std::string last_reinit_state_, reinit_failed_;
   bool changed_ = true, done_ = false, safe_ = false, main_done_ = false, has_main_ = false;
   int rc_ = 0;

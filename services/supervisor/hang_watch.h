@@ -1,0 +1,52 @@
+#pragma once
+// The supervisor's frame-rate hang detection: wires ProgressWatch
+// (common/supervision/progress_watch.h) to the pipeline's channels and to
+// /proc. Each pipeline stage is known by its service name and the channel
+// pair it answers:
+//   capture          STICKIES_SIM_CAMERA -> STICKIES_FRAME   (sim backend)
+//   surface_tracker  STICKIES_FRAME      -> STICKIES_SURFACE
+//   fiducial_tracker STICKIES_SURFACE    -> STICKIES_FIDUCIAL
+//   controller       STICKIES_FIDUCIAL   -> STICKIES_PROJECTOR_CMD
+//   projector        STICKIES_PROJECTOR_CMD -> STICKIES_PROJECTOR_STATE
+// (channel names as configured). A service of another name is not watched;
+// the heartbeat rules still are. Messages are counted, not decoded: udpm
+// delivers every message of the group to this process anyway.
+#include <sys/types.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "supervision/progress_watch.h"
+#include "support/lcm_node.h"
+#include "util/channels.h"
+
+namespace stickies::supervise {
+
+/// The process's main-thread state and CPU time (/proc/PID/stat, schedstat).
+supervision::ProcSample sampleProcess(pid_t pid);
+
+class HangWatch {
+ public:
+  /// Watches those of `services` that are pipeline stages.
+  HangWatch(const supervision::ProgressWatchConfig& cfg, const std::vector<std::string>& services,
+            svc::LcmEndpoint& lcm, const Channels& ch);
+  /// A (re)started process owes nothing yet.
+  void reset(const std::string& service);
+  /// "" or why `service` (process `pid`) is hung; samples /proc only when
+  /// the stage is suspect.
+  std::string check(const std::string& service, pid_t pid);
+  size_t watched() const { return watch_.stages(); }
+
+ private:
+  double now() const;
+  supervision::ProgressWatch watch_;
+  std::map<std::string, size_t> stage_;
+  struct Role {
+    size_t stage;
+    bool input;
+  };
+  std::map<std::string, std::vector<Role>> roles_;  ///< channel -> what it is to which stage
+};
+
+}  // namespace stickies::supervise
