@@ -32,6 +32,7 @@ add_library(stickies_common STATIC
   supervision/progress_watch.cpp
   util/log.cpp
   util/pgm.cpp
+  util/loop_mode.cpp
   util/alloc_counter.cpp
   util/config.cpp
   transport/frame_ring.cpp

@@ -39,8 +39,10 @@ add_executable(stickies-unit-tests
   unit/test_local_bus.cpp
   unit/test_pgm.cpp
   unit/test_progress_watch.cpp
+  unit/test_loop_mode.cpp
 )
 target_link_libraries(stickies-unit-tests PRIVATE stickies_test_support GTest::gtest_main)
+target_compile_definitions(stickies-unit-tests PRIVATE STICKIES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(stickies-unit-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 # A separate writer process for the frame ring's restart tests (test_frame_ring.cpp).
 add_executable(stickies-ring-writer support/ring_writer_main.cpp)

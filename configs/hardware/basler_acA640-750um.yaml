@@ -8,6 +8,8 @@
 # Before the first run: docs/camera.md (udev rule, usbfs memory, checking
 # the camera) and docs/projector-protocol.md (the board).
 
+# No rig section and a real camera: every process runs in real time
+# (common/util/loop_mode.h).
 lcm:
   url: udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304
   bulk_url: udpm://239.255.76.67:7668?ttl=0&recv_buf_size=16777216

@@ -14,6 +14,7 @@
 #include "support/projector_geometry.h"
 #include "support/lcm_node.h"
 #include "support/service_main.h"
+#include "util/loop_mode.h"
 
 namespace stickies {
 namespace {
@@ -39,7 +40,7 @@ QuadLimits commandLimits(const Config& root) {
 control::ControllerConfig controllerConfig(const Config& root) {
   const Config c = root.sectionOr("controller");
   control::ControllerConfig cfg = control::parseControllerConfig(c);
-  const bool realtime = root.sectionOr("rig").get<std::string>("clock", "lockstep") == "realtime";
+  const bool realtime = parseLoopMode(root) == LoopMode::kRealtime;
   if (realtime && !c.has("horizon_frames")) cfg.horizon_frames = 1.0;
   return cfg;
 }

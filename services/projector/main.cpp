@@ -24,6 +24,7 @@
 #include "support/projector_geometry.h"
 #include "support/lcm_node.h"
 #include "support/service_main.h"
+#include "util/loop_mode.h"
 
 namespace stickies {
 namespace {
@@ -48,7 +49,7 @@ ProjectorConfig parseProjectorConfig(const Config& root) {
     throw ConfigError(p.where("max_condition") + ": must be >= 1 (0 = off)");
   c.limits.max_corner_step_px = p.get<double>("max_corner_step_px", c.limits.max_corner_step_px);
   if (!(c.limits.max_corner_step_px >= 0)) throw ConfigError(p.where("max_corner_step_px") + ": must be >= 0 (0 = off)");
-  const bool lockstep = root.sectionOr("rig").get<std::string>("clock", "lockstep") == "lockstep";
+  const bool lockstep = parseLoopMode(root) == LoopMode::kLockstep;
   c.watchdog_ms = p.get<double>("watchdog_ms", c.watchdog_ms);
   if (!(c.watchdog_ms >= 0)) throw ConfigError(p.where("watchdog_ms") + ": must be >= 0");
   c.startup_quiet_ms = p.get<double>("startup_quiet_ms", lockstep ? 0.0 : 100.0);

@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <set>
 
+#include "util/loop_mode.h"
+
 namespace stickies::sim {
 namespace {
 
@@ -80,9 +82,7 @@ SimConfig parseSimConfig(Config& root) {
                         ", or the shorthands motion, trajectory, texture, camera_motion)");
     }
   s.rig = rig::parseRigConfig(rig);
-  s.clock = rig.get<std::string>("clock", s.clock);
-  if (s.clock != "lockstep" && s.clock != "realtime")
-    throw ConfigError(rig.where("clock") + ": expected lockstep or realtime, got '" + s.clock + "'");
+  s.clock = toString(parseLoopMode(root));
   s.camera_fps = rig.get<double>("camera_fps", s.camera_fps);
   if (!(s.camera_fps > 0 && s.camera_fps <= 5000)) throw ConfigError(rig.where("camera_fps") + ": must be in (0, 5000]");
   s.binary_per_camera = rig.get<int>("binary_per_camera", s.binary_per_camera);

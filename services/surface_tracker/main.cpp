@@ -38,6 +38,7 @@
 #include "tracking/surface_tracker.h"
 #include "tracking/tracking_config.h"
 #include "util/pgm.h"
+#include "util/loop_mode.h"
 
 namespace stickies {
 namespace {
@@ -51,7 +52,7 @@ struct SurfaceServiceConfig {
 
 SurfaceServiceConfig parseServiceConfig(const Config& root) {
   SurfaceServiceConfig c;
-  const bool lockstep = root.sectionOr("rig").get<std::string>("clock", "lockstep") == "lockstep";
+  const bool lockstep = parseLoopMode(root) == LoopMode::kLockstep;
   const Config s = root.sectionOr("surface_tracker");
   c.wait_fiducial_ms = s.get<double>("wait_fiducial_ms", lockstep ? 1000.0 : 2.0);
   if (!(c.wait_fiducial_ms >= 0)) throw ConfigError(s.where("wait_fiducial_ms") + ": must be >= 0");
