@@ -24,15 +24,8 @@ std::string absolute(const std::string& p) {
 }  // namespace
 
 ContentSpec parseContentSpec(const Config& c) {
-  static const std::set<std::string> kKnown = {"source", "image", "video", "video_max_frames", "audio", "bands",
-                                               "animation_period_s", "width", "height", "sequence",
-                                               "content_level", "fiducial_level", "annotations"};
-  for (const std::string& k : c.keys())
-    if (!kKnown.count(k)) {
-      std::string list;
-      for (const std::string& a : kKnown) list += (list.empty() ? "" : ", ") + a;
-      throw ConfigError(c.where(k) + ": unknown key (expected one of: " + list + ")");
-    }
+  c.rejectUnknown({"source", "image", "video", "video_max_frames", "audio", "bands", "animation_period_s", "width",
+                   "height", "sequence", "content_level", "fiducial_level", "annotations"});
   ContentSpec s;
   s.source = c.get<std::string>("source", s.source);
   if (s.source != "image" && s.source != "video" && s.source != "animation" && s.source != "audio_spectrum")
@@ -73,9 +66,7 @@ ContentSpec parseContentSpec(const Config& c) {
   s.contrast.content_level = unitLevel(c, "content_level", 1.0);
   s.contrast.fiducial_level = unitLevel(c, "fiducial_level", 1.0);
   const Config a = c.sectionOr("annotations");
-  for (const std::string& k : a.keys())
-    if (k != "anchors" && k != "radius_px")
-      throw ConfigError(a.where(k) + ": unknown key (expected anchors, radius_px)");
+  a.rejectUnknown({"anchors", "radius_px"});
   s.anchor_radius_px = a.get<double>("radius_px", s.anchor_radius_px);
   if (!(s.anchor_radius_px >= 1 && s.anchor_radius_px <= 100))
     throw ConfigError(a.where("radius_px") + ": must be in [1, 100]");

@@ -28,10 +28,6 @@ bool clampNorm(Vec2& v, double max) {
   return true;
 }
 
-void rejectUnknown(const Config& c, const std::set<std::string>& known) {
-  for (const std::string& k : c.keys())
-    if (!known.count(k)) throw ConfigError(c.where(k) + ": unknown key");
-}
 
 double inRange(const Config& c, const std::string& key, double fallback, double lo, double hi, bool lo_open) {
   const double v = c.get<double>(key, fallback);
@@ -246,7 +242,7 @@ const char* toString(ControlStatus s) {
 }
 
 ControllerConfig parseControllerConfig(const Config& s) {
-  rejectUnknown(s, {"type", "k", "kp", "kd", "horizon_frames", "degree", "window", "tapered", "max_lead_px",
+  s.rejectUnknown({"type", "k", "kp", "kd", "horizon_frames", "degree", "window", "tapered", "max_lead_px",
                     "max_step_px"});
   ControllerConfig c;
   c.type = s.get<std::string>("type", c.type);

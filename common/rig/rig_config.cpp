@@ -17,14 +17,6 @@ using stickies::formatNumber;
   throw ConfigError(c.where(key) + ": " + what);
 }
 
-void allowOnly(const Config& c, const std::set<std::string>& allowed) {
-  for (const std::string& k : c.keys())
-    if (!allowed.count(k)) {
-      std::string list;
-      for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      fail(c, k, "unknown key (expected one of: " + list + ")");
-    }
-}
 
 double positive(const Config& c, const std::string& key, double fallback) {
   const double v = c.get<double>(key, fallback);
@@ -106,7 +98,7 @@ PinholeModel parseDevice(const Config& c, const PinholeModel& def, double def_fo
   std::set<std::string> keys = {"width_px", "height_px", "focal_mm", "pixel_um", "fx_px",    "fy_px",
                                 "cx_px",    "cy_px",     "position_mm", "look_at_mm", "roll_deg", "rotation_deg"};
   if (allow_motion) keys.insert("motion");
-  allowOnly(c, keys);
+  c.rejectUnknown({keys.begin(), keys.end()});
   const Intrinsics k = parseIntrinsics(c, def.intrinsics(), def_focal_mm, def_pixel_um);
   const RigidTransform d2w = parseDeviceToWorld(c, def.centreWorld(), def_look_at);
   return PinholeModel(k, d2w.inverse());
@@ -117,25 +109,25 @@ PinholeModel parseDevice(const Config& c, const PinholeModel& def, double def_fo
 Trajectory parseTrajectory(const Config& c) {
   const std::string type = c.get<std::string>("type", "static");
   if (type == "static") {
-    allowOnly(c, {"type"});
+    c.rejectUnknown({"type"});
     return Trajectory::still();
   }
   if (type == "circular") {
-    allowOnly(c, {"type", "frequency_hz", "radius_mm"});
+    c.rejectUnknown({"type", "frequency_hz", "radius_mm"});
     return Trajectory::circular(nonNegative(c, "frequency_hz", 4.0), nonNegative(c, "radius_mm", 20.0));
   }
   if (type == "shake") {
-    allowOnly(c, {"type", "frequency_hz", "amplitude_mm"});
+    c.rejectUnknown({"type", "frequency_hz", "amplitude_mm"});
     return Trajectory::shake(nonNegative(c, "frequency_hz", 6.0), nonNegative(c, "amplitude_mm", 15.0));
   }
   if (type == "spin") {
-    allowOnly(c, {"type", "frequency_hz", "amplitude_deg"});
+    c.rejectUnknown({"type", "frequency_hz", "amplitude_deg"});
     const double a = nonNegative(c, "amplitude_deg", 30.0);
     if (a >= 90.0) fail(c, "amplitude_deg", "must be < 90 (the sheet would turn edge-on)");
     return Trajectory::spin(nonNegative(c, "frequency_hz", 4.0), a);
   }
   if (type == "random") {
-    allowOnly(c, {"type", "seed", "components", "max_frequency_hz", "amplitude_mm", "amplitude_deg"});
+    c.rejectUnknown({"type", "seed", "components", "max_frequency_hz", "amplitude_mm", "amplitude_deg"});
     RandomMotionSpec s;
     const int64_t seed = c.get<int64_t>("seed", 1);
     if (seed < 0) fail(c, "seed", "must be >= 0");
@@ -152,7 +144,7 @@ Trajectory parseTrajectory(const Config& c) {
     return Trajectory::smoothRandom(s);
   }
   if (type == "csv") {
-    allowOnly(c, {"type", "path"});
+    c.rejectUnknown({"type", "path"});
     const std::string path = resolvePath(c, c.get<std::string>("path"));
     try {
       return Trajectory::fromCsv(path);
@@ -176,7 +168,7 @@ RigConfig parseRigConfig(const Config& rig) {
   out.projector = parseDevice(proj, def.projector, 0.0, 0.0, nullptr, false);
 
   const Config plane = rig.sectionOr("plane");
-  allowOnly(plane, {"texture", "texture_encoding", "black_level", "width_mm", "content_rect_mm", "position_mm",
+  plane.rejectUnknown({"texture", "texture_encoding", "black_level", "width_mm", "content_rect_mm", "position_mm",
                     "rotation_deg", "motion"});
   out.texture_path = resolvePath(plane, plane.get<std::string>("texture", def.texture_path));
   out.texture_where = plane.where("texture");
@@ -200,7 +192,7 @@ RigConfig parseRigConfig(const Config& rig) {
   out.plane_motion = parseTrajectory(plane.sectionOr("motion"));
 
   const Config r = rig.sectionOr("render");
-  allowOnly(r, {"ambient_dn", "projector_dn", "gain", "background_dn", "blur_sigma_px", "noise",
+  r.rejectUnknown({"ambient_dn", "projector_dn", "gain", "background_dn", "blur_sigma_px", "noise",
                 "shot_noise_dn_per_electron", "read_noise_dn", "seed", "projector_samples"});
   RenderSettings& s = out.render;
   s.ambient_dn = nonNegative(r, "ambient_dn", s.ambient_dn);

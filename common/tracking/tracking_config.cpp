@@ -5,10 +5,6 @@
 namespace stickies {
 namespace {
 
-void rejectUnknown(const Config& c, const std::set<std::string>& known) {
-  for (const std::string& k : c.keys())
-    if (!known.count(k)) throw ConfigError(c.where(k) + ": unknown key");
-}
 
 int positive(const Config& c, const std::string& key, int fallback, int max = 1 << 20) {
   const int v = c.get<int>(key, fallback);
@@ -36,7 +32,7 @@ TrackingConfig parseTrackingConfig(const Config& root) {
   t.fiducial.layout = t.surface.layout;
 
   const Config s = root.sectionOr("surface");
-  rejectUnknown(s, {"iterations", "pixel_selection", "gain", "erosion_px", "stop_step_px", "min_pixels"});
+  s.rejectUnknown({"iterations", "pixel_selection", "gain", "erosion_px", "stop_step_px", "min_pixels"});
   t.surface.iterations = positive(s, "iterations", t.surface.iterations, esm::kMaxIterations);
   t.surface.pixel_selection = s.get<bool>("pixel_selection", t.surface.pixel_selection);
   t.surface.gain = s.get<bool>("gain", t.surface.gain);
@@ -45,7 +41,7 @@ TrackingConfig parseTrackingConfig(const Config& root) {
   t.surface.min_pixels = positive(s, "min_pixels", t.surface.min_pixels);
 
   const Config f = root.sectionOr("fiducial");
-  rejectUnknown(f, {"template_size", "iterations", "low_ambient_threshold", "low_ambient_mode", "template_blur_sigma",
+  f.rejectUnknown({"template_size", "iterations", "low_ambient_threshold", "low_ambient_mode", "template_blur_sigma",
                     "stop_step_px", "min_pixels", "forward_iterations", "fine_divisor", "inverse_variance_weights",
                     "divisor_resample_px"});
   t.fiducial.template_size = positive(f, "template_size", t.fiducial.template_size, 512);
@@ -72,7 +68,7 @@ TrackingConfig parseTrackingConfig(const Config& root) {
     throw ConfigError(f.where("forward_iterations") + ": must be in [0, iterations]");
 
   const Config i = root.sectionOr("init");
-  rejectUnknown(i, {"dictionary", "marker_id", "template_size", "min_contrast"});
+  i.rejectUnknown({"dictionary", "marker_id", "template_size", "min_contrast"});
   t.init.marker.dictionary = i.get<std::string>("dictionary", t.init.marker.dictionary);
   if (!isKnownArucoDictionary(t.init.marker.dictionary))
     throw ConfigError(i.where("dictionary") + ": unknown ArUco dictionary '" + t.init.marker.dictionary + "'");
@@ -83,7 +79,7 @@ TrackingConfig parseTrackingConfig(const Config& root) {
   t.init.min_contrast = nonNegative(i, "min_contrast", t.init.min_contrast);
 
   const Config l = root.sectionOr("loss");
-  rejectUnknown(l, {"max_residual", "max_disagreement_px", "frames", "min_area"});
+  l.rejectUnknown({"max_residual", "max_disagreement_px", "frames", "min_area"});
   t.loss.max_residual = nonNegative(l, "max_residual", t.loss.max_residual);
   t.loss.max_disagreement_px = nonNegative(l, "max_disagreement_px", t.loss.max_disagreement_px);
   t.loss.frames = positive(l, "frames", t.loss.frames);

@@ -1,5 +1,6 @@
 #include "util/config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -68,6 +69,15 @@ Config Config::parse(const std::string& text, const std::string& name) {
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   if (!root.IsMap()) throw ConfigError(name + ": the top level must be a map of keys");
   return Config(root, name, "");
+}
+
+void Config::rejectUnknown(const std::vector<std::string>& known, const std::string& more) const {
+  for (const std::string& k : keys()) {
+    if (std::find(known.begin(), known.end(), k) != known.end()) continue;
+    std::string list;
+    for (const std::string& n : known) list += (list.empty() ? "" : ", ") + n;
+    throw ConfigError(where(k) + ": unknown key (expected one of: " + list + more + ")");
+  }
 }
 
 std::string Config::where(const std::string& key) const {

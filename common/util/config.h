@@ -44,6 +44,10 @@ class Config {
   /// A sub-map, or an empty section when the key is missing.
   Config sectionOr(const std::string& key) const;
   std::vector<std::string> keys() const;
+  /// Throws ConfigError "file: path.key: unknown key (expected one of: a,
+  /// b, ...)" for the first key of this section that is not in `known`;
+  /// `more` is appended to the list (", or the shorthands ...").
+  void rejectUnknown(const std::vector<std::string>& known, const std::string& more = "") const;
 
   template <typename T>
   T get(const std::string& key) const;

@@ -6,14 +6,6 @@
 namespace stickies::capture {
 namespace {
 
-void checkKeys(const Config& c, const std::vector<std::string>& known) {
-  for (const std::string& k : c.keys()) {
-    if (std::find(known.begin(), known.end(), k) != known.end()) continue;
-    std::string list;
-    for (const std::string& n : known) list += (list.empty() ? "" : ", ") + n;
-    throw ConfigError(c.where(k) + ": unknown key (expected one of: " + list + ")");
-  }
-}
 
 int intIn(const Config& c, const std::string& key, int fallback, int lo, int hi) {
   const int v = c.get<int>(key, fallback);
@@ -53,7 +45,7 @@ const char* toString(PatternSource s) {
 AravisConfig parseAravisConfig(const Config& capture) {
   AravisConfig a;
   const Config c = capture.sectionOr("aravis");
-  checkKeys(c, {"device", "width", "height", "offset_x", "offset_y", "binning", "pixel_format", "exposure_us", "gain",
+  c.rejectUnknown({"device", "width", "height", "offset_x", "offset_y", "binning", "pixel_format", "exposure_us", "gain",
                 "trigger", "trigger_source", "software_trigger_hz", "frame_rate_hz", "features", "buffers",
                 "stream_priority", "gige",
                 "frame_timeout_ms", "reconnect", "pattern_source", "projector_state", "line_status", "sim"});
@@ -103,7 +95,7 @@ AravisConfig parseAravisConfig(const Config& capture) {
                       "'");
 
   const Config g = c.sectionOr("gige");
-  checkKeys(g, {"packet_size", "socket_buffer", "socket_buffer_bytes", "packet_resend", "packet_timeout_us",
+  g.rejectUnknown({"packet_size", "socket_buffer", "socket_buffer_bytes", "packet_resend", "packet_timeout_us",
                 "frame_retention_us", "packet_socket"});
   a.packet_size = intIn(g, "packet_size", a.packet_size, 0, 65000);
   const std::string sb = g.get<std::string>("socket_buffer", "fixed");
@@ -119,7 +111,7 @@ AravisConfig parseAravisConfig(const Config& capture) {
 
   a.frame_timeout_ms = intIn(c, "frame_timeout_ms", a.frame_timeout_ms, 10, 600000);
   const Config r = c.sectionOr("reconnect");
-  checkKeys(r, {"initial_s", "max_s"});
+  r.rejectUnknown({"initial_s", "max_s"});
   a.reconnect_initial_s = positive(r, "initial_s", a.reconnect_initial_s, false);
   a.reconnect_max_s = positive(r, "max_s", a.reconnect_max_s, false);
   if (a.reconnect_max_s < a.reconnect_initial_s)
@@ -132,15 +124,15 @@ AravisConfig parseAravisConfig(const Config& capture) {
   else
     throw ConfigError(c.where("pattern_source") + ": expected projector_state, line_status or sim, got '" + ps + "'");
   const Config p = c.sectionOr("projector_state");
-  checkKeys(p, {"binary_per_camera", "binary_fps"});
+  p.rejectUnknown({"binary_per_camera", "binary_fps"});
   a.binary_per_camera = intIn(p, "binary_per_camera", a.binary_per_camera, 1, 1000);
   a.binary_fps = positive(p, "binary_fps", a.binary_fps, false);
   const Config l = c.sectionOr("line_status");
-  checkKeys(l, {"chunk", "bit"});
+  l.rejectUnknown({"chunk", "bit"});
   a.line_chunk = l.get<std::string>("chunk", a.line_chunk);
   a.line_bit = intIn(l, "bit", a.line_bit, 0, 63);
   const Config s = c.sectionOr("sim");
-  checkKeys(s, {"match_wait_ms"});
+  s.rejectUnknown({"match_wait_ms"});
   a.sim_match_wait_ms = intIn(s, "match_wait_ms", a.sim_match_wait_ms, 0, 1000);
   return a;
 }

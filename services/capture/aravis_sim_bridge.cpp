@@ -91,9 +91,7 @@ void fill(ArvBuffer* buffer, void* data, guint32, guint32, ArvPixelFormat) {
 
 int runBridge(const svc::ServiceContext& ctx) {
   const Config sec = ctx.root.sectionOr("aravis_bridge");
-  for (const std::string& k : sec.keys())
-    if (k != "interface" && k != "serial" && k != "trigger_frequency_hz")
-      throw ConfigError(sec.where(k) + ": unknown key (expected one of: interface, serial, trigger_frequency_hz)");
+  sec.rejectUnknown({"interface", "serial", "trigger_frequency_hz"});
   const std::string iface = sec.get<std::string>("interface", "127.0.0.1");
   const std::string serial = sec.get<std::string>("serial", "STKSIM0");
   const double trig_hz = sec.get<double>("trigger_frequency_hz", 5000.0);

@@ -15,15 +15,9 @@ int64_t intIn(const Config& c, const std::string& key, int64_t fallback, int64_t
 }  // namespace
 
 UsbConfig parseUsbConfig(const Config& c) {
-  static const std::set<std::string> known = {
-      "vid", "pid", "serial", "interface", "endpoint_out", "endpoint_in", "command_timeout_ms", "status_timeout_ms",
-      "control_timeout_ms", "reconnect_initial_ms", "reconnect_max_ms", "transfers_in_flight", "queue_depth"};
-  for (const std::string& k : c.keys())
-    if (!known.count(k))
-      throw ConfigError(c.where(k) +
-                        ": unknown key (expected vid, pid, serial, interface, endpoint_out, endpoint_in, "
-                        "command_timeout_ms, status_timeout_ms, control_timeout_ms, reconnect_initial_ms, "
-                        "reconnect_max_ms, transfers_in_flight, queue_depth)");
+  c.rejectUnknown({"vid", "pid", "serial", "interface", "endpoint_out", "endpoint_in", "command_timeout_ms",
+                   "status_timeout_ms", "control_timeout_ms", "reconnect_initial_ms", "reconnect_max_ms",
+                   "transfers_in_flight", "queue_depth"});
   UsbConfig u;
   u.vid = static_cast<uint16_t>(intIn(c, "vid", u.vid, 0, 0xFFFF, "must be a 16-bit vendor id, e.g. 0x1209"));
   u.pid = static_cast<uint16_t>(intIn(c, "pid", u.pid, 0, 0xFFFF, "must be a 16-bit product id"));

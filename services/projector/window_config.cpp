@@ -17,12 +17,8 @@ WindowConfig parseWindowConfig(const Config& p) {
     throw ConfigError(content.where("width") + ": content size must be in [8, 8192]");
 
   const Config w = p.sectionOr("window");
-  static const std::set<std::string> known = {"display", "monitor", "fullscreen", "geometry", "fps",
-                                              "show", "fiducial_every", "max_scale", "drive_sim", "nice"};
-  for (const std::string& k : w.keys())
-    if (!known.count(k))
-      throw ConfigError(w.where(k) + ": unknown key (expected display, monitor, fullscreen, geometry, fps, show, "
-                                     "fiducial_every, max_scale, drive_sim, nice)");
+  w.rejectUnknown(
+      {"display", "monitor", "fullscreen", "geometry", "fps", "show", "fiducial_every", "max_scale", "drive_sim", "nice"});
   c.window.display = w.get<std::string>("display", "");
   c.window.monitor = w.get<std::string>("monitor", "");
   c.window.fullscreen = w.get<bool>("fullscreen", true);

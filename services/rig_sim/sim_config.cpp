@@ -69,18 +69,11 @@ SimConfig parseSimConfig(Config& root) {
   applyShorthands(root);
   SimConfig s;
   const Config rig = root.sectionOr("rig");
-  static const std::set<std::string> kKnown = {
-      "camera", "projector", "plane", "render",  // the rig model (common/rig/rig_config.h)
-      "clock", "camera_fps", "binary_per_camera", "latency_frames", "device_latency_us", "lockstep_timeout_ms",
-      "start_timeout_s", "wait_for", "camera_ring", "ring_slots", "observer_every", "hold_s", "observer_gain",
-      "observer_ambient_dn"};
-  for (const std::string& k : rig.keys())
-    if (!kKnown.count(k)) {
-      std::string list;
-      for (const std::string& a : kKnown) list += (list.empty() ? "" : ", ") + a;
-      throw ConfigError(rig.where(k) + ": unknown key (expected one of: " + list +
-                        ", or the shorthands motion, trajectory, texture, camera_motion)");
-    }
+  rig.rejectUnknown({"camera", "projector", "plane", "render",  // the rig model (common/rig/rig_config.h)
+                     "clock", "camera_fps", "binary_per_camera", "latency_frames", "device_latency_us",
+                     "lockstep_timeout_ms", "start_timeout_s", "wait_for", "camera_ring", "ring_slots",
+                     "observer_every", "hold_s", "observer_gain", "observer_ambient_dn"},
+                    ", or the shorthands motion, trajectory, texture, camera_motion");
   s.rig = rig::parseRigConfig(rig);
   s.clock = toString(parseLoopMode(root));
   s.camera_fps = rig.get<double>("camera_fps", s.camera_fps);

@@ -182,13 +182,8 @@ struct Policy {
 Policy parsePolicy(const Config& root) {
   Policy p;
   const Config sec = root.sectionOr("supervisor");
-  for (const std::string& k : sec.keys())
-    if (k != "strategy" && k != "max_restarts" && k != "period_s" && k != "backoff_initial_s" && k != "backoff_max_s" &&
-        k != "reinit" && k != "resume" && k != "liveness_timeout_s" && k != "startup_grace_s" && k != "hang_inputs" &&
-        k != "hang_after_ms")
-      throw ConfigError(sec.where(k) + ": unknown key (expected strategy, max_restarts, period_s, backoff_initial_s, "
-                        "backoff_max_s, reinit, resume, liveness_timeout_s, startup_grace_s, hang_inputs, "
-                        "hang_after_ms)");
+  sec.rejectUnknown({"strategy", "max_restarts", "period_s", "backoff_initial_s", "backoff_max_s", "reinit", "resume",
+                     "liveness_timeout_s", "startup_grace_s", "hang_inputs", "hang_after_ms"});
   const std::string st = sec.get<std::string>("strategy", "rest_for_one");
   if (st == "one_for_one") p.rest_for_one = false;
   else if (st != "rest_for_one") throw ConfigError(sec.where("strategy") + ": '" + st + "' (expected rest_for_one or one_for_one)");

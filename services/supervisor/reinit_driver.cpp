@@ -13,12 +13,8 @@ namespace stickies::supervise {
 ReinitSettings parseReinitSettings(const Config& root) {
   ReinitSettings s;
   const Config r = root.sectionOr("supervisor").sectionOr("reinit");
-  static const char* kKeys[] = {"enabled",      "owner",      "lost_after_frames",    "attempt_timeout_s",
-                                "fail_after_s", "camera_fps", "startup_fail_after_s", "stall_frames"};
-  for (const std::string& k : r.keys())
-    if (std::find(std::begin(kKeys), std::end(kKeys), k) == std::end(kKeys))
-      throw ConfigError(r.where(k) + ": unknown key (expected enabled, owner, lost_after_frames, attempt_timeout_s, "
-                        "fail_after_s, startup_fail_after_s, camera_fps, stall_frames)");
+  r.rejectUnknown({"enabled", "owner", "lost_after_frames", "attempt_timeout_s", "fail_after_s", "startup_fail_after_s",
+                   "camera_fps", "stall_frames"});
   s.enabled = r.get<bool>("enabled", s.enabled);
   s.owner = r.get<std::string>("owner", s.owner);
   const Config rig = root.sectionOr("rig");

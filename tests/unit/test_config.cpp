@@ -63,3 +63,21 @@ TEST(Config, ErrorsNameFileAndKey) {
   EXPECT_NE(errorOf([&] { d.applyOverride("novalue"); }).find("expected KEY=VALUE"), std::string::npos);
   EXPECT_NE(errorOf([&] { d.applyOverride("a.b=2"); }).find("not a map"), std::string::npos);
 }
+
+namespace stickies {
+namespace {
+
+TEST(Config, RejectUnknownNamesTheFileTheKeyAndWhatIsKnown) {
+  const Config c = Config::parse("sec:\n  alpha: 1\n  gamma: 2\n", "r.yaml");
+  EXPECT_NO_THROW(c.sectionOr("sec").rejectUnknown({"alpha", "gamma", "delta"}));
+  EXPECT_NO_THROW(c.sectionOr("missing").rejectUnknown({}));
+  try {
+    c.sectionOr("sec").rejectUnknown({"alpha", "beta"}, ", or the shorthand g");
+    FAIL() << "gamma accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "r.yaml: sec.gamma: unknown key (expected one of: alpha, beta, or the shorthand g)");
+  }
+}
+
+}  // namespace
+}  // namespace stickies
