@@ -29,9 +29,9 @@ supervision::ProcSample sampleProcess(pid_t pid) {
   return s;
 }
 
-HangWatch::HangWatch(const supervision::ProgressWatchConfig& cfg, const std::vector<std::string>& services,
+HangWatch::HangWatch(const HangWatchSettings& settings, const std::vector<std::string>& services,
                      svc::LcmEndpoint& lcm, const Channels& ch)
-    : watch_(cfg) {
+    : watch_(settings.watch) {
   const struct {
     const char* name;
     const std::string& in;
@@ -42,6 +42,7 @@ HangWatch::HangWatch(const supervision::ProgressWatchConfig& cfg, const std::vec
                 {"controller", ch.fiducial, ch.projector_cmd},
                 {"projector", ch.projector_cmd, ch.projector_state}};
   for (const auto& s : stages) {
+    if (std::string(s.name) == "capture" && !settings.capture_reads_sim_camera) continue;
     bool present = false;
     for (const std::string& n : services) present = present || n == s.name;
     if (!present) continue;

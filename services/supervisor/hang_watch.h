@@ -3,7 +3,7 @@
 // (common/supervision/progress_watch.h) to the pipeline's channels and to
 // /proc. Each pipeline stage is known by its service name and the channel
 // pair it answers:
-//   capture          STICKIES_SIM_CAMERA -> STICKIES_FRAME   (sim backend)
+//   capture          STICKIES_SIM_CAMERA -> STICKIES_FRAME   (sim backend only)
 //   surface_tracker  STICKIES_FRAME      -> STICKIES_SURFACE
 //   fiducial_tracker STICKIES_SURFACE    -> STICKIES_FIDUCIAL
 //   controller       STICKIES_FIDUCIAL   -> STICKIES_PROJECTOR_CMD
@@ -23,13 +23,20 @@
 
 namespace stickies::supervise {
 
+struct HangWatchSettings {
+  supervision::ProgressWatchConfig watch;
+  /// capture answers STICKIES_SIM_CAMERA only with capture.backend: sim; an
+  /// Aravis camera's frames arrive outside LCM, so capture is not watched.
+  bool capture_reads_sim_camera = true;
+};
+
 /// The process's main-thread state and CPU time (/proc/PID/stat, schedstat).
 supervision::ProcSample sampleProcess(pid_t pid);
 
 class HangWatch {
  public:
   /// Watches those of `services` that are pipeline stages.
-  HangWatch(const supervision::ProgressWatchConfig& cfg, const std::vector<std::string>& services,
+  HangWatch(const HangWatchSettings& settings, const std::vector<std::string>& services,
             svc::LcmEndpoint& lcm, const Channels& ch);
   /// A (re)started process owes nothing yet.
   void reset(const std::string& service);

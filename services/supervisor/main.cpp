@@ -175,7 +175,7 @@ struct Policy {
   double period_s = 10.0, backoff_initial_s = 0.05, backoff_max_s = 2.0;
   bool resume = true;  ///< republish templates + last poses when a child restarts (resume_keeper.h)
   /// Frame-rate hang detection (hang_watch.h); hang_after_s 0 = off.
-  supervision::ProgressWatchConfig hang{};
+  supervise::HangWatchSettings hang{};
   bool hang_watch = true;
 };
 
@@ -192,12 +192,13 @@ Policy parsePolicy(const Config& root) {
   p.period_s = sec.get<double>("period_s", p.period_s);
   if (!(p.period_s > 0)) throw ConfigError(sec.where("period_s") + ": must be > 0");
   p.resume = sec.get<bool>("resume", p.resume);
-  p.hang.hang_inputs = sec.get<int>("hang_inputs", p.hang.hang_inputs);
-  if (p.hang.hang_inputs < 1) throw ConfigError(sec.where("hang_inputs") + ": must be >= 1");
-  const double hang_ms = sec.get<double>("hang_after_ms", 1e3 * p.hang.hang_after_s);
+  p.hang.watch.hang_inputs = sec.get<int>("hang_inputs", p.hang.watch.hang_inputs);
+  if (p.hang.watch.hang_inputs < 1) throw ConfigError(sec.where("hang_inputs") + ": must be >= 1");
+  const double hang_ms = sec.get<double>("hang_after_ms", 1e3 * p.hang.watch.hang_after_s);
   if (!(hang_ms >= 0) || !std::isfinite(hang_ms)) throw ConfigError(sec.where("hang_after_ms") + ": must be >= 0 (0 = off)");
-  p.hang.hang_after_s = hang_ms / 1e3;
+  p.hang.watch.hang_after_s = hang_ms / 1e3;
   p.hang_watch = hang_ms > 0;
+  p.hang.capture_reads_sim_camera = root.sectionOr("capture").get<std::string>("backend", "sim") == "sim";
   p.backoff_initial_s = sec.get<double>("backoff_initial_s", p.backoff_initial_s);
   if (!(p.backoff_initial_s >= 0)) throw ConfigError(sec.where("backoff_initial_s") + ": must be >= 0");
   p.backoff_max_s = sec.get<double>("backoff_max_s", p.backoff_max_s);
@@ -333,7 +334,7 @@ class Supervisor {
       hang_watch_.emplace(policy_.hang, names, lcm_, ch_);
       if (hang_watch_->watched() > 0)
         spdlog::info("supervisor: {} stages watched for hangs ({} inputs unanswered for {:.0f} ms, then /proc)",
-                     hang_watch_->watched(), policy_.hang.hang_inputs, 1e3 * policy_.hang.hang_after_s);
+                     hang_watch_->watched(), policy_.hang.watch.hang_inputs, 1e3 * policy_.hang.watch.hang_after_s);
     }
     if (reinit) {
       // Called from inside an LCM handler: SAFE waits for the loop (enterSafe handles LCM itself).
