@@ -30,6 +30,14 @@ struct HangWatchSettings {
   bool capture_reads_sim_camera = true;
 };
 
+/// /proc/PID/stat: the state letter (0 when the process is gone or the file
+/// unreadable) and utime + stime in clock ticks (-1 when unknown).
+struct ProcStat {
+  char state = 0;
+  long long cpu_ticks = -1;
+};
+ProcStat readProcStat(pid_t pid);
+
 /// The process's main-thread state and CPU time (/proc/PID/stat, schedstat).
 supervision::ProcSample sampleProcess(pid_t pid);
 

@@ -230,23 +230,6 @@ const char* supervisorStateName(int8_t s) {
   return "?";
 }
 
-/// utime + stime of a process (clock ticks) and whether it is stopped (T/t); -1 when unreadable.
-long long cpuTicks(pid_t pid, bool* stopped) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
-  std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const size_t p = stat.rfind(')');
-  if (p == std::string::npos || p + 2 >= stat.size()) return -1;
-  *stopped = stat[p + 2] == 'T' || stat[p + 2] == 't';
-  std::istringstream f(stat.substr(p + 2));
-  std::string field;
-  long long utime = 0, stime = 0;
-  for (int k = 3; k <= 15 && f >> field; ++k) {  // field 3 = state, 14 = utime, 15 = stime
-    if (k == 14) utime = std::atoll(field.c_str());
-    if (k == 15) stime = std::atoll(field.c_str());
-  }
-  return utime + stime;
-}
-
 /// One supervised child: its process, its state and what liveness knows.
 struct Child {
   Child(ServiceSpec s, supervise::ChildProcess p) : spec(std::move(s)), proc(std::move(p)) {}
@@ -513,9 +496,9 @@ class Supervisor {
             setState(i, child_status_t::RUNNING);
           if (now - c.cpu_sampled >= std::chrono::milliseconds(50)) {
             c.cpu_sampled = now;
-            bool stopped = false;
-            const long long t = cpuTicks(c.proc.pid(), &stopped);
-            c.cpu_stopped = stopped;
+            const supervise::ProcStat ps = supervise::readProcStat(c.proc.pid());
+            const long long t = ps.cpu_ticks;
+            c.cpu_stopped = ps.state == 'T' || ps.state == 't';
             if (t != c.cpu_ticks) {
               c.cpu_ticks = t;
               c.cpu_changed = now;

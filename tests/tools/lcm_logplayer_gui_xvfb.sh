@@ -83,16 +83,8 @@ done
 [ -n "$display" ] || fail "Xvfb did not report a display within 10 s"
 export DISPLAY=":$display"
 echo "lcm_logplayer_gui_xvfb: Xvfb on $DISPLAY"
-# The display must take a client before the JVM starts: once (CI rehearsal,
-# 2026-12-21) the JVM could not connect to the display Xvfb had just
-# reported. Say so plainly if the server never takes one.
-connected=""
-for _ in $(seq 50); do
-  xwininfo -root >/dev/null 2>&1 && { connected=1; break; }
-  kill -0 "$xvfb_pid" 2>/dev/null || { cat "$out/xvfb.log" >&2; fail "Xvfb exited after reporting $DISPLAY"; }
-  sleep 0.1
-done
-[ -n "$connected" ] || { ls -la /tmp/.X11-unix >&2 || true; cat "$out/xvfb.log" >&2; fail "Xvfb on $DISPLAY takes no client within 5 s"; }
+source "$(dirname "$0")/xvfb_wait.sh"
+wait_for_x_client "$xvfb_pid" "$out/xvfb.log"
 
 lcm-logger --lcm-url="$URL" -f "$out/played.lcmlog" >"$out/logger.log" 2>&1 &
 pids+=($!)
