@@ -1,7 +1,7 @@
 # Pure library code, no LCM, in three libraries by what they read:
 #   stickies_common   the loop's code (geometry, tracking, control, transport,
 #                     supervision, the device protocol): OpenCV
-#                     core, imgproc, calib3d and aruco only;
+#                     core, imgproc, features2d, calib3d and aruco only;
 #   stickies_rig      the virtual rig, the evaluation protocol and what a
 #                     display shows when (display/, built on rig/patterns):
 #                     reads textures (imgcodecs);
@@ -27,6 +27,7 @@ add_library(stickies_common STATIC
   tracking/fiducial_tracker.cpp
   tracking/aruco_marker.cpp
   tracking/initialiser.cpp
+  tracking/reacquire.cpp
   tracking/loss_detector.cpp
   supervision/reinit_machine.cpp
   supervision/progress_watch.cpp
@@ -44,7 +45,7 @@ add_library(stickies_common STATIC
 )
 target_include_directories(stickies_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stickies_common PUBLIC
-  Eigen3::Eigen opencv_core opencv_imgproc opencv_calib3d opencv_aruco spdlog::spdlog hwy::hwy yaml-cpp)
+  Eigen3::Eigen opencv_core opencv_imgproc opencv_features2d opencv_calib3d opencv_aruco spdlog::spdlog hwy::hwy yaml-cpp)
 # The hot loops are float; let the compiler contract a*b+c.
 target_compile_options(stickies_common PRIVATE -ffp-contract=fast -fopenmp-simd)
 target_link_libraries(stickies_common PUBLIC nlohmann_json::nlohmann_json)

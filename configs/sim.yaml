@@ -38,7 +38,8 @@ projector:
   # frames (WHITE, BLACK, ARUCO, ARUCO_INV) are shown there; it must land on
   # the textured sheet.
   init_rect_px: [351.5, 223.5, 320, 320]
-  watchdog_ms: 100       # realtime only: blank the content when commands stop
+  hide_after_ms: 10      # realtime only: hide the content (keep the fiducial) when commands stop
+  watchdog_ms: 100       # realtime only: blank everything when commands stop
   content:
     image: ""            # the sticky's content; "" = a generated test card
     width: 512
@@ -55,6 +56,12 @@ controller:
   kd: 4.0                # paper: derivative gain
   # horizon_frames: frames from a measurement to the frame its command is seen (predictive);
   #   default 2.0 in lockstep (rig.latency_frames 1.5), 1.0 in realtime (the rig applies a command from its next frame)
+  # Content only while tracking is trusted (docs/supervision.md, "Nothing misaligned shown"):
+  # hide_content: true   # false: content stays up while lost (the old behaviour)
+  # (camera px, max over the corners)
+  # hide_drift_px: 2.0   # untracked frames: hide once the sheet's speed x frames held exceeds this
+  # show_within_px: 1.5  # hidden content returns when the fiducial is seen this close to the sheet
+  # hide_misaligned_px: 4.0  # a tracked frame whose fiducial is seen this far off the sheet hides it (a jump)
 
 surface_tracker:
   roi_margin_px: 24      # pixels around the quads that are converted for ESM

@@ -52,7 +52,8 @@ projector:
   # frames (WHITE, BLACK, ARUCO, ARUCO_INV) are shown there; it must land on
   # the textured sheet.
   init_rect_px: [351.5, 223.5, 320, 320]
-  watchdog_ms: 100       # realtime only: blank the content when commands stop
+  hide_after_ms: 10      # realtime only: hide the content (keep the fiducial) when commands stop
+  watchdog_ms: 100       # realtime only: blank everything when commands stop
   content:
     image: ""            # the sticky's content; "" = a generated test card
     width: 512

@@ -30,6 +30,7 @@ add_executable(stickies-unit-tests
   unit/test_surface_tracker.cpp
   unit/test_fiducial_tracker.cpp
   unit/test_initialiser.cpp
+  unit/test_reacquire.cpp
   unit/test_loss_detector.cpp
   unit/test_bad_input.cpp
   unit/test_config.cpp
@@ -83,6 +84,12 @@ gtest_discover_tests(stickies-lcmtypes-tests DISCOVERY_TIMEOUT 60 PROPERTIES LAB
 add_executable(stickies-eval-tests unit/test_eval.cpp)
 target_link_libraries(stickies-eval-tests PRIVATE stickies_test_support GTest::gtest_main)
 stickies_discover_tests(stickies-eval-tests unit eval)
+
+# The controller's decisions (services/controller/controller_logic.h) that
+# the law's tests do not reach: when the content may be seen.
+add_executable(stickies-controller-tests controller/test_content_trust.cpp)
+target_link_libraries(stickies-controller-tests PRIVATE stickies_controller_logic stickies_projector_check GTest::gtest_main)
+gtest_discover_tests(stickies-controller-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # The tool end to end on tiny settings: files and figures come out.
 add_test(NAME eval.tool_smoke
@@ -225,8 +232,30 @@ stickies_loop_test(bad_motion bad-config 7725 --set rig.motion=wobble
 # re-initialises and the alignment is good (< 2 px) again within the bound of
 # the sheet being visible again. A sheet that stays away past fail_after_s:
 # FAILED, SAFE (projector blanked), exit 3.
-stickies_recover_test(recover_leave 7761 --event leave --duration-s 2.5 --max-recovery-s 0.05 --max-p95 1.0)
-stickies_recover_test(recover_jump 7763 --event jump --duration-s 2.0 --max-recovery-s 0.05 --max-p95 1.0)
+# After the first initialisation a loss re-acquires that surface in the
+# WHITE frame (tracking/reacquire.h), so the same sheet points come back:
+# the p50 before and after may differ by 0.1 px (truth is anchored to the
+# first initialisation). From the event on, at most the frames already
+# commanded when it happened show misaligned content (controller: content
+# hidden while not trusted).
+stickies_recover_test(recover_leave 7761 --event leave --duration-s 2.5 --max-recovery-s 0.05 --max-p95 1.0
+                      --max-shown-from-event 4 --max-p50-shift 0.1)
+stickies_recover_test(recover_jump 7763 --event jump --duration-s 2.0 --max-recovery-s 0.05 --max-p95 1.0
+                      --max-shown-from-event 4 --max-p50-shift 0.1)
+# The same while the sheet moves on a circle (20 mm radius) all along, so it
+# leaves and comes back moving, or jumps while moving: 1 Hz (125 mm/s) and
+# 4 Hz (500 mm/s, the speed of rig.motion circular). Measured (lock-step,
+# deterministic) at this commit: aligned again 12.5 / 32.5 ms after the sheet
+# is back, 25 / 52.5 ms after the jump; 3 misaligned frames from the event
+# on in each; p95 after 1.05 / 0.84 / 1.02 / 0.91 px.
+stickies_recover_test(recover_leave_circle1 7767 --event leave --circle-hz 1 --duration-s 2.5 --max-recovery-s 0.05
+                      --max-p95 1.3 --max-shown-from-event 4 --max-p50-shift 0.1)
+stickies_recover_test(recover_leave_circle4 7769 --event leave --circle-hz 4 --duration-s 2.5 --max-recovery-s 0.05
+                      --max-p95 1.3 --max-shown-from-event 4 --max-p50-shift 0.1)
+stickies_recover_test(recover_jump_circle1 7771 --event jump --circle-hz 1 --duration-s 2.5 --max-recovery-s 0.05
+                      --max-p95 1.3 --max-shown-from-event 4 --max-p50-shift 0.1)
+stickies_recover_test(recover_jump_circle4 7773 --event jump --circle-hz 4 --duration-s 2.5 --max-recovery-s 0.075
+                      --max-p95 1.3 --max-shown-from-event 4 --max-p50-shift 0.1)
 stickies_recover_test(reinit_failed 7765 --event leave --away-s 30 --duration-s 3.0 --expect-failed
                       --set supervisor.reinit.fail_after_s=0.5)
 

@@ -25,7 +25,7 @@ ObserverPicture::ObserverPicture(cv::Size projector, BitplaneSequence sequence, 
 
 const std::array<cv::Mat, 3>& ObserverPicture::track(const cv::Mat& content_bgr, const Mat3& content_h,
                                                      const Quad& fiducial, const AnnotationOverlay* overlay,
-                                                     const Quad* surface_texels) {
+                                                     const Quad* surface_texels, bool content_visible) {
   CV_Assert(content_bgr.type() == CV_8UC3 && !content_bgr.empty());
   cv::LUT(content_bgr, lut_, content_avg_);
   // content_h maps the unit square; warpPerspective wants content px -> projector px
@@ -39,6 +39,8 @@ const std::array<cv::Mat, 3>& ObserverPicture::track(const cv::Mat& content_bgr,
     for (int c = 0; c < 3; ++c) hm.at<double>(r, c) = m(r, c);
   cv::warpPerspective(content_avg_, warped_, hm, size_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar::all(0));
   cv::split(warped_, planes_.data());
+  if (!content_visible)
+    for (cv::Mat& p : planes_) p.setTo(0);
   // The fiducial slots: F at even fiducial indices, ~F at odd ones, white light.
   rig::makeFiducial(f_, size_, fiducial, Polarity::kF, layout_);
   rig::makeFiducial(nf_, size_, fiducial, Polarity::kNotF, layout_);
@@ -46,7 +48,7 @@ const std::array<cv::Mat, 3>& ObserverPicture::track(const cv::Mat& content_bgr,
   const double a_nf = seq_.fiducialAverage(false, true) * contrast_.fiducial_level;
   cv::addWeighted(f_, a_f, nf_, a_nf, 0.0, fid_);
   for (cv::Mat& p : planes_) cv::add(p, fid_, p);
-  if (overlay && surface_texels && !overlay->empty())
+  if (content_visible && overlay && surface_texels && !overlay->empty())
     overlay->draw(*surface_texels, content_h,  // as bright as the brightest content
                   contrast_.content_level * std::max({seq_.peakLight(0), seq_.peakLight(1), seq_.peakLight(2)}),
                   planes_);

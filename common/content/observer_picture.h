@@ -36,9 +36,11 @@ class ObserverPicture {
   /// unit square -> projector px), the fiducial averaged at `fiducial`
   /// (projector px), then `overlay` at `surface_texels` (skipped when empty
   /// or `surface_texels` is null). No allocation after the first call for a
-  /// given content size.
+  /// given content size. `content_visible` false: the fiducial alone (a
+  /// TRACK with its content hidden), no content and no overlay.
   const std::array<cv::Mat, 3>& track(const cv::Mat& content_bgr, const Mat3& content_h, const Quad& fiducial,
-                                      const AnnotationOverlay* overlay = nullptr, const Quad* surface_texels = nullptr);
+                                      const AnnotationOverlay* overlay = nullptr, const Quad* surface_texels = nullptr,
+                                      bool content_visible = true);
   /// Every plane at `light` (0..1 of the light on in every frame): init / blank.
   const std::array<cv::Mat, 3>& uniform(double light);
 

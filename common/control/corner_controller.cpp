@@ -14,11 +14,6 @@
 namespace stickies::control {
 namespace {
 
-bool finite(const Quad& q) {
-  for (const Vec2& p : q)
-    if (!std::isfinite(p.x()) || !std::isfinite(p.y())) return false;
-  return true;
-}
 
 // Limits |v| to max (per corner, Euclidean); true when it did.
 bool clampNorm(Vec2& v, double max) {
@@ -31,7 +26,7 @@ bool clampNorm(Vec2& v, double max) {
 
 double inRange(const Config& c, const std::string& key, double fallback, double lo, double hi, bool lo_open) {
   const double v = c.get<double>(key, fallback);
-  if ((lo_open ? v <= lo : v < lo) || v > hi)
+  if (!(lo_open ? v > lo : v >= lo) || !(v <= hi))  // NaN fails too
     throw ConfigError(c.where(key) + ": must be in " + (lo_open ? "(" : "[") + formatNumber(lo) + ", " +
                       formatNumber(hi) + "], got " + formatNumber(v));
   return v;
@@ -55,7 +50,7 @@ class PaperController final : public CornerController {
     now_ = 0;
     n_hist_ = 0;
     have_e_prev_ = false;
-    if (finite(shown)) {
+    if (allFinite(shown)) {
       c_ = shown;
       have_c_ = true;
       status_ = ControlStatus::kOk;
@@ -66,7 +61,7 @@ class PaperController final : public CornerController {
   }
 
   Quad update(const Quad& goal, const Quad& shown, int frames_since_last) override {
-    if (!finite(goal) || !finite(shown)) {
+    if (!allFinite(goal) || !allFinite(shown)) {
       status_ = ControlStatus::kHeldNonFinite;
       return c_;
     }
@@ -132,7 +127,7 @@ class PredictiveController final : public CornerController {
   void reset(const Quad& shown) override {
     now_ = 0;
     n_ = 0;
-    if (finite(shown)) {
+    if (allFinite(shown)) {
       c_ = shown;
       have_c_ = true;
       status_ = ControlStatus::kOk;
@@ -143,7 +138,7 @@ class PredictiveController final : public CornerController {
   }
 
   Quad update(const Quad& goal, const Quad& /*shown: not needed, see header*/, int frames_since_last) override {
-    if (!finite(goal)) {
+    if (!allFinite(goal)) {
       status_ = ControlStatus::kHeldNonFinite;
       return c_;
     }
@@ -243,7 +238,8 @@ const char* toString(ControlStatus s) {
 
 ControllerConfig parseControllerConfig(const Config& s) {
   s.rejectUnknown({"type", "k", "kp", "kd", "horizon_frames", "degree", "window", "tapered", "max_lead_px",
-                    "max_step_px"});
+                    "max_step_px", "hide_content", "hide_drift_px", "show_within_px",
+                    "hide_misaligned_px"});
   ControllerConfig c;
   c.type = s.get<std::string>("type", c.type);
   if (c.type != "paper" && c.type != "predictive")
@@ -259,6 +255,13 @@ ControllerConfig parseControllerConfig(const Config& s) {
     throw ConfigError(s.where("window") + ": must be >= degree + 1 = " + std::to_string(c.degree + 1));
   c.max_lead_px = inRange(s, "max_lead_px", c.max_lead_px, 0.0, 1e4, true);
   c.max_step_px = inRange(s, "max_step_px", c.max_step_px, 0.0, 1e4, true);
+  c.hide_content = s.get<bool>("hide_content", c.hide_content);
+  c.hide_drift_px = inRange(s, "hide_drift_px", c.hide_drift_px, 0.0, 1e4, false);
+  c.show_within_px = inRange(s, "show_within_px", c.show_within_px, 0.0, 1e4, true);
+  c.hide_misaligned_px = inRange(s, "hide_misaligned_px", c.hide_misaligned_px, 0.0, 1e4, true);
+  if (c.hide_misaligned_px < c.show_within_px)
+    throw ConfigError(s.where("hide_misaligned_px") + ": must be >= show_within_px (" + formatNumber(c.show_within_px) +
+                      ")");
   return c;
 }
 
@@ -276,11 +279,11 @@ std::unique_ptr<CornerController> makeController(const ControllerConfig& c) {
 }
 
 std::optional<Quad> goalCorners(const Quad& fiducial_cam, const Quad& fiducial_proj, const Quad& surface_cam) {
-  if (!finite(fiducial_cam) || !finite(fiducial_proj) || !finite(surface_cam)) return std::nullopt;
+  if (!allFinite(fiducial_cam) || !allFinite(fiducial_proj) || !allFinite(surface_cam)) return std::nullopt;
   const std::optional<Mat3> H = homographyFrom4(fiducial_cam, fiducial_proj);
   if (!H || !isUsableHomography(*H)) return std::nullopt;
   const Quad g = applyH(*H, surface_cam);
-  if (!finite(g)) return std::nullopt;
+  if (!allFinite(g)) return std::nullopt;
   return g;
 }
 

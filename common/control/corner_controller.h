@@ -78,13 +78,20 @@ struct ControllerConfig {
   double max_lead_px = 30.0;    ///< |p(h) - p(0)| per corner
   // both
   double max_step_px = 80.0;    ///< |c_t - c_{t-1}| per corner and frame
+  // When the content may be shown (services/controller/controller_logic.h; not the law)
+  // (camera px, max over the corners)
+  bool hide_content = true;     ///< hide the content while tracking is not trusted (false: always show it)
+  double hide_drift_px = 2.0;   ///< untracked frames: hide once the sheet's speed x frames held exceeds this
+  double show_within_px = 1.5;  ///< hidden content returns when the fiducial is seen this close to the sheet
+  double hide_misaligned_px = 4.0;  ///< a tracked frame whose fiducial is seen this far off the sheet hides it
 };
 
 constexpr int kMaxK = 8;
 constexpr int kMaxWindow = 64;
 
 /// Reads a controller section: keys type, k, kp, kd, horizon_frames, degree,
-/// window, tapered, max_lead_px, max_step_px (all optional). Every bad value and every
+/// window, tapered, max_lead_px, max_step_px, hide_content, hide_drift_px,
+/// show_within_px, hide_misaligned_px (all optional). Every bad value and every
 /// unknown key -> ConfigError "file: path.key: ...".
 ControllerConfig parseControllerConfig(const Config& section);
 

@@ -9,7 +9,7 @@ namespace stickies::device {
 namespace {
 
 // Command offsets.
-constexpr size_t kCmdLinkSeq = 8, kCmdMode = 12, kCmdReserved = 13, kCmdFrameSeq = 16, kCmdRequestId = 24,
+constexpr size_t kCmdLinkSeq = 8, kCmdMode = 12, kCmdFlags = 13, kCmdReserved = 14, kCmdFrameSeq = 16, kCmdRequestId = 24,
                  kCmdContentH = 32, kCmdFiducial = 68, kCmdInitRect = 100, kCmdCrc = 132;
 // Status offsets.
 constexpr size_t kStStatusSeq = 8, kStAppliedLinkSeq = 12, kStBinaryFrame = 16, kStAppliedFrameSeq = 24,
@@ -92,6 +92,7 @@ const char* toString(WireError e) {
     case WireError::kCrc: return "CRC mismatch";
     case WireError::kMode: return "mode out of range";
     case WireError::kReserved: return "reserved byte not zero";
+    case WireError::kFlags: return "unknown flag bits, or flags outside TRACK";
     case WireError::kNotFinite: return "float not finite";
     case WireError::kRange: return "value out of range";
     case WireError::kUnusedField: return "field unused by the mode not zero";
@@ -111,6 +112,7 @@ uint32_t crc32(std::span<const uint8_t> bytes) {
 WireError validate(const BoardCommand& c) {
   if (static_cast<uint8_t>(c.mode) >= kModeCount) return WireError::kMode;
   if (c.frame_seq < -2 || c.request_id < -1) return WireError::kRange;
+  if ((c.flags & ~kCommandFlagMask) || (c.flags && c.mode != BoardMode::kTrack)) return WireError::kFlags;
   if (!allFinite(c.content_h) || !allFinite(c.fiducial_corners) || !allFinite(c.init_rect))
     return WireError::kNotFinite;
   if (!allInRange(c.fiducial_corners) || !allInRange(c.init_rect)) return WireError::kRange;
@@ -139,7 +141,8 @@ WireError encode(const BoardCommand& c, CommandFrame& out) {
   putEnvelope(p, kCommandMagic, kCommandSize);
   put<uint32_t>(p + kCmdLinkSeq, c.link_seq);
   p[kCmdMode] = static_cast<uint8_t>(c.mode);
-  p[kCmdReserved] = p[kCmdReserved + 1] = p[kCmdReserved + 2] = 0;
+  p[kCmdFlags] = c.flags;
+  p[kCmdReserved] = p[kCmdReserved + 1] = 0;
   put<int64_t>(p + kCmdFrameSeq, c.frame_seq);
   put<int64_t>(p + kCmdRequestId, c.request_id);
   for (size_t i = 0; i < 9; ++i) putF(p + kCmdContentH + 4 * i, c.content_h[i]);
@@ -168,11 +171,12 @@ WireError encode(const BoardStatus& s, StatusFrame& out) {
 
 WireError decodeCommand(std::span<const uint8_t> b, BoardCommand& out) {
   if (const WireError e = checkEnvelope(b, kCommandSize, kCommandMagic); e != WireError::kOk) return e;
-  if (b[kCmdReserved] || b[kCmdReserved + 1] || b[kCmdReserved + 2]) return WireError::kReserved;
+  if (b[kCmdReserved] || b[kCmdReserved + 1]) return WireError::kReserved;
   if (b[kCmdMode] >= kModeCount) return WireError::kMode;  // before the cast to the enum
   BoardCommand c;
   c.link_seq = get<uint32_t>(&b[kCmdLinkSeq]);
   c.mode = static_cast<BoardMode>(b[kCmdMode]);
+  c.flags = b[kCmdFlags];
   c.frame_seq = get<int64_t>(&b[kCmdFrameSeq]);
   c.request_id = get<int64_t>(&b[kCmdRequestId]);
   for (size_t i = 0; i < 9; ++i) c.content_h[i] = getF(&b[kCmdContentH + 4 * i]);

@@ -21,7 +21,7 @@ namespace stickies::device {
 
 inline constexpr uint32_t kCommandMagic = 0x434B5453;  ///< bytes "STKC"
 inline constexpr uint32_t kStatusMagic = 0x534B5453;   ///< bytes "STKS"
-inline constexpr uint16_t kProtocolVersion = 1;
+inline constexpr uint16_t kProtocolVersion = 2;  ///< 2: the command's flags byte (content hidden)
 inline constexpr size_t kCommandSize = 136;
 inline constexpr size_t kStatusSize = 48;
 inline constexpr float kMaxCoordinatePx = 32768.0f;
@@ -32,6 +32,10 @@ inline constexpr int16_t kTemperatureMaxCentiC = 15000;  ///< 150.00 degC
 /// Same numbering as projector_cmd_t.MODE_* (the backend static_asserts it).
 enum class BoardMode : uint8_t { kTrack = 0, kInit = 1, kBlank = 2, kHold = 3, kTest = 4 };
 inline constexpr uint8_t kModeCount = 5;
+
+/// Command flag bits (byte 13, version 2); bits outside kCommandFlagMask are invalid.
+inline constexpr uint8_t kFlagContentHidden = 1u << 0;  ///< TRACK: the fiducial only, the content slots dark
+inline constexpr uint8_t kCommandFlagMask = 0x01;
 
 /// Which binary frame of the fiducial pair the board shows (status only).
 enum class Phase : uint8_t { kF = 0, kNotF = 1, kNone = 2 };
@@ -52,6 +56,7 @@ inline constexpr uint32_t kFaultMask = 0x1F;
 struct BoardCommand {
   uint32_t link_seq = 0;        ///< host's counter, +1 per command sent on this connection
   BoardMode mode = BoardMode::kHold;
+  uint8_t flags = 0;            ///< kFlag* bits; TRACK only (0 in every other mode)
   int64_t frame_seq = 0;        ///< camera frame the command descends from (-1 start-up, -2 local)
   int64_t request_id = -1;      ///< mode request that caused it, -1 none
   std::array<float, 9> content_h{};         ///< unit square -> projector px, row-major
@@ -89,6 +94,7 @@ enum class WireError : uint8_t {
   kPhase,        ///< out of range, or disagrees with the mode
   kTemperature,
   kFaultBits,    ///< unknown fault bits set
+  kFlags,        ///< unknown command flag bits, or a flag outside TRACK (version 2)
 };
 const char* toString(WireError e);
 

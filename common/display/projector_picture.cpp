@@ -40,7 +40,7 @@ const cv::Mat& PictureRenderer::draw(rig::PatternKind k, const rig::ShownState& 
   const bool track = s.mode == rig::ProjectorMode::kTrack;
   switch (k) {
     case PatternKind::kContent:
-      if (!track) break;
+      if (!track || s.content_hidden) break;
       // Share 1, no fiducial: exactly the content warp, in the unit-square
       // convention of content_h (one place knows it: rig/content.cpp).
       rig::composeObserverPattern(content_, s.content_h, s.fiducial, false, 1.0, size_, scratch_, out_);
@@ -65,7 +65,8 @@ const cv::Mat& PictureRenderer::drawAverage(const rig::ShownState& s) {
   const double fiducial_share = 1.0 - style_.content_share;
   switch (s.mode) {
     case rig::ProjectorMode::kTrack:
-      rig::composeObserverPattern(content_, s.content_h, s.fiducial, true, style_.content_share, size_, scratch_, out_);
+      rig::composeObserverPattern(content_, s.content_h, s.fiducial, true, style_.content_share, size_, scratch_, out_,
+                                  !s.content_hidden);
       return out_;
     case rig::ProjectorMode::kInit: {
       // The content slots are dark during initialisation; the fiducial slots

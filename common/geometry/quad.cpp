@@ -32,6 +32,12 @@ double signedArea(const Quad& q) {
   return 0.5 * a;
 }
 
+bool allFinite(const Quad& q) {
+  for (const Vec2& p : q)
+    if (!p.allFinite()) return false;
+  return true;
+}
+
 QuadStatus checkQuad(const Quad& q, const QuadLimits& lim) {
   for (const Vec2& p : q)
     if (!std::isfinite(p.x()) || !std::isfinite(p.y())) return QuadStatus::kNotFinite;

@@ -39,6 +39,9 @@ struct QuadLimits {
 /// Checks in the order of the enum: finite, then size, then convexity, then bounds.
 QuadStatus checkQuad(const Quad& q, const QuadLimits& limits = {});
 
+/// Every coordinate finite.
+bool allFinite(const Quad& q);
+
 /// Signed area (shoelace); positive for clockwise order in image coordinates
 /// (y down), which is the order of the corner convention above.
 double signedArea(const Quad& q);

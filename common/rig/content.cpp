@@ -54,13 +54,19 @@ cv::Mat loadContent(const std::string& path, cv::Size size) {
 }
 
 void composeObserverPattern(const cv::Mat& content8u, const Mat3& content_h, const Quad& fiducial, bool fiducial_visible,
-                            double content_share, cv::Size projector_size, cv::Mat& scratch, cv::Mat& out) {
-  // content_h maps the unit square; makeContent wants content px -> projector px.
-  const double w = content8u.cols, h = content8u.rows;
-  Mat3 px_to_unit;
-  px_to_unit << 1.0 / w, 0, 0.5 / w, 0, 1.0 / h, 0.5 / h, 0, 0, 1;
-  makeContent(scratch, projector_size, content8u, content_h * px_to_unit);
-  scratch.convertTo(out, CV_8UC1, content_share);
+                            double content_share, cv::Size projector_size, cv::Mat& scratch, cv::Mat& out,
+                            bool content_visible) {
+  if (content_visible) {
+    // content_h maps the unit square; makeContent wants content px -> projector px.
+    const double w = content8u.cols, h = content8u.rows;
+    Mat3 px_to_unit;
+    px_to_unit << 1.0 / w, 0, 0.5 / w, 0, 1.0 / h, 0.5 / h, 0, 0, 1;
+    makeContent(scratch, projector_size, content8u, content_h * px_to_unit);
+    scratch.convertTo(out, CV_8UC1, content_share);
+  } else {
+    out.create(projector_size, CV_8UC1);
+    out.setTo(0);
+  }
   if (fiducial_visible) {
     std::vector<cv::Point> poly;
     for (const Vec2& p : fiducial) poly.emplace_back(cvRound(p.x()), cvRound(p.y()));

@@ -31,7 +31,10 @@ bool isDicomFile(const std::string& path);
 /// `content_h`: content unit square -> projector px. No allocation when `out`
 /// and `scratch` already have the projector's size.
 /// `fiducial_visible` false (init / blank): only the content share is drawn.
+/// `content_visible` false (a TRACK with its content hidden): the content
+/// slots stay dark, only the fiducial is drawn.
 void composeObserverPattern(const cv::Mat& content8u, const Mat3& content_h, const Quad& fiducial, bool fiducial_visible,
-                            double content_share, cv::Size projector_size, cv::Mat& scratch, cv::Mat& out);
+                            double content_share, cv::Size projector_size, cv::Mat& scratch, cv::Mat& out,
+                            bool content_visible = true);
 
 }  // namespace stickies::rig

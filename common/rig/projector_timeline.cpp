@@ -60,6 +60,7 @@ const ShownState& ProjectorTimeline::atTime(double frame) {
     if (c.mode == ProjectorMode::kTrack) {
       state_.fiducial = c.fiducial;
       state_.content_h = c.content_h;
+      state_.content_hidden = c.content_hidden;
     } else if (c.mode == ProjectorMode::kInit) {
       state_.init_rect = c.init_rect;
     }

@@ -31,6 +31,7 @@ struct ProjectorCommand {
   ProjectorMode mode = ProjectorMode::kBlank;
   Quad fiducial{};           ///< kTrack: fiducial corners, projector px
   Mat3 content_h = Mat3::Identity();  ///< kTrack: content unit square -> projector px
+  bool content_hidden = false;        ///< kTrack: the fiducial only, no content
   Quad init_rect{};          ///< kInit: where the init frames go, projector px
 };
 
@@ -38,6 +39,7 @@ struct ShownState {
   ProjectorMode mode = ProjectorMode::kBlank;
   Quad fiducial{};
   Mat3 content_h = Mat3::Identity();
+  bool content_hidden = false;   ///< kTrack: the fiducial only, the content slots dark
   Quad init_rect{};
   int64_t cmd_seq = -1;          ///< the command in effect (-1 none)
   int64_t mode_since = 0;        ///< first exposure shown in this mode (init frames cycle from here)

@@ -7,32 +7,23 @@
 #include "geometry/homography.h"
 
 namespace stickies::rig {
-namespace {
-
-bool finite(const Quad& q) {
-  for (const Vec2& p : q)
-    if (!p.allFinite()) return false;
-  return true;
-}
-
-}  // namespace
 
 SurfaceTruth trueSurfaceCorners(const FrameGeometry& g, const Quad* anchor_texel) {
   SurfaceTruth s{g.surface_cam, g.surface_valid};
   if (anchor_texel && g.homographies.plane_visible) {
     const Mat3 texel_to_cam = g.homographies.cam_to_texel.inverse();
     for (int i = 0; i < 4; ++i) s.corners[i] = applyH(texel_to_cam, (*anchor_texel)[i]);
-    s.valid = finite(s.corners);
+    s.valid = allFinite(s.corners);
   }
   return s;
 }
 
 double trueAlignmentPx(const FrameGeometry& g, const ShownState& st, const Quad* anchor_texel) {
-  if (st.mode != ProjectorMode::kTrack) return -1.0;
+  if (st.mode != ProjectorMode::kTrack || st.content_hidden) return -1.0;  // no content shown
   const SurfaceTruth s = trueSurfaceCorners(g, anchor_texel);
   if (!s.valid) return -1.0;
   const std::optional<Quad> fid = projectorToCamera(g, st.fiducial);
-  if (!fid || !finite(*fid)) return -1.0;
+  if (!fid || !allFinite(*fid)) return -1.0;
   return cornerRms(*fid, s.corners);
 }
 

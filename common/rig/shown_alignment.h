@@ -33,7 +33,7 @@ struct SurfaceTruth {
 SurfaceTruth trueSurfaceCorners(const FrameGeometry& g, const Quad* anchor_texel);
 
 /// The true alignment error of `st` at `g`, camera px (RMS over the four
-/// corners); -1 when `st` is not TRACK or the fiducial or surface corners
+/// corners); -1 when `st` is not TRACK with its content shown, or the fiducial or surface corners
 /// are not valid.
 double trueAlignmentPx(const FrameGeometry& g, const ShownState& st, const Quad* anchor_texel);
 

@@ -38,6 +38,7 @@ ReinitAction ReinitMachine::startAttempt(double time_s, int n) {
   a.kind = ReinitAction::Kind::kRequestInit;
   a.request_id = request_id_;
   a.rect = (n % 2 == 1 && last_good_) ? rectAt(*last_good_) : cfg_.rect;
+  a.reacquire = cfg_.reacquire && !user_request_;
   return a;
 }
 
@@ -111,6 +112,7 @@ ReinitAction ReinitMachine::onTemplates(int64_t templates_id, int64_t request_id
     return {};
   }
   state_ = ReinitState::kTracking;
+  user_request_ = false;
   templates_id_ = templates_id;
   untracked_ = since_tracked_ = 0;
   good_.clear();
@@ -123,6 +125,7 @@ ReinitAction ReinitMachine::onTemplates(int64_t templates_id, int64_t request_id
 
 ReinitAction ReinitMachine::onUserRequest(double time_s, const std::string& who) {
   if (state_ == ReinitState::kFailed) return {};
+  user_request_ = true;
   return lose(time_s, "requested by " + who);
 }
 

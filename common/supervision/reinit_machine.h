@@ -57,6 +57,7 @@ struct ReinitConfig {
   double startup_fail_after_s = 0;  ///< the same for the start-up init; 0 = never fail
   Quad rect{};                      ///< configured init rectangle, projector px
   double projector_width = 1024, projector_height = 768;  ///< px, to keep the moved rectangle inside
+  bool reacquire = true;            ///< attempts after a loss may re-acquire (ReinitAction::reacquire)
 };
 
 /// What one fiducial-tracker answer says about frame `seq`.
@@ -72,13 +73,16 @@ struct FrameReport {
 };
 
 /// An instruction for the owner: show the init frames at `rect`, tagged
-/// `request_id`; or give up (FAILED).
+/// `request_id`; or give up (FAILED). `reacquire`: the attempt may find the
+/// last initialisation's surface again instead (after a loss; not after a
+/// user's request, which asks for a new placement).
 struct ReinitAction {
   enum class Kind : uint8_t { kNone, kRequestInit, kFailed };
   Kind kind = Kind::kNone;
   int64_t request_id = -1;
   Quad rect{};
   std::string why;
+  bool reacquire = false;
 };
 
 class ReinitMachine {
@@ -119,6 +123,7 @@ class ReinitMachine {
   std::deque<Quad> good_;  ///< the last lost_after_frames good quads, oldest first
   std::optional<Quad> last_good_;
   std::string reason_;
+  bool user_request_ = false;  ///< the current attempts answer a user's request: a new initialisation
   int64_t losses_ = 0, recoveries_ = 0, ignored_ = 0;
 };
 

@@ -62,7 +62,8 @@ projector:
   width_px: 1024           # the DMD's mirror array
   height_px: 768
   init_rect_px: [351.5, 223.5, 320, 320]   # where the init frames go: on the sheet
-  watchdog_ms: 100         # realtime: blank the content when commands stop
+  hide_after_ms: 10        # realtime: hide the content (keep the fiducial) when commands stop
+  watchdog_ms: 100         # realtime: blank everything when commands stop
   usb:
     # pid.codes test PID (in-house testing only): a board with its own PID
     # changes this and configs/udev/71-stickies-dmd.rules together.

@@ -259,7 +259,8 @@ void LoopAnalysis::handle(const std::string& channel, const uint8_t* d, int n, i
     if (m.mode == projector_cmd_t::MODE_TRACK && !finite4x2(m.fiducial_corners)) return bad();
     Frame& f = at(m.seq);
     if (channel == ch.projector_cmd) {
-      if (m.mode == projector_cmd_t::MODE_TRACK) f.cmd_track = true;
+      // TRACK with its content hidden shows the fiducial only: no content, a gap.
+      if (m.mode == projector_cmd_t::MODE_TRACK) (m.content_hidden ? f.cmd_hidden : f.cmd_track) = true;
       if (f.has_cmd) return;
       f.has_cmd = true;
       f.c_exposure = m.exposure_utime;
@@ -284,10 +285,12 @@ void LoopAnalysis::handle(const std::string& channel, const uint8_t* d, int n, i
   } else if (channel == ch.templates) {
     templates_t m{};
     if (!decodeExact(m, d, n)) return bad();
-    if (m.resume)
+    if (m.resume) {
       ++resumes_;  // a supervisor's republication after a restart, not an initialisation
-    else
+    } else {
       templates_.emplace_back(m.id, m.seq);
+      reacquired_ += m.reacquired;
+    }
   } else if (channel == ch.heartbeat) {
     heartbeat_t m{};
     if (!decodeExact(m, d, n)) return bad();
@@ -502,7 +505,7 @@ json LoopAnalysis::report() const {
   bool any_truth = false;
   for (const auto& [seq, f] : frames_) any_truth |= f.has_truth;
 
-  int64_t phase = 0, tracked = 0, dropped = 0, lost = 0, reinit = 0, misaligned_shown = 0;
+  int64_t phase = 0, tracked = 0, dropped = 0, lost = 0, reinit = 0, misaligned_shown = 0, hidden = 0;
   std::vector<double> align, visual, surf_err, fid_err, c2c, capture, surface, fiducial, controller, projector,
       surface_in, fiducial_in, controller_in;
   json gaps = json::array();
@@ -526,6 +529,7 @@ json LoopAnalysis::report() const {
     ++phase;
     tracked += d.tracked;
     misaligned_shown += d.misaligned_shown;
+    hidden += f.cmd_hidden;
     if (!isFiducialPattern(f.pattern())) ++reinit;
     dropped += d.dropped;
     lost += d.lost;
@@ -562,6 +566,7 @@ json LoopAnalysis::report() const {
   r["tracking_phase_frames"] = phase;
   r["tracked_frames"] = tracked;
   r["misaligned_shown_frames"] = misaligned_shown;
+  r["content_hidden_frames"] = hidden;  // answered by a TRACK with its content hidden (not trusted)
   r["dropped_frames"] = dropped;
   r["lost_frames"] = lost;
   r["reinit_frames"] = reinit;
@@ -597,6 +602,7 @@ json LoopAnalysis::report() const {
                {"attempts", static_cast<int64_t>(templates_.size())},
                {"first_templates_seq", first_templates_seq},
                {"resumes", resumes_},
+               {"reacquisitions", reacquired_},  // of the attempts: the last surface found again
                {"first_tracking_seq", first ? json(*first) : json(nullptr)}};
 
   r["services"] = servicesJson(first);

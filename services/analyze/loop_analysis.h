@@ -105,7 +105,7 @@ class LoopAnalysis {
     int64_t fi_input = 0, fi_publish = 0;
     double fi_corners[4][2]{}, fi_surface[4][2]{};
     // projector_cmd_t answering this frame (first one; any_track over all)
-    bool has_cmd = false, cmd_track = false;
+    bool has_cmd = false, cmd_track = false, cmd_hidden = false;  // cmd_track: TRACK with its content shown
     int64_t c_exposure = 0, c_input = 0, c_publish = 0, c_forward = 0;
     // the projector's forward of that command: sim_projector copy, projector_state
     bool has_sim_cmd = false;
@@ -168,6 +168,7 @@ class LoopAnalysis {
   double shownMaxPx(const Frame& f) const;
   std::vector<std::pair<int64_t, int64_t>> templates_;  // (id, seq)
   int64_t resumes_ = 0;  // templates republished with resume = true
+  int64_t reacquired_ = 0;  // templates that re-acquired the last initialisation's surface
   bool ended_ = false;
   bool has_run_ = false;
   nlohmann::json run_ = nlohmann::json::object();

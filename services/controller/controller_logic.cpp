@@ -9,8 +9,42 @@
 
 namespace stickies::control {
 
+namespace {
+double maxCornerDistance(const Quad& a, const Quad& b) {
+  double m = 0;
+  for (int i = 0; i < 4; ++i) m = std::max(m, (a[i] - b[i]).norm());
+  return m;  // NaN never wins std::max: callers pass finite quads
+}
+}  // namespace
+
 ControllerLogic::ControllerLogic(const ControllerConfig& config, const QuadLimits& limits)
-    : ctl_(makeController(config)), limits_(limits) {}
+    : ctl_(makeController(config)),
+      limits_(limits),
+      hide_drift_px_(config.hide_drift_px),
+      show_within_px_(config.show_within_px),
+      hide_misaligned_px_(config.hide_misaligned_px),
+      hide_content_(config.hide_content) {}
+
+void ControllerLogic::noteSurface(int64_t seq, const Quad& surface_cam) {
+  if (last_surface_seq_ >= 0 && seq > last_surface_seq_)
+    surface_speed_px_ = maxCornerDistance(surface_cam, last_surface_) / static_cast<double>(seq - last_surface_seq_);
+  last_surface_ = surface_cam;
+  last_surface_seq_ = seq;
+}
+
+const projector_cmd_t& ControllerLogic::untrusted(const fiducial_t& f, const Quad& goal) {
+  if (hide_content_ && !hidden_) {
+    const double held = static_cast<double>(std::max<int64_t>(0, f.seq - last_update_seq_)) + 1.0;
+    if (f.tracking_state == fiducial_t::TRACKING_LOST || surface_speed_px_ * held > hide_drift_px_) {
+      hidden_ = true;
+      spdlog::debug("controller: frame {}: content hidden ({})", f.seq,
+                    f.tracking_state == fiducial_t::TRACKING_LOST ? "lost" : "untracked on a moving sheet");
+    }
+  }
+  // Hidden: a TRACK of the fiducial where it is, content off (sent again each
+  // frame, so a command lost on the way does not leave the content up).
+  return hidden_ ? command(projector_cmd_t::MODE_TRACK, commanded_, goal) : command(projector_cmd_t::MODE_HOLD, commanded_, goal);
+}
 
 void ControllerLogic::onMode(const mode_t& m) {
   if (m.mode != mode_t::MODE_TRACK) tracking_ = false;  // INIT / BLANK: hold until new templates
@@ -51,6 +85,9 @@ const projector_cmd_t& ControllerLogic::onFiducial(const fiducial_t& f) {
     cmd_.request_id = start_.request_id;
     start_.id = -1;
     last_update_seq_ = f.seq;
+    last_surface_seq_ = -1;
+    surface_speed_px_ = 0;
+    hidden_ = hide_content_;  // until this fiducial is seen on the sheet
     return command(projector_cmd_t::MODE_TRACK, start_.rect, start_.rect);
   }
   if (!tracking_ && resume_id_ >= 0 && f.templates_id == resume_id_ && f.status == fiducial_t::STATUS_TRACKED &&
@@ -62,18 +99,30 @@ const projector_cmd_t& ControllerLogic::onFiducial(const fiducial_t& f) {
     tracking_ = true;
     templates_id_ = resume_id_;
     last_update_seq_ = f.seq - 1;
+    last_surface_seq_ = -1;
+    surface_speed_px_ = 0;
+    hidden_ = hide_content_;
     spdlog::info("controller: resumed with templates {} at frame {}", resume_id_, f.seq);
     resume_id_ = -1;
   }
-  if (!tracking_ || f.status != fiducial_t::STATUS_TRACKED || f.templates_id != templates_id_ ||
+  if (!tracking_) return command(projector_cmd_t::MODE_HOLD, commanded_, commanded_);
+  if (f.status != fiducial_t::STATUS_TRACKED || f.templates_id != templates_id_ ||
       f.tracking_state == fiducial_t::TRACKING_LOST)
-    return command(projector_cmd_t::MODE_HOLD, commanded_, commanded_);
+    return untrusted(f, commanded_);
   const Quad fid_cam = svc::toQuad(f.corners), fid_proj = svc::toQuad(f.projector_corners),
              surf_cam = svc::toQuad(f.surface_corners);
   const auto goal = goalCorners(fid_cam, fid_proj, surf_cam);
   if (!goal) {
     ++held_bad_;
-    return command(projector_cmd_t::MODE_HOLD, commanded_, commanded_);
+    return untrusted(f, commanded_);
+  }
+  noteSurface(f.seq, surf_cam);
+  // The misalignment seen at this exposure: the fiducial vs the sheet, camera px.
+  const double off = maxCornerDistance(fid_cam, surf_cam);
+  if (hidden_ && off <= show_within_px_) hidden_ = false;
+  if (hide_content_ && !hidden_ && off > hide_misaligned_px_) {
+    hidden_ = true;
+    spdlog::debug("controller: frame {}: content hidden (fiducial {:.1f} px off the sheet)", f.seq, off);
   }
   const int gap = static_cast<int>(std::clamp<int64_t>(f.seq - last_update_seq_, 1, 1000));
   const Quad next = ctl_->update(*goal, fid_proj, gap);
@@ -82,7 +131,7 @@ const projector_cmd_t& ControllerLogic::onFiducial(const fiducial_t& f) {
     ++held_bad_;
     if (held_bad_ < 10 || held_bad_ % 1000 == 0)
       spdlog::warn("controller: frame {}: commanded quad unusable (outside the projector or degenerate), held", f.seq);
-    return command(projector_cmd_t::MODE_HOLD, commanded_, *goal);
+    return untrusted(f, *goal);
   }
   commanded_ = next;
   ++tracked_;
@@ -91,11 +140,15 @@ const projector_cmd_t& ControllerLogic::onFiducial(const fiducial_t& f) {
 
 const projector_cmd_t& ControllerLogic::command(int8_t mode, const Quad& corners, const Quad& goal) {
   cmd_.mode = mode;
+  cmd_.content_hidden = mode == projector_cmd_t::MODE_TRACK && hidden_;
   svc::fromQuad(corners, cmd_.fiducial_corners);
   svc::fromQuad(goal, cmd_.goal_corners);
   const auto h = homographyFrom4(unitSquare(), corners);
   svc::fromMat3(h ? *h : Mat3::Identity(), cmd_.content_h);
-  if (!h && mode == projector_cmd_t::MODE_TRACK) cmd_.mode = projector_cmd_t::MODE_HOLD;
+  if (!h && mode == projector_cmd_t::MODE_TRACK) {
+    cmd_.mode = projector_cmd_t::MODE_HOLD;
+    cmd_.content_hidden = false;
+  }
   return cmd_;
 }
 

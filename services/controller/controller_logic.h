@@ -13,6 +13,25 @@
 //   - anything else (init, lost, untracked, degenerate geometry): HOLD, so
 //     the projector keeps the last good state and lock-step peers go on.
 // Nothing non-finite or degenerate is ever commanded in TRACK.
+//
+// Content trust (config hide_content, on by default): content is shown only
+// while the fiducial is known to sit on the sheet. It is hidden (a TRACK with
+// content_hidden: the fiducial stays where it was drawn, the content slots go
+// dark) from the frame that makes it untrustworthy:
+//   - the loss detector says LOST;
+//   - untracked frames while tracking, once the sheet's last measured speed
+//     (max over corners, camera px/frame) times (frames since the last
+//     update + 1) exceeds hide_drift_px: a still sheet keeps its content
+//     through a few bad frames, a moving one loses it at once;
+//   - a tracked frame whose fiducial is seen more than hide_misaligned_px
+//     off the sheet (max over corners, camera px): a jump, or a law that
+//     lost the sheet;
+//   - every (re)start of the law: the first TRACK after an initialisation or
+//     a resume, whose fiducial has not yet been seen on the sheet.
+// It returns at the first tracked frame whose fiducial is seen within
+// show_within_px of the sheet (max over corners, camera px: the paper's
+// visual measure, in the units stickies-analyze counts misalignment in):
+// the misalignment of this very frame, not a prediction.
 #include <cstdint>
 #include <memory>
 
@@ -39,9 +58,14 @@ class ControllerLogic {
   const CornerController& law() const { return *ctl_; }
   int64_t tracked() const { return tracked_; }
   int64_t heldBad() const { return held_bad_; }
+  bool contentHidden() const { return hidden_; }
 
  private:
   const projector_cmd_t& command(int8_t mode, const Quad& corners, const Quad& goal);
+  /// An untracked frame while tracking: HOLD, or the fiducial alone once the
+  /// content can no longer be trusted where it is.
+  const projector_cmd_t& untrusted(const fiducial_t& f, const Quad& goal);
+  void noteSurface(int64_t seq, const Quad& surface_cam);
 
   struct Start {
     int64_t id = -1, seq = -1;
@@ -58,6 +82,12 @@ class ControllerLogic {
   int64_t resume_id_ = -1;       ///< templates republished for a resume, until the first tracked frame
   Quad commanded_{};
   int64_t last_update_seq_ = -1, tracked_ = 0, held_bad_ = 0;
+  bool hidden_ = false;            ///< the content is hidden until the fiducial is seen on the goal again
+  Quad last_surface_{};
+  int64_t last_surface_seq_ = -1;  ///< frame of last_surface_, -1 none since the law (re)started
+  double surface_speed_px_ = 0;    ///< max corner speed of the sheet in the camera, last two frames, px/frame
+  double hide_drift_px_, show_within_px_, hide_misaligned_px_;
+  bool hide_content_;
 };
 
 }  // namespace stickies::control

@@ -10,9 +10,14 @@
 // real time it first listens for projector.startup_quiet_ms (100): a
 // projector restarted under a running loop hears commands at once and must
 // not flash init frames over the tracked surface.
-// Watchdog (projector.watchdog_ms, 0 = off; off in lock-step, where wall
-// time means nothing): in TRACK mode, no command for that long blanks the
-// content, so a dead peer never leaves a misaligned picture up.
+// Watchdogs (off in lock-step, where wall time means nothing; 0 = off): in
+// TRACK mode, no command for projector.hide_after_ms (10) hides the content
+// and keeps the fiducial where it is, so a dead or hung peer never leaves
+// stale content on a moving sheet while the trackers can still find the
+// fiducial when it is back; no command for projector.watchdog_ms (100)
+// blanks everything (the vision side is gone).
+#include <algorithm>
+
 #include <spdlog/spdlog.h>
 
 #include "command_check.h"
@@ -33,6 +38,7 @@ struct ProjectorConfig {
   projector::CommandLimits limits;
   Quad init_rect{};  ///< projector.init_rect_px (support/projector_geometry.h)
   double watchdog_ms = 100;
+  double hide_after_ms = 10;
   double startup_quiet_ms = 0;  ///< listen this long for commands before announcing the init frames
 };
 
@@ -52,9 +58,11 @@ ProjectorConfig parseProjectorConfig(const Config& root) {
   const bool lockstep = parseLoopMode(root) == LoopMode::kLockstep;
   c.watchdog_ms = p.get<double>("watchdog_ms", c.watchdog_ms);
   if (!(c.watchdog_ms >= 0)) throw ConfigError(p.where("watchdog_ms") + ": must be >= 0");
+  c.hide_after_ms = p.get<double>("hide_after_ms", c.hide_after_ms);
+  if (!(c.hide_after_ms >= 0)) throw ConfigError(p.where("hide_after_ms") + ": must be >= 0");
   c.startup_quiet_ms = p.get<double>("startup_quiet_ms", lockstep ? 0.0 : 100.0);
   if (!(c.startup_quiet_ms >= 0)) throw ConfigError(p.where("startup_quiet_ms") + ": must be >= 0");
-  if (lockstep) c.watchdog_ms = 0;  // wall time means nothing in lock-step
+  if (lockstep) c.watchdog_ms = c.hide_after_ms = 0;  // wall time means nothing in lock-step
   return c;
 }
 
@@ -76,8 +84,9 @@ class ProjectorService {
   }
 
   int run() {
-    spdlog::info("projector: backend {}, init rectangle at ({:.1f}, {:.1f}), watchdog {} ms", backend_->describe(),
-                 cfg_.init_rect[0].x(), cfg_.init_rect[0].y(), cfg_.watchdog_ms);
+    spdlog::info("projector: backend {}, init rectangle at ({:.1f}, {:.1f}), content hidden after {} ms and blanked "
+                 "after {} ms without commands", backend_->describe(), cfg_.init_rect[0].x(), cfg_.init_rect[0].y(),
+                 cfg_.hide_after_ms, cfg_.watchdog_ms);
     int64_t next_announce = svc::monoUs() + static_cast<int64_t>(cfg_.startup_quiet_ms * 1000.0);
     while (!ctx_.stopRequested()) {
       const int64_t now = svc::monoUs();
@@ -87,17 +96,31 @@ class ProjectorService {
       }
       // Once per silence: a backend that refuses the BLANK (usb board unplugged)
       // leaves the mode at TRACK, and this must not fire on every loop turn.
+      const int64_t silent_us = now - last_command_us_;
+      if (cfg_.hide_after_ms > 0 && state_.mode == projector_cmd_t::MODE_TRACK && have_last_track_ &&
+          !last_track_.content_hidden && silent_us > static_cast<int64_t>(cfg_.hide_after_ms * 1000)) {
+        if (state_.hidden < 10 || state_.hidden % 1000 == 0)
+          spdlog::info("projector: no command for {} ms: content hidden, fiducial kept", cfg_.hide_after_ms);
+        ++state_.hidden;
+        showFiducialOnly();
+      }
       if (cfg_.watchdog_ms > 0 && state_.mode == projector_cmd_t::MODE_TRACK && !watchdog_fired_ &&
-          now - last_command_us_ > static_cast<int64_t>(cfg_.watchdog_ms * 1000)) {
+          silent_us > static_cast<int64_t>(cfg_.watchdog_ms * 1000)) {
         spdlog::warn("projector: no command for {} ms: content blanked", cfg_.watchdog_ms);
         sendLocal(projector_cmd_t::MODE_BLANK, -2);
         ++state_.blanked;
         watchdog_fired_ = true;
       }
-      lcm_.handle(cfg_.watchdog_ms > 0 ? 5 : 20);
+      lcm_.handle(waitMs(now));
       backend_->poll();
       heartbeat_.tick(state_.received, state_.cmd_seq);
     }
+    // Stopped (a restart, the end of a run): the content must not outlive its
+    // service on a device that keeps the last state. Real time only: a
+    // lock-step run stops only at its end.
+    if (cfg_.hide_after_ms > 0 && state_.mode == projector_cmd_t::MODE_TRACK && have_last_track_ &&
+        !last_track_.content_hidden)
+      showFiducialOnly();
     spdlog::info("projector: {} received, {} applied, {} rejected, {} blanked by the watchdog, {} stale TRACK held "
                  "during re-initialisation", state_.received, state_.applied, state_.rejected, state_.blanked,
                  held_for_init_);
@@ -110,6 +133,29 @@ class ProjectorService {
   }
 
  private:
+  /// The last TRACK state's fiducial, its content hidden (a local command).
+  void showFiducialOnly() {
+    projector_cmd_t c = last_track_;
+    c.seq = -2;
+    c.request_id = -1;
+    c.content_hidden = true;
+    c.publish_utime = c.input_utime = svc::nowUtime();
+    forward(c);
+  }
+
+  /// How long the event loop may sleep: until the next watchdog could fire
+  /// (1 ms granularity), at most 20 ms.
+  int waitMs(int64_t now) const {
+    int64_t wait_us = 20000;
+    const int64_t since = now - last_command_us_;
+    for (double ms : {cfg_.hide_after_ms, cfg_.watchdog_ms})
+      if (ms > 0) {
+        const int64_t left = static_cast<int64_t>(ms * 1000) - since;
+        if (left > 0) wait_us = std::min(wait_us, left);
+      }
+    return static_cast<int>(std::max<int64_t>(1, (wait_us + 999) / 1000));
+  }
+
   void sendStartup() {
     projector_cmd_t c{};
     c.seq = -1;
@@ -164,14 +210,12 @@ class ProjectorService {
     last_command_us_ = svc::monoUs();
     if (watchdog_fired_ && state_.mode == projector_cmd_t::MODE_BLANK && have_last_track_ && !initialising_) {
       // Commands are back after a silence that blanked the content: show the
-      // last good state again, so the trackers have a fiducial to find (the
+      // last fiducial again, so the trackers have one to find (the
       // controller only holds until they do; measured: a restarted surface
-      // tracker under one_for_one never resumed while the content stayed blank).
-      projector_cmd_t again = last_track_;
-      again.seq = -2;
-      again.publish_utime = again.input_utime = svc::nowUtime();
-      forward(again);
-      spdlog::info("projector: commands are back: last TRACK state shown again");
+      // tracker under one_for_one never resumed while the content stayed
+      // blank). Not its content: the sheet may have moved since.
+      showFiducialOnly();
+      spdlog::info("projector: commands are back: last fiducial shown again, content hidden until tracked");
     }
     watchdog_fired_ = false;
     const std::string why = gate_.check(m);
@@ -192,6 +236,21 @@ class ProjectorService {
       std::memcpy(held_.content_h, out_.content_h, sizeof held_.content_h);
       std::memcpy(held_.init_rect, out_.init_rect, sizeof held_.init_rect);
       std::memcpy(held_.goal_corners, out_.goal_corners, sizeof held_.goal_corners);
+      if (!initialising_ && state_.mode == projector_cmd_t::MODE_TRACK && have_last_track_ &&
+          !last_track_.content_hidden && m.mode == projector_cmd_t::MODE_TRACK) {
+        // A TRACK the gate refuses says the loop is off (measured: the law
+        // chasing a sheet that had left, 40+ px per frame): its content must
+        // not stay up either. The last accepted fiducial, content hidden,
+        // answers the frame. (Not while init frames are up: a TRACK would
+        // end them.)
+        held_ = last_track_;
+        held_.seq = m.seq;
+        held_.exposure_utime = m.exposure_utime;
+        held_.input_utime = m.input_utime;
+        held_.publish_utime = m.publish_utime;
+        held_.request_id = -1;
+        held_.content_hidden = true;
+      }
       forward(held_);
       return;
     }

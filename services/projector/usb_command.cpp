@@ -9,6 +9,7 @@ device::BoardCommand toBoardCommand(const projector_cmd_t& cmd, uint32_t link_se
   b.frame_seq = cmd.seq;
   b.request_id = cmd.request_id;
   if (cmd.mode == projector_cmd_t::MODE_TRACK) {
+    if (cmd.content_hidden) b.flags = device::kFlagContentHidden;
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) b.content_h[3 * r + c] = static_cast<float>(cmd.content_h[r][c]);
     for (int i = 0; i < 4; ++i)

@@ -277,9 +277,15 @@ void UsbBoardLink::handleStatus(const uint8_t* data, int length) {
   if (e != device::WireError::kOk) {
     ++stats_.status_invalid;
     if (length < static_cast<int>(device::kStatusSize)) ++stats_.status_short;
-    if (worthLogging(stats_.status_invalid))
-      spdlog::warn("usb: status of {} bytes ignored: {} ({} so far)", length, device::toString(e),
-                   stats_.status_invalid);
+    if (worthLogging(stats_.status_invalid)) {
+      if (e == device::WireError::kVersion && length >= 6)
+        spdlog::error("usb: the board speaks protocol version {}, this host version {} (docs/projector-protocol.md); "
+                      "its status is ignored and it refuses our commands: update the board or the host",
+                      data[4] | data[5] << 8, device::kProtocolVersion);
+      else
+        spdlog::warn("usb: status of {} bytes ignored: {} ({} so far)", length, device::toString(e),
+                     stats_.status_invalid);
+    }
     return;
   }
   ++stats_.status_ok;

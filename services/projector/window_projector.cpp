@@ -89,6 +89,7 @@ class WindowProjector final : public ProjectorBackend {
     }
     s.fiducial = svc::toQuad(cmd.fiducial_corners);
     s.content_h = svc::toMat3(cmd.content_h);
+    s.content_hidden = cmd.content_hidden;
     s.init_rect = svc::toQuad(cmd.init_rect);
     s.cmd_seq = cmd.seq;
     std::lock_guard lock(mutex_);
@@ -172,7 +173,7 @@ class WindowProjector final : public ProjectorBackend {
       const rig::PatternKind kind =
           cfg_.average ? rig::PatternKind::kContent : display::sequencePattern(state, n, cfg_.fiducial_every);
       bool content_moved = false;
-      if (source_ && state.mode == rig::ProjectorMode::kTrack && (cfg_.average || kind == rig::PatternKind::kContent)) {
+      if (source_ && state.mode == rig::ProjectorMode::kTrack && !state.content_hidden && (cfg_.average || kind == rig::PatternKind::kContent)) {
         cv::cvtColor(source_->frameAt(std::chrono::duration<double>(Clock::now() - start).count()), grey_,
                      cv::COLOR_BGR2GRAY);
         picture_.setContent(grey_);

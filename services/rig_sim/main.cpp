@@ -14,6 +14,9 @@
 //             fast the peers are: same config + seed, same log.
 //   realtime  frames on the wall clock at rig.camera_fps; commands take
 //             effect at their wall-clock arrival plus rig.device_latency_us.
+//             Like a board, the rig hides the content by itself when no
+//             command came for rig.device_hide_after_ms (the projector
+//             service died), keeping the fiducial for the trackers.
 //
 // Ground truth of the surface corners: the sheet points that the init
 // rectangle's corners lit in the ARUCO frame of the initialisation that
@@ -145,6 +148,7 @@ class RigProcess {
         gate(t);
       } else {
         waitUntil(lcm_, start_mono_us_ + static_cast<int64_t>(std::llround(t * frame_period_us_)));
+        deviceDeadman(t);
       }
       renderFrame(t);
       next_frame_ = t + 1;
@@ -161,8 +165,9 @@ class RigProcess {
       lcm_.handle(10);
       heartbeat_.tick(t, t - 1);  // still alive (heartbeat.period_s may be short)
     }
-    spdlog::info("rig_sim: done, {} frames, {} commands received, {} timed out, observer view deferred {} times", t,
-                 timeline_.received(), timeline_.timedOut(), observer_deferred_);
+    spdlog::info("rig_sim: done, {} frames, {} commands received, {} timed out, observer view deferred {} times, "
+                 "content hidden by the device {} times", t, timeline_.received(), timeline_.timedOut(),
+                 observer_deferred_, device_hidden_);
     return 0;
   }
 
@@ -271,7 +276,25 @@ class RigProcess {
     }
   }
 
+  /// Real time: no command for device_hide_after_ms while content is up
+  /// hides it from frame `t` on (once per silence).
+  void deviceDeadman(int64_t t) {
+    if (!(sc_.device_hide_after_ms > 0) || last_command_us_ == 0 || deadman_fired_ ||
+        last_cmd_.mode != ProjectorMode::kTrack || last_cmd_.content_hidden)
+      return;
+    if (svc::monoUs() - last_command_us_ <= static_cast<int64_t>(sc_.device_hide_after_ms * 1000)) return;
+    rig::ProjectorCommand c = last_cmd_;
+    c.seq = -2;
+    c.content_hidden = true;
+    timeline_.add(c, static_cast<double>(t) - 1e-6);
+    deadman_fired_ = true;
+    if (device_hidden_++ < 10)
+      spdlog::warn("rig_sim: no projector command for {} ms: the device hides the content", sc_.device_hide_after_ms);
+  }
+
   void onProjector(const projector_cmd_t& m) {
+    last_command_us_ = svc::monoUs();
+    deadman_fired_ = false;
     rig::ProjectorCommand c;
     c.seq = m.seq;
     switch (m.mode) {
@@ -283,11 +306,13 @@ class RigProcess {
     c.fiducial = svc::toQuad(m.fiducial_corners);
     c.init_rect = svc::toQuad(m.init_rect);
     c.content_h = svc::toMat3(m.content_h);
+    c.content_hidden = m.content_hidden;
     if (!c.hold && !(svc::allFinite(c.fiducial) && svc::allFinite(c.init_rect) && c.content_h.allFinite())) {
       // The projector service validates; a device never shows garbage either.
       c.hold = true;
       ++rejected_;
     }
+    if (!c.hold) last_cmd_ = c;
     if (m.seq == -1) {  // the projector's start-up state, repeated until its first command
       if (projector_seen_) return;
       projector_seen_ = true;
@@ -311,7 +336,9 @@ class RigProcess {
   }
 
   void onTemplates(const templates_t& m) {
-    if (m.resume) return;  // a republication after a restart: the anchor has not changed
+    // A republication after a restart, or a re-acquisition of the same
+    // surface: the anchor has not changed.
+    if (m.resume || m.reacquired) return;
     // The initialisation used the ARUCO frame just before its ARUCO_INV frame.
     for (int back = 1; back <= 4; ++back) {
       const Anchor& a = anchors_[static_cast<size_t>((m.seq - back) % kAnchors + kAnchors) % kAnchors];
@@ -479,7 +506,8 @@ class RigProcess {
     const std::array<cv::Mat, 3>* planes = nullptr;
     if (st.mode == ProjectorMode::kTrack) {
       const Quad* texels = active_anchor_.valid ? &active_anchor_.texel : nullptr;
-      planes = &picture_->track(source_->frameAt(content_t), st.content_h, st.fiducial, &overlay_, texels);
+      planes = &picture_->track(source_->frameAt(content_t), st.content_h, st.fiducial, &overlay_, texels,
+                                !st.content_hidden);
     } else if (st.mode == ProjectorMode::kInit) {
       // WHITE, BLACK, ARUCO, ARUCO_INV in the fiducial slots: about a quarter lit on average.
       planes = &picture_->uniform(0.25 * q.fiducialSlots() / q.size() * spec_.contrast.fiducial_level);
@@ -496,7 +524,7 @@ class RigProcess {
   void renderGreyObserver(const rig::FrameGeometry& g, const rig::ShownState& st, const frame_t& cam) {
     if (st.mode == ProjectorMode::kTrack) {
       rig::composeObserverPattern(content_, st.content_h, st.fiducial, true, sc_.content_share, proj_, obs_scratch_,
-                                  obs_pattern_);
+                                  obs_pattern_, !st.content_hidden);
     } else {
       // Init frames: WHITE, BLACK, ARUCO, ARUCO_INV average to a quarter-lit
       // screen plus a half-lit rectangle in the fiducial share.
@@ -564,6 +592,10 @@ class RigProcess {
   int64_t next_frame_ = 0;
   int timed_out_logged_ = 0;
   int64_t rejected_ = 0;
+  rig::ProjectorCommand last_cmd_;  ///< the last command that changed what is shown
+  int64_t last_command_us_ = 0;     ///< monotonic arrival of the last command (any mode), 0 none
+  bool deadman_fired_ = false;      ///< the device hid the content for the current silence
+  int64_t device_hidden_ = 0;       ///< times it did
   bool observer_due_ = false;     ///< an observer view is owed (real time: deferred while frames are due)
   double observer_us_ = 0.0;      ///< recent observer-view cost, us (smoothed)
   int observer_waited_ = 0;       ///< frames the owed view has waited

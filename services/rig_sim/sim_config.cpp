@@ -70,7 +70,7 @@ SimConfig parseSimConfig(Config& root) {
   SimConfig s;
   const Config rig = root.sectionOr("rig");
   rig.rejectUnknown({"camera", "projector", "plane", "render",  // the rig model (common/rig/rig_config.h)
-                     "clock", "camera_fps", "binary_per_camera", "latency_frames", "device_latency_us",
+                     "clock", "camera_fps", "binary_per_camera", "latency_frames", "device_latency_us", "device_hide_after_ms",
                      "lockstep_timeout_ms", "start_timeout_s", "wait_for", "camera_ring", "ring_slots",
                      "observer_every", "hold_s", "observer_gain", "observer_ambient_dn"},
                     ", or the shorthands motion, trajectory, texture, camera_motion");
@@ -85,6 +85,8 @@ SimConfig parseSimConfig(Config& root) {
     throw ConfigError(rig.where("latency_frames") +
                       ": must be in (0, 50] (a command cannot act on the frame it was computed from)");
   s.device_latency_us = rig.get<double>("device_latency_us", s.device_latency_us);
+  s.device_hide_after_ms = rig.get<double>("device_hide_after_ms", s.device_hide_after_ms);
+  if (!(s.device_hide_after_ms >= 0)) throw ConfigError(rig.where("device_hide_after_ms") + ": must be >= 0 (0 = off)");
   s.lockstep_timeout_ms = rig.get<double>("lockstep_timeout_ms", s.lockstep_timeout_ms);
   if (!(s.lockstep_timeout_ms > 0)) throw ConfigError(rig.where("lockstep_timeout_ms") + ": must be > 0");
   s.start_timeout_s = rig.get<double>("start_timeout_s", s.start_timeout_s);

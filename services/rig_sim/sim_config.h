@@ -22,6 +22,10 @@ struct SimConfig {
   int binary_per_camera = 6;        ///< binary frames per camera frame (fiducial every 6th: 2400 Hz)
   double latency_frames = 1.5;      ///< command latency, camera frames (paper: between 1 and 2)
   double device_latency_us = 0.0;   ///< realtime: added to the wall-clock arrival
+  /// realtime: the device's own dead-man, as a DMD board has one: no command
+  /// for this long hides the content and keeps the fiducial (0 = off). It
+  /// covers the projector service itself dying, which its watchdogs cannot.
+  double device_hide_after_ms = 20.0;
   double lockstep_timeout_ms = 1000.0;  ///< give up on a missing command after this (wall) time
   double start_timeout_s = 20.0;    ///< lock-step: wait this long for the peers at start
   std::vector<std::string> wait_for = {"capture", "surface_tracker", "fiducial_tracker", "controller", "projector"};

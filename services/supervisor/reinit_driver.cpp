@@ -14,7 +14,7 @@ ReinitSettings parseReinitSettings(const Config& root) {
   ReinitSettings s;
   const Config r = root.sectionOr("supervisor").sectionOr("reinit");
   r.rejectUnknown({"enabled", "owner", "lost_after_frames", "attempt_timeout_s", "fail_after_s", "startup_fail_after_s",
-                   "camera_fps", "stall_frames"});
+                   "camera_fps", "stall_frames", "reacquire"});
   s.enabled = r.get<bool>("enabled", s.enabled);
   s.owner = r.get<std::string>("owner", s.owner);
   const Config rig = root.sectionOr("rig");
@@ -30,6 +30,7 @@ ReinitSettings parseReinitSettings(const Config& root) {
   if (!(m.attempt_timeout_s > 0)) throw ConfigError(r.where("attempt_timeout_s") + ": must be > 0");
   m.fail_after_s = r.get<double>("fail_after_s", m.fail_after_s);
   if (!(m.fail_after_s >= 0)) throw ConfigError(r.where("fail_after_s") + ": must be >= 0 (0 = never)");
+  m.reacquire = r.get<bool>("reacquire", m.reacquire);
   m.startup_fail_after_s = r.get<double>("startup_fail_after_s", m.startup_fail_after_s);
   if (!(m.startup_fail_after_s >= 0)) throw ConfigError(r.where("startup_fail_after_s") + ": must be >= 0 (0 = never)");
   const svc::ProjectorGeometry g = svc::parseProjectorGeometry(root);
@@ -89,11 +90,12 @@ void ReinitDriver::act(const supervision::ReinitAction& a) {
     m.request_id = a.request_id;
     m.source = "supervisor";
     m.mode = mode_t::MODE_INIT;
+    m.reacquire = a.reacquire;
     svc::fromQuad(a.rect, m.rect);
     lcm_.publish(ch_.mode, m);
-    spdlog::info("supervisor: re-init attempt {} (request {}): init frames at ({:.0f}, {:.0f})-({:.0f}, {:.0f}){}{}",
-                 machine_.attempt(), a.request_id, a.rect[0].x(), a.rect[0].y(), a.rect[2].x(), a.rect[2].y(),
-                 a.why.empty() ? "" : " after ", a.why);
+    spdlog::info("supervisor: re-init attempt {} (request {}): {}init frames at ({:.0f}, {:.0f})-({:.0f}, {:.0f}){}{}",
+                 machine_.attempt(), a.request_id, a.reacquire ? "re-acquisition, else " : "", a.rect[0].x(),
+                 a.rect[0].y(), a.rect[2].x(), a.rect[2].y(), a.why.empty() ? "" : " after ", a.why);
   } else if (a.kind == Kind::kFailed) {
     spdlog::error("supervisor: re-init FAILED: {}", a.why);
     if (on_failed_) on_failed_(a.why);

@@ -28,11 +28,7 @@ inline void fromMat3(const Mat3& h, double (&m)[3][3]) {
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) m[r][c] = h(r, c);
 }
-inline bool allFinite(const Quad& q) {
-  for (const Vec2& p : q)
-    if (!std::isfinite(p.x()) || !std::isfinite(p.y())) return false;
-  return true;
-}
+using stickies::allFinite;  // geometry/quad.h
 inline bool isFiducialPattern(int8_t pattern) {
   return pattern == frame_t::PATTERN_F || pattern == frame_t::PATTERN_NOT_F;
 }

@@ -12,6 +12,13 @@
 // (up to surface_tracker.wait_fiducial_ms), so that lock-step runs are
 // deterministic. Other frames are answered STATUS_SKIPPED.
 // STICKIES_MODE with MODE_INIT starts a new initialisation.
+// RE-ACQUISITION (mode_t.reacquire, after a loss): each WHITE init frame is
+// first searched for the surface of the last full initialisation
+// (tracking/reacquire.h). Found: STICKIES_TEMPLATES with those templates
+// (reacquired = true) at the found corners, the fiducial to be drawn there
+// through the last tracked H_pc, and tracking goes on from the next
+// fiducial frame: the same sheet points, and the init frames cut short
+// after their first (WHITE) frame. Not found: the four frames as above.
 // RESUME: after a restart, templates republished by the supervisor (resume
 // = true) with the last poses make it track again at once, without init
 // frames (services/supervisor/resume_keeper.h).
@@ -30,11 +37,13 @@
 #include "support/convert.h"
 #include "support/frame_inbox.h"
 #include "support/lcm_node.h"
+#include "support/projector_geometry.h"
 #include "support/service_main.h"
 #include "support/templates_msg.h"
 #include "support/tracker_config.h"
 #include "tracking/frame_roi.h"
 #include "tracking/initialiser.h"
+#include "tracking/reacquire.h"
 #include "tracking/surface_tracker.h"
 #include "tracking/tracking_config.h"
 #include "util/pgm.h"
@@ -48,6 +57,7 @@ struct SurfaceServiceConfig {
   int roi_margin_px = 24;
   std::string save_init_dir;  ///< write the init frames of failed attempts here (PGM), "" = off
   int max_width = 1280, max_height = 1024;
+  double projector_width = 1024, projector_height = 768;  ///< a re-acquired fiducial must be drawn inside
 };
 
 SurfaceServiceConfig parseServiceConfig(const Config& root) {
@@ -58,6 +68,9 @@ SurfaceServiceConfig parseServiceConfig(const Config& root) {
   if (!(c.wait_fiducial_ms >= 0)) throw ConfigError(s.where("wait_fiducial_ms") + ": must be >= 0");
   c.roi_margin_px = svc::parseRoiMargin(root, "surface_tracker");
   c.save_init_dir = s.get<std::string>("save_init_dir", "");
+  const svc::ProjectorGeometry g = svc::parseProjectorGeometry(root);
+  c.projector_width = g.width_px;
+  c.projector_height = g.height_px;
   return c;
 }
 
@@ -97,8 +110,9 @@ class SurfaceService {
       heartbeat_.tick(progress_, last_seq_);
       publishStatusIfDue();
     }
-    spdlog::info("surface_tracker: {} frames, {} initialisations, {} fiducial waits timed out, {} frames dropped",
-                 progress_, inits_, fiducial_waits_timed_out_, inbox_.dropped());
+    spdlog::info("surface_tracker: {} frames, {} initialisations ({} of them re-acquisitions, {} WHITE frames searched "
+                 "in vain), {} fiducial waits timed out, {} frames dropped", progress_, inits_, reacquired_,
+                 reacquire_misses_, fiducial_waits_timed_out_, inbox_.dropped());
     return 0;
   }
 
@@ -118,6 +132,14 @@ class SurfaceService {
       publishStatus(f.seq, f.exposure_utime, surface_t::STATUS_SKIPPED, "not a fiducial frame");
       return;
     }
+    if (f.projector_cmd_seq >= 0 && f.projector_cmd_seq < templates_seq_) {
+      // The fiducial in this exposure was commanded before these templates
+      // (measured after a re-acquisition: a TRACK already on its way when
+      // the init frames began showed the old fiducial, 80 px off, and the
+      // trackers locked onto it). Neither good nor bad.
+      publishStatus(f.seq, f.exposure_utime, surface_t::STATUS_SKIPPED, "fiducial of a command older than the templates");
+      return;
+    }
     if (tracked_seq_ == f.seq - 1 && fiducial_seq_ < f.seq - 1 && cfg_.wait_fiducial_ms > 0) {
       pending_ = f.seq;
       pending_deadline_us_ = svc::monoUs() + static_cast<int64_t>(cfg_.wait_fiducial_ms * 1000.0);
@@ -132,6 +154,11 @@ class SurfaceService {
       if (svc::allFinite(q)) {
         fiducial_prev_ = q;
         fiducial_seq_ = m.seq;
+        // Camera -> projector on the sheet's plane as last seen: where a
+        // re-acquired surface gets its fiducial drawn.
+        if (m.tracking_state == fiducial_t::TRACKING_OK)
+          if (const auto h = homographyFrom4(q, svc::toQuad(m.projector_corners)); h && isUsableHomography(*h))
+            h_pc_last_ = *h;
       }
     }
     if (pending_ >= 0 && m.seq >= pending_ - 1) processTracking(pending_);
@@ -140,7 +167,9 @@ class SurfaceService {
   void onMode(const mode_t& m) {
     if (m.mode != mode_t::MODE_INIT) return;
     if (m.request_id >= 0 && m.request_id <= request_id_) return;  // a repeat or an older request
-    spdlog::info("surface_tracker: re-initialisation requested by {} (request {})", m.source, m.request_id);
+    reacquire_ = m.reacquire && anchor_ref_.has_value();
+    spdlog::info("surface_tracker: re-initialisation requested by {} (request {}){}", m.source, m.request_id,
+                 reacquire_ ? ": re-acquisition first" : "");
     initialised_ = false;
     request_id_ = m.request_id;
     init_next_ = 0;
@@ -157,6 +186,7 @@ class SurfaceService {
       return;
     }
     templates_id_ = m.id;
+    templates_seq_ = m.seq;
     request_id_ = m.request_id;
     initialised_ = true;
     init_next_ = 0;
@@ -197,6 +227,7 @@ class SurfaceService {
       publishStatus(f.seq, f.exposure_utime, surface_t::STATUS_FRAME_DROPPED, "init frame lost");
       return;
     }
+    if (idx == 0 && reacquire_ && tryReacquire(f)) return;
     if (idx == 2) std::memcpy(init_rect_, f.projector_corners, sizeof init_rect_);
     init_next_ = idx + 1;
     if (idx < 3) {
@@ -219,7 +250,13 @@ class SurfaceService {
     }
     ++inits_;
     templates_id_ = templates_id_base_ + inits_;
+    templates_seq_ = f.seq;
     publishTemplates(f.seq, r, rect);
+    // What a later re-acquisition looks for: this initialisation's surface.
+    anchor_ref_ = makeReacquireReference(init_.white, r.surface_corners, rcfg_);
+    anchor_templates_ = r.templates;
+    h_pc_last_ = r.H_pc;
+    if (!anchor_ref_) spdlog::warn("surface_tracker: too few features on the surface: no re-acquisition after a loss");
     initialised_ = true;
     surface_prev_ = r.surface_corners;
     fiducial_prev_ = r.surface_corners;  // the fiducial will be drawn at the rectangle = these corners
@@ -230,6 +267,53 @@ class SurfaceService {
     init_attempts_ = 0;
     svc::fromQuad(r.surface_corners, msg_.corners);
     publishStatus(f.seq, f.exposure_utime, surface_t::STATUS_INIT_OK, "");
+  }
+
+  /// Re-acquisition on the WHITE frame `f` (its pixels in init_.white).
+  bool tryReacquire(const svc::FrameMeta& f) {
+    const int64_t t0 = svc::monoUs();
+    const ReacquireResult r = reacquire(*anchor_ref_, anchor_templates_, init_.white, rcfg_);
+    const double ms = (svc::monoUs() - t0) / 1000.0;
+    const Quad rect = applyH(h_pc_last_, r.corners);
+    QuadLimits lim;
+    lim.image_width = cfg_.projector_width;
+    lim.image_height = cfg_.projector_height;
+    if (!r.ok() || checkQuad(rect, lim) != QuadStatus::kOk || !tracker_.setTemplates(anchor_templates_)) {
+      ++reacquire_misses_;
+      if (reacquire_misses_ <= 10 || reacquire_misses_ % 100 == 0)
+        spdlog::info("surface_tracker: re-acquisition at frame {} failed: {}{} ({} matches, {} inliers, ncc {:.2f}; "
+                     "{:.1f} ms)", f.seq, toString(r.failure), r.ok() ? " (the fiducial would leave the projector)" : "",
+                     r.matches, r.inliers, r.ncc, ms);
+      return false;
+    }
+    ++reacquired_;
+    ++inits_;
+    templates_id_ = templates_id_base_ + inits_;
+    templates_seq_ = f.seq;
+    templates_t t{};
+    t.id = templates_id_;
+    t.seq = f.seq;
+    t.request_id = request_id_;
+    t.reacquired = true;
+    TrackingTemplates sent = anchor_templates_;
+    sent.surface_corners = r.corners;
+    svc::fromQuad(rect, t.projector_rect);
+    svc::fromMat3(h_pc_last_, t.h_pc);
+    if (!svc::templatesToMessage(sent, t)) return false;
+    t.publish_utime = svc::nowUtime();
+    lcm_.publish(ch_.templates, t);
+    initialised_ = true;
+    reacquire_ = false;
+    init_next_ = 0;
+    surface_prev_ = fiducial_prev_ = r.corners;  // the fiducial is drawn onto these corners
+    fiducial_seq_ = f.seq;
+    tracked_seq_ = -1;
+    init_attempts_ = 0;
+    spdlog::info("surface_tracker: re-acquired at frame {} (templates {}; {} inliers, ncc {:.2f}, {:.1f} ms)", f.seq,
+                 templates_id_, r.inliers, r.ncc, ms);
+    svc::fromQuad(r.corners, msg_.corners);
+    publishStatus(f.seq, f.exposure_utime, surface_t::STATUS_INIT_OK, "re-acquired");
+    return true;
   }
 
   void saveInitFrames(int64_t seq, const cv::Mat& binary) const {
@@ -357,6 +441,15 @@ class SurfaceService {
   int64_t init_attempts_ = 0, inits_ = 0;
   double last_init_ms_ = 0;  ///< wall time of the last initialise() + setTemplates()
   int64_t templates_id_base_ = 0, templates_id_ = -1, request_id_ = -1;
+  int64_t templates_seq_ = -1;  ///< the frame the templates in use were made (or found) at
+
+  // Re-acquisition: the last full initialisation's surface and the last H_pc.
+  ReacquireConfig rcfg_;
+  std::optional<ReacquireReference> anchor_ref_;
+  TrackingTemplates anchor_templates_;
+  Mat3 h_pc_last_ = Mat3::Identity();
+  bool reacquire_ = false;  ///< the current request asks for a re-acquisition first
+  int64_t reacquired_ = 0, reacquire_misses_ = 0;
 
   Quad surface_prev_{}, fiducial_prev_{};
   int64_t tracked_seq_ = -1, fiducial_seq_ = -1;

@@ -103,8 +103,8 @@ TEST(ControllerGarbage, NonFiniteCornersAreHeldHugeOnesBounded) {
         double(*q)[2] = field == 0 ? f.corners : field == 1 ? f.surface_corners : f.projector_corners;
         q[2][1] = v;
         const int8_t mode = h.send(f);
-        if (!std::isfinite(v)) {
-          EXPECT_NE(mode, kTrack) << type << " field " << field << " value " << v;
+        if (!std::isfinite(v)) {  // no new geometry: HOLD, or the held fiducial with its content hidden
+          EXPECT_TRUE(mode != kTrack || h.logic.contentHidden()) << type << " field " << field << " value " << v;
         }
         const projector_cmd_t& c = h.logic.onFiducial(h.tracked(2));  // and tracking goes on afterwards
         EXPECT_EQ(c.mode, kTrack) << type;

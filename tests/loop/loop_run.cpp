@@ -68,6 +68,9 @@ struct Options {
   // recover
   std::string event = "leave";
   double event_at_s = 1.0, away_s = 0.5, jump_mm = 30.0, max_recovery_s = 0.05, hold_s = 0.1;
+  double circle_hz = 0.0, circle_mm = 20.0;  ///< the sheet moves on this circle all along (0 Hz: rests)
+  int64_t max_shown_from_event = -1;  ///< misaligned content frames allowed from the event on (-1: not checked)
+  double max_p50_shift = -1;          ///< |alignment p50 after - before| bound, px: the same sheet points (-1: off)
   bool expect_reinit = true;
   bool expect_failed = false;
 };
@@ -375,6 +378,19 @@ fs::path writeEventTrajectory(const Options& o, const fs::path& dir) {
   std::ofstream f(p);
   f << "t_s,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg\n";
   const double t0 = o.event_at_s - o.hold_s, eps = 1e-4;
+  if (o.circle_hz > 0) {
+    // On a circle all along, keyframes every 2.5 ms; the event is added on
+    // top: leave = 1000 mm to the side for away_s, jump = a lasting shift.
+    const double end = o.duration_s + 1.0, pi = 3.14159265358979323846;
+    for (double t = 0; t <= end; t += 0.0025) {
+      const double a = 2 * pi * o.circle_hz * t;
+      double x = o.circle_mm * (std::cos(a) - 1.0), y = o.circle_mm * std::sin(a);
+      if (o.event == "leave" && t >= t0 && t < t0 + o.away_s) x += 1000.0;
+      if (o.event == "jump" && t >= t0) x += o.jump_mm, y += o.jump_mm / 2;
+      f << t << "," << x << "," << y << ",0,0,0,0\n";
+    }
+    return p;
+  }
   f << "0,0,0,0,0,0,0\n" << t0 << ",0,0,0,0,0,0\n";
   if (o.event == "leave") {  // far to the side: out of the camera's view, then back to rest
     f << t0 + eps << ",1000,0,0,0,0,0\n" << t0 + o.away_s - eps << ",1000,0,0,0,0,0\n";
@@ -490,6 +506,18 @@ int cmdRecover(const Options& o) {
   // fiducial tracked, true alignment under 2 px; and no misaligned TRACK
   // content shown once the sheet is back.
   const int c_shown = t.col("misaligned_shown");
+  if (o.max_shown_from_event >= 0 && c_shown >= 0) {
+    // From the event itself: the frames already commanded when it happened
+    // may show stale content; after that nothing untrusted may be seen.
+    int64_t shown = 0;
+    for (const auto& row : t.rows)
+      if (row[static_cast<size_t>(c_t)] >= o.event_at_s && row[static_cast<size_t>(c_shown)] == 1) ++shown;
+    note("misaligned content frames shown from the event on: " + std::to_string(shown) + " (bound " +
+         std::to_string(o.max_shown_from_event) + ")");
+    if (shown > o.max_shown_from_event)
+      fail(std::to_string(shown) + " misaligned content frames shown from the event on > " +
+           std::to_string(o.max_shown_from_event));
+  }
   int after_n = 0, after_bad = 0, shown_after = 0;
   double first_bad_after = NAN;
   std::vector<double> after;
@@ -512,6 +540,26 @@ int cmdRecover(const Options& o) {
          " frames after the recovery not aligned (the first at t = " + std::to_string(first_bad_after) + " s)");
   if (shown_after > 0)
     fail(std::to_string(shown_after) + " frames showed TRACK content more than 2 px off after the sheet was back");
+  if (o.max_p50_shift >= 0) {
+    // Back on the same sheet points: the alignment is measured against the
+    // first initialisation's anchor, so a lock on other points shifts p50.
+    std::vector<double> pre, post;
+    for (const auto& row : t.rows) {
+      const double ts = row[static_cast<size_t>(c_t)], a = row[static_cast<size_t>(c_align)];
+      if (!std::isfinite(a) || a < 0) continue;
+      if (ts > 0.5 && ts < o.event_at_s - 0.01) pre.push_back(a);
+      if (ts >= recovered + 0.1) post.push_back(a);
+    }
+    auto median = [](std::vector<double> v) {
+      std::sort(v.begin(), v.end());
+      return v.empty() ? NAN : v[v.size() / 2];
+    };
+    const double before_p50 = median(pre), after_p50 = median(post);
+    note("alignment p50 before the event " + std::to_string(before_p50) + " px, from 0.1 s after the recovery " +
+         std::to_string(after_p50) + " px (bound on the shift " + std::to_string(o.max_p50_shift) + ")");
+    if (!(std::abs(after_p50 - before_p50) <= o.max_p50_shift))
+      fail("alignment p50 moved by " + std::to_string(after_p50 - before_p50) + " px: not the same sheet points");
+  }
   if (!after.empty()) {
     std::sort(after.begin(), after.end());
     const double p95 = after[std::min(after.size() - 1, after.size() * 95 / 100)];
@@ -588,6 +636,11 @@ int main(int argc, char** argv) {
   rec->add_option("--jump-mm", o.jump_mm, "jump: shift in x (y: half of it), mm");
   rec->add_option("--max-recovery-s", o.max_recovery_s, "aligned again within this time of the sheet being visible");
   rec->add_option("--max-p95", o.max_p95, "alignment p95 over every frame after the recovery, px");
+  rec->add_option("--circle-hz", o.circle_hz, "the sheet moves on a circle at this rate all along (0: rests)");
+  rec->add_option("--circle-mm", o.circle_mm, "radius of that circle, mm");
+  rec->add_option("--max-p50-shift", o.max_p50_shift, "|alignment p50 after - before| bound, px");
+  rec->add_option("--max-shown-from-event", o.max_shown_from_event,
+                  "misaligned content frames allowed from the event on (frames.csv misaligned_shown)");
   rec->add_flag("!--no-reinit", o.expect_reinit, "the loop may follow the event without a re-initialisation");
   rec->add_flag("--expect-failed", o.expect_failed, "the re-init must fail: FAILED, SAFE, exit 3");
   CLI11_PARSE(app, argc, argv);

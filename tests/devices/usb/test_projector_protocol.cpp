@@ -112,12 +112,13 @@ TEST(ProjectorProtocol, CommandLayoutMatchesTheDocument) {
   CommandFrame f{};
   ASSERT_EQ(encode(trackCommand(), f), WireError::kOk);
   EXPECT_EQ(std::string(reinterpret_cast<const char*>(f.data()), 4), "STKC");
-  EXPECT_EQ(f[4], 1);  // version 1, little-endian
+  EXPECT_EQ(f[4], 2);  // version 2, little-endian
   EXPECT_EQ(f[5], 0);
   EXPECT_EQ(f[6], kCommandSize & 0xFF);
   EXPECT_EQ(f[7], kCommandSize >> 8);
   EXPECT_EQ(f[8], 7);  // link_seq
   EXPECT_EQ(f[12], 0);  // mode TRACK
+  EXPECT_EQ(f[13], 0);  // flags: content shown
   const int64_t frame_seq = 123456789012LL;
   for (int i = 0; i < 8; ++i) EXPECT_EQ(f[16 + i], static_cast<uint8_t>(frame_seq >> (8 * i)));
   for (int i = 0; i < 8; ++i) EXPECT_EQ(f[24 + i], 0xFF);  // request_id -1
@@ -171,10 +172,12 @@ TEST(ProjectorProtocol, RefusesBadMagicVersionLength) {
   f[0] ^= 1;
   refreshCrc(f);
   EXPECT_EQ(decodeCommand(f, c), WireError::kMagic);
-  f = good;
-  f[4] = 2;
-  refreshCrc(f);
-  EXPECT_EQ(decodeCommand(f, c), WireError::kVersion);
+  for (uint8_t v : {1, 3}) {  // version 1 (before the flags byte) and a future one
+    f = good;
+    f[4] = v;
+    refreshCrc(f);
+    EXPECT_EQ(decodeCommand(f, c), WireError::kVersion) << int(v);
+  }
   f = good;
   f[6] = kStatusSize;
   refreshCrc(f);
@@ -188,7 +191,7 @@ TEST(ProjectorProtocol, RefusesBadMagicVersionLength) {
   refreshCrc(t);
   EXPECT_EQ(decodeStatus(t, st), WireError::kMagic);
   t = s;
-  t[5] = 1;  // version 257
+  t[5] = 1;  // version 258
   refreshCrc(t);
   EXPECT_EQ(decodeStatus(t, st), WireError::kVersion);
 }
@@ -309,6 +312,40 @@ TEST(ProjectorProtocol, RefusesReservedAndUnusedFields) {
   EXPECT_EQ(encode(c, f), WireError::kUnusedField);
 }
 
+// Version 2's flags byte: content_hidden travels in TRACK and nowhere else;
+// unknown bits are refused on both sides.
+TEST(ProjectorProtocol, ContentHiddenFlag) {
+  CommandFrame f{};
+  BoardCommand c = trackCommand();
+  c.flags = kFlagContentHidden;
+  ASSERT_EQ(encode(c, f), WireError::kOk);
+  EXPECT_EQ(f[13], 1);
+  BoardCommand back;
+  ASSERT_EQ(decodeCommand(f, back), WireError::kOk);
+  EXPECT_EQ(back, c);
+  c.flags = 0x02;  // not a defined bit
+  EXPECT_EQ(encode(c, f), WireError::kFlags);
+  c = initCommand();
+  c.flags = kFlagContentHidden;  // only TRACK has content to hide
+  EXPECT_EQ(encode(c, f), WireError::kFlags);
+  ASSERT_EQ(encode(trackCommand(), f), WireError::kOk);
+  f[13] = 0x80;
+  refreshCrc(f);
+  EXPECT_EQ(decodeCommand(f, back), WireError::kFlags);
+}
+
+// A version-1 board's status is refused by name, not misread.
+TEST(ProjectorProtocol, RefusesVersionOne) {
+  StatusFrame s{};
+  ASSERT_EQ(encode(trackStatus(), s), WireError::kOk);
+  s[4] = 1;
+  s[5] = 0;
+  refreshCrc(s);
+  BoardStatus st;
+  EXPECT_EQ(decodeStatus(s, st), WireError::kVersion);
+  EXPECT_STREQ(toString(WireError::kVersion), "unsupported version");
+}
+
 TEST(ProjectorProtocol, RefusesBadStatusFields) {
   StatusFrame f{};
   BoardStatus s = trackStatus();
@@ -378,7 +415,7 @@ TEST(ProjectorProtocol, GarbageIsRefused) {
 }
 
 TEST(ProjectorProtocol, ErrorsHaveNames) {
-  for (int e = 0; e <= static_cast<int>(WireError::kFaultBits); ++e)
+  for (int e = 0; e <= static_cast<int>(WireError::kFlags); ++e)
     EXPECT_STRNE(toString(static_cast<WireError>(e)), "unknown error");
 }
 

@@ -9,7 +9,8 @@
 //                ~F (sequence at 10 Hz, fiducial every 2nd refresh), all three
 //                are seen, the lit areas end at the commanded corners
 //   bad_command  then a command the projector's check rejects: the window
-//                keeps showing the last good picture
+//                keeps the last good fiducial and hides its content (a refused
+//                TRACK says the loop is off, docs/supervision.md)
 //   blank        then BLANK: the screen is black
 //   init         no command: the start-up init frames at projector.init_rect_px
 //   average      show: average: the time-averaged picture, static
@@ -386,8 +387,15 @@ void caseBadCommand(const Args& a) {
   std::cout << "bad_command: rejected: " << h.state().last_reject << std::endl;
   if (h.state().last_reject.find("outside the projector image") == std::string::npos)
     fail("bad_command: rejected for another reason than the corner outside the image");
-  // Still cycling through the good picture's frames (content, F, ~F), never anything else.
-  h.classifyUntilSeen(trackPictures(h, kQuad), "bad_command", {"content", "F", "notF"}, 1.5);
+  // The last good fiducial (F, ~F) with dark content slots, never anything else.
+  rig::ShownState hidden = trackState(kQuad);
+  hidden.content_hidden = true;
+  const std::vector<std::pair<std::string, cv::Mat>> pics = {
+      {"dark content", h.expected(rig::PatternKind::kContent, hidden)},
+      {"F", h.expected(rig::PatternKind::kF, hidden)},
+      {"notF", h.expected(rig::PatternKind::kNotF, hidden)}};
+  h.awaitPicture({pics[0]}, "bad_command");  // the window's next refresh after the state was published
+  h.classifyUntilSeen(pics, "bad_command", {"dark content", "F", "notF"}, 1.5);
 }
 
 void caseBlank(const Args& a) {

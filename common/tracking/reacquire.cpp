@@ -1,0 +1,140 @@
+#include "tracking/reacquire.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "tracking/frame_roi.h"
+#include "tracking/surface_tracker.h"
+
+namespace stickies {
+namespace {
+
+cv::Ptr<cv::ORB> makeOrb(int features, const ReacquireConfig& cfg) {
+  return cv::ORB::create(features, 1.2f, 8, 31, 0, 2, cv::ORB::HARRIS_SCORE, 31, cfg.fast_threshold);
+}
+
+bool usableImage(const cv::Mat& m) { return !m.empty() && m.type() == CV_8UC1 && m.cols >= 32 && m.rows >= 32; }
+
+double quadArea(const Quad& q) { return std::abs(signedArea(q)); }
+
+}  // namespace
+
+std::string_view toString(ReacquireFailure f) {
+  switch (f) {
+    case ReacquireFailure::kNone: return "ok";
+    case ReacquireFailure::kBadInput: return "bad input";
+    case ReacquireFailure::kFewMatches: return "too few feature matches";
+    case ReacquireFailure::kNoHomography: return "no consistent homography";
+    case ReacquireFailure::kBadQuad: return "implausible quad";
+    case ReacquireFailure::kDiverged: return "refinement diverged";
+    case ReacquireFailure::kLowNcc: return "does not look like the template";
+  }
+  return "unknown";
+}
+
+double normalisedCrossCorrelation(const cv::Mat& a, const cv::Mat& b) {
+  if (a.empty() || a.size() != b.size() || a.type() != CV_32FC1 || b.type() != CV_32FC1) return 0.0;
+  cv::Scalar ma, sa, mb, sb;
+  cv::meanStdDev(a, ma, sa);
+  cv::meanStdDev(b, mb, sb);
+  if (!(sa[0] > 1e-6) || !(sb[0] > 1e-6)) return 0.0;
+  cv::Mat da = a - ma[0], db = b - mb[0];
+  const double n = static_cast<double>(a.total());
+  return da.dot(db) / (n * sa[0] * sb[0]);
+}
+
+std::optional<ReacquireReference> makeReacquireReference(const cv::Mat& white, const Quad& corners,
+                                                         const ReacquireConfig& cfg) {
+  QuadLimits lim;
+  if (!usableImage(white)) return std::nullopt;
+  lim.image_width = white.cols;
+  lim.image_height = white.rows;
+  if (checkQuad(corners, lim) != QuadStatus::kOk) return std::nullopt;
+  // Keypoints inside the quad only: that much is known to be on the sheet.
+  cv::Mat mask(white.size(), CV_8UC1, cv::Scalar(0));
+  std::vector<cv::Point> poly;
+  for (const Vec2& p : corners) poly.emplace_back(cvRound(p.x()), cvRound(p.y()));
+  cv::fillConvexPoly(mask, poly, cv::Scalar(255));
+  auto orb = makeOrb(cfg.reference_features, cfg);
+  std::vector<cv::KeyPoint> kp;
+  ReacquireReference ref;
+  orb->detectAndCompute(white, mask, kp, ref.descriptors);
+  if (static_cast<int>(kp.size()) < cfg.min_inliers) return std::nullopt;
+  for (const cv::KeyPoint& k : kp) ref.points.push_back(k.pt);
+  ref.corners = corners;
+  return ref;
+}
+
+ReacquireResult reacquire(const ReacquireReference& ref, const TrackingTemplates& templates, const cv::Mat& white,
+                          const ReacquireConfig& cfg) {
+  ReacquireResult res;
+  if (!ref.valid() || !templates.valid() || !usableImage(white)) return res;
+
+  // 1. Features.
+  auto orb = makeOrb(cfg.max_features, cfg);
+  std::vector<cv::KeyPoint> kp;
+  cv::Mat desc;
+  orb->detectAndCompute(white, cv::noArray(), kp, desc);
+  res.failure = ReacquireFailure::kFewMatches;
+  if (static_cast<int>(kp.size()) < cfg.min_inliers) return res;
+  cv::BFMatcher matcher(cv::NORM_HAMMING);
+  std::vector<std::vector<cv::DMatch>> knn;
+  matcher.knnMatch(ref.descriptors, desc, knn, 2);
+  std::vector<cv::Point2f> from, to;
+  for (const auto& m : knn) {
+    if (m.size() < 2 || !(m[0].distance < cfg.ratio * m[1].distance)) continue;
+    from.push_back(ref.points[static_cast<size_t>(m[0].queryIdx)]);
+    to.push_back(kp[static_cast<size_t>(m[0].trainIdx)].pt);
+  }
+  res.matches = static_cast<int>(from.size());
+  if (res.matches < cfg.min_inliers) return res;
+
+  // 2. Geometry.
+  std::vector<unsigned char> inlier;
+  const cv::Mat H = cv::findHomography(from, to, cv::RANSAC, cfg.ransac_px, inlier);
+  res.failure = ReacquireFailure::kNoHomography;
+  res.inliers = static_cast<int>(std::count(inlier.begin(), inlier.end(), 1));
+  if (H.empty() || res.inliers < cfg.min_inliers) return res;
+  Mat3 h;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) h(r, c) = H.at<double>(r, c);
+  const Quad coarse = applyH(h, ref.corners);
+  QuadLimits lim;
+  lim.image_width = white.cols;
+  lim.image_height = white.rows;
+  res.failure = ReacquireFailure::kBadQuad;
+  const double ref_area = quadArea(ref.corners);
+  auto plausible = [&](const Quad& q) {
+    if (checkQuad(q, lim) != QuadStatus::kOk || !(signedArea(q) > 0)) return false;
+    const double ratio = quadArea(q) / ref_area;
+    return ratio >= cfg.min_area_ratio && ratio <= 1.0 / cfg.min_area_ratio;
+  };
+  if (!plausible(coarse)) return res;
+
+  // 3. Refinement: plain ESM with a gain, every template pixel (all lit).
+  SurfaceTrackerConfig tc;
+  tc.pixel_selection = false;
+  tc.gain = true;
+  tc.iterations = cfg.esm_iterations;
+  SurfaceTracker esm(tc);
+  FrameRoi roi(white.cols, white.rows);
+  res.failure = ReacquireFailure::kDiverged;
+  if (!esm.setTemplates(templates) || !roi.build(white, {&coarse}, 8)) return res;
+  const esm::Result r = esm.track(roi, Polarity::kF, coarse, coarse);
+  if (!r.ok() || !allFinite(r.corners)) return res;
+  res.corners = r.corners;
+  res.failure = ReacquireFailure::kBadQuad;
+  if (!plausible(r.corners)) return res;
+
+  // 4. Verification against I+.
+  const auto live = sampleQuad(white, r.corners, templates.iplus.cols);
+  res.ncc = live ? normalisedCrossCorrelation(*live, templates.iplus) : 0.0;
+  res.failure = res.ncc >= cfg.min_ncc ? ReacquireFailure::kNone : ReacquireFailure::kLowNcc;
+  return res;
+}
+
+}  // namespace stickies
