@@ -244,10 +244,11 @@ stickies_recover_test(recover_jump 7763 --event jump --duration-s 2.0 --max-reco
                       --max-shown-from-event 4 --max-p50-shift 0.1)
 # The same while the sheet moves on a circle (20 mm radius) all along, so it
 # leaves and comes back moving, or jumps while moving: 1 Hz (125 mm/s) and
-# 4 Hz (500 mm/s, the speed of rig.motion circular). Measured (lock-step,
-# deterministic) at this commit: aligned again 12.5 / 32.5 ms after the sheet
-# is back, 25 / 52.5 ms after the jump; 3 misaligned frames from the event
-# on in each; p95 after 1.05 / 0.84 / 1.02 / 0.91 px.
+# 4 Hz (500 mm/s, the speed of rig.motion circular). Measured (lock-step):
+# aligned again 12.5 / 32.5 ms after the sheet is back, 25 / 52.5 ms after
+# the jump; 3 misaligned frames from the event on in each; p95 after 0.98 /
+# 0.82 / 0.94 / 0.93 px; p50 moved by 0.02 / 0.00 / 0.01 / 0.05 px
+# (docs/supervision.md, Re-acquisition).
 stickies_recover_test(recover_leave_circle1 7767 --event leave --circle-hz 1 --duration-s 2.5 --max-recovery-s 0.05
                       --max-p95 1.3 --max-shown-from-event 4 --max-p50-shift 0.1)
 stickies_recover_test(recover_leave_circle4 7769 --event leave --circle-hz 4 --duration-s 2.5 --max-recovery-s 0.05

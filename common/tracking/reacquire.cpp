@@ -47,25 +47,28 @@ double normalisedCrossCorrelation(const cv::Mat& a, const cv::Mat& b) {
   return da.dot(db) / (n * sa[0] * sb[0]);
 }
 
-std::optional<ReacquireReference> makeReacquireReference(const cv::Mat& white, const Quad& corners,
+std::optional<ReacquireReference> makeReacquireReference(const TrackingTemplates& templates,
                                                          const ReacquireConfig& cfg) {
-  QuadLimits lim;
-  if (!usableImage(white)) return std::nullopt;
-  lim.image_width = white.cols;
-  lim.image_height = white.rows;
-  if (checkQuad(corners, lim) != QuadStatus::kOk) return std::nullopt;
-  // Keypoints inside the quad only: that much is known to be on the sheet.
-  cv::Mat mask(white.size(), CV_8UC1, cv::Scalar(0));
-  std::vector<cv::Point> poly;
-  for (const Vec2& p : corners) poly.emplace_back(cvRound(p.x()), cvRound(p.y()));
-  cv::fillConvexPoly(mask, poly, cv::Scalar(255));
+  if (!templates.valid() || templates.iplus.type() != CV_32FC1) return std::nullopt;
+  // ORB describes a 31 px patch and keeps keypoints that far from the
+  // border: at 112 px that leaves the middle 50. A mirrored border lets the
+  // whole template have keypoints; the mask keeps them off the mirror.
+  cv::Mat img8, padded;
+  templates.iplus.convertTo(img8, CV_8UC1);  // saturating: I+ is 8-bit DN as float
+  cv::copyMakeBorder(img8, padded, kReferenceBorder, kReferenceBorder, kReferenceBorder, kReferenceBorder,
+                     cv::BORDER_REFLECT_101);
+  cv::Mat mask(padded.size(), CV_8UC1, cv::Scalar(0));
+  mask(cv::Rect(kReferenceBorder, kReferenceBorder, img8.cols, img8.rows)).setTo(255);
   auto orb = makeOrb(cfg.reference_features, cfg);
   std::vector<cv::KeyPoint> kp;
   ReacquireReference ref;
-  orb->detectAndCompute(white, mask, kp, ref.descriptors);
+  orb->detectAndCompute(padded, mask, kp, ref.descriptors);
   if (static_cast<int>(kp.size()) < cfg.min_inliers) return std::nullopt;
   for (const cv::KeyPoint& k : kp) ref.points.push_back(k.pt);
-  ref.corners = corners;
+  // The quad's outer corners: template px -0.5 and n - 0.5 (pixel centres at
+  // 2(x + 0.5)/n - 1), shifted by the border.
+  const double n = templates.iplus.cols, lo = kReferenceBorder - 0.5, hi = kReferenceBorder + n - 0.5;
+  ref.corners = {Vec2(lo, lo), Vec2(hi, lo), Vec2(hi, hi), Vec2(lo, hi)};
   return ref;
 }
 
@@ -107,7 +110,9 @@ ReacquireResult reacquire(const ReacquireReference& ref, const TrackingTemplates
   lim.image_width = white.cols;
   lim.image_height = white.rows;
   res.failure = ReacquireFailure::kBadQuad;
-  const double ref_area = quadArea(ref.corners);
+  // Plausible: a convex quad in the image, of an area near the one the
+  // templates were sampled over.
+  const double ref_area = quadArea(templates.surface_corners);
   auto plausible = [&](const Quad& q) {
     if (checkQuad(q, lim) != QuadStatus::kOk || !(signedArea(q) > 0)) return false;
     const double ratio = quadArea(q) / ref_area;

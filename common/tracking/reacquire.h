@@ -5,9 +5,11 @@
 // points instead of a new initialisation (docs/supervision.md,
 // "Re-acquisition").
 //
-//   1. Features: ORB keypoints of the reference (the first initialisation's
-//      WHITE capture, inside its surface quad only: those points are on the
-//      sheet) matched to the live WHITE capture (Hamming, Lowe's ratio test).
+//   1. Features: ORB keypoints of the reference, I+ itself (the WHITE
+//      capture of the initialisation over the surface quad, so only points
+//      on the sheet; any process holding the templates can make it, a
+//      restarted one too), matched to the live WHITE capture (Hamming,
+//      Lowe's ratio test).
 //   2. Geometry: a RANSAC homography reference -> live over the matches;
 //      the reference corners through it are the coarse estimate.
 //   3. Refinement: ESM of I+ over all its pixels with a uniform gain (the
@@ -42,18 +44,20 @@ struct ReacquireConfig {
   double min_ncc = 0.7;          ///< live capture over the refined quad vs I+
 };
 
-/// What the first initialisation leaves for re-acquisition.
+/// What re-acquisition looks for, made from the templates.
 struct ReacquireReference {
-  std::vector<cv::Point2f> points;  ///< keypoints inside the quad, camera px of the reference capture
+  std::vector<cv::Point2f> points;  ///< keypoints, px of the reference image
   cv::Mat descriptors;              ///< their ORB descriptors, one row each
-  Quad corners{};                   ///< the surface quad in the reference capture
+  Quad corners{};                   ///< the surface quad in the reference image
   bool valid() const { return !descriptors.empty() && descriptors.rows == static_cast<int>(points.size()); }
 };
 
-/// From the WHITE capture (CV_8UC1) of an initialisation and its surface
-/// corners; nullopt for bad input or fewer than min_inliers keypoints.
-std::optional<ReacquireReference> makeReacquireReference(const cv::Mat& white, const Quad& corners,
+/// From I+ (with a mirrored border of kReferenceBorder px for ORB's patch);
+/// nullopt for invalid templates or fewer than min_inliers keypoints (a
+/// surface without corners to match).
+std::optional<ReacquireReference> makeReacquireReference(const TrackingTemplates& templates,
                                                          const ReacquireConfig& cfg = {});
+inline constexpr int kReferenceBorder = 32;
 
 enum class ReacquireFailure : uint8_t { kNone, kBadInput, kFewMatches, kNoHomography, kBadQuad, kDiverged, kLowNcc };
 std::string_view toString(ReacquireFailure f);

@@ -189,6 +189,8 @@ class SurfaceService {
     templates_seq_ = m.seq;
     request_id_ = m.request_id;
     initialised_ = true;
+    h_pc_last_ = svc::toMat3(m.h_pc);
+    setAnchor(*t);  // the same I+ whether these came from a full initialisation or a re-acquisition
     init_next_ = 0;
     surface_prev_ = surface;
     fiducial_prev_ = fiducial;
@@ -252,11 +254,8 @@ class SurfaceService {
     templates_id_ = templates_id_base_ + inits_;
     templates_seq_ = f.seq;
     publishTemplates(f.seq, r, rect);
-    // What a later re-acquisition looks for: this initialisation's surface.
-    anchor_ref_ = makeReacquireReference(init_.white, r.surface_corners, rcfg_);
-    anchor_templates_ = r.templates;
     h_pc_last_ = r.H_pc;
-    if (!anchor_ref_) spdlog::warn("surface_tracker: too few features on the surface: no re-acquisition after a loss");
+    setAnchor(r.templates);
     initialised_ = true;
     surface_prev_ = r.surface_corners;
     fiducial_prev_ = r.surface_corners;  // the fiducial will be drawn at the rectangle = these corners
@@ -267,6 +266,15 @@ class SurfaceService {
     init_attempts_ = 0;
     svc::fromQuad(r.surface_corners, msg_.corners);
     publishStatus(f.seq, f.exposure_utime, surface_t::STATUS_INIT_OK, "");
+  }
+
+  /// What a later re-acquisition looks for: the surface of these templates
+  /// (those of the last full initialisation; a restarted tracker gets them
+  /// back with the resume).
+  void setAnchor(const TrackingTemplates& t) {
+    anchor_templates_ = t;
+    anchor_ref_ = makeReacquireReference(t, rcfg_);
+    if (!anchor_ref_) spdlog::warn("surface_tracker: too few features on the surface: no re-acquisition after a loss");
   }
 
   /// Re-acquisition on the WHITE frame `f` (its pixels in init_.white).

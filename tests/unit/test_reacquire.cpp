@@ -51,7 +51,7 @@ Reference firstInit(uint64_t texture_seed, const Quad& where) {
   auto t = makeTemplates(white, black, where, 112);
   EXPECT_TRUE(t.has_value());
   if (t) r.templates = *t;
-  auto ref = makeReacquireReference(white, where);
+  auto ref = makeReacquireReference(r.templates);
   EXPECT_TRUE(ref.has_value());
   if (ref) r.ref = *ref;
   return r;
@@ -111,10 +111,10 @@ TEST(Reacquire, BadInputIsAResult) {
             ReacquireFailure::kBadInput);
   cv::Mat colour(480, 640, CV_8UC3, cv::Scalar::all(100));
   EXPECT_EQ(reacquire(r.ref, r.templates, colour).failure, ReacquireFailure::kBadInput);
-  EXPECT_FALSE(makeReacquireReference(cv::Mat(), home).has_value());
-  Quad bow = home;
-  std::swap(bow[1], bow[2]);
-  EXPECT_FALSE(makeReacquireReference(whiteCapture(r.texture, home, 3), bow).has_value());
+  EXPECT_FALSE(makeReacquireReference(TrackingTemplates{}).has_value());
+  TrackingTemplates flat = r.templates;  // a surface without corners to match
+  flat.iplus.setTo(120.0f);
+  EXPECT_FALSE(makeReacquireReference(flat).has_value());
 }
 
 TEST(Reacquire, NccOfImages) {

@@ -232,5 +232,44 @@ TEST_F(ReinitTest, UserRequestStartsAttemptOne) {
   EXPECT_EQ(m_.reason(), "requested by user");
 }
 
+// A loss asks for a re-acquisition of the same surface; a user's request
+// asks for a new placement, in every attempt it takes; the next loss after
+// that answer re-acquires again. reacquire: false turns it off.
+TEST_F(ReinitTest, LossesReacquireUserRequestsDoNot) {
+  track(10);
+  ReinitAction a;
+  for (int i = 0; i < 8 && a.kind == ReinitAction::Kind::kNone; ++i) a = frame(Kind::kUntracked);
+  ASSERT_EQ(a.kind, ReinitAction::Kind::kRequestInit);
+  EXPECT_TRUE(a.reacquire);
+  ASSERT_EQ(m_.onTemplates(8, a.request_id).kind, ReinitAction::Kind::kNone);
+  ASSERT_EQ(m_.state(), ReinitState::kTracking);
+  a = m_.onUserRequest(static_cast<double>(seq_) / kFps, "user");
+  ASSERT_EQ(a.kind, ReinitAction::Kind::kRequestInit);
+  EXPECT_FALSE(a.reacquire);
+  ReinitAction next;
+  for (int i = 0; i < 40 && next.kind == ReinitAction::Kind::kNone; ++i) next = frame(Kind::kNeutral, false, 8);
+  ASSERT_EQ(next.kind, ReinitAction::Kind::kRequestInit);  // the attempt timed out: attempt 2
+  EXPECT_FALSE(next.reacquire);
+  m_.onTemplates(9, next.request_id);
+  ASSERT_EQ(m_.state(), ReinitState::kTracking);
+  for (int i = 0; i < 10; ++i) frame(Kind::kTracked, false, 9);
+  a = frame(Kind::kTracked, true, 9);  // the detector says LOST
+  ASSERT_EQ(a.kind, ReinitAction::Kind::kRequestInit);
+  EXPECT_TRUE(a.reacquire);
+
+  ReinitConfig off = config();
+  off.reacquire = false;
+  ReinitMachine m(off, 1000);
+  EXPECT_FALSE(m.onUserRequest(0.0, "user").reacquire);
+  FrameReport f;
+  f.seq = 1;
+  f.time_s = 1.0 / kFps;
+  f.kind = Kind::kTracked;
+  f.detector_lost = f.suspect = true;
+  f.templates_id = 7;
+  m.onTemplates(7, m.requestId());
+  EXPECT_FALSE(m.onFrame(f).reacquire);
+}
+
 }  // namespace
 }  // namespace stickies::supervision
