@@ -43,7 +43,7 @@ const projector_cmd_t& ControllerLogic::untrusted(const fiducial_t& f, const Qua
   }
   // Hidden: a TRACK of the fiducial where it is, content off (sent again each
   // frame, so a command lost on the way does not leave the content up).
-  return hidden_ ? command(projector_cmd_t::MODE_TRACK, commanded_, goal) : command(projector_cmd_t::MODE_HOLD, commanded_, goal);
+  return command(hidden_ ? projector_cmd_t::MODE_TRACK : projector_cmd_t::MODE_HOLD, commanded_, goal);
 }
 
 void ControllerLogic::onMode(const mode_t& m) {
