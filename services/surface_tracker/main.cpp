@@ -294,12 +294,8 @@ class SurfaceService {
                      r.matches, r.inliers, r.ncc, ms);
       return false;
     }
-    ++reacquired_;
-    ++inits_;
-    templates_id_ = templates_id_base_ + inits_;
-    templates_seq_ = f.seq;
     templates_t t{};
-    t.id = templates_id_;
+    t.id = templates_id_base_ + inits_ + 1;
     t.seq = f.seq;
     t.request_id = request_id_;
     t.reacquired = true;
@@ -307,7 +303,11 @@ class SurfaceService {
     sent.surface_corners = r.corners;
     svc::fromQuad(rect, t.projector_rect);
     svc::fromMat3(h_pc_last_, t.h_pc);
-    if (!svc::templatesToMessage(sent, t)) return false;
+    if (!svc::templatesToMessage(sent, t)) return false;  // cannot happen for templates that were received
+    ++reacquired_;
+    ++inits_;
+    templates_id_ = t.id;
+    templates_seq_ = f.seq;
     t.publish_utime = svc::nowUtime();
     lcm_.publish(ch_.templates, t);
     initialised_ = true;
