@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include <opencv2/core/eigen.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "rig/patterns.h"
@@ -34,9 +35,8 @@ const std::array<cv::Mat, 3>& ObserverPicture::track(const cv::Mat& content_bgr,
   Mat3 px_to_unit;
   px_to_unit << 1.0 / w, 0, 0.5 / w, 0, 1.0 / h, 0.5 / h, 0, 0, 1;
   const Mat3 m = content_h * px_to_unit;
-  cv::Mat hm(3, 3, CV_64F);
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) hm.at<double>(r, c) = m(r, c);
+  cv::Mat hm;
+  cv::eigen2cv(m, hm);
   cv::warpPerspective(content_avg_, warped_, hm, size_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar::all(0));
   cv::split(warped_, planes_.data());
   if (!content_visible)

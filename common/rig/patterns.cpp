@@ -1,5 +1,6 @@
 #include "rig/patterns.h"
 
+#include <opencv2/core/eigen.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace stickies::rig {
@@ -41,9 +42,8 @@ bool makeAruco(cv::Mat& out, cv::Size size, const Quad& corners, const ArucoSpec
 void makeContent(cv::Mat& out, cv::Size size, const cv::Mat& content8u, const Mat3& content_to_projector) {
   CV_Assert(content8u.type() == CV_8UC1);
   if (out.type() != CV_8UC1 || out.size() != size) out.create(size, CV_8UC1);
-  cv::Mat h(3, 3, CV_64F);
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) h.at<double>(r, c) = content_to_projector(r, c);
+  cv::Mat h;
+  cv::eigen2cv(content_to_projector, h);
   cv::warpPerspective(content8u, out, h, size, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -103,8 +104,7 @@ ReacquireResult reacquire(const ReacquireReference& ref, const TrackingTemplates
   res.inliers = static_cast<int>(std::count(inlier.begin(), inlier.end(), 1));
   if (H.empty() || res.inliers < cfg.min_inliers) return res;
   Mat3 h;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) h(r, c) = H.at<double>(r, c);
+  cv::cv2eigen(H, h);
   const Quad coarse = applyH(h, ref.corners);
   QuadLimits lim;
   lim.image_width = white.cols;

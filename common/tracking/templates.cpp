@@ -1,5 +1,6 @@
 #include "tracking/templates.h"
 
+#include <opencv2/core/eigen.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "tracking/esm.h"
@@ -47,9 +48,8 @@ std::optional<cv::Mat> sampleQuad(const cv::Mat& image, const Quad& corners, int
   const auto P = esm::poseFromCorners(corners);
   if (!P) return std::nullopt;
   const Mat3 M = *P * templatePixelToCentred(n);  // template px -> camera px
-  cv::Mat Mcv(3, 3, CV_64F);
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) Mcv.at<double>(r, c) = M(r, c);
+  cv::Mat Mcv;
+  cv::eigen2cv(M, Mcv);
   cv::Mat src32;
   image.convertTo(src32, CV_32F);
   cv::Mat out;
