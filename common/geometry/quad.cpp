@@ -11,6 +11,12 @@ double cornerRms(const Quad& a, const Quad& b) {
   return std::sqrt(s / 4.0);
 }
 
+double maxCornerDistance(const Quad& a, const Quad& b) {
+  double d = 0.0;
+  for (int i = 0; i < 4; ++i) d = std::max(d, (a[i] - b[i]).norm());
+  return d;
+}
+
 std::string_view toString(QuadStatus s) {
   switch (s) {
     case QuadStatus::kOk: return "ok";

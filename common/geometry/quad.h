@@ -17,6 +17,9 @@ using Quad = std::array<Vec2, 4>;
 
 /// Root mean square of the four corner distances, in the quads' units (px).
 double cornerRms(const Quad& a, const Quad& b);
+/// The largest of the four corner distances |a_i - b_i| (NaN corners are
+/// skipped by std::max: pass finite quads).
+double maxCornerDistance(const Quad& a, const Quad& b);
 
 /// Why a quad may not be used.
 enum class QuadStatus {

@@ -9,14 +9,6 @@
 
 namespace stickies::control {
 
-namespace {
-double maxCornerDistance(const Quad& a, const Quad& b) {
-  double m = 0;
-  for (int i = 0; i < 4; ++i) m = std::max(m, (a[i] - b[i]).norm());
-  return m;  // NaN never wins std::max: callers pass finite quads
-}
-}  // namespace
-
 ControllerLogic::ControllerLogic(const ControllerConfig& config, const QuadLimits& limits)
     : ctl_(makeController(config)),
       limits_(limits),

@@ -28,12 +28,6 @@ bool decodeEvent(const lcm::LogEvent& e, Msg& m) {
   return e.datalen >= 0 && svc::decodeMessage(m, e.data, static_cast<size_t>(e.datalen)) >= 0;
 }
 
-double maxCornerDistance(const Quad& a, const Quad& b) {
-  double d = 0.0;
-  for (int i = 0; i < 4; ++i) d = std::max(d, (a[i] - b[i]).norm());
-  return d;
-}
-
 void noTemplates(TrackRow& row, TrackerStats& st) {
   row.replayed = "no_templates";
   ++st.no_templates;

@@ -25,12 +25,6 @@ Quad square(double cx, double cy, double side, double angle_deg) {
   return q;
 }
 
-double maxCornerError(const Quad& a, const Quad& b) {
-  double m = 0;
-  for (int i = 0; i < 4; ++i) m = std::max(m, (a[i] - b[i]).norm());
-  return m;
-}
-
 struct Reference {
   cv::Mat texture;
   TrackingTemplates templates;
@@ -81,7 +75,7 @@ TEST(Reacquire, FindsTheSheetWhereverItMoved) {
     const ReacquireResult res = reacquire(r.ref, r.templates, whiteCapture(r.texture, now, 11));
     ASSERT_TRUE(res.ok()) << toString(res.failure) << " at (" << m.cx << ", " << m.cy << ") angle " << m.angle
                           << ": " << res.matches << " matches, " << res.inliers << " inliers, ncc " << res.ncc;
-    EXPECT_LT(maxCornerError(res.corners, now), 0.5) << "at (" << m.cx << ", " << m.cy << ") angle " << m.angle;
+    EXPECT_LT(maxCornerDistance(res.corners, now), 0.5) << "at (" << m.cx << ", " << m.cy << ") angle " << m.angle;
     EXPECT_GT(res.ncc, 0.9);
   }
 }
