@@ -97,8 +97,7 @@ class ProjectorService {
       // Once per silence: a backend that refuses the BLANK (usb board unplugged)
       // leaves the mode at TRACK, and this must not fire on every loop turn.
       const int64_t silent_us = now - last_command_us_;
-      if (cfg_.hide_after_ms > 0 && state_.mode == projector_cmd_t::MODE_TRACK && have_last_track_ &&
-          !last_track_.content_hidden && silent_us > static_cast<int64_t>(cfg_.hide_after_ms * 1000)) {
+      if (cfg_.hide_after_ms > 0 && contentShown() && silent_us > static_cast<int64_t>(cfg_.hide_after_ms * 1000)) {
         if (state_.hidden < 10 || state_.hidden % 1000 == 0)
           spdlog::info("projector: no command for {} ms: content hidden, fiducial kept", cfg_.hide_after_ms);
         ++state_.hidden;
@@ -118,9 +117,7 @@ class ProjectorService {
     // Stopped (a restart, the end of a run): the content must not outlive its
     // service on a device that keeps the last state. Real time only: a
     // lock-step run stops only at its end.
-    if (cfg_.hide_after_ms > 0 && state_.mode == projector_cmd_t::MODE_TRACK && have_last_track_ &&
-        !last_track_.content_hidden)
-      showFiducialOnly();
+    if (cfg_.hide_after_ms > 0 && contentShown()) showFiducialOnly();
     spdlog::info("projector: {} received, {} applied, {} rejected, {} blanked by the watchdog, {} stale TRACK held "
                  "during re-initialisation", state_.received, state_.applied, state_.rejected, state_.blanked,
                  held_for_init_);
@@ -133,6 +130,11 @@ class ProjectorService {
   }
 
  private:
+  /// TRACK content is up on the device.
+  bool contentShown() const {
+    return state_.mode == projector_cmd_t::MODE_TRACK && have_last_track_ && !last_track_.content_hidden;
+  }
+
   /// The last TRACK state's fiducial, its content hidden (a local command).
   void showFiducialOnly() {
     projector_cmd_t c = last_track_;
@@ -236,8 +238,7 @@ class ProjectorService {
       std::memcpy(held_.content_h, out_.content_h, sizeof held_.content_h);
       std::memcpy(held_.init_rect, out_.init_rect, sizeof held_.init_rect);
       std::memcpy(held_.goal_corners, out_.goal_corners, sizeof held_.goal_corners);
-      if (!initialising_ && state_.mode == projector_cmd_t::MODE_TRACK && have_last_track_ &&
-          !last_track_.content_hidden && m.mode == projector_cmd_t::MODE_TRACK) {
+      if (!initialising_ && contentShown() && m.mode == projector_cmd_t::MODE_TRACK) {
         // A TRACK the gate refuses says the loop is off (measured: the law
         // chasing a sheet that had left, 40+ px per frame): its content must
         // not stay up either. The last accepted fiducial, content hidden,
