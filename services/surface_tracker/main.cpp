@@ -154,11 +154,13 @@ class SurfaceService {
       if (svc::allFinite(q)) {
         fiducial_prev_ = q;
         fiducial_seq_ = m.seq;
-        // Camera -> projector on the sheet's plane as last seen: where a
-        // re-acquired surface gets its fiducial drawn.
-        if (m.tracking_state == fiducial_t::TRACKING_OK)
-          if (const auto h = homographyFrom4(q, svc::toQuad(m.projector_corners)); h && isUsableHomography(*h))
-            h_pc_last_ = *h;
+        // The last trusted fiducial, camera and projector: its H_pc places a
+        // re-acquired surface's fiducial (computed then, not every frame).
+        if (m.tracking_state == fiducial_t::TRACKING_OK) {
+          last_ok_fiducial_cam_ = q;
+          last_ok_fiducial_proj_ = svc::toQuad(m.projector_corners);
+          have_last_ok_fiducial_ = true;
+        }
       }
     }
     if (pending_ >= 0 && m.seq >= pending_ - 1) processTracking(pending_);
@@ -189,7 +191,8 @@ class SurfaceService {
     templates_seq_ = m.seq;
     request_id_ = m.request_id;
     initialised_ = true;
-    h_pc_last_ = svc::toMat3(m.h_pc);
+    h_pc_templates_ = svc::toMat3(m.h_pc);
+    have_last_ok_fiducial_ = false;
     setAnchor(*t);  // the same I+ whether these came from a full initialisation or a re-acquisition
     init_next_ = 0;
     surface_prev_ = surface;
@@ -254,7 +257,8 @@ class SurfaceService {
     templates_id_ = templates_id_base_ + inits_;
     templates_seq_ = f.seq;
     publishTemplates(f.seq, r, rect);
-    h_pc_last_ = r.H_pc;
+    h_pc_templates_ = r.H_pc;
+    have_last_ok_fiducial_ = false;
     setAnchor(r.templates);
     initialised_ = true;
     surface_prev_ = r.surface_corners;
@@ -282,7 +286,11 @@ class SurfaceService {
     const int64_t t0 = svc::monoUs();
     const ReacquireResult r = reacquire(*anchor_ref_, anchor_templates_, init_.white, rcfg_);
     const double ms = (svc::monoUs() - t0) / 1000.0;
-    const Quad rect = applyH(h_pc_last_, r.corners);
+    Mat3 h_pc = h_pc_templates_;
+    if (have_last_ok_fiducial_)
+      if (const auto h = homographyFrom4(last_ok_fiducial_cam_, last_ok_fiducial_proj_); h && isUsableHomography(*h))
+        h_pc = *h;
+    const Quad rect = applyH(h_pc, r.corners);
     QuadLimits lim;
     lim.image_width = cfg_.projector_width;
     lim.image_height = cfg_.projector_height;
@@ -302,7 +310,7 @@ class SurfaceService {
     TrackingTemplates sent = anchor_templates_;
     sent.surface_corners = r.corners;
     svc::fromQuad(rect, t.projector_rect);
-    svc::fromMat3(h_pc_last_, t.h_pc);
+    svc::fromMat3(h_pc, t.h_pc);
     if (!svc::templatesToMessage(sent, t)) return false;  // cannot happen for templates that were received
     ++reacquired_;
     ++inits_;
@@ -451,11 +459,13 @@ class SurfaceService {
   int64_t templates_id_base_ = 0, templates_id_ = -1, request_id_ = -1;
   int64_t templates_seq_ = -1;  ///< the frame the templates in use were made (or found) at
 
-  // Re-acquisition: the last full initialisation's surface and the last H_pc.
+  // Re-acquisition: the last full initialisation's surface, and what gives H_pc.
   ReacquireConfig rcfg_;
   std::optional<ReacquireReference> anchor_ref_;
   TrackingTemplates anchor_templates_;
-  Mat3 h_pc_last_ = Mat3::Identity();
+  Mat3 h_pc_templates_ = Mat3::Identity();  ///< H_pc of the templates in use (init or resume)
+  Quad last_ok_fiducial_cam_{}, last_ok_fiducial_proj_{};  ///< the last trusted fiducial of these templates
+  bool have_last_ok_fiducial_ = false;
   bool reacquire_ = false;  ///< the current request asks for a re-acquisition first
   int64_t reacquired_ = 0, reacquire_misses_ = 0;
 
