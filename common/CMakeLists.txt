@@ -31,6 +31,10 @@ add_library(stickies_common STATIC
   tracking/loss_detector.cpp
   supervision/reinit_machine.cpp
   supervision/progress_watch.cpp
+  supervision/supervisor_config.cpp
+  supervision/restart_policy.cpp
+  supervision/liveness.cpp
+  supervision/recording.cpp
   util/log.cpp
   util/pgm.cpp
   util/loop_mode.cpp

@@ -40,6 +40,10 @@ add_executable(stickies-unit-tests
   unit/test_local_bus.cpp
   unit/test_pgm.cpp
   unit/test_progress_watch.cpp
+  unit/test_supervisor_config.cpp
+  unit/test_restart_policy.cpp
+  unit/test_liveness.cpp
+  unit/test_recording.cpp
   unit/test_loop_mode.cpp
 )
 target_link_libraries(stickies-unit-tests PRIVATE stickies_test_support GTest::gtest_main)

@@ -123,6 +123,20 @@ Config Config::sectionOr(const std::string& key) const {
   return section(key);
 }
 
+std::vector<Config> Config::list(const std::string& key) const {
+  const YAML::Node n = lookup(key);
+  if (!n.IsDefined() || n.IsNull()) throw ConfigError(where(key) + ": missing list");
+  if (!n.IsSequence()) throw ConfigError(where(key) + ": expected a list, got " + show(n));
+  const std::string base = path_.empty() ? key : path_ + "." + key;
+  std::vector<Config> out;
+  for (size_t i = 0; i < n.size(); ++i) {
+    const std::string path = base + "[" + std::to_string(i) + "]";
+    if (!n[i].IsMap()) throw ConfigError(file_ + ": " + path + ": expected a map, got " + show(n[i]));
+    out.push_back(Config(n[i], file_, path));
+  }
+  return out;
+}
+
 std::vector<std::string> Config::keys() const {
   std::vector<std::string> out;
   for (const auto& kv : node_) {

@@ -44,6 +44,10 @@ class Config {
   /// A sub-map, or an empty section when the key is missing.
   Config sectionOr(const std::string& key) const;
   std::vector<std::string> keys() const;
+  /// The maps of a list ("services: [{...}, {...}]"), each a section whose
+  /// messages read "file: key[i].sub". Throws when the key is missing, is
+  /// not a list, or an entry is not a map.
+  std::vector<Config> list(const std::string& key) const;
   /// Throws ConfigError "file: path.key: unknown key (expected one of: a,
   /// b, ...)" for the first key of this section that is not in `known`;
   /// `more` is appended to the list (", or the shorthands ...").

@@ -36,6 +36,7 @@ stickies_fuzz_target(config 20000 stickies_capture_aravis stickies_projector_usb
 stickies_fuzz_target(trajectory_csv 20000 stickies_rig)
 stickies_fuzz_target(content_image 5000 stickies_content)
 stickies_fuzz_target(usb_protocol 20000 stickies_common)
+stickies_fuzz_target(supervisor_config 20000 stickies_common)
 stickies_fuzz_target(camera_buffer 20000 stickies_capture_aravis)
 foreach(t stickies-fuzz-config stickies-libfuzzer-config)
   if(TARGET ${t})

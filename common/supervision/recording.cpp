@@ -1,0 +1,42 @@
+#include "supervision/recording.h"
+
+#include <filesystem>
+#include <stdexcept>
+
+namespace stickies::supervision {
+
+std::string loggerUrl(const std::string& url) {
+  constexpr long long kMin = 32LL << 20;
+  const std::string key = "recv_buf_size=";
+  const size_t k = url.find(key);
+  if (k == std::string::npos) return url + (url.find('?') == std::string::npos ? "?" : "&") + key + std::to_string(kMin);
+  const size_t end = url.find('&', k);
+  const std::string v = url.substr(k + key.size(), end == std::string::npos ? std::string::npos : end - k - key.size());
+  long long n = 0;
+  try {
+    n = std::stoll(v);
+  } catch (const std::exception&) {
+    n = 0;
+  }
+  if (n >= kMin) return url;
+  return url.substr(0, k + key.size()) + std::to_string(kMin) + (end == std::string::npos ? "" : url.substr(end));
+}
+
+std::vector<Command> loggerCommands(const std::string& logger_program, const std::string& control_url,
+                                    const std::string& bulk_url, const std::string& out_dir) {
+  const std::filesystem::path dir(out_dir);
+  const auto one = [&](const char* name, const std::string& url, const char* file) {
+    return Command{name, {logger_program, "--lcm-url=" + loggerUrl(url), "-f", "-q", "-m", "4000", (dir / file).string()}};
+  };
+  return {one("logger", control_url, "loop.lcmlog"), one("bulk_logger", bulk_url, "frames.lcmlog")};
+}
+
+Command analyzeCommand(const std::string& bin_dir, const std::string& out_dir, const std::string& config_path,
+                       const std::vector<std::string>& sets) {
+  Command c{"analyze", {bin_dir + "/stickies-analyze", (std::filesystem::path(out_dir) / "loop.lcmlog").string(),
+                        "--config", config_path, "--out", out_dir}};
+  for (const std::string& o : sets) c.argv.insert(c.argv.end(), {"--set", o});
+  return c;
+}
+
+}  // namespace stickies::supervision

@@ -1,0 +1,44 @@
+#pragma once
+// A recorded run (run.out=DIR): the folder, the merged config, the two
+// lcm-loggers around the services, and stickies-analyze after them
+// (commands: common/supervision/recording.h).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "child_process.h"
+#include "supervision/supervisor_config.h"
+#include "util/config.h"
+
+namespace stickies::supervise {
+
+/// With run.out and no lcm.publish_counts_dir, every process counts what it
+/// publishes into DIR/publish_counts (emptied first), so that
+/// stickies-analyze can say how many records the log misses per channel;
+/// the override is appended to `sets`. Returns the folder ("" = none).
+/// Throws when the folder cannot be made.
+std::string preparePublishCounts(const Config& root, const std::string& out_dir, std::vector<std::string>& sets);
+
+class Recording {
+ public:
+  /// `bin`: where the stickies binaries are (the LCM queue module is found from there).
+  Recording(supervision::RecordingConfig cfg, std::string bin) : cfg_(std::move(cfg)), bin_(std::move(bin)) {}
+
+  bool enabled() const { return !cfg_.out_dir.empty(); }
+  /// Makes DIR, writes DIR/config.yaml and starts the loggers, then gives
+  /// them time to subscribe before anyone publishes. False with `err` set
+  /// (`exit_code` 2 for a folder that cannot be made, 1 for a logger that cannot start).
+  bool start(const Config& root, const std::string& control_url, const std::string& bulk_url, std::string* err,
+             int* exit_code);
+  /// Lets the loggers write what is still in flight, then stops them.
+  void stop();
+  /// Runs stickies-analyze over the log; false with `err` when it cannot start or fails.
+  bool analyze(const std::string& config_path, const std::vector<std::string>& sets, std::string* err) const;
+
+ private:
+  supervision::RecordingConfig cfg_;
+  std::string bin_;
+  std::vector<ChildProcess> loggers_;
+};
+
+}  // namespace stickies::supervise

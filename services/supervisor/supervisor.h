@@ -1,0 +1,90 @@
+#pragma once
+// The supervision loop: the children's processes, their heartbeats, restarts
+// and SAFE, wired to LCM. The decisions are common/supervision's
+// (RestartPolicy, Liveness, ReinitMachine); this class runs processes,
+// samples /proc and publishes supervisor_t.
+#include <atomic>
+#include <chrono>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "child_process.h"
+#include "hang_watch.h"
+#include "reinit_driver.h"
+#include "resume_keeper.h"
+#include "stickies/heartbeat_t.hpp"
+#include "supervision/liveness.h"
+#include "supervision/restart_policy.h"
+#include "supervision/supervisor_config.h"
+#include "support/lcm_node.h"
+#include "util/channels.h"
+
+namespace stickies::supervise {
+
+/// One supervised child: its process, its state and what liveness knows.
+struct Child {
+  Child(supervision::ServiceSpec s, ChildProcess p)
+      : spec(std::move(s)), proc(std::move(p)), liveness(spec.startup_grace_s, spec.liveness_timeout_s) {}
+  supervision::ServiceSpec spec;
+  ChildProcess proc;
+  supervision::ChildState state = supervision::ChildState::kStopped;
+  int restarts = 0;
+  std::string last_exit;
+  double restart_at = 0, stop_deadline = 0;  ///< supervisor time, s
+  bool restart_after_stop = false;
+  supervision::Liveness liveness;
+  int64_t last_hb_utime = 0;  ///< wall clock of the last heartbeat, for supervisor_t
+};
+
+class Supervisor {
+ public:
+  Supervisor(std::vector<Child>& children, const supervision::SupervisorPolicy& policy, const Channels& ch,
+             svc::LcmEndpoint& lcm, std::string host, const std::optional<ReinitSettings>& reinit);
+
+  /// Starts every child in order; false when one cannot be started.
+  bool startAll();
+  /// Runs until the main child ends, `stop` is set, the run must stop or
+  /// SAFE; returns the exit code (3 = SAFE).
+  int run(const std::atomic<bool>& stop);
+  /// Stops everything in reverse order (SIGTERM, SIGKILL after each shutdown timeout).
+  void stopAll();
+
+  bool mainDone() const { return main_done_; }
+  bool safe() const { return safe_; }
+
+ private:
+  double now() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
+  bool startChild(size_t i);
+  void onHeartbeat(const heartbeat_t& m);
+  void sampleCpu(size_t i, double now);
+  void step();
+  void stopRun(int rc, const std::string& why);
+  void onExit(size_t i, const supervision::ChildExit& exit);
+  void restartLater(size_t i, const supervision::ExitDecision& d, const std::string& reason);
+  void enterSafe(const std::string& why);
+  void setState(size_t i, supervision::ChildState s);
+  void publishStatus();
+
+  std::vector<Child>& c_;
+  supervision::SupervisorPolicy policy_;
+  supervision::RestartPolicy restarts_;
+  Channels ch_;
+  svc::LcmEndpoint& lcm_;
+  std::string host_;
+  std::mt19937 rng_;
+  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+  double last_status_ = -1e9;
+  int8_t state_;
+  std::string reason_;
+  int64_t mode_request_ = 0;
+  std::optional<ReinitDriver> reinit_;
+  std::optional<ResumeKeeper> keeper_;
+  std::optional<HangWatch> hang_watch_;  ///< frame-rate hangs; off with hang_after_ms: 0
+  std::string last_reinit_state_, reinit_failed_;
+  bool changed_ = true, done_ = false, safe_ = false, main_done_ = false;
+  int rc_ = 0;
+};
+
+}  // namespace stickies::supervise
