@@ -31,12 +31,9 @@ QuadLimits commandLimits(const Config& root) {
 
 /// controller.horizon_frames when the config has none: 2.0 in lock-step
 /// (the rig applies a command rig.latency_frames = 1.5 frames after its
-/// frame), 1.0 in real time, where the rig applies a command from its next
-/// frame and, at 400 fps on this machine, the command of frame t arrives
-/// before frame t+1 (capture-to-command p50 1.3-1.7 ms < 2.5 ms). Measured
-/// (scripts/bench-loop --seconds 5 --fps 400, circular): horizon 2.0 gave
-/// alignment p50 1.55 px, 1.5 gave 0.88, 1.0 gave 0.56. At rates where the
-/// command misses the next frame, set it in the config (docs/control.md).
+/// frame), 1.0 in real time, where the command of frame t arrives before
+/// frame t+1 and the rig applies it from its next frame (the measurements:
+/// docs/realtime.md, "The controller's horizon in real time").
 control::ControllerConfig controllerConfig(const Config& root) {
   const Config c = root.sectionOr("controller");
   control::ControllerConfig cfg = control::parseControllerConfig(c);
