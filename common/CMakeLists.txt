@@ -12,6 +12,14 @@
 # (capture, the trackers, the controller, the sim and usb projector) link
 # stickies_common only, so a restarted one is listening within milliseconds
 # (docs/startup.md).
+# Order statistics (util/stats.h), on their own and with no dependency, so
+# that tools which read only reports (tests/loop's runner) can link them.
+# Percentiles are compared to the last bit between runs: no fused
+# multiply-add there, whatever the target.
+add_library(stickies_stats STATIC util/stats.cpp)
+target_include_directories(stickies_stats PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(stickies_stats PRIVATE -ffp-contract=off)
+
 add_library(stickies_common STATIC
   geometry/quad.cpp
   geometry/homography.cpp
@@ -48,7 +56,7 @@ target_link_libraries(stickies_common PUBLIC
   Eigen3::Eigen opencv_core opencv_imgproc opencv_features2d opencv_calib3d opencv_aruco spdlog::spdlog hwy::hwy yaml-cpp)
 # The hot loops are float; let the compiler contract a*b+c.
 target_compile_options(stickies_common PRIVATE -ffp-contract=fast -fopenmp-simd)
-target_link_libraries(stickies_common PUBLIC nlohmann_json::nlohmann_json)
+target_link_libraries(stickies_common PUBLIC nlohmann_json::nlohmann_json stickies_stats)
 
 add_library(stickies_rig STATIC
   rig/pose.cpp rig/camera_model.cpp rig/plane.cpp rig/trajectory.cpp rig/scene.cpp

@@ -41,6 +41,7 @@ add_executable(stickies-unit-tests
   unit/test_pgm.cpp
   unit/test_progress_watch.cpp
   unit/test_loop_mode.cpp
+  unit/test_stats.cpp
 )
 target_link_libraries(stickies-unit-tests PRIVATE stickies_test_support GTest::gtest_main)
 target_compile_definitions(stickies-unit-tests PRIVATE STICKIES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -16,6 +16,7 @@
 #include <lcm/lcm-cpp.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "frame_metrics.h"
 #include "loop_analysis.h"
 #include "sources.h"
 #include "stickies/surface_t.hpp"
@@ -426,11 +427,35 @@ TEST(LcmTypes, DecodedScalarDoubleIsNotFoldedAway) {
   EXPECT_EQ(m.alignment_rms_px, 2.5);
 }
 
-TEST(Analyze, PercentileInterpolates) {
-  EXPECT_DOUBLE_EQ(analyze::percentile({1, 2, 3, 4}, 0.5), 2.5);
-  EXPECT_DOUBLE_EQ(analyze::percentile({1, 2, 3, 4}, 1.0), 4);
-  EXPECT_DOUBLE_EQ(analyze::percentile({5}, 0.95), 5);
-  const auto s = analyze::computeStats({NAN, 1, 3});
-  EXPECT_EQ(s.n, 2u);
-  EXPECT_DOUBLE_EQ(s.mean, 2);
+
+// frames.csv and the report's summaries are read by scripts (plot_loop.py,
+// faults, soak): the metric table must keep their names and order.
+TEST(Analyze, MetricTableIsTheCsvAndReportContract) {
+  const char* columns =
+      "seq,t_s,pattern,tracking,truth_surface_tl_x,truth_surface_tl_y,truth_fiducial_tl_x,truth_fiducial_tl_y,"
+      "surface_tl_x,surface_tl_y,fiducial_tl_x,fiducial_tl_y,alignment_rms,visual_rms,surface_err,fiducial_err,"
+      "capture_ms,surface_in_ms,surface_ms,fiducial_in_ms,fiducial_ms,controller_in_ms,controller_ms,projector_ms,"
+      "capture_to_command_ms,track_cmd,dropped,lost,gap,exposure_utime"
+      ",alignment_shown,alignment_shown_max,tracked,misaligned_shown";
+  std::string header;
+  for (const auto& m : analyze::frameMetrics()) header += (header.empty() ? "" : ",") + std::string(m.column);
+  EXPECT_EQ(header, columns);
+
+  const fs::path dir = tempDir("metric_table");
+  const json r = offlineReport({}, nullptr, dir);
+  int summarized = 0;
+  for (const auto& m : analyze::frameMetrics()) {
+    if (m.summary == analyze::Summary::kNone) {
+      EXPECT_STREQ(m.report_key, "") << m.column;
+      continue;
+    }
+    ++summarized;
+    const json& s = r.at(json::json_pointer(m.report_key));
+    EXPECT_TRUE(s.contains("n") && s.contains("p50") && s.contains("max")) << m.report_key;
+    EXPECT_EQ(s.contains("p99"), m.summary == analyze::Summary::kLatency) << m.report_key;
+    EXPECT_EQ(s.contains("p95"), m.summary == analyze::Summary::kError) << m.report_key;
+  }
+  EXPECT_EQ(summarized, 14);  // 5 px errors, 9 latencies
+  EXPECT_EQ(r["latency_ms"].size(), 9u);
+  EXPECT_EQ(r["tracking_rms_px"].size(), 2u);
 }
