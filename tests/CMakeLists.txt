@@ -175,7 +175,7 @@ gtest_discover_tests(stickies-loop-unit-tests DISCOVERY_TIMEOUT 60 PROPERTIES LA
 # (tests/loop/loop_run.cpp). Every test has its own LCM ports (PORT, PORT+1)
 # and shm rings (/stk_t_NAME, /stk_tc_NAME), so they run in parallel.
 add_executable(stickies-loop-run loop/loop_run.cpp)
-target_link_libraries(stickies-loop-run PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(stickies-loop-run PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json stickies_stats)
 add_dependencies(stickies-loop-run stickies-supervisor stickies-rig-sim stickies-capture stickies-surface-tracker
                  stickies-fiducial-tracker stickies-controller stickies-projector stickies-analyze)
 set(STICKIES_LOOP_ARGS --bin $<TARGET_FILE_DIR:stickies-supervisor> --config ${PROJECT_SOURCE_DIR}/configs/sim.yaml

@@ -5,6 +5,8 @@
 #include <numbers>
 #include <random>
 
+#include "util/stats.h"
+
 namespace stickies::control {
 
 Target Target::still() { return {}; }
@@ -61,15 +63,6 @@ Quad Target::at(double t_frames) const {
     q[i] = centre_px + static_offset_px + Vec2(focal_px * x / z, focal_px * y / z);
   }
   return q;
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double pos = std::clamp(p, 0.0, 100.0) / 100.0 * static_cast<double>(v.size() - 1);
-  const size_t i = static_cast<size_t>(pos);
-  const double f = pos - static_cast<double>(i);
-  return i + 1 < v.size() ? v[i] * (1.0 - f) + v[i + 1] * f : v[i];
 }
 
 SimStats simulate(CornerController& controller, const Target& target, const PlantSimConfig& cfg, SimTrace* trace) {
@@ -136,11 +129,13 @@ SimStats simulate(CornerController& controller, const Target& target, const Plan
     if (commands.size() > 64) commands.erase(commands.begin(), commands.begin() + 32);
   }
   st.frames = static_cast<int>(err.size());
-  st.p50 = percentile(err, 50);
-  st.p95 = percentile(err, 95);
+  // A run without frames keeps SimStats' zeros rather than NaN.
+  const auto pct = [](const std::vector<double>& v, double q) { return v.empty() ? 0.0 : stats::percentile(v, q); };
+  st.p50 = pct(err, 0.50);
+  st.p95 = pct(err, 0.95);
   st.max = err.empty() ? 0.0 : *std::max_element(err.begin(), err.end());
-  st.observer_p50 = percentile(obs, 50);
-  st.observer_p95 = percentile(obs, 95);
+  st.observer_p50 = pct(obs, 0.50);
+  st.observer_p95 = pct(obs, 0.95);
   return st;
 }
 

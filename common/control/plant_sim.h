@@ -76,7 +76,4 @@ struct SimTrace {
 SimStats simulate(CornerController& controller, const Target& target, const PlantSimConfig& config,
                   SimTrace* trace = nullptr);
 
-/// p-th percentile (0..100) by linear interpolation; 0 for an empty vector.
-double percentile(std::vector<double> v, double p);
-
 }  // namespace stickies::control

@@ -15,6 +15,7 @@
 #include "rig/patterns.h"
 #include "rig/renderer.h"
 #include "rig/scene.h"
+#include "util/stats.h"
 
 namespace stickies::eval {
 
@@ -273,9 +274,7 @@ CurveStats summarise(const std::vector<TrialCurve>& curves, double converged_px,
     for (size_t i = 0; i < len; ++i) s.rms_by_iteration[i] += c.rms[i];
   }
   for (double& v : s.rms_by_iteration) v = kept ? v / kept : std::numeric_limits<double>::quiet_NaN();
-  std::sort(finals.begin(), finals.end());
-  const size_t n = finals.size();
-  s.final_rms_median = n % 2 ? finals[n / 2] : 0.5 * (finals[n / 2 - 1] + finals[n / 2]);
+  s.final_rms_median = stats::median(std::move(finals));
   s.converged = static_cast<double>(conv) / s.trials;
   s.converged_given_surface = static_cast<double>(conv) / s.tracked;
   s.diverged = static_cast<double>(div) / s.trials;

@@ -9,6 +9,7 @@
 #include <spdlog/spdlog.h>
 
 #include "stickies/frame_t.hpp"
+#include "util/stats.h"
 
 namespace stickies::analyze {
 
@@ -107,17 +108,14 @@ std::vector<std::string> FrameImages::write(const std::filesystem::path& dir, in
   std::vector<std::string> written;
   // Observer video.
   if (!video_.items().empty()) {
-    std::vector<int64_t> dts;
+    std::vector<double> dts;
     int64_t prev = -1;
     for (const auto& [seq, of] : video_.items()) {
-      if (prev >= 0 && of.sim_time_us > prev) dts.push_back(of.sim_time_us - prev);
+      if (prev >= 0 && of.sim_time_us > prev) dts.push_back(static_cast<double>(of.sim_time_us - prev));
       prev = of.sim_time_us;
     }
     double fps = 30;
-    if (!dts.empty()) {
-      std::nth_element(dts.begin(), dts.begin() + static_cast<long>(dts.size() / 2), dts.end());
-      fps = std::clamp(1e6 / static_cast<double>(dts[dts.size() / 2]), 1.0, 120.0);
-    }
+    if (!dts.empty()) fps = std::clamp(1e6 / stats::median(std::move(dts)), 1.0, 120.0);
     cv::Mat first = cv::imdecode(video_.items().begin()->second.jpeg, cv::IMREAD_COLOR);
     if (!first.empty()) {
       cv::VideoWriter vw;

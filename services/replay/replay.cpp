@@ -16,6 +16,7 @@
 #include "support/convert.h"
 #include "support/lcm_decode.h"
 #include "support/templates_msg.h"
+#include "util/stats.h"
 
 namespace stickies::replay {
 namespace {
@@ -356,15 +357,6 @@ FramesReadStats feedFrames(const std::string& path, const Channels& ch, Replayer
 
 // ---- outputs --------------------------------------------------------------
 
-double quantile(std::vector<double> v, double p) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  const double pos = std::clamp(p, 0.0, 1.0) * static_cast<double>(v.size() - 1);
-  const size_t i = static_cast<size_t>(pos);
-  const double a = pos - static_cast<double>(i);
-  return i + 1 < v.size() ? v[i] * (1 - a) + v[i + 1] * a : v[i];
-}
-
 namespace {
 
 nlohmann::json trackerJson(const TrackerStats& s) {
@@ -381,8 +373,8 @@ nlohmann::json trackerJson(const TrackerStats& s) {
   const auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
   j["max_diff_px"] = num(s.diffs.empty() ? std::numeric_limits<double>::quiet_NaN()
                                          : *std::max_element(s.diffs.begin(), s.diffs.end()));
-  j["p95_diff_px"] = num(quantile(s.diffs, 0.95));
-  j["median_diff_px"] = num(quantile(s.diffs, 0.5));
+  j["p95_diff_px"] = num(stats::percentile(s.diffs, 0.95));
+  j["median_diff_px"] = num(stats::median(s.diffs));
   return j;
 }
 

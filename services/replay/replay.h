@@ -177,9 +177,6 @@ struct FramesReadStats {
 /// recorded frame (the message names the channel and how to record it).
 FramesReadStats feedFrames(const std::string& path, const Channels& ch, Replayer& r);
 
-/// p-quantile (0..1) of `v` (linear interpolation), NaN when empty.
-double quantile(std::vector<double> v, double p);
-
 /// replay.json content.
 nlohmann::json summaryJson(const Replayer& r, const FramesReadStats& fs, const ControlLog& log, Inputs inputs);
 /// replay.csv: one row per frame.

@@ -56,6 +56,7 @@
 
 #include "support/lcm_node.h"
 #include "transport/frame_ring.h"
+#include "util/stats.h"
 
 namespace {
 
@@ -162,13 +163,8 @@ struct Row {
   std::vector<double> lat_us, late_us;
 };
 
-double pct(std::vector<double> v, double p) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const double r = p / 100.0 * static_cast<double>(v.size() - 1);
-  const size_t lo = static_cast<size_t>(std::floor(r)), hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (v[hi] - v[lo]) * (r - static_cast<double>(lo));
-}
+/// p: 0..100.
+double pct(const std::vector<double>& v, double p) { return stickies::stats::percentile(v, p / 100.0); }
 
 struct Receiver {
   Row* row;

@@ -38,6 +38,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "util/stats.h"
+
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
@@ -550,19 +552,14 @@ int cmdRecover(const Options& o) {
       if (ts > 0.5 && ts < o.event_at_s - 0.01) pre.push_back(a);
       if (ts >= recovered + 0.1) post.push_back(a);
     }
-    auto median = [](std::vector<double> v) {
-      std::sort(v.begin(), v.end());
-      return v.empty() ? NAN : v[v.size() / 2];
-    };
-    const double before_p50 = median(pre), after_p50 = median(post);
+    const double before_p50 = stickies::stats::median(pre), after_p50 = stickies::stats::median(post);
     note("alignment p50 before the event " + std::to_string(before_p50) + " px, from 0.1 s after the recovery " +
          std::to_string(after_p50) + " px (bound on the shift " + std::to_string(o.max_p50_shift) + ")");
     if (!(std::abs(after_p50 - before_p50) <= o.max_p50_shift))
       fail("alignment p50 moved by " + std::to_string(after_p50 - before_p50) + " px: not the same sheet points");
   }
   if (!after.empty()) {
-    std::sort(after.begin(), after.end());
-    const double p95 = after[std::min(after.size() - 1, after.size() * 95 / 100)];
+    const double p95 = stickies::stats::percentile(after, 0.95);
     note("after recovery: " + std::to_string(after_n - after_bad) + "/" + std::to_string(after_n) +
          " frames aligned, alignment p95 " + std::to_string(p95) + " px over all of them");
     if (o.max_p95 > 0 && !(p95 <= o.max_p95))

@@ -33,6 +33,7 @@
 
 #include "aravis_camera.h"
 #include "support/clock.h"
+#include "util/stats.h"
 
 namespace {
 
@@ -57,11 +58,8 @@ void fill(ArvBuffer* buffer, void* data, guint32, guint32, ArvPixelFormat) {
   sh->filled.fetch_add(1);
 }
 
-double pct(std::vector<double> v, double p) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<size_t>(std::min<double>(v.size() - 1, p / 100.0 * (v.size() - 1) + 0.5))];
-}
+/// p: 0..100.
+double pct(const std::vector<double>& v, double p) { return stickies::stats::percentile(v, p / 100.0); }
 
 struct Result {
   double rate = 0, fps = 0;

@@ -29,6 +29,7 @@
 #include "usb_command.h"
 #include "usb_config.h"
 #include "usb_projector.h"
+#include "util/stats.h"
 
 namespace stickies::projector {
 namespace {
@@ -566,8 +567,8 @@ TEST_F(UsbBoard, RoundTripRate) {
   const double rt_per_s = n / ((nowNs() - t_start) / 1e9);
   const double ioctls_per_rt = double(board.ioctls() - ioctls0) / n;
   const double empty_per_rt = double(board.emptyReaps() - empty0) / n;
-  std::sort(rtt_us.begin(), rtt_us.end());
-  const double p50 = rtt_us[n / 2], p99 = rtt_us[n * 99 / 100], worst = rtt_us.back();
+  const double p50 = stats::percentile(rtt_us, 0.50), p99 = stats::percentile(rtt_us, 0.99),
+               worst = stats::percentile(rtt_us, 1.0);
 
   const int burst = 3000;
   const size_t before = board.receivedCount();

@@ -36,6 +36,7 @@
 #include "stickies/projector_cmd_t.hpp"
 #include "stickies/projector_state_t.hpp"
 #include "support/convert.h"
+#include "util/stats.h"
 
 extern char** environ;
 
@@ -206,10 +207,9 @@ TEST(UsbService, EndToEnd) {
       if (r.command.mode != device::BoardMode::kTrack) continue;
       us.push_back(static_cast<double>(r.recv_ns - published_ns.at(r.command.frame_seq)) / 1e3);
     }
-    std::sort(us.begin(), us.end());
     std::printf("LCM command to board: p50 %.0f us, p99 %.0f us, max %.0f us (%zu commands, 1 every 2 ms)\n",
-                us[us.size() / 2], us[us.size() * 99 / 100], us.back(), us.size());
-    EXPECT_GT(us.front(), 0.0);
+                stats::percentile(us, 0.50), stats::percentile(us, 0.99), stats::percentile(us, 1.0), us.size());
+    EXPECT_GT(stats::percentile(us, 0.0), 0.0);
     // Field by field as the service forwarded them.
     const auto got = board.received();
     const projector_cmd_t want = track(150);
