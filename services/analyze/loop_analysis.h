@@ -47,8 +47,6 @@ class LoopAnalysis {
   void writeOutputs(const std::filesystem::path& dir) const;
   void writeCsv(const std::filesystem::path& file) const;
 
-  const RunRecords& records() const { return records_; }
-
  private:
   void onRun(const std::string& channel, const uint8_t* data, int size);
 

@@ -107,7 +107,8 @@ json buildReport(const RunRecords& r, const RunInfo& run_info, const Options& op
   rep["reinit_frames"] = reinit;
   const auto summaries = summarizeMetrics(r, frames);
   for (const FrameMetric& m : frameMetrics())
-    if (m.summary != Summary::kNone) rep[json::json_pointer(m.report_key)] = summaryJson(m.summary, summaries.at(m.column));
+    if (m.summary != Summary::kNone)
+      rep[json::json_pointer(m.report_key)] = summaryJson(m.summary, summaries.at(m.column));
   rep["gap_threshold_px"] = opt.gap_threshold_px;
   rep["gaps"] = gapsJson(frames);
   rep["init"] = initJson(r, seqs, first);
@@ -131,7 +132,8 @@ json buildReport(const RunRecords& r, const RunInfo& run_info, const Options& op
   const stats::Summary& align = summaries.at("alignment_rms");
   json reasons = json::array();
   if (phase == 0) reasons.push_back("no tracking-phase frames");
-  if (missing_seqs > 0) reasons.push_back(std::to_string(missing_seqs) + " frames missing from the log (lost messages)");
+  if (missing_seqs > 0)
+    reasons.push_back(std::to_string(missing_seqs) + " frames missing from the log (lost messages)");
   if (malformed > 0) reasons.push_back(std::to_string(malformed) + " malformed messages");
   const double bad_frac = phase > 0 ? static_cast<double>(dropped + lost) / static_cast<double>(phase) : 0.0;
   if (bad_frac > opt.ok_max_bad_fraction)
