@@ -91,6 +91,24 @@ add_executable(stickies-controller-tests controller/test_content_trust.cpp)
 target_link_libraries(stickies-controller-tests PRIVATE stickies_controller_logic stickies_projector_check GTest::gtest_main)
 gtest_discover_tests(stickies-controller-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
+# The projector's decisions (services/projector/projector_logic.h): the
+# gate's HOLD, content hidden on silence, refusal and stop, the watchdog,
+# init frames; fed garbage like the controller (tests/fuzz/controller_garbage.h).
+add_executable(stickies-projector-tests projector/test_projector_logic.cpp projector/test_projector_garbage.cpp)
+target_include_directories(stickies-projector-tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
+target_link_libraries(stickies-projector-tests PRIVATE stickies_projector_logic stickies_controller_logic GTest::gtest_main)
+stickies_discover_tests(stickies-projector-tests unit projector)
+
+# The surface tracker's decisions (services/surface_tracker/surface_tracker_logic.h)
+# on synthetic frames: init sets, chaining, waits, skips, re-acquisition,
+# resume; and garbage.
+add_executable(stickies-surface-tracker-tests surface_tracker/test_surface_tracker_logic.cpp
+                                              surface_tracker/test_surface_tracker_garbage.cpp)
+target_include_directories(stickies-surface-tracker-tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
+target_link_libraries(stickies-surface-tracker-tests PRIVATE stickies_surface_tracker_logic stickies_controller_logic
+                      stickies_projector_check stickies_test_support GTest::gtest_main)
+stickies_discover_tests(stickies-surface-tracker-tests unit surface_tracker)
+
 # The tool end to end on tiny settings: files and figures come out.
 add_test(NAME eval.tool_smoke
   COMMAND ${CMAKE_COMMAND} -DEVAL=$<TARGET_FILE:stickies-eval> -DSRC=${PROJECT_SOURCE_DIR}

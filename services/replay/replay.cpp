@@ -250,7 +250,8 @@ void Replayer::process(int64_t seq, const cv::Mat* px, int pattern) {
       c->initialised = true;
       c->templates_id = S->templates_id;
       c->init_seq = seq;
-      c->init = c->surface_prev = c->fiducial_prev = q;
+      c->init = q;
+      c->poses.start(seq, q);
     }
     ++inits_;
     rows_.push_back(std::move(row));
@@ -284,12 +285,13 @@ void Replayer::process(int64_t seq, const cv::Mat* px, int pattern) {
     if (s_logged) {
       if (!px) row.surface.replayed = "missing";
       else if (!ensureTemplates(S->templates_id)) noTemplates(row.surface, surface_);
-      else runSurface(*px, pattern, logged_.surface_prev, fiducialForSurface(seq, S->input_utime), row.surface, surface_);
+      else runSurface(*px, pattern, logged_.poses.surface(), fiducialForSurface(seq, S->input_utime), row.surface,
+                      surface_);
     }
     if (f_logged) {
       if (!px) row.fiducial.replayed = "missing";
       else if (!ensureTemplates(F->templates_id)) noTemplates(row.fiducial, fiducial_);
-      else runFiducial(*px, pattern, row.surface.logged, logged_.fiducial_prev, row.fiducial, fiducial_);
+      else runFiducial(*px, pattern, row.surface.logged, logged_.poses.fiducialPose(), row.fiducial, fiducial_);
     }
   } else if (replayed_.initialised && svc::isFiducialPattern(static_cast<int8_t>(pattern))) {
     // A true re-run: a frame lost from the recording is a dropped frame
@@ -297,19 +299,20 @@ void Replayer::process(int64_t seq, const cv::Mat* px, int pattern) {
     bool s_ok = false;
     if (!px) row.surface.replayed = "missing";
     else if (!ensureTemplates(replayed_.templates_id)) noTemplates(row.surface, surface_);
-    else s_ok = runSurface(*px, pattern, replayed_.surface_prev, replayed_.fiducial_prev, row.surface, surface_);
+    else
+      s_ok = runSurface(*px, pattern, replayed_.poses.surface(), replayed_.poses.fiducialPose(), row.surface, surface_);
     if (s_ok) {
-      replayed_.surface_prev = row.surface.replayed_corners;
-      if (runFiducial(*px, pattern, row.surface.replayed_corners, replayed_.fiducial_prev, row.fiducial, fiducial_))
-        replayed_.fiducial_prev = row.fiducial.replayed_corners;
+      replayed_.poses.tracked(seq, row.surface.replayed_corners);
+      if (runFiducial(*px, pattern, row.surface.replayed_corners, replayed_.poses.fiducialPose(), row.fiducial,
+                      fiducial_))
+        replayed_.poses.fiducial(seq, row.fiducial.replayed_corners);
     }
   }
 
   // The logged chain: what the services kept for the next frame.
   if (s_logged && row.surface.logged_tracked && svc::allFinite(row.surface.logged))
-    logged_.surface_prev = row.surface.logged;
-  if (f_logged && row.fiducial.logged_tracked && svc::allFinite(row.fiducial.logged))
-    logged_.fiducial_prev = row.fiducial.logged;
+    logged_.poses.tracked(seq, row.surface.logged);
+  if (f_logged && row.fiducial.logged_tracked) logged_.poses.fiducial(seq, row.fiducial.logged);
   rows_.push_back(std::move(row));
 }
 

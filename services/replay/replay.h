@@ -11,7 +11,8 @@
 // deterministic, so the corners agree to rounding (~1e-9 px) or not at all.
 // Inputs::kReplayed: each tracker chains its own replayed outputs from the
 // logged initialisations on: a true offline re-run (other tracker settings
-// with --set), compared with the logged poses.
+// with --set), compared with the logged poses. Both modes chain the poses
+// with tracking/surface_chain.h, as the surface tracker service does.
 #include <cstdint>
 #include <limits>
 #include <map>
@@ -30,6 +31,7 @@
 #include "support/frame_inbox.h"
 #include "tracking/fiducial_tracker.h"
 #include "tracking/frame_roi.h"
+#include "tracking/surface_chain.h"
 #include "tracking/surface_tracker.h"
 #include "tracking/tracking_config.h"
 #include "util/channels.h"
@@ -128,11 +130,14 @@ class Replayer {
   int64_t olderFiducialInputs() const { return older_fiducial_; }
 
  private:
+  /// What the trackers start each frame from: SurfaceChain, the surface
+  /// tracker service's own chaining, from the initialisation of `init_seq` on.
   struct Chain {
     bool initialised = false;
     int64_t templates_id = -1;
     int64_t init_seq = -1;
-    Quad init{}, surface_prev{}, fiducial_prev{};
+    Quad init{};
+    SurfaceChain poses;
   };
   void advanceTo(int64_t seq_exclusive);
   void process(int64_t seq, const cv::Mat* px, int pattern);

@@ -1,0 +1,32 @@
+#include "projector_config.h"
+
+#include "support/projector_geometry.h"
+#include "util/loop_mode.h"
+
+namespace stickies::projector {
+
+ProjectorConfig parseProjectorConfig(const Config& root) {
+  ProjectorConfig c;
+  const Config p = root.sectionOr("projector");
+  const svc::ProjectorGeometry g = svc::parseProjectorGeometry(root);
+  c.limits.width_px = g.width_px;
+  c.limits.height_px = g.height_px;
+  c.init_rect = g.init_rect;
+  c.limits.margin_px = p.get<double>("margin_px", c.limits.margin_px);
+  c.limits.max_condition = p.get<double>("max_condition", c.limits.max_condition);
+  if (!(c.limits.max_condition == 0 || c.limits.max_condition >= 1))
+    throw ConfigError(p.where("max_condition") + ": must be >= 1 (0 = off)");
+  c.limits.max_corner_step_px = p.get<double>("max_corner_step_px", c.limits.max_corner_step_px);
+  if (!(c.limits.max_corner_step_px >= 0)) throw ConfigError(p.where("max_corner_step_px") + ": must be >= 0 (0 = off)");
+  const bool lockstep = parseLoopMode(root) == LoopMode::kLockstep;
+  c.watchdog_ms = p.get<double>("watchdog_ms", c.watchdog_ms);
+  if (!(c.watchdog_ms >= 0)) throw ConfigError(p.where("watchdog_ms") + ": must be >= 0");
+  c.hide_after_ms = p.get<double>("hide_after_ms", c.hide_after_ms);
+  if (!(c.hide_after_ms >= 0)) throw ConfigError(p.where("hide_after_ms") + ": must be >= 0");
+  c.startup_quiet_ms = p.get<double>("startup_quiet_ms", lockstep ? 0.0 : 100.0);
+  if (!(c.startup_quiet_ms >= 0)) throw ConfigError(p.where("startup_quiet_ms") + ": must be >= 0");
+  if (lockstep) c.watchdog_ms = c.hide_after_ms = 0;  // wall time means nothing in lock-step
+  return c;
+}
+
+}  // namespace stickies::projector

@@ -1,0 +1,25 @@
+#pragma once
+// What the projector service reads from the config (projector section and
+// the loop mode): the gate's limits, the init rectangle and the watchdogs.
+#include "command_check.h"
+#include "geometry/quad.h"
+#include "util/config.h"
+
+namespace stickies::projector {
+
+struct ProjectorConfig {
+  CommandLimits limits;
+  Quad init_rect{};             ///< projector.init_rect_px (support/projector_geometry.h), projector px
+  double watchdog_ms = 100;     ///< no command this long in TRACK: blank (0 = off)
+  double hide_after_ms = 10;    ///< no command this long in TRACK: content hidden, fiducial kept (0 = off)
+  double startup_quiet_ms = 0;  ///< listen this long for commands before announcing the init frames
+};
+
+/// projector.{margin_px, max_condition, max_corner_step_px, watchdog_ms,
+/// hide_after_ms, startup_quiet_ms} and the projector geometry; ConfigError
+/// naming the key for a value out of range. In lock-step the watchdogs are
+/// off (wall time means nothing there) and startup_quiet_ms defaults to 0,
+/// in real time to 100.
+ProjectorConfig parseProjectorConfig(const Config& root);
+
+}  // namespace stickies::projector

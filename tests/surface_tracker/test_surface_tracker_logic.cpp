@@ -1,0 +1,339 @@
+// The surface tracker's decisions (services/surface_tracker/surface_tracker_logic.h)
+// on seeded synthetic frames, without LCM or a clock: init sets, templates,
+// tracking and its chain, the wait for the fiducial, frames of commands older
+// than the templates, re-initialisation requests, re-acquisition on WHITE,
+// resume.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "surface_tracker_harness.h"
+
+namespace stickies::surface_tracker::test {
+namespace {
+
+using testing::Light;
+
+TEST(SurfaceTrackerLogic, FourConsecutiveInitFramesInitialise) {
+  Scene scene;
+  Tracker t;
+  const auto frames = scene.initFrames(10);
+  for (int i = 0; i < 3; ++i) {
+    t.frame(frames[i]);
+    EXPECT_EQ(t.last().status, kInitWaiting);
+    EXPECT_EQ(t.last().templates_id, -1);
+  }
+  EXPECT_TRUE(t.out.sent.empty());
+  t.frame(frames[3]);
+  ASSERT_EQ(t.out.sent.size(), 1u);  // the templates, before the answer
+  const templates_t& tm = t.out.sent[0];
+  EXPECT_EQ(tm.id, 1001);
+  EXPECT_EQ(tm.seq, 13);
+  EXPECT_FALSE(tm.resume);
+  EXPECT_FALSE(tm.reacquired);
+  EXPECT_EQ(svc::toQuad(tm.projector_rect), scene.rect);  // the rectangle of the ARUCO frame
+  const surface_t& s = t.last();
+  EXPECT_EQ(s.status, kInitOk);
+  EXPECT_EQ(s.seq, 13);
+  EXPECT_EQ(s.templates_id, 1001);
+  EXPECT_LT(cornerRms(svc::toQuad(s.corners), scene.surface), 1.0);
+  EXPECT_TRUE(t.logic.initialised());
+  // The chain starts at the detected corners, the fiducial drawn onto them.
+  EXPECT_EQ(t.logic.chain().surface(), svc::toQuad(s.corners));
+  EXPECT_EQ(t.logic.chain().fiducialPose(), svc::toQuad(s.corners));
+  EXPECT_EQ(t.logic.chain().fiducialSeq(), 13);
+  EXPECT_EQ(t.logic.status().state, int8_t{tracking_status_t::STATE_TRACKING});
+}
+
+TEST(SurfaceTrackerLogic, InitSetsOutOfOrderOrWithGapsRestart) {
+  Scene scene;
+  Tracker t;
+  auto f = scene.initFrames(10);
+  t.frame(f[0]);
+  t.frame(f[2]);  // BLACK missing
+  EXPECT_EQ(t.last().status, kInitWaiting);
+  EXPECT_EQ(t.last().detail, "init set incomplete, waiting for WHITE");
+  t.frame(f[3]);
+  EXPECT_EQ(t.last().status, kInitWaiting);
+  // In order but with a gap in the seqs.
+  auto g = scene.initFrames(20);
+  g[2].seq = 23, g[3].seq = 24;
+  for (const auto& x : g) t.frame(x);
+  EXPECT_FALSE(t.logic.initialised());
+  // A frame that is no init pattern: waiting.
+  t.frame(inlineFrame(30, kBlank, scene.render(Light::kOff), -1, scene.rect));
+  EXPECT_EQ(t.last().detail, "waiting for init frames");
+  EXPECT_TRUE(t.out.sent.empty());
+  // Then a good set.
+  EXPECT_TRUE(t.init(scene, 40));
+}
+
+TEST(SurfaceTrackerLogic, AFailedInitialisationIsAnsweredAndRetried) {
+  Scene scene;
+  Tracker t;
+  auto f = scene.initFrames(10);
+  f[2] = inlineFrame(12, kAruco, scene.render(Light::kAllOn), -1, scene.rect);  // no marker
+  f[3] = inlineFrame(13, kArucoInv, scene.render(Light::kOff), -1, scene.rect);
+  for (const auto& x : f) t.frame(x);
+  EXPECT_EQ(t.last().status, kInitFailed);
+  EXPECT_FALSE(t.logic.initialised());
+  EXPECT_EQ(t.logic.status().init_attempts, 1);
+  EXPECT_FALSE(t.logic.status().reason.empty());
+  EXPECT_TRUE(t.init(scene, 14));
+  EXPECT_EQ(t.logic.status().init_attempts, 0);
+}
+
+TEST(SurfaceTrackerLogic, TracksFiducialFramesAndChains) {
+  Scene scene;
+  Tracker t;
+  ASSERT_TRUE(t.init(scene, 10));
+  const int64_t id = t.logic.templatesId();
+  t.frame(scene.fiducialFrame(14, 13));
+  ASSERT_EQ(t.last().status, kTracked) << t.last().detail;
+  EXPECT_EQ(t.last().templates_id, id);
+  EXPECT_LT(cornerRms(svc::toQuad(t.last().corners), scene.surface), 1.0);
+  EXPECT_EQ(t.logic.chain().trackedSeq(), 14);
+  EXPECT_EQ(t.logic.chain().surface(), svc::toQuad(t.last().corners));
+  // Frame 15 follows a tracked frame whose fiducial has not come: it waits ...
+  const size_t n = t.out.surfaces.size();
+  t.frame(scene.fiducialFrame(15, 14), 100);
+  EXPECT_TRUE(t.logic.waiting());
+  EXPECT_EQ(t.out.surfaces.size(), n);
+  // ... for that fiducial, which enters the chain.
+  t.fiducial(14, scene.surface, id, 200);
+  EXPECT_FALSE(t.logic.waiting());
+  ASSERT_EQ(t.out.surfaces.size(), n + 1);
+  EXPECT_EQ(t.last().seq, 15);
+  EXPECT_EQ(t.last().status, kTracked);
+  EXPECT_EQ(t.logic.chain().fiducialSeq(), 14);
+}
+
+TEST(SurfaceTrackerLogic, TheFiducialWaitEndsAtItsDeadlineOrWithANewerFrame) {
+  Scene scene;
+  Tracker t;
+  ASSERT_TRUE(t.init(scene, 10));
+  t.frame(scene.fiducialFrame(14, 13), 0);
+  t.frame(scene.fiducialFrame(15, 14), 1000);
+  ASSERT_TRUE(t.logic.waiting());
+  t.logic.tick(at(1000 + 999999));
+  EXPECT_TRUE(t.logic.waiting());
+  t.logic.tick(at(1000 + 1000000));  // 1000 ms
+  EXPECT_FALSE(t.logic.waiting());
+  EXPECT_EQ(t.last().seq, 15);
+  EXPECT_EQ(t.logic.fiducialWaitsTimedOut(), 1);
+  // A newer frame ends a wait at once: 16 waits, 17 answers 16 first.
+  t.frame(scene.fiducialFrame(16, 15), 2000000);
+  ASSERT_TRUE(t.logic.waiting());
+  t.frame(scene.fiducialFrame(18, 16), 2000100);  // 17 lost: no wait for 18
+  ASSERT_GE(t.out.surfaces.size(), 2u);
+  EXPECT_EQ(t.out.surfaces[t.out.surfaces.size() - 2].seq, 16);
+  EXPECT_EQ(t.last().seq, 18);
+  EXPECT_EQ(t.logic.fiducialWaitsTimedOut(), 1);
+}
+
+TEST(SurfaceTrackerLogic, NoWaitWhenWaitFiducialIsZero) {
+  Scene scene;
+  SurfaceTrackerConfig c = Tracker::config();
+  c.wait_fiducial_ms = 0;
+  Tracker t(c);
+  ASSERT_TRUE(t.init(scene, 10));
+  t.frame(scene.fiducialFrame(14, 13));
+  t.frame(scene.fiducialFrame(15, 14));
+  EXPECT_FALSE(t.logic.waiting());
+  EXPECT_EQ(t.last().seq, 15);
+}
+
+TEST(SurfaceTrackerLogic, FramesOfCommandsOlderThanTheTemplatesAreSkipped) {
+  Scene scene;
+  Tracker t;
+  ASSERT_TRUE(t.init(scene, 10));  // templates of frame 13
+  t.frame(scene.fiducialFrame(14, 12));
+  EXPECT_EQ(t.last().status, kSkipped);
+  EXPECT_EQ(t.last().detail, "fiducial of a command older than the templates");
+  EXPECT_EQ(t.logic.chain().trackedSeq(), -1);  // nothing chained
+  t.frame(scene.fiducialFrame(15, -1));  // no command known: tracked
+  EXPECT_EQ(t.last().status, kTracked);
+  t.frame(inlineFrame(16, kWhite, scene.render(Light::kAllOn), 15, scene.rect));
+  EXPECT_EQ(t.last().status, kSkipped);
+  EXPECT_EQ(t.last().detail, "not a fiducial frame");
+}
+
+TEST(SurfaceTrackerLogic, FiducialsEnterTheChainOnlyNewerFiniteAndOfTheseTemplates) {
+  Scene scene;
+  Tracker t;
+  ASSERT_TRUE(t.init(scene, 10));
+  const int64_t id = t.logic.templatesId();
+  const Quad start = t.logic.chain().fiducialPose();
+  const Quad moved = rectQuad(240, 150, 180, 180);
+  t.fiducial(20, moved, id + 1);  // other templates
+  EXPECT_EQ(t.logic.chain().fiducialPose(), start);
+  Quad nan = moved;
+  nan[1].x() = std::nan("");
+  t.fiducial(20, nan, id);  // not finite
+  EXPECT_EQ(t.logic.chain().fiducialPose(), start);
+  t.fiducial(13, moved, id);  // not newer than the initialisation
+  EXPECT_EQ(t.logic.chain().fiducialPose(), start);
+  t.fiducial(20, moved, id);
+  EXPECT_EQ(t.logic.chain().fiducialPose(), moved);
+  t.fiducial(19, start, id);  // older
+  t.fiducial(20, start, id);  // repeated
+  EXPECT_EQ(t.logic.chain().fiducialPose(), moved);
+}
+
+TEST(SurfaceTrackerLogic, AFailedFrameKeepsTheChain) {
+  Scene scene;
+  Tracker t;
+  ASSERT_TRUE(t.init(scene, 10));
+  t.frame(scene.fiducialFrame(14, 13));
+  ASSERT_EQ(t.last().status, kTracked);
+  const Quad before = t.logic.chain().surface();
+  // The fiducial of 14 reported far outside the camera image: frame 15 fails.
+  t.fiducial(14, rectQuad(5000, 5000, 180, 180), t.logic.templatesId());
+  t.frame(scene.fiducialFrame(15, 14));
+  EXPECT_EQ(t.last().status, kFailed) << t.last().detail;
+  EXPECT_EQ(t.last().iterations, 0);
+  EXPECT_EQ(t.logic.chain().surface(), before);
+  EXPECT_EQ(t.logic.chain().trackedSeq(), 14);
+  // Initialised still, until the supervisor asks for a re-initialisation.
+  EXPECT_TRUE(t.logic.initialised());
+  EXPECT_TRUE(t.logic.takeStatusChange());  // INIT -> TRACKING
+  EXPECT_FALSE(t.logic.takeStatusChange());
+  t.logic.onMode(initRequest(1, false));
+  EXPECT_FALSE(t.logic.initialised());
+  t.frame(scene.fiducialFrame(16, 15));
+  EXPECT_EQ(t.last().status, kInitWaiting);
+  EXPECT_EQ(t.last().templates_id, -1);
+  EXPECT_TRUE(t.logic.takeStatusChange());  // TRACKING -> INIT
+  EXPECT_EQ(t.logic.status().state, int8_t{tracking_status_t::STATE_INIT});
+}
+
+TEST(SurfaceTrackerLogic, RepeatedAndOlderInitRequestsAreIgnored) {
+  Scene scene;
+  Tracker t;
+  t.logic.onMode(initRequest(5, false));
+  ASSERT_TRUE(t.init(scene, 10));
+  t.logic.onMode(initRequest(5, false));  // a repeat
+  EXPECT_TRUE(t.logic.initialised());
+  t.logic.onMode(initRequest(4, false));  // older
+  EXPECT_TRUE(t.logic.initialised());
+  mode_t track{};
+  track.mode = mode_t::MODE_TRACK;
+  track.request_id = 9;
+  t.logic.onMode(track);  // not an init request
+  EXPECT_TRUE(t.logic.initialised());
+  t.logic.onMode(initRequest(6, false));
+  EXPECT_FALSE(t.logic.initialised());
+}
+
+TEST(SurfaceTrackerLogic, ReacquiresTheSheetOnTheFirstWhiteFrame) {
+  Scene scene;
+  Tracker t;
+  ASSERT_TRUE(t.init(scene, 10));
+  const int64_t first_id = t.logic.templatesId();
+  t.frame(scene.fiducialFrame(14, 13));
+  t.logic.onMode(initRequest(1, true));
+  Scene moved = scene;
+  moved.surface = rectQuad(260, 170, 180, 180);  // the sheet came back 30, 20 px away
+  const auto f = moved.initFrames(30);
+  t.frame(f[0]);
+  ASSERT_EQ(t.out.sent.size(), 2u) << t.last().detail;
+  const templates_t& tm = t.out.sent[1];
+  EXPECT_TRUE(tm.reacquired);
+  EXPECT_EQ(tm.seq, 30);
+  EXPECT_EQ(tm.request_id, 1);
+  EXPECT_EQ(tm.id, first_id + 1);
+  EXPECT_EQ(t.last().status, kInitOk);
+  EXPECT_EQ(t.last().detail, "re-acquired");
+  EXPECT_LT(cornerRms(svc::toQuad(t.last().corners), moved.surface), 2.0);
+  EXPECT_TRUE(t.logic.initialised());
+  EXPECT_EQ(t.logic.reacquired(), 1);
+  // Tracking goes on from the next fiducial frame, from the found corners.
+  EXPECT_EQ(t.logic.chain().surface(), svc::toQuad(t.last().corners));
+  t.frame(moved.fiducialFrame(31, 30));
+  EXPECT_EQ(t.last().status, kTracked) << t.last().detail;
+}
+
+TEST(SurfaceTrackerLogic, AFailedReacquisitionFallsBackToTheFourFrames) {
+  Scene scene;
+  Tracker t;
+  ASSERT_TRUE(t.init(scene, 10));
+  t.logic.onMode(initRequest(1, true));
+  // An empty WHITE: nothing found, so the set is collected.
+  auto f = scene.initFrames(30);
+  f[0] = inlineFrame(30, kWhite, cv::Mat(480, 640, CV_8UC1, cv::Scalar(0)), -2, scene.rect);
+  t.frame(f[0]);
+  EXPECT_EQ(t.last().status, kInitWaiting);
+  EXPECT_EQ(t.logic.reacquireMisses(), 1);
+  EXPECT_EQ(t.out.sent.size(), 1u);
+  // Found, but its fiducial would be drawn outside the projector (the last
+  // trusted fiducial's H_pc puts the sheet beyond 1024 x 768): the four
+  // frames, and a full initialisation.
+  Tracker u;
+  ASSERT_TRUE(u.init(scene, 10));
+  u.fiducial(14, scene.surface, u.logic.templatesId(), 0, fiducial_t::TRACKING_OK, rectQuad(900, 600, 320, 320));
+  u.logic.onMode(initRequest(1, true));
+  for (const auto& x : scene.initFrames(30)) u.frame(x);
+  EXPECT_EQ(u.logic.reacquireMisses(), 1);
+  EXPECT_EQ(u.last().status, kInitOk);
+  EXPECT_EQ(u.last().detail, "");
+  ASSERT_EQ(u.out.sent.size(), 2u);
+  EXPECT_FALSE(u.out.sent.back().reacquired);
+  EXPECT_EQ(u.logic.reacquired(), 0);
+}
+
+TEST(SurfaceTrackerLogic, NoReacquisitionBeforeAFullInitialisation) {
+  Scene scene;
+  Tracker t;
+  t.logic.onMode(initRequest(1, true));
+  ASSERT_TRUE(t.init(scene, 10));
+  EXPECT_EQ(t.logic.reacquireMisses(), 0);
+  EXPECT_FALSE(t.out.sent.back().reacquired);
+}
+
+TEST(SurfaceTrackerLogic, ResumesFromRepublishedTemplates) {
+  Scene scene;
+  Tracker first;
+  ASSERT_TRUE(first.init(scene, 10));
+  templates_t r = first.out.sent[0];
+  r.resume = true;
+  r.resume_seq = 99;
+  svc::fromQuad(scene.surface, r.resume_surface_corners);
+  svc::fromQuad(scene.surface, r.resume_fiducial_corners);
+  // Bad poses: refused.
+  templates_t bad = r;
+  bad.resume_fiducial_corners[0][0] = std::nan("");
+  Tracker t;
+  t.logic.onTemplates(bad);
+  EXPECT_FALSE(t.logic.initialised());
+  // Not a resume: ignored.
+  templates_t plain = r;
+  plain.resume = false;
+  t.logic.onTemplates(plain);
+  EXPECT_FALSE(t.logic.initialised());
+  t.logic.onTemplates(r);
+  ASSERT_TRUE(t.logic.initialised());
+  EXPECT_EQ(t.logic.templatesId(), r.id);
+  EXPECT_EQ(t.logic.chain().fiducialSeq(), 99);
+  t.frame(scene.fiducialFrame(100, 99));
+  EXPECT_EQ(t.last().status, kTracked) << t.last().detail;
+  EXPECT_EQ(t.last().templates_id, r.id);
+  // Once initialised, a resume changes nothing.
+  templates_t other = r;
+  other.id = 5;
+  t.logic.onTemplates(other);
+  EXPECT_EQ(t.logic.templatesId(), r.id);
+}
+
+TEST(SurfaceTrackerConfig, DefaultsPerLoopModeAndBadValuesNameTheKey) {
+  EXPECT_EQ(parseSurfaceTrackerConfig(Config::parse("rig:\n  clock: lockstep\n", "s.yaml")).wait_fiducial_ms, 1000);
+  EXPECT_EQ(parseSurfaceTrackerConfig(Config::parse("rig:\n  clock: realtime\n", "s.yaml")).wait_fiducial_ms, 2);
+  try {
+    parseSurfaceTrackerConfig(Config::parse("surface_tracker:\n  wait_fiducial_ms: -1\n", "s.yaml"));
+    FAIL() << "accepted a negative wait";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("s.yaml: surface_tracker.wait_fiducial_ms"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace stickies::surface_tracker::test
