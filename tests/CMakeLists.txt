@@ -31,6 +31,7 @@ add_executable(stickies-unit-tests
   unit/test_fiducial_tracker.cpp
   unit/test_initialiser.cpp
   unit/test_reacquire.cpp
+  unit/test_surface_chain.cpp
   unit/test_loss_detector.cpp
   unit/test_bad_input.cpp
   unit/test_config.cpp
