@@ -1,7 +1,7 @@
 // YAML configs and --set overrides (common/util/config.h) through the
 // parsers the services run at start-up: channels, LCM URLs, projector
-// geometry, controller, tracking, the rig / simulator, the usb and window
-// projectors, the Aravis camera. Input: the YAML text, then optionally a
+// geometry, controller, tracking, the rig / simulator, the projector and
+// surface tracker services, the usb and window projectors, the Aravis camera. Input: the YAML text, then optionally a
 // line "#--set" and one KEY=VALUE override per line.
 // Invariant: the only failure is a ConfigError whose message starts with
 // the file name (it names the file and the key), or a TrajectoryError for
@@ -9,10 +9,12 @@
 #include "aravis_config.h"
 #include "control/corner_controller.h"
 #include "fuzz_support.h"
+#include "projector_config.h"
 #include "rig/trajectory.h"
 #include "sim_config.h"
 #include "support/lcm_node.h"
 #include "support/projector_geometry.h"
+#include "surface_tracker_logic.h"
 #include "tracking/tracking_config.h"
 #include "usb_config.h"
 #include "util/channels.h"
@@ -32,6 +34,8 @@ void parseAll(stickies::Config& root) {
   const Config projector = root.sectionOr("projector");
   (void)projector::parseUsbConfig(projector.sectionOr("usb"));
   (void)projector::parseWindowConfig(projector);
+  (void)projector::parseProjectorConfig(root);
+  (void)surface_tracker::parseSurfaceTrackerConfig(root);
   (void)capture::parseAravisConfig(root.sectionOr("capture"));
   (void)sim::parseSimConfig(root);  // last: it rewrites rig shorthands in place
 }
