@@ -22,6 +22,7 @@ add_library(stickies_common STATIC
   tracking/samplers.cpp
   tracking/sampler_kernels.cpp
   tracking/fiducial_pattern.cpp
+  tracking/frame_pattern.cpp
   tracking/templates.cpp
   tracking/surface_tracker.cpp
   tracking/fiducial_tracker.cpp
@@ -54,6 +55,7 @@ add_library(stickies_rig STATIC
   rig/pose.cpp rig/camera_model.cpp rig/plane.cpp rig/trajectory.cpp rig/scene.cpp
   rig/render_kernels.cpp rig/renderer.cpp rig/patterns.cpp rig/pattern_canvas.cpp
   rig/rig_config.cpp rig/projector_timeline.cpp rig/shown_alignment.cpp rig/content.cpp
+  rig/truth_anchor.cpp rig/command_intake.cpp rig/lockstep_clock.cpp rig/realtime_clock.cpp
   eval/protocol.cpp eval/report.cpp
   display/projector_picture.cpp display/display_sequence.cpp display/window_placement.cpp
 )

@@ -41,6 +41,7 @@ add_executable(stickies-unit-tests
   unit/test_pgm.cpp
   unit/test_progress_watch.cpp
   unit/test_loop_mode.cpp
+  unit/test_frame_pattern.cpp
 )
 target_link_libraries(stickies-unit-tests PRIVATE stickies_test_support GTest::gtest_main)
 target_compile_definitions(stickies-unit-tests PRIVATE STICKIES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -64,7 +65,8 @@ target_link_libraries(stickies-endpoint-tests PRIVATE stickies_service_support G
 gtest_discover_tests(stickies-endpoint-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # The virtual rig (common/rig): models, homographies, trajectories, renderer, config.
-add_executable(stickies-rig-tests unit/test_rig.cpp unit/test_render_fast_paths.cpp)
+add_executable(stickies-rig-tests unit/test_rig.cpp unit/test_render_fast_paths.cpp unit/test_rig_truth_anchor.cpp
+               unit/test_rig_clocks.cpp unit/test_rig_command_intake.cpp)
 target_link_libraries(stickies-rig-tests PRIVATE stickies_test_support GTest::gtest_main)
 target_compile_definitions(stickies-rig-tests PRIVATE STICKIES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(stickies-rig-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)

@@ -111,7 +111,7 @@ uint32_t crc32(std::span<const uint8_t> bytes) {
 
 WireError validate(const BoardCommand& c) {
   if (static_cast<uint8_t>(c.mode) >= kModeCount) return WireError::kMode;
-  if (c.frame_seq < -2 || c.request_id < -1) return WireError::kRange;
+  if (c.frame_seq < kLocalSeq || c.request_id < -1) return WireError::kRange;
   if ((c.flags & ~kCommandFlagMask) || (c.flags && c.mode != BoardMode::kTrack)) return WireError::kFlags;
   if (!allFinite(c.content_h) || !allFinite(c.fiducial_corners) || !allFinite(c.init_rect))
     return WireError::kNotFinite;
@@ -131,7 +131,7 @@ WireError validate(const BoardStatus& s) {
       (s.temperature_centi_c < kTemperatureMinCentiC || s.temperature_centi_c > kTemperatureMaxCentiC))
     return WireError::kTemperature;
   if (s.faults & ~fault::kFaultMask) return WireError::kFaultBits;
-  if (s.applied_frame_seq < -2) return WireError::kRange;
+  if (s.applied_frame_seq < kLocalSeq) return WireError::kRange;
   return WireError::kOk;
 }
 

@@ -8,16 +8,18 @@
 
 namespace stickies::display {
 
-rig::PatternKind patternKindOf(int8_t code) {
-  // frame_t::PATTERN_* (numerically equal; common/ does not include LCM types).
-  switch (code) {
-    case 0: return rig::PatternKind::kF;
-    case 1: return rig::PatternKind::kNotF;
-    case 2: return rig::PatternKind::kWhite;
-    case 4: return rig::PatternKind::kAruco;
-    case 5: return rig::PatternKind::kArucoInv;
-    default: return rig::PatternKind::kBlack;  // BLACK, BLANK
+rig::PatternKind patternKindOf(FramePattern pattern) {
+  switch (pattern) {
+    case FramePattern::kF: return rig::PatternKind::kF;
+    case FramePattern::kNotF: return rig::PatternKind::kNotF;
+    case FramePattern::kWhite: return rig::PatternKind::kWhite;
+    case FramePattern::kAruco: return rig::PatternKind::kAruco;
+    case FramePattern::kArucoInv: return rig::PatternKind::kArucoInv;
+    case FramePattern::kBlack:
+    case FramePattern::kBlank:
+    case FramePattern::kObserver: break;
   }
+  return rig::PatternKind::kBlack;
 }
 
 PictureRenderer::PictureRenderer(cv::Size size, cv::Mat content8u, PictureStyle style)

@@ -26,8 +26,9 @@ struct PictureStyle {
   double content_share = 5.0 / 6.0;
 };
 
-/// rig::patternAt's frame_t::PATTERN_* code as a PatternKind (BLANK -> kBlack).
-rig::PatternKind patternKindOf(int8_t pattern_code);
+/// What to draw for an exposure's pattern (rig::patternAt): BLANK (and the
+/// observer view, never a projector image) draw black.
+rig::PatternKind patternKindOf(FramePattern pattern);
 
 class PictureRenderer {
  public:

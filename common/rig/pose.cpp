@@ -1,5 +1,6 @@
 #include "rig/pose.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -12,6 +13,12 @@ Mat3 rotationFromRpyDeg(double roll_deg, double pitch_deg, double yaw_deg) {
   const Eigen::AngleAxisd ry(pitch_deg * kDeg, Vec3::UnitY());
   const Eigen::AngleAxisd rz(yaw_deg * kDeg, Vec3::UnitZ());
   return (rz * ry * rx).toRotationMatrix();
+}
+
+Vec3 rpyDegFromRotation(const Mat3& R) {
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  return Vec3(std::atan2(R(2, 1), R(2, 2)) * kDeg, std::asin(std::clamp(-R(2, 0), -1.0, 1.0)) * kDeg,
+              std::atan2(R(1, 0), R(0, 0)) * kDeg);
 }
 
 Mat3 lookAtRotation(const Vec3& eye_mm, const Vec3& target_mm, double roll_deg) {

@@ -28,6 +28,9 @@ struct RigidTransform {
 /// (x right, y down, z forward) roll turns about x, pitch about the vertical y
 /// and yaw about the viewing axis z.
 Mat3 rotationFromRpyDeg(double roll_deg, double pitch_deg, double yaw_deg);
+/// The inverse for a rotation matrix: (roll, pitch, yaw) in degrees, pitch
+/// in [-90, 90] (at +-90 roll and yaw are not unique).
+Vec3 rpyDegFromRotation(const Mat3& R);
 
 /// Device-to-world rotation of a device at `eye_mm` whose optical axis (+z)
 /// passes through `target_mm`, with its image x axis horizontal (perpendicular

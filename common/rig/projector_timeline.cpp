@@ -7,8 +7,6 @@
 namespace stickies::rig {
 namespace {
 constexpr size_t kWindow = 4096;  // seqs of arrival marks kept (>> frames in flight)
-// frame_t::PATTERN_* (kept numerically equal; common/ does not include LCM types)
-constexpr int8_t kF = 0, kNotF = 1, kWhite = 2, kBlack = 3, kAruco = 4, kArucoInv = 5, kBlankPattern = 6;
 }  // namespace
 
 ProjectorTimeline::ProjectorTimeline(double latency_frames) : latency_(latency_frames), window_(kWindow, -1) {
@@ -21,7 +19,7 @@ bool ProjectorTimeline::arrived(int64_t seq) const { return window_[static_cast<
 void ProjectorTimeline::setArrived(int64_t seq) { window_[static_cast<size_t>(seq) % kWindow] = seq; }
 
 bool ProjectorTimeline::add(const ProjectorCommand& c, double effective) {
-  if (c.seq >= 0) {
+  if (device::isLoopCommand(c.seq)) {
     // A late command whose gate already timed out is still applied (at the
     // next exposure), but a seq is never applied twice.
     if (arrived(c.seq)) return false;
@@ -53,7 +51,7 @@ const ShownState& ProjectorTimeline::atTime(double frame) {
     ++applied;
     // A late command (its gate timed out) never replaces a newer one that is
     // already shown; it still counted as arrived.
-    if (c.seq >= 0 && c.seq < state_.cmd_seq) continue;
+    if (device::isLoopCommand(c.seq) && c.seq < state_.cmd_seq) continue;
     if (c.mode != state_.mode) state_.mode_since = exposure;
     state_.mode = c.mode;
     state_.cmd_seq = c.seq;
@@ -89,16 +87,17 @@ int ProjectorTimeline::markTimedOut(int64_t frame) {
   return missing;
 }
 
-int8_t patternAt(const ShownState& s, int64_t frame) {
+FramePattern patternAt(const ShownState& s, int64_t frame) {
   switch (s.mode) {
-    case ProjectorMode::kTrack: return (frame % 2 == 0) ? kF : kNotF;
+    case ProjectorMode::kTrack: return (frame % 2 == 0) ? FramePattern::kF : FramePattern::kNotF;
     case ProjectorMode::kInit: {
-      static constexpr int8_t kCycle[4] = {kWhite, kBlack, kAruco, kArucoInv};
+      static constexpr FramePattern kCycle[4] = {FramePattern::kWhite, FramePattern::kBlack, FramePattern::kAruco,
+                                                 FramePattern::kArucoInv};
       return kCycle[static_cast<size_t>((frame - s.mode_since) % 4)];
     }
     case ProjectorMode::kBlank: break;
   }
-  return kBlankPattern;
+  return FramePattern::kBlank;
 }
 
 }  // namespace stickies::rig

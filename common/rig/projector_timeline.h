@@ -19,14 +19,16 @@
 #include <vector>
 
 #include "geometry/homography.h"
+#include "device/command_origin.h"
 #include "geometry/quad.h"
+#include "tracking/frame_pattern.h"
 
 namespace stickies::rig {
 
 enum class ProjectorMode : uint8_t { kBlank, kInit, kTrack };
 
 struct ProjectorCommand {
-  int64_t seq = -1;          ///< camera frame it descends from (-1: the projector's start-up state)
+  int64_t seq = device::kStartupSeq;  ///< camera frame it descends from, or its origin (device/command_origin.h)
   bool hold = false;         ///< no change, only "this frame was answered"
   ProjectorMode mode = ProjectorMode::kBlank;
   Quad fiducial{};           ///< kTrack: fiducial corners, projector px
@@ -41,7 +43,7 @@ struct ShownState {
   Mat3 content_h = Mat3::Identity();
   bool content_hidden = false;   ///< kTrack: the fiducial only, the content slots dark
   Quad init_rect{};
-  int64_t cmd_seq = -1;          ///< the command in effect (-1 none)
+  int64_t cmd_seq = device::kStartupSeq;  ///< seq of the command in effect (kStartupSeq: none yet)
   int64_t mode_since = 0;        ///< first exposure shown in this mode (init frames cycle from here)
 };
 
@@ -64,7 +66,7 @@ class ProjectorTimeline {
   /// with at(). mode_since is the first exposure at or after the change.
   const ShownState& atTime(double frame);
 
-  /// Lock-step gate for `frame`: every seq s >= 0 with s + latency <= frame arrived (or timed out).
+  /// Lock-step gate for `frame`: every loop seq s with s + latency <= frame arrived (or timed out).
   bool ready(int64_t frame);
   /// Gives up on the missing commands due before `frame`; returns how many.
   int markTimedOut(int64_t frame);
@@ -93,7 +95,7 @@ class ProjectorTimeline {
 
 /// The pattern shown at an exposure in the given state: F / ~F alternate by
 /// frame parity in kTrack; kInit cycles WHITE, BLACK, ARUCO, ARUCO_INV from
-/// mode_since; kBlank is black. Values are frame_t::PATTERN_* codes.
-int8_t patternAt(const ShownState& s, int64_t frame);
+/// mode_since; kBlank is BLANK.
+FramePattern patternAt(const ShownState& s, int64_t frame);
 
 }  // namespace stickies::rig

@@ -75,7 +75,8 @@ SimConfig parseSimConfig(Config& root) {
                      "observer_every", "hold_s", "observer_gain", "observer_ambient_dn"},
                     ", or the shorthands motion, trajectory, texture, camera_motion");
   s.rig = rig::parseRigConfig(rig);
-  s.clock = toString(parseLoopMode(root));
+  s.loop = parseLoopMode(root);
+  s.clock = toString(s.loop);
   s.camera_fps = rig.get<double>("camera_fps", s.camera_fps);
   if (!(s.camera_fps > 0 && s.camera_fps <= 5000)) throw ConfigError(rig.where("camera_fps") + ": must be in (0, 5000]");
   s.binary_per_camera = rig.get<int>("binary_per_camera", s.binary_per_camera);

@@ -12,12 +12,14 @@
 
 #include "rig/rig_config.h"
 #include "util/config.h"
+#include "util/loop_mode.h"
 
 namespace stickies::sim {
 
 struct SimConfig {
   rig::RigConfig rig;
-  std::string clock = "lockstep";   ///< lockstep | realtime
+  LoopMode loop = LoopMode::kLockstep;  ///< rig.clock, parsed once (util/loop_mode.h)
+  std::string clock = "lockstep";   ///< its name, for the log and run_t.clock
   double camera_fps = 400.0;        ///< Hz
   int binary_per_camera = 6;        ///< binary frames per camera frame (fiducial every 6th: 2400 Hz)
   double latency_frames = 1.5;      ///< command latency, camera frames (paper: between 1 and 2)

@@ -7,8 +7,19 @@
 #include "geometry/quad.h"
 #include "stickies/frame_t.hpp"
 #include "tracking/fiducial_pattern.h"
+#include "tracking/frame_pattern.h"
 
 namespace stickies::svc {
+
+// FramePattern is frame_t.pattern in common/ (no LCM there): the same numbers.
+static_assert(codeOf(FramePattern::kF) == frame_t::PATTERN_F);
+static_assert(codeOf(FramePattern::kNotF) == frame_t::PATTERN_NOT_F);
+static_assert(codeOf(FramePattern::kWhite) == frame_t::PATTERN_WHITE);
+static_assert(codeOf(FramePattern::kBlack) == frame_t::PATTERN_BLACK);
+static_assert(codeOf(FramePattern::kAruco) == frame_t::PATTERN_ARUCO);
+static_assert(codeOf(FramePattern::kArucoInv) == frame_t::PATTERN_ARUCO_INV);
+static_assert(codeOf(FramePattern::kBlank) == frame_t::PATTERN_BLANK);
+static_assert(codeOf(FramePattern::kObserver) == frame_t::PATTERN_OBSERVER);
 
 inline Quad toQuad(const double (&c)[4][2]) {
   Quad q;

@@ -9,15 +9,14 @@
 #include "rig/projector_timeline.h"
 #include "rig/scene.h"
 #include "rig/shown_alignment.h"
-#include "stickies/frame_t.hpp"
 
 namespace stickies::rig {
 namespace {
 
-// frame_t::PATTERN_* by value (the LCM constants have no out-of-line definition to bind a reference to).
-constexpr int8_t kF = frame_t::PATTERN_F, kNotF = frame_t::PATTERN_NOT_F, kWhite = frame_t::PATTERN_WHITE,
-                 kBlack = frame_t::PATTERN_BLACK, kAruco = frame_t::PATTERN_ARUCO,
-                 kArucoInv = frame_t::PATTERN_ARUCO_INV, kBlankPattern = frame_t::PATTERN_BLANK;
+// The patterns by value (frame_t::PATTERN_*; services/support/convert.h asserts they are equal).
+constexpr FramePattern kF = FramePattern::kF, kNotF = FramePattern::kNotF, kWhite = FramePattern::kWhite,
+                       kBlack = FramePattern::kBlack, kAruco = FramePattern::kAruco,
+                       kArucoInv = FramePattern::kArucoInv, kBlankPattern = FramePattern::kBlank;
 
 Quad square(double x, double y, double s = 100.0) {
   return {Vec2(x, y), Vec2(x + s, y), Vec2(x + s, y + s), Vec2(x, y + s)};
@@ -288,8 +287,7 @@ TEST(ProjectorTimeline, TrackAlternatesFAndNotFByFrameParity) {
 TEST(ProjectorTimeline, InitCyclesFromModeSince) {
   ShownState s;
   s.mode = ProjectorMode::kInit;
-  const int8_t cycle[4] = {kWhite, kBlack, kAruco,
-                           kArucoInv};
+  const FramePattern cycle[4] = {kWhite, kBlack, kAruco, kArucoInv};
   for (int64_t since : {0, 5, 7}) {
     s.mode_since = since;
     for (int64_t t = since; t < since + 9; ++t)

@@ -108,6 +108,14 @@ std::string errorOf(const std::function<void()>& f) {
 
 // ---------------------------------------------------------------- camera
 
+TEST(RigPose, RpyFromRotationInvertsRotationFromRpy) {
+  for (const Vec3& rpy : {Vec3(0, 0, 0), Vec3(10, -20, 35), Vec3(-170, 80, 179), Vec3(45, -89, -90)}) {
+    const Vec3 back = rpyDegFromRotation(rotationFromRpyDeg(rpy[0], rpy[1], rpy[2]));
+    // 1e-6 deg: double round trip (asin near +-90 deg loses a few digits).
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(back[i], rpy[i], 1e-6) << "axis " << i << " of " << rpy.transpose();
+  }
+}
+
 TEST(RigCamera, DefaultsMatchTheHardware) {
   const PinholeModel cam = defaultCamera();
   EXPECT_EQ(cam.intrinsics().width_px, 640);
