@@ -18,13 +18,18 @@ SurfaceTruth trueSurfaceCorners(const FrameGeometry& g, const Quad* anchor_texel
   return s;
 }
 
+ExposureTruth exposureTruth(const FrameGeometry& g, const ShownState& st, const Quad* anchor_texel) {
+  ExposureTruth e;
+  e.surface = trueSurfaceCorners(g, anchor_texel);
+  if (st.mode == ProjectorMode::kTrack) e.fiducial = projectorToCamera(g, st.fiducial);
+  if (e.fiducial && !allFinite(*e.fiducial)) e.fiducial.reset();
+  if (e.fiducial && e.surface.valid) e.alignment_rms_px = cornerRms(*e.fiducial, e.surface.corners);
+  return e;
+}
+
 double trueAlignmentPx(const FrameGeometry& g, const ShownState& st, const Quad* anchor_texel) {
   if (st.mode != ProjectorMode::kTrack || st.content_hidden) return -1.0;  // no content shown
-  const SurfaceTruth s = trueSurfaceCorners(g, anchor_texel);
-  if (!s.valid) return -1.0;
-  const std::optional<Quad> fid = projectorToCamera(g, st.fiducial);
-  if (!fid || !allFinite(*fid)) return -1.0;
-  return cornerRms(*fid, s.corners);
+  return exposureTruth(g, st, anchor_texel).alignment_rms_px;
 }
 
 ShownAlignment::ShownAlignment(int binary_per_camera, double camera_fps, double hold_s)

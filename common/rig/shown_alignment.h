@@ -32,6 +32,18 @@ struct SurfaceTruth {
 /// visible, else the content rectangle's corners. null: no anchor yet.
 SurfaceTruth trueSurfaceCorners(const FrameGeometry& g, const Quad* anchor_texel);
 
+/// The ground truth at an exposure of `st` at `g` (truth_t): the true
+/// surface corners, the true projected fiducial corners and the RMS between
+/// them, camera px.
+struct ExposureTruth {
+  SurfaceTruth surface;
+  std::optional<Quad> fiducial;    ///< nullopt: not TRACK, or a corner misses the sheet's plane / is not finite
+  double alignment_rms_px = -1.0;  ///< -1 unless the surface and the fiducial are both valid
+};
+/// Unlike trueAlignmentPx, a TRACK with its content hidden is measured too
+/// (the fiducial is still shown).
+ExposureTruth exposureTruth(const FrameGeometry& g, const ShownState& st, const Quad* anchor_texel);
+
 /// The true alignment error of `st` at `g`, camera px (RMS over the four
 /// corners); -1 when `st` is not TRACK with its content shown, or the fiducial or surface corners
 /// are not valid.

@@ -24,6 +24,7 @@
 #include <spdlog/spdlog.h>
 
 #include "observer_view.h"
+#include "rig_messages.h"
 #include "rig/command_intake.h"
 #include "rig/lockstep_clock.h"
 #include "rig/pattern_canvas.h"
@@ -111,7 +112,10 @@ class RigProcess {
         lcm_(urls_.control),
         bulk_(urls_.bulk),
         heartbeat_(lcm_, ch_.heartbeat, ctx.name),
-        ctx_(ctx) {
+        ctx_(ctx),
+        cam_msg_(sim::cameraFrameTemplate(sc_)),
+        obs_msg_(sim::observerFrameTemplate(cam_msg_, observer_.bytesPerPixel())),
+        truth_(sim::truthTemplate(sc_.binary_per_camera)) {
     cam_ = cv::Size(sc_.rig.camera.intrinsics().width_px, sc_.rig.camera.intrinsics().height_px);
     ring_.emplace(transport::FrameRingWriter::create(sc_.camera_ring, sc_.ring_slots,
                                                      static_cast<size_t>(cam_.area())));
@@ -119,14 +123,7 @@ class RigProcess {
                                     [this](const projector_cmd_t& m, int64_t) { onProjector(m); });
     lcm_.subscribe<heartbeat_t>(ch_.heartbeat, [this](const heartbeat_t& m, int64_t) { seen_.insert(m.service); });
     lcm_.subscribe<templates_t>(ch_.templates, [this](const templates_t& m, int64_t) { onTemplates(m); });
-    preparePublications();
-    // At most one display interval ends per binary frame: no allocation per frame.
-    const size_t per_frame = static_cast<size_t>(sc_.binary_per_camera);
-    shown_ended_.reserve(per_frame);
-    truth_.shown_cmd_seq.reserve(per_frame);
-    truth_.shown_binary_frames.reserve(per_frame);
-    truth_.shown_alignment_rms_px.reserve(per_frame);
-    truth_.shown_alignment_max_px.reserve(per_frame);
+    shown_ended_.reserve(static_cast<size_t>(sc_.binary_per_camera));  // at most one per binary frame
   }
 
   int run() {
@@ -168,25 +165,6 @@ class RigProcess {
   }
 
  private:
-  void preparePublications() {
-    cam_msg_.transport = frame_t::TRANSPORT_SHM;
-    cam_msg_.ring = sc_.camera_ring;
-    cam_msg_.width = static_cast<int16_t>(cam_.width);
-    cam_msg_.height = static_cast<int16_t>(cam_.height);
-    cam_msg_.exposure_us = static_cast<float>(1e6 / (sc_.camera_fps * sc_.binary_per_camera));
-    cam_msg_.gain = static_cast<float>(sc_.rig.render.gain);
-    cam_msg_.data_size = 0;
-    obs_msg_ = cam_msg_;
-    obs_msg_.transport = frame_t::TRANSPORT_INLINE;
-    obs_msg_.ring.clear();
-    obs_msg_.pattern = frame_t::PATTERN_OBSERVER;
-    obs_msg_.roi_x = obs_msg_.roi_y = 0;
-    obs_msg_.roi_width = static_cast<int16_t>(cam_.width);
-    obs_msg_.roi_height = static_cast<int16_t>(cam_.height);
-    obs_msg_.data_size = observer_.bytesPerPixel() * cam_.area();  // 3: BGR (the analyser takes it)
-    obs_msg_.data.resize(static_cast<size_t>(obs_msg_.data_size));
-  }
-
   void waitForPeers() {
     const int64_t deadline = svc::monoUs() + static_cast<int64_t>(sc_.start_timeout_s * 1e6);
     auto missing = [&] {
@@ -293,7 +271,8 @@ class RigProcess {
     cam_msg_.publish_utime = svc::nowUtime();
     lcm_.publish(ch_.sim_camera, cam_msg_);
 
-    publishTruth(g, st, shown, cam_msg_);
+    sim::fillTruth(truth_, cam_msg_, g, st, rig::exposureTruth(g, st, anchor_.texels()), shown_ended_);
+    lcm_.publish(ch_.truth, truth_);
     if (sc_.observer_every > 0 && t % sc_.observer_every == 0) observer_due_ = true;
     // Lock-step draws it on its frame (deterministic); real time when it does not make the next frame late.
     if (observer_due_ && (sc_.loop == LoopMode::kLockstep || realtime_.observerFits(t, svc::monoUs()))) {
@@ -302,38 +281,6 @@ class RigProcess {
       realtime_.observerDrawn(svc::monoUs() - t0);
       observer_due_ = false;
     }
-  }
-
-  void publishTruth(const rig::FrameGeometry& g, const rig::ShownState& st, const Quad& shown, const frame_t& cam) {
-    truth_.seq = cam.seq;
-    truth_.sim_time_us = cam.sim_time_us;
-    truth_.exposure_utime = cam.exposure_utime;
-    truth_.pattern = cam.pattern;
-    truth_.projector_cmd_seq = st.cmd_seq;
-    const rig::SurfaceTruth surface = rig::trueSurfaceCorners(g, anchor_.texels());
-    truth_.surface_valid = surface.valid;
-    svc::fromQuad(surface.corners, truth_.surface_corners);
-    std::optional<Quad> fid;
-    if (st.mode == ProjectorMode::kTrack) fid = rig::projectorToCamera(g, st.fiducial);
-    truth_.fiducial_valid = fid.has_value() && svc::allFinite(*fid);
-    svc::fromQuad(truth_.fiducial_valid ? *fid : Quad{}, truth_.fiducial_corners);
-    svc::fromQuad(shown, truth_.projector_corners);
-    truth_.alignment_rms_px = (truth_.fiducial_valid && surface.valid) ? cornerRms(*fid, surface.corners) : -1.0;
-    const rig::Vec3 p = g.plane_to_world.t;
-    const rig::Vec3 r = rig::rpyDegFromRotation(g.plane_to_world.R);
-    for (int i = 0; i < 3; ++i) truth_.plane_position_mm[i] = p[i], truth_.plane_rotation_deg[i] = r[i];
-    truth_.shown_n = static_cast<int16_t>(shown_ended_.size());
-    truth_.shown_cmd_seq.clear();
-    truth_.shown_binary_frames.clear();
-    truth_.shown_alignment_rms_px.clear();
-    truth_.shown_alignment_max_px.clear();
-    for (const rig::ShownInterval& iv : shown_ended_) {
-      truth_.shown_cmd_seq.push_back(iv.cmd_seq);
-      truth_.shown_binary_frames.push_back(iv.binary_frames);
-      truth_.shown_alignment_rms_px.push_back(iv.rms_px);
-      truth_.shown_alignment_max_px.push_back(iv.max_px);
-    }
-    lcm_.publish(ch_.truth, truth_);
   }
 
   void publishObserver(const rig::FrameGeometry& g, const rig::ShownState& st, const frame_t& cam) {
@@ -349,21 +296,7 @@ class RigProcess {
   }
 
   void publishRun(int8_t state, int64_t frames) {
-    run_t r;
-    r.utime = svc::nowUtime();
-    r.state = state;
-    r.frames = frames;
-    r.camera_fps = sc_.camera_fps;
-    r.binary_fps = sc_.camera_fps * sc_.binary_per_camera;
-    r.latency_frames = sc_.latency_frames;
-    r.clock = sc_.clock;
-    r.seed = sc_.seed;
-    r.content_width = static_cast<int16_t>(observer_.contentSize().width);
-    r.content_height = static_cast<int16_t>(observer_.contentSize().height);
-    YAML::Emitter e;
-    e << root_.node();
-    r.config_yaml = e.c_str();
-    lcm_.publish(ch_.run, r);
+    lcm_.publish(ch_.run, sim::runMessage(sc_, root_, state, frames, observer_.contentSize()));
   }
 
   Config root_;
@@ -388,7 +321,7 @@ class RigProcess {
   std::optional<transport::FrameRingWriter> ring_;
   cv::Size cam_;
   frame_t cam_msg_, obs_msg_;
-  truth_t truth_{};
+  truth_t truth_;
   std::set<std::string> seen_;
   int64_t next_frame_ = 0;
   int timed_out_logged_ = 0;

@@ -1,6 +1,7 @@
 // rig::TruthAnchor (common/rig/truth_anchor.h): which ARUCO frame's sheet
 // points the ground truth measures on, for initialisations, re-acquisitions
-// and resumes; rig::litTexels, the sheet points a projector quad lights.
+// and resumes; rig::litTexels, the sheet points a projector quad lights;
+// rig::exposureTruth, the truth measured on them.
 #include <gtest/gtest.h>
 
 #include <limits>
@@ -125,6 +126,37 @@ TEST(RigTruthAnchor, LitTexelsNeedTheVisiblePlane) {
   FrameGeometry g = scene.at(0.0);
   g.homographies.plane_visible = false;
   EXPECT_FALSE(litTexels(g, square(400, 300, 200)));
+}
+
+TEST(RigTruthAnchor, ExposureTruthMeasuresTheShownFiducialOnTheAnchorsSheetPoints) {
+  const Scene scene = flatScene();
+  const FrameGeometry g = scene.at(0.0);
+  const Quad rect = square(400, 300, 200);
+  const std::optional<Quad> anchor = litTexels(g, rect);
+  ASSERT_TRUE(anchor);
+  ShownState st;
+  st.mode = ProjectorMode::kTrack;
+  st.fiducial = rect;  // drawn exactly on the anchor's sheet points
+  ExposureTruth e = exposureTruth(g, st, &*anchor);
+  ASSERT_TRUE(e.surface.valid);
+  ASSERT_TRUE(e.fiducial);
+  EXPECT_LT(e.alignment_rms_px, 1e-6);
+  st.fiducial = square(410, 300, 200);  // 10 projector px to the right
+  e = exposureTruth(g, st, &*anchor);
+  ASSERT_TRUE(e.fiducial);
+  EXPECT_DOUBLE_EQ(e.alignment_rms_px, cornerRms(*e.fiducial, e.surface.corners));
+  EXPECT_GT(e.alignment_rms_px, 1.0);
+  // Content hidden: the fiducial is still shown and measured; the viewer's
+  // alignment (content shown) is not.
+  st.content_hidden = true;
+  EXPECT_DOUBLE_EQ(exposureTruth(g, st, &*anchor).alignment_rms_px, e.alignment_rms_px);
+  EXPECT_EQ(trueAlignmentPx(g, st, &*anchor), -1.0);
+  // INIT shows no fiducial: the surface truth alone.
+  st.mode = ProjectorMode::kInit;
+  e = exposureTruth(g, st, &*anchor);
+  EXPECT_TRUE(e.surface.valid);
+  EXPECT_FALSE(e.fiducial);
+  EXPECT_EQ(e.alignment_rms_px, -1.0);
 }
 
 }  // namespace
