@@ -59,7 +59,7 @@ struct BoardCommand {
   uint32_t link_seq = 0;        ///< host's counter, +1 per command sent on this connection
   BoardMode mode = BoardMode::kHold;
   uint8_t flags = 0;            ///< kFlag* bits; TRACK only (0 in every other mode)
-  int64_t frame_seq = 0;        ///< camera frame the command descends from, or kStartupSeq / kLocalSeq (device/command_origin.h)
+  int64_t frame_seq = 0;        ///< camera frame it descends from, or kStartupSeq / kLocalSeq (command_origin.h)
   int64_t request_id = -1;      ///< mode request that caused it, -1 none
   std::array<float, 9> content_h{};         ///< unit square -> projector px, row-major
   std::array<float, 8> fiducial_corners{};  ///< TL TR BR BL, x y each, projector px

@@ -38,6 +38,8 @@ bool RealtimeClock::observerFits(int64_t frame, int64_t now_us) {
   return false;
 }
 
-void RealtimeClock::observerDrawn(int64_t cost_us) { observer_us_ = 0.8 * observer_us_ + 0.2 * static_cast<double>(cost_us); }
+void RealtimeClock::observerDrawn(int64_t cost_us) {
+  observer_us_ = 0.8 * observer_us_ + 0.2 * static_cast<double>(cost_us);
+}
 
 }  // namespace stickies::rig
