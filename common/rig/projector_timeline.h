@@ -18,8 +18,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "geometry/homography.h"
 #include "device/command_origin.h"
+#include "geometry/homography.h"
 #include "geometry/quad.h"
 #include "tracking/frame_pattern.h"
 
@@ -43,7 +43,7 @@ struct ShownState {
   Mat3 content_h = Mat3::Identity();
   bool content_hidden = false;   ///< kTrack: the fiducial only, the content slots dark
   Quad init_rect{};
-  int64_t cmd_seq = device::kStartupSeq;  ///< seq of the command in effect (kStartupSeq: none yet)
+  int64_t cmd_seq = device::kStartupSeq;  ///< seq of the command in effect (kStartupSeq: none yet, or the start-up state)
   int64_t mode_since = 0;        ///< first exposure shown in this mode (init frames cycle from here)
 };
 
