@@ -9,7 +9,7 @@ include(CMakePackageConfigHelpers)
 set(STICKIES_INSTALLED_PROGRAMS
     stickies-supervisor stickies-rig-sim stickies-capture stickies-aravis-sim-bridge
     stickies-surface-tracker stickies-fiducial-tracker stickies-controller stickies-projector stickies-projector-window
-    stickies-eval stickies-analyze stickies-replay stickies-app-assets)
+    stickies-eval stickies-analyze stickies-replay stickies-app-assets stickies-config)
 install(TARGETS ${STICKIES_INSTALLED_PROGRAMS} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The LCM queue module is built by services/lcm_queue where present.
 if(TARGET stickies-lcm-queue)
@@ -24,6 +24,9 @@ install(PROGRAMS
         scripts/install-udev scripts/lcm-logger scripts/lcm-logplayer-gui scripts/lcm-spy scripts/reliability scripts/run-loop scripts/soak
         scripts/startup-times scripts/plot_eval.py scripts/plot_loop.py
         DESTINATION ${CMAKE_INSTALL_DATADIR}/stickies/scripts)
+# The Python behind faults, soak, bench-loop and reliability.
+install(DIRECTORY scripts/stickies_scripts DESTINATION ${CMAKE_INSTALL_DATADIR}/stickies/scripts
+        FILES_MATCHING PATTERN "*.py")
 
 set(STICKIES_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/stickies)
 install(TARGETS stickies_lcmtypes EXPORT stickiesTargets)

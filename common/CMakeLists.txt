@@ -36,6 +36,7 @@ add_library(stickies_common STATIC
   util/loop_mode.cpp
   util/alloc_counter.cpp
   util/config.cpp
+  util/run_instance.cpp
   transport/frame_ring.cpp
   transport/local_bus.cpp
   util/channels.cpp

@@ -15,6 +15,10 @@ lcm:
   # channels: {frame: STICKIES_FRAME, ...}   # names, see common/util/channels.h
 
 run:
+  # Several runs on one machine: instance N moves both LCM ports by 2N and
+  # suffixes both shm rings with _iN (0: the values here); keys given with
+  # --set keep their value (common/util/run_instance.h).
+  instance: 0
   duration_s: 5          # simulated seconds (rig_sim renders duration x camera_fps frames)
   seed: 1                # noise and random motion: same seed, same run
   out: ""                # a directory: log + report + pictures there (scripts/demo sets it)

@@ -34,6 +34,7 @@ add_executable(stickies-unit-tests
   unit/test_loss_detector.cpp
   unit/test_bad_input.cpp
   unit/test_config.cpp
+  unit/test_run_instance.cpp
   unit/test_controller.cpp
   unit/test_frame_ring.cpp
   unit/test_reinit_machine.cpp
@@ -171,23 +172,23 @@ gtest_discover_tests(stickies-loop-unit-tests DISCOVERY_TIMEOUT 60 PROPERTIES LA
 
 # The closed loop end to end (label "loop"): real processes through
 # stickies-supervisor in lock-step, stickies-analyze, bounds on report.json
-# (tests/loop/loop_run.cpp). Every test has its own LCM ports (PORT, PORT+1)
-# and shm rings (/stk_t_NAME, /stk_tc_NAME), so they run in parallel.
+# (tests/loop/loop_run.cpp). Every test has its own run.instance (LCM ports
+# 7667 + 2I and the next, shm rings *_iI: util/run_instance.h), so they run in parallel.
 add_executable(stickies-loop-run loop/loop_run.cpp)
-target_link_libraries(stickies-loop-run PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
-add_dependencies(stickies-loop-run stickies-supervisor stickies-rig-sim stickies-capture stickies-surface-tracker
+target_link_libraries(stickies-loop-run PRIVATE stickies_common CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_dependencies(stickies-loop-run stickies-config stickies-supervisor stickies-rig-sim stickies-capture stickies-surface-tracker
                  stickies-fiducial-tracker stickies-controller stickies-projector stickies-analyze)
 set(STICKIES_LOOP_ARGS --bin $<TARGET_FILE_DIR:stickies-supervisor> --config ${PROJECT_SOURCE_DIR}/configs/sim.yaml
                        --work ${CMAKE_BINARY_DIR}/test-out/loop --timeout-s 150)
-function(stickies_recover_test name port)
+function(stickies_recover_test name instance)
   add_test(NAME loop.${name}
-           COMMAND stickies-loop-run recover ${STICKIES_LOOP_ARGS} --name ${name} --port ${port} ${ARGN})
+           COMMAND stickies-loop-run recover ${STICKIES_LOOP_ARGS} --name ${name} --instance ${instance} ${ARGN})
   set_tests_properties(loop.${name} PROPERTIES LABELS loop TIMEOUT 300 RUN_SERIAL TRUE)
 endfunction()
 
-function(stickies_loop_test name mode port)
+function(stickies_loop_test name mode instance)
   add_test(NAME loop.${name}
-           COMMAND stickies-loop-run ${mode} ${STICKIES_LOOP_ARGS} --name ${name} --port ${port} ${ARGN})
+           COMMAND stickies-loop-run ${mode} ${STICKIES_LOOP_ARGS} --name ${name} --instance ${instance} ${ARGN})
   set_tests_properties(loop.${name} PROPERTIES LABELS loop TIMEOUT 240 RUN_SERIAL TRUE)
 endfunction()
 # Bounds: measured values (1 s, seed 1, lock-step: the same binary gives the
@@ -198,33 +199,33 @@ endfunction()
 # (frames 42-52 of circular: measured 9 frames, camera_shake 10). The bound
 # is the measured count plus one or two: any new misaligned frame fails.
 # circular: measured p50 0.49, p95 0.90, tracking p95 0.59, tracked 395 of 400 (5 init frames).
-stickies_loop_test(circular run 7711 --max-p95 1.3 --max-p50 0.7 --max-tracking-rms 0.9 --max-misaligned-shown 10)
+stickies_loop_test(circular run 22 --max-p95 1.3 --max-p50 0.7 --max-tracking-rms 0.9 --max-misaligned-shown 10)
 # static sheet: measured p50 0.40, p95 0.60, tracking p95 0.45.
-stickies_loop_test(static run 7713 --set rig.motion=static --max-p95 0.85 --max-p50 0.6 --max-tracking-rms 0.7)
+stickies_loop_test(static run 23 --set rig.motion=static --max-p95 0.85 --max-p50 0.6 --max-tracking-rms 0.7)
 # The camera shakes (6 Hz, 15 mm) while the sheet circles: measured p50 0.51, p95 1.04, tracking p95 0.60.
-stickies_loop_test(camera_shake run 7715 --set rig.camera_motion=shake --max-p95 1.5 --max-p50 0.75
+stickies_loop_test(camera_shake run 24 --set rig.camera_motion=shake --max-p95 1.5 --max-p50 0.75
                    --max-tracking-rms 0.9 --max-misaligned-shown 12)
 # Pixels inline in STICKIES_FRAME instead of the shm ring: measured equal to
 # circular to the bit (p50 0.49, p95 0.90). The loggers (scripts/lcm-logger's
 # deeper LCM queue) record the 123 MB/s of pixels on the control URL
 # completely, so the log is checked like every other run's.
-stickies_loop_test(inline run 7717 --set transport.mode=inline --max-p95 1.3 --max-p50 0.7 --max-tracking-rms 0.9
+stickies_loop_test(inline run 25 --set transport.mode=inline --max-p95 1.3 --max-p50 0.7 --max-tracking-rms 0.9
                    --max-misaligned-shown 10)
 # Seed 1 twice (identical reports but for wall-clock fields), seed 2 once (different).
-stickies_loop_test(determinism determinism 7719 --duration-s 0.5)
+stickies_loop_test(determinism determinism 26 --duration-s 0.5)
 # A bad value in the main service's section, an unknown key in another
 # service's section, a bad motion shorthand: non-zero exit within 15 s, the
 # message names the file and the key, no process left.
-stickies_loop_test(bad_camera_fps bad-config 7721 --set rig.camera_fps=-1
+stickies_loop_test(bad_camera_fps bad-config 27 --set rig.camera_fps=-1
                    --expect "configs/sim.yaml: rig.camera_fps: must be in (0, 5000]")
-stickies_loop_test(bad_controller_key bad-config 7723 --set controller.typo=1
+stickies_loop_test(bad_controller_key bad-config 28 --set controller.typo=1
                    --expect "configs/sim.yaml: controller.typo: unknown key")
 # lcm-logplayer of a recorded log into a live analyser = the offline report.
 add_test(NAME loop.logplayer_live
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/loop/logplayer_live.sh ${CMAKE_BINARY_DIR}/bin
-                 ${PROJECT_SOURCE_DIR}/configs/sim.yaml ${CMAKE_BINARY_DIR}/test-out/logplayer 7731)
+                 ${PROJECT_SOURCE_DIR}/configs/sim.yaml ${CMAKE_BINARY_DIR}/test-out/logplayer 32)
 set_tests_properties(loop.logplayer_live PROPERTIES LABELS loop TIMEOUT 120 RUN_SERIAL TRUE)
-stickies_loop_test(bad_motion bad-config 7725 --set rig.motion=wobble
+stickies_loop_test(bad_motion bad-config 29 --set rig.motion=wobble
                    --expect "configs/sim.yaml: rig.plane.motion.type: unknown motion 'wobble'")
 
 # Loss and re-initialisation (issue 5), lock-step: the sheet leaves the
@@ -238,9 +239,9 @@ stickies_loop_test(bad_motion bad-config 7725 --set rig.motion=wobble
 # first initialisation). From the event on, at most the frames already
 # commanded when it happened show misaligned content (controller: content
 # hidden while not trusted).
-stickies_recover_test(recover_leave 7761 --event leave --duration-s 2.5 --max-recovery-s 0.05 --max-p95 1.0
+stickies_recover_test(recover_leave 47 --event leave --duration-s 2.5 --max-recovery-s 0.05 --max-p95 1.0
                       --max-shown-from-event 4 --max-p50-shift 0.1)
-stickies_recover_test(recover_jump 7763 --event jump --duration-s 2.0 --max-recovery-s 0.05 --max-p95 1.0
+stickies_recover_test(recover_jump 48 --event jump --duration-s 2.0 --max-recovery-s 0.05 --max-p95 1.0
                       --max-shown-from-event 4 --max-p50-shift 0.1)
 # The same while the sheet moves on a circle (20 mm radius) all along, so it
 # leaves and comes back moving, or jumps while moving: 1 Hz (125 mm/s) and
@@ -249,15 +250,15 @@ stickies_recover_test(recover_jump 7763 --event jump --duration-s 2.0 --max-reco
 # the jump; 3 misaligned frames from the event on in each; p95 after 0.98 /
 # 0.82 / 0.94 / 0.93 px; p50 moved by 0.02 / 0.00 / 0.01 / 0.05 px
 # (docs/supervision.md, Re-acquisition).
-stickies_recover_test(recover_leave_circle1 7767 --event leave --circle-hz 1 --duration-s 2.5 --max-recovery-s 0.05
+stickies_recover_test(recover_leave_circle1 50 --event leave --circle-hz 1 --duration-s 2.5 --max-recovery-s 0.05
                       --max-p95 1.3 --max-shown-from-event 4 --max-p50-shift 0.1)
-stickies_recover_test(recover_leave_circle4 7769 --event leave --circle-hz 4 --duration-s 2.5 --max-recovery-s 0.05
+stickies_recover_test(recover_leave_circle4 51 --event leave --circle-hz 4 --duration-s 2.5 --max-recovery-s 0.05
                       --max-p95 1.3 --max-shown-from-event 4 --max-p50-shift 0.1)
-stickies_recover_test(recover_jump_circle1 7771 --event jump --circle-hz 1 --duration-s 2.5 --max-recovery-s 0.05
+stickies_recover_test(recover_jump_circle1 52 --event jump --circle-hz 1 --duration-s 2.5 --max-recovery-s 0.05
                       --max-p95 1.3 --max-shown-from-event 4 --max-p50-shift 0.1)
-stickies_recover_test(recover_jump_circle4 7773 --event jump --circle-hz 4 --duration-s 2.5 --max-recovery-s 0.075
+stickies_recover_test(recover_jump_circle4 53 --event jump --circle-hz 4 --duration-s 2.5 --max-recovery-s 0.075
                       --max-p95 1.3 --max-shown-from-event 4 --max-p50-shift 0.1)
-stickies_recover_test(reinit_failed 7765 --event leave --away-s 30 --duration-s 3.0 --expect-failed
+stickies_recover_test(reinit_failed 49 --event leave --away-s 30 --duration-s 3.0 --expect-failed
                       --set supervisor.reinit.fail_after_s=0.5)
 
 # The supervisor with fake children (label "supervisor"): tests/supervisor.
@@ -325,7 +326,7 @@ add_executable(stickies-soak-tests soak/test_soak_support.cpp)
 target_link_libraries(stickies-soak-tests PRIVATE stickies_service_support GTest::gtest_main)
 stickies_discover_tests(stickies-soak-tests soak)
 add_test(NAME soak.short
-         COMMAND ${PROJECT_SOURCE_DIR}/scripts/soak --minutes 0.5 --seed 1 --port 8010
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/soak --minutes 0.5 --seed 1 --instance 172
                  --bin $<TARGET_FILE_DIR:stickies-supervisor> --config ${PROJECT_SOURCE_DIR}/configs/sim.yaml
                  --out ${CMAKE_BINARY_DIR}/test-out/soak --check --max-lost-fraction 0.01)
 set_tests_properties(soak.short PROPERTIES LABELS soak TIMEOUT 400 RUN_SERIAL TRUE)
@@ -334,6 +335,9 @@ add_test(NAME security.unprivileged_loop
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/security/unprivileged_loop.sh $<TARGET_FILE_DIR:stickies-supervisor>
                  ${PROJECT_SOURCE_DIR}/configs/sim.yaml ${CMAKE_BINARY_DIR}/test-out/unprivileged 8032)
 set_tests_properties(security.unprivileged_loop PROPERTIES LABELS security TIMEOUT 200)
+
+# scripts/stickies_scripts, the Python of the real-time scripts (label "scripts"): tests/scripts.
+add_subdirectory(scripts)
 
 # Fuzz targets (label "fuzz", a short deterministic run each) and the tests
 # of what they found: tests/fuzz, docs/fuzzing.md.

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "util/run_instance.h"
+
 namespace stickies {
 
 std::string formatNumber(double v) {
@@ -68,7 +70,46 @@ Config Config::parse(const std::string& text, const std::string& name) {
   }
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   if (!root.IsMap()) throw ConfigError(name + ": the top level must be a map of keys");
-  return Config(root, name, "");
+  Config c(root, name, "");
+  if (c.has(kRunInstanceKey)) c.deriveInstanceKeys();
+  return c;
+}
+
+void Config::deriveInstanceKeys() {
+  const int instance = get<int>(kRunInstanceKey);
+  if (instance < 0 || instance > kMaxRunInstance)
+    throw ConfigError(where(kRunInstanceKey) + ": must be in [0, " + std::to_string(kMaxRunInstance) + "], got " +
+                      std::to_string(instance));
+  const std::vector<InstanceKey>& keys = instanceKeys();
+  if (instance_bases_.empty()) {
+    for (const InstanceKey& k : keys) {
+      const std::string key = k.key;
+      const bool section = has(key.substr(0, key.find('.')));
+      if (has(key))
+        instance_bases_.push_back(get<std::string>(key));
+      else
+        instance_bases_.push_back(k.needs_section && !section ? "" : k.instance0);
+    }
+  }
+  for (size_t i = 0; i < keys.size(); ++i) {
+    const std::string key = keys[i].key;
+    const std::string& base = instance_bases_[i];
+    if (base.empty() || std::find(overridden_.begin(), overridden_.end(), key) != overridden_.end()) continue;
+    if (instance == 0 && !has(key)) continue;  // instance 0 writes nothing the file did not have
+    std::string value;
+    try {
+      value = instanceValue(keys[i], base, instance);
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(where(key) + ": " + e.what());
+    }
+    const auto dot = key.find('.');
+    YAML::Node parent;
+    parent.reset(node_);
+    if (!has(key.substr(0, dot))) parent[key.substr(0, dot)] = YAML::Node(YAML::NodeType::Map);
+    YAML::Node sec = parent[key.substr(0, dot)];
+    if (!sec.IsMap()) throw ConfigError(where(key.substr(0, dot)) + ": expected a map, got " + show(sec));
+    sec[key.substr(dot + 1)] = value;
+  }
 }
 
 void Config::rejectUnknown(const std::vector<std::string>& known, const std::string& more) const {
@@ -161,6 +202,14 @@ void Config::applyOverride(const std::string& assignment) {
     cur.reset(next);
   }
   cur[parts.back()] = value;
+  // An override of a derived key, or of its section as a whole, wins over run.instance.
+  for (const InstanceKey& k : instanceKeys()) {
+    const std::string dk = k.key;
+    if (dk == key || dk.rfind(key + ".", 0) == 0) overridden_.push_back(dk);
+  }
+  if (key == kRunInstanceKey || key == "run") {
+    if (has(kRunInstanceKey)) deriveInstanceKeys();
+  }
 }
 
 template <>

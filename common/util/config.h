@@ -35,7 +35,9 @@ class Config {
   static Config parse(const std::string& yaml_text, const std::string& name = "<string>");
 
   /// "a.b.c=value": value parsed as YAML (number, string, list...). Creates
-  /// missing maps. Throws for a malformed override.
+  /// missing maps. Throws for a malformed override. "run.instance=N"
+  /// re-derives the ports and shm names (util/run_instance.h) except those
+  /// set by an override, before or after it.
   void applyOverride(const std::string& assignment);
 
   bool has(const std::string& key) const;
@@ -68,9 +70,16 @@ class Config {
       : node_(std::move(n)), file_(std::move(file)), path_(std::move(path)) {}
   YAML::Node lookup(const std::string& key) const;    // undefined node when missing
   YAML::Node required(const std::string& key) const;  // throws "file: key: missing"
+  /// Writes the keys run.instance derives (util/run_instance.h); root only.
+  void deriveInstanceKeys();
   YAML::Node node_{YAML::NodeType::Map};
   std::string file_ = "<config>";
   std::string path_;
+  // run.instance: the keys set by an override (they keep their value), and
+  // each derived key's instance-0 value (file or default; "" = not written)
+  // captured at the first derivation, so a second run.instance starts again from it.
+  std::vector<std::string> overridden_;
+  std::vector<std::string> instance_bases_;
 };
 
 // Defined in config.cpp.

@@ -1,20 +1,19 @@
 #!/usr/bin/env bash
 # lcm-logplayer of a recorded log into a running (live) stickies-analyze
 # gives the same report as the offline analysis of that log.
-#   logplayer_live.sh BIN_DIR CONFIG WORK_DIR PORT
-# Records 0.5 s of the loop (its own ports and shm names), analyses the log
-# offline, plays it with lcm-logplayer into `stickies-analyze --live` on a
-# third port, and compares every tracking and alignment field.
+#   logplayer_live.sh BIN_DIR CONFIG WORK_DIR INSTANCE
+# Records 0.5 s of the loop (run.instance INSTANCE: its own ports and shm
+# names), analyses the log offline, plays it with lcm-logplayer into
+# `stickies-analyze --live` on the ports of INSTANCE + 1, and compares every
+# tracking and alignment field.
 set -euo pipefail
-bin=$1 config=$2 work=$3 port=$4
+bin=$1 config=$2 work=$3 instance=$4
 rm -rf "$work"
 mkdir -p "$work"
-ctl="udpm://239.255.76.67:${port}?ttl=0&recv_buf_size=4194304"
-bulk="udpm://239.255.76.67:$((port + 1))?ttl=0&recv_buf_size=4194304"
-play="udpm://239.255.76.67:$((port + 2))?ttl=0&recv_buf_size=4194304"
+play_instance="run.instance=$((instance + 1))"
+play=$("$bin/stickies-config" --config "$config" --set "$play_instance" lcm.url)
 "$bin/stickies-supervisor" --config "$config" --no-analyze --log-level warn \
-  --set "lcm.url=$ctl" --set "lcm.bulk_url=$bulk" --set transport.ring=/stk_t_logplay \
-  --set rig.camera_ring=/stk_tc_logplay --set run.duration_s=0.5 --set rig.observer_every=0 \
+  --set "run.instance=$instance" --set run.duration_s=0.5 --set rig.observer_every=0 \
   --set "run.out=$work/rec"
 "$bin/stickies-analyze" "$work/rec/loop.lcmlog" --out "$work/offline" --no-plot --log-level warn
 # Multicast on a loaded 2-core VM can drop a datagram of the playback; a
@@ -23,7 +22,7 @@ play="udpm://239.255.76.67:$((port + 2))?ttl=0&recv_buf_size=4194304"
 # identical; three mismatches fail the test).
 for speed in 1.0 0.5 0.25; do
   rm -rf "$work/live"
-  "$bin/stickies-analyze" --live --set "lcm.url=$play" --set "lcm.bulk_url=$bulk" --out "$work/live" \
+  "$bin/stickies-analyze" --live --set "$play_instance" --out "$work/live" \
     --no-plot --timeout-s 10 --log-level warn &
   live=$!
   trap 'kill $live 2>/dev/null || true' EXIT

@@ -2,21 +2,21 @@
 // Runs the real processes through stickies-supervisor in lock-step, then
 // stickies-analyze (no figures), and checks report.json.
 //
-//   stickies-loop-run run         --name N --port P [bounds] [--set K=V]...
-//   stickies-loop-run determinism --name N --port P [--set K=V]...
-//   stickies-loop-run bad-config  --name N --port P --expect TEXT... [--set K=V]...
-//   stickies-loop-run recover     --name N --port P --event leave|jump [bounds]
+//   stickies-loop-run run         --name N --instance I [bounds] [--set K=V]...
+//   stickies-loop-run determinism --name N --instance I [--set K=V]...
+//   stickies-loop-run bad-config  --name N --instance I --expect TEXT... [--set K=V]...
+//   stickies-loop-run recover     --name N --instance I --event leave|jump [bounds]
 //
 // recover: the sheet rests, then at --event-at-s it leaves the camera's view
 // (and comes back --away-s later) or jumps by --jump-mm; the supervisor must
 // re-initialise (or the loop follow) and the alignment be good again within
 // --max-recovery-s of the moment the sheet is visible again / jumped.
 //
-// Every test has its own name: LCM ports P (control) and P+1 (bulk), shm
-// rings /stk_t_N and /stk_tc_N, output in --work/N. So tests can run in
+// Every test has its own name and run.instance I (its LCM ports and shm
+// rings, util/run_instance.h), output in --work/N. So tests can run in
 // parallel. After every supervisor run no process whose command line carries
-// the test's ring name may be left (the supervisor passes its --set options
-// to every child); leftovers are killed by pid and fail the test.
+// the test's run.instance may be left (the supervisor passes its --set
+// options to every child); leftovers are killed by pid and fail the test.
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -38,6 +38,9 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "util/config.h"
+#include "util/run_instance.h"
+
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
@@ -53,7 +56,7 @@ void note(const std::string& what) { std::cout << what << "\n"; }
 
 struct Options {
   std::string bin, config, work, name;
-  int port = 0;
+  int instance = 0;
   double timeout_s = 150.0;
   double duration_s = 1.0;
   std::vector<std::string> sets;
@@ -75,18 +78,13 @@ struct Options {
   bool expect_failed = false;
 };
 
-std::string ringTag(const Options& o) { return "/stk_t_" + o.name; }
-/// What identifies this test's processes: the ring option as a whole argument.
-std::string processTag(const Options& o) { return "transport.ring=" + ringTag(o) + " "; }
+std::string instanceSet(const Options& o) { return std::string(stickies::kRunInstanceKey) + "=" + std::to_string(o.instance); }
+/// What identifies this test's processes: the run.instance option as a whole argument.
+std::string processTag(const Options& o) { return instanceSet(o) + " "; }
 
-/// The --set options every run of this test gets: its own ports, rings, duration.
+/// The --set options every run of this test gets: its own ports and rings (run.instance), duration.
 std::vector<std::string> isolation(const Options& o) {
-  const std::string q = "?ttl=0&recv_buf_size=4194304";
-  return {"lcm.url=udpm://239.255.76.67:" + std::to_string(o.port) + q,
-          "lcm.bulk_url=udpm://239.255.76.67:" + std::to_string(o.port + 1) + q,
-          "transport.ring=" + ringTag(o),
-          "rig.camera_ring=/stk_tc_" + o.name,
-          "run.duration_s=" + std::to_string(o.duration_s)};
+  return {instanceSet(o), "run.duration_s=" + std::to_string(o.duration_s)};
 }
 
 struct Result {
@@ -189,10 +187,18 @@ void checkNoLeftovers(const Options& o) {
   }
 }
 
+/// The shm rings of this test's instance, as the services resolve them.
 void removeRings(const Options& o) {
-  std::error_code ec;
-  fs::remove("/dev/shm" + ringTag(o), ec);
-  fs::remove("/dev/shm/stk_tc_" + o.name, ec);
+  try {
+    stickies::Config c = stickies::Config::load(o.config);
+    for (const std::string& s : o.sets) c.applyOverride(s);
+    c.applyOverride(instanceSet(o));
+    std::error_code ec;
+    for (const char* key : {"transport.ring", "rig.camera_ring"})
+      if (c.has(key)) fs::remove("/dev/shm" + c.get<std::string>(key), ec);
+  } catch (const stickies::ConfigError& e) {
+    fail(std::string("cannot resolve the rings to remove: ") + e.what());
+  }
 }
 
 /// One supervised run into `out`, then stickies-analyze; the report (null on failure).
@@ -604,7 +610,7 @@ int main(int argc, char** argv) {
     s->add_option("--config", o.config, "loop config (configs/sim.yaml)")->required();
     s->add_option("--work", o.work, "output root")->required();
     s->add_option("--name", o.name, "test name: output dir and shm ring names")->required();
-    s->add_option("--port", o.port, "control LCM port (bulk: port + 1)")->required();
+    s->add_option("--instance", o.instance, "run.instance: this test's LCM ports and shm rings")->required();
     s->add_option("--timeout-s", o.timeout_s, "per supervisor run");
     s->add_option("--duration-s", o.duration_s, "simulated seconds");
     s->add_option("--set", o.sets, "extra config overrides");

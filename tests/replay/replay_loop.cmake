@@ -10,9 +10,7 @@
 file(REMOVE_RECURSE ${OUT})
 set(sets
   --set run.duration_s=0.5 --set run.out=${OUT}/rec
-  --set "lcm.url=udpm://239.255.76.67:7690?ttl=0&recv_buf_size=4194304"
-  --set "lcm.bulk_url=udpm://239.255.76.67:7691?ttl=0&recv_buf_size=16777216"
-  --set transport.ring=/stk_replay --set rig.camera_ring=/stk_replay_cam
+  --set run.instance=12  # LCM ports 7691-7692 and shm names of its own (util/run_instance.h)
   --set capture.record.enabled=true --set capture.record.every=1)
 execute_process(COMMAND ${SUPERVISOR} --config ${CONFIG} ${sets} --no-analyze --log-level warn
                 RESULT_VARIABLE rc TIMEOUT 120)

@@ -18,12 +18,12 @@ gtest_discover_tests(stickies-camera-tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "dev
 # plant); measured at the first run: 400/400 frames delivered, 395 tracked,
 # 0 dropped, alignment p50 0.49 p95 0.90 px, i.e. the sim backend's figures;
 # 9 misaligned frames at the start of the motion, as loop.circular.
-# Rings /stk_arv_loop*, LCM ports 7804-7805.
+# Rings /stk_arv_loop*, LCM ports 7805-7806 (run.instance 69).
 add_dependencies(stickies-loop-run stickies-aravis-sim-bridge)
 add_test(NAME devices.camera.aravis_loop
          COMMAND stickies-loop-run run --bin $<TARGET_FILE_DIR:stickies-supervisor>
                  --config ${CMAKE_CURRENT_SOURCE_DIR}/aravis_sim_loop.yaml
-                 --work ${CMAKE_BINARY_DIR}/test-out/loop --timeout-s 90 --name arv_loop --port 7804
+                 --work ${CMAKE_BINARY_DIR}/test-out/loop --timeout-s 90 --name arv_loop --instance 69
                  --set transport.ring=/stk_arv_loop --set rig.camera_ring=/stk_arv_loopc
                  --max-p95 1.3 --max-p50 0.7 --max-tracking-rms 0.9 --max-misaligned-shown 10)
 set_tests_properties(devices.camera.aravis_loop PROPERTIES LABELS devices RESOURCE_LOCK stickies_gige_lo TIMEOUT 150

@@ -1,0 +1,167 @@
+"""What one fault of scripts/faults did, from the run's frames (frames.csv
+rows, frames.py) and the supervisor's states (supervision.Status): inputs
+in, the table's figures out. Times are seconds since the epoch; figures in ms.
+
+  detect_ms   fault -> the supervisor's first state that shows it noticed: the
+              child's exit (kill9), its hang (stop), the request (reinit_user),
+              the loss (leave: the first loss counted after the sheet left)
+  restart_ms  fault -> the new process RUNNING (its first heartbeat)
+  listen_ms   the new process' first state (STARTING, at its exec) -> its first heartbeat
+  resume_ms   fault (or the sheet visible again) -> 20 consecutive good frames
+              after the first bad one; 0 = none bad within 1 s
+  misaligned  frames shown misaligned after it; in_0.5s: in its first 0.5 s;
+              base_1s: in the 1 s before it
+"""
+from . import frames as fr
+from .supervision import C_BACKOFF, C_EXITED, C_RUNNING, SAFE
+
+SLACK_S = 0.0005   # a state published within this before the fault still counts as after it
+RESUME_RUN = 20    # consecutive good frames that make "aligned again"
+RESUME_WITHIN_S = 1.0  # a fault whose first bad frame is later than this did not misalign anything
+
+
+def shown_between(rows, t0, t1):
+    """Frames exposed in [t0, t1) that showed content misaligned."""
+    return sum(1 for r in rows if t0 <= r["wall"] < t1 and r["shown"])
+
+
+def resume_after(rows, t):
+    """(ms from t to RESUME_RUN consecutive good frames after the first bad one or None, frames shown misaligned)."""
+    after = [r for r in rows if r["wall"] >= t]
+    if not after:
+        return None, 0
+    misaligned = sum(1 for r in after if r["shown"])
+    first_bad = next((i for i, r in enumerate(after) if not fr.good(r)), None)
+    if first_bad is None or after[first_bad]["wall"] - t > RESUME_WITHIN_S:
+        return 0.0, misaligned
+    for j in range(first_bad, len(after) - RESUME_RUN):
+        if all(fr.good(r) for r in after[j:j + RESUME_RUN]):
+            return (after[j]["wall"] - t) * 1000.0, misaligned
+    return None, misaligned
+
+
+def _child_before(statuses, svc, t):
+    last = None
+    for s in statuses:
+        if s.t >= t - SLACK_S:
+            break
+        last = s.children.get(svc, last)
+    return last
+
+
+def _after(statuses, t):
+    return [s for s in statuses if s.t >= t - SLACK_S]
+
+
+def exit_seen(statuses, svc, t, hung=False):
+    """The first state from t on in which `svc` is no longer the process that ran before (a hang when `hung`)."""
+    before = _child_before(statuses, svc, t)
+    for s in _after(statuses, t):
+        c = s.children.get(svc)
+        if c is None:
+            continue
+        gone = (c.state != C_RUNNING or (before is not None and (c.restarts > before.restarts or c.pid != before.pid)))
+        if gone and (not hung or c.last_exit.startswith("hung")):
+            return s
+    return None
+
+
+def running_again(statuses, svc, t):
+    """(the first state from t on with a new `svc` process RUNNING, ms from its first state to its first heartbeat)."""
+    before = _child_before(statuses, svc, t)
+    old_pid = before.pid if before else 0
+    started = None
+    for s in _after(statuses, t):
+        c = s.children.get(svc)
+        if c is None or c.pid in (0, old_pid):
+            continue
+        if started is None or c.pid != started[1]:
+            started = (s.t, c.pid)
+        if c.state == C_RUNNING:
+            listen = (c.heartbeat_t - started[0]) * 1000.0 if c.heartbeat_t > 0 else None
+            return s, listen
+    return None, None
+
+
+def reinit_requested(statuses, t):
+    """The first state from t on that counts one more loss or user request."""
+    before = [s.reinit_losses for s in statuses if s.t < t - SLACK_S]
+    losses = before[-1] if before else 0
+    return next((s for s in _after(statuses, t) if s.reinit_losses > losses), None)
+
+
+def reinit_attempts(statuses):
+    """Re-initialisation attempts made (each has its own request id; the start-up init is attempt 0)."""
+    return len({s.reinit_request_id for s in statuses if s.reinit_attempt >= 1})
+
+
+def safe_after_last_exit(statuses, svc):
+    """ms from the last exit of `svc` seen before SAFE to SAFE, None without both."""
+    safe = next((s for s in statuses if s.state == SAFE), None)
+    if safe is None:
+        return None
+    last_exit, prev = None, None
+    for s in statuses:
+        if s.t > safe.t:
+            break
+        c = s.children.get(svc)
+        if c is not None and c.state in (C_BACKOFF, C_EXITED) and (prev is None or prev.state != c.state or
+                                                                   c.restarts != prev.restarts):
+            last_exit = s
+        prev = c if c is not None else prev
+    return None if last_exit is None else (safe.t - last_exit.t) * 1000.0
+
+
+def how(statuses, resumed, rc):
+    """resume / re-init (n attempts) / SAFE, as the table writes it."""
+    n = reinit_attempts(statuses)
+    text = ", ".join(x for x in ["resume" if resumed else "", f"re-init ({n} attempts)" if n else ""] if x) or "-"
+    return text + (", SAFE (exit 3)" if rc == 3 else "")
+
+
+def evaluate(name, victim, t_fault, rows, statuses, resumed, rc, leave_at_s=2.5, back_at_s=3.0):
+    """The figures of fault `name` (kill9_S, stop_S, stop_fast, crashloop, reinit_user, leave).
+
+    victim: the service hit (None for reinit_user and leave); t_fault: when it
+    was injected (None: not injected; leave's time comes from the frames: the
+    sheet goes at rig time leave_at_s and is back at back_at_s).
+    """
+    row = {"detect_ms": None, "restart_ms": None, "listen_ms": None, "resume_ms": None, "misaligned": None,
+           "in_0.5s": None, "base_1s": None, "how": ""}
+    kind = name.split("_")[0]
+    if name == "crashloop":
+        row["detect_ms"] = safe_after_last_exit(statuses, victim)
+        safe = any(s.state == SAFE for s in statuses)
+        row["how"] = f"SAFE (exit {rc})" if safe else f"no SAFE (exit {rc})"
+        return row
+    if t_fault is None and name != "leave":
+        return row
+    if name == "leave":
+        back = fr.first_at(rows, back_at_s)
+        if back is not None:
+            row["resume_ms"], row["misaligned"] = resume_after(rows, back)
+            gone = fr.first_at(rows, leave_at_s, back)
+            row["in_0.5s"] = shown_between(rows, gone, gone + 0.5)
+            row["base_1s"] = shown_between(rows, gone - 1.0, gone)
+        gone = fr.first_at(rows, leave_at_s)
+        lost = reinit_requested(statuses, gone) if gone is not None else None
+        if lost is not None and gone is not None:
+            row["detect_ms"] = (lost.t - gone) * 1000.0
+    else:
+        if name == "reinit_user":
+            d = reinit_requested(statuses, t_fault)
+        else:
+            d = exit_seen(statuses, victim, t_fault, hung=kind == "stop")
+        if d is not None:
+            row["detect_ms"] = (d.t - t_fault) * 1000.0
+        if victim:
+            r, listen = running_again(statuses, victim, t_fault)
+            if r is not None:
+                row["restart_ms"] = (r.t - t_fault) * 1000.0
+                row["listen_ms"] = listen
+        if rows:
+            row["resume_ms"], row["misaligned"] = resume_after(rows, t_fault)
+            row["in_0.5s"] = shown_between(rows, t_fault, t_fault + 0.5)
+            row["base_1s"] = shown_between(rows, t_fault - 1.0, t_fault)
+    row["how"] = how(statuses, resumed, rc)
+    return row

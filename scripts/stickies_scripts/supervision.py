@@ -1,0 +1,44 @@
+"""supervisor_t (STICKIES_SUPERVISOR, published at 2 Hz and on every change)
+as a time series: plain records, so that the fault decisions can be tested
+on streams written by hand.
+"""
+import collections
+
+from . import lcmlog, lcmtypes
+
+CHANNEL = "STICKIES_SUPERVISOR"
+TEMPLATES_CHANNEL = "STICKIES_TEMPLATES"
+
+# supervisor_t.state and child_status_t.state (lcmtypes/*.lcm).
+RUNNING, SAFE, STOPPING = 0, 1, 2
+C_STOPPED, C_STARTING, C_RUNNING, C_STOPPING, C_BACKOFF, C_EXITED = range(6)
+
+# t: publication time (s since the epoch); children: {name: Child}.
+Status = collections.namedtuple(
+    "Status", "t state reason reinit_state reinit_attempt reinit_request_id reinit_losses children")
+# heartbeat_t: receive time of its last heartbeat (s since the epoch), 0 if none.
+Child = collections.namedtuple("Child", "pid state restarts last_exit heartbeat_t")
+
+
+def from_message(m):
+    """A Status of a decoded stickies.supervisor_t."""
+    kids = {c.name: Child(c.pid, c.state, c.restarts, c.last_exit, c.last_heartbeat_utime / 1e6) for c in m.children}
+    return Status(m.utime / 1e6, m.state, m.reason, m.reinit_state, m.reinit_attempt, m.reinit_request_id,
+                  m.reinit_losses, kids)
+
+
+def read_log(path, types):
+    """(statuses in order of publication, any templates republished for a resume) of a loop.lcmlog."""
+    events = lcmlog.read(path, {CHANNEL, TEMPLATES_CHANNEL}) or []
+    statuses = [from_message(m) for _, m in lcmtypes.decode_all([e for e in events if e.channel == CHANNEL],
+                                                                   types.supervisor_t)]
+    statuses.sort(key=lambda s: s.t)
+    resumed = any(m.resume for _, m in lcmtypes.decode_all([e for e in events if e.channel == TEMPLATES_CHANNEL],
+                                                            types.templates_t))
+    return statuses, resumed
+
+
+def tracking(events, types):
+    """Whether any supervisor_t of `events` says the loop is tracking (re-init state TRACKING)."""
+    return any(m.reinit_state == "TRACKING"
+               for _, m in lcmtypes.decode_all([e for e in events if e.channel == CHANNEL], types.supervisor_t))

@@ -1,0 +1,62 @@
+"""/proc scanning on a child process this test starts."""
+import os
+import subprocess
+import sys
+import time
+import unittest
+
+from stickies_scripts import procs
+
+
+class ProcsTest(unittest.TestCase):
+    def setUp(self):
+        # A child whose argv looks like a service's: --name and a --set marker.
+        self.child = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)", "--name", "fake_service",
+                                       "--set", "run.instance=4321"])
+        for _ in range(100):  # until it has exec'ed
+            if procs.argv(self.child.pid) and "fake_service" in procs.argv(self.child.pid):
+                break
+            time.sleep(0.02)
+
+    def tearDown(self):
+        self.child.kill()
+        self.child.wait()
+
+    def test_children_and_argv(self):
+        self.assertIn(self.child.pid, procs.children(os.getpid()))
+        self.assertNotIn(os.getpid(), procs.children(os.getpid()))
+        av = procs.argv(self.child.pid)
+        self.assertEqual(av[-4:-1], ["fake_service", "--set", "run.instance=4321"])
+
+    def test_service_lookup(self):
+        self.assertEqual(procs.find_service("fake_service", "run.instance=4321"), self.child.pid)
+        self.assertIsNone(procs.find_service("fake_service", "run.instance=432"))  # a whole element, not a prefix
+        self.assertIsNone(procs.find_service("other", "run.instance=4321"))
+
+    def test_usage(self):
+        self.assertGreaterEqual(procs.cpu_ticks(self.child.pid), 0)
+        rss, fds = procs.rss_fds(self.child.pid)
+        self.assertGreater(rss, 0)
+        self.assertGreaterEqual(fds, 3)
+
+    def test_gone_process(self):
+        self.child.kill()
+        self.child.wait()
+        self.assertIsNone(procs.argv(self.child.pid))
+        self.assertIsNone(procs.rss_fds(self.child.pid))
+        self.assertNotIn(self.child.pid, procs.children(os.getpid()))
+        with self.assertRaises(OSError):
+            procs.cpu_ticks(self.child.pid)
+
+    def test_names(self):
+        self.assertEqual(procs.service_name(["/b/stickies-controller", "--name", "controller"]), "controller")
+        self.assertEqual(procs.service_name(["/usr/bin/lcm-logger", "-q", "/o/loop.lcmlog", ""]),
+                         "lcm-logger loop.lcmlog")
+        self.assertEqual(procs.service_name(["/b/stickies-analyze", "x"]), "stickies-analyze")
+        self.assertIsNone(procs.service_name(None))
+        self.assertEqual(procs.program_name(["/b/stickies-rig-sim", "--config"]), "rig-sim")
+        self.assertEqual(procs.program_name(["/bin/sh", "-c"]), "sh")
+
+
+if __name__ == "__main__":
+    unittest.main()
