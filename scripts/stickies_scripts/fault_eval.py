@@ -6,7 +6,10 @@ in, the table's figures out. Times are seconds since the epoch; figures in ms.
               child's exit (kill9), its hang (stop), the request (reinit_user),
               the loss (leave: the first loss counted after the sheet left)
   restart_ms  fault -> the new process RUNNING (its first heartbeat)
-  listen_ms   the new process' first state (STARTING, at its exec) -> its first heartbeat
+  listen_ms   the new process' exec -> its first heartbeat, as the supervisor
+              measured it: no message carries the exec time (child_status_t is
+              published after all of a restart's children started, tens of ms
+              late under load), so this one figure is its log line
   resume_ms   fault (or the sheet visible again) -> 20 consecutive good frames
               after the first bad one; 0 = none bad within 1 s
   misaligned  frames shown misaligned after it; in_0.5s: in its first 0.5 s;
@@ -67,20 +70,31 @@ def exit_seen(statuses, svc, t, hung=False):
 
 
 def running_again(statuses, svc, t):
-    """(the first state from t on with a new `svc` process RUNNING, ms from its first state to its first heartbeat)."""
+    """The first state from t on with a new `svc` process RUNNING."""
     before = _child_before(statuses, svc, t)
     old_pid = before.pid if before else 0
-    started = None
     for s in _after(statuses, t):
         c = s.children.get(svc)
-        if c is None or c.pid in (0, old_pid):
+        if c is not None and c.pid not in (0, old_pid) and c.state == C_RUNNING:
+            return s
+    return None
+
+
+def listen_after_exec(log_lines, svc):
+    """ms of the supervisor's "SVC listening N ms after exec (start K)" line of the first restart (K >= 1)."""
+    head = f"supervisor: {svc} listening "
+    for line in log_lines:
+        _, found, rest = line.partition(head)
+        if not found:
             continue
-        if started is None or c.pid != started[1]:
-            started = (s.t, c.pid)
-        if c.state == C_RUNNING:
-            listen = (c.heartbeat_t - started[0]) * 1000.0 if c.heartbeat_t > 0 else None
-            return s, listen
-    return None, None
+        ms, _, tail = rest.partition(" ms after exec (start ")
+        start = tail.partition(")")[0]
+        if start.isdigit() and int(start) >= 1:
+            try:
+                return float(ms)
+            except ValueError:
+                return None
+    return None
 
 
 def reinit_requested(statuses, t):
@@ -88,11 +102,6 @@ def reinit_requested(statuses, t):
     before = [s.reinit_losses for s in statuses if s.t < t - SLACK_S]
     losses = before[-1] if before else 0
     return next((s for s in _after(statuses, t) if s.reinit_losses > losses), None)
-
-
-def reinit_attempts(statuses):
-    """Re-initialisation attempts made (each has its own request id; the start-up init is attempt 0)."""
-    return len({s.reinit_request_id for s in statuses if s.reinit_attempt >= 1})
 
 
 def safe_after_last_exit(statuses, svc):
@@ -112,20 +121,22 @@ def safe_after_last_exit(statuses, svc):
     return None if last_exit is None else (safe.t - last_exit.t) * 1000.0
 
 
-def how(statuses, resumed, rc):
+def how(init_requests, resumed, rc):
     """resume / re-init (n attempts) / SAFE, as the table writes it."""
-    n = reinit_attempts(statuses)
+    n = init_requests
     text = ", ".join(x for x in ["resume" if resumed else "", f"re-init ({n} attempts)" if n else ""] if x) or "-"
     return text + (", SAFE (exit 3)" if rc == 3 else "")
 
 
-def evaluate(name, victim, t_fault, rows, statuses, resumed, rc, leave_at_s=2.5, back_at_s=3.0):
+def evaluate(name, victim, t_fault, rows, run, rc, log_lines=(), leave_at_s=2.5, back_at_s=3.0):
     """The figures of fault `name` (kill9_S, stop_S, stop_fast, crashloop, reinit_user, leave).
 
     victim: the service hit (None for reinit_user and leave); t_fault: when it
     was injected (None: not injected; leave's time comes from the frames: the
-    sheet goes at rig time leave_at_s and is back at back_at_s).
+    sheet goes at rig time leave_at_s and is back at back_at_s); run: the
+    supervision.RunLog; rc: the supervisor's exit code; log_lines: its output (listen_ms).
     """
+    statuses = run.statuses
     row = {"detect_ms": None, "restart_ms": None, "listen_ms": None, "resume_ms": None, "misaligned": None,
            "in_0.5s": None, "base_1s": None, "how": ""}
     kind = name.split("_")[0]
@@ -155,13 +166,13 @@ def evaluate(name, victim, t_fault, rows, statuses, resumed, rc, leave_at_s=2.5,
         if d is not None:
             row["detect_ms"] = (d.t - t_fault) * 1000.0
         if victim:
-            r, listen = running_again(statuses, victim, t_fault)
+            r = running_again(statuses, victim, t_fault)
             if r is not None:
                 row["restart_ms"] = (r.t - t_fault) * 1000.0
-                row["listen_ms"] = listen
+            row["listen_ms"] = listen_after_exec(log_lines, victim)
         if rows:
             row["resume_ms"], row["misaligned"] = resume_after(rows, t_fault)
             row["in_0.5s"] = shown_between(rows, t_fault, t_fault + 0.5)
             row["base_1s"] = shown_between(rows, t_fault - 1.0, t_fault)
-    row["how"] = how(statuses, resumed, rc)
+    row["how"] = how(run.init_requests, run.resumed, rc)
     return row

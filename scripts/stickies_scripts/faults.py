@@ -132,11 +132,13 @@ def run_one(i, name, a, types):
         sup.kill()
         sup.wait()
         note = "supervisor did not finish"
-    statuses, resumed = supervision.read_log(os.path.join(out, "loop.lcmlog"), types)
+    run = supervision.read_log(os.path.join(out, "loop.lcmlog"), types)
+    with open(os.path.join(out, "supervisor.log"), errors="replace") as f:
+        log_lines = f.read().splitlines()
     csvp = os.path.join(out, "frames.csv")
     rows = frames.read(csvp) if os.path.exists(csvp) else []
     row = {"fault": name}
-    row.update(fault_eval.evaluate(name, victim(name), t_fault, rows, statuses, resumed, sup.returncode))
+    row.update(fault_eval.evaluate(name, victim(name), t_fault, rows, run, sup.returncode, log_lines))
     row["note"] = note
     row["goal"], row["met"] = goal(name, row)
     return row

@@ -8,6 +8,7 @@ from . import lcmlog, lcmtypes
 
 CHANNEL = "STICKIES_SUPERVISOR"
 TEMPLATES_CHANNEL = "STICKIES_TEMPLATES"
+MODE_CHANNEL = "STICKIES_MODE"
 
 # supervisor_t.state and child_status_t.state (lcmtypes/*.lcm).
 RUNNING, SAFE, STOPPING = 0, 1, 2
@@ -16,6 +17,10 @@ C_STOPPED, C_STARTING, C_RUNNING, C_STOPPING, C_BACKOFF, C_EXITED = range(6)
 # t: publication time (s since the epoch); children: {name: Child}.
 Status = collections.namedtuple(
     "Status", "t state reason reinit_state reinit_attempt reinit_request_id reinit_losses children")
+# What a loop.lcmlog says of the supervision: the states, whether templates were
+# republished for a resume, and how many initialisations the supervisor requested
+# (mode_t MODE_INIT: one a re-init attempt; supervisor_t, at 2 Hz, can miss some).
+RunLog = collections.namedtuple("RunLog", "statuses resumed init_requests")
 # heartbeat_t: receive time of its last heartbeat (s since the epoch), 0 if none.
 Child = collections.namedtuple("Child", "pid state restarts last_exit heartbeat_t")
 
@@ -28,14 +33,17 @@ def from_message(m):
 
 
 def read_log(path, types):
-    """(statuses in order of publication, any templates republished for a resume) of a loop.lcmlog."""
-    events = lcmlog.read(path, {CHANNEL, TEMPLATES_CHANNEL}) or []
-    statuses = [from_message(m) for _, m in lcmtypes.decode_all([e for e in events if e.channel == CHANNEL],
-                                                                   types.supervisor_t)]
-    statuses.sort(key=lambda s: s.t)
-    resumed = any(m.resume for _, m in lcmtypes.decode_all([e for e in events if e.channel == TEMPLATES_CHANNEL],
-                                                            types.templates_t))
-    return statuses, resumed
+    """The RunLog of a loop.lcmlog (statuses in order of publication)."""
+    events = lcmlog.read(path, {CHANNEL, TEMPLATES_CHANNEL, MODE_CHANNEL}) or []
+
+    def decoded(channel, cls):
+        return [m for _, m in lcmtypes.decode_all([e for e in events if e.channel == channel], cls)]
+
+    statuses = sorted((from_message(m) for m in decoded(CHANNEL, types.supervisor_t)), key=lambda s: s.t)
+    resumed = any(m.resume for m in decoded(TEMPLATES_CHANNEL, types.templates_t))
+    inits = sum(1 for m in decoded(MODE_CHANNEL, types.mode_t)
+                if m.mode == types.mode_t.MODE_INIT and m.source == "supervisor")
+    return RunLog(statuses, resumed, inits)
 
 
 def tracking(events, types):

@@ -1,7 +1,8 @@
 // Writes a small LCM log through lcm::LogFile (the format lcm-logger writes)
 // for the tests of scripts/stickies_scripts: three supervisor_t (a child
 // killed, restarted, RUNNING again), one templates_t republished for a
-// resume, and one message on another channel. tests/scripts/test_lcmlog.py
+// resume, two mode_t (an init the supervisor requested, one from someone
+// else), and one message on another channel. tests/scripts/test_lcmlog.py
 // checks that the Python reader decodes exactly these values.
 //   stickies-scripts-log-writer OUT.lcmlog
 #include <cstdio>
@@ -10,6 +11,7 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "stickies/mode_t.hpp"
 #include "stickies/supervisor_t.hpp"
 #include "stickies/templates_t.hpp"
 
@@ -78,6 +80,13 @@ int main(int argc, char** argv) {
   ok = ok && write(log, t0 + 40'000, "STICKIES_TEMPLATES", t);
   stickies::templates_t not_status{};
   ok = ok && write(log, t0 + 45'000, "STICKIES_OTHER", not_status);
+  stickies::mode_t init{};
+  init.mode = stickies::mode_t::MODE_INIT;
+  init.source = "supervisor";
+  init.request_id = 1;
+  ok = ok && write(log, t0 + 50'000, "STICKIES_MODE", init);
+  init.source = "user";
+  ok = ok && write(log, t0 + 60'000, "STICKIES_MODE", init);
   ok = ok && write(log, t0 + 280'010, "STICKIES_SUPERVISOR",
                    status(t0 + 280'000, C::RUNNING, 200, 1, "signal 9 (Killed)", t0 + 275'000));
   if (!ok) {

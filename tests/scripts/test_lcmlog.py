@@ -27,11 +27,12 @@ class LcmLogTest(unittest.TestCase):
     def test_events_in_order_with_channel_and_receive_time(self):
         ev = lcmlog.read(self.path)
         self.assertEqual([e.channel for e in ev], ["STICKIES_SUPERVISOR", "STICKIES_SUPERVISOR", "STICKIES_TEMPLATES",
-                                                   "STICKIES_OTHER", "STICKIES_SUPERVISOR"])
-        self.assertEqual([e.number for e in ev], [0, 1, 2, 3, 4])
+                                                   "STICKIES_OTHER", "STICKIES_MODE", "STICKIES_MODE",
+                                                   "STICKIES_SUPERVISOR"])
+        self.assertEqual([e.number for e in ev], [0, 1, 2, 3, 4, 5, 6])
         self.assertEqual(ev[0].utime, T0 + 10)
         self.assertEqual(lcmlog.channel_counts(self.path),
-                         {"STICKIES_SUPERVISOR": 3, "STICKIES_TEMPLATES": 1, "STICKIES_OTHER": 1})
+                         {"STICKIES_SUPERVISOR": 3, "STICKIES_TEMPLATES": 1, "STICKIES_OTHER": 1, "STICKIES_MODE": 2})
         self.assertEqual(len(lcmlog.read(self.path, {"STICKIES_TEMPLATES"})), 1)
 
     def test_missing_file(self):
@@ -67,12 +68,13 @@ class LcmLogTest(unittest.TestCase):
             first = tail.poll()
             f.write(data[50:])
         rest = tail.poll()
-        self.assertEqual([e.number for e in first + rest], [0, 1, 2, 3, 4])
+        self.assertEqual([e.number for e in first + rest], list(range(7)))
         self.assertEqual(tail.poll(), [])
 
     def test_supervisor_series_and_resume(self):
-        statuses, resumed = supervision.read_log(self.path, self.types)
+        statuses, resumed, inits = supervision.read_log(self.path, self.types)
         self.assertTrue(resumed)
+        self.assertEqual(inits, 1)  # the user's request is not the supervisor's
         self.assertEqual([s.t for s in statuses], [T0 / 1e6, (T0 + 30_000) / 1e6, (T0 + 280_000) / 1e6])
         c = [s.children["controller"] for s in statuses]
         self.assertEqual([x.pid for x in c], [100, 0, 200])
