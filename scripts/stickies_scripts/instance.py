@@ -2,6 +2,7 @@
 LCM ports and shm names. The values come from stickies-config, which
 resolves a config as the services do, so they are derived in one place.
 """
+import os
 import subprocess
 import sys
 
@@ -41,7 +42,6 @@ class Instance:
 
 def resolve(bin_dir, config, number, sets=()):
     """Instance `number` of `config` with `sets` applied, as stickies-config prints it."""
-    import os
     exe = os.path.join(bin_dir, "stickies-config")
     argv = [exe, "--config", config]
     for s in list(sets) + [f"run.instance={number}"]:
