@@ -12,6 +12,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "stickies_version.h"
 #include "util/config.h"
 #include "util/run_instance.h"
 
@@ -31,6 +32,7 @@ int main(int argc, char** argv) {
   CLI::App app{"stickies-config: print config values as the services resolve them (run.instance included)"};
   std::string config_path;
   std::vector<std::string> overrides, keys;
+  app.set_version_flag("--version", "stickies-config " STICKIES_VERSION);
   app.add_option("--config", config_path, "YAML config (configs/sim.yaml); none: the built-in defaults only");
   app.add_option("--set", overrides, "override a config key: key.sub=value (repeatable)")->allow_extra_args(false);
   app.add_option("keys", keys, "dotted keys to print, one a line")->required();
