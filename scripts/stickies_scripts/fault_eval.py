@@ -2,9 +2,9 @@
 rows, frames.py) and the supervisor's states (supervision.Status): inputs
 in, the table's figures out. Times are seconds since the epoch; figures in ms.
 
-  detect_ms   fault -> the supervisor's first state that shows it noticed: the
-              child's exit (kill9), its hang (stop), the request (reinit_user),
-              the loss (leave: the first loss counted after the sheet left)
+  detect_ms   fault -> the supervisor noticed: its first state with the child's
+              exit (kill9) or hang (stop); its first initialisation request
+              (reinit_user; leave: after the sheet left)
   restart_ms  fault -> the new process RUNNING (its first heartbeat)
   listen_ms   the new process' exec -> its first heartbeat, as the supervisor
               measured it: no message carries the exec time (child_status_t is
@@ -97,11 +97,9 @@ def listen_after_exec(log_lines, svc):
     return None
 
 
-def reinit_requested(statuses, t):
-    """The first state from t on that counts one more loss or user request."""
-    before = [s.reinit_losses for s in statuses if s.t < t - SLACK_S]
-    losses = before[-1] if before else 0
-    return next((s for s in _after(statuses, t) if s.reinit_losses > losses), None)
+def init_requested(init_requests, t):
+    """The time of the supervisor's first initialisation request from t on (mode_t MODE_INIT), None if none."""
+    return next((r for r in init_requests if r >= t - SLACK_S), None)
 
 
 def safe_after_last_exit(statuses, svc):
@@ -123,7 +121,7 @@ def safe_after_last_exit(statuses, svc):
 
 def how(init_requests, resumed, rc):
     """resume / re-init (n attempts) / SAFE, as the table writes it."""
-    n = init_requests
+    n = len(init_requests)
     text = ", ".join(x for x in ["resume" if resumed else "", f"re-init ({n} attempts)" if n else ""] if x) or "-"
     return text + (", SAFE (exit 3)" if rc == 3 else "")
 
@@ -155,16 +153,17 @@ def evaluate(name, victim, t_fault, rows, run, rc, log_lines=(), leave_at_s=2.5,
             row["in_0.5s"] = shown_between(rows, gone, gone + 0.5)
             row["base_1s"] = shown_between(rows, gone - 1.0, gone)
         gone = fr.first_at(rows, leave_at_s)
-        lost = reinit_requested(statuses, gone) if gone is not None else None
-        if lost is not None and gone is not None:
-            row["detect_ms"] = (lost.t - gone) * 1000.0
+        lost = init_requested(run.init_requests, gone) if gone is not None else None
+        if lost is not None:
+            row["detect_ms"] = (lost - gone) * 1000.0
     else:
         if name == "reinit_user":
-            d = reinit_requested(statuses, t_fault)
+            d = init_requested(run.init_requests, t_fault)
         else:
             d = exit_seen(statuses, victim, t_fault, hung=kind == "stop")
+            d = d.t if d is not None else None
         if d is not None:
-            row["detect_ms"] = (d.t - t_fault) * 1000.0
+            row["detect_ms"] = (d - t_fault) * 1000.0
         if victim:
             r = running_again(statuses, victim, t_fault)
             if r is not None:

@@ -18,8 +18,9 @@ C_STOPPED, C_STARTING, C_RUNNING, C_STOPPING, C_BACKOFF, C_EXITED = range(6)
 Status = collections.namedtuple(
     "Status", "t state reason reinit_state reinit_attempt reinit_request_id reinit_losses children")
 # What a loop.lcmlog says of the supervision: the states, whether templates were
-# republished for a resume, and how many initialisations the supervisor requested
-# (mode_t MODE_INIT: one a re-init attempt; supervisor_t, at 2 Hz, can miss some).
+# republished for a resume, and when the supervisor requested an initialisation
+# (mode_t MODE_INIT publication times, s: one a re-init attempt, sent the moment
+# it decides; supervisor_t shows re-init changes only at its next 2 Hz publication).
 RunLog = collections.namedtuple("RunLog", "statuses resumed init_requests")
 # heartbeat_t: receive time of its last heartbeat (s since the epoch), 0 if none.
 Child = collections.namedtuple("Child", "pid state restarts last_exit heartbeat_t")
@@ -41,8 +42,8 @@ def read_log(path, types):
 
     statuses = sorted((from_message(m) for m in decoded(CHANNEL, types.supervisor_t)), key=lambda s: s.t)
     resumed = any(m.resume for m in decoded(TEMPLATES_CHANNEL, types.templates_t))
-    inits = sum(1 for m in decoded(MODE_CHANNEL, types.mode_t)
-                if m.mode == types.mode_t.MODE_INIT and m.source == "supervisor")
+    inits = sorted(m.utime / 1e6 for m in decoded(MODE_CHANNEL, types.mode_t)
+                   if m.mode == types.mode_t.MODE_INIT and m.source == "supervisor")
     return RunLog(statuses, resumed, inits)
 
 

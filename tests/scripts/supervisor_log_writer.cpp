@@ -81,6 +81,7 @@ int main(int argc, char** argv) {
   stickies::templates_t not_status{};
   ok = ok && write(log, t0 + 45'000, "STICKIES_OTHER", not_status);
   stickies::mode_t init{};
+  init.utime = t0 + 50'000;
   init.mode = stickies::mode_t::MODE_INIT;
   init.source = "supervisor";
   init.request_id = 1;

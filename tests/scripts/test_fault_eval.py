@@ -69,26 +69,27 @@ class FaultEvalTest(unittest.TestCase):
         log = ["[00:00:01.000] [supervisor] [info] supervisor: controller listening 213.0 ms after exec (start 0)",
                "[00:00:02.000] [supervisor] [info] supervisor: capture listening 12.5 ms after exec (start 1)",
                "[00:00:02.000] [supervisor] [info] supervisor: controller listening 70.4 ms after exec (start 1)"]
-        row = fault_eval.evaluate("kill9_controller", "controller", T, self.rows, RunLog(statuses, True, 2), 0, log)
+        run = RunLog(statuses, True, [T + 0.25, T + 0.29])
+        row = fault_eval.evaluate("kill9_controller", "controller", T, self.rows, run, 0, log)
         self.assertAlmostEqual(row["detect_ms"], 30.0, places=3)
         self.assertAlmostEqual(row["restart_ms"], 280.0, places=3)
         self.assertEqual(row["listen_ms"], 70.4)  # the first restart's, not the first start's
         self.assertAlmostEqual(row["resume_ms"], 100.0, places=3)
         self.assertEqual((row["misaligned"], row["in_0.5s"], row["base_1s"]), (4, 4, 1))
         self.assertEqual(row["how"], "resume, re-init (2 attempts)")
-        self.assertEqual(fault_eval.how(2, False, 3), "re-init (2 attempts), SAFE (exit 3)")
-        self.assertEqual(fault_eval.how(0, False, 0), "-")
+        self.assertEqual(fault_eval.how([1.0, 2.0], False, 3), "re-init (2 attempts), SAFE (exit 3)")
+        self.assertEqual(fault_eval.how([], False, []), "-")
 
     def test_stop_counts_only_the_hang(self):
         run = Child(100, C_RUNNING, 0, "", T)
         statuses = [status(T - 0.5, run),
                     status(T + 0.01, run, capture=Child(78, C_STARTING, 1, "exit 1", 0.0)),  # another child
                     status(T + 0.045, Child(0, C_BACKOFF, 0, "hung: progress flat for 0.03 s (killed)", T))]
-        row = fault_eval.evaluate("stop_controller", "controller", T, self.rows, RunLog(statuses, False, 0), 0)
+        row = fault_eval.evaluate("stop_controller", "controller", T, self.rows, RunLog(statuses, False, []), 0)
         self.assertAlmostEqual(row["detect_ms"], 45.0, places=3)
         self.assertIsNone(row["restart_ms"])
         exit_only = statuses[:2] + [status(T + 0.05, Child(0, C_BACKOFF, 0, "signal 9 (Killed)", T))]
-        run = RunLog(exit_only, False, 0)
+        run = RunLog(exit_only, False, [])
         self.assertIsNone(fault_eval.evaluate("stop_controller", "controller", T, self.rows, run, 0)["detect_ms"])
         # kill9 of the same: any exit counts.
         self.assertAlmostEqual(fault_eval.evaluate("kill9_controller", "controller", T, self.rows, run, 0)["detect_ms"],
@@ -98,7 +99,7 @@ class FaultEvalTest(unittest.TestCase):
         statuses = [status(T - 0.2, Child(0, C_BACKOFF, 0, "signal 9 (Killed)", 0.0)),
                     status(T - 0.1, Child(100, C_RUNNING, 1, "signal 9 (Killed)", T - 0.1)),
                     status(T + 0.5, Child(100, C_RUNNING, 1, "signal 9 (Killed)", T + 0.4))]
-        row = fault_eval.evaluate("kill9_controller", "controller", T, self.rows, RunLog(statuses, False, 0), 0)
+        row = fault_eval.evaluate("kill9_controller", "controller", T, self.rows, RunLog(statuses, False, []), 0)
         self.assertIsNone(row["detect_ms"])
         self.assertIsNone(row["restart_ms"])
 
@@ -109,29 +110,29 @@ class FaultEvalTest(unittest.TestCase):
                     status(T + 0.3, Child(102, C_RUNNING, 2, "signal 9 (Killed)", T + 0.3)),
                     status(T + 0.5, Child(0, C_EXITED, 2, "signal 9 (Killed)", 0.0)),
                     status(T + 0.504, Child(0, C_EXITED, 2, "signal 9 (Killed)", 0.0), state=SAFE)]
-        row = fault_eval.evaluate("crashloop", "controller", T + 0.3, [], RunLog(statuses, False, 0), 3)
+        row = fault_eval.evaluate("crashloop", "controller", T + 0.3, [], RunLog(statuses, False, []), 3)
         self.assertAlmostEqual(row["detect_ms"], 4.0, places=3)
         self.assertEqual(row["how"], "SAFE (exit 3)")
-        row = fault_eval.evaluate("crashloop", "controller", T, [], RunLog(statuses[:-1], False, 0), 1)
+        row = fault_eval.evaluate("crashloop", "controller", T, [], RunLog(statuses[:-1], False, []), 1)
         self.assertIsNone(row["detect_ms"])
         self.assertEqual(row["how"], "no SAFE (exit 1)")
 
     def test_reinit_user(self):
-        statuses = [status(T - 1.0, losses=0), status(T + 0.012, losses=1, attempt=1, request=3)]
-        row = fault_eval.evaluate("reinit_user", None, T, self.rows, RunLog(statuses, False, 1), 0)
+        # The state counting the request comes with the next 2 Hz status; the init request at once.
+        statuses = [status(T - 1.0, losses=0), status(T + 0.4, losses=1, attempt=1, request=3)]
+        row = fault_eval.evaluate("reinit_user", None, T, self.rows, RunLog(statuses, False, [T - 3.0, T + 0.012]), 0)
         self.assertAlmostEqual(row["detect_ms"], 12.0, places=3)
         self.assertIsNone(row["restart_ms"])
-        self.assertEqual(row["how"], "re-init (1 attempts)")
+        self.assertEqual(row["how"], "re-init (2 attempts)")
 
     def test_leave_counts_the_loss_after_the_sheet_left(self):
         # Rig time 0 at T - 2 s: the sheet goes at 2.5 s (wall T + 0.5) and is back at 3.0 s (T + 1.0).
         kinds = ["g"] * 1000 + ["b"] * 200 + ["b"] * 19 + ["s"] + ["g"] * 200
         rows = write_frames(self.csv, kinds, T - 2.0)
         gone, back = T + 0.5, T + 1.0
-        statuses = [status(T - 6.0, losses=1, attempt=1, request=1),  # a loss long before the leave
-                    status(T - 5.0, losses=1, attempt=1, request=1),
-                    status(gone + 0.06, losses=2, attempt=1, request=2)]
-        row = fault_eval.evaluate("leave", None, None, rows, RunLog(statuses, False, 0), 0)
+        statuses = [status(T - 6.0, losses=1, attempt=1, request=1), status(gone + 0.3, losses=2, attempt=1, request=2)]
+        inits = [T - 6.0, gone + 0.06]  # a loss long before the leave, then the leave's
+        row = fault_eval.evaluate("leave", None, None, rows, RunLog(statuses, False, inits), 0)
         self.assertAlmostEqual(row["detect_ms"], 60.0, places=3)
         self.assertAlmostEqual(row["resume_ms"], 50.0, places=3)  # 19 frames without a command, 1 misaligned
         self.assertEqual(row["misaligned"], 1)
@@ -139,7 +140,7 @@ class FaultEvalTest(unittest.TestCase):
         self.assertAlmostEqual(back - gone, 0.5)
 
     def test_not_injected(self):
-        row = fault_eval.evaluate("kill9_controller", "controller", None, self.rows, RunLog([], False, 0), 0)
+        row = fault_eval.evaluate("kill9_controller", "controller", None, self.rows, RunLog([], False, []), 0)
         self.assertEqual([row[k] for k in ("detect_ms", "restart_ms", "resume_ms", "misaligned")], [None] * 4)
         self.assertEqual(row["how"], "")
 

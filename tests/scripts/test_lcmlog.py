@@ -74,7 +74,7 @@ class LcmLogTest(unittest.TestCase):
     def test_supervisor_series_and_resume(self):
         statuses, resumed, inits = supervision.read_log(self.path, self.types)
         self.assertTrue(resumed)
-        self.assertEqual(inits, 1)  # the user's request is not the supervisor's
+        self.assertEqual(inits, [(T0 + 50_000) / 1e6])  # the supervisor's request, not the user's
         self.assertEqual([s.t for s in statuses], [T0 / 1e6, (T0 + 30_000) / 1e6, (T0 + 280_000) / 1e6])
         c = [s.children["controller"] for s in statuses]
         self.assertEqual([x.pid for x in c], [100, 0, 200])
