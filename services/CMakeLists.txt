@@ -1,6 +1,6 @@
-# Each service is a thin main wiring common/ to LCM (support/ holds what
-# they share). Tools that are not LCM services live here too, one folder
-# each.
+# The loop's processes, one folder each: thin mains wiring common/ to LCM
+# (support/ holds what they share; lcm_queue is the loggers' preload
+# module). The offline tools live in tools/.
 add_subdirectory(support)
 add_subdirectory(rig_sim)
 add_subdirectory(capture)
@@ -10,8 +10,4 @@ add_subdirectory(controller)
 add_subdirectory(projector)
 add_subdirectory(lcm_queue)
 add_subdirectory(supervisor)
-add_subdirectory(eval)
-add_subdirectory(analyze)
-add_subdirectory(replay)
-add_subdirectory(app_assets)
-add_subdirectory(config_tool)
+add_subdirectory(tools)

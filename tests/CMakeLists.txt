@@ -165,7 +165,7 @@ set_tests_properties(tools.lcm_logger_complete PROPERTIES LABELS "tools" TIMEOUT
 
 add_subdirectory(bench)
 
-# stickies-analyze (services/analyze): a synthetic run with known values,
+# stickies-analyze (services/tools/analyze): a synthetic run with known values,
 # offline from lcm-logger logs and live over multicast on a test-only port
 # (udpm://239.255.76.67:7699), then the binary end to end.
 add_library(stickies_analyze_synth STATIC analyze/synth_log.cpp)

@@ -3,7 +3,7 @@
 // last tracked and the newest fiducial pose it was told of (both camera px),
 // chained from an initialisation, a re-acquisition or a resume on. The
 // service (services/surface_tracker/surface_tracker_logic.h) and the offline
-// replay (services/replay) chain the same way.
+// replay (services/tools/replay) chain the same way.
 //   - start(): both poses at the detected corners (the fiducial is drawn
 //     there); a resume may give the fiducial its own pose;
 //   - tracked(): the surface pose of a tracked frame;

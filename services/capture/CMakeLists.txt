@@ -7,7 +7,3 @@ target_link_libraries(stickies_capture_aravis PUBLIC stickies_service_support Pk
 add_executable(stickies-capture main.cpp backend_factory.cpp sim_camera.cpp)
 target_link_libraries(stickies-capture PRIVATE stickies_service_support stickies_capture_aravis)
 
-# rig_sim's frames served as an in-process fake GigE Vision camera, so that
-# the loop runs through the real Aravis path (docs/camera.md).
-add_executable(stickies-aravis-sim-bridge aravis_sim_bridge.cpp)
-target_link_libraries(stickies-aravis-sim-bridge PRIVATE stickies_service_support PkgConfig::ARAVIS)

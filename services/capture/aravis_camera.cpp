@@ -40,9 +40,9 @@ std::string hex(uint32_t v) {
 
 }  // namespace
 
-AravisCamera::AravisCamera(const AravisConfig& cfg, svc::LcmEndpoint& lcm, const Channels& ch)
+AravisCamera::AravisCamera(const AravisConfig& cfg, support::LcmEndpoint& lcm, const Channels& ch)
     : cfg_(cfg), lcm_(lcm), mapper_(makePatternMapper(cfg, lcm, ch)), status_(lcm, ch.heartbeat, "capture.camera") {
-  last_frame_us_ = svc::monoUs();
+  last_frame_us_ = support::monoUs();
   thread_ = std::thread([this] { worker(); });
 }
 
@@ -101,10 +101,10 @@ void AravisCamera::worker() {
       std::shared_ptr<AravisSession> s = std::move(retired_.back());
       retired_.pop_back();
       lk.unlock();
-      const int64_t t0 = svc::monoUs();
+      const int64_t t0 = support::monoUs();
       s.reset();
-      if (svc::monoUs() - t0 > 200000)
-        spdlog::info("capture: aravis: closing the camera took {:.1f} s", (svc::monoUs() - t0) / 1e6);
+      if (support::monoUs() - t0 > 200000)
+        spdlog::info("capture: aravis: closing the camera took {:.1f} s", (support::monoUs() - t0) / 1e6);
       lk.lock();
     }
     if (stop_) break;
@@ -186,7 +186,7 @@ void AravisCamera::adopt() {
   have_offset_ = false;
   format_reported_ = false;
   starved_ = false;
-  last_frame_us_ = svc::monoUs();
+  last_frame_us_ = support::monoUs();
 }
 
 void AravisCamera::drainLcm() { lcm_.drain(); }
@@ -200,11 +200,11 @@ int8_t AravisCamera::state() const {
 }
 
 void AravisCamera::spin(int timeout_ms) {
-  const int64_t end = svc::monoUs() + static_cast<int64_t>(timeout_ms) * 1000;
+  const int64_t end = support::monoUs() + static_cast<int64_t>(timeout_ms) * 1000;
   for (;;) {
     adopt();
     drainLcm();
-    const int64_t left = end - svc::monoUs();
+    const int64_t left = end - support::monoUs();
     if (!session_) {
       if (left > 0) waitLcm(std::min<int64_t>(left, 10000));
     } else {
@@ -215,7 +215,7 @@ void AravisCamera::spin(int timeout_ms) {
       }
       checkHealth();
     }
-    if (svc::monoUs() >= end) break;
+    if (support::monoUs() >= end) break;
   }
   uint64_t delivered;
   {
@@ -241,7 +241,7 @@ void AravisCamera::onBuffer(ArvBuffer* b) {
                    statusName(st), n);
     return;
   }
-  last_frame_us_ = svc::monoUs();
+  last_frame_us_ = support::monoUs();
   starved_ = false;
   const ArvPixelFormat pf = arv_buffer_get_image_pixel_format(b);
   const int w = arv_buffer_get_image_width(b), h = arv_buffer_get_image_height(b);
@@ -296,7 +296,7 @@ void AravisCamera::onBuffer(ArvBuffer* b) {
     have_offset_ = true;
     f.exposure_utime = (dev_ns + offset_ns_) / 1000;
   } else {
-    f.exposure_utime = sys_ns ? sys_ns / 1000 : svc::nowUtime();
+    f.exposure_utime = sys_ns ? sys_ns / 1000 : support::nowUtime();
   }
   if (cfg_.pattern_source == PatternSource::kLineStatus && session_->chunkParser() && arv_buffer_has_chunks(b)) {
     GError* err = nullptr;
@@ -313,8 +313,8 @@ void AravisCamera::onBuffer(ArvBuffer* b) {
   bool retry = false;
   bool ok = mapper_->map(f, meta_, &retry);
   // sim: rig_sim's announcement and the frame race each other; give LCM a moment.
-  const int64_t until = svc::monoUs() + static_cast<int64_t>(cfg_.sim_match_wait_ms) * 1000;
-  while (!ok && retry && svc::monoUs() < until) {
+  const int64_t until = support::monoUs() + static_cast<int64_t>(cfg_.sim_match_wait_ms) * 1000;
+  while (!ok && retry && support::monoUs() < until) {
     waitLcm(1000);
     ok = mapper_->map(f, meta_, &retry);
   }
@@ -350,11 +350,11 @@ void AravisCamera::checkHealth() {
   }
   if (lost.empty() && session_->controlLost()) lost = "the camera's control channel was lost (heartbeat failed)";
   if (!lost.empty()) return disconnect(lost);
-  const int64_t quiet_us = svc::monoUs() - last_frame_us_;
+  const int64_t quiet_us = support::monoUs() - last_frame_us_;
   if (quiet_us < static_cast<int64_t>(cfg_.frame_timeout_ms) * 1000) return;
   // No frame for a while: a trigger line that is not driven, or a camera
   // that is gone. Log once per silence, ask the connection thread to probe.
-  last_frame_us_ = svc::monoUs();
+  last_frame_us_ = support::monoUs();
   {
     std::lock_guard<std::mutex> lk(mu_);
     ++counters_.frame_timeouts;
@@ -384,7 +384,7 @@ void AravisCamera::disconnect(const std::string& why) {
   cv_.notify_all();
 }
 
-std::unique_ptr<CameraBackend> makeAravisCamera(const Config& c, svc::LcmEndpoint& lcm, const Channels& ch) {
+std::unique_ptr<CameraBackend> makeAravisCamera(const Config& c, support::LcmEndpoint& lcm, const Channels& ch) {
   return std::make_unique<AravisCamera>(parseAravisConfig(c), lcm, ch);
 }
 

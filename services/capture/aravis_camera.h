@@ -43,7 +43,7 @@ struct AravisCounters {
 
 class AravisCamera final : public CameraBackend {
  public:
-  AravisCamera(const AravisConfig& cfg, svc::LcmEndpoint& lcm, const Channels& ch);
+  AravisCamera(const AravisConfig& cfg, support::LcmEndpoint& lcm, const Channels& ch);
   ~AravisCamera() override;
 
   void start(Sink sink) override { sink_ = std::move(sink); }
@@ -68,9 +68,9 @@ class AravisCamera final : public CameraBackend {
   int8_t state() const;
 
   AravisConfig cfg_;
-  svc::LcmEndpoint& lcm_;
+  support::LcmEndpoint& lcm_;
   std::unique_ptr<PatternMapper> mapper_;
-  svc::Heartbeat status_;
+  support::Heartbeat status_;
   Sink sink_;
 
   // Shared with the connection thread (mu_).

@@ -31,7 +31,7 @@ namespace {
 /// The projector's last reported state and the slot arithmetic on it.
 class ProjectorStateMapper : public PatternMapper {
  public:
-  ProjectorStateMapper(const AravisConfig& c, svc::LcmEndpoint& lcm, const Channels& ch)
+  ProjectorStateMapper(const AravisConfig& c, support::LcmEndpoint& lcm, const Channels& ch)
       : binary_fps_(c.binary_fps), per_camera_(c.binary_per_camera) {
     lcm.subscribe<projector_state_t>(ch.projector_state, [this](const projector_state_t& m, int64_t) {
       if (!have_ || m.mode != state_.mode) mode_changed_ = true;
@@ -78,7 +78,7 @@ class ProjectorStateMapper : public PatternMapper {
 /// F/~F from a line in the frame's chunk data; the rest as projector_state.
 class LineStatusMapper final : public ProjectorStateMapper {
  public:
-  LineStatusMapper(const AravisConfig& c, svc::LcmEndpoint& lcm, const Channels& ch)
+  LineStatusMapper(const AravisConfig& c, support::LcmEndpoint& lcm, const Channels& ch)
       : ProjectorStateMapper(c, lcm, ch), bit_(c.line_bit) {}
 
   bool map(const FrameFacts& f, frame_t& meta, bool* retry) override {
@@ -102,7 +102,7 @@ class LineStatusMapper final : public ProjectorStateMapper {
 /// rig_sim's metadata of the frame whose GigE id the sim bridge derived from its seq.
 class SimMapper final : public PatternMapper {
  public:
-  SimMapper(svc::LcmEndpoint& lcm, const Channels& ch) {
+  SimMapper(support::LcmEndpoint& lcm, const Channels& ch) {
     lcm.subscribe<frame_t>(ch.sim_camera, [this](const frame_t& m, int64_t) {
       recent_.push_back(m);
       recent_.back().ring.clear();
@@ -138,7 +138,7 @@ class SimMapper final : public PatternMapper {
 
 }  // namespace
 
-std::unique_ptr<PatternMapper> makePatternMapper(const AravisConfig& c, svc::LcmEndpoint& lcm, const Channels& ch) {
+std::unique_ptr<PatternMapper> makePatternMapper(const AravisConfig& c, support::LcmEndpoint& lcm, const Channels& ch) {
   switch (c.pattern_source) {
     case PatternSource::kProjectorState: return std::make_unique<ProjectorStateMapper>(c, lcm, ch);
     case PatternSource::kLineStatus: return std::make_unique<LineStatusMapper>(c, lcm, ch);

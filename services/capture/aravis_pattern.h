@@ -59,7 +59,7 @@ class PatternMapper {
 };
 
 /// The mapper named by cfg.pattern_source; subscribes on `lcm`.
-std::unique_ptr<PatternMapper> makePatternMapper(const AravisConfig& cfg, svc::LcmEndpoint& lcm,
+std::unique_ptr<PatternMapper> makePatternMapper(const AravisConfig& cfg, support::LcmEndpoint& lcm,
                                                  const Channels& ch);
 
 }  // namespace stickies::capture

@@ -3,7 +3,7 @@
 
 namespace stickies::capture {
 
-std::unique_ptr<CameraBackend> makeCameraBackend(const Config& c, svc::LcmEndpoint& lcm, const Channels& ch) {
+std::unique_ptr<CameraBackend> makeCameraBackend(const Config& c, support::LcmEndpoint& lcm, const Channels& ch) {
   const std::string backend = c.get<std::string>("backend", "sim");
   if (backend == "sim") return makeSimCamera(c, lcm, ch);
   if (backend == "aravis") return makeAravisCamera(c, lcm, ch);

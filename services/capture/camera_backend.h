@@ -36,13 +36,13 @@ class CameraBackend {
 };
 
 /// The backend named by capture.backend; ConfigError for an unknown one.
-std::unique_ptr<CameraBackend> makeCameraBackend(const Config& capture_section, svc::LcmEndpoint& lcm,
+std::unique_ptr<CameraBackend> makeCameraBackend(const Config& capture_section, support::LcmEndpoint& lcm,
                                                  const Channels& channels);
 
 // One factory per backend (backend_factory.cpp picks by name).
-std::unique_ptr<CameraBackend> makeSimCamera(const Config& capture_section, svc::LcmEndpoint& lcm,
+std::unique_ptr<CameraBackend> makeSimCamera(const Config& capture_section, support::LcmEndpoint& lcm,
                                              const Channels& channels);
-std::unique_ptr<CameraBackend> makeAravisCamera(const Config& capture_section, svc::LcmEndpoint& lcm,
+std::unique_ptr<CameraBackend> makeAravisCamera(const Config& capture_section, support::LcmEndpoint& lcm,
                                                 const Channels& channels);
 
 }  // namespace stickies::capture

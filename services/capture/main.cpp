@@ -68,14 +68,14 @@ void setInline(frame_t& m, const capture::CapturedFrame& f) {
   copyRows(m.data.data(), f);
 }
 
-int runCapture(const svc::ServiceContext& ctx) {
+int runCapture(const support::ServiceContext& ctx) {
   const CaptureConfig cc = parseCaptureConfig(ctx.root);
   const Channels ch = parseChannels(ctx.root);
-  const svc::LcmUrls urls = svc::parseLcmUrls(ctx.root);
-  svc::LcmEndpoint lcm(urls.control);
-  std::optional<svc::LcmEndpoint> record_lcm;
+  const support::LcmUrls urls = support::parseLcmUrls(ctx.root);
+  support::LcmEndpoint lcm(urls.control);
+  std::optional<support::LcmEndpoint> record_lcm;
   if (cc.record) record_lcm.emplace(urls.bulk);
-  svc::Heartbeat heartbeat(lcm, ch.heartbeat, ctx.name);
+  support::Heartbeat heartbeat(lcm, ch.heartbeat, ctx.name);
   auto camera = capture::makeCameraBackend(ctx.root.sectionOr("capture"), lcm, ch);
 
   std::optional<transport::FrameRingWriter> ring;
@@ -111,11 +111,11 @@ int runCapture(const svc::ServiceContext& ctx) {
         return;
       }
     }
-    out.publish_utime = svc::nowUtime();
+    out.publish_utime = support::nowUtime();
     lcm.publish(ch.frame, out);  // inline frames too: the trackers listen on the control URL
     if (record_lcm && f.meta->seq % cc.record_every == 0) {
       setInline(rec, f);
-      rec.publish_utime = svc::nowUtime();
+      rec.publish_utime = support::nowUtime();
       record_lcm->publish(ch.frame_record, rec);
     }
     ++published;
@@ -134,4 +134,4 @@ int runCapture(const svc::ServiceContext& ctx) {
 }  // namespace
 }  // namespace stickies
 
-int main(int argc, char** argv) { return stickies::svc::runService("capture", argc, argv, stickies::runCapture); }
+int main(int argc, char** argv) { return stickies::support::runService("capture", argc, argv, stickies::runCapture); }

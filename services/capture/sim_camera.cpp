@@ -13,7 +13,7 @@ namespace {
 
 class SimCamera final : public CameraBackend {
  public:
-  SimCamera(svc::LcmEndpoint& lcm, const Channels& ch) : lcm_(lcm), channel_(ch.sim_camera) {}
+  SimCamera(support::LcmEndpoint& lcm, const Channels& ch) : lcm_(lcm), channel_(ch.sim_camera) {}
 
   void start(Sink sink) override {
     sink_ = std::move(sink);
@@ -53,7 +53,7 @@ class SimCamera final : public CameraBackend {
     sink_(f);
   }
 
-  svc::LcmEndpoint& lcm_;
+  support::LcmEndpoint& lcm_;
   std::string channel_;
   Sink sink_;
   std::optional<transport::FrameRingReader> ring_;
@@ -64,7 +64,7 @@ class SimCamera final : public CameraBackend {
 
 }  // namespace
 
-std::unique_ptr<CameraBackend> makeSimCamera(const Config&, svc::LcmEndpoint& lcm, const Channels& ch) {
+std::unique_ptr<CameraBackend> makeSimCamera(const Config&, support::LcmEndpoint& lcm, const Channels& ch) {
   return std::make_unique<SimCamera>(lcm, ch);
 }
 

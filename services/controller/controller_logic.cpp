@@ -7,10 +7,10 @@
 #include "geometry/homography.h"
 #include "support/convert.h"
 
-namespace stickies::control {
+namespace stickies::controller {
 
-ControllerLogic::ControllerLogic(const ControllerConfig& config, const QuadLimits& limits)
-    : ctl_(makeController(config)),
+ControllerLogic::ControllerLogic(const control::ControllerConfig& config, const QuadLimits& limits)
+    : ctl_(control::makeController(config)),
       limits_(limits),
       hide_drift_px_(config.hide_drift_px),
       show_within_px_(config.show_within_px),
@@ -56,7 +56,7 @@ void ControllerLogic::onTemplates(const templates_t& m) {
     resume_id_ = m.id;
     return;
   }
-  const Quad rect = svc::toQuad(m.projector_rect);
+  const Quad rect = support::toQuad(m.projector_rect);
   if (checkQuad(rect, limits_) != QuadStatus::kOk) {
     spdlog::warn("controller: templates {} with an unusable init rectangle, ignored", m.id);
     return;
@@ -83,9 +83,9 @@ const projector_cmd_t& ControllerLogic::onFiducial(const fiducial_t& f) {
     return command(projector_cmd_t::MODE_TRACK, start_.rect, start_.rect);
   }
   if (!tracking_ && resume_id_ >= 0 && f.templates_id == resume_id_ && f.status == fiducial_t::STATUS_TRACKED &&
-      checkQuad(svc::toQuad(f.projector_corners), limits_) == QuadStatus::kOk) {
+      checkQuad(support::toQuad(f.projector_corners), limits_) == QuadStatus::kOk) {
     // Resumed after a restart: the law starts again from where this fiducial was drawn.
-    const Quad drawn = svc::toQuad(f.projector_corners);
+    const Quad drawn = support::toQuad(f.projector_corners);
     ctl_->reset(drawn);
     commanded_ = drawn;
     tracking_ = true;
@@ -101,9 +101,9 @@ const projector_cmd_t& ControllerLogic::onFiducial(const fiducial_t& f) {
   if (f.status != fiducial_t::STATUS_TRACKED || f.templates_id != templates_id_ ||
       f.tracking_state == fiducial_t::TRACKING_LOST)
     return untrusted(f, commanded_);
-  const Quad fid_cam = svc::toQuad(f.corners), fid_proj = svc::toQuad(f.projector_corners),
-             surf_cam = svc::toQuad(f.surface_corners);
-  const auto goal = goalCorners(fid_cam, fid_proj, surf_cam);
+  const Quad fid_cam = support::toQuad(f.corners), fid_proj = support::toQuad(f.projector_corners),
+             surf_cam = support::toQuad(f.surface_corners);
+  const auto goal = control::goalCorners(fid_cam, fid_proj, surf_cam);
   if (!goal) {
     ++held_bad_;
     return untrusted(f, commanded_);
@@ -133,10 +133,10 @@ const projector_cmd_t& ControllerLogic::onFiducial(const fiducial_t& f) {
 const projector_cmd_t& ControllerLogic::command(int8_t mode, const Quad& corners, const Quad& goal) {
   cmd_.mode = mode;
   cmd_.content_hidden = mode == projector_cmd_t::MODE_TRACK && hidden_;
-  svc::fromQuad(corners, cmd_.fiducial_corners);
-  svc::fromQuad(goal, cmd_.goal_corners);
+  support::fromQuad(corners, cmd_.fiducial_corners);
+  support::fromQuad(goal, cmd_.goal_corners);
   const auto h = homographyFrom4(unitSquare(), corners);
-  svc::fromMat3(h ? *h : Mat3::Identity(), cmd_.content_h);
+  support::fromMat3(h ? *h : Mat3::Identity(), cmd_.content_h);
   if (!h && mode == projector_cmd_t::MODE_TRACK) {
     cmd_.mode = projector_cmd_t::MODE_HOLD;
     cmd_.content_hidden = false;
@@ -144,4 +144,4 @@ const projector_cmd_t& ControllerLogic::command(int8_t mode, const Quad& corners
   return cmd_;
 }
 
-}  // namespace stickies::control
+}  // namespace stickies::controller

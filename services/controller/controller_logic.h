@@ -42,12 +42,12 @@
 #include "stickies/projector_cmd_t.hpp"
 #include "stickies/templates_t.hpp"
 
-namespace stickies::control {
+namespace stickies::controller {
 
 class ControllerLogic {
  public:
   /// `limits`: the projector image a commanded quad must stay inside.
-  ControllerLogic(const ControllerConfig& config, const QuadLimits& limits);
+  ControllerLogic(const control::ControllerConfig& config, const QuadLimits& limits);
 
   void onMode(const mode_t& m);
   void onTemplates(const templates_t& m);
@@ -55,7 +55,7 @@ class ControllerLogic {
   /// service fills in when it publishes).
   const projector_cmd_t& onFiducial(const fiducial_t& f);
 
-  const CornerController& law() const { return *ctl_; }
+  const control::CornerController& law() const { return *ctl_; }
   int64_t tracked() const { return tracked_; }
   int64_t heldBad() const { return held_bad_; }
   bool contentHidden() const { return hidden_; }
@@ -72,7 +72,7 @@ class ControllerLogic {
     Quad rect{};
     int64_t request_id = -1;
   };
-  std::unique_ptr<CornerController> ctl_;
+  std::unique_ptr<control::CornerController> ctl_;
   QuadLimits limits_;
   projector_cmd_t cmd_{};
   Start start_;
@@ -90,4 +90,4 @@ class ControllerLogic {
   bool hide_content_;
 };
 
-}  // namespace stickies::control
+}  // namespace stickies::controller

@@ -20,7 +20,7 @@ namespace stickies {
 namespace {
 
 QuadLimits commandLimits(const Config& root) {
-  const svc::ProjectorGeometry g = svc::parseProjectorGeometry(root);
+  const support::ProjectorGeometry g = support::parseProjectorGeometry(root);
   QuadLimits l;
   l.image_width = g.width_px;
   l.image_height = g.height_px;
@@ -44,12 +44,12 @@ control::ControllerConfig controllerConfig(const Config& root) {
 
 class ControllerService {
  public:
-  explicit ControllerService(const svc::ServiceContext& ctx)
+  explicit ControllerService(const support::ServiceContext& ctx)
       : ctx_(ctx),
         ccfg_(controllerConfig(ctx.root)),
         logic_(ccfg_, commandLimits(ctx.root)),
         ch_(parseChannels(ctx.root)),
-        lcm_(svc::parseLcmUrls(ctx.root).control),
+        lcm_(support::parseLcmUrls(ctx.root).control),
         heartbeat_(lcm_, ch_.heartbeat, ctx.name) {
     lcm_.subscribe<fiducial_t>(ch_.fiducial, [this](const fiducial_t& m, int64_t) { onFiducial(m); });
     lcm_.subscribe<templates_t>(ch_.templates, [this](const templates_t& m, int64_t) { logic_.onTemplates(m); });
@@ -70,22 +70,22 @@ class ControllerService {
 
  private:
   void onFiducial(const fiducial_t& f) {
-    const int64_t input_utime = svc::nowUtime();
+    const int64_t input_utime = support::nowUtime();
     cmd_ = logic_.onFiducial(f);
     cmd_.input_utime = input_utime;
     cmd_.forward_utime = 0;
-    cmd_.publish_utime = svc::nowUtime();
+    cmd_.publish_utime = support::nowUtime();
     lcm_.publish(ch_.projector_cmd, cmd_);
     ++progress_;
     last_seq_ = cmd_.seq;
   }
 
-  const svc::ServiceContext& ctx_;
+  const support::ServiceContext& ctx_;
   control::ControllerConfig ccfg_;
-  control::ControllerLogic logic_;
+  controller::ControllerLogic logic_;
   Channels ch_;
-  svc::LcmEndpoint lcm_;
-  svc::Heartbeat heartbeat_;
+  support::LcmEndpoint lcm_;
+  support::Heartbeat heartbeat_;
   projector_cmd_t cmd_{};
   int64_t progress_ = 0, last_seq_ = -1;
 };
@@ -94,7 +94,7 @@ class ControllerService {
 }  // namespace stickies
 
 int main(int argc, char** argv) {
-  return stickies::svc::runService("controller", argc, argv, [](const stickies::svc::ServiceContext& ctx) {
+  return stickies::support::runService("controller", argc, argv, [](const stickies::support::ServiceContext& ctx) {
     stickies::ControllerService s(ctx);
     return s.run();
   });

@@ -30,17 +30,17 @@ namespace {
 
 class FiducialService {
  public:
-  explicit FiducialService(const svc::ServiceContext& ctx)
+  explicit FiducialService(const support::ServiceContext& ctx)
       : ctx_(ctx),
         tcfg_(parseTrackingConfig(ctx.root.sectionOr("tracking"))),
         ch_(parseChannels(ctx.root)),
-        lcm_(svc::parseLcmUrls(ctx.root).control),
+        lcm_(support::parseLcmUrls(ctx.root).control),
         heartbeat_(lcm_, ch_.heartbeat, ctx.name),
         inbox_(kMaxW, kMaxH),
         roi_(kMaxW, kMaxH),
         tracker_(tcfg_.fiducial),
         loss_(lossConfig()) {
-    margin_ = svc::parseRoiMargin(ctx.root, "fiducial_tracker");
+    margin_ = support::parseRoiMargin(ctx.root, "fiducial_tracker");
     lcm_.subscribe<frame_t>(ch_.frame, [this](const frame_t& m, int64_t rt) { onFrame(m, rt); });
     lcm_.subscribe<surface_t>(ch_.surface, [this](const surface_t& m, int64_t) { onSurface(m); });
     lcm_.subscribe<templates_t>(ch_.templates, [this](const templates_t& m, int64_t) { onTemplates(m); });
@@ -75,7 +75,7 @@ class FiducialService {
       return;
     }
     std::string why;
-    auto t = svc::templatesFromMessage(m, &why);
+    auto t = support::templatesFromMessage(m, &why);
     if (!t || !tracker_.setTemplates(*t)) {
       spdlog::warn("fiducial_tracker: templates {} rejected: {}", m.id, why.empty() ? "tracker refused them" : why);
       return;
@@ -83,9 +83,9 @@ class FiducialService {
     templates_id_ = m.id;
     fiducial_prev_ = t->surface_corners;
     fiducial_seq_ = m.seq;
-    if (m.resume && svc::allFinite(svc::toQuad(m.resume_fiducial_corners))) {
+    if (m.resume && support::allFinite(support::toQuad(m.resume_fiducial_corners))) {
       // Restarted: go on from the last tracked pose, not the init marker's.
-      fiducial_prev_ = svc::toQuad(m.resume_fiducial_corners);
+      fiducial_prev_ = support::toQuad(m.resume_fiducial_corners);
       fiducial_seq_ = m.resume_seq;
     }
     loss_.reset();
@@ -103,7 +103,7 @@ class FiducialService {
   }
 
   void onSurface(const surface_t& s) {
-    const svc::FrameMeta* f = inbox_.find(s.seq);
+    const support::FrameMeta* f = inbox_.find(s.seq);
     if (!f) {
       // The frame notification can trail the surface result: hold one.
       if (waiting_surface_.seq >= 0) answer(waiting_surface_, nullptr, fiducial_t::STATUS_FRAME_DROPPED, "no frame");
@@ -114,9 +114,9 @@ class FiducialService {
       }
       return;
     }
-    input_utime_ = svc::nowUtime();
+    input_utime_ = support::nowUtime();
     if (s.status == surface_t::STATUS_INIT_OK) {
-      fiducial_prev_ = svc::toQuad(s.corners);
+      fiducial_prev_ = support::toQuad(s.corners);
       fiducial_seq_ = s.seq;
       loss_.reset();
       answer(s, f, fiducial_t::STATUS_SKIPPED, "initialised");
@@ -138,11 +138,11 @@ class FiducialService {
       answer(s, f, fiducial_t::STATUS_SKIPPED, "no templates for this surface");
       return;
     }
-    if (!svc::isFiducialPattern(f->pattern)) {
+    if (!support::isFiducialPattern(f->pattern)) {
       answer(s, f, fiducial_t::STATUS_SKIPPED, "not a fiducial frame");
       return;
     }
-    const Quad surface_now = svc::toQuad(s.corners);
+    const Quad surface_now = support::toQuad(s.corners);
     cv::Mat px = inbox_.acquire(s.seq);
     if (px.empty()) {
       answer(s, f, fiducial_t::STATUS_FRAME_DROPPED, "frame overwritten before it was read");
@@ -157,7 +157,7 @@ class FiducialService {
       answer(s, f, fiducial_t::STATUS_FAILED, "quad outside the image");
       return;
     }
-    const esm::Result r = tracker_.track(roi_, svc::polarityOf(f->pattern), surface_now, fiducial_prev_);
+    const esm::Result r = tracker_.track(roi_, support::polarityOf(f->pattern), surface_now, fiducial_prev_);
     esm::Result sr;
     sr.status = s.converged ? esm::Status::kConverged : esm::Status::kMaxIterations;
     sr.corners = surface_now;
@@ -166,21 +166,21 @@ class FiducialService {
     msg_.iterations = static_cast<int16_t>(r.iterations);
     msg_.residual = static_cast<float>(r.residual_rms);
     msg_.converged = r.status == esm::Status::kConverged;
-    if (!r.ok() || !svc::allFinite(r.corners)) {
+    if (!r.ok() || !support::allFinite(r.corners)) {
       answer(s, f, fiducial_t::STATUS_FAILED, "ESM diverged");
       return;
     }
     fiducial_prev_ = r.corners;
     fiducial_seq_ = s.seq;
-    svc::fromQuad(r.corners, msg_.corners);
+    support::fromQuad(r.corners, msg_.corners);
     ++tracked_;
     answer(s, f, fiducial_t::STATUS_TRACKED, "");
   }
 
-  void answer(const surface_t& s, const svc::FrameMeta* f, int8_t status, const char* detail) {
+  void answer(const surface_t& s, const support::FrameMeta* f, int8_t status, const char* detail) {
     msg_.seq = s.seq;
     msg_.exposure_utime = s.exposure_utime;
-    msg_.input_utime = input_utime_ ? input_utime_ : svc::nowUtime();
+    msg_.input_utime = input_utime_ ? input_utime_ : support::nowUtime();
     msg_.templates_id = templates_id_;
     msg_.status = status;
     msg_.detail = detail;
@@ -196,7 +196,7 @@ class FiducialService {
       msg_.iterations = 0;
       msg_.converged = false;
     }
-    msg_.publish_utime = svc::nowUtime();
+    msg_.publish_utime = support::nowUtime();
     lcm_.publish(ch_.fiducial, msg_);
     input_utime_ = 0;
     ++progress_;
@@ -206,13 +206,13 @@ class FiducialService {
 
   void publishStateChange() {
     const TrackingState st = loss_.state();
-    if (st == last_state_ && svc::monoUs() < status_due_us_) return;
+    if (st == last_state_ && support::monoUs() < status_due_us_) return;
     if (st != last_state_)
       spdlog::info("fiducial_tracker: tracking {} ({})", toString(st), toString(loss_.reason()));
     last_state_ = st;
-    status_due_us_ = svc::monoUs() + 500000;
+    status_due_us_ = support::monoUs() + 500000;
     tracking_status_t& t = status_msg_;  // kept: its strings reuse their buffers
-    t.utime = svc::nowUtime();
+    t.utime = support::nowUtime();
     t.service = ctx_.name;
     t.seq = last_seq_;
     t.state = st == TrackingState::kLost      ? tracking_status_t::STATE_LOST
@@ -224,13 +224,13 @@ class FiducialService {
     lcm_.publish(ch_.tracking_status, t);
   }
 
-  const svc::ServiceContext& ctx_;
+  const support::ServiceContext& ctx_;
   tracking_status_t status_msg_{};
   TrackingConfig tcfg_;
   Channels ch_;
-  svc::LcmEndpoint lcm_;
-  svc::Heartbeat heartbeat_;
-  svc::FrameInbox inbox_;
+  support::LcmEndpoint lcm_;
+  support::Heartbeat heartbeat_;
+  support::FrameInbox inbox_;
   FrameRoi roi_;
   FiducialTracker tracker_;
   LossDetector loss_;
@@ -250,7 +250,7 @@ class FiducialService {
 }  // namespace stickies
 
 int main(int argc, char** argv) {
-  return stickies::svc::runService("fiducial_tracker", argc, argv, [](const stickies::svc::ServiceContext& ctx) {
+  return stickies::support::runService("fiducial_tracker", argc, argv, [](const stickies::support::ServiceContext& ctx) {
     stickies::FiducialService s(ctx);
     return s.run();
   });

@@ -10,7 +10,7 @@
 
 namespace stickies::projector {
 
-std::unique_ptr<ProjectorBackend> makeProjectorBackend(const Config& p, svc::LcmEndpoint& lcm, const Channels& ch) {
+std::unique_ptr<ProjectorBackend> makeProjectorBackend(const Config& p, support::LcmEndpoint& lcm, const Channels& ch) {
   const std::string backend = p.get<std::string>("backend", "sim");
   if (backend == "sim") return makeSimProjector(p, lcm, ch);
   if (backend == "usb") return makeUsbProjector(p);

@@ -17,7 +17,7 @@ std::string checkQuadField(const double (&c)[4][2], const CommandLimits& l, cons
   q.image_height = l.height_px;
   q.margin = l.margin_px;
   q.min_area = l.min_area_px2;
-  const Quad quad = svc::toQuad(c);
+  const Quad quad = support::toQuad(c);
   switch (checkQuad(quad, q)) {
     case QuadStatus::kOk:
       // TL, TR, BR, BL is clockwise in image coordinates; the other order
@@ -37,10 +37,10 @@ std::string checkGeometry(const projector_cmd_t& cmd, const CommandLimits& l) {
     case projector_cmd_t::MODE_TRACK: {
       std::string why = checkQuadField(cmd.fiducial_corners, l, "fiducial corners");
       if (!why.empty()) return why;
-      const Mat3 h = svc::toMat3(cmd.content_h);
+      const Mat3 h = support::toMat3(cmd.content_h);
       if (!h.allFinite() || !isUsableHomography(h)) return "content homography not finite or singular";
       // The content homography must put the content's corners on the fiducial corners.
-      const Quad want = svc::toQuad(cmd.fiducial_corners), unit = unitSquare();
+      const Quad want = support::toQuad(cmd.fiducial_corners), unit = unitSquare();
       for (int i = 0; i < 4; ++i)
         if (!((applyH(h, unit[i]) - want[i]).norm() < 0.5)) return "content homography disagrees with the corners";
       return {};
@@ -60,8 +60,8 @@ std::string conditioningWhy(const projector_cmd_t& cmd, const CommandLimits& l, 
 }  // namespace
 
 double contentCondition(const projector_cmd_t& cmd) {
-  const Mat3 h = svc::toMat3(cmd.content_h);
-  const Quad q = svc::toQuad(cmd.fiducial_corners);
+  const Mat3 h = support::toMat3(cmd.content_h);
+  const Quad q = support::toQuad(cmd.fiducial_corners);
   if (!h.allFinite()) return std::numeric_limits<double>::infinity();
   Vec2 c = Vec2::Zero();
   for (int i = 0; i < 4; ++i) c += q[i] / 4.0;

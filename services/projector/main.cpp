@@ -17,38 +17,38 @@
 namespace stickies {
 namespace {
 
-projector::Now now() { return {svc::monoUs(), svc::nowUtime()}; }
+projector::Now now() { return {support::monoUs(), support::nowUtime()}; }
 
 /// The backend, and STICKIES_PROJECTOR_STATE after every command it took.
 class LcmDevice : public projector::ProjectorDevice {
  public:
-  LcmDevice(projector::ProjectorBackend& backend, svc::LcmEndpoint& lcm, const std::string& channel)
+  LcmDevice(projector::ProjectorBackend& backend, support::LcmEndpoint& lcm, const std::string& channel)
       : backend_(backend), lcm_(lcm), channel_(channel) {}
   bool apply(projector_cmd_t& cmd) override {
-    cmd.forward_utime = svc::nowUtime();
+    cmd.forward_utime = support::nowUtime();
     return backend_.apply(cmd);
   }
   void report(const projector_state_t& state) override {
     msg_ = state;
     msg_.binary_frame = backend_.binaryFrame();
-    msg_.utime = svc::nowUtime();
+    msg_.utime = support::nowUtime();
     lcm_.publish(channel_, msg_);
   }
 
  private:
   projector::ProjectorBackend& backend_;
-  svc::LcmEndpoint& lcm_;
+  support::LcmEndpoint& lcm_;
   std::string channel_;
   projector_state_t msg_{};
 };
 
 class ProjectorService {
  public:
-  explicit ProjectorService(const svc::ServiceContext& ctx)
+  explicit ProjectorService(const support::ServiceContext& ctx)
       : ctx_(ctx),
         cfg_(projector::parseProjectorConfig(ctx.root)),
         ch_(parseChannels(ctx.root)),
-        lcm_(svc::parseLcmUrls(ctx.root).control),
+        lcm_(support::parseLcmUrls(ctx.root).control),
         heartbeat_(lcm_, ch_.heartbeat, ctx.name),
         backend_(projector::makeProjectorBackend(ctx.root.sectionOr("projector"), lcm_, ch_)),
         device_(*backend_, lcm_, ch_.projector_state),
@@ -84,11 +84,11 @@ class ProjectorService {
   }
 
  private:
-  const svc::ServiceContext& ctx_;
+  const support::ServiceContext& ctx_;
   projector::ProjectorConfig cfg_;  ///< read before any device is opened: a bad value fails first
   Channels ch_;
-  svc::LcmEndpoint lcm_;
-  svc::Heartbeat heartbeat_;
+  support::LcmEndpoint lcm_;
+  support::Heartbeat heartbeat_;
   std::unique_ptr<projector::ProjectorBackend> backend_;
   LcmDevice device_;
   projector::ProjectorLogic logic_;
@@ -98,7 +98,7 @@ class ProjectorService {
 }  // namespace stickies
 
 int main(int argc, char** argv) {
-  return stickies::svc::runService("projector", argc, argv, [argv](const stickies::svc::ServiceContext& ctx) {
+  return stickies::support::runService("projector", argc, argv, [argv](const stickies::support::ServiceContext& ctx) {
     // Before anything opens a socket: the window backend is another binary.
     if (stickies::projector::needsWindowBinary(ctx.root.sectionOr("projector")))
       stickies::projector::execWindowProjector(argv);

@@ -28,15 +28,15 @@ class ProjectorBackend {
 };
 
 /// The backend named by projector.backend; ConfigError for an unknown one.
-std::unique_ptr<ProjectorBackend> makeProjectorBackend(const Config& projector_section, svc::LcmEndpoint& lcm,
+std::unique_ptr<ProjectorBackend> makeProjectorBackend(const Config& projector_section, support::LcmEndpoint& lcm,
                                                        const Channels& channels);
 
 // One factory per backend (backend_factory.cpp picks by name).
-std::unique_ptr<ProjectorBackend> makeSimProjector(const Config& projector_section, svc::LcmEndpoint& lcm,
+std::unique_ptr<ProjectorBackend> makeSimProjector(const Config& projector_section, support::LcmEndpoint& lcm,
                                                    const Channels& channels);
 std::unique_ptr<ProjectorBackend> makeUsbProjector(const Config& projector_section);
 /// lcm / channels: for projector.window.drive_sim (the window also drives rig_sim).
-std::unique_ptr<ProjectorBackend> makeWindowProjector(const Config& projector_section, svc::LcmEndpoint& lcm,
+std::unique_ptr<ProjectorBackend> makeWindowProjector(const Config& projector_section, support::LcmEndpoint& lcm,
                                                       const Channels& channels);
 
 /// True in stickies-projector when the config asks for the window backend,

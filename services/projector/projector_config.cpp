@@ -8,7 +8,7 @@ namespace stickies::projector {
 ProjectorConfig parseProjectorConfig(const Config& root) {
   ProjectorConfig c;
   const Config p = root.sectionOr("projector");
-  const svc::ProjectorGeometry g = svc::parseProjectorGeometry(root);
+  const support::ProjectorGeometry g = support::parseProjectorGeometry(root);
   c.limits.width_px = g.width_px;
   c.limits.height_px = g.height_px;
   c.init_rect = g.init_rect;

@@ -78,8 +78,8 @@ projector_cmd_t ProjectorLogic::local(int8_t mode, int64_t seq, const Now& now) 
   c.seq = seq;
   c.mode = mode;
   c.request_id = -1;
-  svc::fromQuad(cfg_.init_rect, c.init_rect);
-  svc::fromMat3(Mat3::Identity(), c.content_h);
+  support::fromQuad(cfg_.init_rect, c.init_rect);
+  support::fromMat3(Mat3::Identity(), c.content_h);
   c.publish_utime = c.input_utime = c.exposure_utime = now.utime;
   return c;
 }
@@ -95,13 +95,13 @@ void ProjectorLogic::onMode(const mode_t& m, const Now& now) {
     // were computed before the request and would end the init frames early.
     initialising_ = true;
     init_request_ = std::max(init_request_, m.request_id);
-    const Quad r = svc::toQuad(m.rect);
+    const Quad r = support::toQuad(m.rect);
     QuadLimits q;
     q.image_width = cfg_.limits.width_px;
     q.image_height = cfg_.limits.height_px;
     projector_cmd_t c = local(projector_cmd_t::MODE_INIT, -2, now);
     c.request_id = m.request_id;
-    if (checkQuad(r, q) == QuadStatus::kOk) svc::fromQuad(r, c.init_rect);
+    if (checkQuad(r, q) == QuadStatus::kOk) support::fromQuad(r, c.init_rect);
     forward(c);
   }
 }

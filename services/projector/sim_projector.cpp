@@ -7,18 +7,18 @@ namespace {
 
 class SimProjector final : public ProjectorBackend {
  public:
-  SimProjector(svc::LcmEndpoint& lcm, std::string channel) : lcm_(lcm), channel_(std::move(channel)) {}
+  SimProjector(support::LcmEndpoint& lcm, std::string channel) : lcm_(lcm), channel_(std::move(channel)) {}
   bool apply(const projector_cmd_t& cmd) override { return lcm_.publish(channel_, cmd); }
   std::string describe() const override { return "sim (" + channel_ + ")"; }
 
  private:
-  svc::LcmEndpoint& lcm_;
+  support::LcmEndpoint& lcm_;
   std::string channel_;
 };
 
 }  // namespace
 
-std::unique_ptr<ProjectorBackend> makeSimProjector(const Config&, svc::LcmEndpoint& lcm, const Channels& ch) {
+std::unique_ptr<ProjectorBackend> makeSimProjector(const Config&, support::LcmEndpoint& lcm, const Channels& ch) {
   return std::make_unique<SimProjector>(lcm, ch.sim_projector);
 }
 

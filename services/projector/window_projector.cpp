@@ -87,10 +87,10 @@ class WindowProjector final : public ProjectorBackend {
       case projector_cmd_t::MODE_INIT: s.mode = rig::ProjectorMode::kInit; break;
       default: s.mode = rig::ProjectorMode::kBlank; break;
     }
-    s.fiducial = svc::toQuad(cmd.fiducial_corners);
-    s.content_h = svc::toMat3(cmd.content_h);
+    s.fiducial = support::toQuad(cmd.fiducial_corners);
+    s.content_h = support::toMat3(cmd.content_h);
     s.content_hidden = cmd.content_hidden;
-    s.init_rect = svc::toQuad(cmd.init_rect);
+    s.init_rect = support::toQuad(cmd.init_rect);
     s.cmd_seq = cmd.seq;
     std::lock_guard lock(mutex_);
     // A repeated INIT (the start-up state is announced every 0.5 s) must not
@@ -110,7 +110,7 @@ class WindowProjector final : public ProjectorBackend {
     }
     if (closed_.exchange(false)) {
       spdlog::warn("projector: window: the window was closed: stopping");
-      svc::requestStop();
+      support::requestStop();
     }
   }
 
@@ -228,7 +228,7 @@ class WindowProjector final : public ProjectorBackend {
 
 }  // namespace
 
-std::unique_ptr<ProjectorBackend> makeWindowProjector(const Config& p, svc::LcmEndpoint& lcm, const Channels& ch) {
+std::unique_ptr<ProjectorBackend> makeWindowProjector(const Config& p, support::LcmEndpoint& lcm, const Channels& ch) {
   const WindowConfig cfg = parseWindowConfig(p);
   cv::Mat content;
   // A missing file is said in one line (imread would add an OpenCV warning).

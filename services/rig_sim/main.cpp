@@ -60,9 +60,9 @@ constexpr int64_t kNoFrameYet = -1;  ///< heartbeat_t.last_seq before the first 
 /// then every message already waiting (handle() takes one per call: a rig
 /// that only handled one per frame fell behind its inbox by seconds when it
 /// rendered late, and every command took effect that much later).
-void waitUntil(svc::LcmEndpoint& lcm, int64_t target_us) {
+void waitUntil(support::LcmEndpoint& lcm, int64_t target_us) {
   for (;;) {
-    const int64_t now = svc::monoUs();
+    const int64_t now = support::monoUs();
     if (now >= target_us) {
       lcm.drain();
       return;
@@ -80,9 +80,9 @@ rig::ProjectorCommand toCommand(const projector_cmd_t& m) {
     case projector_cmd_t::MODE_BLANK: c.mode = ProjectorMode::kBlank; break;
     default: c.hold = true; break;
   }
-  c.fiducial = svc::toQuad(m.fiducial_corners);
-  c.init_rect = svc::toQuad(m.init_rect);
-  c.content_h = svc::toMat3(m.content_h);
+  c.fiducial = support::toQuad(m.fiducial_corners);
+  c.init_rect = support::toQuad(m.init_rect);
+  c.content_h = support::toMat3(m.content_h);
   c.content_hidden = m.content_hidden;
   return c;
 }
@@ -94,11 +94,11 @@ rig::TruthAnchor::Templates templatesKind(const templates_t& m) {
 
 class RigProcess {
  public:
-  RigProcess(const svc::ServiceContext& ctx, Config root)
+  RigProcess(const support::ServiceContext& ctx, Config root)
       : root_(std::move(root)),
-        sc_(sim::parseSimConfig(root_)),
+        sc_(rig_sim::parseSimConfig(root_)),
         ch_(parseChannels(root_)),
-        urls_(svc::parseLcmUrls(root_)),
+        urls_(support::parseLcmUrls(root_)),
         tracking_(parseTrackingConfig(root_.sectionOr("tracking"))),
         scene_(rig::buildScene(sc_.rig)),
         renderer_(scene_, sc_.rig.render),
@@ -113,9 +113,9 @@ class RigProcess {
         bulk_(urls_.bulk),
         heartbeat_(lcm_, ch_.heartbeat, ctx.name),
         ctx_(ctx),
-        cam_msg_(sim::cameraFrameTemplate(sc_)),
-        obs_msg_(sim::observerFrameTemplate(cam_msg_, observer_.bytesPerPixel())),
-        truth_(sim::truthTemplate(sc_.binary_per_camera)) {
+        cam_msg_(rig_sim::cameraFrameTemplate(sc_)),
+        obs_msg_(rig_sim::observerFrameTemplate(cam_msg_, observer_.bytesPerPixel())),
+        truth_(rig_sim::truthTemplate(sc_.binary_per_camera)) {
     cam_ = cv::Size(sc_.rig.camera.intrinsics().width_px, sc_.rig.camera.intrinsics().height_px);
     ring_.emplace(transport::FrameRingWriter::create(sc_.camera_ring, sc_.ring_slots,
                                                      static_cast<size_t>(cam_.area())));
@@ -132,14 +132,14 @@ class RigProcess {
     const int64_t frames = static_cast<int64_t>(std::llround(sc_.duration_s * sc_.camera_fps));
     spdlog::info("rig_sim: {} frames at {} Hz ({}), latency {} frames, texture {}", frames, sc_.camera_fps, sc_.clock,
                  sc_.latency_frames, sc_.rig.texture_path);
-    realtime_.start(svc::monoUs());
+    realtime_.start(support::monoUs());
     int64_t t = 0;
     for (; t < frames && !ctx_.stopRequested(); ++t) {
       if (sc_.loop == LoopMode::kLockstep) {
         gate(t);
       } else {
         waitUntil(lcm_, realtime_.dueUs(t));
-        if (intake_.checkDeadman(svc::monoUs(), t, timeline_) && intake_.deviceHidden() <= 10)
+        if (intake_.checkDeadman(support::monoUs(), t, timeline_) && intake_.deviceHidden() <= 10)
           spdlog::warn("rig_sim: no projector command for {} ms: the device hides the content",
                        sc_.device_hide_after_ms);
       }
@@ -153,8 +153,8 @@ class RigProcess {
     }
     publishRun(run_t::STATE_END, t);
     // Let the last messages drain so that loggers and peers see the end.
-    const int64_t until = svc::monoUs() + 300000;
-    while (svc::monoUs() < until) {
+    const int64_t until = support::monoUs() + 300000;
+    while (support::monoUs() < until) {
       lcm_.handle(10);
       heartbeat_.tick(t, t - 1);  // still alive (heartbeat.period_s may be short)
     }
@@ -166,7 +166,7 @@ class RigProcess {
 
  private:
   void waitForPeers() {
-    const int64_t deadline = svc::monoUs() + static_cast<int64_t>(sc_.start_timeout_s * 1e6);
+    const int64_t deadline = support::monoUs() + static_cast<int64_t>(sc_.start_timeout_s * 1e6);
     auto missing = [&] {
       std::string m;
       for (const std::string& s : sc_.wait_for)
@@ -177,15 +177,15 @@ class RigProcess {
     while (!ctx_.stopRequested()) {
       heartbeat_.tick(0, kNoFrameYet, heartbeat_t::STARTING);
       if (missing().empty()) break;
-      if (svc::monoUs() > deadline) {
+      if (support::monoUs() > deadline) {
         spdlog::warn("rig_sim: starting without {} (not heard within {} s)", missing(), sc_.start_timeout_s);
         break;
       }
       lcm_.handle(50);
     }
     // One more moment so that every peer has its subscriptions in place.
-    const int64_t settle = svc::monoUs() + 200000;
-    while (svc::monoUs() < settle) {
+    const int64_t settle = support::monoUs() + 200000;
+    while (support::monoUs() < settle) {
       lcm_.handle(10);
       heartbeat_.tick(0, kNoFrameYet, heartbeat_t::STARTING);
     }
@@ -194,7 +194,7 @@ class RigProcess {
   /// Lock-step: waits (dispatching LCM) until frame t may render.
   void gate(int64_t t) {
     for (;;) {
-      const rig::LockstepClock::Step s = lockstep_.gate(timeline_.ready(t), svc::monoUs(), ctx_.stopRequested());
+      const rig::LockstepClock::Step s = lockstep_.gate(timeline_.ready(t), support::monoUs(), ctx_.stopRequested());
       switch (s.action) {
         case rig::LockstepClock::Action::kRender: return;
         case rig::LockstepClock::Action::kGiveUp: {
@@ -217,7 +217,7 @@ class RigProcess {
   void onProjector(const projector_cmd_t& m) {
     const double loop_effective = sc_.loop == LoopMode::kLockstep ? lockstep_.effectiveFrame(m.seq)
                                                                    : realtime_.effectiveFrame(next_frame_);
-    intake_.take(toCommand(m), svc::monoUs(), next_frame_, loop_effective, timeline_);
+    intake_.take(toCommand(m), support::monoUs(), next_frame_, loop_effective, timeline_);
   }
 
   void onTemplates(const templates_t& m) {
@@ -261,24 +261,24 @@ class RigProcess {
     if (pattern == FramePattern::kAruco) anchor_.recordAruco(t, rig::litTexels(g, st.init_rect));
 
     cam_msg_.seq = t;
-    cam_msg_.exposure_utime = svc::nowUtime();
+    cam_msg_.exposure_utime = support::nowUtime();
     cam_msg_.sim_time_us = static_cast<int64_t>(std::llround(sim_t * 1e6));
     cam_msg_.pattern = codeOf(pattern);
     cam_msg_.projector_cmd_seq = st.cmd_seq;
-    svc::fromQuad(shown, cam_msg_.projector_corners);
+    support::fromQuad(shown, cam_msg_.projector_corners);
     cam_msg_.slot = ref.slot;
     cam_msg_.generation = ref.generation;
-    cam_msg_.publish_utime = svc::nowUtime();
+    cam_msg_.publish_utime = support::nowUtime();
     lcm_.publish(ch_.sim_camera, cam_msg_);
 
-    sim::fillTruth(truth_, cam_msg_, g, st, rig::exposureTruth(g, st, anchor_.texels()), shown_ended_);
+    rig_sim::fillTruth(truth_, cam_msg_, g, st, rig::exposureTruth(g, st, anchor_.texels()), shown_ended_);
     lcm_.publish(ch_.truth, truth_);
     if (sc_.observer_every > 0 && t % sc_.observer_every == 0) observer_due_ = true;
     // Lock-step draws it on its frame (deterministic); real time when it does not make the next frame late.
-    if (observer_due_ && (sc_.loop == LoopMode::kLockstep || realtime_.observerFits(t, svc::monoUs()))) {
-      const int64_t t0 = svc::monoUs();
+    if (observer_due_ && (sc_.loop == LoopMode::kLockstep || realtime_.observerFits(t, support::monoUs()))) {
+      const int64_t t0 = support::monoUs();
       publishObserver(g, st, cam_msg_);
-      realtime_.observerDrawn(svc::monoUs() - t0);
+      realtime_.observerDrawn(support::monoUs() - t0);
       observer_due_ = false;
     }
   }
@@ -291,18 +291,18 @@ class RigProcess {
     obs_msg_.sim_time_us = cam.sim_time_us;
     obs_msg_.projector_cmd_seq = cam.projector_cmd_seq;
     std::memcpy(obs_msg_.projector_corners, cam.projector_corners, sizeof obs_msg_.projector_corners);
-    obs_msg_.publish_utime = svc::nowUtime();
+    obs_msg_.publish_utime = support::nowUtime();
     bulk_.publish(ch_.observer, obs_msg_);
   }
 
   void publishRun(int8_t state, int64_t frames) {
-    lcm_.publish(ch_.run, sim::runMessage(sc_, root_, state, frames, observer_.contentSize()));
+    lcm_.publish(ch_.run, rig_sim::runMessage(sc_, root_, state, frames, observer_.contentSize()));
   }
 
   Config root_;
-  sim::SimConfig sc_;
+  rig_sim::SimConfig sc_;
   Channels ch_;
-  svc::LcmUrls urls_;
+  support::LcmUrls urls_;
   TrackingConfig tracking_;
   rig::Scene scene_;
   rig::Renderer renderer_;
@@ -314,10 +314,10 @@ class RigProcess {
   rig::RealtimeClock realtime_;
   rig::CommandIntake intake_;
   rig::TruthAnchor anchor_;
-  sim::ObserverView observer_;
-  svc::LcmEndpoint lcm_, bulk_;
-  svc::Heartbeat heartbeat_;
-  const svc::ServiceContext& ctx_;
+  rig_sim::ObserverView observer_;
+  support::LcmEndpoint lcm_, bulk_;
+  support::Heartbeat heartbeat_;
+  const support::ServiceContext& ctx_;
   std::optional<transport::FrameRingWriter> ring_;
   cv::Size cam_;
   frame_t cam_msg_, obs_msg_;
@@ -333,7 +333,7 @@ class RigProcess {
 
 int main(int argc, char** argv) {
   using namespace stickies;
-  return svc::runService("rig_sim", argc, argv, [](const svc::ServiceContext& ctx) {
+  return support::runService("rig_sim", argc, argv, [](const support::ServiceContext& ctx) {
     RigProcess rig(ctx, ctx.root);
     return rig.run();
   });

@@ -7,7 +7,7 @@
 
 #include "rig/content.h"
 
-namespace stickies::sim {
+namespace stickies::rig_sim {
 namespace {
 
 /// No sensor noise, the observer's exposure, and a darker room darker off the sheet too.
@@ -95,4 +95,4 @@ void ObserverView::renderGrey(const rig::FrameGeometry& g, const rig::ShownState
   cv::LUT(view, display_lut_, view);
 }
 
-}  // namespace stickies::sim
+}  // namespace stickies::rig_sim

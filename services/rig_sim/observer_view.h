@@ -23,7 +23,7 @@
 #include "tracking/fiducial_pattern.h"
 #include "util/config.h"
 
-namespace stickies::sim {
+namespace stickies::rig_sim {
 
 class ObserverView {
  public:
@@ -59,4 +59,4 @@ class ObserverView {
   std::array<cv::Mat, 3> channels_;
 };
 
-}  // namespace stickies::sim
+}  // namespace stickies::rig_sim

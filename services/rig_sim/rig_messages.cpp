@@ -5,7 +5,7 @@
 #include "support/clock.h"
 #include "support/convert.h"
 
-namespace stickies::sim {
+namespace stickies::rig_sim {
 
 frame_t cameraFrameTemplate(const SimConfig& sc) {
   frame_t m{};
@@ -50,10 +50,10 @@ void fillTruth(truth_t& m, const frame_t& cam, const rig::FrameGeometry& g, cons
   m.pattern = cam.pattern;
   m.projector_cmd_seq = st.cmd_seq;
   m.surface_valid = truth.surface.valid;
-  svc::fromQuad(truth.surface.corners, m.surface_corners);
+  support::fromQuad(truth.surface.corners, m.surface_corners);
   m.fiducial_valid = truth.fiducial.has_value();
   static const Quad kNone{Vec2::Zero(), Vec2::Zero(), Vec2::Zero(), Vec2::Zero()};  // Quad{} is not zeroed (Eigen)
-  svc::fromQuad(truth.fiducial ? *truth.fiducial : kNone, m.fiducial_corners);
+  support::fromQuad(truth.fiducial ? *truth.fiducial : kNone, m.fiducial_corners);
   std::memcpy(m.projector_corners, cam.projector_corners, sizeof m.projector_corners);
   m.alignment_rms_px = truth.alignment_rms_px;
   const rig::Vec3 p = g.plane_to_world.t;
@@ -74,7 +74,7 @@ void fillTruth(truth_t& m, const frame_t& cam, const rig::FrameGeometry& g, cons
 
 run_t runMessage(const SimConfig& sc, const Config& root, int8_t state, int64_t frames, cv::Size content) {
   run_t r;
-  r.utime = svc::nowUtime();
+  r.utime = support::nowUtime();
   r.state = state;
   r.frames = frames;
   r.camera_fps = sc.camera_fps;
@@ -90,4 +90,4 @@ run_t runMessage(const SimConfig& sc, const Config& root, int8_t state, int64_t 
   return r;
 }
 
-}  // namespace stickies::sim
+}  // namespace stickies::rig_sim

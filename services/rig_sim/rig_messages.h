@@ -16,7 +16,7 @@
 #include "stickies/truth_t.hpp"
 #include "util/config.h"
 
-namespace stickies::sim {
+namespace stickies::rig_sim {
 
 /// The virtual camera's frame (TRANSPORT_SHM in sc.camera_ring): size, exposure, gain.
 frame_t cameraFrameTemplate(const SimConfig& sc);
@@ -35,4 +35,4 @@ void fillTruth(truth_t& m, const frame_t& cam, const rig::FrameGeometry& g, cons
 /// The run's start or end (run_t::STATE_*), with the whole config as YAML.
 run_t runMessage(const SimConfig& sc, const Config& root, int8_t state, int64_t frames, cv::Size content);
 
-}  // namespace stickies::sim
+}  // namespace stickies::rig_sim

@@ -5,7 +5,7 @@
 
 #include "util/loop_mode.h"
 
-namespace stickies::sim {
+namespace stickies::rig_sim {
 namespace {
 
 std::string absolutePath(const std::string& p) {
@@ -127,4 +127,4 @@ SimConfig parseSimConfig(Config& root) {
   return s;
 }
 
-}  // namespace stickies::sim
+}  // namespace stickies::rig_sim

@@ -14,7 +14,7 @@
 #include "util/config.h"
 #include "util/loop_mode.h"
 
-namespace stickies::sim {
+namespace stickies::rig_sim {
 
 struct SimConfig {
   rig::RigConfig rig;
@@ -55,4 +55,4 @@ struct SimConfig {
 /// naming the file and the key for anything wrong.
 SimConfig parseSimConfig(Config& root);
 
-}  // namespace stickies::sim
+}  // namespace stickies::rig_sim

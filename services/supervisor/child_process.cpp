@@ -12,7 +12,7 @@
 #include <cstring>
 #include <thread>
 
-namespace stickies::supervise {
+namespace stickies::supervisor {
 
 bool ChildProcess::start(std::string* error) {
   if (argv_.empty()) {
@@ -141,4 +141,4 @@ std::string ChildProcess::exitReason() const {
   return "exit " + std::to_string(exit_code_);
 }
 
-}  // namespace stickies::supervise
+}  // namespace stickies::supervisor

@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-namespace stickies::supervise {
+namespace stickies::supervisor {
 
 class ChildProcess {
  public:
@@ -52,4 +52,4 @@ class ChildProcess {
   int exit_code_ = -1, term_signal_ = 0;
 };
 
-}  // namespace stickies::supervise
+}  // namespace stickies::supervisor

@@ -7,7 +7,7 @@
 #include <iterator>
 #include <sstream>
 
-namespace stickies::supervise {
+namespace stickies::supervisor {
 
 ProcStat readProcStat(pid_t pid) {
   ProcStat r;
@@ -44,7 +44,7 @@ supervision::ProcSample sampleProcess(pid_t pid) {
 }
 
 HangWatch::HangWatch(const HangWatchSettings& settings, const std::vector<std::string>& services,
-                     svc::LcmEndpoint& lcm, const Channels& ch)
+                     support::LcmEndpoint& lcm, const Channels& ch)
     : watch_(settings.watch) {
   const struct {
     const char* name;
@@ -91,4 +91,4 @@ std::string HangWatch::check(const std::string& service, pid_t pid) {
   return watch_.onSample(it->second, t, sampleProcess(pid));
 }
 
-}  // namespace stickies::supervise
+}  // namespace stickies::supervisor

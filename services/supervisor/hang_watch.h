@@ -21,7 +21,7 @@
 #include "support/lcm_node.h"
 #include "util/channels.h"
 
-namespace stickies::supervise {
+namespace stickies::supervisor {
 
 struct HangWatchSettings {
   supervision::ProgressWatchConfig watch;
@@ -45,7 +45,7 @@ class HangWatch {
  public:
   /// Watches those of `services` that are pipeline stages.
   HangWatch(const HangWatchSettings& settings, const std::vector<std::string>& services,
-            svc::LcmEndpoint& lcm, const Channels& ch);
+            support::LcmEndpoint& lcm, const Channels& ch);
   /// A (re)started process owes nothing yet.
   void reset(const std::string& service);
   /// "" or why `service` (process `pid`) is hung; samples /proc only when
@@ -64,4 +64,4 @@ class HangWatch {
   std::map<std::string, std::vector<Role>> roles_;  ///< channel -> what it is to which stage
 };
 
-}  // namespace stickies::supervise
+}  // namespace stickies::supervisor

@@ -45,7 +45,7 @@ std::atomic<bool> g_stop{false};
 extern "C" void onSupervisorSignal(int) { g_stop.store(true); }
 
 struct Options {
-  std::string config_path, level = "info", bin = supervise::selfDir(), host;
+  std::string config_path, level = "info", bin = supervisor::selfDir(), host;
   std::vector<std::string> sets, allowed_dirs;
   bool analyze = true, status = false, reinit = false;
 };
@@ -59,15 +59,15 @@ std::string hostName() {
 /// --status and --reinit: the URL and channels from --config, else the defaults.
 int oneShot(const Options& o) {
   try {
-    svc::LcmUrls urls;
+    support::LcmUrls urls;
     Channels ch;
     if (!o.config_path.empty()) {
-      const Config root = svc::loadConfig(o.config_path, o.sets);
-      urls = svc::parseLcmUrls(root);
+      const Config root = support::loadConfig(o.config_path, o.sets);
+      urls = support::parseLcmUrls(root);
       ch = parseChannels(root);
     }
-    if (o.reinit) return supervise::requestReinit(urls.control, ch.mode_request);
-    return supervise::printStatus(urls.control, ch.supervisor, 1.0);
+    if (o.reinit) return supervisor::requestReinit(urls.control, ch.mode_request);
+    return supervisor::printStatus(urls.control, ch.supervisor, 1.0);
   } catch (const std::exception& e) {
     spdlog::error("supervisor: {}", e.what());
     return 2;
@@ -77,33 +77,33 @@ int oneShot(const Options& o) {
 int runLoop(Options o) {
   Config root;
   supervision::SupervisorConfig cfg;
-  svc::LcmUrls urls;
+  support::LcmUrls urls;
   Channels channels;
-  std::optional<supervise::ReinitSettings> reinit_settings;
+  std::optional<supervisor::ReinitSettings> reinit_settings;
   try {
-    root = svc::loadConfig(o.config_path, o.sets);
+    root = support::loadConfig(o.config_path, o.sets);
     cfg = supervision::parseSupervisorConfig(root, o.bin, o.host);
     channels = parseChannels(root);
-    urls = svc::parseLcmUrls(root);
+    urls = support::parseLcmUrls(root);
     // What every process publishes is counted (support/publish_counts.h), the supervisor's too.
-    const std::string counts_dir = supervise::preparePublishCounts(root, cfg.recording.out_dir, o.sets);
-    svc::PublishCounts::setProcessDefaults(counts_dir, "supervisor");
-    const supervise::ReinitSettings rs = supervise::parseReinitSettings(root);
+    const std::string counts_dir = supervisor::preparePublishCounts(root, cfg.recording.out_dir, o.sets);
+    support::PublishCounts::setProcessDefaults(counts_dir, "supervisor");
+    const supervisor::ReinitSettings rs = supervisor::parseReinitSettings(root);
     if (rs.enabled && (rs.owner.empty() ? o.host.empty() : rs.owner == o.host)) reinit_settings = rs;
   } catch (const std::exception& e) {
     spdlog::error("supervisor: {}", e.what());
     return 2;
   }
   const std::string abs_config = fs::absolute(o.config_path).string();
-  std::unique_ptr<svc::LcmEndpoint> lcm;
+  std::unique_ptr<support::LcmEndpoint> lcm;
   try {
-    lcm = std::make_unique<svc::LcmEndpoint>(urls.control);
+    lcm = std::make_unique<support::LcmEndpoint>(urls.control);
   } catch (const std::exception& e) {
     spdlog::error("supervisor: {}", e.what());
     return 1;
   }
 
-  supervise::Recording recording(cfg.recording, o.bin);
+  supervisor::Recording recording(cfg.recording, o.bin);
   if (recording.enabled()) {
     std::string err;
     int code = 1;
@@ -112,15 +112,15 @@ int runLoop(Options o) {
       return code;
     }
   }
-  std::vector<supervise::Child> children;
+  std::vector<supervisor::Child> children;
   children.reserve(cfg.services.size());
   for (const supervision::ServiceSpec& s : cfg.services) {
     std::vector<std::string> a = s.argv;
     a.insert(a.end(), {"--config", abs_config, "--name", s.name, "--log-level", o.level});
     for (const std::string& set : o.sets) a.insert(a.end(), {"--set", set});
-    children.emplace_back(s, supervise::ChildProcess(s.name, a));
+    children.emplace_back(s, supervisor::ChildProcess(s.name, a));
   }
-  supervise::Supervisor sup(children, cfg.policy, channels, *lcm, o.host.empty() ? hostName() : o.host,
+  supervisor::Supervisor sup(children, cfg.policy, channels, *lcm, o.host.empty() ? hostName() : o.host,
                             reinit_settings);
   int rc = 1;
   if (sup.startAll()) rc = sup.run(g_stop);
@@ -159,7 +159,7 @@ int runSupervisor(int argc, char** argv) {
   setupLogging(o.level, "supervisor");
   if (!o.config_path.empty() && !o.allowed_dirs.empty()) {
     std::string why;
-    if (!supervise::configPathAllowed(o.config_path, o.allowed_dirs, &why)) {
+    if (!supervisor::configPathAllowed(o.config_path, o.allowed_dirs, &why)) {
       spdlog::error("supervisor: {}", why);
       return 2;
     }

@@ -8,7 +8,7 @@
 #include <filesystem>
 
 namespace fs = std::filesystem;
-namespace stickies::supervise {
+namespace stickies::supervisor {
 
 std::string selfDir() {
   char buf[PATH_MAX] = {};
@@ -53,4 +53,4 @@ bool configPathAllowed(const std::string& config_path, const std::vector<std::st
   return false;
 }
 
-}  // namespace stickies::supervise
+}  // namespace stickies::supervisor

@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-namespace stickies::supervise {
+namespace stickies::supervisor {
 
 /// The folder of the running executable (the default --bin-dir).
 std::string selfDir();
@@ -16,4 +16,4 @@ std::string findOnPath(const std::string& name);
 /// Symbolic links and ".." are resolved first; false with `why` set.
 bool configPathAllowed(const std::string& config_path, const std::vector<std::string>& allowed, std::string* why);
 
-}  // namespace stickies::supervise
+}  // namespace stickies::supervisor

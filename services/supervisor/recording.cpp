@@ -15,7 +15,7 @@
 #include "supervision/recording.h"
 
 namespace fs = std::filesystem;
-namespace stickies::supervise {
+namespace stickies::supervisor {
 
 std::string preparePublishCounts(const Config& root, const std::string& out_dir, std::vector<std::string>& sets) {
   std::string counts_dir = root.sectionOr("lcm").get<std::string>("publish_counts_dir", "");
@@ -96,4 +96,4 @@ bool Recording::analyze(const std::string& config_path, const std::vector<std::s
   return true;
 }
 
-}  // namespace stickies::supervise
+}  // namespace stickies::supervisor

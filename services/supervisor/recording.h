@@ -10,7 +10,7 @@
 #include "supervision/supervisor_config.h"
 #include "util/config.h"
 
-namespace stickies::supervise {
+namespace stickies::supervisor {
 
 /// With run.out and no lcm.publish_counts_dir, every process counts what it
 /// publishes into DIR/publish_counts (emptied first), so that
@@ -41,4 +41,4 @@ class Recording {
   std::vector<ChildProcess> loggers_;
 };
 
-}  // namespace stickies::supervise
+}  // namespace stickies::supervisor

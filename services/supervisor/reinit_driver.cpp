@@ -8,7 +8,7 @@
 #include "support/convert.h"
 #include "support/projector_geometry.h"
 
-namespace stickies::supervise {
+namespace stickies::supervisor {
 
 ReinitSettings parseReinitSettings(const Config& root) {
   ReinitSettings s;
@@ -33,15 +33,15 @@ ReinitSettings parseReinitSettings(const Config& root) {
   m.reacquire = r.get<bool>("reacquire", m.reacquire);
   m.startup_fail_after_s = r.get<double>("startup_fail_after_s", m.startup_fail_after_s);
   if (!(m.startup_fail_after_s >= 0)) throw ConfigError(r.where("startup_fail_after_s") + ": must be >= 0 (0 = never)");
-  const svc::ProjectorGeometry g = svc::parseProjectorGeometry(root);
+  const support::ProjectorGeometry g = support::parseProjectorGeometry(root);
   m.rect = g.init_rect;
   m.projector_width = g.width_px;
   m.projector_height = g.height_px;
   return s;
 }
 
-ReinitDriver::ReinitDriver(const ReinitSettings& s, svc::LcmEndpoint& lcm, const Channels& ch, OnFailed on_failed)
-    : s_(s), lcm_(lcm), ch_(ch), on_failed_(std::move(on_failed)), machine_(s.machine, svc::nowUtime() * 1000) {
+ReinitDriver::ReinitDriver(const ReinitSettings& s, support::LcmEndpoint& lcm, const Channels& ch, OnFailed on_failed)
+    : s_(s), lcm_(lcm), ch_(ch), on_failed_(std::move(on_failed)), machine_(s.machine, support::nowUtime() * 1000) {
   lcm_.subscribe<mode_t>(ch_.mode_request, [this](const mode_t& m, int64_t) {
     if (m.mode != mode_t::MODE_INIT) {
       spdlog::warn("supervisor: mode request {} from '{}' ignored (only MODE_INIT can be requested)", m.mode, m.source);
@@ -77,7 +77,7 @@ void ReinitDriver::onFiducial(const fiducial_t& f) {
   r.detector_lost = f.tracking_state == fiducial_t::TRACKING_LOST;
   r.suspect = f.tracking_state != fiducial_t::TRACKING_OK;
   r.templates_id = f.templates_id;
-  r.projector_corners = svc::toQuad(f.projector_corners);
+  r.projector_corners = support::toQuad(f.projector_corners);
   act(machine_.onFrame(r));
   logChange();
 }
@@ -86,12 +86,12 @@ void ReinitDriver::act(const supervision::ReinitAction& a) {
   using Kind = supervision::ReinitAction::Kind;
   if (a.kind == Kind::kRequestInit) {
     mode_t m{};
-    m.utime = svc::nowUtime();
+    m.utime = support::nowUtime();
     m.request_id = a.request_id;
     m.source = "supervisor";
     m.mode = mode_t::MODE_INIT;
     m.reacquire = a.reacquire;
-    svc::fromQuad(a.rect, m.rect);
+    support::fromQuad(a.rect, m.rect);
     lcm_.publish(ch_.mode, m);
     spdlog::info("supervisor: re-init attempt {} (request {}): {}init frames at ({:.0f}, {:.0f})-({:.0f}, {:.0f}){}{}",
                  machine_.attempt(), a.request_id, a.reacquire ? "re-acquisition, else " : "", a.rect[0].x(),
@@ -121,4 +121,4 @@ std::string ReinitDriver::summary() const {
   return b;
 }
 
-}  // namespace stickies::supervise
+}  // namespace stickies::supervisor

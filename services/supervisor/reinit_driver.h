@@ -31,7 +31,7 @@
 #include "util/channels.h"
 #include "util/config.h"
 
-namespace stickies::supervise {
+namespace stickies::supervisor {
 
 struct ReinitSettings {
   bool enabled = true;
@@ -46,7 +46,7 @@ ReinitSettings parseReinitSettings(const Config& root);
 class ReinitDriver {
  public:
   using OnFailed = std::function<void(const std::string& why)>;
-  ReinitDriver(const ReinitSettings& s, svc::LcmEndpoint& lcm, const Channels& ch, OnFailed on_failed);
+  ReinitDriver(const ReinitSettings& s, support::LcmEndpoint& lcm, const Channels& ch, OnFailed on_failed);
 
   const supervision::ReinitMachine& machine() const { return machine_; }
   /// The supervisor's one subscription to each channel feeds these (the
@@ -61,7 +61,7 @@ class ReinitDriver {
   void logChange();
 
   ReinitSettings s_;
-  svc::LcmEndpoint& lcm_;
+  support::LcmEndpoint& lcm_;
   Channels ch_;
   OnFailed on_failed_;
   supervision::ReinitMachine machine_;
@@ -70,4 +70,4 @@ class ReinitDriver {
   double last_time_s_ = 0;
 };
 
-}  // namespace stickies::supervise
+}  // namespace stickies::supervisor

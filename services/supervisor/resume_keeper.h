@@ -14,11 +14,11 @@
 #include "support/lcm_node.h"
 #include "util/channels.h"
 
-namespace stickies::supervise {
+namespace stickies::supervisor {
 
 class ResumeKeeper {
  public:
-  ResumeKeeper(svc::LcmEndpoint& lcm, const Channels& ch);
+  ResumeKeeper(support::LcmEndpoint& lcm, const Channels& ch);
   /// The supervisor's subscriptions feed these (STICKIES_TEMPLATES and
   /// STICKIES_FIDUCIAL are shared with the re-init driver).
   void onTemplates(const templates_t& m);
@@ -29,7 +29,7 @@ class ResumeKeeper {
   int64_t republished() const { return republished_; }
 
  private:
-  svc::LcmEndpoint& lcm_;
+  support::LcmEndpoint& lcm_;
   Channels ch_;
   std::optional<templates_t> templates_;
   struct Pose {
@@ -41,4 +41,4 @@ class ResumeKeeper {
   int64_t republished_ = 0;
 };
 
-}  // namespace stickies::supervise
+}  // namespace stickies::supervisor

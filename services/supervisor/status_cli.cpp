@@ -13,7 +13,7 @@
 #include "support/clock.h"
 #include "support/lcm_node.h"
 
-namespace stickies::supervise {
+namespace stickies::supervisor {
 namespace {
 
 const char* supervisorStateName(int8_t s) {
@@ -28,7 +28,7 @@ const char* supervisorStateName(int8_t s) {
 }  // namespace
 
 int printStatus(const std::string& url, const std::string& channel, double listen_s) {
-  svc::LcmEndpoint lcm(url);
+  support::LcmEndpoint lcm(url);
   std::map<std::string, supervisor_t> seen;
   lcm.subscribe<supervisor_t>(channel, [&](const supervisor_t& m, int64_t) { seen[m.host + "/" + std::to_string(m.pid)] = m; });
   const auto t0 = std::chrono::steady_clock::now();
@@ -60,11 +60,11 @@ int printStatus(const std::string& url, const std::string& channel, double liste
 }
 
 int requestReinit(const std::string& url, const std::string& channel) {
-  svc::LcmEndpoint lcm(url);
+  support::LcmEndpoint lcm(url);
   char h[256] = {};
   gethostname(h, sizeof h - 1);
   mode_t m{};
-  m.utime = svc::nowUtime();
+  m.utime = support::nowUtime();
   m.request_id = -1;  // the owner gives the attempt its own id
   m.source = std::string("user@") + h;
   m.mode = mode_t::MODE_INIT;
@@ -76,4 +76,4 @@ int requestReinit(const std::string& url, const std::string& channel) {
   return 0;
 }
 
-}  // namespace stickies::supervise
+}  // namespace stickies::supervisor

@@ -12,7 +12,7 @@
 #include "stickies/supervisor_t.hpp"
 #include "support/clock.h"
 
-namespace stickies::supervise {
+namespace stickies::supervisor {
 
 using supervision::ChildState;
 using supervision::ExitDecision;
@@ -23,7 +23,7 @@ static_assert(int(ChildState::kStopped) == child_status_t::STOPPED && int(ChildS
               int(ChildState::kBackoff) == child_status_t::BACKOFF && int(ChildState::kExited) == child_status_t::EXITED);
 
 Supervisor::Supervisor(std::vector<Child>& children, const supervision::SupervisorPolicy& policy, const Channels& ch,
-                       svc::LcmEndpoint& lcm, std::string host, const std::optional<ReinitSettings>& reinit)
+                       support::LcmEndpoint& lcm, std::string host, const std::optional<ReinitSettings>& reinit)
     : c_(children), policy_(policy), restarts_(policy), ch_(ch), lcm_(lcm), host_(std::move(host)),
       rng_(std::random_device{}()), state_(supervisor_t::RUNNING) {
   lcm_.subscribe<heartbeat_t>(ch_.heartbeat, [this](const heartbeat_t& m, int64_t) { onHeartbeat(m); });
@@ -138,7 +138,7 @@ void Supervisor::onHeartbeat(const heartbeat_t& m) {
                    1e3 * (t - c.liveness.startedAt()), c.restarts);
     }
     if (c.liveness.onHeartbeat(t, m.progress) && i + 1 < c_.size()) c_[i + 1].liveness.onUpstreamMoved(t);
-    c.last_hb_utime = svc::nowUtime();
+    c.last_hb_utime = support::nowUtime();
   }
 }
 
@@ -270,7 +270,7 @@ void Supervisor::enterSafe(const std::string& why) {
   reason_ = why;
   state_ = supervisor_t::SAFE;
   mode_t m{};
-  m.utime = svc::nowUtime();
+  m.utime = support::nowUtime();
   m.request_id = ++mode_request_;
   m.source = "supervisor";
   m.mode = mode_t::MODE_BLANK;
@@ -295,7 +295,7 @@ void Supervisor::setState(size_t i, ChildState s) {
 
 void Supervisor::publishStatus() {
   supervisor_t m{};
-  m.utime = svc::nowUtime();
+  m.utime = support::nowUtime();
   m.host = host_;
   m.pid = static_cast<int32_t>(getpid());
   m.state = state_;
@@ -332,4 +332,4 @@ void Supervisor::publishStatus() {
   changed_ = false;
 }
 
-}  // namespace stickies::supervise
+}  // namespace stickies::supervisor

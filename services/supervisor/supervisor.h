@@ -21,7 +21,7 @@
 #include "support/lcm_node.h"
 #include "util/channels.h"
 
-namespace stickies::supervise {
+namespace stickies::supervisor {
 
 /// One supervised child: its process, its state and what liveness knows.
 struct Child {
@@ -41,7 +41,7 @@ struct Child {
 class Supervisor {
  public:
   Supervisor(std::vector<Child>& children, const supervision::SupervisorPolicy& policy, const Channels& ch,
-             svc::LcmEndpoint& lcm, std::string host, const std::optional<ReinitSettings>& reinit);
+             support::LcmEndpoint& lcm, std::string host, const std::optional<ReinitSettings>& reinit);
 
   /// Starts every child in order; false when one cannot be started.
   bool startAll();
@@ -71,7 +71,7 @@ class Supervisor {
   supervision::SupervisorPolicy policy_;
   supervision::RestartPolicy restarts_;
   Channels ch_;
-  svc::LcmEndpoint& lcm_;
+  support::LcmEndpoint& lcm_;
   std::string host_;
   std::mt19937 rng_;
   std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
@@ -87,4 +87,4 @@ class Supervisor {
   int rc_ = 0;
 };
 
-}  // namespace stickies::supervise
+}  // namespace stickies::supervisor

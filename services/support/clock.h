@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <ctime>
 
-namespace stickies::svc {
+namespace stickies::support {
 
 /// CLOCK_REALTIME, us since the Unix epoch (the time stamps in messages).
 inline int64_t nowUtime() {
@@ -19,4 +19,4 @@ inline int64_t monoUs() {
   return static_cast<int64_t>(ts.tv_sec) * 1000000 + ts.tv_nsec / 1000;
 }
 
-}  // namespace stickies::svc
+}  // namespace stickies::support

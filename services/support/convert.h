@@ -9,7 +9,7 @@
 #include "tracking/fiducial_pattern.h"
 #include "tracking/frame_pattern.h"
 
-namespace stickies::svc {
+namespace stickies::support {
 
 // FramePattern is frame_t.pattern in common/ (no LCM there): the same numbers.
 static_assert(codeOf(FramePattern::kF) == frame_t::PATTERN_F);
@@ -53,4 +53,4 @@ inline double cornerRmsOf(const Quad& a, const Quad& b) {
   return std::sqrt(s / 4.0);
 }
 
-}  // namespace stickies::svc
+}  // namespace stickies::support

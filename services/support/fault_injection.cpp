@@ -6,7 +6,7 @@
 #include <chrono>
 #include <thread>
 
-namespace stickies::svc::faults {
+namespace stickies::support::faults {
 
 std::atomic<int> g_mode{kOff};
 
@@ -72,4 +72,4 @@ bool intercept() {
 uint64_t dropped() { return g_dropped; }
 uint64_t delayed() { return g_delayed; }
 
-}  // namespace stickies::svc::faults
+}  // namespace stickies::support::faults

@@ -21,7 +21,7 @@
 
 #include "util/config.h"
 
-namespace stickies::svc::faults {
+namespace stickies::support::faults {
 
 enum Mode : int { kOff = 0, kDrop = 1, kDelay = 2, kGone = 3 };
 
@@ -41,4 +41,4 @@ bool intercept();
 uint64_t dropped();
 uint64_t delayed();
 
-}  // namespace stickies::svc::faults
+}  // namespace stickies::support::faults

@@ -6,7 +6,7 @@
 
 #include "support/clock.h"
 
-namespace stickies::svc {
+namespace stickies::support {
 
 FrameInbox::FrameInbox(int max_width, int max_height) : max_w_(max_width), max_h_(max_height) {
   for (Entry& e : entries_) {
@@ -122,4 +122,4 @@ bool FrameInbox::release(int64_t seq) {
   return true;
 }
 
-}  // namespace stickies::svc
+}  // namespace stickies::support

@@ -15,7 +15,7 @@
 #include "stickies/frame_t.hpp"
 #include "transport/frame_ring.h"
 
-namespace stickies::svc {
+namespace stickies::support {
 
 /// What a tracker needs of a frame_t, without its strings and vectors.
 struct FrameMeta {
@@ -69,4 +69,4 @@ class FrameInbox {
   int64_t last_ring_attempt_us_ = 0;
 };
 
-}  // namespace stickies::svc
+}  // namespace stickies::support

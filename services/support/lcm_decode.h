@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <exception>
 
-namespace stickies::svc {
+namespace stickies::support {
 
 /// Larger than any message of the loop (an inline 1280 x 1024 frame is 1.3 MB).
 inline constexpr size_t kMaxMessageBytes = size_t{64} << 20;
@@ -27,4 +27,4 @@ int decodeMessage(Msg& msg, const void* data, size_t size) {
   }
 }
 
-}  // namespace stickies::svc
+}  // namespace stickies::support

@@ -13,7 +13,7 @@
 
 #include "util/alloc_counter.h"
 
-namespace stickies::svc {
+namespace stickies::support {
 
 LcmUrls parseLcmUrls(const Config& root) {
   LcmUrls u;
@@ -230,4 +230,4 @@ void Heartbeat::tick(int64_t progress, int64_t last_seq, int8_t state) {
   lcm_.publish(channel_, msg_);
 }
 
-}  // namespace stickies::svc
+}  // namespace stickies::support

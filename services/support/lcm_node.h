@@ -27,7 +27,7 @@
 #include "util/channels.h"
 #include "util/config.h"
 
-namespace stickies::svc {
+namespace stickies::support {
 
 /// The control and bulk LCM URLs of a config (lcm.url, lcm.bulk_url) and
 /// the same-host fast path (lcm.local_bus: "auto" = a directory in /dev/shm
@@ -192,4 +192,4 @@ class Heartbeat {
   int32_t residentKb() const;
 };
 
-}  // namespace stickies::svc
+}  // namespace stickies::support

@@ -7,7 +7,7 @@
 #include "geometry/quad.h"
 #include "util/config.h"
 
-namespace stickies::svc {
+namespace stickies::support {
 
 struct ProjectorGeometry {
   double width_px = 1024, height_px = 768;           ///< projector image, px
@@ -34,4 +34,4 @@ inline ProjectorGeometry parseProjectorGeometry(const Config& root) {
   return g;
 }
 
-}  // namespace stickies::svc
+}  // namespace stickies::support

@@ -15,7 +15,7 @@
 
 #include <spdlog/spdlog.h>
 
-namespace stickies::svc {
+namespace stickies::support {
 namespace {
 constexpr size_t kUrlBytes = 256;
 std::string g_dir, g_service;
@@ -96,4 +96,4 @@ std::vector<PublishCounts::Count> PublishCounts::readDir(const std::string& dir)
   return out;
 }
 
-}  // namespace stickies::svc
+}  // namespace stickies::support

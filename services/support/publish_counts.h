@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-namespace stickies::svc {
+namespace stickies::support {
 
 class PublishCounts {
  public:
@@ -52,4 +52,4 @@ class PublishCounts {
   bool warned_ = false;
 };
 
-}  // namespace stickies::svc
+}  // namespace stickies::support

@@ -19,7 +19,7 @@
 #include "stickies_version.h"
 #include "util/log.h"
 
-namespace stickies::svc {
+namespace stickies::support {
 namespace {
 std::atomic<bool> g_stop{false};
 extern "C" void onServiceSignal(int) { g_stop.store(true); }
@@ -108,4 +108,4 @@ int runService(const std::string& name, int argc, char** argv, const std::functi
   }
 }
 
-}  // namespace stickies::svc
+}  // namespace stickies::support

@@ -5,7 +5,7 @@
 // line and a non-zero exit code instead of a crash.
 //
 //   int main(int argc, char** argv) {
-//     return svc::runService("controller", argc, argv, [](const svc::ServiceContext& ctx) {
+//     return support::runService("controller", argc, argv, [](const support::ServiceContext& ctx) {
 //       ...; while (!ctx.stopRequested()) lcm.handle(10); return 0; });
 //   }
 #include <functional>
@@ -16,7 +16,7 @@
 
 #include "util/config.h"
 
-namespace stickies::svc {
+namespace stickies::support {
 
 struct ServiceContext {
   std::string name;          ///< service name (heartbeat, logs)
@@ -37,4 +37,4 @@ Config loadConfig(const std::string& path, const std::vector<std::string>& overr
 /// Request a stop from inside the service (as SIGTERM would).
 void requestStop();
 
-}  // namespace stickies::svc
+}  // namespace stickies::support

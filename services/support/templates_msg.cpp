@@ -7,7 +7,7 @@
 
 #include "support/convert.h"
 
-namespace stickies::svc {
+namespace stickies::support {
 
 std::optional<TrackingTemplates> templatesFromMessage(const templates_t& m, std::string* why) {
   auto fail = [&](const char* w) -> std::optional<TrackingTemplates> {
@@ -55,4 +55,4 @@ bool templatesToMessage(const TrackingTemplates& t, templates_t& m) {
   return true;
 }
 
-}  // namespace stickies::svc
+}  // namespace stickies::support

@@ -14,7 +14,7 @@
 #include "stickies/templates_t.hpp"
 #include "tracking/templates.h"
 
-namespace stickies::svc {
+namespace stickies::support {
 
 /// TrackingTemplates from the message; nullopt and `*why` (if given) when
 /// malformed (sizes, non-finite values, invalid quad).
@@ -26,4 +26,4 @@ std::optional<TrackingTemplates> templatesFromMessage(const templates_t& m, std:
 /// are not square CV_32FC1 of a size the message can carry.
 bool templatesToMessage(const TrackingTemplates& t, templates_t& m);
 
-}  // namespace stickies::svc
+}  // namespace stickies::support

@@ -2,7 +2,7 @@
 // Settings the tracker services and stickies-replay read alike.
 #include "util/config.h"
 
-namespace stickies::svc {
+namespace stickies::support {
 
 /// `<section>.roi_margin_px`: camera pixels around the quads that the trackers
 /// convert for ESM (default 24); ConfigError naming the key outside [4, 512].
@@ -13,4 +13,4 @@ inline int parseRoiMargin(const Config& root, const char* section) {
   return margin;
 }
 
-}  // namespace stickies::svc
+}  // namespace stickies::support

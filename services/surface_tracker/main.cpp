@@ -21,35 +21,35 @@
 namespace stickies {
 namespace {
 
-surface_tracker::Now now() { return {svc::monoUs(), svc::nowUtime()}; }
+surface_tracker::Now now() { return {support::monoUs(), support::nowUtime()}; }
 
 class LcmOutput : public surface_tracker::SurfaceTrackerOutput {
  public:
-  LcmOutput(svc::LcmEndpoint& lcm, const Channels& ch) : lcm_(lcm), ch_(ch) {}
+  LcmOutput(support::LcmEndpoint& lcm, const Channels& ch) : lcm_(lcm), ch_(ch) {}
   void surface(surface_t& m) override {
-    m.publish_utime = svc::nowUtime();
+    m.publish_utime = support::nowUtime();
     lcm_.publish(ch_.surface, m);
   }
   void templates(templates_t& m) override {
-    m.publish_utime = svc::nowUtime();
+    m.publish_utime = support::nowUtime();
     lcm_.publish(ch_.templates, m);
   }
 
  private:
-  svc::LcmEndpoint& lcm_;
+  support::LcmEndpoint& lcm_;
   const Channels& ch_;
 };
 
 class SurfaceService {
  public:
-  explicit SurfaceService(const svc::ServiceContext& ctx)
+  explicit SurfaceService(const support::ServiceContext& ctx)
       : ctx_(ctx),
         cfg_(surface_tracker::parseSurfaceTrackerConfig(ctx.root)),
         ch_(parseChannels(ctx.root)),
-        lcm_(svc::parseLcmUrls(ctx.root).control),
+        lcm_(support::parseLcmUrls(ctx.root).control),
         heartbeat_(lcm_, ch_.heartbeat, ctx.name),
         out_(lcm_, ch_),
-        logic_(cfg_, out_, svc::nowUtime() * 1000, &svc::monoUs) {
+        logic_(cfg_, out_, support::nowUtime() * 1000, &support::monoUs) {
     // OpenCV's thread pool (the initialiser's blur and ArUco detection) on a
     // 2-core machine shared with the whole loop: workers wake late and fight
     // the other services. surface_tracker.opencv_threads (default 1).
@@ -79,21 +79,21 @@ class SurfaceService {
 
  private:
   void publishStatusIfDue() {
-    const int64_t t = svc::monoUs();
+    const int64_t t = support::monoUs();
     if (logic_.takeStatusChange()) status_due_us_ = 0;
     if (t < status_due_us_) return;
     status_due_us_ = t + 500000;
     tracking_status_t s = logic_.status();
-    s.utime = svc::nowUtime();
+    s.utime = support::nowUtime();
     s.service = ctx_.name;
     lcm_.publish(ch_.tracking_status, s);
   }
 
-  const svc::ServiceContext& ctx_;
+  const support::ServiceContext& ctx_;
   surface_tracker::SurfaceTrackerConfig cfg_;
   Channels ch_;
-  svc::LcmEndpoint lcm_;
-  svc::Heartbeat heartbeat_;
+  support::LcmEndpoint lcm_;
+  support::Heartbeat heartbeat_;
   LcmOutput out_;
   surface_tracker::SurfaceTrackerLogic logic_;
   int64_t status_due_us_ = 0;
@@ -103,7 +103,7 @@ class SurfaceService {
 }  // namespace stickies
 
 int main(int argc, char** argv) {
-  return stickies::svc::runService("surface_tracker", argc, argv, [](const stickies::svc::ServiceContext& ctx) {
+  return stickies::support::runService("surface_tracker", argc, argv, [](const stickies::support::ServiceContext& ctx) {
     stickies::SurfaceService s(ctx);
     return s.run();
   });

@@ -19,9 +19,9 @@ SurfaceTrackerConfig parseSurfaceTrackerConfig(const Config& root) {
   const Config s = root.sectionOr("surface_tracker");
   c.wait_fiducial_ms = s.get<double>("wait_fiducial_ms", lockstep ? 1000.0 : 2.0);
   if (!(c.wait_fiducial_ms >= 0)) throw ConfigError(s.where("wait_fiducial_ms") + ": must be >= 0");
-  c.roi_margin_px = svc::parseRoiMargin(root, "surface_tracker");
+  c.roi_margin_px = support::parseRoiMargin(root, "surface_tracker");
   c.save_init_dir = s.get<std::string>("save_init_dir", "");
-  const svc::ProjectorGeometry g = svc::parseProjectorGeometry(root);
+  const support::ProjectorGeometry g = support::parseProjectorGeometry(root);
   c.projector_width = g.width_px;
   c.projector_height = g.height_px;
   c.tracking = parseTrackingConfig(root.sectionOr("tracking"));
@@ -47,12 +47,12 @@ void SurfaceTrackerLogic::onFrame(const frame_t& m, int64_t receive_utime, const
     return;
   }
   if (pending_ >= 0) processTracking(pending_);  // a newer frame came: do not wait any longer
-  const svc::FrameMeta& f = *inbox_.find(m.seq);
+  const support::FrameMeta& f = *inbox_.find(m.seq);
   if (!initialised_) {
     handleInitFrame(f);
     return;
   }
-  if (!svc::isFiducialPattern(f.pattern)) {
+  if (!support::isFiducialPattern(f.pattern)) {
     answer(f.seq, f.exposure_utime, surface_t::STATUS_SKIPPED, "not a fiducial frame");
     return;
   }
@@ -74,11 +74,11 @@ void SurfaceTrackerLogic::onFrame(const frame_t& m, int64_t receive_utime, const
 void SurfaceTrackerLogic::onFiducial(const fiducial_t& m, const Now& now) {
   now_ = now;
   if (m.status == fiducial_t::STATUS_TRACKED && m.templates_id == templates_id_ &&
-      chain_.fiducial(m.seq, svc::toQuad(m.corners)) && m.tracking_state == fiducial_t::TRACKING_OK) {
+      chain_.fiducial(m.seq, support::toQuad(m.corners)) && m.tracking_state == fiducial_t::TRACKING_OK) {
     // The last trusted fiducial, camera and projector: its H_pc places a
     // re-acquired surface's fiducial (computed then, not every frame).
     last_ok_fiducial_cam_ = chain_.fiducialPose();
-    last_ok_fiducial_proj_ = svc::toQuad(m.projector_corners);
+    last_ok_fiducial_proj_ = support::toQuad(m.projector_corners);
     have_last_ok_fiducial_ = true;
   }
   if (pending_ >= 0 && m.seq >= pending_ - 1) processTracking(pending_);
@@ -106,9 +106,9 @@ void SurfaceTrackerLogic::onMode(const mode_t& m) {
 void SurfaceTrackerLogic::onTemplates(const templates_t& m) {
   if (!m.resume || initialised_) return;
   std::string why;
-  auto t = svc::templatesFromMessage(m, &why);
-  const Quad surface = svc::toQuad(m.resume_surface_corners), fiducial = svc::toQuad(m.resume_fiducial_corners);
-  if (!t || !svc::allFinite(surface) || !svc::allFinite(fiducial) || !tracker_.setTemplates(*t)) {
+  auto t = support::templatesFromMessage(m, &why);
+  const Quad surface = support::toQuad(m.resume_surface_corners), fiducial = support::toQuad(m.resume_fiducial_corners);
+  if (!t || !support::allFinite(surface) || !support::allFinite(fiducial) || !tracker_.setTemplates(*t)) {
     spdlog::warn("surface_tracker: cannot resume from templates {}: {}", m.id, why.empty() ? "bad poses" : why);
     return;
   }
@@ -116,7 +116,7 @@ void SurfaceTrackerLogic::onTemplates(const templates_t& m) {
   templates_seq_ = m.seq;
   request_id_ = m.request_id;
   initialised_ = true;
-  h_pc_templates_ = svc::toMat3(m.h_pc);
+  h_pc_templates_ = support::toMat3(m.h_pc);
   have_last_ok_fiducial_ = false;
   setAnchor(*t);  // the same I+ whether these came from a full initialisation or a re-acquisition
   init_next_ = 0;
@@ -126,7 +126,7 @@ void SurfaceTrackerLogic::onTemplates(const templates_t& m) {
 
 // ---- initialisation -------------------------------------------------------
 
-void SurfaceTrackerLogic::handleInitFrame(const svc::FrameMeta& f) {
+void SurfaceTrackerLogic::handleInitFrame(const support::FrameMeta& f) {
   static constexpr int8_t kOrder[4] = {frame_t::PATTERN_WHITE, frame_t::PATTERN_BLACK, frame_t::PATTERN_ARUCO,
                                        frame_t::PATTERN_ARUCO_INV};
   const int idx = f.pattern == kOrder[0] ? 0 : f.pattern == kOrder[1] ? 1 : f.pattern == kOrder[2] ? 2
@@ -163,7 +163,7 @@ void SurfaceTrackerLogic::handleInitFrame(const svc::FrameMeta& f) {
   }
   init_next_ = 0;
   ++init_attempts_;
-  const Quad rect = svc::toQuad(init_rect_);
+  const Quad rect = support::toQuad(init_rect_);
   const int64_t t_init = stopwatch();
   InitResult r = initialise(init_, rect, cfg_.tracking.init);
   const bool set_ok = r.ok() && tracker_.setTemplates(r.templates);
@@ -187,7 +187,7 @@ void SurfaceTrackerLogic::handleInitFrame(const svc::FrameMeta& f) {
   spdlog::info("surface_tracker: initialised at frame {} after {} attempt(s) (templates {}; initialiser {:.1f} ms)",
                f.seq, init_attempts_, templates_id_, init_ms);
   init_attempts_ = 0;
-  svc::fromQuad(r.surface_corners, msg_.corners);
+  support::fromQuad(r.surface_corners, msg_.corners);
   answer(f.seq, f.exposure_utime, surface_t::STATUS_INIT_OK, "");
 }
 
@@ -200,7 +200,7 @@ void SurfaceTrackerLogic::setAnchor(const TrackingTemplates& t) {
   if (!anchor_ref_) spdlog::warn("surface_tracker: too few features on the surface: no re-acquisition after a loss");
 }
 
-bool SurfaceTrackerLogic::tryReacquire(const svc::FrameMeta& f) {
+bool SurfaceTrackerLogic::tryReacquire(const support::FrameMeta& f) {
   const int64_t t0 = stopwatch();
   const ReacquireResult r = reacquire(*anchor_ref_, anchor_templates_, init_.white, rcfg_);
   const double ms = elapsedMs(t0);
@@ -227,9 +227,9 @@ bool SurfaceTrackerLogic::tryReacquire(const svc::FrameMeta& f) {
   t.reacquired = true;
   TrackingTemplates sent = anchor_templates_;
   sent.surface_corners = r.corners;
-  svc::fromQuad(rect, t.projector_rect);
-  svc::fromMat3(h_pc, t.h_pc);
-  if (!svc::templatesToMessage(sent, t)) return false;  // cannot happen for templates that were received
+  support::fromQuad(rect, t.projector_rect);
+  support::fromMat3(h_pc, t.h_pc);
+  if (!support::templatesToMessage(sent, t)) return false;  // cannot happen for templates that were received
   ++reacquired_;
   ++inits_;
   templates_id_ = t.id;
@@ -242,7 +242,7 @@ bool SurfaceTrackerLogic::tryReacquire(const svc::FrameMeta& f) {
   init_attempts_ = 0;
   spdlog::info("surface_tracker: re-acquired at frame {} (templates {}; {} inliers, ncc {:.2f}, {:.1f} ms)", f.seq,
                templates_id_, r.inliers, r.ncc, ms);
-  svc::fromQuad(r.corners, msg_.corners);
+  support::fromQuad(r.corners, msg_.corners);
   answer(f.seq, f.exposure_utime, surface_t::STATUS_INIT_OK, "re-acquired");
   return true;
 }
@@ -267,10 +267,10 @@ void SurfaceTrackerLogic::publishTemplates(int64_t seq, const InitResult& r, con
   t.id = templates_id_;
   t.seq = seq;
   t.request_id = request_id_;
-  svc::fromQuad(rect, t.projector_rect);
-  svc::fromQuad(r.surface_corners, t.surface_corners);
-  svc::fromMat3(r.H_pc, t.h_pc);
-  if (!svc::templatesToMessage(r.templates, t)) {
+  support::fromQuad(rect, t.projector_rect);
+  support::fromQuad(r.surface_corners, t.surface_corners);
+  support::fromMat3(r.H_pc, t.h_pc);
+  if (!support::templatesToMessage(r.templates, t)) {
     spdlog::error("surface_tracker: templates of frame {} could not be encoded", seq);
     return;
   }
@@ -281,7 +281,7 @@ void SurfaceTrackerLogic::publishTemplates(int64_t seq, const InitResult& r, con
 
 void SurfaceTrackerLogic::processTracking(int64_t seq) {
   pending_ = -1;
-  const svc::FrameMeta* f = inbox_.find(seq);
+  const support::FrameMeta* f = inbox_.find(seq);
   if (!f) return;
   cv::Mat px = inbox_.acquire(seq);
   if (px.empty()) {
@@ -299,17 +299,17 @@ void SurfaceTrackerLogic::processTracking(int64_t seq) {
     answer(seq, f->exposure_utime, surface_t::STATUS_FAILED, "quad outside the image");
     return;
   }
-  const esm::Result r = tracker_.track(roi_, svc::polarityOf(f->pattern), surface_prev, fiducial_prev);
+  const esm::Result r = tracker_.track(roi_, support::polarityOf(f->pattern), surface_prev, fiducial_prev);
   msg_.iterations = static_cast<int16_t>(r.iterations);
   msg_.residual = static_cast<float>(r.residual_rms);
   msg_.gain = static_cast<float>(r.gain);
   msg_.converged = r.status == esm::Status::kConverged;
-  if (!r.ok() || !svc::allFinite(r.corners)) {
+  if (!r.ok() || !support::allFinite(r.corners)) {
     answer(seq, f->exposure_utime, surface_t::STATUS_FAILED, "ESM diverged");
     return;
   }
   chain_.tracked(seq, r.corners);
-  svc::fromQuad(r.corners, msg_.corners);
+  support::fromQuad(r.corners, msg_.corners);
   answer(seq, f->exposure_utime, surface_t::STATUS_TRACKED, "");
 }
 

@@ -112,9 +112,9 @@ class SurfaceTrackerLogic {
   uint64_t framesDropped() const { return inbox_.dropped(); }
 
  private:
-  void handleInitFrame(const svc::FrameMeta& f);
+  void handleInitFrame(const support::FrameMeta& f);
   void setAnchor(const TrackingTemplates& t);
-  bool tryReacquire(const svc::FrameMeta& f);
+  bool tryReacquire(const support::FrameMeta& f);
   void saveInitFrames(int64_t seq, const cv::Mat& binary) const;
   void publishTemplates(int64_t seq, const InitResult& r, const Quad& rect);
   void processTracking(int64_t seq);
@@ -125,7 +125,7 @@ class SurfaceTrackerLogic {
   SurfaceTrackerConfig cfg_;
   SurfaceTrackerOutput& out_;
   int64_t (*stopwatch_us_)();
-  svc::FrameInbox inbox_;
+  support::FrameInbox inbox_;
   FrameRoi roi_;
   SurfaceTracker tracker_;
   surface_t msg_{};

@@ -243,11 +243,11 @@ TEST(Analyze, RecordsMissingFromThePublishersCounts) {
   std::map<std::string, int64_t> logged;
   for (const auto& e : events) ++logged[e.channel];
   {
-    svc::PublishCounts rig(dir.string(), "rig_sim", "udpm://239.255.76.67:7667?ttl=0");
+    support::PublishCounts rig(dir.string(), "rig_sim", "udpm://239.255.76.67:7667?ttl=0");
     for (int64_t i = 0; i < logged["STICKIES_TRUTH"] + 7; ++i) rig.count("STICKIES_TRUTH");
-    svc::PublishCounts surface(dir.string(), "surface_tracker", "udpm://239.255.76.67:7667?ttl=0");
+    support::PublishCounts surface(dir.string(), "surface_tracker", "udpm://239.255.76.67:7667?ttl=0");
     for (int64_t i = 0; i < logged["STICKIES_SURFACE"]; ++i) surface.count("STICKIES_SURFACE");
-    svc::PublishCounts other(dir.string(), "tool", "udpm://239.255.76.67:9999?ttl=0");
+    support::PublishCounts other(dir.string(), "tool", "udpm://239.255.76.67:9999?ttl=0");
     for (int i = 0; i < 50; ++i) other.count("SOME_OTHER_CHANNEL");
   }
   analyze::Options opt;

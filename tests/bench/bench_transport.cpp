@@ -22,7 +22,7 @@
 //   unix200    a 200-byte datagram on a UNIX socketpair (an alternative
 //              notification path for co-located processes, not LCM)
 //   ring_unix  the shm ring + a 200-byte UNIX datagram notification
-//   ep_lcm200  200 bytes through svc::LcmEndpoint with the local bus off
+//   ep_lcm200  200 bytes through support::LcmEndpoint with the local bus off
 //              (LCM alone, the services' code path)
 //   bus200     the same with the local bus on (services/support/lcm_node.h:
 //              a UNIX datagram to the receiver AND the LCM message; the
@@ -95,7 +95,7 @@ std::string lcmUrl(int port, bool big) {
 
 bool usesRing(const std::string& m) { return m == "ring_lcm" || m == "ring_unix"; }
 bool usesUnix(const std::string& m) { return m == "unix200" || m == "ring_unix"; }
-// svc::LcmEndpoint, as the services use it: with the local bus (bus200) or
+// support::LcmEndpoint, as the services use it: with the local bus (bus200) or
 // without (ep_lcm200, LCM alone through the same code).
 bool usesEndpoint(const std::string& m) { return m == "bus200" || m == "ep_lcm200"; }
 std::string busFor(const std::string& mode, const std::string& ring) {
@@ -109,7 +109,7 @@ int runSender(const std::string& mode, int port, int count, double rate, int uni
     std::fprintf(stderr, "sender: LCM init failed\n");
     return 2;
   }
-  std::optional<stickies::svc::LcmEndpoint> ep;
+  std::optional<stickies::support::LcmEndpoint> ep;
   if (usesEndpoint(mode)) ep.emplace(lcmUrl(port, false), busFor(mode, ring));
   const std::string channel = "BENCH";
   std::vector<uint8_t> src(kFrame);
@@ -224,7 +224,7 @@ Row runMode(const char* self, const std::string& mode, int port, int count, doub
   rx.ring = ring;
   rx.mode = mode;
   lcm::LCM lcm(lcmUrl(port, mode == "lcm_frame"));
-  std::optional<stickies::svc::LcmEndpoint> ep;
+  std::optional<stickies::support::LcmEndpoint> ep;
   int sv[2] = {-1, -1};
   if (usesEndpoint(mode)) {
     ep.emplace(lcmUrl(port, false), busFor(mode, ring));

@@ -86,7 +86,7 @@ struct Loop {
     return c.mode == projector_cmd_t::MODE_TRACK && c.content_hidden;
   }
 
-  control::ControllerLogic logic;
+  controller::ControllerLogic logic;
   projector::CommandLimits gate;
 };
 

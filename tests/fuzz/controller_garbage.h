@@ -66,8 +66,8 @@ struct GarbageStats {
 /// backend may rely on. Empty when it is, else what is wrong.
 inline std::string unsafeForBackend(const projector_cmd_t& c, const projector::CommandLimits& l) {
   if (c.mode != projector_cmd_t::MODE_TRACK && c.mode != projector_cmd_t::MODE_INIT) return {};
-  const Quad q = svc::toQuad(c.mode == projector_cmd_t::MODE_TRACK ? c.fiducial_corners : c.init_rect);
-  if (!svc::allFinite(q)) return "corners not finite";
+  const Quad q = support::toQuad(c.mode == projector_cmd_t::MODE_TRACK ? c.fiducial_corners : c.init_rect);
+  if (!support::allFinite(q)) return "corners not finite";
   QuadLimits ql;
   ql.image_width = l.width_px;
   ql.image_height = l.height_px;
@@ -76,7 +76,7 @@ inline std::string unsafeForBackend(const projector_cmd_t& c, const projector::C
   if (checkQuad(q, ql) != QuadStatus::kOk) return "not a valid quad inside the image";
   if (!(signedArea(q) > 0)) return "mirrored quad";
   if (c.mode == projector_cmd_t::MODE_TRACK) {
-    const Mat3 h = svc::toMat3(c.content_h);
+    const Mat3 h = support::toMat3(c.content_h);
     if (!h.allFinite()) return "content homography not finite";
     const Quad unit = unitSquare();
     for (int i = 0; i < 4; ++i) {
@@ -97,7 +97,7 @@ GarbageStats feedController(const uint8_t* data, size_t size, const control::Con
   ql.image_height = pl.height_px;
   ql.margin = 0.0;
   ql.min_area = 100.0;
-  control::ControllerLogic logic(cc, ql);
+  controller::ControllerLogic logic(cc, ql);
   ByteReader r(data, size);
   GarbageStats st;
   const double rect[4][2] = {{312, 184}, {712, 184}, {712, 584}, {312, 584}};

@@ -27,8 +27,8 @@ const std::string kFile = "fuzz.yaml";
 void parseAll(stickies::Config& root) {
   using namespace stickies;
   (void)parseChannels(root);
-  (void)svc::parseLcmUrls(root);
-  (void)svc::parseProjectorGeometry(root);
+  (void)support::parseLcmUrls(root);
+  (void)support::parseProjectorGeometry(root);
   (void)control::parseControllerConfig(root.sectionOr("controller"));
   (void)parseTrackingConfig(root);
   const Config projector = root.sectionOr("projector");
@@ -37,7 +37,7 @@ void parseAll(stickies::Config& root) {
   (void)projector::parseProjectorConfig(root);
   (void)surface_tracker::parseSurfaceTrackerConfig(root);
   (void)capture::parseAravisConfig(root.sectionOr("capture"));
-  (void)sim::parseSimConfig(root);  // last: it rewrites rig shorthands in place
+  (void)rig_sim::parseSimConfig(root);  // last: it rewrites rig shorthands in place
 }
 }  // namespace
 

@@ -15,16 +15,16 @@ constexpr int kMaxW = 64, kMaxH = 48;  // small inbox: a fuzz input carries at m
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace stickies;
   fuzz::quietLogs();
-  static svc::FrameInbox inbox(kMaxW, kMaxH);  // kept across inputs, as a service keeps it
+  static support::FrameInbox inbox(kMaxW, kMaxH);  // kept across inputs, as a service keeps it
   static frame_t m;                             // reused, as a subscription reuses it
   const std::string bytes = fuzz::lcmBytes<frame_t>(data, size);
-  if (svc::decodeMessage(m, bytes.data(), bytes.size()) < 0) return 0;
+  if (support::decodeMessage(m, bytes.data(), bytes.size()) < 0) return 0;
   // (A count of 0 leaves the array of the previous message: lcm-gen does not clear it.)
   FUZZ_CHECK(m.data_size <= 0 || static_cast<size_t>(m.data_size) <= bytes.size());
   // Never open another process's shared memory: the ring name is not under test.
   if (m.transport == frame_t::TRANSPORT_SHM && !m.ring.empty()) m.ring = "/stk_fz_no_such_ring";
   if (!inbox.add(m, 1)) return 0;
-  const svc::FrameMeta* f = inbox.find(m.seq);
+  const support::FrameMeta* f = inbox.find(m.seq);
   FUZZ_CHECK(f != nullptr);
   FUZZ_CHECK(f->seq == m.seq && f->width == m.width && f->height == m.height);
   FUZZ_CHECK(f->width > 0 && f->height > 0 && f->width <= kMaxW && f->height <= kMaxH);

@@ -23,7 +23,7 @@ template <typename Msg>
 void roundTrip(const uint8_t* data, size_t size) {
   static Msg m;
   const std::string bytes = stickies::fuzz::lcmBytes<Msg>(data, size);
-  const int used = stickies::svc::decodeMessage(m, bytes.data(), bytes.size());
+  const int used = stickies::support::decodeMessage(m, bytes.data(), bytes.size());
   if (used < 0) return;
   FUZZ_CHECK(static_cast<size_t>(used) <= bytes.size());
   // Not byte-exact: LCM reads any non-zero boolean byte as true and
@@ -31,7 +31,7 @@ void roundTrip(const uint8_t* data, size_t size) {
   const std::string again = stickies::fuzz::encoded(m);
   FUZZ_CHECK(again.size() <= static_cast<size_t>(used));
   static Msg m2;
-  const int used2 = stickies::svc::decodeMessage(m2, again.data(), again.size());
+  const int used2 = stickies::support::decodeMessage(m2, again.data(), again.size());
   if (used2 != static_cast<int>(again.size())) {
     std::fprintf(stderr, "%s: re-encoded %zu bytes decode to %d\n", typeid(Msg).name(), again.size(), used2);
     std::fflush(stderr);

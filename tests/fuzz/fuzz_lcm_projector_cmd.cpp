@@ -12,7 +12,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   fuzz::quietLogs();
   static projector_cmd_t m;
   const std::string bytes = fuzz::lcmBytes<projector_cmd_t>(data, size);
-  if (svc::decodeMessage(m, bytes.data(), bytes.size()) < 0) return 0;
+  if (support::decodeMessage(m, bytes.data(), bytes.size()) < 0) return 0;
   const projector::CommandLimits limits;
   const std::string why = projector::checkCommand(m, limits);
   if (!why.empty()) return 0;
@@ -31,10 +31,10 @@ std::vector<std::string> stickies::fuzz::seeds() {
   c.mode = projector_cmd_t::MODE_TRACK;
   c.request_id = -1;
   const Quad q = rectQuad(312, 184, 400, 400);
-  svc::fromQuad(q, c.fiducial_corners);
-  svc::fromQuad(q, c.goal_corners);
-  svc::fromQuad(q, c.init_rect);
-  svc::fromMat3(*homographyFrom4(unitSquare(), q), c.content_h);
+  support::fromQuad(q, c.fiducial_corners);
+  support::fromQuad(q, c.goal_corners);
+  support::fromQuad(q, c.init_rect);
+  support::fromMat3(*homographyFrom4(unitSquare(), q), c.content_h);
   s.push_back(lcmSeed(c));
   c.mode = projector_cmd_t::MODE_INIT;
   s.push_back(lcmSeed(c));

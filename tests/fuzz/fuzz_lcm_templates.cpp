@@ -18,18 +18,18 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   fuzz::quietLogs();
   static templates_t m;
   const std::string bytes = fuzz::lcmBytes<templates_t>(data, size);
-  if (svc::decodeMessage(m, bytes.data(), bytes.size()) < 0) return 0;
+  if (support::decodeMessage(m, bytes.data(), bytes.size()) < 0) return 0;
   FUZZ_CHECK(m.n <= 0 || static_cast<size_t>(m.n) * sizeof(float) <= bytes.size());
   std::string why;
-  const auto t = svc::templatesFromMessage(m, &why);
+  const auto t = support::templatesFromMessage(m, &why);
   if (t) {
     FUZZ_CHECK(t->iplus.type() == CV_32FC1 && t->iplus.rows == m.size && t->iplus.cols == m.size);
     FUZZ_CHECK(t->iminus.size() == t->iplus.size());
     FUZZ_CHECK(cv::checkRange(t->iplus) && cv::checkRange(t->iminus));
     FUZZ_CHECK(std::isfinite(t->iplus_mean) && std::isfinite(t->iminus_mean));
-    FUZZ_CHECK(svc::allFinite(t->surface_corners));
+    FUZZ_CHECK(support::allFinite(t->surface_corners));
     templates_t back = m;
-    FUZZ_CHECK(svc::templatesToMessage(*t, back));
+    FUZZ_CHECK(support::templatesToMessage(*t, back));
     FUZZ_CHECK(back.n == m.n && back.iplus == m.iplus && back.iminus == m.iminus);
   } else {
     FUZZ_CHECK(!why.empty());
@@ -41,14 +41,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   limits.image_width = 1024;
   limits.image_height = 768;
   limits.min_area = 100;
-  control::ControllerLogic logic(cc, limits);
+  controller::ControllerLogic logic(cc, limits);
   logic.onTemplates(m);
   fiducial_t f{};
   f.seq = m.seq;
   f.templates_id = m.id;
   const projector_cmd_t& c = logic.onFiducial(f);
   if (c.mode == projector_cmd_t::MODE_TRACK) {
-    FUZZ_CHECK(checkQuad(svc::toQuad(c.fiducial_corners), limits) == QuadStatus::kOk);
+    FUZZ_CHECK(checkQuad(support::toQuad(c.fiducial_corners), limits) == QuadStatus::kOk);
   }
   return 0;
 }

@@ -72,7 +72,7 @@ struct Harness {
     unsafe += !why.empty();
     return c.mode;
   }
-  control::ControllerLogic logic;
+  controller::ControllerLogic logic;
   projector::CommandLimits pl;
   int unsafe = 0;
 };
@@ -160,7 +160,7 @@ bool randomMessage(Msg& out, std::mt19937_64& rng, std::initializer_list<size_t>
     b[at + 3] = 1;
     b[at + 4] = 0;
   }
-  return svc::decodeMessage(out, b.data(), b.size()) == static_cast<int>(b.size());
+  return support::decodeMessage(out, b.data(), b.size()) == static_cast<int>(b.size());
 }
 
 TEST(ControllerGarbage, RandomBytesAsMessages) {

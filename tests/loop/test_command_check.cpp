@@ -31,11 +31,11 @@ projector_cmd_t trackCmd(const Quad& q) {
   c.seq = 42;
   c.mode = projector_cmd_t::MODE_TRACK;
   c.request_id = -1;
-  svc::fromQuad(q, c.fiducial_corners);
-  svc::fromQuad(q, c.goal_corners);
-  svc::fromQuad(goodQuad(), c.init_rect);
+  support::fromQuad(q, c.fiducial_corners);
+  support::fromQuad(q, c.goal_corners);
+  support::fromQuad(goodQuad(), c.init_rect);
   const auto h = homographyFrom4(unitSquare(), q);
-  svc::fromMat3(h ? *h : Mat3::Identity(), c.content_h);
+  support::fromMat3(h ? *h : Mat3::Identity(), c.content_h);
   return c;
 }
 
@@ -49,8 +49,8 @@ projector_cmd_t initCmd(const Quad& r) {
   c.seq = -2;
   c.mode = projector_cmd_t::MODE_INIT;
   c.request_id = 7;
-  svc::fromQuad(r, c.init_rect);
-  svc::fromMat3(Mat3::Identity(), c.content_h);
+  support::fromQuad(r, c.init_rect);
+  support::fromMat3(Mat3::Identity(), c.content_h);
   return c;
 }
 
@@ -118,7 +118,7 @@ TEST(CommandCheck, NonConvexRejected) {
   dart[2] = Vec2(420.0, 300.0);
   for (const Quad& q : {bowtie, dart}) {
     projector_cmd_t c = trackCmd(g);
-    svc::fromQuad(q, c.fiducial_corners);  // content_h still of g: the corners must be refused first
+    support::fromQuad(q, c.fiducial_corners);  // content_h still of g: the corners must be refused first
     const std::string why = check(c);
     EXPECT_TRUE(Contains(why, "fiducial corners degenerate"))
         << q[0].transpose() << " | " << q[1].transpose() << " | " << q[2].transpose() << " | " << q[3].transpose();
@@ -176,7 +176,7 @@ TEST(CommandCheck, ContentHomographyNotFiniteOrSingularRejected) {
 TEST(CommandCheck, ContentHomographyDisagreeingWithTheCornersRejected) {
   // Identity: the content would be a 1 px square at the origin.
   projector_cmd_t id = trackCmd();
-  svc::fromMat3(Mat3::Identity(), id.content_h);
+  support::fromMat3(Mat3::Identity(), id.content_h);
   EXPECT_EQ(check(id), "content homography disagrees with the corners");
 
   // One corner moved by 1 px (the tolerance is 0.5 px) ...
@@ -192,10 +192,10 @@ TEST(CommandCheck, ContentHomographyDisagreeingWithTheCornersRejected) {
   EXPECT_EQ(check(close), "");
 
   // The homography of the corners in another order (rotated content).
-  Quad q = svc::toQuad(good.fiducial_corners);
+  Quad q = support::toQuad(good.fiducial_corners);
   const Quad rotated{q[1], q[2], q[3], q[0]};
   projector_cmd_t rot = good;
-  svc::fromMat3(*homographyFrom4(unitSquare(), rotated), rot.content_h);
+  support::fromMat3(*homographyFrom4(unitSquare(), rotated), rot.content_h);
   EXPECT_EQ(check(rot), "content homography disagrees with the corners");
 
   // A scaled homography is the same projective map: accepted.

@@ -1,4 +1,4 @@
-// sim::parseSimConfig (services/rig_sim/sim_config.h): the rig_sim settings,
+// rig_sim::parseSimConfig (services/rig_sim/sim_config.h): the rig_sim settings,
 // the command-line shorthands (rig.motion, rig.trajectory, rig.texture,
 // rig.camera_motion) and errors that name the file and the key.
 #include <gtest/gtest.h>
@@ -12,7 +12,7 @@
 
 #include "sim_config.h"
 
-namespace stickies::sim {
+namespace stickies::rig_sim {
 namespace {
 
 namespace fs = std::filesystem;
@@ -259,4 +259,4 @@ TEST(SimConfig, RigSectionsThatAreNotMaps) {
 }
 
 }  // namespace
-}  // namespace stickies::sim
+}  // namespace stickies::rig_sim

@@ -57,10 +57,10 @@ inline projector_cmd_t track(int64_t seq, double x = 352, double y = 224, int64_
   c.request_id = request_id;
   c.exposure_utime = 1000 + seq;
   const Quad q = rectQuad(x, y, 320, 320);
-  svc::fromQuad(q, c.fiducial_corners);
-  svc::fromQuad(q, c.goal_corners);
-  svc::fromQuad(q, c.init_rect);
-  svc::fromMat3(*homographyFrom4(unitSquare(), q), c.content_h);
+  support::fromQuad(q, c.fiducial_corners);
+  support::fromQuad(q, c.goal_corners);
+  support::fromQuad(q, c.init_rect);
+  support::fromMat3(*homographyFrom4(unitSquare(), q), c.content_h);
   return c;
 }
 

@@ -76,8 +76,8 @@ Stats feed(uint64_t seed, int steps) {
       c.content_hidden = r.u8() % 8 == 0;
       if (r.u8() % 2) {
         r.quad(c.fiducial_corners, last);
-        const auto h = homographyFrom4(unitSquare(), svc::toQuad(c.fiducial_corners));
-        if (h && r.u8() % 4) svc::fromMat3(*h, c.content_h);
+        const auto h = homographyFrom4(unitSquare(), support::toQuad(c.fiducial_corners));
+        if (h && r.u8() % 4) support::fromMat3(*h, c.content_h);
         else
           for (auto& row : c.content_h)
             for (double& v : row) v = r.coord(1.0);

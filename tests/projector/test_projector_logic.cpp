@@ -19,7 +19,7 @@ mode_t initRequest(int64_t request_id, const Quad& rect) {
   mode_t m{};
   m.mode = mode_t::MODE_INIT;
   m.request_id = request_id;
-  svc::fromQuad(rect, m.rect);
+  support::fromQuad(rect, m.rect);
   return m;
 }
 
@@ -141,7 +141,7 @@ TEST(ProjectorLogic, InitRequestShowsItsRectangleAndHoldsStaleTracks) {
   ASSERT_EQ(p.last().mode, kInit);
   EXPECT_EQ(p.last().request_id, 3);
   EXPECT_EQ(p.last().seq, -2);
-  EXPECT_EQ(svc::toQuad(p.last().init_rect), rect);
+  EXPECT_EQ(support::toQuad(p.last().init_rect), rect);
   // A repeat or an older request: nothing.
   const size_t n = p.count();
   p.logic.onMode(initRequest(3, rect), at(2));
@@ -164,9 +164,9 @@ TEST(ProjectorLogic, UnusableInitRectangleShowsTheConfiguredOne) {
   Quad bad = rectQuad(100, 100, 300, 300);
   bad[2].x() = kNaN;
   p.logic.onMode(initRequest(1, bad), at(0));
-  EXPECT_EQ(svc::toQuad(p.last().init_rect), realtimeConfig().init_rect);
+  EXPECT_EQ(support::toQuad(p.last().init_rect), realtimeConfig().init_rect);
   p.logic.onMode(initRequest(2, rectQuad(900, 600, 300, 300)), at(1));  // outside 1024 x 768
-  EXPECT_EQ(svc::toQuad(p.last().init_rect), realtimeConfig().init_rect);
+  EXPECT_EQ(support::toQuad(p.last().init_rect), realtimeConfig().init_rect);
 }
 
 TEST(ProjectorLogic, BlankRequestBlanks) {

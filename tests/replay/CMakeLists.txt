@@ -1,4 +1,4 @@
-# stickies-replay (services/replay): the templates_t conversion it shares
+# stickies-replay (services/tools/replay): the templates_t conversion it shares
 # with the trackers (unit), and the replay of a fresh 0.5 s recording that
 # must reproduce the logged corners (loop; own LCM ports and shm names).
 add_executable(stickies-replay-tests test_templates_msg.cpp)

@@ -26,7 +26,7 @@ struct Fixture {
     templates_t m{};
     m.id = 42;
     m.seq = 3;
-    EXPECT_TRUE(svc::templatesToMessage(t, m));
+    EXPECT_TRUE(support::templatesToMessage(t, m));
     return m;
   }
 };
@@ -45,7 +45,7 @@ TEST(TemplatesMsg, RoundTripIsBitExact) {
   EXPECT_EQ(m.n, 112 * 112);
   EXPECT_EQ(m.id, 42);  // untouched
   std::string why;
-  const auto back = svc::templatesFromMessage(m, &why);
+  const auto back = support::templatesFromMessage(m, &why);
   ASSERT_TRUE(back) << why;
   EXPECT_TRUE(sameBits(back->iplus, f.t.iplus));
   EXPECT_TRUE(sameBits(back->iminus, f.t.iminus));
@@ -60,7 +60,7 @@ TEST(TemplatesMsg, RoundTripIsBitExact) {
 
 TEST(TemplatesMsg, TrackersFromTheMessageTrackIdentically) {
   Fixture f;
-  const auto back = svc::templatesFromMessage(f.msg());
+  const auto back = support::templatesFromMessage(f.msg());
   ASSERT_TRUE(back);
   SurfaceTracker s1, s2;
   FiducialTracker f1, f2;
@@ -89,45 +89,45 @@ TEST(TemplatesMsg, MalformedMessagesAreRejected) {
   {
     templates_t m = f.msg();
     m.n -= 1;
-    EXPECT_FALSE(svc::templatesFromMessage(m, &why));
+    EXPECT_FALSE(support::templatesFromMessage(m, &why));
     EXPECT_EQ(why, "template sizes do not match");
   }
   {
     templates_t m = f.msg();
     m.iminus.pop_back();
-    EXPECT_FALSE(svc::templatesFromMessage(m, &why));
+    EXPECT_FALSE(support::templatesFromMessage(m, &why));
   }
   {
     templates_t m = f.msg();
     m.size = 4;
     m.n = 16;
-    EXPECT_FALSE(svc::templatesFromMessage(m, &why));
+    EXPECT_FALSE(support::templatesFromMessage(m, &why));
   }
   {
     templates_t m = f.msg();
     m.iplus[100] = std::numeric_limits<float>::quiet_NaN();
     why.clear();
-    EXPECT_FALSE(svc::templatesFromMessage(m, &why));
+    EXPECT_FALSE(support::templatesFromMessage(m, &why));
     EXPECT_EQ(why, "non-finite or invalid templates");
   }
   {
     templates_t m = f.msg();
     m.iplus_mean = std::numeric_limits<double>::infinity();
-    EXPECT_FALSE(svc::templatesFromMessage(m, nullptr));  // no reason wanted: no crash
+    EXPECT_FALSE(support::templatesFromMessage(m, nullptr));  // no reason wanted: no crash
   }
   {
     templates_t m = f.msg();
     for (auto& c : m.surface_corners) c[0] = c[1] = 5.0;  // degenerate quad
-    EXPECT_FALSE(svc::templatesFromMessage(m, &why));
+    EXPECT_FALSE(support::templatesFromMessage(m, &why));
   }
   {
     templates_t m{};  // all zero
-    EXPECT_FALSE(svc::templatesFromMessage(m, &why));
+    EXPECT_FALSE(support::templatesFromMessage(m, &why));
   }
   {
     templates_t m{};
     TrackingTemplates bad;  // empty
-    EXPECT_FALSE(svc::templatesToMessage(bad, m));
+    EXPECT_FALSE(support::templatesToMessage(bad, m));
     EXPECT_EQ(m.n, 0);
   }
 }

@@ -34,34 +34,34 @@ std::string slurp(const fs::path& p) {
 }
 
 TEST(LcmTtl, UrlTtlParsed) {
-  EXPECT_EQ(svc::lcmUrlTtl("udpm://239.255.76.67:7667"), 0);
-  EXPECT_EQ(svc::lcmUrlTtl("udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"), 0);
-  EXPECT_EQ(svc::lcmUrlTtl("udpm://239.255.76.67:7667?recv_buf_size=4194304&ttl=1"), 1);
-  EXPECT_EQ(svc::lcmUrlTtl("udpm://239.255.76.67:7667?ttl=32"), 32);
-  EXPECT_EQ(svc::lcmUrlTtl("udpm://239.255.76.67:7667?ttl=x"), 255);  // unreadable: the worst
+  EXPECT_EQ(support::lcmUrlTtl("udpm://239.255.76.67:7667"), 0);
+  EXPECT_EQ(support::lcmUrlTtl("udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"), 0);
+  EXPECT_EQ(support::lcmUrlTtl("udpm://239.255.76.67:7667?recv_buf_size=4194304&ttl=1"), 1);
+  EXPECT_EQ(support::lcmUrlTtl("udpm://239.255.76.67:7667?ttl=32"), 32);
+  EXPECT_EQ(support::lcmUrlTtl("udpm://239.255.76.67:7667?ttl=x"), 255);  // unreadable: the worst
 }
 
 TEST(LcmTtl, DefaultsAreLocal) {
-  const svc::LcmUrls d;
-  EXPECT_EQ(svc::lcmUrlTtl(d.control), 0);
-  EXPECT_EQ(svc::lcmUrlTtl(d.bulk), 0);
-  const svc::LcmUrls parsed = svc::parseLcmUrls(Config::parse("{}", "<empty>"));
+  const support::LcmUrls d;
+  EXPECT_EQ(support::lcmUrlTtl(d.control), 0);
+  EXPECT_EQ(support::lcmUrlTtl(d.bulk), 0);
+  const support::LcmUrls parsed = support::parseLcmUrls(Config::parse("{}", "<empty>"));
   EXPECT_EQ(parsed.control, d.control);
 }
 
 TEST(LcmTtl, TtlAboveZeroNeedsTheMultiHostOptIn) {
   const Config bad = Config::parse("lcm: {url: 'udpm://239.255.76.67:7667?ttl=1'}", "bad.yaml");
   try {
-    svc::parseLcmUrls(bad);
+    support::parseLcmUrls(bad);
     FAIL() << "ttl=1 without lcm.multi_host accepted";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("lcm.url"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("multi_host"), std::string::npos) << e.what();
   }
   const Config bulk = Config::parse("lcm: {bulk_url: 'udpm://239.255.76.67:7668?ttl=2'}", "bulk.yaml");
-  EXPECT_THROW(svc::parseLcmUrls(bulk), ConfigError);
+  EXPECT_THROW(support::parseLcmUrls(bulk), ConfigError);
   const Config ok = Config::parse("lcm: {multi_host: true, url: 'udpm://239.255.76.67:7667?ttl=1'}", "ok.yaml");
-  EXPECT_EQ(svc::lcmUrlTtl(svc::parseLcmUrls(ok).control), 1);
+  EXPECT_EQ(support::lcmUrlTtl(support::parseLcmUrls(ok).control), 1);
 }
 
 // Every config the project ships loads, and only with the opt-in may it leave the machine.
@@ -69,16 +69,16 @@ TEST(LcmTtl, ShippedConfigsLocalUnlessOptedIn) {
   int n = 0, multi = 0;
   for (const auto& e : fs::recursive_directory_iterator(kSource / "configs")) {
     if (e.path().extension() != ".yaml") continue;
-    const Config c = svc::loadConfig(e.path().string(), {});
+    const Config c = support::loadConfig(e.path().string(), {});
     if (!c.has("lcm") && !c.has("services")) continue;  // rig.yaml, tracking.yaml: fragments without URLs
     ++n;
-    svc::LcmUrls u;
-    EXPECT_NO_THROW(u = svc::parseLcmUrls(c)) << e.path();
+    support::LcmUrls u;
+    EXPECT_NO_THROW(u = support::parseLcmUrls(c)) << e.path();
     const bool opted = c.sectionOr("lcm").get<bool>("multi_host", false);
     multi += opted;
     if (!opted) {
-      EXPECT_EQ(svc::lcmUrlTtl(u.control), 0) << e.path();
-      EXPECT_EQ(svc::lcmUrlTtl(u.bulk), 0) << e.path();
+      EXPECT_EQ(support::lcmUrlTtl(u.control), 0) << e.path();
+      EXPECT_EQ(support::lcmUrlTtl(u.bulk), 0) << e.path();
     }
   }
   EXPECT_GE(n, 3);
@@ -112,7 +112,7 @@ TEST(ChildProcess, NoShellBetweenConfigAndExec) {
   const fs::path marker = fs::temp_directory_path() / ("stk_sk_shell_" + std::to_string(getpid()));
   fs::remove(marker);
   // A shell would run the touch; execv hands the string to echo as one argument.
-  supervise::ChildProcess echo("echo", {"/bin/echo", "x; touch " + marker.string() + "; $(touch " + marker.string() +
+  supervisor::ChildProcess echo("echo", {"/bin/echo", "x; touch " + marker.string() + "; $(touch " + marker.string() +
                                                          ") `touch " + marker.string() + "`"});
   std::string err;
   ASSERT_TRUE(echo.start(&err)) << err;
@@ -120,7 +120,7 @@ TEST(ChildProcess, NoShellBetweenConfigAndExec) {
   ASSERT_TRUE(echo.exitedCleanly()) << echo.exitReason();
   EXPECT_FALSE(fs::exists(marker)) << "a shell ran the argv";
   // A command line in argv[0] is not split into words: there is no such file.
-  supervise::ChildProcess line("line", {"/bin/touch " + marker.string()});
+  supervisor::ChildProcess line("line", {"/bin/touch " + marker.string()});
   EXPECT_FALSE(line.start(&err));
   EXPECT_NE(err.find("cannot execute"), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(marker));

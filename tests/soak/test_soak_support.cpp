@@ -18,7 +18,7 @@
 
 namespace fs = std::filesystem;
 
-namespace stickies::svc {
+namespace stickies::support {
 namespace {
 
 fs::path tempDir(const std::string& name) {
@@ -161,4 +161,4 @@ TEST(FaultInjection, BadValuesNameTheKey) {
 }
 
 }  // namespace
-}  // namespace stickies::svc
+}  // namespace stickies::support

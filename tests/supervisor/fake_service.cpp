@@ -28,9 +28,9 @@ int main(int argc, char** argv) {
   int crash_code = -1, exit_code = 0;
   double hang_after = -1, exit_after = -1, hb_period = 0.1;
   bool ignore_term = false, flat = false;
-  return svc::runService(
+  return support::runService(
       "fake_service", argc, argv,
-      [&](const svc::ServiceContext& ctx) {
+      [&](const support::ServiceContext& ctx) {
         if (crash_code >= 0) {
           spdlog::error("{}: crashing at start (exit {}) as told", ctx.name, crash_code);
           return crash_code;
@@ -40,13 +40,13 @@ int main(int argc, char** argv) {
           signal(SIGINT, SIG_IGN);
         }
         const Channels ch = parseChannels(ctx.root);
-        svc::LcmEndpoint lcm(svc::parseLcmUrls(ctx.root).control);
-        svc::Heartbeat hb(lcm, ch.heartbeat, ctx.name, hb_period);
-        const int64_t t0 = svc::monoUs();
+        support::LcmEndpoint lcm(support::parseLcmUrls(ctx.root).control);
+        support::Heartbeat hb(lcm, ch.heartbeat, ctx.name, hb_period);
+        const int64_t t0 = support::monoUs();
         int64_t progress = 0, next = 0;
         spdlog::info("{}: pid {} up", ctx.name, getpid());
         while (!ctx.stopRequested()) {
-          const double t = (svc::monoUs() - t0) / 1e6;
+          const double t = (support::monoUs() - t0) / 1e6;
           if (exit_after >= 0 && t >= exit_after) {
             spdlog::info("{}: exiting ({}) after {:.1f} s as told", ctx.name, exit_code, exit_after);
             return exit_code;
@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
             spdlog::warn("{}: hanging as told", ctx.name);
             for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));
           }
-          const int64_t now = svc::monoUs();
+          const int64_t now = support::monoUs();
           if (now >= next) {
             if (!flat) ++progress;
             next = now + static_cast<int64_t>(hb_period * 1e6);

@@ -87,7 +87,7 @@ struct Harness {
   pid_t sup = -1;
   int status = 0;
   bool exited = false;
-  std::unique_ptr<svc::LcmEndpoint> lcm;
+  std::unique_ptr<support::LcmEndpoint> lcm;
   supervisor_t last{};
   bool have_status = false;
   int blank_requests = 0;
@@ -97,7 +97,7 @@ struct Harness {
     dir = fs::path(work) / name;
     fs::create_directories(dir);
     url = "udpm://239.255.76.67:" + std::to_string(port) + "?ttl=0&recv_buf_size=4194304";
-    lcm = std::make_unique<svc::LcmEndpoint>(url);
+    lcm = std::make_unique<support::LcmEndpoint>(url);
     lcm->subscribe<supervisor_t>("STICKIES_SUPERVISOR", [this](const supervisor_t& m, int64_t) {
       last = m;
       have_status = true;

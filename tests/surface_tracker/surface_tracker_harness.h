@@ -36,7 +36,7 @@ inline frame_t inlineFrame(int64_t seq, int8_t pattern, const cv::Mat& img, int6
   f.sim_time_us = seq * 2500;
   f.pattern = pattern;
   f.projector_cmd_seq = cmd_seq;
-  svc::fromQuad(shown, f.projector_corners);
+  support::fromQuad(shown, f.projector_corners);
   f.width = static_cast<int16_t>(img.cols);
   f.height = static_cast<int16_t>(img.rows);
   f.transport = frame_t::TRANSPORT_INLINE;
@@ -98,8 +98,8 @@ struct Tracker {
     m.templates_id = templates_id;
     m.status = fiducial_t::STATUS_TRACKED;
     m.tracking_state = state;
-    svc::fromQuad(corners, m.corners);
-    svc::fromQuad(drawn, m.projector_corners);
+    support::fromQuad(corners, m.corners);
+    support::fromQuad(drawn, m.projector_corners);
     logic.onFiducial(m, at(mono_us));
   }
   /// Runs an initialisation on `scene` from frame `first`; true when it succeeded.

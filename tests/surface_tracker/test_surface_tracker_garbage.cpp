@@ -20,7 +20,7 @@ using testing::Light;
 
 std::string unsafe(const surface_t& s) {
   if (s.status == kTracked || s.status == kInitOk) {
-    if (!svc::allFinite(svc::toQuad(s.corners))) return "non-finite corners in a TRACKED / INIT_OK answer";
+    if (!support::allFinite(support::toQuad(s.corners))) return "non-finite corners in a TRACKED / INIT_OK answer";
     if (s.templates_id < 0) return "TRACKED / INIT_OK without templates";
   }
   return {};
@@ -30,7 +30,7 @@ std::string unsafe(const templates_t& t) {
   QuadLimits l;
   l.image_width = 1024;
   l.image_height = 768;
-  if (checkQuad(svc::toQuad(t.projector_rect), l) != QuadStatus::kOk) return "templates at an unusable rectangle";
+  if (checkQuad(support::toQuad(t.projector_rect), l) != QuadStatus::kOk) return "templates at an unusable rectangle";
   return {};
 }
 
@@ -47,7 +47,7 @@ TEST(SurfaceTrackerGarbage, NothingDegenerateIsAnsweredOrChained) {
     Tracker t;
     int64_t seq = 0, mono = 0;
     double near[4][2];
-    svc::fromQuad(scene.surface, near);
+    support::fromQuad(scene.surface, near);
     // Start tracking, so that the garbage meets every state.
     if (seed % 2) {
       ASSERT_TRUE(t.init(scene, 0));
@@ -148,11 +148,11 @@ TEST(SurfaceTrackerGarbage, DegenerateChainedPosesFailCleanly) {
   for (const auto& p : points) {
     Tracker t;
     ASSERT_TRUE(t.init(scene, 0));
-    t.fiducial(4, svc::toQuad(p), t.logic.templatesId());
+    t.fiducial(4, support::toQuad(p), t.logic.templatesId());
     t.frame(scene.fiducialFrame(5, 4));
     EXPECT_EQ(unsafe(t.last()), "");
     if (t.last().status == kTracked) {
-      EXPECT_LT(cornerRms(svc::toQuad(t.last().corners), scene.surface), 5.0);
+      EXPECT_LT(cornerRms(support::toQuad(t.last().corners), scene.surface), 5.0);
     }
   }
 }

@@ -31,16 +31,16 @@ TEST(SurfaceTrackerLogic, FourConsecutiveInitFramesInitialise) {
   EXPECT_EQ(tm.seq, 13);
   EXPECT_FALSE(tm.resume);
   EXPECT_FALSE(tm.reacquired);
-  EXPECT_EQ(svc::toQuad(tm.projector_rect), scene.rect);  // the rectangle of the ARUCO frame
+  EXPECT_EQ(support::toQuad(tm.projector_rect), scene.rect);  // the rectangle of the ARUCO frame
   const surface_t& s = t.last();
   EXPECT_EQ(s.status, kInitOk);
   EXPECT_EQ(s.seq, 13);
   EXPECT_EQ(s.templates_id, 1001);
-  EXPECT_LT(cornerRms(svc::toQuad(s.corners), scene.surface), 1.0);
+  EXPECT_LT(cornerRms(support::toQuad(s.corners), scene.surface), 1.0);
   EXPECT_TRUE(t.logic.initialised());
   // The chain starts at the detected corners, the fiducial drawn onto them.
-  EXPECT_EQ(t.logic.chain().surface(), svc::toQuad(s.corners));
-  EXPECT_EQ(t.logic.chain().fiducialPose(), svc::toQuad(s.corners));
+  EXPECT_EQ(t.logic.chain().surface(), support::toQuad(s.corners));
+  EXPECT_EQ(t.logic.chain().fiducialPose(), support::toQuad(s.corners));
   EXPECT_EQ(t.logic.chain().fiducialSeq(), 13);
   EXPECT_EQ(t.logic.status().state, int8_t{tracking_status_t::STATE_TRACKING});
 }
@@ -91,9 +91,9 @@ TEST(SurfaceTrackerLogic, TracksFiducialFramesAndChains) {
   t.frame(scene.fiducialFrame(14, 13));
   ASSERT_EQ(t.last().status, kTracked) << t.last().detail;
   EXPECT_EQ(t.last().templates_id, id);
-  EXPECT_LT(cornerRms(svc::toQuad(t.last().corners), scene.surface), 1.0);
+  EXPECT_LT(cornerRms(support::toQuad(t.last().corners), scene.surface), 1.0);
   EXPECT_EQ(t.logic.chain().trackedSeq(), 14);
-  EXPECT_EQ(t.logic.chain().surface(), svc::toQuad(t.last().corners));
+  EXPECT_EQ(t.logic.chain().surface(), support::toQuad(t.last().corners));
   // Frame 15 follows a tracked frame whose fiducial has not come: it waits ...
   const size_t n = t.out.surfaces.size();
   t.frame(scene.fiducialFrame(15, 14), 100);
@@ -244,11 +244,11 @@ TEST(SurfaceTrackerLogic, ReacquiresTheSheetOnTheFirstWhiteFrame) {
   EXPECT_EQ(tm.id, first_id + 1);
   EXPECT_EQ(t.last().status, kInitOk);
   EXPECT_EQ(t.last().detail, "re-acquired");
-  EXPECT_LT(cornerRms(svc::toQuad(t.last().corners), moved.surface), 2.0);
+  EXPECT_LT(cornerRms(support::toQuad(t.last().corners), moved.surface), 2.0);
   EXPECT_TRUE(t.logic.initialised());
   EXPECT_EQ(t.logic.reacquired(), 1);
   // Tracking goes on from the next fiducial frame, from the found corners.
-  EXPECT_EQ(t.logic.chain().surface(), svc::toQuad(t.last().corners));
+  EXPECT_EQ(t.logic.chain().surface(), support::toQuad(t.last().corners));
   t.frame(moved.fiducialFrame(31, 30));
   EXPECT_EQ(t.last().status, kTracked) << t.last().detail;
 }
@@ -297,8 +297,8 @@ TEST(SurfaceTrackerLogic, ResumesFromRepublishedTemplates) {
   templates_t r = first.out.sent[0];
   r.resume = true;
   r.resume_seq = 99;
-  svc::fromQuad(scene.surface, r.resume_surface_corners);
-  svc::fromQuad(scene.surface, r.resume_fiducial_corners);
+  support::fromQuad(scene.surface, r.resume_surface_corners);
+  support::fromQuad(scene.surface, r.resume_fiducial_corners);
   // Bad poses: refused.
   templates_t bad = r;
   bad.resume_fiducial_corners[0][0] = std::nan("");

@@ -1,4 +1,4 @@
-// svc::LcmEndpoint with the local bus: every message arrives once (the
+// support::LcmEndpoint with the local bus: every message arrives once (the
 // second copy, by the other path, is dropped), in order, and the steady
 // publish/receive path allocates nothing. Real LCM on loopback (port 8061,
 // ttl=0) and a bus directory of its own.
@@ -17,7 +17,7 @@
 
 using stickies::heapAllocations;
 using stickies::heapAllocationsCounted;
-namespace svc = stickies::svc;
+namespace support = stickies::support;
 using Mode = stickies::mode_t;
 
 namespace {
@@ -41,18 +41,18 @@ Mode modeMsg(int64_t id) {
 
 /// Publishes ids [from, to) and keeps handling until all arrived and 100 ms
 /// passed without a message (so that late second copies are seen too).
-void exchange(svc::LcmEndpoint& pub, svc::LcmEndpoint& sub, const std::string& ch, int64_t from, int64_t to,
+void exchange(support::LcmEndpoint& pub, support::LcmEndpoint& sub, const std::string& ch, int64_t from, int64_t to,
               std::vector<int64_t>& got) {
   for (int64_t i = from; i < to; ++i) {
     ASSERT_TRUE(pub.publish(ch, modeMsg(i)));
     sub.handle(0);
     if (i % 20 == 0) ::usleep(2000);  // a steady stream, not one burst
   }
-  int64_t quiet_since = svc::monoUs();
+  int64_t quiet_since = support::monoUs();
   const int64_t give_up = quiet_since + 5000000;
-  while (svc::monoUs() < give_up) {
-    if (sub.handle(10) > 0) quiet_since = svc::monoUs();
-    if (static_cast<int64_t>(got.size()) >= to && svc::monoUs() - quiet_since > 100000) break;
+  while (support::monoUs() < give_up) {
+    if (sub.handle(10) > 0) quiet_since = support::monoUs();
+    if (static_cast<int64_t>(got.size()) >= to && support::monoUs() - quiet_since > 100000) break;
   }
 }
 
@@ -60,7 +60,7 @@ void exchange(svc::LcmEndpoint& pub, svc::LcmEndpoint& sub, const std::string& c
 
 TEST(LcmEndpoint, LocalBusDeliversEveryMessageOnceInOrder) {
   const std::string dir = freshDir("once");
-  svc::LcmEndpoint pub(kUrl, dir), sub(kUrl, dir);
+  support::LcmEndpoint pub(kUrl, dir), sub(kUrl, dir);
   ASSERT_NE(pub.localBus(), nullptr);
   std::vector<int64_t> got;
   sub.subscribe<Mode>("STK_EP_ONCE", [&](const Mode& m, int64_t) { got.push_back(m.request_id); });
@@ -75,7 +75,7 @@ TEST(LcmEndpoint, LocalBusDeliversEveryMessageOnceInOrder) {
 
 TEST(LcmEndpoint, ReceiverWithoutBusGetsEverythingOverLcm) {
   const std::string dir = freshDir("nobus");
-  svc::LcmEndpoint pub(kUrl, dir), sub(kUrl, "off");
+  support::LcmEndpoint pub(kUrl, dir), sub(kUrl, "off");
   EXPECT_EQ(sub.localBus(), nullptr);
   std::vector<int64_t> got;
   sub.subscribe<Mode>("STK_EP_NOBUS", [&](const Mode& m, int64_t) { got.push_back(m.request_id); });
@@ -88,7 +88,7 @@ TEST(LcmEndpoint, ReceiverWithoutBusGetsEverythingOverLcm) {
 TEST(LcmEndpoint, SteadyPublishAndReceiveAllocateNothing) {
   if (!heapAllocationsCounted()) GTEST_SKIP() << "allocation counting is off in this build (sanitizers)";
   const std::string dir = freshDir("alloc");
-  svc::LcmEndpoint pub(kUrl, dir), sub(kUrl, dir);
+  support::LcmEndpoint pub(kUrl, dir), sub(kUrl, dir);
   std::vector<int64_t> got;
   got.reserve(1000);
   sub.subscribe<Mode>("STICKIES_EP_ALLOCATIONS", [&](const Mode& m, int64_t) { got.push_back(m.request_id); });

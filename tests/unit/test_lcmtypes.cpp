@@ -37,7 +37,7 @@ TEST(LcmTypes, HeartbeatRoundTrip) {
 }
 
 // Bad lengths and counts on the wire (found by tests/fuzz): the generated
-// decoders (lcmtypes/harden_decode.cmake) and svc::decodeMessage refuse them.
+// decoders (lcmtypes/harden_decode.cmake) and support::decodeMessage refuse them.
 namespace stickies {
 namespace {
 
@@ -75,7 +75,7 @@ TEST(LcmDecode, TemplatesNegativeCountIsRefusedNotThrown) {
   templates_t raw;
   EXPECT_EQ(raw.decode(b.data(), 0, static_cast<int>(b.size())), -1);
   templates_t m;
-  EXPECT_EQ(svc::decodeMessage(m, b.data(), b.size()), -1);
+  EXPECT_EQ(support::decodeMessage(m, b.data(), b.size()), -1);
 }
 
 // Bug: n = 2^31-1 made the decode allocate and zero 8 GB before failing.
@@ -84,7 +84,7 @@ TEST(LcmDecode, TemplatesHugeCountAllocatesAtMostTheDatagram) {
   for (int32_t n : {INT32_MAX, 1 << 28, 17}) {  // 17: one more than the 16 floats carried
     putInt32(b, kTemplatesCountAt, n);
     templates_t m;
-    EXPECT_EQ(svc::decodeMessage(m, b.data(), b.size()), -1) << n;
+    EXPECT_EQ(support::decodeMessage(m, b.data(), b.size()), -1) << n;
     EXPECT_LE(m.iplus.capacity(), b.size()) << n;
   }
 }
@@ -100,7 +100,7 @@ TEST(LcmDecode, FrameDataSizeNegativeOrHugeIsRefused) {
   for (int32_t n : {-1, INT32_MIN, INT32_MAX, 7}) {
     putInt32(b, at, n);
     frame_t m;
-    EXPECT_EQ(svc::decodeMessage(m, b.data(), b.size()), -1) << n;
+    EXPECT_EQ(support::decodeMessage(m, b.data(), b.size()), -1) << n;
     EXPECT_LE(m.data.capacity(), b.size()) << n;
   }
 }
@@ -121,7 +121,7 @@ TEST(LcmDecode, SupervisorChildCountNegativeOrHugeIsRefused) {
     std::string b = good;
     putInt32(b, at, n);
     supervisor_t m;
-    EXPECT_EQ(svc::decodeMessage(m, b.data(), b.size()), -1) << n;
+    EXPECT_EQ(support::decodeMessage(m, b.data(), b.size()), -1) << n;
     EXPECT_LE(m.children.capacity(), b.size()) << n;
   }
 }
@@ -143,10 +143,10 @@ TEST(LcmDecode, StringLengthZeroNegativeOrMinIsRefused) {
     putInt32(b, at, len);
     heartbeat_t m;
     EXPECT_EQ(m.decode(b.data(), 0, static_cast<int>(b.size())), -1) << len;
-    EXPECT_EQ(svc::decodeMessage(m, b.data(), b.size()), -1) << len;
+    EXPECT_EQ(support::decodeMessage(m, b.data(), b.size()), -1) << len;
   }
   heartbeat_t m;
-  EXPECT_EQ(svc::decodeMessage(m, good.data(), good.size()), static_cast<int>(good.size()));
+  EXPECT_EQ(support::decodeMessage(m, good.data(), good.size()), static_cast<int>(good.size()));
   EXPECT_EQ(m.service, "controller");
 }
 

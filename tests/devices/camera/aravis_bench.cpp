@@ -85,7 +85,7 @@ Result run(double rate, double seconds, int packet_size, double grid_hz, const s
   y << "aravis:\n  device: 127.0.0.1\n  trigger: software\n  gain: 1\n  buffers: 64\n  frame_timeout_ms: 5000\n"
     << "  stream_priority: " << priority << "\n  gige: {packet_size: " << packet_size << "}\n";
   const capture::AravisConfig cfg = capture::parseAravisConfig(Config::parse(y.str(), "bench"));
-  svc::LcmEndpoint lcm("udpm://239.255.76.67:7806?ttl=0");
+  support::LcmEndpoint lcm("udpm://239.255.76.67:7806?ttl=0");
   std::optional<capture::AravisCamera> cam;
   cam.emplace(cfg, lcm, Channels{});
   std::atomic<bool> measuring{false};
@@ -100,8 +100,8 @@ Result run(double rate, double seconds, int packet_size, double grid_hz, const s
     r.total_us.push_back((now - st[0]) / 1e3);
   });
   // Wait for the stream, then trigger from a thread of our own at `rate`.
-  const int64_t give_up = svc::monoUs() + 10000000;
-  while (!cam->streaming() && svc::monoUs() < give_up) cam->spin(20);
+  const int64_t give_up = support::monoUs() + 10000000;
+  while (!cam->streaming() && support::monoUs() < give_up) cam->spin(20);
   if (!cam->streaming()) {
     std::fprintf(stderr, "the backend did not open the fake: %s\n", cam->lastError().c_str());
     std::exit(1);
@@ -123,13 +123,13 @@ Result run(double rate, double seconds, int packet_size, double grid_hz, const s
       next += period;
     }
   });
-  const int64_t t0 = svc::monoUs();
+  const int64_t t0 = support::monoUs();
   const int64_t end = t0 + static_cast<int64_t>((seconds + 0.1) * 1e6);
-  while (svc::monoUs() < end) cam->spin(20);
+  while (support::monoUs() < end) cam->spin(20);
   stop.store(true);
   trig.join();
-  const int64_t tail = svc::monoUs() + 200000;  // the last frames in flight
-  while (svc::monoUs() < tail) cam->spin(20);
+  const int64_t tail = support::monoUs() + 200000;  // the last frames in flight
+  while (support::monoUs() < tail) cam->spin(20);
   r.fps = r.delivered / seconds;
   r.dropped = static_cast<int64_t>(cam->dropped());
   cam.reset();  // the client goes before the fake camera

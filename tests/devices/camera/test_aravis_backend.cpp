@@ -38,12 +38,12 @@ AravisConfig configFor(const std::string& extra) {
 
 /// Spins `cam` until `done()` or `timeout_s`; the longest spin(20) in ms.
 double spinUntil(AravisCamera& cam, const std::function<bool()>& done, double timeout_s) {
-  const int64_t end = svc::monoUs() + static_cast<int64_t>(timeout_s * 1e6);
+  const int64_t end = support::monoUs() + static_cast<int64_t>(timeout_s * 1e6);
   double longest_ms = 0;
-  while (!done() && svc::monoUs() < end) {
-    const int64_t t0 = svc::monoUs();
+  while (!done() && support::monoUs() < end) {
+    const int64_t t0 = support::monoUs();
     cam.spin(20);
-    longest_ms = std::max(longest_ms, (svc::monoUs() - t0) / 1e3);
+    longest_ms = std::max(longest_ms, (support::monoUs() - t0) / 1e3);
   }
   return longest_ms;
 }
@@ -63,7 +63,7 @@ CameraBackend::Sink recordInto(Seen& s, int w, int h) {
     s.last_seq = f.meta->seq;
     // The fake's diagonal ramp: never one grey level over a whole row.
     if (std::all_of(f.pixels, f.pixels + w, [&](uint8_t v) { return v == f.pixels[0]; })) ++s.flat;
-    s.max_clock_error_us = std::max(s.max_clock_error_us, std::abs(svc::nowUtime() - f.meta->exposure_utime));
+    s.max_clock_error_us = std::max(s.max_clock_error_us, std::abs(support::nowUtime() - f.meta->exposure_utime));
   };
 }
 
@@ -144,7 +144,7 @@ TEST(AravisPatternTest, ProjectorStateSlotsAndPatterns) {
 // line_status: the chunk's line bit decides F/~F; a frame without the chunk
 // falls back to the projector state (none heard: BLANK) and is counted.
 TEST(AravisPatternTest, LineStatusMapperUsesTheLineBit) {
-  svc::LcmEndpoint lcm(kUrl);
+  support::LcmEndpoint lcm(kUrl);
   const AravisConfig cfg =
       parseAravisConfig(Config::parse("aravis: {pattern_source: line_status, line_status: {bit: 3}}", "t"));
   const auto mapper = makePatternMapper(cfg, lcm, Channels{});
@@ -167,7 +167,7 @@ TEST(AravisPatternTest, LineStatusMapperUsesTheLineBit) {
 TEST(AravisStockFake, FreeRunStreamsMono8FramesWithSaneCounters) {
   test::FakeGvCamera fake("STKA1");
   ASSERT_TRUE(fake.start()) << "arv-fake-gv-camera-0.8 did not start (scripts/setup installs aravis-tools)";
-  svc::LcmEndpoint lcm(kUrl);
+  support::LcmEndpoint lcm(kUrl);
   AravisCamera cam(configFor("  trigger: free_run\n  frame_rate_hz: 100\n  gain: 1\n  stream_priority: high\n"), lcm,
                    Channels{});
   Seen s;
@@ -197,7 +197,7 @@ TEST(AravisStockFake, FreeRunStreamsMono8FramesWithSaneCounters) {
 TEST(AravisStockFake, ProjectorStateGivesPatternCornersAndCommand) {
   test::FakeGvCamera fake("STKA7");
   ASSERT_TRUE(fake.start());
-  svc::LcmEndpoint lcm(kUrl);
+  support::LcmEndpoint lcm(kUrl);
   AravisCamera cam(configFor("  trigger: free_run\n  frame_rate_hz: 100\n  pattern_source: projector_state\n"
                              "  projector_state: {binary_per_camera: 24, binary_fps: 2400}\n"),
                    lcm, Channels{});
@@ -215,15 +215,15 @@ TEST(AravisStockFake, ProjectorStateGivesPatternCornersAndCommand) {
       if (fr.meta->projector_cmd_seq < 0) ++no_cmd;
     }
   });
-  svc::LcmEndpoint pub(kUrl);
+  support::LcmEndpoint pub(kUrl);
   std::atomic<bool> stop{false};
   std::thread projector([&] {
     projector_state_t st{};
     const double quad[4][2] = {{400, 300}, {600, 300}, {600, 500}, {400, 500}};
     std::memcpy(st.fiducial_corners, quad, sizeof quad);
-    const int64_t t0 = svc::nowUtime();
+    const int64_t t0 = support::nowUtime();
     for (int64_t i = 0; !stop.load(); ++i) {
-      st.utime = svc::nowUtime();
+      st.utime = support::nowUtime();
       st.binary_frame = (st.utime - t0) * 2400 / 1000000;
       st.mode = static_cast<int8_t>(mode.load());
       st.cmd_seq = i;
@@ -257,7 +257,7 @@ TEST(AravisStockFake, ProjectorStateGivesPatternCornersAndCommand) {
 TEST(AravisStockFake, SoftwareTriggerAndRegionFromConfig) {
   test::FakeGvCamera fake("STKA2");
   ASSERT_TRUE(fake.start());
-  svc::LcmEndpoint lcm(kUrl);
+  support::LcmEndpoint lcm(kUrl);
   // The stock fake looks for triggers at 25 Hz: 20 Hz triggers are all answered.
   AravisCamera cam(configFor("  trigger: software\n  software_trigger_hz: 20\n  width: 320\n  height: 240\n"
                              "  offset_x: 16\n  offset_y: 8\n  gain: 2\n"),
@@ -273,7 +273,7 @@ TEST(AravisStockFake, SoftwareTriggerAndRegionFromConfig) {
 TEST(AravisStockFake, UndrivenHardwareTriggerIsReportedNotFatal) {
   test::FakeGvCamera fake("STKA3");
   ASSERT_TRUE(fake.start());
-  svc::LcmEndpoint lcm(kUrl);
+  support::LcmEndpoint lcm(kUrl);
   {  // Line1 does not exist on the fake: the open fails with the list of sources.
     AravisCamera cam(configFor("  trigger: hardware\n  trigger_source: Line1\n"), lcm, Channels{});
     spinUntil(cam, [&] { return cam.counters().open_failures > 0; }, 10.0);
@@ -300,7 +300,7 @@ TEST(AravisStockFake, UndrivenHardwareTriggerIsReportedNotFatal) {
 TEST(AravisStockFake, WrongPixelFormatIsDroppedWithAClearError) {
   test::FakeGvCamera fake("STKA4");
   ASSERT_TRUE(fake.start());
-  svc::LcmEndpoint lcm(kUrl);
+  support::LcmEndpoint lcm(kUrl);
   {  // A feature override that makes the camera stream Bayer instead of Mono8.
     AravisCamera cam(configFor("  trigger: free_run\n  frame_rate_hz: 50\n  features: {PixelFormat: BayerGR8}\n"),
                      lcm, Channels{});
@@ -321,14 +321,14 @@ TEST(AravisStockFake, WrongPixelFormatIsDroppedWithAClearError) {
 }
 
 TEST(AravisStockFake, MissingCameraKeepsSpinningAndRetriesWithBackoff) {
-  svc::LcmEndpoint lcm(kUrl);
+  support::LcmEndpoint lcm(kUrl);
   AravisCamera cam(configFor("  trigger: free_run\n"), lcm, Channels{});
   Seen s;
   cam.start(recordInto(s, 640, 480));
-  const int64_t t0 = svc::monoUs();
+  const int64_t t0 = support::monoUs();
   // Each attempt waits for the GVCP retries (~2.5 s here): 7 s give two or three.
   const double longest = spinUntil(cam, [] { return false; }, 7.0);
-  const double elapsed_s = (svc::monoUs() - t0) / 1e6;
+  const double elapsed_s = (support::monoUs() - t0) / 1e6;
   const AravisCounters c = cam.counters();
   EXPECT_EQ(s.frames, 0);
   EXPECT_EQ(c.opens, 0u);
@@ -345,7 +345,7 @@ TEST(AravisStockFake, KilledMidStreamIsReportedAndReconnectsToANewCamera) {
   test::FakeGvCamera fake("STKA5");
   test::FakeGvCamera again("STKA6");  // started later; outlives `cam`, which closes it at the end
   ASSERT_TRUE(fake.start());
-  svc::LcmEndpoint lcm(kUrl);
+  support::LcmEndpoint lcm(kUrl);
   AravisCamera cam(configFor("  trigger: free_run\n  frame_rate_hz: 100\n  frame_timeout_ms: 300\n"), lcm,
                    Channels{});
   Seen s;
@@ -353,25 +353,25 @@ TEST(AravisStockFake, KilledMidStreamIsReportedAndReconnectsToANewCamera) {
   double longest = spinUntil(cam, [&] { return s.frames >= 50; }, 15.0);
   ASSERT_GE(s.frames, 50);
   fake.stop();  // SIGKILL mid-stream
-  const int64_t killed = svc::monoUs();
+  const int64_t killed = support::monoUs();
   longest = std::max(longest, spinUntil(cam, [&] { return cam.counters().disconnects >= 1; }, 20.0));
-  const double detect_s = (svc::monoUs() - killed) / 1e6;
+  const double detect_s = (support::monoUs() - killed) / 1e6;
   ASSERT_EQ(cam.counters().disconnects, 1u) << cam.lastError();
   std::printf("disconnect detected %.2f s after the kill: %s\n", detect_s, cam.lastError().c_str());
   const int before = s.frames;
   const int64_t seq_before = s.last_seq;
   // A new camera process: the backend finds it again on its own.
   ASSERT_TRUE(again.start());
-  const int64_t restarted = svc::monoUs();
+  const int64_t restarted = support::monoUs();
   longest = std::max(longest, spinUntil(cam, [&] { return s.frames >= before + 1; }, 20.0));
-  const int64_t first = svc::monoUs();
+  const int64_t first = support::monoUs();
   longest = std::max(longest, spinUntil(cam, [&] { return s.frames >= before + 50; }, 20.0));
   std::printf("first frame %.2f s after the new camera started, 49 more in %.2f s\n", (first - restarted) / 1e6,
-              (svc::monoUs() - first) / 1e6);
+              (support::monoUs() - first) / 1e6);
   EXPECT_GE(s.frames, before + 50);
   EXPECT_EQ(cam.counters().opens, 2u);
   EXPECT_GT(s.last_seq, seq_before) << "seq keeps growing across the reconnect";
-  std::printf("streaming again %.2f s after the new camera started\n", (svc::monoUs() - restarted) / 1e6);
+  std::printf("streaming again %.2f s after the new camera started\n", (support::monoUs() - restarted) / 1e6);
   EXPECT_LT(longest, 500.0) << "spin() must not block on a dead camera";
 }
 
@@ -395,7 +395,7 @@ TEST(AravisService, StartsAndHeartbeatsWithNoCamera) {
                f);
     std::fclose(f);
   }
-  svc::LcmEndpoint lcm("udpm://239.255.76.67:7808?ttl=0");
+  support::LcmEndpoint lcm("udpm://239.255.76.67:7808?ttl=0");
   int service_beats = 0, camera_beats = 0, camera_degraded = 0;
   lcm.subscribe<heartbeat_t>("STICKIES_HEARTBEAT", [&](const heartbeat_t& m, int64_t) {
     if (m.service == "capture") ++service_beats;
@@ -410,15 +410,15 @@ TEST(AravisService, StartsAndHeartbeatsWithNoCamera) {
     _exit(127);
   }
   ASSERT_GT(pid, 0);
-  const int64_t end = svc::monoUs() + 5000000;
-  while (svc::monoUs() < end) lcm.handle(50);
+  const int64_t end = support::monoUs() + 5000000;
+  while (support::monoUs() < end) lcm.handle(50);
   int status = 0;
   EXPECT_EQ(waitpid(pid, &status, WNOHANG), 0) << "the service exited with no camera";
   kill(pid, SIGTERM);
-  const int64_t t0 = svc::monoUs();
-  while (waitpid(pid, &status, WNOHANG) == 0 && svc::monoUs() - t0 < 10000000)
+  const int64_t t0 = support::monoUs();
+  while (waitpid(pid, &status, WNOHANG) == 0 && support::monoUs() - t0 < 10000000)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  const double stop_s = (svc::monoUs() - t0) / 1e6;
+  const double stop_s = (support::monoUs() - t0) / 1e6;
   if (waitpid(pid, &status, WNOHANG) == 0) {
     kill(pid, SIGKILL);
     waitpid(pid, &status, 0);

@@ -71,11 +71,11 @@ projector_cmd_t trackCmd(int64_t seq, double t) {
   c.mode = projector_cmd_t::MODE_TRACK;
   c.request_id = -1;
   const Quad q = quadAt(t);
-  svc::fromQuad(q, c.fiducial_corners);
-  svc::fromQuad(q, c.goal_corners);
+  support::fromQuad(q, c.fiducial_corners);
+  support::fromQuad(q, c.goal_corners);
   const auto h = homographyFrom4(unitSquare(), q);
-  svc::fromMat3(h ? *h : Mat3::Identity(), c.content_h);
-  svc::fromQuad(rectQuad(351.5, 223.5, 320, 320), c.init_rect);
+  support::fromMat3(h ? *h : Mat3::Identity(), c.content_h);
+  support::fromQuad(rectQuad(351.5, 223.5, 320, 320), c.init_rect);
   return c;
 }
 
@@ -84,8 +84,8 @@ projector_cmd_t modeCmd(int8_t mode, int64_t seq) {
   c.seq = seq;
   c.mode = mode;
   c.request_id = mode == projector_cmd_t::MODE_INIT ? 5 : -1;
-  svc::fromQuad(rectQuad(351.5, 223.5, 320, 320), c.init_rect);
-  svc::fromMat3(Mat3::Identity(), c.content_h);
+  support::fromQuad(rectQuad(351.5, 223.5, 320, 320), c.init_rect);
+  support::fromMat3(Mat3::Identity(), c.content_h);
   return c;
 }
 

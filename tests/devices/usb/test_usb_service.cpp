@@ -70,9 +70,9 @@ projector_cmd_t track(int64_t seq) {
   // rejects corners faster than projector.max_corner_step_px (40 px per
   // frame), and the old sawtooth jumped 49.5 px back every 100 frames.
   const Quad q = rectQuad(300.0 + 0.5 * static_cast<double>(std::abs(seq % 200 - 100)), 200.0, 320.0, 300.0);
-  svc::fromQuad(q, c.fiducial_corners);
-  svc::fromQuad(q, c.goal_corners);
-  svc::fromMat3(*homographyFrom4(unitSquare(), q), c.content_h);
+  support::fromQuad(q, c.fiducial_corners);
+  support::fromQuad(q, c.goal_corners);
+  support::fromMat3(*homographyFrom4(unitSquare(), q), c.content_h);
   return c;
 }
 

@@ -314,10 +314,10 @@ projector_cmd_t trackCommand(int64_t seq, const Quad& q) {
   c.seq = seq;
   c.mode = projector_cmd_t::MODE_TRACK;
   c.request_id = -1;
-  svc::fromQuad(q, c.fiducial_corners);
-  svc::fromQuad(q, c.goal_corners);
-  svc::fromMat3(*homographyFrom4(unitSquare(), q), c.content_h);
-  svc::fromQuad(kInitRect, c.init_rect);
+  support::fromQuad(q, c.fiducial_corners);
+  support::fromQuad(q, c.goal_corners);
+  support::fromMat3(*homographyFrom4(unitSquare(), q), c.content_h);
+  support::fromQuad(kInitRect, c.init_rect);
   return c;
 }
 

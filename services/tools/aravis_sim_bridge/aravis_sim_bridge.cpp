@@ -89,7 +89,7 @@ void fill(ArvBuffer* buffer, void* data, guint32, guint32, ArvPixelFormat) {
   if (!st->queue.empty()) st->arm();
 }
 
-int runBridge(const svc::ServiceContext& ctx) {
+int runBridge(const support::ServiceContext& ctx) {
   const Config sec = ctx.root.sectionOr("aravis_bridge");
   sec.rejectUnknown({"interface", "serial", "trigger_frequency_hz"});
   const std::string iface = sec.get<std::string>("interface", "127.0.0.1");
@@ -97,8 +97,8 @@ int runBridge(const svc::ServiceContext& ctx) {
   const double trig_hz = sec.get<double>("trigger_frequency_hz", 5000.0);
   if (!(trig_hz > 0 && trig_hz <= 1e6)) throw ConfigError(sec.where("trigger_frequency_hz") + ": must be in (0, 1e6]");
   const Channels ch = parseChannels(ctx.root);
-  svc::LcmEndpoint lcm(svc::parseLcmUrls(ctx.root).control);
-  svc::Heartbeat heartbeat(lcm, ch.heartbeat, ctx.name);
+  support::LcmEndpoint lcm(support::parseLcmUrls(ctx.root).control);
+  support::Heartbeat heartbeat(lcm, ch.heartbeat, ctx.name);
 
   ArvGvFakeCamera* gv = arv_gv_fake_camera_new(iface.c_str(), serial.c_str());
   if (!gv || !arv_gv_fake_camera_is_running(gv)) {
@@ -209,5 +209,5 @@ int runBridge(const svc::ServiceContext& ctx) {
 }  // namespace stickies
 
 int main(int argc, char** argv) {
-  return stickies::svc::runService("aravis_bridge", argc, argv, stickies::runBridge);
+  return stickies::support::runService("aravis_bridge", argc, argv, stickies::runBridge);
 }

@@ -65,9 +65,9 @@ json servicesJson(const std::map<std::string, std::vector<BeatRecord>>& beats_by
 json logJson(const std::string& publish_counts_dir, const std::map<std::string, ChannelCount>& received) {
   json j = {{"publish_counts", nullptr}, {"records_missing", nullptr}, {"records_missing_total", nullptr}};
   if (publish_counts_dir.empty()) return j;
-  std::vector<svc::PublishCounts::Count> counts;
+  std::vector<support::PublishCounts::Count> counts;
   try {
-    counts = svc::PublishCounts::readDir(publish_counts_dir);
+    counts = support::PublishCounts::readDir(publish_counts_dir);
   } catch (const std::exception& e) {
     spdlog::warn("log completeness not known: {}", e.what());
     return j;

@@ -56,7 +56,7 @@ void LoopAnalysis::addEvent(const std::string& channel, int64_t /*recv_utime*/, 
 
 void LoopAnalysis::onRun(const std::string& channel, const uint8_t* d, int n) {
   run_t m{};
-  if (!(n >= 0 && svc::decodeMessage(m, d, static_cast<size_t>(n)) == n) || !std::isfinite(m.camera_fps) ||
+  if (!(n >= 0 && support::decodeMessage(m, d, static_cast<size_t>(n)) == n) || !std::isfinite(m.camera_fps) ||
       !std::isfinite(m.binary_fps) || !std::isfinite(m.latency_frames)) {
     ++records_.received[channel].malformed;
     return;

@@ -26,7 +26,7 @@ constexpr int kMaxW = 1280, kMaxH = 1024;
 
 template <typename Msg>
 bool decodeEvent(const lcm::LogEvent& e, Msg& m) {
-  return e.datalen >= 0 && svc::decodeMessage(m, e.data, static_cast<size_t>(e.datalen)) >= 0;
+  return e.datalen >= 0 && support::decodeMessage(m, e.data, static_cast<size_t>(e.datalen)) >= 0;
 }
 
 void noTemplates(TrackRow& row, TrackerStats& st) {
@@ -49,8 +49,8 @@ Settings parseSettings(const Config& root) {
   Settings s;
   s.tracking = parseTrackingConfig(root.sectionOr("tracking"));
   s.channels = parseChannels(root);
-  s.surface_margin_px = svc::parseRoiMargin(root, "surface_tracker");
-  s.fiducial_margin_px = svc::parseRoiMargin(root, "fiducial_tracker");
+  s.surface_margin_px = support::parseRoiMargin(root, "surface_tracker");
+  s.fiducial_margin_px = support::parseRoiMargin(root, "fiducial_tracker");
   return s;
 }
 
@@ -155,7 +155,7 @@ bool Replayer::ensureTemplates(int64_t id) {
     return false;
   }
   std::string why;
-  const auto t = svc::templatesFromMessage(it->second, &why);
+  const auto t = support::templatesFromMessage(it->second, &why);
   const bool ok = t && surface_tracker_.setTemplates(*t) && fiducial_tracker_.setTemplates(*t);
   templates_ok_[id] = ok;
   loaded_templates_ = ok ? id : -1;
@@ -175,8 +175,8 @@ Quad Replayer::fiducialForSurface(int64_t seq, int64_t input_utime) {
     if (it->first <= logged_.init_seq) break;
     const fiducial_t& f = it->second;
     if (f.status != fiducial_t::STATUS_TRACKED || f.templates_id != logged_.templates_id) continue;
-    const Quad q = svc::toQuad(f.corners);
-    if (!svc::allFinite(q)) continue;
+    const Quad q = support::toQuad(f.corners);
+    if (!support::allFinite(q)) continue;
     if (f.publish_utime <= input_utime) {
       if (newer_skipped) ++older_fiducial_;
       return q;
@@ -192,7 +192,7 @@ bool Replayer::runSurface(const cv::Mat& px, int pattern, const Quad& surface_pr
   ++st.run;
   std::optional<esm::Result> r;
   if (roi_.build(px, {&surface_prev, &fiducial_prev}, settings_.surface_margin_px))
-    r = surface_tracker_.track(roi_, svc::polarityOf(static_cast<int8_t>(pattern)), surface_prev, fiducial_prev);
+    r = surface_tracker_.track(roi_, support::polarityOf(static_cast<int8_t>(pattern)), surface_prev, fiducial_prev);
   return compare(r, row, st);
 }
 
@@ -201,12 +201,12 @@ bool Replayer::runFiducial(const cv::Mat& px, int pattern, const Quad& surface_n
   ++st.run;
   std::optional<esm::Result> r;
   if (roi_.build(px, {&surface_now, &fiducial_prev}, settings_.fiducial_margin_px))
-    r = fiducial_tracker_.track(roi_, svc::polarityOf(static_cast<int8_t>(pattern)), surface_now, fiducial_prev);
+    r = fiducial_tracker_.track(roi_, support::polarityOf(static_cast<int8_t>(pattern)), surface_now, fiducial_prev);
   return compare(r, row, st);
 }
 
 bool Replayer::compare(const std::optional<esm::Result>& r, TrackRow& row, TrackerStats& st) {
-  const bool ok = r && r->ok() && svc::allFinite(r->corners);
+  const bool ok = r && r->ok() && support::allFinite(r->corners);
   if (r) row.iterations = r->iterations;
   if (ok) row.replayed_corners = r->corners;
   row.replayed = ok ? "tracked" : "failed";
@@ -234,19 +234,19 @@ void Replayer::process(int64_t seq, const cv::Mat* px, int pattern) {
   if (S) {
     row.surface.logged_status = S->status;
     row.surface.logged_tracked = S->status == surface_t::STATUS_TRACKED;
-    row.surface.logged = svc::toQuad(S->corners);
+    row.surface.logged = support::toQuad(S->corners);
   }
   if (F) {
     row.fiducial.logged_status = F->status;
     row.fiducial.logged_tracked = F->status == fiducial_t::STATUS_TRACKED;
-    row.fiducial.logged = svc::toQuad(F->corners);
+    row.fiducial.logged = support::toQuad(F->corners);
   }
 
   // Initialisation: both services start from the detected corners
   // (surface_prev = fiducial_prev = init corners; the fiducial tracker gets
   // the same corners from templates_t and from the INIT_OK surface_t).
   if (S && S->status == surface_t::STATUS_INIT_OK) {
-    const Quad q = svc::toQuad(S->corners);
+    const Quad q = support::toQuad(S->corners);
     for (Chain* c : {&logged_, &replayed_}) {
       c->initialised = true;
       c->templates_id = S->templates_id;
@@ -294,7 +294,7 @@ void Replayer::process(int64_t seq, const cv::Mat* px, int pattern) {
       else if (!ensureTemplates(F->templates_id)) noTemplates(row.fiducial, fiducial_);
       else runFiducial(*px, pattern, row.surface.logged, logged_.poses.fiducialPose(), row.fiducial, fiducial_);
     }
-  } else if (replayed_.initialised && svc::isFiducialPattern(static_cast<int8_t>(pattern))) {
+  } else if (replayed_.initialised && support::isFiducialPattern(static_cast<int8_t>(pattern))) {
     // A true re-run: a frame lost from the recording is a dropped frame
     // (the poses are held, as the services hold them).
     bool s_ok = false;
@@ -311,7 +311,7 @@ void Replayer::process(int64_t seq, const cv::Mat* px, int pattern) {
   }
 
   // The logged chain: what the services kept for the next frame.
-  if (s_logged && row.surface.logged_tracked && svc::allFinite(row.surface.logged))
+  if (s_logged && row.surface.logged_tracked && support::allFinite(row.surface.logged))
     logged_.poses.tracked(seq, row.surface.logged);
   if (f_logged && row.fiducial.logged_tracked) logged_.poses.fiducial(seq, row.fiducial.logged);
   rows_.push_back(std::move(row));

@@ -154,7 +154,7 @@ class Replayer {
   const ControlLog& log_;
   Settings settings_;
   Inputs inputs_;
-  svc::FrameInbox inbox_;
+  support::FrameInbox inbox_;
   FrameRoi roi_;
   SurfaceTracker surface_tracker_;
   FiducialTracker fiducial_tracker_;

@@ -24,7 +24,7 @@ namespace {
 
 template <typename M>
 bool decodeExact(M& m, const uint8_t* data, int size) {
-  return size >= 0 && svc::decodeMessage(m, data, static_cast<size_t>(size)) == size;
+  return size >= 0 && support::decodeMessage(m, data, static_cast<size_t>(size)) == size;
 }
 
 bool finite4x2(const double q[4][2]) {
