@@ -46,7 +46,7 @@ struct RenderSettings {
   /// 4 (2x2 at +-1/4 px, averaged: projected edges keep sub-pixel position).
   int projector_samples = 4;
   /// Rows whose blur window holds only background skip the geometry and
-  /// blur kernels (same bytes: tests/unit/test_render_fast_paths.cpp).
+  /// blur kernels (same bytes: tests/common/rig/test_render_fast_paths.cpp).
   /// false: every row through every kernel, the reference the shortcut is
   /// tested and benchmarked against. Not a config key.
   bool background_shortcut = true;

@@ -2,7 +2,7 @@ add_library(stickies_projector_check STATIC command_check.cpp)
 target_include_directories(stickies_projector_check PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stickies_projector_check PUBLIC stickies_service_support)
 # The service's decisions (projector_logic.h) and its config, a library so
-# that tests/projector drives them without LCM or a clock.
+# that tests/services/projector drives them without LCM or a clock.
 add_library(stickies_projector_logic STATIC projector_logic.cpp projector_config.cpp)
 target_link_libraries(stickies_projector_logic PUBLIC stickies_projector_check)
 # The usb backend (libusb; docs/projector-protocol.md), a library so that

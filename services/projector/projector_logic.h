@@ -1,6 +1,6 @@
 #pragma once
 // The projector service's decisions without LCM or a clock (main.cpp wires
-// them to LCM and a backend; tests/projector feeds them garbage). Time is an
+// them to LCM and a backend; tests/services/projector feeds them garbage). Time is an
 // argument: `mono_us` (monotonic, for the watchdogs) and `utime` (wall
 // clock, only stamped on the commands the projector makes up itself).
 //   - every STICKIES_PROJECTOR_CMD goes through the CommandGate

@@ -242,7 +242,7 @@ class RigProcess {
     const FramePattern pattern = rig::patternAt(st, t);
     const Quad& shown = st.mode == ProjectorMode::kTrack ? st.fiducial : st.init_rect;
     // The canvas draws the same pixels as rig::makeFiducial etc., in spans
-    // and clearing only what the last pattern lit (tests/unit/test_render_fast_paths.cpp).
+    // and clearing only what the last pattern lit (tests/common/rig/test_render_fast_paths.cpp).
     switch (pattern) {
       case FramePattern::kF:
       case FramePattern::kNotF: canvas_.fiducial(st.fiducial, *polarityOf(pattern), tracking_.surface.layout); break;

@@ -1,6 +1,6 @@
 #pragma once
 // The surface tracker's decisions without LCM or a clock (main.cpp wires
-// them to LCM; tests/surface_tracker feeds them frames and garbage). Every
+// them to LCM; tests/services/surface_tracker feeds them frames and garbage). Every
 // STICKIES_FRAME is answered with one surface_t, handed to the output.
 // Time is an argument (Now): `mono_us` for the fiducial wait's deadline,
 // `utime` stamped as the answer's input time.

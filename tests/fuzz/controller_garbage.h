@@ -1,6 +1,6 @@
 #pragma once
 // Garbage for the controller (tests/fuzz/fuzz_controller.cpp and
-// tests/loop/test_controller_garbage.cpp): a sequence of STICKIES_MODE,
+// tests/fuzz/test_controller_garbage.cpp): a sequence of STICKIES_MODE,
 // STICKIES_TEMPLATES and STICKIES_FIDUCIAL messages made from bytes, fed to
 // ControllerLogic; every command it answers goes through the projector's
 // checkCommand, and what the projector would hand to its backend is

@@ -4,7 +4,7 @@
 //   stickies-ring-writer NAME SLOTS SLOT_BYTES COUNT SEQ_BASE [--crash-mid-write]
 //
 // Writes COUNT frames (seq = SEQ_BASE + k, every byte i = pattern(seq, i), see
-// ringPattern in tests/unit/test_frame_ring.cpp) and prints one line per frame:
+// ringPattern in tests/common/transport/test_frame_ring.cpp) and prints one line per frame:
 //   ref <slot> <generation> <seq>
 // then "next <index>". With --crash-mid-write it then begins one more frame,
 // fills half of it and exits with status 3 without committing (a writer that

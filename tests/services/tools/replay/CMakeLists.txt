@@ -1,7 +1,7 @@
 # stickies-replay (services/tools/replay): the templates_t conversion it shares
 # with the trackers (unit), and the replay of a fresh 0.5 s recording that
 # must reproduce the logged corners (loop; own LCM ports and shm names).
-add_executable(stickies-replay-tests test_templates_msg.cpp)
+add_executable(stickies-replay-tests ${PROJECT_SOURCE_DIR}/tests/services/support/test_templates_msg.cpp)
 target_link_libraries(stickies-replay-tests PRIVATE stickies_test_support stickies_service_support GTest::gtest_main)
 stickies_discover_tests(stickies-replay-tests unit replay)
 

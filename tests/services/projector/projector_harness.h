@@ -1,6 +1,6 @@
 #pragma once
 // A ProjectorLogic wired to a fake device that records what it is handed
-// (tests/projector): commands, the state reported after each, and a switch
+// (tests/services/projector): commands, the state reported after each, and a switch
 // that makes the device refuse everything (a usb board unplugged).
 #include <cstring>
 #include <vector>

@@ -1,6 +1,6 @@
 #pragma once
 // A SurfaceTrackerLogic fed seeded synthetic frames (tests/support/synthetic.h)
-// as inline frame_t, its answers recorded (tests/surface_tracker).
+// as inline frame_t, its answers recorded (tests/services/surface_tracker).
 #include <cstring>
 #include <vector>
 

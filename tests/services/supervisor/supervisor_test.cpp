@@ -1,6 +1,6 @@
 // stickies-supervisor-test: the supervisor against real processes (ctest
 // label "supervisor"). Each case writes its own config (fake children,
-// tests/supervisor/fake_service.cpp) with its own LCM port, runs
+// tests/services/supervisor/fake_service.cpp) with its own LCM port, runs
 // stickies-supervisor, watches STICKIES_SUPERVISOR (and STICKIES_MODE), acts
 // on the children by pid, and checks what the supervisor did and how fast.
 //

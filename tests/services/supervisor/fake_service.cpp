@@ -1,5 +1,5 @@
 // stickies-fake-service: a stand-in child for the supervisor tests
-// (tests/supervisor). It takes the flags every service takes (--config,
+// (tests/services/supervisor). It takes the flags every service takes (--config,
 // --set, --name, --log-level), publishes STICKIES_HEARTBEAT on the control
 // URL with a progress counter that moves every heartbeat, and misbehaves on
 // request:

@@ -24,7 +24,7 @@ struct Stats {
 
 /// What may reach a device: a known mode, safe TRACK / INIT geometry. (A
 /// HOLD's geometry is shown by no device, and the gate passes a HOLD as sent:
-/// tests/loop/test_command_check.cpp, BlankAndHoldIgnoreTheirGeometry.)
+/// tests/services/projector/test_command_check.cpp, BlankAndHoldIgnoreTheirGeometry.)
 std::string unsafe(const projector_cmd_t& c, const CommandLimits& l) {
   if (c.mode != kTrack && c.mode != kHold && c.mode != kInit && c.mode != kBlank)
     return "mode " + std::to_string(c.mode) + " handed to the device";
