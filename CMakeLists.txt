@@ -32,7 +32,7 @@ find_package(CLI11 REQUIRED)
 find_package(hwy REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
-# Used by the device backends (issue 6); found now so a machine that lacks
+# Used by the device backends; found now so a machine that lacks
 # them fails at configure time, not later.
 pkg_check_modules(ARAVIS REQUIRED IMPORTED_TARGET aravis-0.8)
 pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)

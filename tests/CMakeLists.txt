@@ -78,7 +78,7 @@ target_link_libraries(stickies-rig-tests PRIVATE stickies_test_support GTest::gt
 target_compile_definitions(stickies-rig-tests PRIVATE STICKIES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(stickies-rig-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
-# Content and applications (issue 9): sequence, sources, anchors, observer picture.
+# Content and applications: sequence, sources, anchors, observer picture.
 add_executable(stickies-content-tests common/content/test_content.cpp)
 target_link_libraries(stickies-content-tests PRIVATE stickies_test_support GTest::gtest_main)
 stickies_discover_tests(stickies-content-tests unit content)
@@ -89,7 +89,7 @@ target_link_libraries(stickies-lcmtypes-tests PRIVATE stickies_lcmtypes GTest::g
 target_include_directories(stickies-lcmtypes-tests PRIVATE ${PROJECT_SOURCE_DIR}/services)  # support/lcm_decode.h
 gtest_discover_tests(stickies-lcmtypes-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
-# The small evaluation (issue 3): procedural texture, few trials.
+# The small evaluation: procedural texture, few trials.
 add_executable(stickies-eval-tests common/eval/test_eval.cpp)
 target_link_libraries(stickies-eval-tests PRIVATE stickies_test_support GTest::gtest_main)
 stickies_discover_tests(stickies-eval-tests unit eval)
@@ -184,7 +184,7 @@ set_tests_properties(analyze.tool_smoke PROPERTIES LABELS "analyze")
 # stickies-replay: templates conversion (unit) and a recorded run replayed (loop).
 add_subdirectory(services/tools/replay)
 
-# The closed loop's pieces (issue 4): the rig's projector timeline, the
+# The closed loop's pieces: the rig's projector timeline, the
 # projector's command checks, rig_sim's config and shorthands.
 add_executable(stickies-loop-unit-tests
   common/rig/test_projector_timeline.cpp
@@ -254,7 +254,7 @@ set_tests_properties(loop.logplayer_live PROPERTIES LABELS loop TIMEOUT 120 RUN_
 stickies_loop_test(bad_motion bad-config 29 --set rig.motion=wobble
                    --expect "configs/sim.yaml: rig.plane.motion.type: unknown motion 'wobble'")
 
-# Loss and re-initialisation (issue 5), lock-step: the sheet leaves the
+# Loss and re-initialisation, lock-step: the sheet leaves the
 # camera's view for 0.5 s, or jumps 30 mm; the supervisor's state machine
 # re-initialises and the alignment is good (< 2 px) again within the bound of
 # the sheet being visible again. A sheet that stays away past fail_after_s:
@@ -293,7 +293,7 @@ add_subdirectory(services/supervisor)
 # The device backends against fakes (label "devices"): tests/devices.
 add_subdirectory(devices)
 
-# The applications (issue 9, scripts/app): a 1 s run of the video-on-paper
+# The applications (scripts/app): a 1 s run of the video-on-paper
 # app in the default run (outputs exist, colour observer, content on the
 # surface); every app at its full length is heavy. Ports 7960-7969.
 set(STICKIES_APP_SMOKE ${PROJECT_SOURCE_DIR}/tests/apps/app_smoke.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
@@ -321,7 +321,7 @@ foreach(app paper_video book_animation map_annotations guitar_visualiser)
   math(EXPR port "${port} + 2")
 endforeach()
 
-# Security (issue 8, label "security"; docs/reliability.md): LCM stays on the
+# Security (label "security"; docs/reliability.md): LCM stays on the
 # machine unless a config opts in, the supervisor uses no shell and refuses
 # config paths outside --allowed-config-dir.
 add_executable(stickies-security-tests security/test_security.cpp
@@ -345,7 +345,7 @@ add_test(NAME security.allowed_config_dir_accepts
 set_tests_properties(security.allowed_config_dir_accepts PROPERTIES LABELS security
                      PASS_REGULAR_EXPRESSION "no supervisor heard on STICKIES_SUPERVISOR [(]udpm://239.255.76.67:8030")
 
-# Soak (issue 8, label "soak"; docs/reliability.md): the injection points and
+# Soak (label "soak"; docs/reliability.md): the injection points and
 # publish counters, then a short real-time soak with faults (scripts/soak
 # --check: every fault survived, no fd growth, no record lost).
 add_executable(stickies-soak-tests services/support/test_soak_support.cpp)

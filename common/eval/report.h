@@ -1,5 +1,5 @@
 #pragma once
-// Files of an evaluation run: summary.json (the shape of issue 3), the CSVs
+// Files of an evaluation run: summary.json, the CSVs
 // behind every curve (rms_surface.csv, rms_fiducial.csv, convergence.csv)
 // and report.md with the headline table. The figures are drawn from the
 // CSVs by scripts/plot_eval.py.

@@ -1,4 +1,4 @@
-// Tracking benchmarks (issue 2). One seeded synthetic case (procedural
+// Tracking benchmarks. One seeded synthetic case (procedural
 // texture, fiducial lit, 1 px read noise); every iteration count is fixed
 // (no early stop) so that the numbers compare like with like.
 //   BM_SurfaceTrack   112x112, 8 iterations, pixel selection + gain, ROI build included

@@ -1,5 +1,5 @@
 // stickies-bench-transport: one-way latency between two processes for the
-// transports of the loop (issue 7). Not a Google Benchmark: it needs a second
+// transports of the loop. Not a Google Benchmark: it needs a second
 // process, so it forks + execs itself as the sender.
 //
 //   stickies-bench-transport [--count N] [--rate HZ] [--port P] [--quick] [--modes a,b,...]

@@ -1,4 +1,4 @@
-# The device backends against fakes (label "devices"; issue 6): the Aravis
+# The device backends against fakes (label "devices"): the Aravis
 # camera against Aravis's fake GigE camera, the USB projector against a
 # umockdev-played board, the window projector under Xvfb. One folder each.
 add_subdirectory(camera)

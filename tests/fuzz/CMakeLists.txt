@@ -46,7 +46,7 @@ foreach(t stickies-fuzz-config stickies-libfuzzer-config)
   endif()
 endforeach()
 
-# The controller fed garbage (issue 8): an ordinary unit test, also
+# The controller fed garbage: an ordinary unit test, also
 # labelled fuzz. The tests of the bugs the targets found sit with the code
 # they fixed (docs/fuzzing.md lists them).
 add_executable(stickies-fuzz-tests test_controller_garbage.cpp)

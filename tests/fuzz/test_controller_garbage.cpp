@@ -1,4 +1,4 @@
-// The controller fed garbage (issue 8): NaN/Inf, degenerate and
+// The controller fed garbage: NaN/Inf, degenerate and
 // self-intersecting quads, huge values, random bytes as fiducial_t /
 // templates_t / mode_t. Whatever it answers goes through the projector's
 // checkCommand; nothing that passes may be unsafe for a backend (not

@@ -1,4 +1,4 @@
-// Security (issue 8, label "security"; docs/reliability.md):
+// Security (label "security"; docs/reliability.md):
 //  - every LCM URL stays on this machine (ttl=0) unless a config opts in to
 //    several hosts with lcm.multi_host: true, in configs/, in the defaults
 //    and in every script or source file that spells a URL;

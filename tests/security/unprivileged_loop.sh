@@ -1,5 +1,5 @@
 #!/bin/sh
-# The lock-step loop run by an unprivileged user (issue 8, docs/reliability.md):
+# The lock-step loop run by an unprivileged user (docs/reliability.md):
 # as root, every process drops to nobody:nogroup with no supplementary groups
 # (setpriv, util-linux) before the supervisor starts; otherwise it already is
 # unprivileged. Shared memory (/dev/shm), LCM (UDP multicast, ttl=0) and the

@@ -1,5 +1,5 @@
 // common/content: the binary frame sequence, the content sources, the
-// annotation anchors and the colour observer picture (issue 9).
+// annotation anchors and the colour observer picture.
 #include <gtest/gtest.h>
 
 #include <cmath>

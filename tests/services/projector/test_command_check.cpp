@@ -214,7 +214,7 @@ TEST(CommandCheck, UnknownModeRejected) {
 }
 
 
-// ---- CommandGate: conditioning, corner speed, request ids, counts (issue 8) ----
+// ---- CommandGate: conditioning, corner speed, request ids, counts ----
 
 namespace gate {
 
