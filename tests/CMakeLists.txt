@@ -295,13 +295,14 @@ add_subdirectory(devices)
 
 # The applications (scripts/app): a 1 s run of the video-on-paper
 # app in the default run (outputs exist, colour observer, content on the
-# surface); every app at its full length is heavy. Ports 7960-7969.
+# surface); every app at its full length is heavy. run.instance 147-151
+# (ports 7961-7970).
 set(STICKIES_APP_SMOKE ${PROJECT_SOURCE_DIR}/tests/apps/app_smoke.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 # Measured (lock-step, 1 s): p95 0.90 px, 9 misaligned frames (the start of
 # the motion, as in loop.circular); bounds ~20 % and one frame above.
-add_test(NAME apps.paper_video_short COMMAND ${STICKIES_APP_SMOKE} paper_video 7960 1.0 1.1 10)
+add_test(NAME apps.paper_video_short COMMAND ${STICKIES_APP_SMOKE} paper_video 147 1.0 1.1 10)
 set_tests_properties(apps.paper_video_short PROPERTIES LABELS "apps;loop" TIMEOUT 300 RUN_SERIAL TRUE)
-set(port 7962)
+set(instance 148)
 # p95 bounds: the 3 s lock-step figures (0.77, 0.50, 1.63, 1.27 px) plus ~20 %.
 set(p95_paper_video 0.95)
 set(p95_book_animation 0.65)
@@ -316,9 +317,9 @@ set(mis_book_animation 3)
 set(mis_map_annotations 37)
 set(mis_guitar_visualiser 3)
 foreach(app paper_video book_animation map_annotations guitar_visualiser)
-  add_test(NAME apps.${app}_full COMMAND ${STICKIES_APP_SMOKE} ${app} ${port} 3.0 ${p95_${app}} ${mis_${app}})
+  add_test(NAME apps.${app}_full COMMAND ${STICKIES_APP_SMOKE} ${app} ${instance} 3.0 ${p95_${app}} ${mis_${app}})
   set_tests_properties(apps.${app}_full PROPERTIES LABELS "apps;heavy" TIMEOUT 600)
-  math(EXPR port "${port} + 2")
+  math(EXPR instance "${instance} + 1")
 endforeach()
 
 # Security (label "security"; docs/reliability.md): LCM stays on the
@@ -359,7 +360,7 @@ set_tests_properties(soak.short PROPERTIES LABELS soak TIMEOUT 400 RUN_SERIAL TR
 # The loop as nobody (setpriv when run as root): shm, LCM and recording need no privilege.
 add_test(NAME security.unprivileged_loop
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/security/unprivileged_loop.sh $<TARGET_FILE_DIR:stickies-supervisor>
-                 ${PROJECT_SOURCE_DIR}/configs/sim.yaml ${CMAKE_BINARY_DIR}/test-out/unprivileged 8032)
+                 ${PROJECT_SOURCE_DIR}/configs/sim.yaml ${CMAKE_BINARY_DIR}/test-out/unprivileged 183)
 set_tests_properties(security.unprivileged_loop PROPERTIES LABELS security TIMEOUT 200)
 
 # scripts/stickies_scripts, the Python of the real-time scripts (label "scripts"): tests/scripts.

@@ -1,20 +1,17 @@
 #!/usr/bin/env bash
 # ctest apps.*: one application (scripts/app NAME) for a short run on its own
-# LCM ports and shm names, outputs under the build tree; checks that the
+# run.instance (LCM ports and shm names, util/run_instance.h), outputs under the build tree; checks that the
 # observer video, the snapshots and the strip exist, the observer view is in
 # colour, and the content stayed on the surface (the loop's true alignment
 # error, fiducial vs surface corners, from the rig's ground truth; the
 # content is warped by the same homography).
-#   app_smoke.sh SOURCE_DIR BUILD_DIR NAME PORT DURATION_S MAX_P95_PX [MAX_MISALIGNED_SHOWN]
+#   app_smoke.sh SOURCE_DIR BUILD_DIR NAME INSTANCE DURATION_S MAX_P95_PX [MAX_MISALIGNED_SHOWN]
 set -euo pipefail
-src=$1 build=$2 name=$3 port=$4 duration=$5 max_p95=$6 max_shown=${7:-0}
+src=$1 build=$2 name=$3 instance=$4 duration=$5 max_p95=$6 max_shown=${7:-0}
 export STICKIES_OUT_ROOT="$build/test-out/apps-$name" STICKIES_APP_NO_SETUP=1 STICKIES_BIN="$build/bin"
 rm -rf "$STICKIES_OUT_ROOT"
 cd "$src"
-q='?ttl=0&recv_buf_size=4194304'
-scripts/app "$name" --set run.duration_s="$duration" \
-  --set "lcm.url=udpm://239.255.76.67:$port$q" --set "lcm.bulk_url=udpm://239.255.76.67:$((port + 1))?ttl=0&recv_buf_size=16777216" \
-  --set transport.ring=/stk_ct_app_$name --set rig.camera_ring=/stk_ct_appcam_$name \
+scripts/app "$name" --set run.duration_s="$duration" --set run.instance="$instance" \
   --set supervisor.startup_grace_s=30 --set supervisor.liveness_timeout_s=10
 # (Lock-step: the result does not depend on speed, but on a 2-core machine at
 # load 15 rig_sim took 5 s of wall time for 0.6 s of CPU to start, past the

@@ -5,9 +5,9 @@
 # unprivileged. Shared memory (/dev/shm), LCM (UDP multicast, ttl=0) and the
 # recording must work without privileges: the run must finish, record and
 # track (>= 360 of the 400 frames analysed, >= 90 % of them tracked; 391 / 396 in a run at load 10).
-#   unprivileged_loop.sh BIN_DIR CONFIG WORK PORT
+#   unprivileged_loop.sh BIN_DIR CONFIG WORK INSTANCE   (run.instance: its own LCM ports and shm names)
 set -eu
-bin=$1 config=$2 work=$3 port=$4
+bin=$1 config=$2 work=$3 instance=$4
 rm -rf "$work"
 mkdir -p "$work"
 chmod 777 "$work"
@@ -16,8 +16,7 @@ if [ "$(id -u)" = 0 ]; then
   run="setpriv --reuid=65534 --regid=65534 --clear-groups"
 fi
 $run "$bin/stickies-supervisor" --config "$config" \
-  --set "lcm.url=udpm://239.255.76.67:$port?ttl=0" --set "lcm.bulk_url=udpm://239.255.76.67:$((port + 1))?ttl=0" \
-  --set transport.ring=/stk_sk_nobody_ring --set rig.camera_ring=/stk_sk_nobody_cam \
+  --set run.instance="$instance" \
   --set run.duration_s=1 --set "run.out=$work/run" > "$work/supervisor.log" 2>&1 || {
   echo "unprivileged_loop: the supervisor failed; tail of $work/supervisor.log:"; tail -20 "$work/supervisor.log"; exit 1; }
 owner=$(stat -c %U "$work/run/loop.lcmlog")
