@@ -308,6 +308,13 @@ void SurfaceTrackerLogic::processTracking(int64_t seq) {
     answer(seq, f->exposure_utime, surface_t::STATUS_FAILED, "ESM diverged");
     return;
   }
+  // ESM can "converge" to a folded or collapsed quad on a frame without
+  // texture (all black): that is not a pose of the sheet, and chained it
+  // would seed the next frame with garbage.
+  if (const QuadStatus q = checkQuad(r.corners); q != QuadStatus::kOk) {
+    answer(seq, f->exposure_utime, surface_t::STATUS_FAILED, "ESM gave an unusable quad: " + std::string(toString(q)));
+    return;
+  }
   chain_.tracked(seq, r.corners);
   support::fromQuad(r.corners, msg_.corners);
   answer(seq, f->exposure_utime, surface_t::STATUS_TRACKED, "");

@@ -3,7 +3,7 @@
 // mismatches, unknown patterns and transports, negative, repeated and
 // out-of-order seqs; fiducials with NaN / Inf / huge / degenerate corners;
 // modes and resume templates with random fields. Nothing crashes, every
-// TRACKED answer and every chained pose is finite, and every templates_t
+// TRACKED answer is a usable quad, every chained pose is finite, and every templates_t
 // sent has a usable projector rectangle.
 #include <gtest/gtest.h>
 
@@ -21,6 +21,8 @@ using testing::Light;
 std::string unsafe(const surface_t& s) {
   if (s.status == kTracked || s.status == kInitOk) {
     if (!support::allFinite(support::toQuad(s.corners))) return "non-finite corners in a TRACKED / INIT_OK answer";
+    if (s.status == kTracked && checkQuad(support::toQuad(s.corners)) != QuadStatus::kOk)
+      return "a degenerate or folded quad answered TRACKED";
     if (s.templates_id < 0) return "TRACKED / INIT_OK without templates";
   }
   return {};
@@ -153,6 +155,26 @@ TEST(SurfaceTrackerGarbage, DegenerateChainedPosesFailCleanly) {
     EXPECT_EQ(unsafe(t.last()), "");
     if (t.last().status == kTracked) {
       EXPECT_LT(cornerRms(support::toQuad(t.last().corners), scene.surface), 5.0);
+    }
+  }
+}
+
+TEST(SurfaceTrackerGarbage, FramesWithoutTextureNeverAnswerAFoldedQuad) {
+  // ESM on a frame with nothing in it (all black, all white, noise) can
+  // "converge" anywhere; what it gives is answered TRACKED only when it is
+  // a usable quad, else FAILED.
+  Scene scene;
+  cv::RNG rng(5);
+  cv::Mat noise(480, 640, CV_8UC1);  // the harness's camera
+  rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
+  const cv::Mat frames[] = {cv::Mat::zeros(noise.size(), CV_8UC1), cv::Mat(noise.size(), CV_8UC1, cv::Scalar(255)), noise};
+  for (const cv::Mat& img : frames) {
+    Tracker t;
+    ASSERT_TRUE(t.init(scene, 0));
+    for (int64_t seq = 4; seq < 12; ++seq) {
+      const frame_t f = inlineFrame(seq, scene.fiducialFrame(seq, 3).pattern, img, 3, scene.rect);
+      t.frame(f);
+      EXPECT_EQ(unsafe(t.last()), "") << "seq " << seq;
     }
   }
 }
