@@ -50,6 +50,6 @@ endforeach()
 # labelled fuzz. The tests of the bugs the targets found sit with the code
 # they fixed (docs/fuzzing.md lists them).
 add_executable(stickies-fuzz-tests test_controller_garbage.cpp)
-target_include_directories(stickies-fuzz-tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(stickies-fuzz-tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/services/controller)
 target_link_libraries(stickies-fuzz-tests PRIVATE stickies_controller_logic stickies_projector_check GTest::gtest_main)
 stickies_discover_tests(stickies-fuzz-tests unit fuzz)

@@ -10,58 +10,28 @@
 #include <random>
 
 #include "controller_garbage.h"
+#include "controller_harness.h"
 #include "fuzz_support.h"
 #include "support/lcm_decode.h"
 
 namespace stickies {
 namespace {
 
-control::ControllerConfig configOf(const char* type) {
-  control::ControllerConfig c;
-  c.type = type;
-  return c;
-}
+using controller::test::configOf;
+using controller::test::kRect;
+using controller::test::trackedFrame;
 
 // Copies: gtest's EXPECT_EQ takes references, and the message constants have no definition to refer to.
 constexpr int8_t kTrack = projector_cmd_t::MODE_TRACK, kHold = projector_cmd_t::MODE_HOLD;
 
-const double kRect[4][2] = {{312, 184}, {712, 184}, {712, 584}, {312, 584}};
-
 struct Harness {
-  explicit Harness(const char* type) : logic(configOf(type), limits()) {}
-  static QuadLimits limits() {
-    QuadLimits l;
-    l.image_width = 1024;
-    l.image_height = 768;
-    l.min_area = 100;
-    return l;
-  }
+  explicit Harness(const char* type) : logic(configOf(type), controller::test::projectorLimits()) {}
   /// Starts tracking with templates 1 at frame 0 (the first command is the init rectangle).
   void init() {
-    templates_t t{};
-    t.id = 1;
-    t.seq = 0;
-    t.request_id = -1;
-    std::memcpy(t.projector_rect, kRect, sizeof kRect);
-    logic.onTemplates(t);
-    fiducial_t f = tracked(0);
-    EXPECT_EQ(send(f), kTrack);
+    logic.onTemplates(controller::test::startTemplates());
+    EXPECT_EQ(send(tracked(0)), kTrack);
   }
-  fiducial_t tracked(int64_t seq) const {
-    fiducial_t f{};
-    f.seq = seq;
-    f.templates_id = 1;
-    f.status = fiducial_t::STATUS_TRACKED;
-    f.tracking_state = fiducial_t::TRACKING_OK;
-    // Camera view = projector view shifted: a valid H_pc and goal.
-    for (int i = 0; i < 4; ++i) {
-      f.projector_corners[i][0] = kRect[i][0];
-      f.projector_corners[i][1] = kRect[i][1];
-      f.corners[i][0] = f.surface_corners[i][0] = kRect[i][0] - 100;
-      f.corners[i][1] = f.surface_corners[i][1] = kRect[i][1] - 50;
-    }
-    return f;
-  }
+  static fiducial_t tracked(int64_t seq) { return trackedFrame(seq); }
   /// The mode the projector would apply (HOLD when it rejects), after
   /// asserting that an accepted command is safe for a backend.
   int8_t send(const fiducial_t& f) {

@@ -9,63 +9,31 @@
 #include <cstring>
 
 #include "command_check.h"
+#include "controller_harness.h"
 #include "controller_logic.h"
 #include "util/config.h"
 
-namespace stickies {
+namespace stickies::controller {
 namespace {
 
-constexpr double kRect[4][2] = {{312, 184}, {712, 184}, {712, 584}, {312, 584}};
-constexpr double kShiftX = -100, kShiftY = -50;  // projector -> camera
+using test::kRect;
+
 // Copies: gtest's EXPECT_EQ takes references, and the message constants have no definition to refer to.
 constexpr int8_t kHold = projector_cmd_t::MODE_HOLD;
 
-QuadLimits limits() {
-  QuadLimits l;
-  l.image_width = 1024;
-  l.image_height = 768;
-  l.min_area = 100;
-  return l;
-}
-
 struct Loop {
-  explicit Loop(control::ControllerConfig c = predictive()) : logic(c, limits()) {}
-  static control::ControllerConfig predictive() {
-    control::ControllerConfig c;
-    c.type = "predictive";
-    return c;
-  }
+  explicit Loop(control::ControllerConfig c = test::configOf("predictive")) : logic(c, test::projectorLimits()) {}
+  static control::ControllerConfig predictive() { return test::configOf("predictive"); }
 
   /// Templates 1 at frame 0; returns the first command (the init rectangle).
   projector_cmd_t init() {
-    templates_t t{};
-    t.id = 1;
-    t.seq = 0;
-    t.request_id = -1;
-    std::memcpy(t.projector_rect, kRect, sizeof kRect);
-    logic.onTemplates(t);
+    logic.onTemplates(test::startTemplates());
     return send(frame(0, 0.0, 0.0));
   }
-
-  /// Frame `seq`: the fiducial drawn at the rectangle moved by `drawn_dx`
-  /// (projector px, x), the sheet at the rectangle moved by `sheet_dx`. The
-  /// goal is then the rectangle moved by sheet_dx, `drawn_dx - sheet_dx` the
-  /// misalignment measured at this exposure.
+  /// controller_harness.h's tracked frame (drawn_dx: where the fiducial was
+  /// drawn, sheet_dx: where the sheet is, projector px along x).
   static fiducial_t frame(int64_t seq, double drawn_dx, double sheet_dx) {
-    fiducial_t f{};
-    f.seq = seq;
-    f.templates_id = 1;
-    f.status = fiducial_t::STATUS_TRACKED;
-    f.tracking_state = fiducial_t::TRACKING_OK;
-    for (int i = 0; i < 4; ++i) {
-      f.projector_corners[i][0] = kRect[i][0] + drawn_dx;
-      f.projector_corners[i][1] = kRect[i][1];
-      f.corners[i][0] = f.projector_corners[i][0] + kShiftX;
-      f.corners[i][1] = f.projector_corners[i][1] + kShiftY;
-      f.surface_corners[i][0] = kRect[i][0] + sheet_dx + kShiftX;
-      f.surface_corners[i][1] = kRect[i][1] + kShiftY;
-    }
-    return f;
+    return test::trackedFrame(seq, drawn_dx, sheet_dx);
   }
   static fiducial_t failed(int64_t seq) {
     fiducial_t f = frame(seq, 0, 0);
@@ -201,4 +169,4 @@ TEST(ContentTrust, ConfigKeysAreChecked) {
 }
 
 }  // namespace
-}  // namespace stickies
+}  // namespace stickies::controller
