@@ -44,6 +44,7 @@ add_library(stickies_common STATIC
   supervision/restart_policy.cpp
   supervision/liveness.cpp
   supervision/recording.cpp
+  supervision/user_request.cpp
   util/log.cpp
   util/pgm.cpp
   util/loop_mode.cpp

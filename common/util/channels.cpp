@@ -23,6 +23,7 @@ const std::vector<std::pair<const char*, std::string Channels::*>>& Channels::ta
       {"sim_camera", &Channels::sim_camera},
       {"supervisor", &Channels::supervisor},
       {"mode_request", &Channels::mode_request},
+      {"supervisor_request", &Channels::supervisor_request},
   };
   return t;
 }

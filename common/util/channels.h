@@ -38,6 +38,8 @@ struct Channels {
   /// to the supervisor that owns the re-init state machine; only that one
   /// publishes on `mode`.
   std::string mode_request = "STICKIES_MODE_REQUEST";
+  /// A person's start / stop / restart of one service (`stickies-supervisor --stop NAME`).
+  std::string supervisor_request = "STICKIES_SUPERVISOR_REQUEST";
 
   /// (config key, member) for every channel, in the order above.
   static const std::vector<std::pair<const char*, std::string Channels::*>>& table();

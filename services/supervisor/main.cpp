@@ -15,6 +15,9 @@
 // is SAFE.
 //   stickies-supervisor --status    the live table of every supervisor
 //   stickies-supervisor --reinit    ask the owner for a re-initialisation
+//   stickies-supervisor --stop NAME / --start NAME / --restart NAME
+//                                   one service of a running loop (a stopped
+//                                   one stays stopped until started)
 #include <signal.h>
 #include <unistd.h>
 
@@ -29,6 +32,7 @@
 #include "paths.h"
 #include "recording.h"
 #include "status_cli.h"
+#include "stickies/supervisor_request_t.hpp"
 #include "supervisor.h"
 #include "support/lcm_node.h"
 #include "support/publish_counts.h"
@@ -48,6 +52,7 @@ struct Options {
   std::string config_path, level = "info", bin = supervisor::selfDir(), host;
   std::vector<std::string> sets, allowed_dirs;
   bool analyze = true, status = false, reinit = false;
+  std::string start, stop, restart;  ///< a service of a running loop
 };
 
 std::string hostName() {
@@ -56,7 +61,7 @@ std::string hostName() {
   return h;
 }
 
-/// --status and --reinit: the URL and channels from --config, else the defaults.
+/// --status, --reinit, --start/--stop/--restart: the URL and channels from --config, else the defaults.
 int oneShot(const Options& o) {
   try {
     support::LcmUrls urls;
@@ -67,6 +72,12 @@ int oneShot(const Options& o) {
       ch = parseChannels(root);
     }
     if (o.reinit) return supervisor::requestReinit(urls.control, ch.mode_request);
+    const auto request = [&](const std::string& name, int8_t action) {
+      return supervisor::requestService(urls.control, ch.supervisor, ch.supervisor_request, o.host, name, action, 5.0);
+    };
+    if (!o.stop.empty()) return request(o.stop, supervisor_request_t::ACTION_STOP);
+    if (!o.start.empty()) return request(o.start, supervisor_request_t::ACTION_START);
+    if (!o.restart.empty()) return request(o.restart, supervisor_request_t::ACTION_RESTART);
     return supervisor::printStatus(urls.control, ch.supervisor, 1.0);
   } catch (const std::exception& e) {
     spdlog::error("supervisor: {}", e.what());
@@ -150,6 +161,9 @@ int runSupervisor(int argc, char** argv) {
   app.add_flag("!--no-analyze", o.analyze, "with run.out: do not run stickies-analyze at the end");
   app.add_flag("--reinit", o.reinit, "ask the supervisor that owns re-initialisation for one now (URL from --config, else the default)");
   app.add_flag("--status", o.status, "listen for a second on STICKIES_SUPERVISOR and print the live table (no --config: default URL)");
+  app.add_option("--stop", o.stop, "stop this service of a running loop; it stays stopped until --start (with --host: on that host)");
+  app.add_option("--start", o.start, "start this stopped service of a running loop");
+  app.add_option("--restart", o.restart, "restart this service of a running loop now");
   app.set_version_flag("--version", "stickies-supervisor " STICKIES_VERSION);
   try {
     app.parse(argc, argv);
@@ -164,7 +178,7 @@ int runSupervisor(int argc, char** argv) {
       return 2;
     }
   }
-  if (o.status || o.reinit) return oneShot(o);
+  if (o.status || o.reinit || !o.stop.empty() || !o.start.empty() || !o.restart.empty()) return oneShot(o);
   if (o.config_path.empty()) {
     spdlog::error("supervisor: --config is required (or --status)");
     return 2;

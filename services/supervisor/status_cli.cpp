@@ -5,9 +5,11 @@
 #include <chrono>
 #include <cstdio>
 #include <map>
+#include <optional>
 
 #include "stickies/child_status_t.hpp"
 #include "stickies/mode_t.hpp"
+#include "stickies/supervisor_request_t.hpp"
 #include "stickies/supervisor_t.hpp"
 #include "supervision/restart_policy.h"
 #include "support/clock.h"
@@ -74,6 +76,66 @@ int requestReinit(const std::string& url, const std::string& channel) {
   }
   std::printf("re-initialisation requested on %s (%s)\n", channel.c_str(), url.c_str());
   return 0;
+}
+
+int requestService(const std::string& url, const std::string& status_channel, const std::string& request_channel,
+                   const std::string& host, const std::string& service, int8_t action, double wait_s) {
+  support::LcmEndpoint lcm(url);
+  const auto elapsed = [t0 = std::chrono::steady_clock::now()] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  // The child as its supervisor reports it: before (to know the old pid) and after.
+  std::optional<child_status_t> seen;
+  std::string seen_host;
+  lcm.subscribe<supervisor_t>(status_channel, [&](const supervisor_t& m, int64_t) {
+    if (!host.empty() && m.host != host) return;
+    for (const child_status_t& c : m.children)
+      if (c.name == service) {
+        seen = c;
+        seen_host = m.host;
+      }
+  });
+  while (!seen && elapsed() < 1.5) lcm.handle(50);  // supervisors publish their status every 0.5 s
+  if (!seen) {
+    std::printf("no supervisor%s runs '%s' (%s, %s)\n", host.empty() ? "" : (" on host " + host).c_str(),
+                service.c_str(), status_channel.c_str(), url.c_str());
+    return 1;
+  }
+  const child_status_t before = *seen;
+  char h[256] = {};
+  gethostname(h, sizeof h - 1);
+  supervisor_request_t r{};
+  r.utime = support::nowUtime();
+  r.request_id = r.utime;
+  r.source = std::string("user@") + h;
+  r.host = seen_host;
+  r.service = service;
+  r.action = action;
+  for (int k = 0; k < 3; ++k) lcm.publish(request_channel, r);  // UDP: a few copies; acted on once
+  const auto done = [&] {
+    const int8_t s = seen->state;
+    switch (action) {
+      case supervisor_request_t::ACTION_STOP: return s == child_status_t::STOPPED;
+      case supervisor_request_t::ACTION_START:
+        return s == child_status_t::RUNNING || (s == child_status_t::STARTING && seen->pid > 0);
+      default:
+        return seen->pid > 0 && seen->pid != before.pid &&
+               (s == child_status_t::RUNNING || s == child_status_t::STARTING);
+    }
+  };
+  const double t0 = elapsed();
+  while (elapsed() - t0 < wait_s) {
+    lcm.handle(50);
+    if (done()) {
+      std::printf("%s on %s: %s, pid %d (was %s, pid %d)\n", service.c_str(), seen_host.c_str(),
+                  supervision::toString(static_cast<supervision::ChildState>(seen->state)), seen->pid,
+                  supervision::toString(static_cast<supervision::ChildState>(before.state)), before.pid);
+      return 0;
+    }
+  }
+  std::printf("%s on %s: still %s after %.1f s (the supervisor's log says why)\n", service.c_str(), seen_host.c_str(),
+              supervision::toString(static_cast<supervision::ChildState>(seen->state)), wait_s);
+  return 1;
 }
 
 }  // namespace stickies::supervisor

@@ -27,6 +27,8 @@ Supervisor::Supervisor(std::vector<Child>& children, const supervision::Supervis
     : c_(children), policy_(policy), restarts_(policy), ch_(ch), lcm_(lcm), host_(std::move(host)),
       rng_(std::random_device{}()), state_(supervisor_t::RUNNING) {
   lcm_.subscribe<heartbeat_t>(ch_.heartbeat, [this](const heartbeat_t& m, int64_t) { onHeartbeat(m); });
+  lcm_.subscribe<supervisor_request_t>(ch_.supervisor_request,
+                                       [this](const supervisor_request_t& m, int64_t) { onUserRequest(m); });
   if (policy_.resume) keeper_.emplace(lcm_, ch_);
   if (policy_.hang_watch) {
     std::vector<std::string> names;
@@ -140,6 +142,54 @@ void Supervisor::onHeartbeat(const heartbeat_t& m) {
     if (c.liveness.onHeartbeat(t, m.progress) && i + 1 < c_.size()) c_[i + 1].liveness.onUpstreamMoved(t);
     c.last_hb_utime = support::nowUtime();
   }
+}
+
+void Supervisor::onUserRequest(const supervisor_request_t& m) {
+  if (!m.host.empty() && m.host != host_) return;
+  if (m.action < supervisor_request_t::ACTION_START || m.action > supervisor_request_t::ACTION_RESTART) {
+    spdlog::warn("supervisor: request {} from {}: unknown action {}", m.request_id, m.source, int(m.action));
+    return;
+  }
+  const auto it = std::find_if(c_.begin(), c_.end(), [&](const Child& c) { return c.spec.name == m.service; });
+  if (it == c_.end()) {
+    if (!m.host.empty()) spdlog::warn("supervisor: {} asks for '{}': no such service here", m.source, m.service);
+    return;  // with no host named, another host's supervisor may run it
+  }
+  // The requester sends a few copies (UDP): act on each request once.
+  auto [last, fresh] = last_request_.try_emplace(m.source, m.request_id);
+  if (!fresh && last->second == m.request_id) return;
+  last->second = m.request_id;
+  const size_t i = static_cast<size_t>(it - c_.begin());
+  Child& c = *it;
+  const auto action = static_cast<supervision::UserAction>(m.action);
+  const supervision::UserDecision d = supervision::decideUserRequest(c.spec, c.state, action);
+  spdlog::info("supervisor: {} asks to {} {}: {}", m.source, supervision::toString(action), c.spec.name, d.why);
+  const double t = now();
+  switch (d.kind) {
+    case supervision::UserDecision::Kind::kNothing: break;
+    case supervision::UserDecision::Kind::kStartNow:
+      c.restart_at = t;
+      setState(i, ChildState::kBackoff);  // started by step() at once, counted as a restart (resume applies)
+      break;
+    case supervision::UserDecision::Kind::kStop:
+    case supervision::UserDecision::Kind::kStopThenStart: {
+      const bool again = d.kind == supervision::UserDecision::Kind::kStopThenStart;
+      c.restart_after_stop = again;
+      c.restart_at = t;
+      c.last_exit = (again ? "restarted by " : "stopped by ") + m.source;
+      if (c.proc.running()) {
+        if (c.state != ChildState::kStopping) {
+          c.proc.signalGroup(SIGTERM);
+          c.stop_deadline = t + c.spec.shutdown_timeout_s;
+        }
+        setState(i, ChildState::kStopping);
+      } else {
+        setState(i, ChildState::kStopped);
+      }
+      break;
+    }
+  }
+  changed_ = true;
 }
 
 void Supervisor::sampleCpu(size_t i, double t) {

@@ -5,6 +5,7 @@
 // samples /proc and publishes supervisor_t.
 #include <atomic>
 #include <chrono>
+#include <map>
 #include <optional>
 #include <random>
 #include <string>
@@ -15,9 +16,11 @@
 #include "reinit_driver.h"
 #include "resume_keeper.h"
 #include "stickies/heartbeat_t.hpp"
+#include "stickies/supervisor_request_t.hpp"
 #include "supervision/liveness.h"
 #include "supervision/restart_policy.h"
 #include "supervision/supervisor_config.h"
+#include "supervision/user_request.h"
 #include "support/lcm_node.h"
 #include "util/channels.h"
 
@@ -58,6 +61,7 @@ class Supervisor {
   double now() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
   bool startChild(size_t i);
   void onHeartbeat(const heartbeat_t& m);
+  void onUserRequest(const supervisor_request_t& m);
   void sampleCpu(size_t i, double now);
   void step();
   void stopRun(int rc, const std::string& why);
@@ -83,6 +87,7 @@ class Supervisor {
   std::optional<ResumeKeeper> keeper_;
   std::optional<HangWatch> hang_watch_;  ///< frame-rate hangs; off with hang_after_ms: 0
   std::string last_reinit_state_, reinit_failed_;
+  std::map<std::string, int64_t> last_request_;  ///< source -> last request id acted on
   bool changed_ = true, done_ = false, safe_ = false, main_done_ = false;
   int rc_ = 0;
 };

@@ -20,6 +20,7 @@
 #include "stickies/projector_cmd_t.hpp"
 #include "stickies/projector_state_t.hpp"
 #include "stickies/run_t.hpp"
+#include "stickies/supervisor_request_t.hpp"
 #include "stickies/supervisor_t.hpp"
 #include "stickies/surface_t.hpp"
 #include "stickies/templates_t.hpp"
@@ -67,6 +68,7 @@ const std::map<std::string, Recoder> kRecoders = {
     {"projector_cmd_t", recode<stickies::projector_cmd_t>},
     {"projector_state_t", recode<stickies::projector_state_t>},
     {"run_t", recode<stickies::run_t>},
+    {"supervisor_request_t", recode<stickies::supervisor_request_t>},
     {"supervisor_t", recode<stickies::supervisor_t>},
     {"surface_t", recode<stickies::surface_t>},
     {"templates_t", recode<stickies::templates_t>},

@@ -11,6 +11,7 @@
 #include "stickies/mode_t.hpp"
 #include "stickies/projector_state_t.hpp"
 #include "stickies/run_t.hpp"
+#include "stickies/supervisor_request_t.hpp"
 #include "stickies/supervisor_t.hpp"
 #include "stickies/surface_t.hpp"
 #include "stickies/tracking_status_t.hpp"
@@ -46,7 +47,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace stickies;
   fuzz::quietLogs();
   if (size == 0) return 0;
-  const uint8_t type = data[0] % 8;
+  const uint8_t type = data[0] % 9;
   ++data, --size;
   switch (type) {
     case 0: roundTrip<surface_t>(data, size); break;
@@ -56,6 +57,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     case 4: roundTrip<tracking_status_t>(data, size); break;
     case 5: roundTrip<supervisor_t>(data, size); break;
     case 6: roundTrip<run_t>(data, size); break;
+    case 7: roundTrip<supervisor_request_t>(data, size); break;
     default: roundTrip<truth_t>(data, size); break;
   }
   return 0;
@@ -94,7 +96,12 @@ std::vector<std::string> stickies::fuzz::seeds() {
   add(5, lcmSeed(sv));
   run_t ru{};
   add(6, lcmSeed(ru));
+  supervisor_request_t rq{};
+  rq.source = "user@host";
+  rq.service = "capture";
+  rq.action = supervisor_request_t::ACTION_RESTART;
+  add(7, lcmSeed(rq));
   truth_t tr{};
-  add(7, lcmSeed(tr));
+  add(8, lcmSeed(tr));
   return s;
 }

@@ -5,7 +5,7 @@
 // on the children by pid, and checks what the supervisor did and how fast.
 //
 //   stickies-supervisor-test CASE --bin DIR --work DIR --port P
-//   CASE: kill9 | sigstop | crashloop | ignore_term | supervisor_kill | rest_for_one | bad_config
+//   CASE: kill9 | sigstop | crashloop | ignore_term | supervisor_kill | rest_for_one | bad_config | two_hosts | user_requests
 //
 // Measured times are printed ("measured: ..."); bounds are generous for a
 // loaded 2-core VM.
@@ -561,13 +561,58 @@ int caseTwoHosts(Harness& h) {
   return 0;
 }
 
+/// `stickies-supervisor --stop / --start / --restart NAME` against a running
+/// supervisor: a stopped child stays stopped (no restart, no liveness kill)
+/// while the others run on; start and restart give it a new pid; the main
+/// service is refused.
+int caseUserRequests(Harness& h) {
+  const std::string f = h.fake();
+  const fs::path cfg = h.writeConfig(svcLine("main", f + ", --exit-after, 60", "main: true") + svcLine("a", f, kFast) +
+                                         svcLine("b", f, kFast),
+                                     "");
+  h.start(cfg);
+  if (!h.waitFor([&] { return h.allRunning({"main", "a", "b"}); }, 15)) {
+    fail("children not running");
+    return 0;
+  }
+  const std::string sup = h.bin + "/stickies-supervisor";
+  const auto ask = [&](const char* flag, const std::string& name, int want_rc) {
+    int rc = -1;
+    const auto t0 = Clock::now();
+    const std::string out = runCapture({sup, "--config", cfg.string(), flag, name}, &rc);
+    note("measured: " + std::string(flag) + " " + name + " answered in " + std::to_string(since(t0)) + " s: " + out);
+    if (rc != want_rc) fail(std::string(flag) + " " + name + ": exit " + std::to_string(rc) + ", expected " +
+                            std::to_string(want_rc) + "; output: " + out);
+  };
+  const pid_t a0 = h.pidOf("a"), b0 = h.pidOf("b");
+  ask("--stop", "a", 0);
+  // Stopped, and left alone: 3 liveness timeouts later it is still stopped, b still runs the same pid.
+  h.waitFor([] { return false; }, 3 * kLiveness);
+  const auto* a = h.child("a");
+  if (!a || a->state != child_status_t::STOPPED || a->pid != 0) fail("a is not STOPPED after --stop");
+  if (!pidGone(a0)) fail("a's process is still there after --stop");
+  if (h.pidOf("b") != b0 || !h.running("b")) fail("b was touched by a's stop");
+  ask("--start", "a", 0);
+  if (!h.waitFor([&] { return h.running("a") && h.pidOf("a") != a0; }, 5)) fail("a not running again after --start");
+  ask("--restart", "b", 0);
+  if (!h.waitFor([&] { return h.running("b") && h.pidOf("b") != b0; }, 5)) fail("b not restarted by --restart");
+  if (!pidGone(b0)) fail("b's old process is still there after --restart");
+  ask("--stop", "main", 1);  // refused: the main service ends the run
+  if (!h.running("main")) fail("main stopped by a refused --stop");
+  ask("--stop", "nosuch", 1);
+  if (h.log().find("asks to stop main: main is the main service") == std::string::npos)
+    fail("the log does not say why --stop main was refused");
+  h.finish(pidsOf(h, {"main", "a", "b"}));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"supervisor tests with real processes"};
   std::string which;
   Harness h;
-  app.add_option("case", which, "kill9 | sigstop | flat | crashloop | ignore_term | supervisor_kill | rest_for_one | bad_config | two_hosts")
+  app.add_option("case", which, "kill9 | sigstop | flat | crashloop | ignore_term | supervisor_kill | rest_for_one | bad_config | two_hosts | user_requests")
       ->required();
   app.add_option("--bin", h.bin, "directory of stickies-supervisor and stickies-fake-service")->required();
   app.add_option("--work", h.work, "output directory")->required();
@@ -581,7 +626,7 @@ int main(int argc, char** argv) {
       {"flat", caseFlat},            {"crashloop", caseCrashloop},
       {"ignore_term", caseIgnoreTerm}, {"supervisor_kill", caseSupervisorKill},
       {"rest_for_one", caseRestForOne}, {"bad_config", caseBadConfig},
-      {"two_hosts", caseTwoHosts}};
+      {"two_hosts", caseTwoHosts},   {"user_requests", caseUserRequests}};
   const auto it = cases.find(which);
   if (it == cases.end()) {
     std::cerr << "unknown case " << which << "\n";
