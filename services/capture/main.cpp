@@ -15,6 +15,7 @@
 #include "support/clock.h"
 #include "support/lcm_node.h"
 #include "support/service_main.h"
+#include "support/stamped_publisher.h"
 #include "transport/frame_ring.h"
 
 namespace stickies {
@@ -74,14 +75,17 @@ int runCapture(const support::ServiceContext& ctx) {
   const support::LcmUrls urls = support::parseLcmUrls(ctx.root);
   support::LcmEndpoint lcm(urls.control);
   std::optional<support::LcmEndpoint> record_lcm;
-  if (cc.record) record_lcm.emplace(urls.bulk);
+  std::optional<support::StampedPublisher<frame_t>> record_out;
+  if (cc.record) record_out.emplace(record_lcm.emplace(urls.bulk), ch.frame_record);
+  // Inline frames too: the trackers listen on the control URL.
+  support::StampedPublisher<frame_t> frames_out(lcm, ch.frame);
   support::Heartbeat heartbeat(lcm, ch.heartbeat, ctx.name);
   auto camera = capture::makeCameraBackend(ctx.root.sectionOr("capture"), lcm, ch);
 
   std::optional<transport::FrameRingWriter> ring;
   frame_t out;  // reused: its buffers are allocated once
   frame_t rec;
-  int64_t published = 0, torn = 0, last_seq = -1;
+  int64_t torn = 0;
   camera->start([&](const capture::CapturedFrame& f) {
     const size_t bytes = static_cast<size_t>(f.width) * f.height;
     out = *f.meta;  // metadata; pixel fields are set below
@@ -111,23 +115,20 @@ int runCapture(const support::ServiceContext& ctx) {
         return;
       }
     }
-    out.publish_utime = support::nowUtime();
-    lcm.publish(ch.frame, out);  // inline frames too: the trackers listen on the control URL
-    if (record_lcm && f.meta->seq % cc.record_every == 0) {
+    frames_out.publish(out, f.meta->seq);
+    if (record_out && f.meta->seq % cc.record_every == 0) {
       setInline(rec, f);
-      rec.publish_utime = support::nowUtime();
-      record_lcm->publish(ch.frame_record, rec);
+      record_out->publish(rec, f.meta->seq);
     }
-    ++published;
-    last_seq = f.meta->seq;
   });
   spdlog::info("capture: camera {}, transport {}{}", camera->describe(), cc.transport,
                cc.record ? ", recording frames on the bulk URL" : "");
   while (!ctx.stopRequested()) {
     camera->spin(20);
-    heartbeat.tick(published, last_seq);
+    heartbeat.tick(frames_out.progress(), frames_out.lastSeq());
   }
-  spdlog::info("capture: {} frames published, {} torn, {} dropped by the camera", published, torn, camera->dropped());
+  spdlog::info("capture: {} frames published, {} torn, {} dropped by the camera", frames_out.progress(), torn,
+               camera->dropped());
   return 0;
 }
 

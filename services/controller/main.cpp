@@ -14,6 +14,7 @@
 #include "support/projector_geometry.h"
 #include "support/lcm_node.h"
 #include "support/service_main.h"
+#include "support/stamped_publisher.h"
 #include "util/loop_mode.h"
 
 namespace stickies {
@@ -50,7 +51,8 @@ class ControllerService {
         logic_(ccfg_, commandLimits(ctx.root)),
         ch_(parseChannels(ctx.root)),
         lcm_(support::parseLcmUrls(ctx.root).control),
-        heartbeat_(lcm_, ch_.heartbeat, ctx.name) {
+        heartbeat_(lcm_, ch_.heartbeat, ctx.name),
+        out_(lcm_, ch_.projector_cmd) {
     lcm_.subscribe<fiducial_t>(ch_.fiducial, [this](const fiducial_t& m, int64_t) { onFiducial(m); });
     lcm_.subscribe<templates_t>(ch_.templates, [this](const templates_t& m, int64_t) { logic_.onTemplates(m); });
     lcm_.subscribe<mode_t>(ch_.mode, [this](const mode_t& m, int64_t) { logic_.onMode(m); });
@@ -61,9 +63,9 @@ class ControllerService {
   int run() {
     while (!ctx_.stopRequested()) {
       lcm_.handle(20);
-      heartbeat_.tick(progress_, last_seq_);
+      heartbeat_.tick(out_.progress(), out_.lastSeq());
     }
-    spdlog::info("controller: {} commands, {} TRACK, {} held for bad geometry", progress_, logic_.tracked(),
+    spdlog::info("controller: {} commands, {} TRACK, {} held for bad geometry", out_.progress(), logic_.tracked(),
                  logic_.heldBad());
     return 0;
   }
@@ -72,12 +74,8 @@ class ControllerService {
   void onFiducial(const fiducial_t& f) {
     const int64_t input_utime = support::nowUtime();
     cmd_ = logic_.onFiducial(f);
-    cmd_.input_utime = input_utime;
     cmd_.forward_utime = 0;
-    cmd_.publish_utime = support::nowUtime();
-    lcm_.publish(ch_.projector_cmd, cmd_);
-    ++progress_;
-    last_seq_ = cmd_.seq;
+    out_.publish(cmd_, cmd_.seq, input_utime);
   }
 
   const support::ServiceContext& ctx_;
@@ -86,8 +84,8 @@ class ControllerService {
   Channels ch_;
   support::LcmEndpoint lcm_;
   support::Heartbeat heartbeat_;
+  support::StampedPublisher<projector_cmd_t> out_;
   projector_cmd_t cmd_{};
-  int64_t progress_ = 0, last_seq_ = -1;
 };
 
 }  // namespace

@@ -18,6 +18,7 @@
 #include "support/frame_inbox.h"
 #include "support/lcm_node.h"
 #include "support/service_main.h"
+#include "support/stamped_publisher.h"
 #include "support/templates_msg.h"
 #include "support/tracker_config.h"
 #include "tracking/fiducial_tracker.h"
@@ -36,6 +37,7 @@ class FiducialService {
         ch_(parseChannels(ctx.root)),
         lcm_(support::parseLcmUrls(ctx.root).control),
         heartbeat_(lcm_, ch_.heartbeat, ctx.name),
+        out_(lcm_, ch_.fiducial),
         inbox_(kMaxW, kMaxH),
         roi_(kMaxW, kMaxH),
         tracker_(tcfg_.fiducial),
@@ -52,9 +54,9 @@ class FiducialService {
   int run() {
     while (!ctx_.stopRequested()) {
       lcm_.handle(20);
-      heartbeat_.tick(progress_, last_seq_);
+      heartbeat_.tick(out_.progress(), out_.lastSeq());
     }
-    spdlog::info("fiducial_tracker: {} frames, {} tracked, {} dropped", progress_, tracked_, inbox_.dropped());
+    spdlog::info("fiducial_tracker: {} frames, {} tracked, {} dropped", out_.progress(), tracked_, inbox_.dropped());
     return 0;
   }
 
@@ -108,7 +110,7 @@ class FiducialService {
       // The frame notification can trail the surface result: hold one.
       if (waiting_surface_.seq >= 0) answer(waiting_surface_, nullptr, fiducial_t::STATUS_FRAME_DROPPED, "no frame");
       waiting_surface_ = s;
-      if (s.seq > last_seq_ + 2) {
+      if (s.seq > out_.lastSeq() + 2) {
         answer(s, nullptr, fiducial_t::STATUS_FRAME_DROPPED, "frame not received");
         waiting_surface_.seq = -1;
       }
@@ -180,7 +182,7 @@ class FiducialService {
   void answer(const surface_t& s, const support::FrameMeta* f, int8_t status, const char* detail) {
     msg_.seq = s.seq;
     msg_.exposure_utime = s.exposure_utime;
-    msg_.input_utime = input_utime_ ? input_utime_ : support::nowUtime();
+    const int64_t input_utime = input_utime_ ? input_utime_ : support::nowUtime();
     msg_.templates_id = templates_id_;
     msg_.status = status;
     msg_.detail = detail;
@@ -196,11 +198,9 @@ class FiducialService {
       msg_.iterations = 0;
       msg_.converged = false;
     }
-    msg_.publish_utime = support::nowUtime();
-    lcm_.publish(ch_.fiducial, msg_);
+    // The heartbeat's seq never goes back: a held surface answered late is older.
+    out_.publish(msg_, std::max(out_.lastSeq(), s.seq), input_utime);
     input_utime_ = 0;
-    ++progress_;
-    last_seq_ = std::max(last_seq_, s.seq);
     publishStateChange();
   }
 
@@ -214,7 +214,7 @@ class FiducialService {
     tracking_status_t& t = status_msg_;  // kept: its strings reuse their buffers
     t.utime = support::nowUtime();
     t.service = ctx_.name;
-    t.seq = last_seq_;
+    t.seq = out_.lastSeq();
     t.state = st == TrackingState::kLost      ? tracking_status_t::STATE_LOST
               : st == TrackingState::kSuspect ? tracking_status_t::STATE_SUSPECT
                                               : tracking_status_t::STATE_TRACKING;
@@ -230,6 +230,7 @@ class FiducialService {
   Channels ch_;
   support::LcmEndpoint lcm_;
   support::Heartbeat heartbeat_;
+  support::StampedPublisher<fiducial_t> out_;
   support::FrameInbox inbox_;
   FrameRoi roi_;
   FiducialTracker tracker_;
@@ -241,7 +242,7 @@ class FiducialService {
   int64_t templates_id_ = -1;
   Quad fiducial_prev_{};
   int64_t fiducial_seq_ = -1;
-  int64_t input_utime_ = 0, progress_ = 0, tracked_ = 0, last_seq_ = -1;
+  int64_t input_utime_ = 0, tracked_ = 0;
   TrackingState last_state_ = TrackingState::kTracking;
   int64_t status_due_us_ = 0;
 };

@@ -44,6 +44,7 @@
 #include "support/convert.h"
 #include "support/lcm_node.h"
 #include "support/service_main.h"
+#include "support/stamped_publisher.h"
 #include "tracking/frame_pattern.h"
 #include "tracking/tracking_config.h"
 #include "transport/frame_ring.h"
@@ -53,8 +54,6 @@ namespace stickies {
 namespace {
 
 using rig::ProjectorMode;
-
-constexpr int64_t kNoFrameYet = -1;  ///< heartbeat_t.last_seq before the first frame
 
 /// Waits until the monotonic time `target_us`, dispatching LCM meanwhile,
 /// then every message already waiting (handle() takes one per call: a rig
@@ -112,6 +111,8 @@ class RigProcess {
         lcm_(urls_.control),
         bulk_(urls_.bulk),
         heartbeat_(lcm_, ch_.heartbeat, ctx.name),
+        camera_out_(lcm_, ch_.sim_camera),
+        observer_out_(bulk_, ch_.observer),
         ctx_(ctx),
         cam_msg_(rig_sim::cameraFrameTemplate(sc_)),
         obs_msg_(rig_sim::observerFrameTemplate(cam_msg_, observer_.bytesPerPixel())),
@@ -146,7 +147,7 @@ class RigProcess {
       renderFrame(t);
       next_frame_ = t + 1;
       lcm_.drain();
-      heartbeat_.tick(t + 1, t);
+      heartbeat_.tick(camera_out_.progress(), camera_out_.lastSeq());
       if (t > 0 && t % static_cast<int64_t>(sc_.camera_fps) == 0)
         spdlog::info("rig_sim: {:.1f} s simulated ({} frames), {} commands timed out", t / sc_.camera_fps, t,
                      timeline_.timedOut());
@@ -156,7 +157,7 @@ class RigProcess {
     const int64_t until = support::monoUs() + 300000;
     while (support::monoUs() < until) {
       lcm_.handle(10);
-      heartbeat_.tick(t, t - 1);  // still alive (heartbeat.period_s may be short)
+      heartbeat_.tick(camera_out_.progress(), camera_out_.lastSeq());  // still alive (heartbeat.period_s may be short)
     }
     spdlog::info("rig_sim: done, {} frames, {} commands received, {} timed out, observer view deferred {} times, "
                  "content hidden by the device {} times", t, timeline_.received(), timeline_.timedOut(),
@@ -175,7 +176,7 @@ class RigProcess {
       return m;
     };
     while (!ctx_.stopRequested()) {
-      heartbeat_.tick(0, kNoFrameYet, heartbeat_t::STARTING);
+      heartbeat_.tick(camera_out_.progress(), camera_out_.lastSeq(), heartbeat_t::STARTING);
       if (missing().empty()) break;
       if (support::monoUs() > deadline) {
         spdlog::warn("rig_sim: starting without {} (not heard within {} s)", missing(), sc_.start_timeout_s);
@@ -187,7 +188,7 @@ class RigProcess {
     const int64_t settle = support::monoUs() + 200000;
     while (support::monoUs() < settle) {
       lcm_.handle(10);
-      heartbeat_.tick(0, kNoFrameYet, heartbeat_t::STARTING);
+      heartbeat_.tick(camera_out_.progress(), camera_out_.lastSeq(), heartbeat_t::STARTING);
     }
   }
 
@@ -207,7 +208,8 @@ class RigProcess {
         case rig::LockstepClock::Action::kWait:
           // A state that flipped every frame made the heartbeat (published on
           // a change) go out ~275 times a second: DEGRADED only when slow.
-          heartbeat_.tick(t, t - 1, s.slow ? heartbeat_t::DEGRADED : heartbeat_t::RUNNING);
+          heartbeat_.tick(camera_out_.progress(), camera_out_.lastSeq(),
+                          s.slow ? heartbeat_t::DEGRADED : heartbeat_t::RUNNING);
           lcm_.handle(s.wait_ms);
           break;
       }
@@ -268,8 +270,7 @@ class RigProcess {
     support::fromQuad(shown, cam_msg_.projector_corners);
     cam_msg_.slot = ref.slot;
     cam_msg_.generation = ref.generation;
-    cam_msg_.publish_utime = support::nowUtime();
-    lcm_.publish(ch_.sim_camera, cam_msg_);
+    camera_out_.publish(cam_msg_, t);
 
     rig_sim::fillTruth(truth_, cam_msg_, g, st, rig::exposureTruth(g, st, anchor_.texels()), shown_ended_);
     lcm_.publish(ch_.truth, truth_);
@@ -291,8 +292,7 @@ class RigProcess {
     obs_msg_.sim_time_us = cam.sim_time_us;
     obs_msg_.projector_cmd_seq = cam.projector_cmd_seq;
     std::memcpy(obs_msg_.projector_corners, cam.projector_corners, sizeof obs_msg_.projector_corners);
-    obs_msg_.publish_utime = support::nowUtime();
-    bulk_.publish(ch_.observer, obs_msg_);
+    observer_out_.publish(obs_msg_, cam.seq);
   }
 
   void publishRun(int8_t state, int64_t frames) {
@@ -317,6 +317,11 @@ class RigProcess {
   rig_sim::ObserverView observer_;
   support::LcmEndpoint lcm_, bulk_;
   support::Heartbeat heartbeat_;
+  /// One camera frame per rendered frame t = 0, 1, ...: its counts are the
+  /// heartbeat's (progress = frames rendered, last seq = the newest frame,
+  /// -1 before the first).
+  support::StampedPublisher<frame_t> camera_out_;
+  support::StampedPublisher<frame_t> observer_out_;
   const support::ServiceContext& ctx_;
   std::optional<transport::FrameRingWriter> ring_;
   cv::Size cam_;

@@ -16,6 +16,7 @@
 #include "support/clock.h"
 #include "support/lcm_node.h"
 #include "support/service_main.h"
+#include "support/stamped_publisher.h"
 #include "surface_tracker_logic.h"
 
 namespace stickies {
@@ -23,21 +24,17 @@ namespace {
 
 surface_tracker::Now now() { return {support::monoUs(), support::nowUtime()}; }
 
+/// The logic's answers, stamped and published. The heartbeat counts from
+/// the logic (answered(), lastSeq()), which also reports them in its status.
 class LcmOutput : public surface_tracker::SurfaceTrackerOutput {
  public:
-  LcmOutput(support::LcmEndpoint& lcm, const Channels& ch) : lcm_(lcm), ch_(ch) {}
-  void surface(surface_t& m) override {
-    m.publish_utime = support::nowUtime();
-    lcm_.publish(ch_.surface, m);
-  }
-  void templates(templates_t& m) override {
-    m.publish_utime = support::nowUtime();
-    lcm_.publish(ch_.templates, m);
-  }
+  LcmOutput(support::LcmEndpoint& lcm, const Channels& ch) : surface_(lcm, ch.surface), templates_(lcm, ch.templates) {}
+  void surface(surface_t& m) override { surface_.publish(m, m.seq); }
+  void templates(templates_t& m) override { templates_.publish(m, m.seq); }
 
  private:
-  support::LcmEndpoint& lcm_;
-  const Channels& ch_;
+  support::StampedPublisher<surface_t> surface_;
+  support::StampedPublisher<templates_t> templates_;
 };
 
 class SurfaceService {
