@@ -4,11 +4,10 @@
 
 #include <spdlog/spdlog.h>
 
-#include "support/clock.h"
-
 namespace stickies::supervisor {
 
-ResumeKeeper::ResumeKeeper(support::LcmEndpoint& lcm, const Channels& ch) : lcm_(lcm), ch_(ch) {
+ResumeKeeper::ResumeKeeper(support::LcmEndpoint& lcm, const Channels& ch)
+    : lcm_(lcm), ch_(ch), out_(lcm, ch.templates) {
   lcm_.subscribe<surface_t>(ch_.surface, [this](const surface_t& m, int64_t) {
     if (m.status != surface_t::STATUS_TRACKED || m.seq < surface_.seq) return;
     surface_.seq = m.seq;
@@ -41,9 +40,7 @@ bool ResumeKeeper::republish() {
   std::memcpy(t.resume_surface_corners, surface_.corners, sizeof t.resume_surface_corners);
   std::memcpy(t.resume_fiducial_corners, fiducial_.corners, sizeof t.resume_fiducial_corners);
   std::memcpy(t.resume_projector_corners, fiducial_.projector, sizeof t.resume_projector_corners);
-  t.publish_utime = support::nowUtime();
-  lcm_.publish(ch_.templates, t);
-  ++republished_;
+  out_.publish(t, t.resume_seq);
   spdlog::info("supervisor: templates {} republished with the poses of frame {} (resume)", t.id, t.resume_seq);
   return true;
 }

@@ -12,6 +12,7 @@
 #include "stickies/surface_t.hpp"
 #include "stickies/templates_t.hpp"
 #include "support/lcm_node.h"
+#include "support/stamped_publisher.h"
 #include "util/channels.h"
 
 namespace stickies::supervisor {
@@ -26,7 +27,7 @@ class ResumeKeeper {
   /// Republishes the templates with the last poses; false when there is
   /// nothing to resume from (no templates, or no pose tracked with them).
   bool republish();
-  int64_t republished() const { return republished_; }
+  int64_t republished() const { return out_.progress(); }
 
  private:
   support::LcmEndpoint& lcm_;
@@ -38,7 +39,7 @@ class ResumeKeeper {
     double projector[4][2] = {};
   };
   Pose surface_, fiducial_;
-  int64_t republished_ = 0;
+  support::StampedPublisher<templates_t> out_;  ///< the republications on STICKIES_TEMPLATES
 };
 
 }  // namespace stickies::supervisor
