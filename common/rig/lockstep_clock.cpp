@@ -7,11 +7,13 @@
 namespace stickies::rig {
 
 LockstepClock::LockstepClock(double latency_frames, double timeout_ms)
-    : latency_(latency_frames), timeout_us_(static_cast<int64_t>(timeout_ms * 1000.0)) {
+    : latency_(latency_frames) {
   if (!(latency_frames >= 0.0) || !std::isfinite(latency_frames))
     throw std::invalid_argument("LockstepClock: latency_frames must be finite and >= 0");
-  if (!(timeout_ms > 0.0) || !std::isfinite(timeout_ms))
+  // Checked before the conversion: NaN or inf to int64 is undefined (UBSan).
+  if (!(timeout_ms > 0.0) || !std::isfinite(timeout_ms) || timeout_ms > 9e12)
     throw std::invalid_argument("LockstepClock: timeout_ms must be finite and > 0");
+  timeout_us_ = static_cast<int64_t>(timeout_ms * 1000.0);
 }
 
 LockstepClock::Step LockstepClock::gate(bool ready, int64_t now_us, bool stop_requested) {

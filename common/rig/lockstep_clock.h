@@ -36,7 +36,7 @@ class LockstepClock {
 
  private:
   double latency_;
-  int64_t timeout_us_;
+  int64_t timeout_us_ = 0;
   bool waiting_ = false;
   int64_t wait_start_us_ = 0, deadline_us_ = 0;
 };

@@ -109,7 +109,7 @@ SimConfig parseSimConfig(Config& root) {
   // runs on; a sheet that starts moving before the first TRACK command is
   // shown has moved away from the init rectangle (measured: tracking lost
   // 30 ms after initialisation with 0.1 s). Hold longer there.
-  s.hold_s = rig.get<double>("hold_s", s.clock == "realtime" ? 0.5 : s.hold_s);
+  s.hold_s = rig.get<double>("hold_s", s.loop == LoopMode::kRealtime ? 0.5 : s.hold_s);
   if (!(s.hold_s >= 0)) throw ConfigError(rig.where("hold_s") + ": must be >= 0");
 
   const Config run = root.sectionOr("run");

@@ -11,6 +11,7 @@
 #include "stickies/mode_t.hpp"
 #include "stickies/projector_cmd_t.hpp"
 #include "stickies/projector_state_t.hpp"
+#include "stickies/supervisor_request_t.hpp"
 #include "stickies/supervisor_t.hpp"
 #include "stickies/surface_t.hpp"
 #include "stickies/templates_t.hpp"
@@ -232,6 +233,7 @@ const Route kRoutes[] = {
     {&Channels::mode, decodeMode},
     {&Channels::mode_request, decodeMode},
     {&Channels::supervisor, decodeOnly<supervisor_t>},
+    {&Channels::supervisor_request, decodeOnly<supervisor_request_t>},
 };
 
 }  // namespace
