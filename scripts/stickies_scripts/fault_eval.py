@@ -80,20 +80,15 @@ def running_again(statuses, svc, t):
     return None
 
 
-def listen_after_exec(log_lines, svc):
-    """ms of the supervisor's "SVC listening N ms after exec (start K)" line of the first restart (K >= 1)."""
-    head = f"supervisor: {svc} listening "
-    for line in log_lines:
-        _, found, rest = line.partition(head)
-        if not found:
-            continue
-        ms, _, tail = rest.partition(" ms after exec (start ")
-        start = tail.partition(")")[0]
-        if start.isdigit() and int(start) >= 1:
-            try:
-                return float(ms)
-            except ValueError:
-                return None
+def listen_after_exec(statuses, svc, t):
+    """ms from the start of the first new `svc` process after t to its first heartbeat (child_status_t
+    start_utime and last_heartbeat_utime of the first state that has both), None when not seen."""
+    before = _child_before(statuses, svc, t)
+    old_pid = before.pid if before else 0
+    for s in _after(statuses, t):
+        c = s.children.get(svc)
+        if c is not None and c.pid not in (0, old_pid) and c.start_t > 0 and c.heartbeat_t >= c.start_t:
+            return (c.heartbeat_t - c.start_t) * 1000.0
     return None
 
 
@@ -126,13 +121,13 @@ def how(init_requests, resumed, rc):
     return text + (", SAFE (exit 3)" if rc == 3 else "")
 
 
-def evaluate(name, victim, t_fault, rows, run, rc, log_lines=(), leave_at_s=2.5, back_at_s=3.0):
+def evaluate(name, victim, t_fault, rows, run, rc, leave_at_s=2.5, back_at_s=3.0):
     """The figures of fault `name` (kill9_S, stop_S, stop_fast, crashloop, reinit_user, leave).
 
     victim: the service hit (None for reinit_user and leave); t_fault: when it
     was injected (None: not injected; leave's time comes from the frames: the
     sheet goes at rig time leave_at_s and is back at back_at_s); run: the
-    supervision.RunLog; rc: the supervisor's exit code; log_lines: its output (listen_ms).
+    supervision.RunLog; rc: the supervisor's exit code.
     """
     statuses = run.statuses
     row = {"detect_ms": None, "restart_ms": None, "listen_ms": None, "resume_ms": None, "misaligned": None,
@@ -168,7 +163,7 @@ def evaluate(name, victim, t_fault, rows, run, rc, log_lines=(), leave_at_s=2.5,
             r = running_again(statuses, victim, t_fault)
             if r is not None:
                 row["restart_ms"] = (r.t - t_fault) * 1000.0
-            row["listen_ms"] = listen_after_exec(log_lines, victim)
+            row["listen_ms"] = listen_after_exec(statuses, victim, t_fault)
         if rows:
             row["resume_ms"], row["misaligned"] = resume_after(rows, t_fault)
             row["in_0.5s"] = shown_between(rows, t_fault, t_fault + 0.5)

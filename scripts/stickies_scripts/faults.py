@@ -133,12 +133,10 @@ def run_one(i, name, a, types):
         sup.wait()
         note = "supervisor did not finish"
     run = supervision.read_log(os.path.join(out, "loop.lcmlog"), types)
-    with open(os.path.join(out, "supervisor.log"), errors="replace") as f:
-        log_lines = f.read().splitlines()
     csvp = os.path.join(out, "frames.csv")
     rows = frames.read(csvp) if os.path.exists(csvp) else []
     row = {"fault": name}
-    row.update(fault_eval.evaluate(name, victim(name), t_fault, rows, run, sup.returncode, log_lines))
+    row.update(fault_eval.evaluate(name, victim(name), t_fault, rows, run, sup.returncode))
     row["note"] = note
     row["goal"], row["met"] = goal(name, row)
     return row

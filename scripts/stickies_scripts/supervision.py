@@ -22,13 +22,15 @@ Status = collections.namedtuple(
 # (mode_t MODE_INIT publication times, s: one a re-init attempt, sent the moment
 # it decides; supervisor_t shows re-init changes only at its next 2 Hz publication).
 RunLog = collections.namedtuple("RunLog", "statuses resumed init_requests")
-# heartbeat_t: receive time of its last heartbeat (s since the epoch), 0 if none.
-Child = collections.namedtuple("Child", "pid state restarts last_exit heartbeat_t")
+# heartbeat_t: receive time of its last heartbeat (s since the epoch), 0 if none;
+# start_t: when its current process was started (s since the epoch), 0 if not running.
+Child = collections.namedtuple("Child", "pid state restarts last_exit heartbeat_t start_t", defaults=(0.0,))
 
 
 def from_message(m):
     """A Status of a decoded stickies.supervisor_t."""
-    kids = {c.name: Child(c.pid, c.state, c.restarts, c.last_exit, c.last_heartbeat_utime / 1e6) for c in m.children}
+    kids = {c.name: Child(c.pid, c.state, c.restarts, c.last_exit, c.last_heartbeat_utime / 1e6, c.start_utime / 1e6)
+            for c in m.children}
     return Status(m.utime / 1e6, m.state, m.reason, m.reinit_state, m.reinit_attempt, m.reinit_request_id,
                   m.reinit_losses, kids)
 

@@ -119,6 +119,7 @@ bool Supervisor::startChild(size_t i) {
     return false;
   }
   c.liveness.start(now());
+  c.start_utime = support::nowUtime();
   if (hang_watch_) hang_watch_->reset(c.spec.name);
   c.restart_after_stop = false;
   setState(i, ChildState::kStarting);
@@ -374,6 +375,7 @@ void Supervisor::publishStatus() {
     s.last_exit = c.last_exit;
     s.last_heartbeat_utime = c.liveness.heard() ? c.last_hb_utime : 0;
     s.progress = c.liveness.progress();
+    s.start_utime = c.proc.running() ? c.start_utime : 0;
     m.children.push_back(s);
   }
   m.num_children = static_cast<int32_t>(m.children.size());

@@ -39,6 +39,7 @@ struct Child {
   bool restart_after_stop = false;
   supervision::Liveness liveness;
   int64_t last_hb_utime = 0;  ///< wall clock of the last heartbeat, for supervisor_t
+  int64_t start_utime = 0;    ///< wall clock of the current process's start, for supervisor_t
 };
 
 class Supervisor {

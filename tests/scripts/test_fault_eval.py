@@ -63,17 +63,17 @@ class FaultEvalTest(unittest.TestCase):
     def test_kill9(self):
         statuses = [status(T - 0.5, Child(100, C_RUNNING, 0, "", T - 0.51)),
                     status(T + 0.03, Child(0, C_BACKOFF, 0, "signal 9 (Killed)", T - 0.01)),
-                    status(T + 0.20, Child(200, C_STARTING, 1, "signal 9 (Killed)", 0.0)),
-                    status(T + 0.28, Child(200, C_RUNNING, 1, "signal 9 (Killed)", T + 0.27), attempt=1, request=5),
-                    status(T + 0.30, Child(200, C_RUNNING, 1, "signal 9 (Killed)", T + 0.29), attempt=2, request=6)]
-        log = ["[00:00:01.000] [supervisor] [info] supervisor: controller listening 213.0 ms after exec (start 0)",
-               "[00:00:02.000] [supervisor] [info] supervisor: capture listening 12.5 ms after exec (start 1)",
-               "[00:00:02.000] [supervisor] [info] supervisor: controller listening 70.4 ms after exec (start 1)"]
+                    status(T + 0.20, Child(200, C_STARTING, 1, "signal 9 (Killed)", 0.0, T + 0.1996)),
+                    status(T + 0.28, Child(200, C_RUNNING, 1, "signal 9 (Killed)", T + 0.27, T + 0.1996),
+                           attempt=1, request=5),
+                    status(T + 0.30, Child(200, C_RUNNING, 1, "signal 9 (Killed)", T + 0.29, T + 0.1996),
+                           attempt=2, request=6)]
         run = RunLog(statuses, True, [T + 0.25, T + 0.29])
-        row = fault_eval.evaluate("kill9_controller", "controller", T, self.rows, run, 0, log)
+        row = fault_eval.evaluate("kill9_controller", "controller", T, self.rows, run, 0)
         self.assertAlmostEqual(row["detect_ms"], 30.0, places=3)
         self.assertAlmostEqual(row["restart_ms"], 280.0, places=3)
-        self.assertEqual(row["listen_ms"], 70.4)  # the first restart's, not the first start's
+        # The new process' start to its first heartbeat (the first state with both), not a later heartbeat.
+        self.assertAlmostEqual(row["listen_ms"], 70.4, places=3)
         self.assertAlmostEqual(row["resume_ms"], 100.0, places=3)
         self.assertEqual((row["misaligned"], row["in_0.5s"], row["base_1s"]), (4, 4, 1))
         self.assertEqual(row["how"], "resume, re-init (2 attempts)")
