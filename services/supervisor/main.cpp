@@ -51,7 +51,7 @@ extern "C" void onSupervisorSignal(int) { g_stop.store(true); }
 struct Options {
   std::string config_path, level = "info", bin = supervisor::selfDir(), host;
   std::vector<std::string> sets, allowed_dirs;
-  bool analyze = true, status = false, reinit = false;
+  bool analyze = true, status = false, reinit = false, print_config = false;
   std::string start, stop, restart;  ///< a service of a running loop
 };
 
@@ -161,6 +161,7 @@ int runSupervisor(int argc, char** argv) {
   app.add_flag("!--no-analyze", o.analyze, "with run.out: do not run stickies-analyze at the end");
   app.add_flag("--reinit", o.reinit, "ask the supervisor that owns re-initialisation for one now (URL from --config, else the default)");
   app.add_flag("--status", o.status, "listen for a second on STICKIES_SUPERVISOR and print the live table (no --config: default URL)");
+  app.add_flag("--print-config", o.print_config, "print the effective config (file, --set overrides, run.instance) and exit");
   app.add_option("--stop", o.stop, "stop this service of a running loop; it stays stopped until --start (with --host: on that host)");
   app.add_option("--start", o.start, "start this stopped service of a running loop");
   app.add_option("--restart", o.restart, "restart this service of a running loop now");
@@ -178,6 +179,7 @@ int runSupervisor(int argc, char** argv) {
       return 2;
     }
   }
+  if (o.print_config) return support::printConfig(o.config_path, o.sets);
   if (o.status || o.reinit || !o.stop.empty() || !o.start.empty() || !o.restart.empty()) return oneShot(o);
   if (o.config_path.empty()) {
     spdlog::error("supervisor: --config is required (or --status)");

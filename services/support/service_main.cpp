@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <atomic>
 #include <exception>
+#include <cstdio>
 #include <filesystem>
 
 #include <spdlog/spdlog.h>
@@ -57,6 +58,16 @@ Config loadConfig(const std::string& path, const std::vector<std::string>& overr
   return c;
 }
 
+int printConfig(const std::string& path, const std::vector<std::string>& overrides) {
+  try {
+    std::printf("%s\n", YAML::Dump(loadConfig(path, overrides).node()).c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 2;
+  }
+}
+
 int runService(const std::string& name, int argc, char** argv, const std::function<int(const ServiceContext&)>& body,
                const std::function<void(CLI::App&)>& extra_flags) {
   CLI::App app{"stickies " + name + " (see README.md and configs/sim.yaml)"};
@@ -67,6 +78,8 @@ int runService(const std::string& name, int argc, char** argv, const std::functi
   app.add_option("--set", ctx.overrides, "override a config key: key.sub=value (repeatable)");
   app.add_option("--log-level", level, "trace, debug, info, warn, error, off");
   app.add_option("--name", ctx.name, "service name in heartbeats and logs");
+  bool print_config = false;
+  app.add_flag("--print-config", print_config, "print the effective config (file, --set overrides, run.instance) and exit");
   // Named as installed (stickies-rig-sim), not by service name (rig_sim).
   const std::string program = argc > 0 ? std::filesystem::path(argv[0]).filename().string() : "stickies " + name;
   app.set_version_flag("--version", program + " " STICKIES_VERSION);
@@ -80,6 +93,7 @@ int runService(const std::string& name, int argc, char** argv, const std::functi
   std::signal(SIGINT, onServiceSignal);
   std::signal(SIGTERM, onServiceSignal);
   std::signal(SIGPIPE, SIG_IGN);
+  if (print_config) return printConfig(ctx.config_path, ctx.overrides);
   try {
     ctx.root = loadConfig(ctx.config_path, ctx.overrides);
     // heartbeat.period_s: how often every service says it is alive (the

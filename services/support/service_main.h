@@ -26,6 +26,11 @@ struct ServiceContext {
   bool stopRequested() const;
 };
 
+/// --print-config: the config as every process of the run sees it (the file,
+/// then the --set overrides, run.instance applied) as YAML on stdout; 0, or 2
+/// with the error on stderr.
+int printConfig(const std::string& path, const std::vector<std::string>& overrides);
+
 /// Exit codes: 0 done, 1 runtime failure, 2 bad command line or config.
 int runService(const std::string& name, int argc, char** argv,
                const std::function<int(const ServiceContext&)>& body,

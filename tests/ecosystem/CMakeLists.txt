@@ -31,3 +31,18 @@ add_test(NAME ecosystem.slim_pipeline
   COMMAND ${CMAKE_COMMAND} -DBIN=$<TARGET_FILE_DIR:stickies-projector> -DOUT=${CMAKE_BINARY_DIR}/test-out/slim-pipeline
           -P ${CMAKE_CURRENT_SOURCE_DIR}/slim_pipeline.cmake)
 set_tests_properties(ecosystem.slim_pipeline PROPERTIES LABELS "ecosystem" TIMEOUT 60)
+
+# --print-config: the effective config, overrides and run.instance applied,
+# from the supervisor and from a service (both through support::printConfig).
+add_test(NAME ecosystem.print_config_supervisor
+  COMMAND stickies-supervisor --config ${PROJECT_SOURCE_DIR}/configs/sim.yaml --set rig.camera_fps=517
+          --set run.instance=3 --print-config)
+set_tests_properties(ecosystem.print_config_supervisor PROPERTIES LABELS "ecosystem" TIMEOUT 30
+  PASS_REGULAR_EXPRESSION "camera_fps: 517.*url: udpm://239.255.76.67:7673|url: udpm://239.255.76.67:7673.*camera_fps: 517")
+add_test(NAME ecosystem.print_config_service
+  COMMAND stickies-controller --config ${PROJECT_SOURCE_DIR}/configs/sim.yaml --set controller.kd=7.25 --print-config)
+set_tests_properties(ecosystem.print_config_service PROPERTIES LABELS "ecosystem" TIMEOUT 30
+  PASS_REGULAR_EXPRESSION "kd: 7.25")
+add_test(NAME ecosystem.print_config_bad_key
+  COMMAND stickies-controller --config ${PROJECT_SOURCE_DIR}/configs/sim.yaml --set notakeyvalue --print-config)
+set_tests_properties(ecosystem.print_config_bad_key PROPERTIES LABELS "ecosystem" TIMEOUT 30 WILL_FAIL TRUE)
