@@ -55,12 +55,6 @@ struct Options {
   std::string start, stop, restart;  ///< a service of a running loop
 };
 
-std::string hostName() {
-  char h[256] = {};
-  gethostname(h, sizeof h - 1);
-  return h;
-}
-
 /// --status, --reinit, --start/--stop/--restart: the URL and channels from --config, else the defaults.
 int oneShot(const Options& o) {
   try {
@@ -131,7 +125,7 @@ int runLoop(Options o) {
     for (const std::string& set : o.sets) a.insert(a.end(), {"--set", set});
     children.emplace_back(s, supervisor::ChildProcess(s.name, a));
   }
-  supervisor::Supervisor sup(children, cfg.policy, channels, *lcm, o.host.empty() ? hostName() : o.host,
+  supervisor::Supervisor sup(children, cfg.policy, channels, *lcm, o.host.empty() ? support::hostName() : o.host,
                             reinit_settings);
   int rc = 1;
   if (sup.startAll()) rc = sup.run(g_stop);

@@ -63,12 +63,10 @@ int printStatus(const std::string& url, const std::string& channel, double liste
 
 int requestReinit(const std::string& url, const std::string& channel) {
   support::LcmEndpoint lcm(url);
-  char h[256] = {};
-  gethostname(h, sizeof h - 1);
   mode_t m{};
   m.utime = support::nowUtime();
   m.request_id = -1;  // the owner gives the attempt its own id
-  m.source = std::string("user@") + h;
+  m.source = "user@" + support::hostName();
   m.mode = mode_t::MODE_INIT;
   if (!lcm.publish(channel, m)) {
     std::fprintf(stderr, "could not publish on %s (%s)\n", channel.c_str(), url.c_str());
@@ -102,12 +100,10 @@ int requestService(const std::string& url, const std::string& status_channel, co
     return 1;
   }
   const child_status_t before = *seen;
-  char h[256] = {};
-  gethostname(h, sizeof h - 1);
   supervisor_request_t r{};
   r.utime = support::nowUtime();
   r.request_id = r.utime;
-  r.source = std::string("user@") + h;
+  r.source = "user@" + support::hostName();
   r.host = seen_host;
   r.service = service;
   r.action = action;

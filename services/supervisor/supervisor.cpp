@@ -175,18 +175,8 @@ void Supervisor::onUserRequest(const supervisor_request_t& m) {
     case supervision::UserDecision::Kind::kStop:
     case supervision::UserDecision::Kind::kStopThenStart: {
       const bool again = d.kind == supervision::UserDecision::Kind::kStopThenStart;
-      c.restart_after_stop = again;
       c.restart_at = t;
-      c.last_exit = (again ? "restarted by " : "stopped by ") + m.source;
-      if (c.proc.running()) {
-        if (c.state != ChildState::kStopping) {
-          c.proc.signalGroup(SIGTERM);
-          c.stop_deadline = t + c.spec.shutdown_timeout_s;
-        }
-        setState(i, ChildState::kStopping);
-      } else {
-        setState(i, ChildState::kStopped);
-      }
+      stopChild(i, again, (again ? "restarted by " : "stopped by ") + m.source, t);
       break;
     }
   }
@@ -280,6 +270,21 @@ void Supervisor::onExit(size_t i, const supervision::ChildExit& exit) {
   }
 }
 
+void Supervisor::stopChild(size_t i, bool restart_after, const std::string& why, double t) {
+  Child& c = c_[i];
+  c.restart_after_stop = restart_after;
+  if (!c.proc.running()) {
+    setState(i, restart_after ? ChildState::kBackoff : ChildState::kStopped);
+    return;
+  }
+  c.last_exit = why;
+  if (c.state != ChildState::kStopping) {  // SIGTERM once; the first shutdown deadline stands
+    c.proc.signalGroup(SIGTERM);
+    c.stop_deadline = t + c.spec.shutdown_timeout_s;
+  }
+  setState(i, ChildState::kStopping);
+}
+
 void Supervisor::restartLater(size_t i, const ExitDecision& d, const std::string& reason) {
   Child& c = c_[i];
   const double t = now();
@@ -297,15 +302,7 @@ void Supervisor::restartLater(size_t i, const ExitDecision& d, const std::string
       Child& o = c_[j];
       also += (also.empty() ? "" : ", ") + o.spec.name;
       o.restart_at = c.restart_at;
-      if (o.proc.running()) {
-        o.proc.signalGroup(SIGTERM);
-        o.stop_deadline = t + o.spec.shutdown_timeout_s;
-        o.restart_after_stop = true;
-        o.last_exit = "stopped (rest_for_one after " + c.spec.name + ")";
-        setState(j, ChildState::kStopping);
-      } else {
-        setState(j, ChildState::kBackoff);
-      }
+      stopChild(j, true, "stopped (rest_for_one after " + c.spec.name + ")", t);
     }
   }
   spdlog::warn("supervisor: {} exited ({}): restart in {:.0f} ms (failure {} of {} allowed in {} s){}", c.spec.name,

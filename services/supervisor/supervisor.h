@@ -67,6 +67,11 @@ class Supervisor {
   void step();
   void stopRun(int rc, const std::string& why);
   void onExit(size_t i, const supervision::ChildExit& exit);
+  /// SIGTERM to child i's group, then STOPPING until it exits or its
+  /// shutdown timeout passes; BACKOFF after that when `restart_after`
+  /// (restart_at set by the caller), else STOPPED. A child with no process
+  /// goes there at once.
+  void stopChild(size_t i, bool restart_after, const std::string& why, double t);
   void restartLater(size_t i, const supervision::ExitDecision& d, const std::string& reason);
   void enterSafe(const std::string& why);
   void setState(size_t i, supervision::ChildState s);

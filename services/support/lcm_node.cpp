@@ -178,15 +178,19 @@ double g_default_heartbeat_period_s = 0.5;
 
 void Heartbeat::setDefaultPeriod(double period_s) { g_default_heartbeat_period_s = period_s; }
 
+std::string hostName() {
+  char h[256] = {};
+  gethostname(h, sizeof h - 1);
+  return h;
+}
+
 Heartbeat::Heartbeat(LcmEndpoint& lcm, std::string channel, std::string service, double period_s)
     : lcm_(lcm),
       channel_(std::move(channel)),
       period_us_(static_cast<int64_t>((period_s < 0 ? g_default_heartbeat_period_s : period_s) * 1e6)) {
   msg_.service = std::move(service);
   msg_.pid = static_cast<int32_t>(getpid());
-  char host[256] = {};
-  gethostname(host, sizeof host - 1);
-  msg_.host = host;
+  msg_.host = hostName();
   msg_.progress = 0;
   msg_.last_seq = -1;
   msg_.state = heartbeat_t::STARTING;

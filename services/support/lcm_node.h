@@ -168,6 +168,9 @@ class LcmEndpoint {
 };
 
 /// STICKIES_HEARTBEAT at a fixed period, from the service's own loop.
+/// This machine's host name (heartbeats, supervisor status, requests' source).
+std::string hostName();
+
 class Heartbeat {
  public:
   /// period_s < 0: the process default (heartbeat.period_s of the config,
