@@ -69,25 +69,26 @@ def exit_seen(statuses, svc, t, hung=False):
     return None
 
 
-def running_again(statuses, svc, t):
-    """The first state from t on with a new `svc` process RUNNING."""
+def _new_process(statuses, svc, t):
+    """(state, child) from t on in which `svc` is a process other than the one before t."""
     before = _child_before(statuses, svc, t)
     old_pid = before.pid if before else 0
     for s in _after(statuses, t):
         c = s.children.get(svc)
-        if c is not None and c.pid not in (0, old_pid) and c.state == C_RUNNING:
-            return s
-    return None
+        if c is not None and c.pid not in (0, old_pid):
+            yield s, c
+
+
+def running_again(statuses, svc, t):
+    """The first state from t on with a new `svc` process RUNNING."""
+    return next((s for s, c in _new_process(statuses, svc, t) if c.state == C_RUNNING), None)
 
 
 def listen_after_exec(statuses, svc, t):
     """ms from the start of the first new `svc` process after t to its first heartbeat (child_status_t
     start_utime and last_heartbeat_utime of the first state that has both), None when not seen."""
-    before = _child_before(statuses, svc, t)
-    old_pid = before.pid if before else 0
-    for s in _after(statuses, t):
-        c = s.children.get(svc)
-        if c is not None and c.pid not in (0, old_pid) and c.start_t > 0 and c.heartbeat_t >= c.start_t:
+    for _, c in _new_process(statuses, svc, t):
+        if c.start_t > 0 and c.heartbeat_t >= c.start_t:
             return (c.heartbeat_t - c.start_t) * 1000.0
     return None
 
