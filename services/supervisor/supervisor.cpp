@@ -26,6 +26,7 @@ Supervisor::Supervisor(std::vector<Child>& children, const supervision::Supervis
                        support::LcmEndpoint& lcm, std::string host, const std::optional<ReinitSettings>& reinit)
     : c_(children), policy_(policy), restarts_(policy), ch_(ch), lcm_(lcm), host_(std::move(host)),
       rng_(std::random_device{}()), state_(supervisor_t::RUNNING) {
+  for (const Child& c : c_) specs_.push_back(c.spec);
   lcm_.subscribe<heartbeat_t>(ch_.heartbeat, [this](const heartbeat_t& m, int64_t) { onHeartbeat(m); });
   lcm_.subscribe<supervisor_request_t>(ch_.supervisor_request,
                                        [this](const supervisor_request_t& m, int64_t) { onUserRequest(m); });
@@ -293,12 +294,8 @@ void Supervisor::restartLater(size_t i, const ExitDecision& d, const std::string
   std::string also;
   if (policy_.rest_for_one) {
     std::vector<ChildState> states;
-    std::vector<supervision::ServiceSpec> specs;
-    for (const Child& o : c_) {
-      states.push_back(o.state);
-      specs.push_back(o.spec);
-    }
-    for (size_t j : supervision::restForOne(specs, states, i)) {
+    for (const Child& o : c_) states.push_back(o.state);
+    for (size_t j : supervision::restForOne(specs_, states, i)) {
       Child& o = c_[j];
       also += (also.empty() ? "" : ", ") + o.spec.name;
       o.restart_at = c.restart_at;

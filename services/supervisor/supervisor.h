@@ -78,6 +78,7 @@ class Supervisor {
   void publishStatus();
 
   std::vector<Child>& c_;
+  std::vector<supervision::ServiceSpec> specs_;  ///< c_'s specs, in order (they never change)
   supervision::SupervisorPolicy policy_;
   supervision::RestartPolicy restarts_;
   Channels ch_;
