@@ -25,6 +25,7 @@ add_library(stickies_common STATIC
   geometry/homography.cpp
   geometry/sl3.cpp
   tracking/frame_roi.cpp
+  tracking/frame_crop.cpp
   tracking/esm.cpp
   tracking/esm_kernels.cpp
   tracking/samplers.cpp

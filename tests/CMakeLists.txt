@@ -50,6 +50,7 @@ add_executable(stickies-unit-tests
   common/util/test_loop_mode.cpp
   common/util/test_stats.cpp
   common/tracking/test_frame_pattern.cpp
+  common/tracking/test_frame_crop.cpp
 )
 target_link_libraries(stickies-unit-tests PRIVATE stickies_test_support GTest::gtest_main)
 target_compile_definitions(stickies-unit-tests PRIVATE STICKIES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -113,6 +114,7 @@ stickies_discover_tests(stickies-projector-tests unit projector)
 # on synthetic frames: init sets, chaining, waits, skips, re-acquisition,
 # resume; and garbage.
 add_executable(stickies-surface-tracker-tests services/surface_tracker/test_surface_tracker_logic.cpp
+                                              services/surface_tracker/test_surface_tracker_crop.cpp
                                               services/surface_tracker/test_surface_tracker_garbage.cpp)
 target_include_directories(stickies-surface-tracker-tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
 target_link_libraries(stickies-surface-tracker-tests PRIVATE stickies_surface_tracker_logic stickies_controller_logic
@@ -252,6 +254,14 @@ add_test(NAME loop.logplayer_live
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/loop/logplayer_live.sh ${CMAKE_BINARY_DIR}/bin
                  ${PROJECT_SOURCE_DIR}/configs/sim.yaml ${CMAKE_BINARY_DIR}/test-out/logplayer 32)
 set_tests_properties(loop.logplayer_live PROPERTIES LABELS loop TIMEOUT 120 RUN_SERIAL TRUE)
+# configs/two_hosts.yaml on two hosts joined only by a network (label
+# "multihost"): three network namespaces on a bridge, one supervisor per
+# host, lcm-logger in the third; bounds on the recorder's report, lock-step
+# and real time (scripts/multihost). Needs root (exit 77 = skipped).
+add_test(NAME multihost.two_hosts
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/multihost --bin ${CMAKE_BINARY_DIR}/bin
+                 --work ${CMAKE_BINARY_DIR}/test-out/multihost)
+set_tests_properties(multihost.two_hosts PROPERTIES LABELS multihost TIMEOUT 240 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 stickies_loop_test(bad_motion bad-config 29 --set rig.motion=wobble
                    --expect "configs/sim.yaml: rig.plane.motion.type: unknown motion 'wobble'")
 

@@ -87,6 +87,7 @@ SupervisorPolicy parsePolicy(const Config& root) {
   p.hang.hang_after_s = hang_ms / 1e3;
   p.hang_watch = hang_ms > 0;
   p.capture_reads_sim_camera = root.sectionOr("capture").get<std::string>("backend", "sim") == "sim";
+  p.frames_on_control = root.sectionOr("transport").get<std::string>("mode", "shm") != "inline";
   p.backoff_initial_s = sec.get<double>("backoff_initial_s", p.backoff_initial_s);
   if (!(p.backoff_initial_s >= 0) || !std::isfinite(p.backoff_initial_s))
     throw ConfigError(sec.where("backoff_initial_s") + ": must be >= 0");

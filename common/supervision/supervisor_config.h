@@ -54,6 +54,9 @@ struct SupervisorPolicy {
   bool hang_watch = true;
   /// capture answers STICKIES_SIM_CAMERA only with capture.backend: sim.
   bool capture_reads_sim_camera = true;
+  /// STICKIES_FRAME is on the control URL (transport.mode shm). Inline
+  /// frames travel on the bulk URL, which the supervisor does not hear.
+  bool frames_on_control = true;
 };
 
 /// run.*: where the run is recorded and how the loggers are run.

@@ -16,6 +16,7 @@
 #include "support/clock.h"
 #include "support/convert.h"
 #include "support/frame_inbox.h"
+#include "support/frame_source.h"
 #include "support/lcm_node.h"
 #include "support/service_main.h"
 #include "support/stamped_publisher.h"
@@ -43,7 +44,8 @@ class FiducialService {
         tracker_(tcfg_.fiducial),
         loss_(lossConfig()) {
     margin_ = support::parseRoiMargin(ctx.root, "fiducial_tracker");
-    lcm_.subscribe<frame_t>(ch_.frame, [this](const frame_t& m, int64_t rt) { onFrame(m, rt); });
+    if (support::framesOnBulk(ctx.root)) frames_lcm_.emplace(support::parseLcmUrls(ctx.root).bulk);
+    frames().subscribe<frame_t>(ch_.frame, [this](const frame_t& m, int64_t rt) { onFrame(m, rt); });
     lcm_.subscribe<surface_t>(ch_.surface, [this](const surface_t& m, int64_t) { onSurface(m); });
     lcm_.subscribe<templates_t>(ch_.templates, [this](const templates_t& m, int64_t) { onTemplates(m); });
     lcm_.subscribe<mode_t>(ch_.mode, [this](const mode_t& m, int64_t) {
@@ -53,15 +55,19 @@ class FiducialService {
 
   int run() {
     while (!ctx_.stopRequested()) {
-      lcm_.handle(20);
+      frames_lcm_ ? support::handleBoth(*frames_lcm_, lcm_, 20) : lcm_.handle(20);
       heartbeat_.tick(out_.progress(), out_.lastSeq());
     }
-    spdlog::info("fiducial_tracker: {} frames, {} tracked, {} dropped", out_.progress(), tracked_, inbox_.dropped());
+    spdlog::info("fiducial_tracker: {} frames, {} tracked, {} dropped, {} outside the region of interest",
+                 out_.progress(), tracked_, inbox_.dropped(), inbox_.outsideCrop());
     return 0;
   }
 
  private:
   static constexpr int kMaxW = 1280, kMaxH = 1024;
+
+  /// Where frames arrive: the bulk URL for inline pixels, else the control URL.
+  support::LcmEndpoint& frames() { return frames_lcm_ ? *frames_lcm_ : lcm_; }
 
   LossConfig lossConfig() const {
     LossConfig l = tcfg_.loss;
@@ -159,6 +165,10 @@ class FiducialService {
       answer(s, f, fiducial_t::STATUS_FAILED, "quad outside the image");
       return;
     }
+    if (!inbox_.covers(s.seq, roi_.x0(), roi_.y0(), roi_.width(), roi_.height())) {
+      answer(s, f, fiducial_t::STATUS_FRAME_DROPPED, "the quads left the frame's region of interest");
+      return;
+    }
     const esm::Result r = tracker_.track(roi_, support::polarityOf(f->pattern), surface_now, fiducial_prev_);
     esm::Result sr;
     sr.status = s.converged ? esm::Status::kConverged : esm::Status::kMaxIterations;
@@ -229,6 +239,7 @@ class FiducialService {
   TrackingConfig tcfg_;
   Channels ch_;
   support::LcmEndpoint lcm_;
+  std::optional<support::LcmEndpoint> frames_lcm_;  ///< transport.mode inline: the bulk URL
   support::Heartbeat heartbeat_;
   support::StampedPublisher<fiducial_t> out_;
   support::FrameInbox inbox_;

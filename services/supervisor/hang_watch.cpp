@@ -57,6 +57,7 @@ HangWatch::HangWatch(const HangWatchSettings& settings, const std::vector<std::s
                 {"projector", ch.projector_cmd, ch.projector_state}};
   for (const auto& s : stages) {
     if (std::string(s.name) == "capture" && !settings.capture_reads_sim_camera) continue;
+    if ((&s.in == &ch.frame || &s.out == &ch.frame) && !settings.frames_on_control) continue;
     bool present = false;
     for (const std::string& n : services) present = present || n == s.name;
     if (!present) continue;

@@ -28,6 +28,10 @@ struct HangWatchSettings {
   /// capture answers STICKIES_SIM_CAMERA only with capture.backend: sim; an
   /// Aravis camera's frames arrive outside LCM, so capture is not watched.
   bool capture_reads_sim_camera = true;
+  /// False when frames travel on the bulk URL (transport.mode inline): then
+  /// neither capture's answers nor the surface tracker's inputs are heard,
+  /// and those two stages are left to the heartbeat rules.
+  bool frames_on_control = true;
 };
 
 /// /proc/PID/stat: the state letter (0 when the process is gone or the file

@@ -34,7 +34,7 @@ Supervisor::Supervisor(std::vector<Child>& children, const supervision::Supervis
   if (policy_.hang_watch) {
     std::vector<std::string> names;
     for (const Child& c : c_) names.push_back(c.spec.name);
-    hang_watch_.emplace(HangWatchSettings{policy_.hang, policy_.capture_reads_sim_camera}, names, lcm_, ch_);
+    hang_watch_.emplace(HangWatchSettings{policy_.hang, policy_.capture_reads_sim_camera, policy_.frames_on_control}, names, lcm_, ch_);
     if (hang_watch_->watched() > 0)
       spdlog::info("supervisor: {} stages watched for hangs ({} inputs unanswered for {:.0f} ms, then /proc)",
                    hang_watch_->watched(), policy_.hang.hang_inputs, 1e3 * policy_.hang.hang_after_s);

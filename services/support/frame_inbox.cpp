@@ -77,7 +77,17 @@ bool FrameInbox::add(const frame_t& m, int64_t receive_utime) {
   f.height = m.height;
   f.transport = m.transport;
   f.ref = transport::SlotRef{m.slot, m.generation};
+  f.carried = m.transport == frame_t::TRANSPORT_INLINE ? cv::Rect(m.roi_x, m.roi_y, m.roi_width, m.roi_height)
+                                                        : cv::Rect(0, 0, m.width, m.height);
   return true;
+}
+
+bool FrameInbox::covers(int64_t seq, int x0, int y0, int width, int height) {
+  const Entry* e = entry(seq);
+  const cv::Rect want(x0, y0, width, height);
+  if (e && (want & e->meta.carried) == want) return true;
+  ++outside_crop_;
+  return false;
 }
 
 bool FrameInbox::ensureRing(const std::string& name) {

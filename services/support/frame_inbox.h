@@ -4,7 +4,9 @@
 // view, checked again with release()) or copied out of the message
 // (TRANSPORT_INLINE: into a preallocated full-size image; a region of
 // interest is placed where it belongs, the rest is left black).
-// The trackers never see which transport was used.
+// The trackers never see which transport was used, except that a tracker
+// asks covers() whether the pixels it is about to use were carried: a quad
+// that left an inline crop is a counted drop, not a track on black.
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -29,6 +31,7 @@ struct FrameMeta {
   int width = 0, height = 0;
   int8_t transport = frame_t::TRANSPORT_SHM;
   transport::SlotRef ref;
+  cv::Rect carried;  ///< the pixels present, px: the whole image but for an inline region of interest
 };
 
 class FrameInbox {
@@ -51,7 +54,14 @@ class FrameInbox {
   /// was not overwritten meanwhile). False = the result must be dropped.
   bool release(int64_t seq);
 
+  /// True when the rectangle [x0, x0 + width) x [y0, y0 + height) of frame
+  /// `seq` was carried; false (counted in outsideCrop()) when part of it is
+  /// missing, or the frame is not stored.
+  bool covers(int64_t seq, int x0, int y0, int width, int height);
+
   uint64_t dropped() const { return dropped_; }
+  /// Frames refused by covers(): the quads had left the region of interest.
+  uint64_t outsideCrop() const { return outside_crop_; }
   uint64_t malformed() const { return malformed_; }
 
  private:
@@ -65,7 +75,7 @@ class FrameInbox {
   int max_w_, max_h_;
   std::optional<transport::FrameRingReader> ring_;
   std::string ring_name_;
-  uint64_t dropped_ = 0, malformed_ = 0;
+  uint64_t dropped_ = 0, malformed_ = 0, outside_crop_ = 0;
   int64_t last_ring_attempt_us_ = 0;
 };
 

@@ -4,6 +4,8 @@
 // surface_tracker_logic.h (without LCM or a clock, so that tests reach every
 // decision); this file wires it to LCM and the clock, and publishes
 // STICKIES_TRACKING_STATUS every 500 ms and at once when the state changes.
+#include <optional>
+
 #include <opencv2/core.hpp>
 
 #include <spdlog/spdlog.h>
@@ -14,6 +16,7 @@
 #include "stickies/templates_t.hpp"
 #include "stickies/tracking_status_t.hpp"
 #include "support/clock.h"
+#include "support/frame_source.h"
 #include "support/lcm_node.h"
 #include "support/service_main.h"
 #include "support/stamped_publisher.h"
@@ -53,7 +56,10 @@ class SurfaceService {
     const int threads = ctx.root.sectionOr("surface_tracker").get<int>("opencv_threads", 1);
     if (threads < 0) throw ConfigError(ctx.root.sectionOr("surface_tracker").where("opencv_threads") + ": must be >= 0");
     cv::setNumThreads(threads);
-    lcm_.subscribe<frame_t>(ch_.frame, [this](const frame_t& m, int64_t rt) { logic_.onFrame(m, rt, now()); });
+    // Inline pixels come on the bulk URL (support/frame_source.h).
+    if (support::framesOnBulk(ctx.root)) frames_lcm_.emplace(support::parseLcmUrls(ctx.root).bulk);
+    (frames_lcm_ ? *frames_lcm_ : lcm_).subscribe<frame_t>(
+        ch_.frame, [this](const frame_t& m, int64_t rt) { logic_.onFrame(m, rt, now()); });
     lcm_.subscribe<fiducial_t>(ch_.fiducial, [this](const fiducial_t& m, int64_t) { logic_.onFiducial(m, now()); });
     lcm_.subscribe<mode_t>(ch_.mode, [this](const mode_t& m, int64_t) { logic_.onMode(m); });
     lcm_.subscribe<templates_t>(ch_.templates, [this](const templates_t& m, int64_t) { logic_.onTemplates(m); });
@@ -62,15 +68,16 @@ class SurfaceService {
   int run() {
     spdlog::info("surface_tracker: waiting for init frames on {}", ch_.frame);
     while (!ctx_.stopRequested()) {
-      lcm_.handle(logic_.waiting() ? 1 : 20);
+      const int timeout_ms = logic_.waiting() ? 1 : 20;
+      frames_lcm_ ? support::handleBoth(*frames_lcm_, lcm_, timeout_ms) : lcm_.handle(timeout_ms);
       logic_.tick(now());
       heartbeat_.tick(logic_.answered(), logic_.lastSeq());
       publishStatusIfDue();
     }
     spdlog::info("surface_tracker: {} frames, {} initialisations ({} of them re-acquisitions, {} WHITE frames searched "
-                 "in vain), {} fiducial waits timed out, {} frames dropped", logic_.answered(),
+                 "in vain), {} fiducial waits timed out, {} frames dropped, {} outside the region of interest", logic_.answered(),
                  logic_.initialisations(), logic_.reacquired(), logic_.reacquireMisses(),
-                 logic_.fiducialWaitsTimedOut(), logic_.framesDropped());
+                 logic_.fiducialWaitsTimedOut(), logic_.framesDropped(), logic_.framesOutsideCrop());
     return 0;
   }
 
@@ -90,6 +97,7 @@ class SurfaceService {
   surface_tracker::SurfaceTrackerConfig cfg_;
   Channels ch_;
   support::LcmEndpoint lcm_;
+  std::optional<support::LcmEndpoint> frames_lcm_;  ///< transport.mode inline: the bulk URL
   support::Heartbeat heartbeat_;
   LcmOutput out_;
   surface_tracker::SurfaceTrackerLogic logic_;

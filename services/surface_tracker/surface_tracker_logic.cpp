@@ -299,6 +299,10 @@ void SurfaceTrackerLogic::processTracking(int64_t seq) {
     answer(seq, f->exposure_utime, surface_t::STATUS_FAILED, "quad outside the image");
     return;
   }
+  if (!inbox_.covers(seq, roi_.x0(), roi_.y0(), roi_.width(), roi_.height())) {
+    answer(seq, f->exposure_utime, surface_t::STATUS_FRAME_DROPPED, "the quads left the frame's region of interest");
+    return;
+  }
   const esm::Result r = tracker_.track(roi_, support::polarityOf(f->pattern), surface_prev, fiducial_prev);
   msg_.iterations = static_cast<int16_t>(r.iterations);
   msg_.residual = static_cast<float>(r.residual_rms);

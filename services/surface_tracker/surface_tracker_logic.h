@@ -110,6 +110,8 @@ class SurfaceTrackerLogic {
   int64_t reacquireMisses() const { return reacquire_misses_; }
   int64_t fiducialWaitsTimedOut() const { return fiducial_waits_timed_out_; }
   uint64_t framesDropped() const { return inbox_.dropped(); }
+  /// Frames whose region of interest did not hold the quads (inline crops).
+  uint64_t framesOutsideCrop() const { return inbox_.outsideCrop(); }
 
  private:
   void handleInitFrame(const support::FrameMeta& f);

@@ -1,0 +1,244 @@
+"""The loop on two hosts joined only by a network: three network namespaces
+("rig", "vision", "recorder") on one bridge, each process with its own
+/dev/shm mount, one supervisor per host running configs/two_hosts.yaml and
+lcm-logger in the third namespace. Then stickies-analyze on the recorder's
+log, with the publish counts of both hosts, and bounds on the report.
+
+Needs root (ip netns, mount). The namespaces are named stkmh<PID>-<role>;
+they, the bridge and the veth pairs (which live only inside them) are
+removed at the end, on failure too, and the ones a killed earlier run left
+(whose PID is gone) at the next start.
+"""
+import json
+import os
+import re
+import shutil
+import signal
+import subprocess
+import time
+
+PREFIX = "stkmh"
+SUBNET = "10.200.76"  # only inside the namespaces this module creates
+ROLES = {"rig": 1, "vision": 2, "recorder": 3}
+MCAST = "224.0.0.0/4"
+
+
+def _ip(*args, check=True):
+    r = subprocess.run(["ip", *args], capture_output=True, text=True)
+    if check and r.returncode != 0:
+        raise RuntimeError(f"ip {' '.join(args)}: {r.stderr.strip()}")
+    return r
+
+
+def stale_namespaces(names, alive):
+    """The names of `names` made by a run of this module whose process is not `alive(pid)`."""
+    out = []
+    for n in names:
+        m = re.fullmatch(PREFIX + r"(\d+)-\w+", n)
+        if m and not alive(int(m.group(1))):
+            out.append(n)
+    return out
+
+
+def _pid_alive(pid):
+    return os.path.exists(f"/proc/{pid}")
+
+
+def _netns_names():
+    r = _ip("netns", "list", check=False)
+    return [line.split()[0] for line in r.stdout.splitlines() if line.strip()]
+
+
+class Network:
+    """rig, vision and recorder namespaces on one bridge (in the recorder's namespace, multicast snooping off)."""
+
+    def __init__(self):
+        self.ns = {role: f"{PREFIX}{os.getpid()}-{role}" for role in ROLES}
+        self.created = []
+
+    def up(self):
+        for n in stale_namespaces(_netns_names(), _pid_alive):
+            _ip("netns", "del", n, check=False)
+        for role, name in self.ns.items():
+            _ip("netns", "add", name)
+            self.created.append(name)
+            _ip("-n", name, "link", "set", "lo", "up")
+        rec = self.ns["recorder"]
+        _ip("-n", rec, "link", "add", "br0", "type", "bridge", "mcast_snooping", "0")
+        _ip("-n", rec, "link", "set", "br0", "up")
+        for role in ("rig", "vision"):
+            port = f"p{role}"
+            # Both ends are created inside namespaces of this run: no name in the caller's namespace.
+            _ip("-n", rec, "link", "add", port, "type", "veth", "peer", "name", "eth0", "netns", self.ns[role])
+            _ip("-n", rec, "link", "set", port, "master", "br0", "up")
+            self._address(role, "eth0")
+        self._address("recorder", "br0")
+
+    def _address(self, role, dev):
+        name = self.ns[role]
+        _ip("-n", name, "addr", "add", f"{SUBNET}.{ROLES[role]}/24", "dev", dev)
+        _ip("-n", name, "link", "set", dev, "up", "multicast", "on")
+        _ip("-n", name, "route", "add", MCAST, "dev", dev)
+
+    def down(self):
+        for name in self.created:
+            _ip("netns", "del", name, check=False)
+        self.created = []
+
+    def argv(self, role, cmd):
+        """`cmd` inside `role`'s namespace with a /dev/shm of its own."""
+        return ["ip", "netns", "exec", self.ns[role], "unshare", "--mount", "--propagation", "private", "sh", "-c",
+                'mount -t tmpfs -o size=1g tmpfs /dev/shm && exec "$@"', "multihost", *cmd]
+
+
+class Processes:
+    """Started in sessions of their own, stopped by process group."""
+
+    def __init__(self):
+        self.procs = []
+
+    def start(self, argv, log_path, env=None):
+        log = open(log_path, "w")
+        p = subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT, start_new_session=True,
+                             env={**os.environ, **(env or {})})
+        log.close()
+        self.procs.append(p)
+        return p
+
+    @staticmethod
+    def stop(p, sig=signal.SIGTERM, timeout=10.0):
+        if p.poll() is None:
+            try:
+                os.killpg(p.pid, sig)
+            except ProcessLookupError:
+                pass
+            try:
+                p.wait(timeout)
+            except subprocess.TimeoutExpired:
+                try:
+                    os.killpg(p.pid, signal.SIGKILL)
+                except ProcessLookupError:
+                    pass
+                p.wait()
+
+    def stop_all(self):
+        for p in reversed(self.procs):
+            self.stop(p)
+        self.procs = []
+
+
+def read_report(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def check_report(r, bounds):
+    """The failures of report `r` against `bounds` (a dict), as sentences."""
+    fails = []
+    a = r.get("alignment_rms_px") or {}
+    log = r.get("log") or {}
+    if (r.get("frames") or 0) < bounds["min_frames"]:
+        fails.append(f"{r.get('frames')} frames, expected at least {bounds['min_frames']}")
+    for q in ("p50", "p95"):
+        v = a.get(q)
+        if v is None or v > bounds[f"max_alignment_{q}_px"]:
+            fails.append(f"alignment {q} {v} px above {bounds[f'max_alignment_{q}_px']}")
+    frames = max(1, r.get("frames") or 0)
+    for k in ("dropped_frames", "lost_frames"):
+        frac = (r.get(k) or 0) / frames
+        if frac > bounds[f"max_{k}_fraction"]:
+            fails.append(f"{k} {r.get(k)} of {frames} ({frac:.1%}) above {bounds[f'max_{k}_fraction']:.1%}")
+    missing = log.get("records_missing_total")
+    if missing is None:
+        fails.append("log completeness not known (no publish counts)")
+    elif missing != 0:
+        lost = {k: v for k, v in (log.get("records_missing") or {}).items() if v}
+        fails.append(f"the recorder's log misses {missing} records: {lost}")
+    pub = log.get("publish_counts") or {}
+    for ch in bounds["channels_published"]:
+        if not pub.get(ch):
+            fails.append(f"no publish count for {ch}: that host's messages were not counted")
+    return fails
+
+
+def summary(r):
+    a, lat = r.get("alignment_rms_px") or {}, (r.get("latency_ms") or {}).get("capture_to_command") or {}
+    return (f"{r.get('frames')} frames, {r.get('dropped_frames')} dropped, {r.get('lost_frames')} lost, "
+            f"alignment p50 {a.get('p50')} p95 {a.get('p95')} px, capture-to-command p50 {lat.get('p50')} ms, "
+            f"log records missing {(r.get('log') or {}).get('records_missing_total')}")
+
+
+def find_queue_module(bin_dir):
+    for m in (os.path.join(bin_dir, "..", "lib", "libstickies-lcm-queue.so"),):
+        if os.path.isfile(m):
+            return os.path.realpath(m)
+    return None
+
+
+def config_urls(bin_dir, config, sets):
+    """lcm.url and lcm.bulk_url as the services resolve them."""
+    argv = [os.path.join(bin_dir, "stickies-config"), "--config", config]
+    for s in sets:
+        argv += ["--set", s]
+    r = subprocess.run(argv + ["lcm.url", "lcm.bulk_url"], capture_output=True, text=True)
+    if r.returncode != 0:
+        raise RuntimeError(f"stickies-config: {r.stderr.strip()}")
+    return r.stdout.split()
+
+
+def logger_url(url):
+    """The URL with a receive buffer of at least 32 MB (what the supervisor gives its loggers)."""
+    key = "recv_buf_size="
+    if key in url:
+        return re.sub(key + r"\d+", lambda m: key + str(max(int(m.group(0)[len(key):]), 32 << 20)), url)
+    return url + ("&" if "?" in url else "?") + key + str(32 << 20)
+
+
+def run_mode(net, bin_dir, config, out, sets, duration_s, timeout_s):
+    """One run of both hosts into `out`; the report (dict) and the supervisors' exit codes."""
+    shutil.rmtree(out, ignore_errors=True)
+    counts = os.path.join(out, "publish_counts")
+    rec = os.path.join(out, "recorder")
+    os.makedirs(counts)
+    os.makedirs(rec)
+    sets = list(sets) + [f"lcm.publish_counts_dir={counts}", f"run.duration_s={duration_s}"]
+    url, bulk = config_urls(bin_dir, config, sets)
+    procs = Processes()
+    module = find_queue_module(bin_dir)
+    env = {"LD_PRELOAD": module, "STICKIES_LCM_QUEUE_CAPACITY": "65536"} if module else {}
+    try:
+        for name, u, f in (("logger", url, "loop.lcmlog"), ("bulk_logger", bulk, "frames.lcmlog")):
+            procs.start(net.argv("recorder", ["lcm-logger", f"--lcm-url={logger_url(u)}", "-f", "-q", "-m", "4000",
+                                              os.path.join(rec, f)]),
+                        os.path.join(out, f"{name}.log"), env)
+        time.sleep(0.5)  # the loggers subscribed before anyone publishes
+        sup = [os.path.join(bin_dir, "stickies-supervisor"), "--config", config, "--no-analyze"]
+        for s in sets:
+            sup += ["--set", s]
+        vision = procs.start(net.argv("vision", sup + ["--host", "vision"]), os.path.join(out, "vision.log"))
+        rig = procs.start(net.argv("rig", sup + ["--host", "rig"]), os.path.join(out, "rig.log"))
+        try:
+            rig_rc = rig.wait(timeout_s)
+        except subprocess.TimeoutExpired:
+            rig_rc = None
+            Processes.stop(rig)
+        vision_rc = vision.poll()
+        Processes.stop(vision)  # the vision host has no main service: it runs until stopped
+        time.sleep(0.5)  # the last messages still in flight or queued in the loggers
+        for p in procs.procs[:2]:
+            Processes.stop(p, signal.SIGINT)
+    finally:
+        procs.stop_all()
+    if rig_rc != 0:
+        return None, f"rig supervisor exit {rig_rc} (None = timed out); see {out}/rig.log"
+    if vision_rc is not None:
+        return None, f"vision supervisor exited early ({vision_rc}); see {out}/vision.log"
+    an = [os.path.join(bin_dir, "stickies-analyze"), os.path.join(rec, "loop.lcmlog"), "--config", config,
+          "--out", out, "--no-plot", "--publish-counts", counts]
+    for s in sets:
+        an += ["--set", s]
+    with open(os.path.join(out, "analyze.log"), "w") as log:
+        r = subprocess.run(an, stdout=log, stderr=subprocess.STDOUT, timeout=300)
+    if r.returncode != 0:
+        return None, f"stickies-analyze exit {r.returncode}; see {out}/analyze.log"
+    return read_report(os.path.join(out, "report.json")), None

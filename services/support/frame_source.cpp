@@ -1,0 +1,34 @@
+#include "support/frame_source.h"
+
+#include <poll.h>
+
+#include <cerrno>
+
+#include "transport/local_bus.h"
+
+namespace stickies::support {
+
+std::string frameTransport(const Config& root) {
+  const Config t = root.sectionOr("transport");
+  const std::string mode = t.get<std::string>("mode", "shm");
+  if (mode != "shm" && mode != "inline")
+    throw ConfigError(t.where("mode") + ": expected shm or inline, got '" + mode + "'");
+  return mode;
+}
+
+int handleBoth(LcmEndpoint& frames, LcmEndpoint& control, int timeout_ms) {
+  int n = frames.drain();
+  n += control.drain();
+  if (n > 0) return n;
+  pollfd fds[4];
+  nfds_t k = 0;
+  for (LcmEndpoint* e : {&frames, &control}) {
+    fds[k++] = {e->lcm().getFileno(), POLLIN, 0};
+    if (const transport::LocalBus* bus = e->localBus()) fds[k++] = {bus->fd(), POLLIN, 0};
+  }
+  const int r = ::poll(fds, k, timeout_ms < 0 ? -1 : timeout_ms);
+  if (r <= 0) return 0;
+  return frames.drain() + control.drain();
+}
+
+}  // namespace stickies::support

@@ -1,0 +1,64 @@
+"""scripts/multihost's pieces that need no root: which namespaces are a
+dead run's leftovers, the bounds on a report, the loggers' URL."""
+import unittest
+
+from stickies_scripts import multihost
+
+BOUNDS = {"min_frames": 350, "max_alignment_p50_px": 0.7, "max_alignment_p95_px": 1.3,
+          "max_dropped_frames_fraction": 0.0, "max_lost_frames_fraction": 0.05,
+          "channels_published": ["STICKIES_FRAME", "STICKIES_SURFACE"]}
+
+
+def report(**kw):
+    r = {"frames": 400, "dropped_frames": 0, "lost_frames": 0, "alignment_rms_px": {"p50": 0.5, "p95": 0.9},
+         "log": {"records_missing_total": 0, "records_missing": {},
+                 "publish_counts": {"STICKIES_FRAME": 400, "STICKIES_SURFACE": 400}}}
+    r.update(kw)
+    return r
+
+
+class MultihostTest(unittest.TestCase):
+    def test_stale_namespaces_are_those_of_dead_runs(self):
+        names = ["stkmh12-rig", "stkmh12-vision", "stkmh99-recorder", "other", "stkmhx-rig", "stkmh5"]
+        self.assertEqual(multihost.stale_namespaces(names, lambda pid: pid == 99), ["stkmh12-rig", "stkmh12-vision"])
+
+    def test_a_good_report_passes(self):
+        self.assertEqual(multihost.check_report(report(), BOUNDS), [])
+
+    def test_each_bound_fails(self):
+        self.assertTrue(multihost.check_report(report(frames=100), BOUNDS))
+        self.assertTrue(multihost.check_report(report(alignment_rms_px={"p50": 0.8, "p95": 0.9}), BOUNDS))
+        self.assertTrue(multihost.check_report(report(alignment_rms_px={"p50": 0.5, "p95": None}), BOUNDS))
+        self.assertTrue(multihost.check_report(report(dropped_frames=1), BOUNDS))
+        self.assertEqual(multihost.check_report(report(lost_frames=20), BOUNDS), [])  # 5 %: at the bound
+        self.assertTrue(multihost.check_report(report(lost_frames=21), BOUNDS))
+
+    def test_an_incomplete_or_unknown_log_fails(self):
+        r = report()
+        r["log"] = {"records_missing_total": 3, "records_missing": {"STICKIES_FRAME": 3, "STICKIES_MODE": 0},
+                    "publish_counts": r["log"]["publish_counts"]}
+        fails = multihost.check_report(r, BOUNDS)
+        self.assertEqual(len(fails), 1)
+        self.assertIn("{'STICKIES_FRAME': 3}", fails[0])
+        r["log"] = {"records_missing_total": None}
+        self.assertTrue(any("not known" in f for f in multihost.check_report(r, BOUNDS)))
+
+    def test_a_host_without_counts_fails(self):
+        r = report()
+        del r["log"]["publish_counts"]["STICKIES_SURFACE"]  # the vision host's counts did not arrive
+        fails = multihost.check_report(r, BOUNDS)
+        self.assertEqual(len(fails), 1)
+        self.assertIn("STICKIES_SURFACE", fails[0])
+
+    def test_logger_url_gets_at_least_32_mb(self):
+        # The URLs of configs/two_hosts.yaml, which opts in with lcm.multi_host: true.
+        self.assertEqual(multihost.logger_url("udpm://239.255.76.67:7667?ttl=1&recv_buf_size=4194304"),
+                         "udpm://239.255.76.67:7667?ttl=1&recv_buf_size=33554432")
+        self.assertEqual(multihost.logger_url("udpm://239.255.76.67:7668?ttl=1&recv_buf_size=67108864"),
+                         "udpm://239.255.76.67:7668?ttl=1&recv_buf_size=67108864")
+        self.assertEqual(multihost.logger_url("udpm://239.255.76.67:7667?ttl=1"),
+                         "udpm://239.255.76.67:7667?ttl=1&recv_buf_size=33554432")
+
+
+if __name__ == "__main__":
+    unittest.main()
