@@ -4,8 +4,11 @@
 # file:
 #   rig:     build/bin/stickies-supervisor --config configs/two_hosts.yaml --host rig
 #   vision:  build/bin/stickies-supervisor --config configs/two_hosts.yaml --host vision
-# Frames cross the network inside STICKIES_FRAME (transport: inline), so no
-# shared memory is needed between the hosts.
+# Frames cross the network inside STICKIES_FRAME (transport: inline) on the
+# bulk URL, so no shared memory is needed between the hosts: while the sheet
+# is tracked only the crop around the trackers' last quads (transport.crop),
+# whole frames while initialising. scripts/multihost runs this file on three
+# network namespaces (docs/multihost.md).
 #
 # Exposure: LCM has no authentication. With ttl=1 every machine on the local
 # network segment that joins the multicast group can read the frames and send
@@ -23,6 +26,7 @@ run:
 
 transport:
   mode: inline           # pixels in the message: the trackers are on another host
+  crop: {enabled: true, margin_px: 40, max_age_frames: 8}
 
 projector:
   init_rect_px: [351.5, 223.5, 320, 320]
@@ -40,10 +44,13 @@ supervisor:
   reinit:
     owner: rig             # the supervisor that runs re-initialisation after loss (the other one only reports)
 
+# In pipeline order: a service's upstream for the supervisor's progress rule
+# is the one before it here, and that rule applies only when both run on the
+# same host (the controller's upstream is the other host's fiducial_tracker).
 services:
   - {name: rig_sim, host: rig, argv: ["${bin}/stickies-rig-sim"], main: true}
   - {name: capture, host: rig, argv: ["${bin}/stickies-capture"]}
-  - {name: controller, host: rig, argv: ["${bin}/stickies-controller"]}
-  - {name: projector, host: rig, argv: ["${bin}/stickies-projector"]}
   - {name: surface_tracker, host: vision, argv: ["${bin}/stickies-surface-tracker"]}
   - {name: fiducial_tracker, host: vision, argv: ["${bin}/stickies-fiducial-tracker"]}
+  - {name: controller, host: rig, argv: ["${bin}/stickies-controller"]}
+  - {name: projector, host: rig, argv: ["${bin}/stickies-projector"]}

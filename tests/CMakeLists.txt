@@ -262,6 +262,13 @@ add_test(NAME multihost.two_hosts
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/multihost --bin ${CMAKE_BINARY_DIR}/bin
                  --work ${CMAKE_BINARY_DIR}/test-out/multihost)
 set_tests_properties(multihost.two_hosts PROPERTIES LABELS multihost TIMEOUT 240 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+# Real time held to the issue's goal (no drops, no losses, no restarts,
+# alignment as in lock-step): for a quiet machine, so heavy.
+add_test(NAME multihost.realtime_goal
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/multihost --mode realtime --realtime-goal
+                 --bin ${CMAKE_BINARY_DIR}/bin --work ${CMAKE_BINARY_DIR}/test-out/multihost_goal)
+set_tests_properties(multihost.realtime_goal PROPERTIES LABELS "multihost;heavy" TIMEOUT 240 RUN_SERIAL TRUE
+                     SKIP_RETURN_CODE 77)
 stickies_loop_test(bad_motion bad-config 29 --set rig.motion=wobble
                    --expect "configs/sim.yaml: rig.plane.motion.type: unknown motion 'wobble'")
 

@@ -51,6 +51,7 @@ std::vector<ServiceSpec> parseServices(const Config& root, const std::string& bi
     if (s.argv.empty()) throw ConfigError(e.where("argv") + ": expected [binary, args...]");
     s.main = e.get<bool>("main", false);
     s.host = e.get<std::string>("host", "");
+    s.upstream = out.empty() ? "" : out.back().name;
     s.restart = parseRestart(e);
     s.startup_grace_s = seconds(e, "startup_grace_s", s.startup_grace_s, true);
     s.liveness_timeout_s = seconds(e, "liveness_timeout_s", s.liveness_timeout_s, true);

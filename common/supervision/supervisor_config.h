@@ -35,6 +35,11 @@ struct ServiceSpec {
   std::vector<std::string> argv;  ///< argv[0] is the program; "${bin}" expanded
   bool main = false;              ///< the run ends when it ends
   std::string host;               ///< "" = any host
+  /// The service before it in `services:` (any host), "" for the first: its
+  /// upstream for the progress rule, which applies only when the upstream is
+  /// a child of the same supervisor (a remote upstream's liveness is its
+  /// own supervisor's business).
+  std::string upstream;
   RestartKind restart = RestartKind::kPermanent;
   double startup_grace_s = 3.0;     ///< no liveness rule applies before, s
   double liveness_timeout_s = 1.0;  ///< 0 = liveness off, s

@@ -133,32 +133,44 @@ def read_report(path):
 
 
 def check_report(r, bounds):
-    """The failures of report `r` against `bounds` (a dict), as sentences."""
+    """The failures of report `r` against `bounds` (a dict; a bound that is None is not checked), as sentences."""
     fails = []
     a = r.get("alignment_rms_px") or {}
     log = r.get("log") or {}
     if (r.get("frames") or 0) < bounds["min_frames"]:
         fails.append(f"{r.get('frames')} frames, expected at least {bounds['min_frames']}")
     for q in ("p50", "p95"):
-        v = a.get(q)
-        if v is None or v > bounds[f"max_alignment_{q}_px"]:
-            fails.append(f"alignment {q} {v} px above {bounds[f'max_alignment_{q}_px']}")
+        v, b = a.get(q), bounds.get(f"max_alignment_{q}_px")
+        if b is not None and (v is None or v > b):
+            fails.append(f"alignment {q} {v} px above {b}")
     frames = max(1, r.get("frames") or 0)
     for k in ("dropped_frames", "lost_frames"):
-        frac = (r.get(k) or 0) / frames
-        if frac > bounds[f"max_{k}_fraction"]:
-            fails.append(f"{k} {r.get(k)} of {frames} ({frac:.1%}) above {bounds[f'max_{k}_fraction']:.1%}")
+        frac, b = (r.get(k) or 0) / frames, bounds.get(f"max_{k}_fraction")
+        if b is not None and frac > b:
+            fails.append(f"{k} {r.get(k)} of {frames} ({frac:.1%}) above {b:.1%}")
     missing = log.get("records_missing_total")
     if missing is None:
         fails.append("log completeness not known (no publish counts)")
     elif missing != 0:
         lost = {k: v for k, v in (log.get("records_missing") or {}).items() if v}
         fails.append(f"the recorder's log misses {missing} records: {lost}")
+    restarted = [f"{h}: {n}" for h, names in (r.get("multihost_restarts") or {}).items() for n in names]
+    if restarted and bounds.get("no_restarts"):
+        fails.append(f"children restarted: {', '.join(restarted)}")
     pub = log.get("publish_counts") or {}
     for ch in bounds["channels_published"]:
         if not pub.get(ch):
             fails.append(f"no publish count for {ch}: that host's messages were not counted")
     return fails
+
+
+def restarts(log_path):
+    """The children a supervisor restarted, from its log ("supervisor: restarted NAME (pid ...")."""
+    try:
+        with open(log_path, errors="replace") as f:
+            return re.findall(r"supervisor: restarted (\S+) \(pid", f.read())
+    except OSError:
+        return []
 
 
 def summary(r):
@@ -241,4 +253,7 @@ def run_mode(net, bin_dir, config, out, sets, duration_s, timeout_s):
         r = subprocess.run(an, stdout=log, stderr=subprocess.STDOUT, timeout=300)
     if r.returncode != 0:
         return None, f"stickies-analyze exit {r.returncode}; see {out}/analyze.log"
-    return read_report(os.path.join(out, "report.json")), None
+    report = read_report(os.path.join(out, "report.json"))
+    # Which children either supervisor restarted: a healthy run restarts none.
+    report["multihost_restarts"] = {h: restarts(os.path.join(out, f"{h}.log")) for h in ("rig", "vision")}
+    return report, None

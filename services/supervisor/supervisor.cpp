@@ -141,7 +141,8 @@ void Supervisor::onHeartbeat(const heartbeat_t& m) {
       spdlog::info("supervisor: {} listening {:.1f} ms after exec (start {})", c.spec.name,
                    1e3 * (t - c.liveness.startedAt()), c.restarts);
     }
-    if (c.liveness.onHeartbeat(t, m.progress) && i + 1 < c_.size()) c_[i + 1].liveness.onUpstreamMoved(t);
+    if (c.liveness.onHeartbeat(t, m.progress) && i + 1 < c_.size() && c_[i + 1].spec.upstream == c.spec.name)
+      c_[i + 1].liveness.onUpstreamMoved(t);
     c.last_hb_utime = support::nowUtime();
   }
 }
@@ -205,7 +206,9 @@ void Supervisor::step() {
         if (c.state == ChildState::kStarting && (c.liveness.heard() || t - c.liveness.startedAt() >= c.spec.startup_grace_s))
           setState(i, ChildState::kRunning);
         sampleCpu(i, t);
-        const bool upstream_running = i > 0 && c_[i - 1].proc.running() && c_[i - 1].state == ChildState::kRunning;
+        // The previous child is the upstream only when it precedes this one in the config (same host).
+        const bool upstream_running = i > 0 && c.spec.upstream == c_[i - 1].spec.name && c_[i - 1].proc.running() &&
+                                      c_[i - 1].state == ChildState::kRunning;
         std::string why = c.liveness.hung(t, upstream_running, i > 0 ? c_[i - 1].spec.name : "");
         // Frame rate, once it listens (before that it is still loading).
         if (why.empty() && hang_watch_ && c.liveness.heard()) why = hang_watch_->check(c.spec.name, c.proc.pid());

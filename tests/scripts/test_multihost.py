@@ -6,7 +6,7 @@ from stickies_scripts import multihost
 
 BOUNDS = {"min_frames": 350, "max_alignment_p50_px": 0.7, "max_alignment_p95_px": 1.3,
           "max_dropped_frames_fraction": 0.0, "max_lost_frames_fraction": 0.05,
-          "channels_published": ["STICKIES_FRAME", "STICKIES_SURFACE"]}
+          "no_restarts": True, "channels_published": ["STICKIES_FRAME", "STICKIES_SURFACE"]}
 
 
 def report(**kw):
@@ -42,6 +42,12 @@ class MultihostTest(unittest.TestCase):
         self.assertIn("{'STICKIES_FRAME': 3}", fails[0])
         r["log"] = {"records_missing_total": None}
         self.assertTrue(any("not known" in f for f in multihost.check_report(r, BOUNDS)))
+
+    def test_restarts_fail_where_bounded(self):
+        r = report(multihost_restarts={"rig": ["controller"], "vision": []})
+        fails = multihost.check_report(r, BOUNDS)
+        self.assertEqual(fails, ["children restarted: rig: controller"])
+        self.assertEqual(multihost.check_report(r, {**BOUNDS, "no_restarts": False}), [])
 
     def test_a_host_without_counts_fails(self):
         r = report()

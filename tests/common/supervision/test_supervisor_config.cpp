@@ -57,6 +57,23 @@ TEST(SupervisorConfig, HostSelectsItsServicesAndTheUnplacedOnes) {
   }
 }
 
+TEST(SupervisorConfig, EachServiceKnowsItsUpstreamOnAnyHost) {
+  const char* three =
+      "services:\n"
+      "  - {name: capture, argv: [a], host: rig}\n"
+      "  - {name: tracker, argv: [b], host: vision}\n"
+      "  - {name: off, argv: [x], enabled: false}\n"
+      "  - {name: controller, argv: [c], host: rig}\n";
+  const SupervisorConfig rig = parse(three, "rig");
+  ASSERT_EQ(rig.services.size(), 2u);
+  EXPECT_EQ(rig.services[0].upstream, "");
+  // The child before it here is capture, but its upstream is the other host's tracker.
+  EXPECT_EQ(rig.services[1].upstream, "tracker");
+  const SupervisorConfig vision = parse(three, "vision");
+  ASSERT_EQ(vision.services.size(), 1u);
+  EXPECT_EQ(vision.services[0].upstream, "capture");
+}
+
 TEST(SupervisorConfig, DisabledServicesAreLeftOut) {
   const SupervisorConfig c = parse("services:\n  - {name: a, argv: [b]}\n  - {name: c, argv: [d], enabled: false}\n");
   ASSERT_EQ(c.services.size(), 1u);
