@@ -234,10 +234,12 @@ stickies_loop_test(static run 23 --set rig.motion=static --max-p95 0.85 --max-p5
 # The camera shakes (6 Hz, 15 mm) while the sheet circles: measured p50 0.51, p95 1.04, tracking p95 0.60.
 stickies_loop_test(camera_shake run 24 --set rig.camera_motion=shake --max-p95 1.5 --max-p50 0.75
                    --max-tracking-rms 0.9 --max-misaligned-shown 12)
-# Pixels inline in STICKIES_FRAME instead of the shm ring: measured equal to
-# circular to the bit (p50 0.49, p95 0.90). The loggers (scripts/lcm-logger's
-# deeper LCM queue) record the 123 MB/s of pixels on the control URL
-# completely, so the log is checked like every other run's.
+# Pixels inline in STICKIES_FRAME on the bulk URL instead of the shm ring,
+# cropped around the tracked quads: frames and answers come on two sockets,
+# so runs are no longer equal to the bit; 4 runs on 2026-12-22 gave p50
+# 0.47-0.50, p95 0.90-1.00 (whole frames alike). The loggers (scripts/lcm-logger's
+# deeper LCM queue) record the bulk URL completely, so the log is checked
+# like every other run's.
 stickies_loop_test(inline run 25 --set transport.mode=inline --max-p95 1.3 --max-p50 0.7 --max-tracking-rms 0.9
                    --max-misaligned-shown 10)
 # Seed 1 twice (identical reports but for wall-clock fields), seed 2 once (different).
