@@ -50,6 +50,7 @@ add_executable(stickies-unit-tests
   common/util/test_loop_mode.cpp
   common/util/test_stats.cpp
   common/tracking/test_frame_pattern.cpp
+  common/tracking/test_frame_crop.cpp
 )
 target_link_libraries(stickies-unit-tests PRIVATE stickies_test_support GTest::gtest_main)
 target_compile_definitions(stickies-unit-tests PRIVATE STICKIES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -113,6 +114,7 @@ stickies_discover_tests(stickies-projector-tests unit projector)
 # on synthetic frames: init sets, chaining, waits, skips, re-acquisition,
 # resume; and garbage.
 add_executable(stickies-surface-tracker-tests services/surface_tracker/test_surface_tracker_logic.cpp
+                                              services/surface_tracker/test_surface_tracker_crop.cpp
                                               services/surface_tracker/test_surface_tracker_garbage.cpp)
 target_include_directories(stickies-surface-tracker-tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
 target_link_libraries(stickies-surface-tracker-tests PRIVATE stickies_surface_tracker_logic stickies_controller_logic
@@ -232,10 +234,12 @@ stickies_loop_test(static run 23 --set rig.motion=static --max-p95 0.85 --max-p5
 # The camera shakes (6 Hz, 15 mm) while the sheet circles: measured p50 0.51, p95 1.04, tracking p95 0.60.
 stickies_loop_test(camera_shake run 24 --set rig.camera_motion=shake --max-p95 1.5 --max-p50 0.75
                    --max-tracking-rms 0.9 --max-misaligned-shown 12)
-# Pixels inline in STICKIES_FRAME instead of the shm ring: measured equal to
-# circular to the bit (p50 0.49, p95 0.90). The loggers (scripts/lcm-logger's
-# deeper LCM queue) record the 123 MB/s of pixels on the control URL
-# completely, so the log is checked like every other run's.
+# Pixels inline in STICKIES_FRAME on the bulk URL instead of the shm ring,
+# cropped around the tracked quads: frames and answers come on two sockets,
+# so runs are no longer equal to the bit; 4 runs on 2026-12-22 gave p50
+# 0.47-0.50, p95 0.90-1.00 (whole frames alike). The loggers (scripts/lcm-logger's
+# deeper LCM queue) record the bulk URL completely, so the log is checked
+# like every other run's.
 stickies_loop_test(inline run 25 --set transport.mode=inline --max-p95 1.3 --max-p50 0.7 --max-tracking-rms 0.9
                    --max-misaligned-shown 10)
 # Seed 1 twice (identical reports but for wall-clock fields), seed 2 once (different).
@@ -252,6 +256,21 @@ add_test(NAME loop.logplayer_live
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/loop/logplayer_live.sh ${CMAKE_BINARY_DIR}/bin
                  ${PROJECT_SOURCE_DIR}/configs/sim.yaml ${CMAKE_BINARY_DIR}/test-out/logplayer 32)
 set_tests_properties(loop.logplayer_live PROPERTIES LABELS loop TIMEOUT 120 RUN_SERIAL TRUE)
+# configs/two_hosts.yaml on two hosts joined only by a network (label
+# "multihost"): three network namespaces on a bridge, one supervisor per
+# host, lcm-logger in the third; bounds on the recorder's report, lock-step
+# and real time (scripts/multihost). Needs root (exit 77 = skipped).
+add_test(NAME multihost.two_hosts
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/multihost --bin ${CMAKE_BINARY_DIR}/bin
+                 --work ${CMAKE_BINARY_DIR}/test-out/multihost)
+set_tests_properties(multihost.two_hosts PROPERTIES LABELS multihost TIMEOUT 240 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+# Real time held to the issue's goal (no drops, no losses, no restarts,
+# alignment as in lock-step): for a quiet machine, so heavy.
+add_test(NAME multihost.realtime_goal
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/multihost --mode realtime --realtime-goal
+                 --bin ${CMAKE_BINARY_DIR}/bin --work ${CMAKE_BINARY_DIR}/test-out/multihost_goal)
+set_tests_properties(multihost.realtime_goal PROPERTIES LABELS "multihost;heavy" TIMEOUT 240 RUN_SERIAL TRUE
+                     SKIP_RETURN_CODE 77)
 stickies_loop_test(bad_motion bad-config 29 --set rig.motion=wobble
                    --expect "configs/sim.yaml: rig.plane.motion.type: unknown motion 'wobble'")
 

@@ -51,6 +51,7 @@ std::vector<ServiceSpec> parseServices(const Config& root, const std::string& bi
     if (s.argv.empty()) throw ConfigError(e.where("argv") + ": expected [binary, args...]");
     s.main = e.get<bool>("main", false);
     s.host = e.get<std::string>("host", "");
+    s.upstream = out.empty() ? "" : out.back().name;
     s.restart = parseRestart(e);
     s.startup_grace_s = seconds(e, "startup_grace_s", s.startup_grace_s, true);
     s.liveness_timeout_s = seconds(e, "liveness_timeout_s", s.liveness_timeout_s, true);
@@ -87,6 +88,7 @@ SupervisorPolicy parsePolicy(const Config& root) {
   p.hang.hang_after_s = hang_ms / 1e3;
   p.hang_watch = hang_ms > 0;
   p.capture_reads_sim_camera = root.sectionOr("capture").get<std::string>("backend", "sim") == "sim";
+  p.frames_on_control = root.sectionOr("transport").get<std::string>("mode", "shm") != "inline";
   p.backoff_initial_s = sec.get<double>("backoff_initial_s", p.backoff_initial_s);
   if (!(p.backoff_initial_s >= 0) || !std::isfinite(p.backoff_initial_s))
     throw ConfigError(sec.where("backoff_initial_s") + ": must be >= 0");
