@@ -58,6 +58,7 @@ add_subdirectory(lcmtypes)
 add_subdirectory(common)
 add_subdirectory(services)
 include(cmake/StickiesInstall.cmake)
+include(cmake/StickiesPackage.cmake)
 
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)

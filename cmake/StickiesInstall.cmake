@@ -28,6 +28,12 @@ install(PROGRAMS
 install(DIRECTORY scripts/stickies_scripts DESTINATION ${CMAKE_INSTALL_DATADIR}/stickies/scripts
         FILES_MATCHING PATTERN "*.py")
 
+# Kernel settings as drop-ins, read at boot (systemd-sysctl, modprobe): lib/,
+# not the multiarch LIBDIR, which those tools do not search.
+install(FILES packaging/sysctl.d/60-stickies.conf DESTINATION lib/sysctl.d)
+install(FILES packaging/modprobe.d/stickies-usbfs.conf DESTINATION lib/modprobe.d)
+install(FILES packaging/systemd/stickies-supervisor.service DESTINATION lib/systemd/system)
+
 set(STICKIES_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/stickies)
 install(TARGETS stickies_lcmtypes EXPORT stickiesTargets)
 install(EXPORT stickiesTargets NAMESPACE stickies:: DESTINATION ${STICKIES_CMAKE_DIR})

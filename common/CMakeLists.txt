@@ -43,6 +43,7 @@ add_library(stickies_common STATIC
   supervision/supervisor_config.cpp
   supervision/restart_policy.cpp
   supervision/liveness.cpp
+  supervision/watchdog_feed.cpp
   supervision/recording.cpp
   supervision/user_request.cpp
   util/log.cpp

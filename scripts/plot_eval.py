@@ -94,6 +94,9 @@ def plot_conv(ax, table, groups, sigmas_s, title, group_label):
 
 
 def main():
+    if sys.argv[1:] in (["--help"], ["-h"]):
+        print(__doc__)
+        return
     if len(sys.argv) != 2:
         sys.exit(__doc__)
     out = Path(sys.argv[1])

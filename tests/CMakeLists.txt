@@ -35,6 +35,7 @@ add_executable(stickies-unit-tests
   common/tracking/test_loss_detector.cpp
   common/tracking/test_bad_input.cpp
   common/util/test_config.cpp
+  common/util/test_config_layers.cpp
   common/util/test_run_instance.cpp
   common/control/test_controller.cpp
   common/transport/test_frame_ring.cpp
@@ -46,6 +47,7 @@ add_executable(stickies-unit-tests
   common/supervision/test_restart_policy.cpp
   common/supervision/test_liveness.cpp
   common/supervision/test_recording.cpp
+  common/supervision/test_watchdog_feed.cpp
   common/supervision/test_user_request.cpp
   common/util/test_loop_mode.cpp
   common/util/test_stats.cpp
@@ -172,7 +174,8 @@ add_subdirectory(bench)
 add_library(stickies_analyze_synth STATIC services/tools/analyze/synth_log.cpp)
 target_include_directories(stickies_analyze_synth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/analyze)
 target_link_libraries(stickies_analyze_synth PUBLIC stickies_lcmtypes ${OpenCV_LIBS})
-add_executable(stickies-analyze-tests services/tools/analyze/test_analyze.cpp)
+add_executable(stickies-analyze-tests services/tools/analyze/test_analyze.cpp
+                                      services/tools/analyze/test_browser_video.cpp)
 target_link_libraries(stickies-analyze-tests PRIVATE stickies_analyze stickies_analyze_synth GTest::gtest_main)
 stickies_discover_tests(stickies-analyze-tests unit analyze)
 add_executable(stickies-analyze-synth services/tools/analyze/synth_main.cpp)
@@ -354,8 +357,8 @@ add_executable(stickies-soak-tests services/support/test_soak_support.cpp)
 target_link_libraries(stickies-soak-tests PRIVATE stickies_service_support GTest::gtest_main)
 stickies_discover_tests(stickies-soak-tests soak)
 add_test(NAME soak.short
-         COMMAND ${PROJECT_SOURCE_DIR}/scripts/soak --minutes 0.5 --seed 1 --instance 172
-                 --bin $<TARGET_FILE_DIR:stickies-supervisor> --config ${PROJECT_SOURCE_DIR}/configs/sim.yaml
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/soak --duration-s 30 --seed 1 --instance 172
+                 --bin-dir $<TARGET_FILE_DIR:stickies-supervisor> --config ${PROJECT_SOURCE_DIR}/configs/sim.yaml
                  --out ${CMAKE_BINARY_DIR}/test-out/soak --check --max-lost-fraction 0.01)
 set_tests_properties(soak.short PROPERTIES LABELS soak TIMEOUT 400 RUN_SERIAL TRUE)
 # The loop as nobody (setpriv when run as root): shm, LCM and recording need no privilege.

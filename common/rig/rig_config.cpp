@@ -43,12 +43,13 @@ Vec3 vec3(const Config& c, const std::string& key, const Vec3& fallback) {
   return Vec3(v[0], v[1], v[2]);
 }
 
-std::string resolvePath(const Config& c, const std::string& path) {
+// Relative to the folder of the file that wrote `key` (a later --config layer, or the first file).
+std::string resolvePath(const Config& c, const std::string& key, const std::string& path) {
   namespace fs = std::filesystem;
   const fs::path p(path);
   if (p.is_absolute()) return path;
   std::error_code ec;
-  const fs::path file(c.file());
+  const fs::path file(c.fileOf(key));
   if (fs::is_regular_file(file, ec)) return (file.parent_path() / p).string();
   return path;
 }
@@ -145,7 +146,7 @@ Trajectory parseTrajectory(const Config& c) {
   }
   if (type == "csv") {
     c.rejectUnknown({"type", "path"});
-    const std::string path = resolvePath(c, c.get<std::string>("path"));
+    const std::string path = resolvePath(c, "path", c.get<std::string>("path"));
     try {
       return Trajectory::fromCsv(path);
     } catch (const TrajectoryError& e) {
@@ -170,7 +171,7 @@ RigConfig parseRigConfig(const Config& rig) {
   const Config plane = rig.sectionOr("plane");
   plane.rejectUnknown({"texture", "texture_encoding", "black_level", "width_mm", "content_rect_mm", "position_mm",
                     "rotation_deg", "motion"});
-  out.texture_path = resolvePath(plane, plane.get<std::string>("texture", def.texture_path));
+  out.texture_path = resolvePath(plane, "texture", plane.get<std::string>("texture", def.texture_path));
   out.texture_where = plane.where("texture");
   const std::string enc = plane.get<std::string>("texture_encoding", "srgb");
   if (enc == "srgb") out.texture_encoding = TextureEncoding::kSrgb;

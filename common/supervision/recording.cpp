@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "util/config.h"
+
 namespace stickies::supervision {
 
 std::string loggerUrl(const std::string& url) {
@@ -23,18 +25,29 @@ std::string loggerUrl(const std::string& url) {
 }
 
 std::vector<Command> loggerCommands(const std::string& logger_program, const std::string& control_url,
-                                    const std::string& bulk_url, const std::string& out_dir) {
+                                    const std::string& bulk_url, const std::string& out_dir,
+                                    const LoggerRotation& rotation) {
   const std::filesystem::path dir(out_dir);
   const auto one = [&](const char* name, const std::string& url, const char* file) {
-    return Command{name, {logger_program, "--lcm-url=" + loggerUrl(url), "-f", "-q", "-m", "4000", (dir / file).string()}};
+    Command c{name, {logger_program, "--lcm-url=" + loggerUrl(url)}};
+    if (!rotation.splits()) {
+      c.argv.push_back("-f");
+    } else {
+      // lcm-logger: --split-mb needs -i or --rotate, and -i precludes -f.
+      c.argv.push_back(rotation.rotate > 0 ? "--rotate=" + std::to_string(rotation.rotate) : "-i");
+      c.argv.push_back("--split-mb=" + formatNumber(rotation.split_mb));
+    }
+    c.argv.insert(c.argv.end(), {"-q", "-m", "4000", (dir / file).string()});
+    return c;
   };
   return {one("logger", control_url, "loop.lcmlog"), one("bulk_logger", bulk_url, "frames.lcmlog")};
 }
 
-Command analyzeCommand(const std::string& bin_dir, const std::string& out_dir, const std::string& config_path,
-                       const std::vector<std::string>& sets) {
-  Command c{"analyze", {bin_dir + "/stickies-analyze", (std::filesystem::path(out_dir) / "loop.lcmlog").string(),
-                        "--config", config_path, "--out", out_dir}};
+Command analyzeCommand(const std::string& bin_dir, const std::string& out_dir,
+                       const std::vector<std::string>& config_paths, const std::vector<std::string>& sets) {
+  Command c{"analyze", {bin_dir + "/stickies-analyze", (std::filesystem::path(out_dir) / "loop.lcmlog").string()}};
+  for (const std::string& p : config_paths) c.argv.insert(c.argv.end(), {"--config", p});
+  c.argv.insert(c.argv.end(), {"--out", out_dir});
   for (const std::string& o : sets) c.argv.insert(c.argv.end(), {"--set", o});
   return c;
 }

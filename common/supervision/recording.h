@@ -16,6 +16,18 @@ namespace stickies::supervision {
 /// recv_buf_size already in the URL is kept.
 std::string loggerUrl(const std::string& url);
 
+/// lcm-logger's rotation (run.logger_split_mb, run.logger_rotate) for long
+/// runs. split_mb 0: one file per URL, as above. split_mb > 0: a new file
+/// once one exceeds split_mb MB; rotate N > 0 keeps N files (FILE.0 the
+/// newest, lcm-logger --rotate), rotate 0 keeps all (FILE.00, FILE.01, ...,
+/// lcm-logger -i). A split log is not one file: stickies-analyze does not
+/// run over it at the end.
+struct LoggerRotation {
+  double split_mb = 0.0;  ///< MB (lcm-logger's, can be fractional); 0 = off
+  int rotate = 0;         ///< files kept with split_mb > 0; 0 = all
+  bool splits() const { return split_mb > 0.0; }
+};
+
 struct Command {
   std::string name;
   std::vector<std::string> argv;
@@ -24,10 +36,12 @@ struct Command {
 /// "logger" and "bulk_logger". -m 4000: lcm-logger's default 100 MB of
 /// unwritten messages overflows with inline frames on a loaded machine.
 std::vector<Command> loggerCommands(const std::string& logger_program, const std::string& control_url,
-                                    const std::string& bulk_url, const std::string& out_dir);
+                                    const std::string& bulk_url, const std::string& out_dir,
+                                    const LoggerRotation& rotation = {});
 
-/// stickies-analyze over DIR/loop.lcmlog with the run's config and overrides.
-Command analyzeCommand(const std::string& bin_dir, const std::string& out_dir, const std::string& config_path,
+/// stickies-analyze over DIR/loop.lcmlog with the run's configs (one --config
+/// each, in order) and overrides.
+Command analyzeCommand(const std::string& bin_dir, const std::string& out_dir, const std::vector<std::string>& config_paths,
                        const std::vector<std::string>& sets);
 
 }  // namespace stickies::supervision

@@ -106,6 +106,12 @@ RecordingConfig parseRecording(const Config& root) {
   r.logger_queue = run.get<int>("logger_queue_capacity", r.logger_queue);
   if (r.logger_queue < 30)
     throw ConfigError(run.where("logger_queue_capacity") + ": must be at least 30 (LCM's own per-subscription queue)");
+  r.rotation.split_mb = run.get<double>("logger_split_mb", 0.0);
+  if (r.rotation.split_mb < 0) throw ConfigError(run.where("logger_split_mb") + ": must be >= 0 MB (0: one file)");
+  r.rotation.rotate = run.get<int>("logger_rotate", 0);
+  if (r.rotation.rotate < 0) throw ConfigError(run.where("logger_rotate") + ": must be >= 0 files (0: keep all)");
+  if (run.has("logger_rotate") && !r.rotation.splits())
+    throw ConfigError(run.where("logger_rotate") + ": needs run.logger_split_mb > 0 (lcm-logger rotates split files)");
   return r;
 }
 

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "supervision/progress_watch.h"
+#include "supervision/recording.h"
 #include "util/config.h"
 
 namespace stickies::supervision {
@@ -62,6 +63,7 @@ struct RecordingConfig {
   std::string logger = "lcm-logger";
   int logger_nice = -10;         ///< [-20, 19]; lowering it needs CAP_SYS_NICE
   int logger_queue = 65536;      ///< LCM per-subscription queue of the loggers, >= 30
+  LoggerRotation rotation;       ///< run.logger_split_mb (MB, > 0) and run.logger_rotate (files, >= 0)
 };
 
 struct SupervisorConfig {

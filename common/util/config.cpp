@@ -61,7 +61,25 @@ Config Config::load(const std::string& path) {
   return parse(ss.str(), path);
 }
 
-Config Config::parse(const std::string& text, const std::string& name) {
+Config Config::load(const std::vector<std::string>& paths) {
+  if (paths.empty()) throw ConfigError("<no config>: no file to load");
+  Config c;
+  for (size_t i = 0; i < paths.size(); ++i) {
+    std::ifstream in(paths[i]);
+    if (!in) throw ConfigError(paths[i] + ": cannot open the file");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    Config layer = parseLayer(ss.str(), paths[i]);
+    if (i == 0)
+      c = std::move(layer);
+    else
+      c.overlay(layer);
+  }
+  if (c.has(kRunInstanceKey)) c.deriveInstanceKeys();
+  return c;
+}
+
+Config Config::parseLayer(const std::string& text, const std::string& name) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -70,9 +88,68 @@ Config Config::parse(const std::string& text, const std::string& name) {
   }
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   if (!root.IsMap()) throw ConfigError(name + ": the top level must be a map of keys");
-  Config c(root, name, "");
+  return Config(root, name, "", std::make_shared<Origins>());
+}
+
+Config Config::parse(const std::string& text, const std::string& name) {
+  Config c = parseLayer(text, name);
   if (c.has(kRunInstanceKey)) c.deriveInstanceKeys();
   return c;
+}
+
+void Config::overlay(const Config& top) {
+  if (!path_.empty() || !top.path_.empty()) throw ConfigError(where("") + ": only a whole config can be layered");
+  // Copies of a Config share the YAML tree: this one's layers must not show through them.
+  node_ = YAML::Clone(node_);
+  origins_ = std::make_shared<Origins>(*origins_);
+  mergeMap(node_, top.node_, "", top);
+}
+
+void Config::mergeMap(YAML::Node base, const YAML::Node& top, const std::string& path, const Config& from) {
+  for (const auto& kv : top) {
+    if (!kv.first.IsScalar())
+      throw ConfigError(from.file_ + (path.empty() ? "" : ": " + path) + ": a key must be a plain name, got " +
+                        show(kv.first));
+    const std::string k = kv.first.Scalar();
+    const std::string full = path.empty() ? k : path + "." + k;
+    const YAML::Node& cbase = base;  // const operator[] does not insert
+    const YAML::Node existing = cbase[k];
+    if (kv.second.IsMap() && existing.IsDefined() && existing.IsMap()) {
+      mergeMap(base[k], kv.second, full, from);
+    } else {
+      base[k] = YAML::Clone(kv.second);
+      setOrigin(full, from.fileOf(full));
+    }
+  }
+}
+
+void Config::setOrigin(const std::string& full_key, const std::string& file) {
+  // What was recorded below this key belongs to the value it replaces.
+  for (auto it = origins_->lower_bound(full_key); it != origins_->end() && it->first.rfind(full_key, 0) == 0;) {
+    const char next = it->first.size() > full_key.size() ? it->first[full_key.size()] : '\0';
+    if (next == '\0' || next == '.' || next == '[')
+      it = origins_->erase(it);
+    else
+      ++it;
+  }
+  (*origins_)[full_key] = file;
+}
+
+std::string Config::fullKey(const std::string& key) const {
+  return path_.empty() ? key : (key.empty() ? path_ : path_ + "." + key);
+}
+
+std::string Config::fileOf(const std::string& key) const {
+  if (origins_->empty()) return file_;
+  std::string k = fullKey(key);
+  while (!k.empty()) {
+    const auto it = origins_->find(k);
+    if (it != origins_->end()) return it->second;
+    const auto cut = k.find_last_of(".[");
+    if (cut == std::string::npos) break;
+    k.resize(cut);
+  }
+  return file_;
 }
 
 void Config::deriveInstanceKeys() {
@@ -121,10 +198,7 @@ void Config::rejectUnknown(const std::vector<std::string>& known, const std::str
   }
 }
 
-std::string Config::where(const std::string& key) const {
-  const std::string full = path_.empty() ? key : (key.empty() ? path_ : path_ + "." + key);
-  return file_ + ": " + full;
-}
+std::string Config::where(const std::string& key) const { return fileOf(key) + ": " + fullKey(key); }
 
 YAML::Node Config::lookup(const std::string& key) const {
   // Note: yaml-cpp's Node::operator= assigns *into* the referenced node;
@@ -156,11 +230,11 @@ Config Config::section(const std::string& key) const {
   const YAML::Node n = lookup(key);
   if (!n.IsDefined() || n.IsNull()) throw ConfigError(where(key) + ": missing section");
   if (!n.IsMap()) throw ConfigError(where(key) + ": expected a map, got " + show(n));
-  return Config(n, file_, path_.empty() ? key : path_ + "." + key);
+  return Config(n, file_, fullKey(key), origins_);
 }
 
 Config Config::sectionOr(const std::string& key) const {
-  if (!has(key)) return Config(YAML::Node(YAML::NodeType::Map), file_, path_.empty() ? key : path_ + "." + key);
+  if (!has(key)) return Config(YAML::Node(YAML::NodeType::Map), file_, fullKey(key), origins_);
   return section(key);
 }
 
@@ -172,8 +246,8 @@ std::vector<Config> Config::list(const std::string& key) const {
   std::vector<Config> out;
   for (size_t i = 0; i < n.size(); ++i) {
     const std::string path = base + "[" + std::to_string(i) + "]";
-    if (!n[i].IsMap()) throw ConfigError(file_ + ": " + path + ": expected a map, got " + show(n[i]));
-    out.push_back(Config(n[i], file_, path));
+    if (!n[i].IsMap()) throw ConfigError(fileOf(key) + ": " + path + ": expected a map, got " + show(n[i]));
+    out.push_back(Config(n[i], file_, path, origins_));
   }
   return out;
 }
@@ -216,6 +290,7 @@ void Config::applyOverride(const std::string& assignment) {
     cur.reset(next);
   }
   cur[parts.back()] = value;
+  setOrigin(fullKey(key), file_);
   // An override of a derived key, or of its section as a whole, wins over run.instance.
   for (const InstanceKey& k : instanceKeys()) {
     const std::string dk = k.key;

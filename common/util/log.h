@@ -11,4 +11,9 @@ namespace stickies {
 /// unknown level name.
 bool setupLogging(const std::string& level, const std::string& name = "stickies");
 
+/// Also writes the log to `path` (appended; its folder made), in the same
+/// pattern, flushed at every info line and above. Call after setupLogging,
+/// before other threads log. False with `err` when the file cannot be opened.
+bool logToFile(const std::string& path, std::string* err);
+
 }  // namespace stickies

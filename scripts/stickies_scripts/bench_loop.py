@@ -9,7 +9,7 @@ import sys
 import threading
 import time
 
-from . import instance, lcmlog, procs
+from . import cli, instance, lcmlog, procs
 
 STAGES = ["capture", "surface_in", "surface", "fiducial_in", "fiducial", "controller_in", "controller",
           "projector", "capture_to_command"]
@@ -139,7 +139,7 @@ def run_rate(i, fps, a, n_rates):
     out = os.path.join(a.out, f"fps{tag}")
     subprocess.run(["rm", "-rf", out], check=True)
     os.makedirs(out)
-    sets = [f"rig.camera_fps={fps:g}", f"run.duration_s={a.seconds:g}", f"run.out={out}"] + a.sets
+    sets = [f"rig.camera_fps={fps:g}", f"run.duration_s={a.duration_s:g}", f"run.out={out}"] + a.sets
     inst = instance.resolve(a.bin, a.config, a.instance + i, ["rig.clock=realtime"] + sets)
     sets = [inst.set, "rig.clock=realtime"] + sets
     config = a.config
@@ -151,7 +151,7 @@ def run_rate(i, fps, a, n_rates):
     if a.chrt > 0:
         cmd = ["chrt", "-f", str(a.chrt)] + cmd
     load0 = os.getloadavg()[0]
-    log(f"[{i + 1}/{n_rates}] {fps:g} fps, {a.seconds:g} s real time, ports {inst.port}/{inst.bulk_port}, "
+    log(f"[{i + 1}/{n_rates}] {fps:g} fps, {a.duration_s:g} s real time, ports {inst.port}/{inst.bulk_port}, "
         f"load {load0:.2f} -> {out}/ (supervisor output: {out}/supervisor.log)")
     samples, stop = [], threading.Event()
     t_start = time.monotonic()
@@ -220,10 +220,10 @@ def run_rate(i, fps, a, n_rates):
 
 def main(args=None):
     ap = argparse.ArgumentParser(prog="scripts/bench-loop")
-    ap.add_argument("--seconds", type=float, default=10.0)
+    cli.add_duration_s(ap, 10.0, "real time per rate", old=[("--seconds", 1.0)])
     ap.add_argument("--fps", default="400,750,1000")
     ap.add_argument("--out", default="out/bench-loop")
-    ap.add_argument("--bin", default=os.environ.get("STICKIES_BIN", "build/bin"))
+    cli.add_bin_dir(ap)
     ap.add_argument("--config", default="configs/sim.yaml")
     ap.add_argument("--instance", type=int, default=None,
                     help=f"run.instance of the first rate, +1 a rate (default {DEFAULT_INSTANCE})")
@@ -240,7 +240,7 @@ def main(args=None):
     results = [run_rate(i, fps, a, len(rates)) for i, fps in enumerate(rates)]
 
     header = ["metric"] + [f"{r['fps']:g}fps" for r in results]
-    lines = [f"# bench-loop: realtime, {a.seconds:g} s per rate, {a.config}"
+    lines = [f"# bench-loop: realtime, {a.duration_s:g} s per rate, {a.config}"
              f"{', SCHED_FIFO ' + str(a.chrt) if a.chrt > 0 else ''}, "
              f"{time.strftime('%Y-%m-%d %H:%M:%S UTC', time.gmtime())}, {os.cpu_count()} CPUs"]
     lines.append(f"{header[0]:<28}" + "".join(f"{h:>12}" for h in header[1:]))

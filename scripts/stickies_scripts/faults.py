@@ -8,7 +8,7 @@ import subprocess
 import sys
 import time
 
-from . import fault_eval, frames, instance, lcmlog, lcmtypes, procs, supervision
+from . import cli, fault_eval, frames, instance, lcmlog, lcmtypes, procs, supervision
 
 PIPELINE = ["capture", "surface_tracker", "fiducial_tracker", "controller", "projector"]
 ALL = ([f"kill9_{s}" for s in PIPELINE] + [f"stop_{s}" for s in PIPELINE] +
@@ -104,7 +104,7 @@ def run_one(i, name, a, types):
     subprocess.run(["rm", "-rf", out], check=True)
     os.makedirs(out)
     inst = instance.resolve(a.bin, a.config, a.instance + i, a.sets)
-    sets = [inst.set, "rig.clock=realtime", f"run.duration_s={a.seconds}", f"run.out={os.path.abspath(out)}",
+    sets = [inst.set, "rig.clock=realtime", f"run.duration_s={a.duration_s}", f"run.out={os.path.abspath(out)}",
             f"rig.motion={a.motion}"]
     if name == "stop_fast":
         sets += ["heartbeat.period_s=0.01", "supervisor.liveness_timeout_s=0.05", "supervisor.startup_grace_s=1.5",
@@ -117,7 +117,7 @@ def run_one(i, name, a, types):
     argv = [os.path.join(a.bin, "stickies-supervisor"), "--config", a.config, "--log-level", "info"]
     for s in sets:
         argv += ["--set", s]
-    log(f"{name}: running ({a.seconds:g} s real time, ports {inst.port}/{inst.bulk_port})")
+    log(f"{name}: running ({a.duration_s:g} s real time, ports {inst.port}/{inst.bulk_port})")
     with open(os.path.join(out, "supervisor.log"), "w") as lf:
         sup = subprocess.Popen(argv, stdout=lf, stderr=subprocess.STDOUT)
     note, t_fault = "", None
@@ -127,7 +127,7 @@ def run_one(i, name, a, types):
         elif name != "leave":
             time.sleep(2.0)  # past every service's startup grace (3 s from its start)
             t_fault, note = inject(name, sup, inst, a)
-        sup.wait(timeout=a.seconds + 60)
+        sup.wait(timeout=a.duration_s + 60)
     except subprocess.TimeoutExpired:
         sup.kill()
         sup.wait()
@@ -146,12 +146,12 @@ def main(args=None):
     ap = argparse.ArgumentParser(prog="scripts/faults")
     ap.add_argument("--only", default=",".join(ALL))
     ap.add_argument("--out", default="out/faults")
-    ap.add_argument("--bin", default=os.environ.get("STICKIES_BIN", "build/bin"))
+    cli.add_bin_dir(ap)
     ap.add_argument("--config", default="configs/sim.yaml")
     ap.add_argument("--instance", type=int, default=None,
                     help=f"run.instance of the first fault, +1 a fault (default {DEFAULT_INSTANCE})")
     ap.add_argument("--port", type=int, default=None, help="the first fault's control port (instead of --instance)")
-    ap.add_argument("--seconds", type=float, default=6.0)
+    cli.add_duration_s(ap, 6.0, "real time per fault", old=[("--seconds", 1.0)])
     ap.add_argument("--motion", default="static",
                     help="rig.motion of every run (static: a sheet held still; a moving sheet cannot be re-initialised)")
     ap.add_argument("--set", action="append", default=[], dest="sets")

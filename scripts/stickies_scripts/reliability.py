@@ -7,6 +7,8 @@ import subprocess
 import sys
 import time
 
+from . import cli
+
 
 def log(msg):
     print(f"reliability: {msg}", file=sys.stderr, flush=True)
@@ -15,7 +17,7 @@ def log(msg):
 def main(args=None):
     ap = argparse.ArgumentParser(prog="scripts/reliability")
     ap.add_argument("--fuzz-runs", type=int, default=1000000)
-    ap.add_argument("--soak-minutes", type=float, default=10.0)
+    cli.add_duration_s(ap, 600.0, "the soak's length", old=[("--soak-minutes", 60.0)])
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--no-fuzz", action="store_true")
     ap.add_argument("--no-soak", action="store_true")
@@ -41,8 +43,8 @@ def main(args=None):
 
     soak_dir = os.path.join(a.out, "soak")
     if not a.no_soak:
-        log(f"scripts/soak --minutes {a.soak_minutes:g} --seed {a.seed}")
-        subprocess.run(["scripts/soak", "--minutes", str(a.soak_minutes), "--seed", str(a.seed), "--out", soak_dir],
+        log(f"scripts/soak --duration-s {a.duration_s:g} --seed {a.seed}")
+        subprocess.run(["scripts/soak", "--duration-s", str(a.duration_s), "--seed", str(a.seed), "--out", soak_dir],
                        stdout=subprocess.DEVNULL)
     soak = None
     if os.path.exists(os.path.join(soak_dir, "summary.json")):

@@ -12,7 +12,7 @@ import threading
 import time
 
 from . import frames as fr
-from . import instance, lcmlog, procs, soak_eval
+from . import cli, instance, lcmlog, procs, soak_eval
 
 FIRST_S = 5.0          # past the start-up init and every service's startup grace (3 s)
 HOLD_S = 0.5           # rig.hold_s: the trajectory's t=0 is this long after the rig starts
@@ -183,12 +183,12 @@ def check(rc, results, summary, max_lost_fraction):
 
 def main(args=None):
     ap = argparse.ArgumentParser(prog="scripts/soak")
-    ap.add_argument("--minutes", type=float, default=10.0)
+    cli.add_duration_s(ap, 600.0, "the soak's length", old=[("--minutes", 60.0)])
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--out", default="out/soak")
     ap.add_argument("--instance", type=int, default=None, help=f"run.instance (default {DEFAULT_INSTANCE})")
     ap.add_argument("--port", type=int, default=None, help="the control port (instead of --instance)")
-    ap.add_argument("--bin", default=os.environ.get("STICKIES_BIN", "build/bin"))
+    cli.add_bin_dir(ap)
     ap.add_argument("--config", default="configs/sim.yaml")
     ap.add_argument("--gap", default="4,8", help="seconds between faults: uniform in [a, b]")
     ap.add_argument("--check", action="store_true")
@@ -203,7 +203,7 @@ def main(args=None):
     subprocess.run(["rm", "-rf", out], check=True)
     os.makedirs(os.path.join(out, "counts"))
 
-    run_s = max(FIRST_S + 4.0, a.minutes * 60.0)
+    run_s = max(FIRST_S + 4.0, a.duration_s)
     schedule = soak_eval.schedule(a.seed, FIRST_S, run_s, gap_lo, gap_hi)
     log(f"{len(schedule)} faults in {run_s:g} s of loop time (seed {a.seed})")
     traj = os.path.join(out, "trajectory.csv")
@@ -286,7 +286,7 @@ def main(args=None):
         pub, files = soak_eval.published(os.path.join(out, "counts"), port)
         comp[which] = soak_eval.completeness(lcmlog.channel_counts(os.path.join(out, path)) or {}, pub, files)
     summary = {
-        "minutes": a.minutes, "seed": a.seed, "supervisor_exit": rc, "loop_s": run_s,
+        "minutes": a.duration_s / 60.0, "duration_s": a.duration_s, "seed": a.seed, "supervisor_exit": rc, "loop_s": run_s,
         "load_1m_start": load0, "load_1m_end": load1, "cpus": os.cpu_count(),
         "frames": len(rows), "fps": fps,
         "faults_injected": len(results), "faults_survived": sum(r["survived"] for r in results),

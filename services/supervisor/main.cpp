@@ -1,5 +1,5 @@
 // stickies-supervisor: starts every service of a config as a child process
-// (argv, never a shell), passes each the same --config and --set overrides,
+// (argv, never a shell), passes each the same --config files and --set overrides,
 // and stops them all, in reverse order, when the main service (the one with
 // `main: true`, rig_sim in the sim configs) finishes or on SIGINT/SIGTERM.
 // With run.out=DIR the run is self-contained: lcm-logger records the control
@@ -34,6 +34,7 @@
 #include "status_cli.h"
 #include "stickies/supervisor_request_t.hpp"
 #include "supervisor.h"
+#include "systemd_notify.h"
 #include "support/lcm_node.h"
 #include "support/publish_counts.h"
 #include "support/service_main.h"
@@ -49,8 +50,8 @@ std::atomic<bool> g_stop{false};
 extern "C" void onSupervisorSignal(int) { g_stop.store(true); }
 
 struct Options {
-  std::string config_path, level = "info", bin = supervisor::selfDir(), host;
-  std::vector<std::string> sets, allowed_dirs;
+  std::string level = "info", bin = supervisor::selfDir(), host;
+  std::vector<std::string> config_paths, sets, allowed_dirs;
   bool analyze = true, status = false, reinit = false, print_config = false;
   std::string start, stop, restart;  ///< a service of a running loop
 };
@@ -60,8 +61,8 @@ int oneShot(const Options& o) {
   try {
     support::LcmUrls urls;
     Channels ch;
-    if (!o.config_path.empty()) {
-      const Config root = support::loadConfig(o.config_path, o.sets);
+    if (!o.config_paths.empty()) {
+      const Config root = support::loadConfig(o.config_paths, o.sets);
       urls = support::parseLcmUrls(root);
       ch = parseChannels(root);
     }
@@ -86,7 +87,7 @@ int runLoop(Options o) {
   Channels channels;
   std::optional<supervisor::ReinitSettings> reinit_settings;
   try {
-    root = support::loadConfig(o.config_path, o.sets);
+    root = support::loadConfig(o.config_paths, o.sets);
     cfg = supervision::parseSupervisorConfig(root, o.bin, o.host);
     channels = parseChannels(root);
     urls = support::parseLcmUrls(root);
@@ -99,7 +100,8 @@ int runLoop(Options o) {
     spdlog::error("supervisor: {}", e.what());
     return 2;
   }
-  const std::string abs_config = fs::absolute(o.config_path).string();
+  std::vector<std::string> abs_configs;
+  for (const std::string& p : o.config_paths) abs_configs.push_back(fs::absolute(p).string());
   std::unique_ptr<support::LcmEndpoint> lcm;
   try {
     lcm = std::make_unique<support::LcmEndpoint>(urls.control);
@@ -121,20 +123,26 @@ int runLoop(Options o) {
   children.reserve(cfg.services.size());
   for (const supervision::ServiceSpec& s : cfg.services) {
     std::vector<std::string> a = s.argv;
-    a.insert(a.end(), {"--config", abs_config, "--name", s.name, "--log-level", o.level});
+    for (const std::string& p : abs_configs) a.insert(a.end(), {"--config", p});
+    a.insert(a.end(), {"--name", s.name, "--log-level", o.level});
     for (const std::string& set : o.sets) a.insert(a.end(), {"--set", set});
     children.emplace_back(s, supervisor::ChildProcess(s.name, a));
   }
   supervisor::Supervisor sup(children, cfg.policy, channels, *lcm, o.host.empty() ? support::hostName() : o.host,
                             reinit_settings);
   int rc = 1;
-  if (sup.startAll()) rc = sup.run(g_stop);
+  if (sup.startAll()) {
+    supervisor::notifySystemd("READY=1");
+    const supervisor::SystemdWatchdog watchdog(urls.control, channels.supervisor);
+    rc = sup.run(g_stop);
+  }
+  supervisor::notifySystemd("STOPPING=1");
   sup.stopAll();
   recording.stop();
   if (sup.safe()) spdlog::error("supervisor: exit {} (SAFE)", rc);
   if (recording.enabled() && o.analyze && sup.mainDone()) {
     std::string err;
-    if (!recording.analyze(abs_config, o.sets, &err)) {
+    if (!recording.analyze(abs_configs, o.sets, &err)) {
       spdlog::error("supervisor: {}", err);
       rc = rc ? rc : 1;
     }
@@ -145,7 +153,8 @@ int runLoop(Options o) {
 int runSupervisor(int argc, char** argv) {
   CLI::App app{"stickies supervisor: starts the services of a config, keeps them alive, stops them together"};
   Options o;
-  app.add_option("--config", o.config_path, "YAML config (configs/sim.yaml)");
+  app.add_option("--config", o.config_paths, "YAML config (configs/sim.yaml); repeatable: later files override earlier ones")
+      ->allow_extra_args(false);  // one file per --config: a value after it is not another layer
   app.add_option("--allowed-config-dir", o.allowed_dirs,
                  "refuse a --config outside this folder (repeatable; symbolic links and .. resolved first)");
   app.add_option("--set", o.sets, "override a config key: key.sub=value (repeatable; passed to every service)");
@@ -155,7 +164,7 @@ int runSupervisor(int argc, char** argv) {
   app.add_flag("!--no-analyze", o.analyze, "with run.out: do not run stickies-analyze at the end");
   app.add_flag("--reinit", o.reinit, "ask the supervisor that owns re-initialisation for one now (URL from --config, else the default)");
   app.add_flag("--status", o.status, "listen for a second on STICKIES_SUPERVISOR and print the live table (no --config: default URL)");
-  app.add_flag("--print-config", o.print_config, "print the effective config (file, --set overrides, run.instance) and exit");
+  app.add_flag("--print-config", o.print_config, "print the effective config (files merged, --set overrides, run.instance) and exit");
   app.add_option("--stop", o.stop, "stop this service of a running loop; it stays stopped until --start (with --host: on that host)");
   app.add_option("--start", o.start, "start this stopped service of a running loop");
   app.add_option("--restart", o.restart, "restart this service of a running loop now");
@@ -166,16 +175,16 @@ int runSupervisor(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   setupLogging(o.level, "supervisor");
-  if (!o.config_path.empty() && !o.allowed_dirs.empty()) {
+  for (const std::string& path : o.allowed_dirs.empty() ? std::vector<std::string>{} : o.config_paths) {
     std::string why;
-    if (!supervisor::configPathAllowed(o.config_path, o.allowed_dirs, &why)) {
+    if (!supervisor::configPathAllowed(path, o.allowed_dirs, &why)) {
       spdlog::error("supervisor: {}", why);
       return 2;
     }
   }
-  if (o.print_config) return support::printConfig(o.config_path, o.sets);
+  if (o.print_config) return support::printConfig(o.config_paths, o.sets);
   if (o.status || o.reinit || !o.stop.empty() || !o.start.empty() || !o.restart.empty()) return oneShot(o);
-  if (o.config_path.empty()) {
+  if (o.config_paths.empty()) {
     spdlog::error("supervisor: --config is required (or --status)");
     return 2;
   }

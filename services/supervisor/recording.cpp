@@ -1,5 +1,7 @@
 #include "recording.h"
 
+#include "util/log.h"
+
 #include <signal.h>
 
 #include <chrono>
@@ -39,6 +41,10 @@ bool Recording::start(const Config& root, const std::string& control_url, const 
     return false;
   }
   std::ofstream(fs::path(cfg_.out_dir) / "config.yaml") << YAML::Dump(root.node()) << "\n";
+  // The services write DIR/logs/NAME.log themselves (support/service_main.h); this is the supervisor's.
+  std::string log_err;
+  if (!logToFile((fs::path(cfg_.out_dir) / "logs" / "supervisor.log").string(), &log_err))
+    spdlog::warn("supervisor: no log file in run.out: {}", log_err);
   // run.logger_queue_capacity: LCM queues at most 30 messages per
   // subscription between its receive thread and lcm_handle(), then drops
   // them silently; lcm-logger never raises that, so the preload module
@@ -51,7 +57,8 @@ bool Recording::start(const Config& root, const std::string& control_url, const 
     spdlog::warn("supervisor: {} not found: lcm-logger keeps LCM's 30-message queue and may lose records under load",
                  queue_module.string());
   const char* preload = std::getenv("LD_PRELOAD");
-  const auto commands = supervision::loggerCommands(findOnPath(cfg_.logger), control_url, bulk_url, cfg_.out_dir);
+  const auto commands = supervision::loggerCommands(findOnPath(cfg_.logger), control_url, bulk_url, cfg_.out_dir,
+                                                    cfg_.rotation);
   loggers_.reserve(commands.size());  // no reallocation moves a started process
   for (const supervision::Command& c : commands) {
     ChildProcess& l = loggers_.emplace_back(c.name, c.argv);
@@ -84,8 +91,12 @@ void Recording::stop() {
   }
 }
 
-bool Recording::analyze(const std::string& config_path, const std::vector<std::string>& sets, std::string* err) const {
-  const supervision::Command c = supervision::analyzeCommand(bin_, cfg_.out_dir, config_path, sets);
+bool Recording::analyze(const std::vector<std::string>& config_paths, const std::vector<std::string>& sets, std::string* err) const {
+  if (cfg_.rotation.splits()) {  // stickies-analyze reads one log file
+    spdlog::info("supervisor: run.logger_split_mb: the log is split into several files; stickies-analyze not run");
+    return true;
+  }
+  const supervision::Command c = supervision::analyzeCommand(bin_, cfg_.out_dir, config_paths, sets);
   ChildProcess analyzer(c.name, c.argv);
   if (!analyzer.start(err)) return false;
   while (!analyzer.poll()) std::this_thread::sleep_for(std::chrono::milliseconds(50));

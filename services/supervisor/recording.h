@@ -1,7 +1,8 @@
 #pragma once
-// A recorded run (run.out=DIR): the folder, the merged config, the two
-// lcm-loggers around the services, and stickies-analyze after them
-// (commands: common/supervision/recording.h).
+// A recorded run (run.out=DIR): the folder, the merged config, the
+// supervisor's log (DIR/logs/supervisor.log; each service writes its own
+// DIR/logs/NAME.log), the two lcm-loggers around the services, and
+// stickies-analyze after them (commands: common/supervision/recording.h).
 #include <optional>
 #include <string>
 #include <vector>
@@ -32,8 +33,9 @@ class Recording {
              int* exit_code);
   /// Lets the loggers write what is still in flight, then stops them.
   void stop();
-  /// Runs stickies-analyze over the log; false with `err` when it cannot start or fails.
-  bool analyze(const std::string& config_path, const std::vector<std::string>& sets, std::string* err) const;
+  /// Runs stickies-analyze over the log (not over a split one:
+  /// run.logger_split_mb); false with `err` when it cannot start or fails.
+  bool analyze(const std::vector<std::string>& config_paths, const std::vector<std::string>& sets, std::string* err) const;
 
  private:
   supervision::RecordingConfig cfg_;

@@ -15,10 +15,13 @@
 
 namespace stickies::support {
 
-LcmUrls parseLcmUrls(const Config& root) {
+LcmUrls parseLcmUrls(const Config& root) { return parseLcmUrls(root, std::getenv("LCM_DEFAULT_URL")); }
+
+LcmUrls parseLcmUrls(const Config& root, const char* lcm_default_url) {
   LcmUrls u;
   const Config s = root.sectionOr("lcm");
-  u.control = s.get<std::string>("url", u.control);
+  const bool from_env = !s.has("url") && lcm_default_url && *lcm_default_url;
+  u.control = from_env ? std::string(lcm_default_url) : s.get<std::string>("url", u.control);
   u.bulk = s.get<std::string>("bulk_url", u.bulk);
   u.local_bus = s.get<std::string>("local_bus", u.local_bus);
   if (u.local_bus != "auto" && u.local_bus != "off" && (u.local_bus.empty() || u.local_bus[0] != '/'))
@@ -28,7 +31,8 @@ LcmUrls parseLcmUrls(const Config& root) {
   if (!s.get<bool>("multi_host", false)) {
     for (const auto& [key, url] : {std::pair<const char*, const std::string*>{"url", &u.control}, {"bulk_url", &u.bulk}})
       if (lcmUrlTtl(*url) > 0)
-        throw ConfigError(s.where(key) + ": ttl=" + std::to_string(lcmUrlTtl(*url)) +
+        throw ConfigError((from_env && std::string(key) == "url" ? "LCM_DEFAULT_URL (lcm.url unset)" : s.where(key)) +
+                          ": ttl=" + std::to_string(lcmUrlTtl(*url)) +
                           " sends the loop's messages to other machines, and LCM has no authentication (anyone on "
                           "the group can command the projector); set lcm.multi_host: true to allow it "
                           "(configs/two_hosts.yaml, docs/reliability.md)");

@@ -33,14 +33,19 @@ namespace stickies::support {
 /// the same-host fast path (lcm.local_bus: "auto" = a directory in /dev/shm
 /// named after the URL, "off", or an absolute directory; see
 /// transport/local_bus.h and docs/realtime.md).
+/// lcm.url unset: LCM's convention, the environment's LCM_DEFAULT_URL, when
+/// set and not empty; else the default below (lcm.bulk_url has no variable).
 /// A URL whose ttl is above 0 reaches other machines, and LCM has no
-/// authentication: it is a ConfigError unless lcm.multi_host is true.
+/// authentication: the URL used (config, variable or default) is a
+/// ConfigError unless lcm.multi_host is true.
 struct LcmUrls {
   std::string control = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304";
   std::string bulk = "udpm://239.255.76.67:7668?ttl=0&recv_buf_size=16777216";
   std::string local_bus = "auto";
 };
 LcmUrls parseLcmUrls(const Config& root);
+/// The same with the value of LCM_DEFAULT_URL given (nullptr or "": unset).
+LcmUrls parseLcmUrls(const Config& root, const char* lcm_default_url);
 /// The ttl of an LCM URL ("...?ttl=N&..."); 0 when absent (LCM's default).
 int lcmUrlTtl(const std::string& url);
 

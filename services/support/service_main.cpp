@@ -52,15 +52,15 @@ static void applyRealtime(const Config& root, const std::string& name) {
 bool ServiceContext::stopRequested() const { return g_stop.load(std::memory_order_relaxed); }
 void requestStop() { g_stop.store(true); }
 
-Config loadConfig(const std::string& path, const std::vector<std::string>& overrides) {
-  Config c = path.empty() ? Config::parse("{}", "<no config>") : Config::load(path);
+Config loadConfig(const std::vector<std::string>& paths, const std::vector<std::string>& overrides) {
+  Config c = paths.empty() ? Config::parse("{}", "<no config>") : Config::load(paths);
   for (const std::string& o : overrides) c.applyOverride(o);
   return c;
 }
 
-int printConfig(const std::string& path, const std::vector<std::string>& overrides) {
+int printConfig(const std::vector<std::string>& paths, const std::vector<std::string>& overrides) {
   try {
-    std::printf("%s\n", YAML::Dump(loadConfig(path, overrides).node()).c_str());
+    std::printf("%s\n", YAML::Dump(loadConfig(paths, overrides).node()).c_str());
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s\n", e.what());
@@ -74,12 +74,13 @@ int runService(const std::string& name, int argc, char** argv, const std::functi
   ServiceContext ctx;
   ctx.name = name;
   std::string level = "info";
-  app.add_option("--config", ctx.config_path, "YAML config (configs/sim.yaml)");
+  app.add_option("--config", ctx.config_paths, "YAML config (configs/sim.yaml); repeatable: later files override earlier ones")
+      ->allow_extra_args(false);  // one file per --config: a value after it is not another layer
   app.add_option("--set", ctx.overrides, "override a config key: key.sub=value (repeatable)");
   app.add_option("--log-level", level, "trace, debug, info, warn, error, off");
   app.add_option("--name", ctx.name, "service name in heartbeats and logs");
   bool print_config = false;
-  app.add_flag("--print-config", print_config, "print the effective config (file, --set overrides, run.instance) and exit");
+  app.add_flag("--print-config", print_config, "print the effective config (files merged, --set overrides, run.instance) and exit");
   // Named as installed (stickies-rig-sim), not by service name (rig_sim).
   const std::string program = argc > 0 ? std::filesystem::path(argv[0]).filename().string() : "stickies " + name;
   app.set_version_flag("--version", program + " " STICKIES_VERSION);
@@ -93,9 +94,14 @@ int runService(const std::string& name, int argc, char** argv, const std::functi
   std::signal(SIGINT, onServiceSignal);
   std::signal(SIGTERM, onServiceSignal);
   std::signal(SIGPIPE, SIG_IGN);
-  if (print_config) return printConfig(ctx.config_path, ctx.overrides);
+  if (print_config) return printConfig(ctx.config_paths, ctx.overrides);
   try {
-    ctx.root = loadConfig(ctx.config_path, ctx.overrides);
+    ctx.root = loadConfig(ctx.config_paths, ctx.overrides);
+    // run.out: the run's folder holds every service's log too (DIR/logs/NAME.log).
+    const std::string out = ctx.root.sectionOr("run").get<std::string>("out", "");
+    std::string log_err;
+    if (!out.empty() && !logToFile((std::filesystem::path(out) / "logs" / (ctx.name + ".log")).string(), &log_err))
+      spdlog::warn("{}: no log file in run.out: {}", ctx.name, log_err);
     // heartbeat.period_s: how often every service says it is alive (the
     // supervisor's liveness_timeout_s must be a few periods).
     const Config hb = ctx.root.sectionOr("heartbeat");

@@ -43,6 +43,57 @@ add_test(NAME ecosystem.print_config_service
   COMMAND stickies-controller --config ${PROJECT_SOURCE_DIR}/configs/sim.yaml --set controller.kd=7.25 --print-config)
 set_tests_properties(ecosystem.print_config_service PROPERTIES LABELS "ecosystem" TIMEOUT 30
   PASS_REGULAR_EXPRESSION "kd: 7.25")
+# --config A --config B: B over A, --set on top, from one loader for every binary.
+add_test(NAME ecosystem.config_layers_print
+  COMMAND stickies-supervisor --config ${PROJECT_SOURCE_DIR}/configs/sim.yaml
+          --config ${PROJECT_SOURCE_DIR}/configs/window_demo.yaml --set rig.camera_fps=517 --print-config)
+set_tests_properties(ecosystem.config_layers_print PROPERTIES LABELS "ecosystem" TIMEOUT 30
+  PASS_REGULAR_EXPRESSION "backend: window.*hang_inputs: 8|hang_inputs: 8.*backend: window")
+add_test(NAME ecosystem.config_layers_later_wins
+  COMMAND stickies-config --config ${PROJECT_SOURCE_DIR}/configs/sim.yaml
+          --config ${PROJECT_SOURCE_DIR}/configs/window_demo.yaml rig.clock projector.backend run.seed)
+set_tests_properties(ecosystem.config_layers_later_wins PROPERTIES LABELS "ecosystem" TIMEOUT 30
+  PASS_REGULAR_EXPRESSION "^realtime\nwindow\n1\n$")
+add_test(NAME ecosystem.config_layers_error_names_the_layer
+  COMMAND stickies-controller --config ${PROJECT_SOURCE_DIR}/configs/sim.yaml
+          --config ${CMAKE_CURRENT_SOURCE_DIR}/bad_layer.yaml)
+set_tests_properties(ecosystem.config_layers_error_names_the_layer PROPERTIES LABELS "ecosystem" TIMEOUT 30
+  PASS_REGULAR_EXPRESSION "bad_layer.yaml: controller.kd: expected a number")
+
+# LCM_DEFAULT_URL is used when lcm.url is unset, and the ttl guard checks it
+# (accepted only with lcm.multi_host: true): a service refuses a wide one.
+add_test(NAME ecosystem.lcm_default_url_ttl_refused COMMAND stickies-controller)
+set_tests_properties(ecosystem.lcm_default_url_ttl_refused PROPERTIES LABELS "ecosystem" TIMEOUT 30
+  ENVIRONMENT "LCM_DEFAULT_URL=udpm://239.255.76.67:7667?ttl=1"
+  PASS_REGULAR_EXPRESSION "LCM_DEFAULT_URL \\(lcm.url unset\\): ttl=1")
+
 add_test(NAME ecosystem.print_config_bad_key
   COMMAND stickies-controller --config ${PROJECT_SOURCE_DIR}/configs/sim.yaml --set notakeyvalue --print-config)
 set_tests_properties(ecosystem.print_config_bad_key PROPERTIES LABELS "ecosystem" TIMEOUT 30 WILL_FAIL TRUE)
+
+# run.out=DIR holds every process's log (DIR/logs/NAME.log), and lcm-logger's
+# rotation keys (run.logger_split_mb, run.logger_rotate) split the log.
+add_test(NAME ecosystem.run_out_logs
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_out_logs.sh $<TARGET_FILE_DIR:stickies-supervisor>
+          ${PROJECT_SOURCE_DIR}/configs/sim.yaml ${CMAKE_BINARY_DIR}/test-out/run-out-logs 190)
+set_tests_properties(ecosystem.run_out_logs PROPERTIES LABELS "ecosystem" TIMEOUT 120 RUN_SERIAL TRUE)
+
+# sd_notify (READY, WATCHDOG from the loop, STOPPING) to a fake NOTIFY_SOCKET,
+# and the systemd unit's keys; only where the supervisor has libsystemd.
+if(LIBSYSTEMD_FOUND)
+  add_test(NAME ecosystem.sd_notify
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sd_notify.py $<TARGET_FILE_DIR:stickies-supervisor>
+            ${PROJECT_SOURCE_DIR}/configs/sim.yaml ${PROJECT_SOURCE_DIR}/packaging/systemd/stickies-supervisor.service 191)
+  set_tests_properties(ecosystem.sd_notify PROPERTIES LABELS "ecosystem" TIMEOUT 180 RUN_SERIAL TRUE)
+endif()
+
+# cpack -G DEB: one .deb with its dependencies; unpacked, its supervisor runs.
+add_test(NAME ecosystem.deb_package
+  COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DOUT=${CMAKE_BINARY_DIR}/test-out/deb
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/deb_package.cmake)
+set_tests_properties(ecosystem.deb_package PROPERTIES LABELS "ecosystem;heavy" TIMEOUT 600)
+# BUILD_TESTING=OFF: the services without GoogleTest and Google Benchmark.
+add_test(NAME ecosystem.no_testing_configure
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/test-out/no-testing
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/no_testing_configure.cmake)
+set_tests_properties(ecosystem.no_testing_configure PROPERTIES LABELS "ecosystem" TIMEOUT 180)

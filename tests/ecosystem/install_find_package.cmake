@@ -19,7 +19,9 @@ run(${CMAKE_COMMAND} --install ${BUILD} --prefix ${prefix})
 
 foreach(f bin/stickies-supervisor bin/stickies-surface-tracker bin/stickies-analyze
           include/stickies/frame_t.hpp include/stickies/lcmtypes/frame_t.lcm
-          share/stickies/configs/sim.yaml share/stickies/scripts/lcm-spy)
+          share/stickies/configs/sim.yaml share/stickies/scripts/lcm-spy
+          lib/sysctl.d/60-stickies.conf lib/modprobe.d/stickies-usbfs.conf
+          lib/systemd/system/stickies-supervisor.service)
   if(NOT EXISTS ${prefix}/${f})
     message(FATAL_ERROR "not installed: ${prefix}/${f}")
   endif()

@@ -45,8 +45,39 @@ TEST(LcmTtl, DefaultsAreLocal) {
   const support::LcmUrls d;
   EXPECT_EQ(support::lcmUrlTtl(d.control), 0);
   EXPECT_EQ(support::lcmUrlTtl(d.bulk), 0);
-  const support::LcmUrls parsed = support::parseLcmUrls(Config::parse("{}", "<empty>"));
+  const support::LcmUrls parsed = support::parseLcmUrls(Config::parse("{}", "<empty>"), nullptr);
   EXPECT_EQ(parsed.control, d.control);
+}
+
+// LCM's convention: LCM_DEFAULT_URL names the URL when the config does not.
+TEST(LcmTtl, LcmDefaultUrlUsedWhenLcmUrlUnset) {
+  const Config none = Config::parse("lcm: {bulk_url: 'udpm://239.255.76.67:7670?ttl=0'}", "none.yaml");
+  EXPECT_EQ(support::parseLcmUrls(none, "udpm://239.255.76.67:7669?ttl=0").control, "udpm://239.255.76.67:7669?ttl=0");
+  EXPECT_EQ(support::parseLcmUrls(none, "").control, support::LcmUrls{}.control);  // empty: unset
+  const Config set = Config::parse("lcm: {url: 'udpm://239.255.76.67:7671?ttl=0'}", "set.yaml");
+  EXPECT_EQ(support::parseLcmUrls(set, "udpm://239.255.76.67:7669?ttl=0").control, "udpm://239.255.76.67:7671?ttl=0");
+  // The one-argument form reads the environment.
+  ::setenv("LCM_DEFAULT_URL", "udpm://239.255.76.67:7673?ttl=0", 1);
+  const std::string from_env = support::parseLcmUrls(none).control;
+  ::unsetenv("LCM_DEFAULT_URL");
+  EXPECT_EQ(from_env, "udpm://239.255.76.67:7673?ttl=0");
+}
+
+// The ttl guard checks the URL used, wherever it came from.
+TEST(LcmTtl, LcmDefaultUrlAboveTtlZeroNeedsTheOptInToo) {
+  const Config none = Config::parse("{}", "none.yaml");
+  try {
+    support::parseLcmUrls(none, "udpm://239.255.76.67:7667?ttl=1");
+    FAIL() << "LCM_DEFAULT_URL with ttl=1 accepted without lcm.multi_host";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("LCM_DEFAULT_URL"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("multi_host"), std::string::npos) << e.what();
+  }
+  const Config opted = Config::parse("lcm: {multi_host: true}", "opted.yaml");
+  EXPECT_EQ(support::parseLcmUrls(opted, "udpm://239.255.76.67:7667?ttl=1").control, "udpm://239.255.76.67:7667?ttl=1");
+  // A config's own ttl=0 URL wins over a wide variable: nothing to refuse.
+  const Config local = Config::parse("lcm: {url: 'udpm://239.255.76.67:7667?ttl=0'}", "local.yaml");
+  EXPECT_NO_THROW(support::parseLcmUrls(local, "udpm://239.255.76.67:7667?ttl=5"));
 }
 
 TEST(LcmTtl, TtlAboveZeroNeedsTheMultiHostOptIn) {
@@ -69,7 +100,7 @@ TEST(LcmTtl, ShippedConfigsLocalUnlessOptedIn) {
   int n = 0, multi = 0;
   for (const auto& e : fs::recursive_directory_iterator(kSource / "configs")) {
     if (e.path().extension() != ".yaml") continue;
-    const Config c = support::loadConfig(e.path().string(), {});
+    const Config c = support::loadConfig({e.path().string()}, {});
     if (!c.has("lcm") && !c.has("services")) continue;  // rig.yaml, tracking.yaml: fragments without URLs
     ++n;
     support::LcmUrls u;

@@ -8,6 +8,7 @@
 #include <opencv2/videoio.hpp>
 #include <spdlog/spdlog.h>
 
+#include "browser_video.h"
 #include "stickies/frame_t.hpp"
 #include "util/stats.h"
 
@@ -119,11 +120,7 @@ std::vector<std::string> FrameImages::write(const std::filesystem::path& dir, in
     cv::Mat first = cv::imdecode(video_.items().begin()->second.jpeg, cv::IMREAD_COLOR);
     if (!first.empty()) {
       cv::VideoWriter vw;
-      std::string name = "observer.mp4";
-      if (!vw.open((dir / name).string(), cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps, first.size(), true)) {
-        name = "observer.avi";
-        vw.open((dir / name).string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps, first.size(), true);
-      }
+      const std::string name = openBrowserVideo(vw, dir, "observer", fps, first.size());
       if (vw.isOpened()) {
         for (const auto& [seq, of] : video_.items()) {
           cv::Mat m = cv::imdecode(of.jpeg, cv::IMREAD_COLOR);
@@ -135,7 +132,7 @@ std::vector<std::string> FrameImages::write(const std::filesystem::path& dir, in
         written.push_back(name);
         spdlog::info("{}: {} frames at {:.1f} fps", name, video_.items().size(), fps);
       } else {
-        spdlog::warn("cannot open a video writer (mp4v or MJPG) in {}", dir.string());
+        spdlog::warn("cannot open a video writer (avc1, mp4v or MJPG) in {}", dir.string());
       }
     }
   }

@@ -66,7 +66,8 @@ int main(int argc, char** argv) {
   CLI::App app{
       "stickies-analyze: report of a closed-loop run from an lcm-logger log (or live): counts, alignment and "
       "tracking RMS, latency per stage, gaps; report.json, frames.csv, observer video, snapshots, figures"};
-  std::string log_path, frames_path, config_path, out_dir, log_level = "info";
+  std::string log_path, frames_path, out_dir, log_level = "info";
+  std::vector<std::string> config_paths;
   std::string plot_script = std::string(STICKIES_SOURCE_DIR) + "/scripts/plot_loop.py", python = "/usr/bin/python3";
   std::vector<std::string> overrides;
   bool live = false, no_plot = false, fail_if_not_ok = false;
@@ -76,9 +77,10 @@ int main(int argc, char** argv) {
   app.add_option("--frames", frames_path,
                  "log of the bulk URL (STICKIES_OBSERVER, STICKIES_FRAME_RECORD); default: frames.lcmlog next to LOG")
       ->check(CLI::ExistingFile);
-  app.add_option("--config", config_path,
-                 "loop config (YAML; lcm.url, lcm.bulk_url, lcm.channels.*). Default: built-in names, then the "
-                 "run_t.config_yaml of the run")
+  app.add_option("--config", config_paths,
+                 "loop config (YAML; lcm.url, lcm.bulk_url, lcm.channels.*); repeatable: later files override. "
+                 "Default: built-in names, then the run_t.config_yaml of the run")
+      ->allow_extra_args(false)
       ->check(CLI::ExistingFile);
   app.add_option("--publish-counts", opt.publish_counts_dir,
                  "lcm.publish_counts_dir of the run, for log.records_missing; default: publish_counts/ next to LOG, "
@@ -109,7 +111,7 @@ int main(int argc, char** argv) {
 
   Config cfg;
   try {
-    if (!config_path.empty()) cfg = Config::load(config_path);
+    if (!config_paths.empty()) cfg = Config::load(config_paths);
     for (const auto& o : overrides) cfg.applyOverride(o);
     opt.channels = parseChannels(cfg);
     const Config lcm = cfg.sectionOr("lcm");
@@ -126,7 +128,7 @@ int main(int argc, char** argv) {
     spdlog::error("{}", e.what());
     return 2;
   }
-  opt.channels_from_run = config_path.empty();
+  opt.channels_from_run = config_paths.empty();
   opt.overrides = overrides;
 
   analyze::LoopAnalysis analysis(opt);

@@ -30,16 +30,17 @@ std::string value(const stickies::Config& c, const std::string& key) {
 
 int main(int argc, char** argv) {
   CLI::App app{"stickies-config: print config values as the services resolve them (run.instance included)"};
-  std::string config_path;
-  std::vector<std::string> overrides, keys;
+  std::vector<std::string> config_paths, overrides, keys;
   app.set_version_flag("--version", "stickies-config " STICKIES_VERSION);
-  app.add_option("--config", config_path, "YAML config (configs/sim.yaml); none: the built-in defaults only");
+  app.add_option("--config", config_paths,
+                 "YAML config (configs/sim.yaml); repeatable: later files override; none: the built-in defaults only")
+      ->allow_extra_args(false);
   app.add_option("--set", overrides, "override a config key: key.sub=value (repeatable)")->allow_extra_args(false);
   app.add_option("keys", keys, "dotted keys to print, one a line")->required();
   CLI11_PARSE(app, argc, argv);
   try {
     stickies::Config c =
-        config_path.empty() ? stickies::Config::parse("{}", "<no config>") : stickies::Config::load(config_path);
+        config_paths.empty() ? stickies::Config::parse("{}", "<no config>") : stickies::Config::load(config_paths);
     for (const std::string& o : overrides) c.applyOverride(o);
     for (const std::string& k : keys) std::printf("%s\n", value(c, k).c_str());
   } catch (const stickies::ConfigError& e) {

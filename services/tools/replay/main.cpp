@@ -39,8 +39,8 @@ int main(int argc, char** argv) {
   CLI::App app{
       "stickies-replay: the surface and fiducial trackers re-run offline on a recorded loop (lcm-logger logs of "
       "a run with capture.record.enabled=true), their corners compared with the logged ones"};
-  std::string log_path, frames_path, config_path, out_dir, inputs_name = "logged", log_level = "info";
-  std::vector<std::string> overrides;
+  std::string log_path, frames_path, out_dir, inputs_name = "logged", log_level = "info";
+  std::vector<std::string> config_paths, overrides;
   double fail_above_px = -1.0, min_present = 0.0;
   app.add_option("LOG", log_path, "lcm-logger log of the control URL (loop.lcmlog)")
       ->required()
@@ -48,7 +48,9 @@ int main(int argc, char** argv) {
   app.add_option("--frames", frames_path,
                  "log of the bulk URL with STICKIES_FRAME_RECORD (default: frames.lcmlog next to LOG)")
       ->check(CLI::ExistingFile);
-  app.add_option("--config", config_path, "loop config (YAML); default: run_t.config_yaml of the log")
+  app.add_option("--config", config_paths,
+                 "loop config (YAML); repeatable: later files override; default: run_t.config_yaml of the log")
+      ->allow_extra_args(false)
       ->check(CLI::ExistingFile);
   app.add_option("--set", overrides, "KEY=VALUE override of the config (repeatable), e.g. tracking.surface.iterations=4");
   app.add_option("--inputs", inputs_name,
@@ -83,8 +85,8 @@ int main(int argc, char** argv) {
   replay::Settings settings;
   try {
     Config cfg;
-    if (!config_path.empty()) {
-      cfg = Config::load(config_path);
+    if (!config_paths.empty()) {
+      cfg = Config::load(config_paths);
     } else if (auto yaml = replay::findRunConfig(log_path, Channels{}.run)) {
       cfg = Config::parse(*yaml, log_path + " (run_t.config_yaml)");
     } else {

@@ -19,7 +19,7 @@
 //                2048 x 768 screen: the picture on the right, black on the left
 //   display_lost the X server goes away under the running projector: one
 //                line, exit 1 (the supervisor restarts it)
-//   demo_loop    configs/window_demo.yaml under the supervisor (lock-step,
+//   demo_loop    configs/sim.yaml + window_demo.yaml under the supervisor (lock-step,
 //                1 s): the window backend drives rig_sim too, so the loop
 //                closes with the bounds of loop.circular, and the window
 //                shows pictures meanwhile (needs --bin, the loop's binaries)
@@ -543,23 +543,27 @@ void caseDemoLoop(const Args& a) {
   h.startXvfb();
   const fs::path out = h.work() / "run";
   fs::remove_all(out);
-  // configs/window_demo.yaml as it is, but with the supervisor's liveness
-  // relaxed (10 s): under ctest -j on this 2-vCPU machine a service can miss
-  // its 1 s heartbeat while the machine is swamped, and this test is about
-  // the window backend driving the loop, not about the supervisor.
-  YAML::Node demo = YAML::LoadFile(a.source + "/configs/window_demo.yaml");
-  for (YAML::Node svc : demo["services"]) {
+  // configs/sim.yaml with configs/window_demo.yaml over it, as documented,
+  // and a third layer that relaxes the supervisor's liveness (10 s): under
+  // ctest -j on this 2-vCPU machine a service can miss its 1 s heartbeat
+  // while the machine is swamped, and this test is about the window backend
+  // driving the loop, not about the supervisor.
+  YAML::Node services = YAML::LoadFile(a.source + "/configs/sim.yaml")["services"];
+  for (YAML::Node svc : services) {
     svc["liveness_timeout_s"] = 10.0;
     svc["startup_grace_s"] = 10.0;
   }
-  const fs::path config = h.work() / "window_demo.yaml";
+  const fs::path relaxed = h.work() / "relaxed_liveness.yaml";
   {
+    YAML::Node top;
+    top["services"] = services;
     YAML::Emitter e;
-    e << demo;
-    std::ofstream(config) << e.c_str() << "\n";
+    e << top;
+    std::ofstream(relaxed) << e.c_str() << "\n";
   }
   const std::string p = std::to_string(a.port), p1 = std::to_string(a.port + 1);
-  test::Child sup({a.bin + "/stickies-supervisor", "--config", config.string(), "--set",
+  test::Child sup({a.bin + "/stickies-supervisor", "--config", a.source + "/configs/sim.yaml", "--config",
+                   a.source + "/configs/window_demo.yaml", "--config", relaxed.string(), "--set",
                    "run.out=" + out.string(), "--set", "run.duration_s=1", "--set", "rig.clock=lockstep", "--set",
                    "lcm.url=udpm://239.255.76.67:" + p + "?ttl=0&recv_buf_size=4194304", "--set",
                    "lcm.bulk_url=udpm://239.255.76.67:" + p1 + "?ttl=0&recv_buf_size=16777216", "--set",

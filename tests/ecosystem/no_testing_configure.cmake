@@ -1,0 +1,27 @@
+# cmake -DSRC=<source dir> -DOUT=<scratch dir> -P no_testing_configure.cmake
+# BUILD_TESTING=OFF configures the services without looking for GoogleTest or
+# Google Benchmark, and the build has no test or benchmark target.
+file(REMOVE_RECURSE ${OUT})
+execute_process(COMMAND ${CMAKE_COMMAND} -S ${SRC} -B ${OUT} -G Ninja -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "configure with BUILD_TESTING=OFF failed (${rc}):\n${out}\n${err}")
+endif()
+file(STRINGS ${OUT}/CMakeCache.txt searched REGEX "^(GTest_DIR|GTEST_INCLUDE_DIR|benchmark_DIR):")
+if(searched)
+  message(FATAL_ERROR "BUILD_TESTING=OFF still looked for the test libraries: ${searched}")
+endif()
+execute_process(COMMAND ninja -C ${OUT} -t targets all RESULT_VARIABLE rc OUTPUT_VARIABLE targets)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "ninja -t targets failed in ${OUT}")
+endif()
+foreach(t stickies-supervisor stickies-controller stickies-rig-sim)
+  if(NOT targets MATCHES "bin/${t}:")
+    message(FATAL_ERROR "BUILD_TESTING=OFF lost the service ${t}")
+  endif()
+endforeach()
+if(targets MATCHES "stickies-unit-tests|stickies-bench")
+  message(FATAL_ERROR "BUILD_TESTING=OFF still has test or benchmark targets")
+endif()
+file(REMOVE_RECURSE ${OUT})
+message(STATUS "BUILD_TESTING=OFF: services configured, no GoogleTest / Benchmark, no test targets")
