@@ -208,7 +208,7 @@ add_executable(stickies-loop-run loop/loop_run.cpp)
 target_link_libraries(stickies-loop-run PRIVATE stickies_common CLI11::CLI11 nlohmann_json::nlohmann_json stickies_stats)
 add_dependencies(stickies-loop-run stickies-config stickies-supervisor stickies-rig-sim stickies-capture stickies-surface-tracker
                  stickies-fiducial-tracker stickies-controller stickies-projector stickies-analyze)
-set(STICKIES_LOOP_ARGS --bin $<TARGET_FILE_DIR:stickies-supervisor> --config ${PROJECT_SOURCE_DIR}/configs/sim.yaml
+set(STICKIES_LOOP_ARGS --bin-dir $<TARGET_FILE_DIR:stickies-supervisor> --config ${PROJECT_SOURCE_DIR}/configs/sim.yaml
                        --work ${CMAKE_BINARY_DIR}/test-out/loop --timeout-s 150)
 function(stickies_recover_test name instance)
   add_test(NAME loop.${name}

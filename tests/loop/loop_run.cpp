@@ -602,7 +602,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   Options o;
   auto common = [&](CLI::App* s) {
-    s->add_option("--bin", o.bin, "directory of the stickies binaries")->required();
+    s->add_option("--bin-dir,--bin", o.bin, "directory of the stickies binaries (--bin: the old name)")->required();
     s->add_option("--config", o.config, "loop config (configs/sim.yaml)")->required();
     s->add_option("--work", o.work, "output root")->required();
     s->add_option("--name", o.name, "test name: output dir and shm ring names")->required();

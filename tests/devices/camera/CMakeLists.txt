@@ -21,7 +21,7 @@ gtest_discover_tests(stickies-camera-tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "dev
 # Rings /stk_arv_loop*, LCM ports 7805-7806 (run.instance 69).
 add_dependencies(stickies-loop-run stickies-aravis-sim-bridge)
 add_test(NAME devices.camera.aravis_loop
-         COMMAND stickies-loop-run run --bin $<TARGET_FILE_DIR:stickies-supervisor>
+         COMMAND stickies-loop-run run --bin-dir $<TARGET_FILE_DIR:stickies-supervisor>
                  --config ${CMAKE_CURRENT_SOURCE_DIR}/aravis_sim_loop.yaml
                  --work ${CMAKE_BINARY_DIR}/test-out/loop --timeout-s 90 --name arv_loop --instance 69
                  --set transport.ring=/stk_arv_loop --set rig.camera_ring=/stk_arv_loopc

@@ -9,7 +9,7 @@ add_dependencies(stickies-supervisor-test stickies-supervisor stickies-fake-serv
 set(port 7741)
 foreach(case kill9 sigstop flat crashloop ignore_term supervisor_kill rest_for_one bad_config two_hosts user_requests)
   add_test(NAME supervisor.${case}
-           COMMAND stickies-supervisor-test ${case} --bin $<TARGET_FILE_DIR:stickies-supervisor>
+           COMMAND stickies-supervisor-test ${case} --bin-dir $<TARGET_FILE_DIR:stickies-supervisor>
                    --work ${CMAKE_BINARY_DIR}/test-out/supervisor --port ${port})
   set_tests_properties(supervisor.${case} PROPERTIES LABELS supervisor TIMEOUT 90)
   math(EXPR port "${port} + 2")

@@ -4,7 +4,7 @@
 // stickies-supervisor, watches STICKIES_SUPERVISOR (and STICKIES_MODE), acts
 // on the children by pid, and checks what the supervisor did and how fast.
 //
-//   stickies-supervisor-test CASE --bin DIR --work DIR --port P
+//   stickies-supervisor-test CASE --bin-dir DIR --work DIR --port P
 //   CASE: kill9 | sigstop | crashloop | ignore_term | supervisor_kill | rest_for_one | bad_config | two_hosts | user_requests
 //
 // Measured times are printed ("measured: ..."); bounds are generous for a
@@ -614,7 +614,7 @@ int main(int argc, char** argv) {
   Harness h;
   app.add_option("case", which, "kill9 | sigstop | flat | crashloop | ignore_term | supervisor_kill | rest_for_one | bad_config | two_hosts | user_requests")
       ->required();
-  app.add_option("--bin", h.bin, "directory of stickies-supervisor and stickies-fake-service")->required();
+  app.add_option("--bin-dir,--bin", h.bin, "directory of stickies-supervisor and stickies-fake-service (--bin: the old name)")->required();
   app.add_option("--work", h.work, "output directory")->required();
   app.add_option("--port", h.port, "LCM port of this case")->required();
   CLI11_PARSE(app, argc, argv);
