@@ -55,7 +55,7 @@ add_library(stickies_common STATIC
   transport/local_bus.cpp
   util/channels.cpp
   tracking/tracking_config.cpp
-  control/corner_controller.cpp control/plant_sim.cpp
+  control/corner_controller.cpp control/display_timing.cpp control/plant_sim.cpp
   device/projector_protocol.cpp
 )
 target_include_directories(stickies_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

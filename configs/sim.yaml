@@ -58,8 +58,9 @@ controller:
   k: 1                   # paper: dead time of the Smith predictor, frames
   kp: 0.15               # paper: proportional gain
   kd: 4.0                # paper: derivative gain
-  # horizon_frames: frames from a measurement to the frame its command is seen (predictive);
-  #   default 2.0 in lockstep (rig.latency_frames 1.5), 1.0 in realtime (the rig applies a command from its next frame)
+  # horizon_frames: frames from a measurement to the frame its command is seen (predictive); default 2.0
+  #   (rig.latency_frames 1.5 + half a frame). Real time learns it (learn_horizon: true unless this or
+  #   horizon_frames is set): from when each command is drawn and how late it is made (docs/control.md)
   # Content only while tracking is trusted (docs/supervision.md, "Nothing misaligned shown"):
   # hide_content: true   # false: content stays up while lost (the old behaviour)
   # (camera px, max over the corners)
@@ -79,7 +80,7 @@ rig:
   clock: lockstep        # lockstep (deterministic) | realtime (wall clock)
   camera_fps: 400        # one camera frame per fiducial slot
   binary_per_camera: 6   # binary frames per camera frame: 2400 Hz, fiducial every 6th
-  latency_frames: 1.5    # command latency in camera frames (paper: between 1 and 2)
+  latency_frames: 1.5    # projector delay from the exposure a command answers, camera frames, both clocks (paper: 1-2)
   lockstep_timeout_ms: 1000
   observer_every: 13     # observer-view frames: every 13th camera frame (~30 fps)
   # observer_gain: 1.6   # the observer's exposure; observer_ambient_dn: its room light (< 0: the camera's 60)

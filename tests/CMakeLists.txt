@@ -37,6 +37,7 @@ add_executable(stickies-unit-tests
   common/util/test_config.cpp
   common/util/test_run_instance.cpp
   common/control/test_controller.cpp
+  common/control/test_display_timing.cpp
   common/transport/test_frame_ring.cpp
   common/supervision/test_reinit_machine.cpp
   common/transport/test_local_bus.cpp
@@ -97,7 +98,8 @@ stickies_discover_tests(stickies-eval-tests unit eval)
 
 # The controller's decisions (services/controller/controller_logic.h) that
 # the law's tests do not reach: when the content may be seen.
-add_executable(stickies-controller-tests services/controller/test_content_trust.cpp)
+add_executable(stickies-controller-tests services/controller/test_content_trust.cpp
+               services/controller/test_horizon.cpp)
 target_link_libraries(stickies-controller-tests PRIVATE stickies_controller_logic stickies_projector_check GTest::gtest_main)
 gtest_discover_tests(stickies-controller-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 

@@ -123,6 +123,9 @@ class PredictiveController final : public CornerController {
  public:
   explicit PredictiveController(const ControllerConfig& c) : cfg_(c) {}
   const char* name() const override { return "predictive"; }
+  void setHorizonFrames(double frames) override {
+    if (std::isfinite(frames)) cfg_.horizon_frames = std::clamp(frames, 0.0, 10.0);
+  }
 
   void reset(const Quad& shown) override {
     now_ = 0;
@@ -237,7 +240,7 @@ const char* toString(ControlStatus s) {
 }
 
 ControllerConfig parseControllerConfig(const Config& s) {
-  s.rejectUnknown({"type", "k", "kp", "kd", "horizon_frames", "degree", "window", "tapered", "max_lead_px",
+  s.rejectUnknown({"type", "k", "kp", "kd", "horizon_frames", "learn_horizon", "degree", "window", "tapered", "max_lead_px",
                     "max_step_px", "hide_content", "hide_drift_px", "show_within_px",
                     "hide_misaligned_px"});
   ControllerConfig c;
@@ -248,6 +251,7 @@ ControllerConfig parseControllerConfig(const Config& s) {
   c.kp = inRange(s, "kp", c.kp, 0.0, 100.0, false);
   c.kd = inRange(s, "kd", c.kd, 0.0, 100.0, false);
   c.horizon_frames = inRange(s, "horizon_frames", c.horizon_frames, 0.0, 10.0, false);
+  c.learn_horizon = s.get<bool>("learn_horizon", c.learn_horizon);
   c.degree = intInRange(s, "degree", c.degree, 0, 3);
   c.window = intInRange(s, "window", c.window, 1, kMaxWindow);
   c.tapered = s.get<bool>("tapered", c.tapered);

@@ -72,6 +72,10 @@ struct ControllerConfig {
   double kd = 4.0;     ///< gain on the per-frame change of the error
   // predictive
   double horizon_frames = 2.0;  ///< frames from the goal's frame to the frame the command is seen
+  /// Learn the horizon from when commands are drawn and how late each is made
+  /// (control/display_timing.h); horizon_frames - 0.5 is then the delay until
+  /// one is measured. The controller service turns it on in real time.
+  bool learn_horizon = false;
   int degree = 3;               ///< polynomial degree of the goal model, 0..3
   int window = 24;              ///< goals in the fit (frames), degree+1 .. kMaxWindow
   bool tapered = true;          ///< weights 1 - (age/window)^2 instead of uniform
@@ -89,7 +93,7 @@ struct ControllerConfig {
 constexpr int kMaxK = 8;
 constexpr int kMaxWindow = 64;
 
-/// Reads a controller section: keys type, k, kp, kd, horizon_frames, degree,
+/// Reads a controller section: keys type, k, kp, kd, horizon_frames, learn_horizon, degree,
 /// window, tapered, max_lead_px, max_step_px, hide_content, hide_drift_px,
 /// show_within_px, hide_misaligned_px (all optional). Every bad value and every
 /// unknown key -> ConfigError "file: path.key: ...".
@@ -104,6 +108,11 @@ class CornerController {
   /// frame t and the camera frames since the previous update (1 normally).
   virtual Quad update(const Quad& goal, const Quad& shown, int frames_since_last) = 0;
   virtual const char* name() const = 0;
+  /// "predictive": predict to `frames` (finite, in [0, 10]) from the next
+  /// update on, instead of horizon_frames (the display delay learnt in real
+  /// time, control/display_timing.h). "paper" models whole frames of dead
+  /// time (k) and ignores it.
+  virtual void setHorizonFrames(double /*frames*/) {}
   ControlStatus status() const { return status_; }
 
  protected:

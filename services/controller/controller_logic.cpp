@@ -9,8 +9,19 @@
 
 namespace stickies::controller {
 
+namespace {
+
+/// The command's way from the controller to the device (controller ->
+/// projector -> rig), us: 0.1-0.2 ms at p50 on this machine (docs/realtime.md).
+constexpr double kForwardUs = 200.0;
+
+}  // namespace
+
 ControllerLogic::ControllerLogic(const control::ControllerConfig& config, const QuadLimits& limits)
     : ctl_(control::makeController(config)),
+      timing_(config.learn_horizon ? std::optional<control::DisplayTiming>(
+                                         std::in_place, std::max(0.0, config.horizon_frames - 0.5), kForwardUs)
+                                   : std::nullopt),
       limits_(limits),
       hide_drift_px_(config.hide_drift_px),
       show_within_px_(config.show_within_px),
@@ -64,7 +75,8 @@ void ControllerLogic::onTemplates(const templates_t& m) {
   start_ = Start{m.id, m.seq, rect, m.request_id};
 }
 
-const projector_cmd_t& ControllerLogic::onFiducial(const fiducial_t& f) {
+const projector_cmd_t& ControllerLogic::onFiducial(const fiducial_t& f, int64_t now_utime) {
+  if (timing_) timing_->exposed(f.seq, f.exposure_utime, support::toQuad(f.projector_corners));
   cmd_.seq = f.seq;
   cmd_.exposure_utime = f.exposure_utime;
   cmd_.request_id = -1;
@@ -80,6 +92,10 @@ const projector_cmd_t& ControllerLogic::onFiducial(const fiducial_t& f) {
     last_surface_seq_ = -1;
     surface_speed_px_ = 0;
     hidden_ = hide_content_;  // until this fiducial is seen on the sheet
+    if (timing_) {
+      timing_->resetCommands();
+      timing_->commanded(f.seq, start_.rect);
+    }
     return command(projector_cmd_t::MODE_TRACK, start_.rect, start_.rect);
   }
   if (!tracking_ && resume_id_ >= 0 && f.templates_id == resume_id_ && f.status == fiducial_t::STATUS_TRACKED &&
@@ -98,6 +114,8 @@ const projector_cmd_t& ControllerLogic::onFiducial(const fiducial_t& f) {
     resume_id_ = -1;
   }
   if (!tracking_) return command(projector_cmd_t::MODE_HOLD, commanded_, commanded_);
+  // Arrived after a newer frame (or twice): its goal is history already.
+  if (f.seq <= last_update_seq_) return command(projector_cmd_t::MODE_HOLD, commanded_, commanded_);
   if (f.status != fiducial_t::STATUS_TRACKED || f.templates_id != templates_id_ ||
       f.tracking_state == fiducial_t::TRACKING_LOST)
     return untrusted(f, commanded_);
@@ -117,6 +135,8 @@ const projector_cmd_t& ControllerLogic::onFiducial(const fiducial_t& f) {
     spdlog::debug("controller: frame {}: content hidden (fiducial {:.1f} px off the sheet)", f.seq, off);
   }
   const int gap = static_cast<int>(std::clamp<int64_t>(f.seq - last_update_seq_, 1, 1000));
+  if (timing_)
+    ctl_->setHorizonFrames(timing_->horizonFrames(f.exposure_utime, now_utime < 0 ? f.exposure_utime : now_utime));
   const Quad next = ctl_->update(*goal, fid_proj, gap);
   last_update_seq_ = f.seq;
   if (checkQuad(next, limits_) != QuadStatus::kOk) {
@@ -126,6 +146,7 @@ const projector_cmd_t& ControllerLogic::onFiducial(const fiducial_t& f) {
     return untrusted(f, *goal);
   }
   commanded_ = next;
+  if (timing_) timing_->commanded(f.seq, next);
   ++tracked_;
   return command(projector_cmd_t::MODE_TRACK, next, *goal);
 }

@@ -14,6 +14,16 @@
 //     the projector keeps the last good state and lock-step peers go on.
 // Nothing non-finite or degenerate is ever commanded in TRACK.
 //
+// Frames are taken by seq: a frame older than (or the same as) the last one
+// the law was updated with, i.e. one that arrived late, is answered with a
+// HOLD and does not enter the law's history; a dropped frame is a gap of
+// frames (the law's frames_since_last).
+//
+// The horizon (config learn_horizon, on in real time): before each update
+// the predictive law is told how far ahead its command will be seen, from
+// the display delay learnt so far and how late this frame's command is being
+// made (control/display_timing.h, with the service's `now_utime`).
+//
 // Content trust (config hide_content, on by default): content is shown only
 // while the fiducial is known to sit on the sheet. It is hidden (a TRACK with
 // content_hidden: the fiducial stays where it was drawn, the content slots go
@@ -34,8 +44,10 @@
 // the misalignment of this very frame, not a prediction.
 #include <cstdint>
 #include <memory>
+#include <optional>
 
 #include "control/corner_controller.h"
+#include "control/display_timing.h"
 #include "geometry/quad.h"
 #include "stickies/fiducial_t.hpp"
 #include "stickies/mode_t.hpp"
@@ -52,13 +64,17 @@ class ControllerLogic {
   void onMode(const mode_t& m);
   void onTemplates(const templates_t& m);
   /// The command answering `f` (every field but the utimes, which the
-  /// service fills in when it publishes).
-  const projector_cmd_t& onFiducial(const fiducial_t& f);
+  /// service fills in when it publishes), made at `now_utime` (us, the clock
+  /// of f.exposure_utime; < 0: unknown, the command is taken to be made at
+  /// the exposure).
+  const projector_cmd_t& onFiducial(const fiducial_t& f, int64_t now_utime = -1);
 
   const control::CornerController& law() const { return *ctl_; }
   int64_t tracked() const { return tracked_; }
   int64_t heldBad() const { return held_bad_; }
   bool contentHidden() const { return hidden_; }
+  /// The learnt display timing; nullptr when learn_horizon is off.
+  const control::DisplayTiming* timing() const { return timing_ ? &*timing_ : nullptr; }
 
  private:
   const projector_cmd_t& command(int8_t mode, const Quad& corners, const Quad& goal);
@@ -73,6 +89,7 @@ class ControllerLogic {
     int64_t request_id = -1;
   };
   std::unique_ptr<control::CornerController> ctl_;
+  std::optional<control::DisplayTiming> timing_;
   QuadLimits limits_;
   projector_cmd_t cmd_{};
   Start start_;

@@ -30,16 +30,15 @@ QuadLimits commandLimits(const Config& root) {
   return l;
 }
 
-/// controller.horizon_frames when the config has none: 2.0 in lock-step
-/// (the rig applies a command rig.latency_frames = 1.5 frames after its
-/// frame), 1.0 in real time, where the command of frame t arrives before
-/// frame t+1 and the rig applies it from its next frame (the measurements:
-/// docs/realtime.md, "The controller's horizon in real time").
+/// In real time the horizon is learnt (controller.learn_horizon, unless the
+/// config sets it or a fixed horizon_frames): when each command is drawn and
+/// how late it is made vary with the load (docs/control.md). Lock-step keeps
+/// the fixed 2.0 frames (rig.latency_frames 1.5 + half a frame), exactly.
 control::ControllerConfig controllerConfig(const Config& root) {
   const Config c = root.sectionOr("controller");
   control::ControllerConfig cfg = control::parseControllerConfig(c);
   const bool realtime = parseLoopMode(root) == LoopMode::kRealtime;
-  if (realtime && !c.has("horizon_frames")) cfg.horizon_frames = 1.0;
+  if (realtime && !c.has("learn_horizon") && !c.has("horizon_frames")) cfg.learn_horizon = true;
   return cfg;
 }
 
@@ -56,8 +55,8 @@ class ControllerService {
     lcm_.subscribe<fiducial_t>(ch_.fiducial, [this](const fiducial_t& m, int64_t) { onFiducial(m); });
     lcm_.subscribe<templates_t>(ch_.templates, [this](const templates_t& m, int64_t) { logic_.onTemplates(m); });
     lcm_.subscribe<mode_t>(ch_.mode, [this](const mode_t& m, int64_t) { logic_.onMode(m); });
-    spdlog::info("controller: {} (k {}, Kp {}, Kd {}, horizon {} frames)", logic_.law().name(), ccfg_.k, ccfg_.kp,
-                 ccfg_.kd, ccfg_.horizon_frames);
+    spdlog::info("controller: {} (k {}, Kp {}, Kd {}, horizon {} frames{})", logic_.law().name(), ccfg_.k, ccfg_.kp,
+                 ccfg_.kd, ccfg_.horizon_frames, ccfg_.learn_horizon ? " until learnt" : "");
   }
 
   int run() {
@@ -67,13 +66,16 @@ class ControllerService {
     }
     spdlog::info("controller: {} commands, {} TRACK, {} held for bad geometry", out_.progress(), logic_.tracked(),
                  logic_.heldBad());
+    if (const control::DisplayTiming* t = logic_.timing())
+      spdlog::info("controller: commands drawn {:.2f} frames after their exposure ({} samples), frame period {:.1f} us",
+                   t->delayFrames(), t->samples(), t->periodUs());
     return 0;
   }
 
  private:
   void onFiducial(const fiducial_t& f) {
     const int64_t input_utime = support::nowUtime();
-    cmd_ = logic_.onFiducial(f);
+    cmd_ = logic_.onFiducial(f, input_utime);
     cmd_.forward_utime = 0;
     out_.publish(cmd_, cmd_.seq, input_utime);
   }

@@ -105,7 +105,7 @@ class RigProcess {
         timeline_(sc_.latency_frames),
         shown_(sc_.binary_per_camera, sc_.camera_fps, sc_.hold_s),
         lockstep_(sc_.latency_frames, sc_.lockstep_timeout_ms),
-        realtime_(sc_.camera_fps, sc_.device_latency_us, sc_.observer_every),
+        realtime_(sc_.camera_fps, sc_.latency_frames, sc_.device_latency_us, sc_.observer_every),
         intake_(sc_.device_hide_after_ms),
         observer_(root_, sc_, tracking_.surface.layout, scene_),
         lcm_(urls_.control),
@@ -121,7 +121,7 @@ class RigProcess {
     ring_.emplace(transport::FrameRingWriter::create(sc_.camera_ring, sc_.ring_slots,
                                                      static_cast<size_t>(cam_.area())));
     lcm_.subscribe<projector_cmd_t>(ch_.sim_projector,
-                                    [this](const projector_cmd_t& m, int64_t) { onProjector(m); });
+                                    [this](const projector_cmd_t& m, int64_t recv_utime) { onProjector(m, recv_utime); });
     lcm_.subscribe<heartbeat_t>(ch_.heartbeat, [this](const heartbeat_t& m, int64_t) { seen_.insert(m.service); });
     lcm_.subscribe<templates_t>(ch_.templates, [this](const templates_t& m, int64_t) { onTemplates(m); });
     shown_ended_.reserve(static_cast<size_t>(sc_.binary_per_camera));  // at most one per binary frame
@@ -216,10 +216,16 @@ class RigProcess {
     }
   }
 
-  void onProjector(const projector_cmd_t& m) {
+  /// `recv_utime`: when the endpoint received it. The arrival counts from
+  /// there, not from this call: while the rig draws an observer view (~3 ms)
+  /// the device would still have received the command.
+  void onProjector(const projector_cmd_t& m, int64_t recv_utime) {
+    const int64_t now = support::monoUs();
+    const int64_t queued = support::nowUtime() - recv_utime;
+    const int64_t arrived = recv_utime > 0 && queued > 0 ? now - queued : now;
     const double loop_effective = sc_.loop == LoopMode::kLockstep ? lockstep_.effectiveFrame(m.seq)
-                                                                   : realtime_.effectiveFrame(next_frame_);
-    intake_.take(toCommand(m), support::monoUs(), next_frame_, loop_effective, timeline_);
+                                                                   : realtime_.effectiveFrame(m.seq, arrived);
+    intake_.take(toCommand(m), now, next_frame_, loop_effective, timeline_);
   }
 
   void onTemplates(const templates_t& m) {
@@ -264,6 +270,7 @@ class RigProcess {
 
     cam_msg_.seq = t;
     cam_msg_.exposure_utime = support::nowUtime();
+    realtime_.exposed(t, support::monoUs());  // the projector's delay counts from this exposure (rig/realtime_clock.h)
     cam_msg_.sim_time_us = static_cast<int64_t>(std::llround(sim_t * 1e6));
     cam_msg_.pattern = codeOf(pattern);
     cam_msg_.projector_cmd_seq = st.cmd_seq;

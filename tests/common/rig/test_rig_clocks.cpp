@@ -1,7 +1,7 @@
 // The rig's two clocks, driven with injected time: rig::LockstepClock
 // (common/rig/lockstep_clock.h: the gate, its time-out, when a loop command
 // takes effect) and rig::RealtimeClock (common/rig/realtime_clock.h: frame
-// due times, the device latency, the observer view's pacing).
+// due times, when a loop command takes effect, the observer view's pacing).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -85,33 +85,69 @@ TEST(RigLockstepClock, RejectsBadSettings) {
 }
 
 TEST(RigRealtimeClock, FramesAreDueAtTheCameraRateFromTheStart) {
-  RealtimeClock c(400.0, 0.0, 13);
+  RealtimeClock c(400.0, 1.5, 0.0, 13);
   c.start(1000);
   EXPECT_EQ(c.dueUs(0), 1000);
   EXPECT_EQ(c.dueUs(1), 3500);
   EXPECT_EQ(c.dueUs(400), 1'001'000);
-  RealtimeClock odd(750.0, 0.0, 13);
+  RealtimeClock odd(750.0, 1.5, 0.0, 13);
   odd.start(0);
   EXPECT_EQ(odd.dueUs(1), 1333) << "rounded to the nearest us, not accumulated";
   EXPECT_EQ(odd.dueUs(3), 4000);
 }
 
-TEST(RigRealtimeClock, CommandTakesEffectAtTheRigsNextFramePlusTheDeviceLatency) {
-  RealtimeClock now(400.0, 0.0, 13);
-  EXPECT_DOUBLE_EQ(now.effectiveFrame(5), 5.0 - 1e-6) << "shown at the next exposure";
-  RealtimeClock late(400.0, 1250.0, 13);  // half a frame at 400 Hz
-  EXPECT_DOUBLE_EQ(late.effectiveFrame(5), 5.5 - 1e-6);
+TEST(RigRealtimeClock, OnTimeCommandTakesEffectLatencyFramesAfterTheExposureItAnswers) {
+  RealtimeClock c(400.0, 1.5, 0.0, 13);  // 2500 us per frame
+  c.start(0);
+  c.exposed(5, 12'600);  // exposure 5, rendered 100 us late
+  // Back 0.4 frame after exposure 5: on time, shown at 6.5 as in lock-step.
+  EXPECT_DOUBLE_EQ(c.arrivalFrame(13'600), 5.4);
+  EXPECT_DOUBLE_EQ(c.effectiveFrame(5, 13'600), 6.5);
+  LockstepClock lockstep(1.5, 1000.0);
+  EXPECT_DOUBLE_EQ(c.effectiveFrame(5, 13'600), lockstep.effectiveFrame(5)) << "the same plant as lock-step";
   ProjectorTimeline tl(1.5);
   ProjectorCommand cmd;
-  cmd.seq = 3;
+  cmd.seq = 5;
   cmd.mode = ProjectorMode::kInit;
-  tl.add(cmd, now.effectiveFrame(5));
-  EXPECT_EQ(tl.at(4).mode, ProjectorMode::kBlank);
-  EXPECT_EQ(tl.at(5).mode, ProjectorMode::kInit);
+  tl.add(cmd, c.effectiveFrame(5, 13'600));
+  EXPECT_EQ(tl.atTime(6.4).mode, ProjectorMode::kBlank) << "not before 6.5 (the binary frames between exposures)";
+  EXPECT_EQ(tl.atTime(6.5).mode, ProjectorMode::kInit);
+}
+
+TEST(RigRealtimeClock, LateCommandTakesEffectAtItsArrivalOnTheRigsOwnClock) {
+  RealtimeClock c(400.0, 1.5, 0.0, 13);
+  c.start(0);
+  c.exposed(6, 15'000);
+  // Answering exposure 4, back 0.6 frame after exposure 6: 0.1 frame later than 4 + 1.5.
+  EXPECT_DOUBLE_EQ(c.effectiveFrame(4, 16'500), 6.6);
+  // Back after the rig fell a whole frame behind: shown from the next exposure it renders.
+  EXPECT_DOUBLE_EQ(c.effectiveFrame(4, 30'000), 7.0 - 1e-6);
+  // The rig's own clock, not the schedule: exposure 6 was made 7500 us after
+  // its due time, and a command 0.2 frame after it is 0.2 frame late, not 3.2.
+  RealtimeClock behind(400.0, 0.1, 0.0, 13);
+  behind.start(0);
+  behind.exposed(6, 22'500);
+  EXPECT_DOUBLE_EQ(behind.effectiveFrame(6, 23'000), 6.2);
+}
+
+TEST(RigRealtimeClock, DeviceLatencyAddsToTheArrival) {
+  RealtimeClock c(400.0, 1.5, 1250.0, 13);  // half a frame from the arrival
+  c.start(0);
+  c.exposed(5, 12'500);
+  EXPECT_DOUBLE_EQ(c.effectiveFrame(5, 13'000), 6.5) << "arrival 5.2 + 0.5 < 5 + 1.5";
+  EXPECT_DOUBLE_EQ(c.effectiveFrame(5, 15'000), 6.5) << "arrival 6.0 + 0.5 = 5 + 1.5";
+  c.exposed(6, 15'000);
+  EXPECT_DOUBLE_EQ(c.effectiveFrame(5, 15'500), 6.7) << "arrival 6.2 + 0.5: late";
+}
+
+TEST(RigRealtimeClock, BeforeTheFirstExposureTheLatencyAloneDecides) {
+  RealtimeClock c(400.0, 1.5, 0.0, 13);
+  EXPECT_DOUBLE_EQ(c.arrivalFrame(123), -1.0);
+  EXPECT_DOUBLE_EQ(c.effectiveFrame(0, 123), 1.5);
 }
 
 TEST(RigRealtimeClock, ObserverViewIsDeferredWhileItWouldMakeTheNextFrameLate) {
-  RealtimeClock c(400.0, 0.0, 3);
+  RealtimeClock c(400.0, 1.5, 0.0, 3);
   c.start(0);
   EXPECT_TRUE(c.observerFits(0, 2000)) << "no cost measured yet";
   c.observerDrawn(5000);  // 0.8 * 0 + 0.2 * 5000
@@ -129,16 +165,18 @@ TEST(RigRealtimeClock, ObserverViewIsDeferredWhileItWouldMakeTheNextFrameLate) {
 }
 
 TEST(RigRealtimeClock, ObserverCostIsSmoothed) {
-  RealtimeClock c(400.0, 0.0, 13);
+  RealtimeClock c(400.0, 1.5, 0.0, 13);
   c.observerDrawn(1000);
   c.observerDrawn(1000);
   EXPECT_DOUBLE_EQ(c.observerCostUs(), 360.0);
 }
 
 TEST(RigRealtimeClock, RejectsBadSettings) {
-  EXPECT_THROW(RealtimeClock(0.0, 0.0, 13), std::invalid_argument);
-  EXPECT_THROW(RealtimeClock(400.0, -1.0, 13), std::invalid_argument);
-  EXPECT_THROW(RealtimeClock(400.0, 0.0, -1), std::invalid_argument);
+  EXPECT_THROW(RealtimeClock(0.0, 1.5, 0.0, 13), std::invalid_argument);
+  EXPECT_THROW(RealtimeClock(400.0, -0.5, 0.0, 13), std::invalid_argument);
+  EXPECT_THROW(RealtimeClock(400.0, std::nan(""), 0.0, 13), std::invalid_argument);
+  EXPECT_THROW(RealtimeClock(400.0, 1.5, -1.0, 13), std::invalid_argument);
+  EXPECT_THROW(RealtimeClock(400.0, 1.5, 0.0, -1), std::invalid_argument);
 }
 
 }  // namespace
