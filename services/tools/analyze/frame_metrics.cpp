@@ -171,6 +171,16 @@ const std::vector<FrameMetric> kMetrics = {
     {"tracked", "flag", Summary::kNone, "", [](const FrameContext& c) { return flag(c.cls.tracked); }},
     {"misaligned_shown", "flag", Summary::kNone, "",
      [](const FrameContext& c) { return flag(c.cls.misaligned_shown); }},
+    // Which command this exposure saw: how many frames older than the
+    // exposure its own frame is (-1 unknown), and for how many binary frames
+    // it was shown (a late command is shown fewer, the one before it more).
+    {"shown_cmd_age", "frames", Summary::kNone, "",
+     [](const FrameContext& c) -> MetricValue {
+       const auto& t = c.record.truth;
+       return t && t->cmd_seq >= 0 ? c.seq - t->cmd_seq : int64_t{-1};
+     }},
+    {"shown_binary_frames", "binary frames", Summary::kNone, "",
+     [](const FrameContext& c) -> MetricValue { return c.shown ? int64_t{c.shown->binary_frames} : int64_t{-1}; }},
 };
 
 }  // namespace

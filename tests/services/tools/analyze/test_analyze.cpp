@@ -187,12 +187,17 @@ TEST(Analyze, SyntheticRunEveryField) {
     const double a250 = 0.5 + 0.125 * (250 % 5) + 0.25;
     char want[64];
     std::snprintf(want, sizeof want, ",%.6g,%.6g", a250, a250 + 0.1);
-    // tracked, misaligned_shown follow the two as-shown columns.
+    // tracked, misaligned_shown follow the two as-shown columns, then the
+    // command seen (the synthetic run shows frame s's command at s + 2, 6
+    // binary frames long; frame 399's display never ended: -1).
     EXPECT_NE(header.find(",alignment_shown,alignment_shown_max,tracked,misaligned_shown"), std::string::npos) << header;
-    const std::string want250 = std::string(want) + ",1,0";
+    const std::string want250 = std::string(want) + ",1,0,2,6";
     EXPECT_TRUE(r250.size() > want250.size() && r250.compare(r250.size() - want250.size(), std::string::npos, want250) == 0)
         << r250 << " should end with " << want250;
-    EXPECT_TRUE(r399.size() > 12 && r399.compare(r399.size() - 12, 12, ",nan,nan,1,0") == 0) << r399;
+    const std::string want399 = ",nan,nan,1,0,2,-1";
+    EXPECT_TRUE(r399.size() > want399.size() &&
+                r399.compare(r399.size() - want399.size(), std::string::npos, want399) == 0)
+        << r399;
   }
   const fs::path video = fs::exists(dir / "out" / "observer.mp4") ? dir / "out" / "observer.mp4" : dir / "out" / "observer.avi";
   cv::VideoCapture cap(video.string());
@@ -437,7 +442,7 @@ TEST(Analyze, MetricTableIsTheCsvAndReportContract) {
       "surface_tl_x,surface_tl_y,fiducial_tl_x,fiducial_tl_y,alignment_rms,visual_rms,surface_err,fiducial_err,"
       "capture_ms,surface_in_ms,surface_ms,fiducial_in_ms,fiducial_ms,controller_in_ms,controller_ms,projector_ms,"
       "capture_to_command_ms,track_cmd,dropped,lost,gap,exposure_utime"
-      ",alignment_shown,alignment_shown_max,tracked,misaligned_shown";
+      ",alignment_shown,alignment_shown_max,tracked,misaligned_shown,shown_cmd_age,shown_binary_frames";
   std::string header;
   for (const auto& m : analyze::frameMetrics()) header += (header.empty() ? "" : ",") + std::string(m.column);
   EXPECT_EQ(header, columns);
