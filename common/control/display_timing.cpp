@@ -8,7 +8,6 @@ namespace stickies::control {
 namespace {
 
 constexpr double kSameCornersPx = 1e-6;
-constexpr double kPeriodSmoothing = 0.05;  ///< weight of each new period measurement
 
 bool sameCorners(const Quad& a, const Quad& b) { return maxCornerDistance(a, b) <= kSameCornersPx; }
 
@@ -46,10 +45,20 @@ int64_t DisplayTiming::commandOf(const Quad& drawn, int64_t newest) const {
 
 void DisplayTiming::exposed(int64_t seq, int64_t exposure_utime, const Quad& drawn) {
   if (seq <= last_seq_) return;  // late or repeated: the history is by seq
-  if (last_seq_ >= 0) {
-    const double step = static_cast<double>(exposure_utime - last_utime_) / static_cast<double>(seq - last_seq_);
-    if (step > 0.0 && std::isfinite(step))
-      period_us_ = period_us_ > 0.0 ? (1.0 - kPeriodSmoothing) * period_us_ + kPeriodSmoothing * step : step;
+  if (exposure_utime > 0) {
+    if (timed_seq_ >= 0 && seq > timed_seq_) {
+      const double step = static_cast<double>(exposure_utime - timed_utime_) / static_cast<double>(seq - timed_seq_);
+      if (step > 0.0 && std::isfinite(step)) {
+        steps_[static_cast<size_t>(next_step_)] = step;
+        next_step_ = (next_step_ + 1) % kSamples;
+        n_steps_ = std::min(n_steps_ + 1, kSamples);
+        std::array<double, kSamples> sorted = steps_;
+        std::nth_element(sorted.begin(), sorted.begin() + n_steps_ / 2, sorted.begin() + n_steps_);
+        period_us_ = sorted[static_cast<size_t>(n_steps_ / 2)];
+      }
+    }
+    timed_seq_ = seq;
+    timed_utime_ = exposure_utime;
   }
   // Commands answer earlier exposures: the one drawn at `seq` answers seq - 1 or older.
   const int64_t cmd = allFinite(drawn) ? commandOf(drawn, seq - 1) : -1;
@@ -63,12 +72,11 @@ void DisplayTiming::exposed(int64_t seq, int64_t exposure_utime, const Quad& dra
   }
   last_drawn_cmd_ = cmd;
   last_seq_ = seq;
-  last_utime_ = exposure_utime;
 }
 
 double DisplayTiming::horizonFrames(int64_t exposure_utime, int64_t now_utime) const {
   double effect = delay_;
-  if (period_us_ > 0.0) {
+  if (period_us_ > 0.0 && exposure_utime > 0) {
     const double age = (static_cast<double>(now_utime - exposure_utime) + forward_us_) / period_us_;
     if (std::isfinite(age)) effect = std::max(effect, age);
   }

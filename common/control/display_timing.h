@@ -7,9 +7,10 @@
 //
 // What it learns, per exposure e the controller hears of (fiducial_t: seq e,
 // exposure_utime, projector_corners = the fiducial drawn at e):
-//   - the frame period: the smoothed (exposure_utime difference / seq
-//     difference) of consecutive exposures heard, so dropped frames do not
-//     bias it (seq, not arrival count);
+//   - the frame period: the median over the last kSamples of (exposure_utime
+//     difference / seq difference) between consecutive exposures heard, so
+//     dropped frames do not bias it (seq, not arrival count) and a stall or a
+//     bogus time (<= 0: none, ignored) does not spoil it;
 //   - the display delay d: the command answering exposure c (its corners
 //     recorded by commanded()) is first drawn at exposure e. When exposure
 //     e - 1 was heard too and drew an older command, c took effect in
@@ -27,8 +28,9 @@
 //   horizon = effect + 0.5         the middle of the frame it stays shown
 //
 // Before the first delay sample, d = `initial_delay_frames`; before the
-// period is known, the age term is left out. Everything is indexed by seq:
-// a dropped frame leaves a gap, a frame heard late or twice is ignored.
+// period is known, or for an exposure without a time, the age term is left
+// out. Everything is indexed by seq: a dropped frame leaves a gap, a frame
+// heard late or twice is ignored.
 // No allocation after construction; time is injected.
 #include <array>
 #include <cstdint>
@@ -59,7 +61,7 @@ class DisplayTiming {
   double horizonFrames(int64_t exposure_utime, int64_t now_utime) const;
 
   double delayFrames() const { return delay_; }
-  double periodUs() const { return period_us_; }  ///< 0 until two exposures were heard
+  double periodUs() const { return period_us_; }  ///< 0 until two timed exposures were heard
   int samples() const { return n_samples_; }
 
  private:
@@ -72,9 +74,12 @@ class DisplayTiming {
   };
   double forward_us_;
   std::array<Sent, kMaxDelay> sent_{};  ///< by seq % kMaxDelay
-  int64_t last_seq_ = -1, last_utime_ = 0;
+  int64_t last_seq_ = -1;                     ///< newest exposure heard
+  int64_t timed_seq_ = -1, timed_utime_ = 0;  ///< newest exposure heard with a time
   int64_t last_drawn_cmd_ = -1;  ///< command drawn at exposure last_seq_, -1 unknown
   double period_us_ = 0.0;
+  std::array<double, kSamples> steps_{};  ///< recent period measurements, us per frame
+  int n_steps_ = 0, next_step_ = 0;
   std::array<double, kSamples> samples_{};
   int n_samples_ = 0, next_sample_ = 0;
   double delay_;

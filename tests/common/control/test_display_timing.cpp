@@ -121,6 +121,17 @@ TEST(DisplayTiming, AFrameHeardLateOrTwiceIsIgnored) {
   EXPECT_DOUBLE_EQ(t.delayFrames(), 1.5);
 }
 
+TEST(DisplayTiming, APeriodIsTheMedianSoAMissingTimeOrAStallDoesNotSpoilIt) {
+  DisplayTiming t(1.5, 0.0);
+  t.exposed(0, 0, cornersOf(0));  // no time: ignored for the period (a first step of 1.7e15 us did this)
+  for (int64_t e = 1; e < 30; ++e) {
+    const int64_t stall = e == 20 ? 40'000 : 0;  // exposure 20 made 16 frames late
+    t.exposed(e, 1'700'000'000'000'000 + e * kPeriodUs + stall, cornersOf(e));
+  }
+  EXPECT_DOUBLE_EQ(t.periodUs(), 2500.0);
+  EXPECT_DOUBLE_EQ(t.horizonFrames(0, 1'000'000), 2.0) << "an exposure without a time: no age term";
+}
+
 TEST(DisplayTiming, RepeatedCornersGiveNoSample) {
   // A still sheet: every command the same corners, so which one is drawn is unknown.
   DisplayTiming t(1.0, 0.0);
