@@ -86,6 +86,8 @@ SimConfig parseSimConfig(Config& root) {
     throw ConfigError(rig.where("latency_frames") +
                       ": must be in (0, 50] (a command cannot act on the frame it was computed from)");
   s.device_latency_us = rig.get<double>("device_latency_us", s.device_latency_us);
+  if (!(s.device_latency_us >= 0 && s.device_latency_us <= 1e6))
+    throw ConfigError(rig.where("device_latency_us") + ": must be in [0, 1e6] us");
   s.device_hide_after_ms = rig.get<double>("device_hide_after_ms", s.device_hide_after_ms);
   if (!(s.device_hide_after_ms >= 0)) throw ConfigError(rig.where("device_hide_after_ms") + ": must be >= 0 (0 = off)");
   s.lockstep_timeout_ms = rig.get<double>("lockstep_timeout_ms", s.lockstep_timeout_ms);

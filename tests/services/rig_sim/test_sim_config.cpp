@@ -223,6 +223,8 @@ TEST(SimConfig, BadValuesNameTheKey) {
       {"rig.binary_per_camera=0", "rig.binary_per_camera"},
       {"rig.latency_frames=-0.5", "rig.latency_frames"},
       {"rig.latency_frames=51", "rig.latency_frames"},
+      {"rig.device_latency_us=-1", "rig.device_latency_us"},
+      {"rig.device_latency_us=nan", "rig.device_latency_us"},
       {"rig.lockstep_timeout_ms=0", "rig.lockstep_timeout_ms"},
       {"rig.camera_ring=no_slash", "rig.camera_ring"},
       {"rig.ring_slots=2", "rig.ring_slots"},
