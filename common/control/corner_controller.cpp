@@ -240,8 +240,8 @@ const char* toString(ControlStatus s) {
 }
 
 ControllerConfig parseControllerConfig(const Config& s) {
-  s.rejectUnknown({"type", "k", "kp", "kd", "horizon_frames", "learn_horizon", "degree", "window", "tapered", "max_lead_px",
-                    "max_step_px", "hide_content", "hide_drift_px", "show_within_px",
+  s.rejectUnknown({"type", "k", "kp", "kd", "horizon_frames", "learn_horizon", "degree", "window", "tapered",
+                    "max_lead_px", "max_step_px", "hide_content", "hide_drift_px", "show_within_px",
                     "hide_misaligned_px"});
   ControllerConfig c;
   c.type = s.get<std::string>("type", c.type);

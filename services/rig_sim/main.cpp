@@ -120,8 +120,9 @@ class RigProcess {
     cam_ = cv::Size(sc_.rig.camera.intrinsics().width_px, sc_.rig.camera.intrinsics().height_px);
     ring_.emplace(transport::FrameRingWriter::create(sc_.camera_ring, sc_.ring_slots,
                                                      static_cast<size_t>(cam_.area())));
-    lcm_.subscribe<projector_cmd_t>(ch_.sim_projector,
-                                    [this](const projector_cmd_t& m, int64_t recv_utime) { onProjector(m, recv_utime); });
+    lcm_.subscribe<projector_cmd_t>(ch_.sim_projector, [this](const projector_cmd_t& m, int64_t recv_utime) {
+      onProjector(m, recv_utime);
+    });
     lcm_.subscribe<heartbeat_t>(ch_.heartbeat, [this](const heartbeat_t& m, int64_t) { seen_.insert(m.service); });
     lcm_.subscribe<templates_t>(ch_.templates, [this](const templates_t& m, int64_t) { onTemplates(m); });
     shown_ended_.reserve(static_cast<size_t>(sc_.binary_per_camera));  // at most one per binary frame

@@ -22,7 +22,7 @@ struct SimConfig {
   std::string clock = "lockstep";   ///< its name, for the log and run_t.clock
   double camera_fps = 400.0;        ///< Hz
   int binary_per_camera = 6;        ///< binary frames per camera frame (fiducial every 6th: 2400 Hz)
-  double latency_frames = 1.5;      ///< projector delay from the answered exposure, camera frames, both clocks (paper: between 1 and 2)
+  double latency_frames = 1.5;      ///< projector delay from the answered exposure, frames, both clocks (paper: 1-2)
   double device_latency_us = 0.0;   ///< realtime: from the command's arrival to the device (rig/realtime_clock.h)
   /// realtime: the device's own dead-man, as a DMD board has one: no command
   /// for this long hides the content and keeps the fiducial (0 = off). It
