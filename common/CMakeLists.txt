@@ -45,6 +45,7 @@ add_library(stickies_common STATIC
   supervision/liveness.cpp
   supervision/recording.cpp
   supervision/user_request.cpp
+  supervision/standby_policy.cpp
   util/log.cpp
   util/pgm.cpp
   util/loop_mode.cpp

@@ -1,6 +1,9 @@
 #include "supervision/supervisor_config.h"
 
+#include <algorithm>
 #include <cmath>
+
+#include "supervision/standby_policy.h"
 
 namespace stickies::supervision {
 namespace {
@@ -25,6 +28,39 @@ RestartKind parseRestart(const Config& e) {
   if (r == "transient") return RestartKind::kTransient;
   if (r == "temporary") return RestartKind::kTemporary;
   throw ConfigError(e.where("restart") + ": '" + r + "' (expected permanent, transient or temporary)");
+}
+
+/// supervisor.standby: false (default), true (the pipeline services present)
+/// or a list of service names, each one of `services`.
+std::vector<std::string> parseStandby(const Config& root, const std::vector<ServiceSpec>& services) {
+  const Config sec = root.sectionOr("supervisor");
+  if (!sec.has("standby")) return {};
+  const auto present = [&](const std::string& n) {
+    return std::any_of(services.begin(), services.end(), [&](const ServiceSpec& s) { return s.name == n; });
+  };
+  std::vector<std::string> out;
+  if (sec.node()["standby"].IsSequence()) {
+    for (const std::string& n : sec.get<std::vector<std::string>>("standby")) {
+      if (!present(n))
+        throw ConfigError(sec.where("standby") + ": '" + n + "' is not an enabled service of `services:`");
+      const auto it = std::find_if(services.begin(), services.end(), [&](const ServiceSpec& s) { return s.name == n; });
+      if (it->main) throw ConfigError(sec.where("standby") + ": '" + n + "' is the main service (its exit ends the run)");
+      if (std::find(out.begin(), out.end(), n) == out.end()) out.push_back(n);
+    }
+    return out;
+  }
+  if (!sec.node()["standby"].IsScalar())
+    throw ConfigError(sec.where("standby") + ": expected true, false or a list of service names");
+  bool on = false;
+  try {
+    on = sec.get<bool>("standby");
+  } catch (const std::exception&) {
+    throw ConfigError(sec.where("standby") + ": expected true, false or a list of service names");
+  }
+  if (on)
+    for (const std::string& n : pipelineServices())
+      if (present(n)) out.push_back(n);
+  return out;
 }
 
 }  // namespace
@@ -71,7 +107,7 @@ SupervisorPolicy parsePolicy(const Config& root) {
   SupervisorPolicy p;
   const Config sec = root.sectionOr("supervisor");
   sec.rejectUnknown({"strategy", "max_restarts", "period_s", "backoff_initial_s", "backoff_max_s", "reinit", "resume",
-                     "liveness_timeout_s", "startup_grace_s", "hang_inputs", "hang_after_ms"});
+                     "liveness_timeout_s", "startup_grace_s", "hang_inputs", "hang_after_ms", "standby"});
   const std::string st = sec.get<std::string>("strategy", "rest_for_one");
   if (st == "one_for_one") p.rest_for_one = false;
   else if (st != "rest_for_one") throw ConfigError(sec.where("strategy") + ": '" + st + "' (expected rest_for_one or one_for_one)");
@@ -113,6 +149,7 @@ SupervisorConfig parseSupervisorConfig(const Config& root, const std::string& bi
   SupervisorConfig c;
   c.services = parseServices(root, bin);
   c.policy = parsePolicy(root);
+  c.policy.standby = parseStandby(root, c.services);
   c.recording = parseRecording(root);
   std::erase_if(c.services, [&](const ServiceSpec& s) { return !host.empty() && !s.host.empty() && s.host != host; });
   if (c.services.empty()) throw ConfigError(root.where("services") + ": no service for host '" + host + "'");

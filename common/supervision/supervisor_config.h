@@ -10,7 +10,10 @@
 //   supervisor: {strategy: rest_for_one, max_restarts: 5, period_s: 10,
 //                backoff_initial_s: 0.05, backoff_max_s: 2, resume: true,
 //                liveness_timeout_s: 1, startup_grace_s: 3,
-//                hang_inputs: 8, hang_after_ms: 30, reinit: {...}}
+//                hang_inputs: 8, hang_after_ms: 30, standby: false, reinit: {...}}
+//     standby: true = a warm spare of each pipeline service in `services:`
+//     (capture, surface_tracker, fiducial_tracker, controller, projector);
+//     a list of names = of those services (each must be in `services:`)
 //   run: {out: DIR, logger: lcm-logger, logger_nice: -10, logger_queue_capacity: 65536}
 //
 // Every failure is a ConfigError naming the file and the key; nothing else
@@ -54,6 +57,8 @@ struct SupervisorPolicy {
   bool hang_watch = true;
   /// capture answers STICKIES_SIM_CAMERA only with capture.backend: sim.
   bool capture_reads_sim_camera = true;
+  /// Services kept with a warm spare (standby_policy.h); empty = standby off.
+  std::vector<std::string> standby;
 };
 
 /// run.*: where the run is recorded and how the loggers are run.

@@ -70,6 +70,10 @@ bool ChildProcess::start(std::string* error) {
       (void)sched_setaffinity(0, sizeof set, &set);  // not permitted / no such CPU: run unpinned
     }
     if (nice_ != 0) (void)setpriority(PRIO_PROCESS, 0, nice_);  // not permitted: the inherited priority
+    if (block_promotion_) {
+      sigaddset(&old_mask, SIGUSR1);
+      (void)close_range(3, ~0U, 0);  // an old kernel without it: the descriptors stay, unused
+    }
     sigprocmask(SIG_SETMASK, &old_mask, nullptr);
     execve(args[0], args.data(), envp.data());
     _exit(127);
@@ -133,6 +137,17 @@ void ChildProcess::kill() {
     term_signal_ = SIGKILL;
   }
   exited_ = true;
+}
+
+void ChildProcess::adopt(ChildProcess& spare) {
+  pid_ = spare.pid_;
+  exited_ = spare.exited_;
+  exit_code_ = spare.exit_code_;
+  term_signal_ = spare.term_signal_;
+  spare.pid_ = -1;
+  spare.exited_ = false;
+  spare.exit_code_ = -1;
+  spare.term_signal_ = 0;
 }
 
 std::string ChildProcess::exitReason() const {

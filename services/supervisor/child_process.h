@@ -31,6 +31,15 @@ class ChildProcess {
   /// environment (the same name again replaces the earlier value).
   void setEnv(const std::string& name, const std::string& value);
   void signalGroup(int sig) const;
+  /// For the next start: SIGUSR1 blocked across exec (a warm spare: a
+  /// promotion sent before it waits stays pending; services/support/standby.h),
+  /// and no descriptor but 0-2 inherited (the supervisor's LCM sockets: a
+  /// waiting spare holds no socket at all).
+  void setBlockPromotionSignal(bool on) { block_promotion_ = on; }
+  /// Takes over `spare`'s running process (pid, exit status); this object's
+  /// argv, environment and settings stay for its next start. `spare` is
+  /// left with no process.
+  void adopt(ChildProcess& spare);
 
   bool running() const { return pid_ > 0 && !exited_; }
   pid_t pid() const { return pid_; }
@@ -46,6 +55,7 @@ class ChildProcess {
   std::vector<std::string> argv_;
   std::vector<int> cpus_;
   int nice_ = 0;
+  bool block_promotion_ = false;
   std::vector<std::pair<std::string, std::string>> env_;
   pid_t pid_ = -1;
   bool exited_ = false;

@@ -31,6 +31,20 @@ Supervisor::Supervisor(std::vector<Child>& children, const supervision::Supervis
   lcm_.subscribe<supervisor_request_t>(ch_.supervisor_request,
                                        [this](const supervisor_request_t& m, int64_t) { onUserRequest(m); });
   if (policy_.resume) keeper_.emplace(lcm_, ch_);
+  if (!policy_.standby.empty()) {
+    std::vector<std::vector<std::string>> argvs;
+    for (const Child& c : c_) argvs.push_back(c.proc.argv());
+    spares_.emplace(specs_, std::move(argvs), supervision::StandbyPolicy(policy_, policy_.standby));
+    if (spares_->any()) {
+      std::string names;
+      for (const Child& c : c_)
+        if (std::find(policy_.standby.begin(), policy_.standby.end(), c.spec.name) != policy_.standby.end())
+          names += (names.empty() ? "" : ", ") + c.spec.name;
+      spdlog::info("supervisor: warm standby for {}", names);
+    } else {
+      spares_.reset();
+    }
+  }
   if (policy_.hang_watch) {
     std::vector<std::string> names;
     for (const Child& c : c_) names.push_back(c.spec.name);
@@ -89,6 +103,7 @@ void Supervisor::stopAll() {
   state_ = supervisor_t::STOPPING;
   changed_ = true;
   publishStatus();
+  if (spares_) spares_->stopAll(1.0);  // a waiting spare exits at once on SIGTERM
   for (size_t i = c_.size(); i-- > 0;) {
     Child& c = c_[i];
     if (!c.proc.running()) {
@@ -112,12 +127,15 @@ void Supervisor::stopAll() {
 bool Supervisor::startChild(size_t i) {
   Child& c = c_[i];
   std::string err;
-  c.proc.setAffinity(c.spec.cpus);
-  if (!c.proc.start(&err)) {
-    spdlog::error("supervisor: {}", err);
-    c.last_exit = "cannot start: " + err;
-    setState(i, ChildState::kExited);
-    return false;
+  c.from_spare = c.restarts > 0 && spares_ && spares_->promote(i, c.proc);
+  if (!c.from_spare) {
+    c.proc.setAffinity(c.spec.cpus);
+    if (!c.proc.start(&err)) {
+      spdlog::error("supervisor: {}", err);
+      c.last_exit = "cannot start: " + err;
+      setState(i, ChildState::kExited);
+      return false;
+    }
   }
   c.liveness.start(now());
   c.start_utime = support::nowUtime();
@@ -138,8 +156,8 @@ void Supervisor::onHeartbeat(const heartbeat_t& m) {
       if (c.restarts > 0 && keeper_) keeper_->republish();
       // Exec to the event loop (its first heartbeat is sent from there): how
       // long a restarted stage is away (docs/startup.md; scripts/startup-times).
-      spdlog::info("supervisor: {} listening {:.1f} ms after exec (start {})", c.spec.name,
-                   1e3 * (t - c.liveness.startedAt()), c.restarts);
+      spdlog::info("supervisor: {} listening {:.1f} ms after {} (start {})", c.spec.name,
+                   1e3 * (t - c.liveness.startedAt()), c.from_spare ? "promotion" : "exec", c.restarts);
     }
     if (c.liveness.onHeartbeat(t, m.progress) && i + 1 < c_.size()) c_[i + 1].liveness.onUpstreamMoved(t);
     c.last_hb_utime = support::nowUtime();
@@ -233,7 +251,8 @@ void Supervisor::step() {
             reason_ = c.spec.name + " could not be restarted";
             done_ = true;
           } else {
-            spdlog::info("supervisor: restarted {} (pid {}, restart {})", c.spec.name, c.proc.pid(), c.restarts);
+            spdlog::info("supervisor: {} {} (pid {}, restart {})", c.from_spare ? "promoted the spare of" : "restarted",
+                         c.spec.name, c.proc.pid(), c.restarts);
           }
         }
         break;
@@ -241,6 +260,14 @@ void Supervisor::step() {
         break;
     }
   }
+  if (spares_ && !done_) spares_->step(t, anyChildStarting());
+}
+
+bool Supervisor::anyChildStarting() const {
+  return std::any_of(c_.begin(), c_.end(), [](const Child& c) {
+    return c.state == ChildState::kStarting || c.state == ChildState::kBackoff ||
+           (c.state == ChildState::kStopping && c.restart_after_stop);
+  });
 }
 
 void Supervisor::stopRun(int rc, const std::string& why) {
@@ -289,7 +316,9 @@ void Supervisor::stopChild(size_t i, bool restart_after, const std::string& why,
 void Supervisor::restartLater(size_t i, const ExitDecision& d, const std::string& reason) {
   Child& c = c_[i];
   const double t = now();
-  c.restart_at = t + d.delay_s;
+  // A waiting spare needs no backoff for a single failure (standby_policy.h).
+  const bool spare = spares_ && spares_->hasSpare(i);
+  c.restart_at = t + (spare ? supervision::StandbyPolicy::promotionDelay(d) : d.delay_s);
   setState(i, ChildState::kBackoff);
   std::string also;
   if (policy_.rest_for_one) {
@@ -302,8 +331,8 @@ void Supervisor::restartLater(size_t i, const ExitDecision& d, const std::string
       stopChild(j, true, "stopped (rest_for_one after " + c.spec.name + ")", t);
     }
   }
-  spdlog::warn("supervisor: {} exited ({}): restart in {:.0f} ms (failure {} of {} allowed in {} s){}", c.spec.name,
-               reason, d.delay_s * 1e3, d.failures, policy_.max_restarts, policy_.period_s,
+  spdlog::warn("supervisor: {} exited ({}): {} in {:.0f} ms (failure {} of {} allowed in {} s){}", c.spec.name,
+               reason, spare ? "spare promoted" : "restart", (c.restart_at - t) * 1e3, d.failures, policy_.max_restarts, policy_.period_s,
                also.empty() ? "" : "; rest_for_one: also " + also);
 }
 

@@ -15,6 +15,7 @@
 #include "hang_watch.h"
 #include "reinit_driver.h"
 #include "resume_keeper.h"
+#include "spare_pool.h"
 #include "stickies/heartbeat_t.hpp"
 #include "stickies/supervisor_request_t.hpp"
 #include "supervision/liveness.h"
@@ -39,7 +40,8 @@ struct Child {
   bool restart_after_stop = false;
   supervision::Liveness liveness;
   int64_t last_hb_utime = 0;  ///< wall clock of the last heartbeat, for supervisor_t
-  int64_t start_utime = 0;    ///< wall clock of the current process's start, for supervisor_t
+  int64_t start_utime = 0;    ///< wall clock of the current process's start (a spare's: its promotion), for supervisor_t
+  bool from_spare = false;    ///< the current process is a promoted warm spare
 };
 
 class Supervisor {
@@ -60,7 +62,10 @@ class Supervisor {
 
  private:
   double now() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
+  /// Starts child i's process; for a restart, promotes its warm spare instead when it has one.
   bool startChild(size_t i);
+  /// Some child is starting or about to (STARTING, BACKOFF, STOPPING for a restart): spares wait.
+  bool anyChildStarting() const;
   void onHeartbeat(const heartbeat_t& m);
   void onUserRequest(const supervisor_request_t& m);
   void sampleCpu(size_t i, double now);
@@ -92,6 +97,7 @@ class Supervisor {
   int64_t mode_request_ = 0;
   std::optional<ReinitDriver> reinit_;
   std::optional<ResumeKeeper> keeper_;
+  std::optional<SparePool> spares_;      ///< warm spares; only with supervisor.standby
   std::optional<HangWatch> hang_watch_;  ///< frame-rate hangs; off with hang_after_ms: 0
   std::string last_reinit_state_, reinit_failed_;
   std::map<std::string, int64_t> last_request_;  ///< source -> last request id acted on

@@ -1,6 +1,7 @@
 #include "support/service_main.h"
 
 #include "support/lcm_node.h"
+#include "support/standby.h"
 
 #include <sched.h>
 #include <sys/mman.h>
@@ -78,7 +79,9 @@ int runService(const std::string& name, int argc, char** argv, const std::functi
   app.add_option("--set", ctx.overrides, "override a config key: key.sub=value (repeatable)");
   app.add_option("--log-level", level, "trace, debug, info, warn, error, off");
   app.add_option("--name", ctx.name, "service name in heartbeats and logs");
-  bool print_config = false;
+  bool print_config = false, standby = false;
+  app.add_flag("--standby", standby,
+               "start as a warm spare: load, then wait for SIGUSR1 before running (the supervisor's supervisor.standby)");
   app.add_flag("--print-config", print_config, "print the effective config (file, --set overrides, run.instance) and exit");
   // Named as installed (stickies-rig-sim), not by service name (rig_sim).
   const std::string program = argc > 0 ? std::filesystem::path(argv[0]).filename().string() : "stickies " + name;
@@ -111,6 +114,8 @@ int runService(const std::string& name, int argc, char** argv, const std::functi
     spdlog::error("{}: {}", ctx.name, e.what());
     return 2;
   }
+  // A spare stops here, with its libraries and config loaded, until promoted.
+  if (standby && !awaitPromotion(ctx.name)) return 0;
   try {
     return body(ctx);
   } catch (const ConfigError& e) {

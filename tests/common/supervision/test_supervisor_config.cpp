@@ -85,6 +85,18 @@ TEST(SupervisorConfig, PolicyAndRecording) {
   EXPECT_TRUE(d.recording.out_dir.empty());
 }
 
+TEST(SupervisorConfig, StandbyTrueMeansThePipelineServicesPresentAListNamesThem) {
+  const std::string svc =
+      "services:\n  - {name: rig_sim, argv: [r], main: true}\n  - {name: capture, argv: [c]}\n"
+      "  - {name: controller, argv: [k]}\n  - {name: extra, argv: [e]}\n";
+  EXPECT_TRUE(parse(svc).policy.standby.empty());  // off by default
+  EXPECT_TRUE(parse(svc + "supervisor: {standby: false}\n").policy.standby.empty());
+  EXPECT_EQ(parse(svc + "supervisor: {standby: true}\n").policy.standby,
+            (std::vector<std::string>{"capture", "controller"}));
+  EXPECT_EQ(parse(svc + "supervisor: {standby: [extra, capture, extra]}\n").policy.standby,
+            (std::vector<std::string>{"extra", "capture"}));
+}
+
 TEST(SupervisorConfig, EveryBadInputNamesFileAndKey) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"", "sup.yaml: services: expected a list"},
@@ -107,6 +119,10 @@ TEST(SupervisorConfig, EveryBadInputNamesFileAndKey) {
       {"services:\n  - {name: a, argv: [b]}\nsupervisor: {period_s: .nan}\n", "sup.yaml: supervisor.period_s:"},
       {"services:\n  - {name: a, argv: [b]}\nsupervisor: {backoff_initial_s: 3}\n", "sup.yaml: supervisor.backoff_max_s"},
       {"services:\n  - {name: a, argv: [b]}\nsupervisor: {typo: 1}\n", "sup.yaml: supervisor.typo: unknown key"},
+      {"services:\n  - {name: a, argv: [b]}\nsupervisor: {standby: maybe}\n", "sup.yaml: supervisor.standby: expected true, false or a list"},
+      {"services:\n  - {name: a, argv: [b]}\nsupervisor: {standby: {a: 1}}\n", "sup.yaml: supervisor.standby: expected true, false or a list"},
+      {"services:\n  - {name: a, argv: [b]}\nsupervisor: {standby: [nosuch]}\n", "sup.yaml: supervisor.standby: 'nosuch' is not"},
+      {"services:\n  - {name: a, argv: [b], main: true}\nsupervisor: {standby: [a]}\n", "sup.yaml: supervisor.standby: 'a' is the main service"},
       {"services:\n  - {name: a, argv: [b]}\nrun: {logger_nice: 30}\n", "sup.yaml: run.logger_nice: must be in [-20, 19]"},
       {"services:\n  - {name: a, argv: [b]}\nrun: {logger_queue_capacity: 5}\n", "sup.yaml: run.logger_queue_capacity"},
   };

@@ -6,6 +6,7 @@
 //
 //   stickies-supervisor-test CASE --bin DIR --work DIR --port P
 //   CASE: kill9 | sigstop | crashloop | ignore_term | supervisor_kill | rest_for_one | bad_config | two_hosts | user_requests
+//         | standby | standby_rest_for_one
 //
 // Measured times are printed ("measured: ..."); bounds are generous for a
 // loaded 2-core VM.
@@ -14,6 +15,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -29,6 +31,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "stickies/heartbeat_t.hpp"
 #include "stickies/mode_t.hpp"
 #include "stickies/supervisor_t.hpp"
 #include "support/lcm_node.h"
@@ -414,6 +417,125 @@ int caseRestForOne(Harness& h) {
   return 0;
 }
 
+/// The supervisor's waiting spare of `name` (its child with --standby and
+/// --name NAME that is not the service's active, promoted process), or 0.
+pid_t sparePidOf(const Harness& h, const std::string& name) {
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string d = e.path().filename().string();
+    if (d.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::string stat = readFile(e.path() / "stat");
+    const size_t rp = stat.rfind(')');
+    if (rp == std::string::npos) continue;
+    std::istringstream rest(stat.substr(rp + 2));
+    char state = 0;
+    int ppid = 0;
+    rest >> state >> ppid;
+    if (ppid != h.sup || state == 'Z' || std::stol(d) == h.pidOf(name)) continue;
+    std::string cmd = readFile(e.path() / "cmdline");
+    std::replace(cmd.begin(), cmd.end(), '\0', ' ');
+    if (cmd.find(" --standby") != std::string::npos && cmd.find(" --name " + name + " ") != std::string::npos)
+      return static_cast<pid_t>(std::stol(d));
+  }
+  return 0;
+}
+
+/// utime + stime of `pid` in clock ticks, and how many sockets it has open.
+std::pair<long, int> cpuAndSockets(pid_t pid) {
+  const std::string stat = readFile("/proc/" + std::to_string(pid) + "/stat");
+  const size_t rp = stat.rfind(')');
+  std::istringstream rest(rp == std::string::npos ? "" : stat.substr(rp + 2));
+  std::string f;
+  long ticks = 0;
+  for (int k = 3; k <= 15 && rest >> f; ++k)
+    if (k == 14 || k == 15) ticks += std::stol(f);
+  int sockets = 0;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator("/proc/" + std::to_string(pid) + "/fd", ec)) {
+    std::error_code ec2;
+    if (fs::read_symlink(e.path(), ec2).string().rfind("socket:", 0) == 0) ++sockets;
+  }
+  return {ticks, sockets};
+}
+
+/// Standby on for "a": a spare waits (asleep, no CPU, no socket, no
+/// heartbeat), kill -9 of a promotes exactly that process, a new spare
+/// follows, a spare's own death is replaced without touching a, and the
+/// spares go with the supervisor. `rest_for_one`: b (after a, standby too)
+/// is stopped and replaced by its spare as well.
+int caseStandby(Harness& h, bool rest_for_one) {
+  const std::string f = h.fake();
+  std::map<pid_t, std::string> heartbeat_pids;  // every pid heard, and as which service
+  h.lcm->subscribe<heartbeat_t>("STICKIES_HEARTBEAT",
+                                [&](const heartbeat_t& m, int64_t) { heartbeat_pids[m.pid] = m.service; });
+  h.start(h.writeConfig(svcLine("main", f + ", --exit-after, 60", "main: true") + svcLine("a", f, kFast) +
+                            svcLine("b", f, kFast),
+                        std::string("strategy: ") + (rest_for_one ? "rest_for_one, standby: [a, b]" : "one_for_one, standby: [a]")));
+  const std::vector<std::string> with_spare = rest_for_one ? std::vector<std::string>{"a", "b"} : std::vector<std::string>{"a"};
+  const auto sparesUp = [&] {
+    for (const auto& n : with_spare)
+      if (sparePidOf(h, n) == 0) return false;
+    return true;
+  };
+  const auto waiting = [&](const std::string& n, size_t count) {  // the spares' "waiting" log lines
+    const std::string log = h.log(), line = n + ": standby: loaded, waiting";
+    size_t k = 0;
+    for (size_t p = log.find(line); p != std::string::npos; p = log.find(line, p + 1)) ++k;
+    return k >= count;
+  };
+  if (!h.waitFor([&] { return h.allRunning({"main", "a", "b"}) && sparesUp() && waiting("a", 1); }, 15)) {
+    fail("children and spares not all up within 15 s");
+    h.finish({});
+    return 1;
+  }
+  if (!rest_for_one && sparePidOf(h, "b") != 0) fail("b has a spare without standby");
+  std::map<std::string, pid_t> spare;
+  for (const auto& n : with_spare) spare[n] = sparePidOf(h, n);
+  // Waiting: no CPU over 0.3 s (heartbeats of the others go on meanwhile), no socket, never heard.
+  const auto before = cpuAndSockets(spare["a"]);
+  h.waitFor([] { return false; }, 0.3);
+  const auto after = cpuAndSockets(spare["a"]);
+  note("spare of a: pid " + std::to_string(spare["a"]) + ", cpu ticks " + std::to_string(before.first) + " -> " +
+       std::to_string(after.first) + ", sockets " + std::to_string(after.second));
+  if (after.first != before.first) fail("the waiting spare used CPU");
+  if (after.second != 0) fail("the waiting spare has " + std::to_string(after.second) + " sockets open");
+  for (const auto& [n, p] : spare)
+    if (heartbeat_pids.count(p)) fail("the spare of " + n + " published a heartbeat before promotion");
+  std::map<std::string, pid_t> old;
+  const std::vector<std::string> renewed = rest_for_one ? std::vector<std::string>{"a", "b"} : std::vector<std::string>{"a"};
+  const double dt = killAndWaitRestart(h, "a", SIGKILL, renewed, 5, &old);
+  if (dt >= 0) note("measured: kill -9 of a -> the spare RUNNING as a in " + std::to_string(dt * 1e3) + " ms");
+  for (const auto& n : renewed)
+    if (h.pidOf(n) != spare[n])
+      fail(n + ": pid " + std::to_string(h.pidOf(n)) + " is not its spare's " + std::to_string(spare[n]));
+  if (!rest_for_one && h.pidOf("b") != old["b"]) fail("one_for_one restarted b too");
+  if (!pidGone(old["b"]) && rest_for_one) fail("rest_for_one left b's old process");
+  const auto* a = h.child("a");
+  if (!a || a->restarts != 1) fail("a: restarts " + std::to_string(a ? a->restarts : -1) + ", expected 1");
+  // The promoted spare is heard as a, the old process is gone: one publisher per name.
+  if (!h.waitFor([&] { return heartbeat_pids.count(spare["a"]) && h.allRunning({"a", "b"}); }, 3))
+    fail("the promoted spare's heartbeat was not heard");
+  else if (heartbeat_pids[spare["a"]] != "a") fail("the promoted spare is heard as '" + heartbeat_pids[spare["a"]] + "'");
+  // A new spare comes once the takeover is done.
+  pid_t next = 0;
+  if (!h.waitFor([&] { return (next = sparePidOf(h, "a")) != 0 && next != spare["a"] && waiting("a", 2); }, 5))
+    fail("no new spare of a");
+  // The spare's own death: replaced, a untouched.
+  if (next) {
+    const pid_t a_pid = h.pidOf("a");
+    kill(next, SIGKILL);
+    pid_t third = 0;
+    if (!h.waitFor([&] { return (third = sparePidOf(h, "a")) != 0 && third != next; }, 5))
+      fail("the dead spare was not replaced");
+    if (h.pidOf("a") != a_pid || !h.running("a")) fail("the spare's death touched a");
+    if (h.child("a") && h.child("a")->restarts != 1) fail("the spare's death counted as a restart of a");
+  }
+  std::vector<pid_t> all = pidsOf(h, {"main", "a", "b"});
+  for (const auto& n : with_spare) all.push_back(sparePidOf(h, n));
+  h.finish(all);
+  if (h.log().find("promoted the spare of a") == std::string::npos) fail("the log does not say the spare was promoted");
+  return 0;
+}
+
 int caseBadConfig(Harness& h) {
   const std::string f = h.fake();
   const auto t0 = Clock::now();
@@ -612,7 +734,7 @@ int main(int argc, char** argv) {
   CLI::App app{"supervisor tests with real processes"};
   std::string which;
   Harness h;
-  app.add_option("case", which, "kill9 | sigstop | flat | crashloop | ignore_term | supervisor_kill | rest_for_one | bad_config | two_hosts | user_requests")
+  app.add_option("case", which, "kill9 | sigstop | flat | crashloop | ignore_term | supervisor_kill | rest_for_one | bad_config | two_hosts | user_requests | standby | standby_rest_for_one")
       ->required();
   app.add_option("--bin", h.bin, "directory of stickies-supervisor and stickies-fake-service")->required();
   app.add_option("--work", h.work, "output directory")->required();
@@ -626,7 +748,9 @@ int main(int argc, char** argv) {
       {"flat", caseFlat},            {"crashloop", caseCrashloop},
       {"ignore_term", caseIgnoreTerm}, {"supervisor_kill", caseSupervisorKill},
       {"rest_for_one", caseRestForOne}, {"bad_config", caseBadConfig},
-      {"two_hosts", caseTwoHosts},   {"user_requests", caseUserRequests}};
+      {"two_hosts", caseTwoHosts},   {"user_requests", caseUserRequests},
+      {"standby", [](Harness& x) { return caseStandby(x, false); }},
+      {"standby_rest_for_one", [](Harness& x) { return caseStandby(x, true); }}};
   const auto it = cases.find(which);
   if (it == cases.end()) {
     std::cerr << "unknown case " << which << "\n";

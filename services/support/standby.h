@@ -1,0 +1,27 @@
+#pragma once
+// A service started as a warm spare (`--standby`, by the supervisor's
+// supervisor.standby) has exec'd, loaded its shared libraries and its config,
+// and then waits here, blocked in sigwaitinfo: no CPU, and no LCM socket
+// open yet, so no message wakes it and it cannot publish. The supervisor
+// promotes it with SIGUSR1 when the active process of the service has gone
+// (docs/supervision.md, "Warm standby"); the service's body then runs as in
+// a fresh start, under the same name, and gets the resume state when its
+// first heartbeat is heard.
+//
+// Precondition: SIGUSR1 is blocked from before exec (the supervisor's
+// ChildProcess does that for spares), so a promotion sent while the spare
+// is still loading stays pending instead of killing it with the default
+// action; the wait then returns at once.
+#include <string>
+
+namespace stickies::support {
+
+/// The promotion signal.
+inline constexpr int kPromoteSignal = 10;  // SIGUSR1 on Linux (static_assert in standby.cpp)
+
+/// Blocks until SIGUSR1 (true: promoted) or SIGTERM / SIGINT (false: the
+/// spare was stopped before promotion, the caller exits 0). Afterwards
+/// SIGTERM / SIGINT go to their handlers again and SIGUSR1 is ignored.
+bool awaitPromotion(const std::string& name);
+
+}  // namespace stickies::support
