@@ -1,5 +1,8 @@
 #include "support/lcm_node.h"
 
+#include "support/service_main.h"
+#include "support/standby.h"
+
 #include <fcntl.h>
 #include <poll.h>
 #include <time.h>
@@ -73,8 +76,15 @@ std::string LcmEndpoint::localBusDir(const std::string& url, const std::string& 
   return name;
 }
 
+namespace {
+bool g_held = false;       ///< this process is a spare not yet promoted
+bool g_stopped = false;    ///< ... that was stopped instead
+std::string g_held_name;
+}  // namespace
+
 LcmEndpoint::LcmEndpoint(const std::string& url, const std::string& local_bus) : url_(url), lcm_(url) {
   if (!lcm_.good()) throw std::runtime_error("cannot open LCM at '" + url + "'");
+  gated_ = g_held || g_stopped;  // a spare's endpoint waits at its first use
   buffer_.resize(4096);
   if (!PublishCounts::processDir().empty())
     counts_ = std::make_unique<PublishCounts>(PublishCounts::processDir(), PublishCounts::processService(), url);
@@ -89,6 +99,7 @@ LcmEndpoint::LcmEndpoint(const std::string& url, const std::string& local_bus) :
 }
 
 bool LcmEndpoint::publishBytes(const std::string& channel, const uint8_t* data, size_t n) {
+  if (!passGate()) return false;
   // Local peers first: the LCM send delivers to every process on the URL
   // inside the syscall, and the local copy is the one the receiver uses.
   if (bus_) bus_->publish(channel, data, n);
@@ -111,10 +122,46 @@ void LcmEndpoint::subscribeBytes(const std::string& channel,
   auto sub = std::make_unique<Raw>();
   sub->handler = std::move(handler);
   sub->channel = channel;
-  sub->dedup = bus_ && bus_->join(channel);
-  deepenQueue(lcm_subscribe(lcm_.getUnderlyingLCM(), channel.c_str(), &Raw::onMessage, sub.get()));
-  (void)lcm_.getFileno();
+  sub->on_lcm = &Raw::onMessage;
+  addSubscription(std::move(sub));
+}
+
+void LcmEndpoint::holdUntilPromoted(const std::string& service) {
+  g_held = true;
+  g_held_name = service;
+}
+
+void LcmEndpoint::addSubscription(std::unique_ptr<Sub> sub) {
+  if (g_held || g_stopped) {
+    gated_ = true;  // made at the promotion (openGate)
+  } else {
+    attach(*sub);
+  }
   subs_.push_back(std::move(sub));
+}
+
+void LcmEndpoint::attach(Sub& sub) {
+  sub.attached = true;
+  sub.dedup = bus_ && bus_->join(sub.channel);
+  deepenQueue(lcm_subscribe(lcm_.getUnderlyingLCM(), sub.channel.c_str(), sub.on_lcm, &sub));
+  // LCM opens its receive socket lazily, on the first handle(): until
+  // then, messages sent to this process are lost. Open it now.
+  (void)lcm_.getFileno();
+}
+
+bool LcmEndpoint::openGate() {
+  if (g_held) {
+    g_held = false;
+    if (!awaitPromotion(g_held_name)) {
+      g_stopped = true;
+      requestStop();
+    }
+  }
+  if (g_stopped) return false;
+  gated_ = false;
+  for (auto& sub : subs_)
+    if (!sub->attached) attach(*sub);
+  return true;
 }
 
 int LcmEndpoint::drainLocal() {
@@ -133,6 +180,7 @@ int LcmEndpoint::drainLocal() {
 }
 
 int LcmEndpoint::handle(int timeout_ms) {
+  if (!passGate()) return 0;
   if (!bus_) return lcm_.handleTimeout(timeout_ms);
   // Both paths every time: the LCM copies must not queue up behind a busy
   // local stream (the duplicate filter only remembers the last messages).
@@ -144,6 +192,7 @@ int LcmEndpoint::handle(int timeout_ms) {
 }
 
 int LcmEndpoint::drain() {
+  if (!passGate()) return 0;
   int n = 0;
   for (;;) {
     int round = bus_ ? drainLocal() : 0;
@@ -158,6 +207,7 @@ int LcmEndpoint::drain() {
 }
 
 int LcmEndpoint::wait(int64_t timeout_us) {
+  if (!passGate()) return 0;
   if (const int n = drain()) return n;
   pollfd fds[2] = {{lcm_.getFileno(), POLLIN, 0}, {bus_ ? bus_->fd() : -1, POLLIN, 0}};
   const int64_t t = timeout_us < 0 ? 0 : timeout_us;

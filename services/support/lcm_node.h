@@ -83,16 +83,22 @@ class LcmEndpoint {
     sub->handler = std::move(handler);
     sub->channel = channel;
     sub->malformed = &malformed_;
-    sub->dedup = bus_ && bus_->join(channel);
     // The C API: lcm::LCM's C++ dispatch builds a std::string of the channel
     // name for every message, a heap allocation for names longer than 15
     // characters (STICKIES_FIDUCIAL, STICKIES_SIM_CAMERA, ...).
-    deepenQueue(lcm_subscribe(lcm_.getUnderlyingLCM(), channel.c_str(), &Typed<Msg>::onMessage, sub.get()));
-    // LCM opens its receive socket lazily, on the first handle(): until
-    // then, messages sent to this process are lost. Open it now.
-    (void)lcm_.getFileno();
-    subs_.push_back(std::move(sub));
+    sub->on_lcm = &Typed<Msg>::onMessage;
+    addSubscription(std::move(sub));
   }
+
+  /// A warm spare (`--standby`, support/standby.h): every endpoint of the
+  /// process records its subscriptions without joining anything (no socket
+  /// receives a message for it), and the first handle(), drain(), wait() or
+  /// publish of any endpoint waits there for the promotion; then the
+  /// subscriptions are made and it goes on. So a spare builds everything its
+  /// constructors build, never publishes and is never sent a message before
+  /// it is promoted. Stopped instead (SIGTERM), those calls return 0 / false
+  /// and the service's stop is requested.
+  static void holdUntilPromoted(const std::string& service);
 
   /// Waits up to `timeout_ms` for messages and dispatches them; returns the
   /// number of dispatch rounds (0 on timeout), -1 on an LCM error.
@@ -118,7 +124,15 @@ class LcmEndpoint {
     std::string channel;
     bool dedup = false;
     transport::DuplicateFilter filter;
+    lcm_msg_handler_t on_lcm = nullptr;  ///< the C callback, for the subscription made now or at promotion
+    bool attached = false;
   };
+  /// Subscribes `sub` now, or at the promotion of a waiting spare.
+  void addSubscription(std::unique_ptr<Sub> sub);
+  void attach(Sub& sub);
+  /// False when the process is a spare that was stopped before promotion.
+  bool passGate() { return !gated_ || openGate(); }
+  bool openGate();
   template <typename Msg>
   struct Typed : Sub {
     Msg msg;
@@ -147,6 +161,7 @@ class LcmEndpoint {
     void deliver(const uint8_t* data, size_t n, int64_t recv_utime) override { handler(data, n, recv_utime); }
   };
   int drainLocal();
+  bool gated_ = false;  ///< a spare's endpoint, not yet past its promotion
   /// LCM drops the 31st message queued for a subscription that has not been
   /// dispatched yet (silently, in user space); a process descheduled for a
   /// few ms on a loaded machine lost messages that way. The deeper queue

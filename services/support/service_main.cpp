@@ -1,7 +1,6 @@
 #include "support/service_main.h"
 
 #include "support/lcm_node.h"
-#include "support/standby.h"
 
 #include <sched.h>
 #include <sys/mman.h>
@@ -114,8 +113,8 @@ int runService(const std::string& name, int argc, char** argv, const std::functi
     spdlog::error("{}: {}", ctx.name, e.what());
     return 2;
   }
-  // A spare stops here, with its libraries and config loaded, until promoted.
-  if (standby && !awaitPromotion(ctx.name)) return 0;
+  // A spare runs its body up to its first use of LCM and waits there (lcm_node.h).
+  if (standby) LcmEndpoint::holdUntilPromoted(ctx.name);
   try {
     return body(ctx);
   } catch (const ConfigError& e) {

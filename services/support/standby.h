@@ -1,8 +1,10 @@
 #pragma once
 // A service started as a warm spare (`--standby`, by the supervisor's
-// supervisor.standby) has exec'd, loaded its shared libraries and its config,
-// and then waits here, blocked in sigwaitinfo: no CPU, and no LCM socket
-// open yet, so no message wakes it and it cannot publish. The supervisor
+// supervisor.standby) has exec'd, loaded its shared libraries and its
+// config, and built what its constructors build (scratch, OpenCV's thread
+// pool, its LCM endpoints without a subscription); at its first use of LCM
+// (LcmEndpoint::holdUntilPromoted) it waits here, blocked in sigwaitinfo: no
+// CPU, no message is sent to it, and it cannot publish. The supervisor
 // promotes it with SIGUSR1 when the active process of the service has gone
 // (docs/supervision.md, "Warm standby"); the service's body then runs as in
 // a fresh start, under the same name, and gets the resume state when its

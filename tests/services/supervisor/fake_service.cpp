@@ -42,6 +42,9 @@ int main(int argc, char** argv) {
         const Channels ch = parseChannels(ctx.root);
         support::LcmEndpoint lcm(support::parseLcmUrls(ctx.root).control);
         support::Heartbeat hb(lcm, ch.heartbeat, ctx.name, hb_period);
+        // A subscription, as every real service has (a warm spare must not make it before promotion).
+        int64_t heard = 0;
+        lcm.subscribe<heartbeat_t>(ch.heartbeat, [&](const heartbeat_t&, int64_t) { ++heard; });
         const int64_t t0 = support::monoUs();
         int64_t progress = 0, next = 0;
         spdlog::info("{}: pid {} up", ctx.name, getpid());
@@ -63,7 +66,7 @@ int main(int argc, char** argv) {
           hb.tick(progress, progress, heartbeat_t::RUNNING);
           lcm.handle(10);
         }
-        spdlog::info("{}: stopping", ctx.name);
+        spdlog::info("{}: stopping ({} heartbeats heard)", ctx.name, heard);
         return 0;
       },
       [&](CLI::App& app) {

@@ -24,6 +24,7 @@
 #include <functional>
 #include <iostream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -439,8 +440,8 @@ pid_t sparePidOf(const Harness& h, const std::string& name) {
   return 0;
 }
 
-/// utime + stime of `pid` in clock ticks, and how many sockets it has open.
-std::pair<long, int> cpuAndSockets(pid_t pid) {
+/// utime + stime of `pid` in clock ticks.
+long cpuTicks(pid_t pid) {
   const std::string stat = readFile("/proc/" + std::to_string(pid) + "/stat");
   const size_t rp = stat.rfind(')');
   std::istringstream rest(rp == std::string::npos ? "" : stat.substr(rp + 2));
@@ -448,13 +449,42 @@ std::pair<long, int> cpuAndSockets(pid_t pid) {
   long ticks = 0;
   for (int k = 3; k <= 15 && rest >> f; ++k)
     if (k == 14 || k == 15) ticks += std::stol(f);
-  int sockets = 0;
+  return ticks;
+}
+
+/// What would deliver messages to `pid`: its UDP sockets bound to the LCM
+/// `port`, and its links in a local bus's channel directories
+/// (/dev/shm/stickies-bus-*/ch/CHANNEL/PID.N).
+int subscriptionsOf(pid_t pid, int port) {
+  std::set<std::string> inodes;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator("/proc/" + std::to_string(pid) + "/fd", ec)) {
     std::error_code ec2;
-    if (fs::read_symlink(e.path(), ec2).string().rfind("socket:", 0) == 0) ++sockets;
+    const std::string l = fs::read_symlink(e.path(), ec2).string();
+    if (l.rfind("socket:[", 0) == 0) inodes.insert(l.substr(8, l.size() - 9));
   }
-  return {ticks, sockets};
+  int n = 0;
+  std::istringstream udp(readFile("/proc/" + std::to_string(pid) + "/net/udp"));
+  std::string line;
+  std::getline(udp, line);  // header
+  while (std::getline(udp, line)) {
+    std::istringstream f(line);
+    std::string sl, local, remote, st, queues, tr, retr, uid, timeout, inode;
+    f >> sl >> local >> remote >> st >> queues >> tr >> retr >> uid >> timeout >> inode;
+    const size_t colon = local.find(':');
+    if (colon != std::string::npos && std::stoi(local.substr(colon + 1), nullptr, 16) == port && inodes.count(inode)) ++n;
+  }
+  const std::string mine = std::to_string(pid) + ".";
+  for (const auto& bus : fs::directory_iterator("/dev/shm", ec)) {
+    if (bus.path().filename().string().rfind("stickies-bus-", 0) != 0) continue;
+    std::error_code ec2;
+    for (const auto& ch : fs::directory_iterator(bus.path() / "ch", ec2)) {
+      std::error_code ec3;
+      for (const auto& link : fs::directory_iterator(ch.path(), ec3))
+        if (link.path().filename().string().rfind(mine, 0) == 0) ++n;
+    }
+  }
+  return n;
 }
 
 /// Standby on for "a": a spare waits (asleep, no CPU, no socket, no
@@ -491,13 +521,16 @@ int caseStandby(Harness& h, bool rest_for_one) {
   std::map<std::string, pid_t> spare;
   for (const auto& n : with_spare) spare[n] = sparePidOf(h, n);
   // Waiting: no CPU over 0.3 s (heartbeats of the others go on meanwhile), no socket, never heard.
-  const auto before = cpuAndSockets(spare["a"]);
+  const long before = cpuTicks(spare["a"]);
   h.waitFor([] { return false; }, 0.3);
-  const auto after = cpuAndSockets(spare["a"]);
-  note("spare of a: pid " + std::to_string(spare["a"]) + ", cpu ticks " + std::to_string(before.first) + " -> " +
-       std::to_string(after.first) + ", sockets " + std::to_string(after.second));
-  if (after.first != before.first) fail("the waiting spare used CPU");
-  if (after.second != 0) fail("the waiting spare has " + std::to_string(after.second) + " sockets open");
+  const long after = cpuTicks(spare["a"]);
+  const int subs = subscriptionsOf(spare["a"], h.port), active_subs = subscriptionsOf(h.pidOf("a"), h.port);
+  note("spare of a: pid " + std::to_string(spare["a"]) + ", cpu ticks " + std::to_string(before) + " -> " +
+       std::to_string(after) + ", subscriptions " + std::to_string(subs) + " (the active a: " +
+       std::to_string(active_subs) + ")");
+  if (after != before) fail("the waiting spare used CPU");
+  if (subs != 0) fail("the waiting spare has " + std::to_string(subs) + " ways to be sent messages");
+  if (active_subs == 0) fail("no subscription seen of the active a either: the check sees nothing");
   for (const auto& [n, p] : spare)
     if (heartbeat_pids.count(p)) fail("the spare of " + n + " published a heartbeat before promotion");
   std::map<std::string, pid_t> old;
@@ -511,6 +544,7 @@ int caseStandby(Harness& h, bool rest_for_one) {
   if (!pidGone(old["b"]) && rest_for_one) fail("rest_for_one left b's old process");
   const auto* a = h.child("a");
   if (!a || a->restarts != 1) fail("a: restarts " + std::to_string(a ? a->restarts : -1) + ", expected 1");
+  if (subscriptionsOf(spare["a"], h.port) == 0) fail("the promoted spare did not subscribe");
   // The promoted spare is heard as a, the old process is gone: one publisher per name.
   if (!h.waitFor([&] { return heartbeat_pids.count(spare["a"]) && h.allRunning({"a", "b"}); }, 3))
     fail("the promoted spare's heartbeat was not heard");
