@@ -105,6 +105,7 @@ supervisor:              # restarts (docs/loop.md, "Supervision")
   resume: true           # a restarted service gets the templates and the last poses again (no re-init needed)
   hang_inputs: 8         # a pipeline stage owing this many answers to its input ...
   hang_after_ms: 30      # ... the oldest this old, and stopped or asleep on no CPU: hung (0 = off; docs/supervision.md)
+  standby: false         # true: a warm spare of each pipeline service, promoted on a failure (docs/supervision.md); or a list of names
   reinit:                # re-initialisation after loss (docs/supervision.md); one supervisor owns it
     # owner: hostA       # the --host that runs it; unset: the supervisor started without --host
     lost_after_frames: 8     # untracked frames while tracking -> LOST (the loss detector can say so sooner)
