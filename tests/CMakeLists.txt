@@ -288,6 +288,13 @@ stickies_recover_test(recover_jump_circle4 53 --event jump --circle-hz 4 --durat
                       --max-p95 1.3 --max-shown-from-event 4 --max-p50-shift 0.1)
 stickies_recover_test(reinit_failed 49 --event leave --away-s 30 --duration-s 3.0 --expect-failed
                       --set supervisor.reinit.fail_after_s=0.5)
+# Warm standby (docs/supervision.md): kill -9 of a service once the loop
+# tracks and its spare waits; the supervisor promotes exactly that spare and
+# the last 0.1 s of frames are tracked and aligned (lock-step; the rig's wait
+# for the dead service's answer ends at rig.lockstep_timeout_ms). The
+# surface tracker's case promotes the rest_for_one chain after it too.
+stickies_loop_test(standby_takeover takeover 54 --victim controller --duration-s 4)
+stickies_loop_test(standby_takeover_surface takeover 55 --victim surface_tracker --duration-s 4)
 
 # The supervisor with fake children (label "supervisor"): tests/services/supervisor.
 add_subdirectory(services/supervisor)

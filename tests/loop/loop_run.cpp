@@ -6,11 +6,17 @@
 //   stickies-loop-run determinism --name N --instance I [--set K=V]...
 //   stickies-loop-run bad-config  --name N --instance I --expect TEXT... [--set K=V]...
 //   stickies-loop-run recover     --name N --instance I --event leave|jump [bounds]
+//   stickies-loop-run takeover    --name N --instance I --victim SERVICE
 //
 // recover: the sheet rests, then at --event-at-s it leaves the camera's view
 // (and comes back --away-s later) or jumps by --jump-mm; the supervisor must
 // re-initialise (or the loop follow) and the alignment be good again within
 // --max-recovery-s of the moment the sheet is visible again / jumped.
+//
+// takeover: supervisor.standby on; once the loop tracks and the victim's
+// spare waits, the victim is killed with SIGKILL; the supervisor must promote exactly that
+// spare, which listens under the victim's name, and the loop must track
+// and be aligned again on the last frames of the run.
 //
 // Every test has its own name and run.instance I (its LCM ports and shm
 // rings, util/run_instance.h), output in --work/N. So tests can run in
@@ -23,6 +29,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -77,6 +84,8 @@ struct Options {
   double max_p50_shift = -1;          ///< |alignment p50 after - before| bound, px: the same sheet points (-1: off)
   bool expect_reinit = true;
   bool expect_failed = false;
+  // takeover
+  std::string victim = "controller";
 };
 
 std::string instanceSet(const Options& o) { return std::string(stickies::kRunInstanceKey) + "=" + std::to_string(o.instance); }
@@ -597,6 +606,83 @@ int cmdBadConfig(const Options& o) {
 
 }  // namespace
 
+// ---- warm standby takeover ---------------------------------------------
+
+/// This test's process named `service` (--name SERVICE), spare or not; 0 when none.
+pid_t serviceProcess(const Options& o, const std::string& service, bool spare) {
+  for (const auto& [pid, cmd] : processesWith(processTag(o)))
+    if (cmd.find(" --name " + service + " ") != std::string::npos &&
+        (cmd.find(" --standby") != std::string::npos) == spare)
+      return pid;
+  return 0;
+}
+
+int cmdTakeover(const Options& o) {
+  std::atomic<bool> done{false};
+  pid_t victim = 0, spare = 0;
+  int64_t kill_utime = 0;
+  std::thread killer([&] {
+    // The loop must be tracking (the owner's "tracking" line) and the
+    // victim's spare up and waiting for a while first.
+    const fs::path sup_log = fs::path(o.work) / o.name / "supervisor.log";
+    auto since = std::chrono::steady_clock::time_point{};
+    while (!done.load()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      if (readFile(sup_log).find("supervisor: tracking (templates") == std::string::npos) continue;
+      const pid_t a = serviceProcess(o, o.victim, false), s = serviceProcess(o, o.victim, true);
+      if (!a || !s) continue;
+      if (since == std::chrono::steady_clock::time_point{}) since = std::chrono::steady_clock::now();
+      if (std::chrono::steady_clock::now() - since < std::chrono::milliseconds(500)) continue;
+      victim = a;
+      spare = s;
+      kill_utime = std::chrono::duration_cast<std::chrono::microseconds>(
+                       std::chrono::system_clock::now().time_since_epoch()).count();
+      kill(victim, SIGKILL);
+      return;
+    }
+  });
+  std::string log;
+  const json r = loopRun(o, fs::path(o.work) / o.name, {"supervisor.standby=true"}, 0, &log);
+  done = true;
+  killer.join();
+  removeRings(o);
+  if (!victim) {
+    fail("the run ended before " + o.victim + "'s spare was up: nothing was killed (longer --duration-s?)");
+    return 1;
+  }
+  note("killed " + o.victim + " pid " + std::to_string(victim) + "; its spare was pid " + std::to_string(spare));
+  const std::string promoted = "promoted the spare of " + o.victim + " (pid " + std::to_string(spare) + ",";
+  if (log.find(promoted) == std::string::npos) fail("the supervisor log has no '" + promoted + "'");
+  if (log.find(o.victim + " listening") == std::string::npos ||
+      log.find("ms after promotion") == std::string::npos)
+    fail("the promoted spare was never heard as " + o.victim);
+  if (r.is_null()) return 1;
+  summarise(r);
+  // The frames exposed after the kill (wall clock): tracking back, aligned at the end.
+  const CsvTable t = readCsv(fs::path(o.work) / o.name / "frames.csv");
+  const int c_exp = t.col("exposure_utime"), c_tracked = t.col("tracked"), c_align = t.col("alignment_rms");
+  if (c_exp < 0 || c_tracked < 0 || c_align < 0) {
+    fail("frames.csv lacks exposure_utime / tracked / alignment_rms");
+    return 1;
+  }
+  std::vector<const std::vector<double>*> after;
+  for (const auto& row : t.rows)
+    if (row[static_cast<size_t>(c_exp)] > static_cast<double>(kill_utime)) after.push_back(&row);
+  note(std::to_string(after.size()) + " frames exposed after the kill");
+  constexpr size_t kTail = 40;  // 0.1 s at 400 fps
+  if (after.size() < 2 * kTail) {
+    fail("only " + std::to_string(after.size()) + " frames after the kill (longer --duration-s?)");
+    return 1;
+  }
+  size_t bad = 0;
+  for (size_t k = after.size() - kTail; k < after.size(); ++k) {
+    const auto& row = *after[k];
+    if (row[static_cast<size_t>(c_tracked)] != 1 || !(row[static_cast<size_t>(c_align)] < 2.0)) ++bad;
+  }
+  if (bad) fail(std::to_string(bad) + " of the last " + std::to_string(kTail) + " frames not tracked and aligned");
+  return g_failures ? 1 : 0;
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"stickies closed-loop integration tests"};
   app.require_subcommand(1);
@@ -645,6 +731,9 @@ int main(int argc, char** argv) {
                   "misaligned content frames allowed from the event on (frames.csv misaligned_shown)");
   rec->add_flag("!--no-reinit", o.expect_reinit, "the loop may follow the event without a re-initialisation");
   rec->add_flag("--expect-failed", o.expect_failed, "the re-init must fail: FAILED, SAFE, exit 3");
+  CLI::App* take = app.add_subcommand("takeover", "standby on: kill -9 a service, its spare takes over");
+  common(take);
+  take->add_option("--victim", o.victim, "the service to kill (a pipeline service)");
   CLI11_PARSE(app, argc, argv);
   signal(SIGPIPE, SIG_IGN);
   if (o.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos) {
@@ -656,6 +745,7 @@ int main(int argc, char** argv) {
   if (*det) rc = cmdDeterminism(o);
   if (*bad) rc = cmdBadConfig(o);
   if (*rec) rc = cmdRecover(o);
+  if (*take) rc = cmdTakeover(o);
   note(rc == 0 ? "PASS" : "FAILED (" + std::to_string(g_failures) + " check(s))");
   return rc;
 }
