@@ -71,7 +71,12 @@ bool ChildProcess::start(std::string* error) {
     }
     if (nice_ != 0) (void)setpriority(PRIO_PROCESS, 0, nice_);  // not permitted: the inherited priority
     if (block_promotion_) {
+      // SIGTERM and SIGINT too: every thread the spare starts before it waits
+      // inherits the mask, so a stop reaches the waiting thread's sigwaitinfo
+      // instead of a handler on another thread (standby.h).
       sigaddset(&old_mask, SIGUSR1);
+      sigaddset(&old_mask, SIGTERM);
+      sigaddset(&old_mask, SIGINT);
       (void)close_range(3, ~0U, 0);  // an old kernel without it: the descriptors stay, unused
     }
     sigprocmask(SIG_SETMASK, &old_mask, nullptr);

@@ -31,8 +31,9 @@ class ChildProcess {
   /// environment (the same name again replaces the earlier value).
   void setEnv(const std::string& name, const std::string& value);
   void signalGroup(int sig) const;
-  /// For the next start: SIGUSR1 blocked across exec (a warm spare: a
-  /// promotion sent before it waits stays pending; services/support/standby.h),
+  /// For the next start: SIGUSR1, SIGTERM and SIGINT blocked across exec (a
+  /// warm spare: a promotion or a stop sent before it waits stays pending for
+  /// its sigwaitinfo; services/support/standby.h),
   /// and no descriptor but 0-2 inherited (the supervisor's LCM sockets: a
   /// waiting spare holds no socket at all).
   void setBlockPromotionSignal(bool on) { block_promotion_ = on; }

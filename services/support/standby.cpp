@@ -10,15 +10,13 @@
 
 namespace stickies::support {
 
-static_assert(kPromoteSignal == SIGUSR1);
-
 bool awaitPromotion(const std::string& name) {
-  sigset_t wait_for, old;
+  sigset_t wait_for;
   sigemptyset(&wait_for);
   sigaddset(&wait_for, SIGUSR1);
   sigaddset(&wait_for, SIGTERM);
   sigaddset(&wait_for, SIGINT);
-  pthread_sigmask(SIG_BLOCK, &wait_for, &old);
+  pthread_sigmask(SIG_BLOCK, &wait_for, nullptr);
   spdlog::info("{}: standby: loaded, waiting for promotion (SIGUSR1)", name);
   int sig;
   do {
@@ -26,9 +24,7 @@ bool awaitPromotion(const std::string& name) {
   } while (sig < 0 && errno == EINTR);
   // A second promotion signal must not kill the promoted process.
   signal(SIGUSR1, SIG_IGN);
-  sigset_t restore = old;
-  sigdelset(&restore, SIGUSR1);
-  pthread_sigmask(SIG_SETMASK, &restore, nullptr);
+  pthread_sigmask(SIG_UNBLOCK, &wait_for, nullptr);
   if (sig != SIGUSR1) {
     spdlog::info("{}: standby: stopped before promotion (signal {})", name, sig);
     return false;

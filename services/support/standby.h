@@ -10,20 +10,20 @@
 // a fresh start, under the same name, and gets the resume state when its
 // first heartbeat is heard.
 //
-// Precondition: SIGUSR1 is blocked from before exec (the supervisor's
-// ChildProcess does that for spares), so a promotion sent while the spare
-// is still loading stays pending instead of killing it with the default
-// action; the wait then returns at once.
+// Precondition: SIGUSR1, SIGTERM and SIGINT are blocked from before exec
+// (the supervisor's ChildProcess does that for spares). So a promotion sent
+// while the spare is still loading stays pending instead of killing it with
+// the default action, and the threads the spare starts before it waits
+// (OpenCV's, spdlog's) never take a stop meant for the waiting thread; the
+// wait returns at once on a signal already pending.
 #include <string>
 
 namespace stickies::support {
 
-/// The promotion signal.
-inline constexpr int kPromoteSignal = 10;  // SIGUSR1 on Linux (static_assert in standby.cpp)
-
 /// Blocks until SIGUSR1 (true: promoted) or SIGTERM / SIGINT (false: the
 /// spare was stopped before promotion, the caller exits 0). Afterwards
-/// SIGTERM / SIGINT go to their handlers again and SIGUSR1 is ignored.
+/// SIGTERM / SIGINT are unblocked in the calling thread and go to their
+/// handlers again, and SIGUSR1 is ignored.
 bool awaitPromotion(const std::string& name);
 
 }  // namespace stickies::support

@@ -544,11 +544,12 @@ int caseStandby(Harness& h, bool rest_for_one) {
   if (!pidGone(old["b"]) && rest_for_one) fail("rest_for_one left b's old process");
   const auto* a = h.child("a");
   if (!a || a->restarts != 1) fail("a: restarts " + std::to_string(a ? a->restarts : -1) + ", expected 1");
-  if (subscriptionsOf(spare["a"], h.port) == 0) fail("the promoted spare did not subscribe");
   // The promoted spare is heard as a, the old process is gone: one publisher per name.
   if (!h.waitFor([&] { return heartbeat_pids.count(spare["a"]) && h.allRunning({"a", "b"}); }, 3))
     fail("the promoted spare's heartbeat was not heard");
   else if (heartbeat_pids[spare["a"]] != "a") fail("the promoted spare is heard as '" + heartbeat_pids[spare["a"]] + "'");
+  // Its first publish made its subscriptions (the heartbeat was that publish).
+  if (subscriptionsOf(spare["a"], h.port) == 0) fail("the promoted spare did not subscribe");
   // A new spare comes once the takeover is done.
   pid_t next = 0;
   if (!h.waitFor([&] { return (next = sparePidOf(h, "a")) != 0 && next != spare["a"] && waiting("a", 2); }, 5))
