@@ -50,6 +50,8 @@ add_executable(stickies-unit-tests
   common/util/test_loop_mode.cpp
   common/util/test_stats.cpp
   common/tracking/test_frame_pattern.cpp
+  common/device/test_shown_history.cpp
+  common/device/test_exposure_map.cpp
 )
 target_link_libraries(stickies-unit-tests PRIVATE stickies_test_support GTest::gtest_main)
 target_compile_definitions(stickies-unit-tests PRIVATE STICKIES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

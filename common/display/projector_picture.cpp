@@ -17,7 +17,8 @@ rig::PatternKind patternKindOf(FramePattern pattern) {
     case FramePattern::kArucoInv: return rig::PatternKind::kArucoInv;
     case FramePattern::kBlack:
     case FramePattern::kBlank:
-    case FramePattern::kObserver: break;
+    case FramePattern::kObserver:
+    case FramePattern::kUnknown: break;
   }
   return rig::PatternKind::kBlack;
 }

@@ -55,6 +55,7 @@ const ShownState& ProjectorTimeline::atTime(double frame) {
     if (c.mode != state_.mode) state_.mode_since = exposure;
     state_.mode = c.mode;
     state_.cmd_seq = c.seq;
+    state_.cmd_since = exposure;
     if (c.mode == ProjectorMode::kTrack) {
       state_.fiducial = c.fiducial;
       state_.content_h = c.content_h;

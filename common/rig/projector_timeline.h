@@ -45,6 +45,7 @@ struct ShownState {
   Quad init_rect{};
   int64_t cmd_seq = device::kStartupSeq;  ///< seq of the command in effect (kStartupSeq: none yet, or the start-up state)
   int64_t mode_since = 0;        ///< first exposure shown in this mode (init frames cycle from here)
+  int64_t cmd_since = 0;         ///< first exposure shown with the command cmd_seq
 };
 
 class ProjectorTimeline {

@@ -12,6 +12,7 @@ const char* toString(FramePattern p) {
     case FramePattern::kArucoInv: return "ARUCO_INV";
     case FramePattern::kBlank: return "BLANK";
     case FramePattern::kObserver: return "OBSERVER";
+    case FramePattern::kUnknown: return "UNKNOWN";
   }
   return "?";
 }

@@ -19,6 +19,7 @@ enum class FramePattern : int8_t {
   kArucoInv = 5,  ///< init frame 4: the inverted marker
   kBlank = 6,     ///< nothing shown (blank mode, or no command yet)
   kObserver = 7,  ///< not a camera exposure: the rig's observer view
+  kUnknown = 8,   ///< the devices' reports do not say what was shown: never tracked, never initialised from
 };
 
 const char* toString(FramePattern p);
@@ -35,7 +36,7 @@ constexpr std::optional<Polarity> polarityOf(FramePattern p) {
 
 /// A wire code as a FramePattern; nullopt for a code frame_t does not define.
 constexpr std::optional<FramePattern> framePatternOf(int8_t code) {
-  if (code < 0 || code > static_cast<int8_t>(FramePattern::kObserver)) return std::nullopt;
+  if (code < 0 || code > static_cast<int8_t>(FramePattern::kUnknown)) return std::nullopt;
   return static_cast<FramePattern>(code);
 }
 

@@ -12,6 +12,7 @@ const std::vector<std::pair<const char*, std::string Channels::*>>& Channels::ta
       {"templates", &Channels::templates},
       {"projector_cmd", &Channels::projector_cmd},
       {"sim_projector", &Channels::sim_projector},
+      {"sim_projector_status", &Channels::sim_projector_status},
       {"projector_state", &Channels::projector_state},
       {"truth", &Channels::truth},
       {"heartbeat", &Channels::heartbeat},

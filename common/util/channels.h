@@ -24,6 +24,7 @@ struct Channels {
   std::string templates = "STICKIES_TEMPLATES";
   std::string projector_cmd = "STICKIES_PROJECTOR_CMD";
   std::string sim_projector = "STICKIES_SIM_PROJECTOR";
+  std::string sim_projector_status = "STICKIES_SIM_PROJECTOR_STATUS";  ///< the simulated device's status (rig_sim -> projector)
   std::string projector_state = "STICKIES_PROJECTOR_STATE";
   std::string truth = "STICKIES_TRUTH";
   std::string heartbeat = "STICKIES_HEARTBEAT";

@@ -61,6 +61,9 @@ AravisCamera::~AravisCamera() {
                "unmatched {}, id gaps {}; {} opens, {} failed, {} disconnects",
                c.delivered, c.incomplete, c.timeouts, c.other_failed, c.wrong_format, c.unmatched, c.id_gaps, c.opens,
                c.open_failures, c.disconnects);
+  if (cfg_.pattern_source != PatternSource::kSim)
+    spdlog::info("capture: aravis: {} frames with an unknown pattern (no reported projector state covers them), {} "
+                 "projector states refused", c.unknown_pattern, mapper_->badStates());
 }
 
 std::string AravisCamera::describe() const {
@@ -71,7 +74,9 @@ std::string AravisCamera::describe() const {
 
 AravisCounters AravisCamera::counters() const {
   std::lock_guard<std::mutex> lk(mu_);
-  return counters_;
+  AravisCounters c = counters_;
+  c.unknown_pattern = mapper_->unknown();  // the mapper runs on the spin() thread, as its callers
+  return c;
 }
 
 uint64_t AravisCamera::dropped() const {
@@ -312,12 +317,14 @@ void AravisCamera::onBuffer(ArvBuffer* b) {
   meta_.gain = 1.0f;  // the configured operating point
   bool retry = false;
   bool ok = mapper_->map(f, meta_, &retry);
-  // sim: rig_sim's announcement and the frame race each other; give LCM a moment.
-  const int64_t until = support::monoUs() + static_cast<int64_t>(cfg_.sim_match_wait_ms) * 1000;
+  // The report of what was shown (rig_sim's metadata, the projector's state)
+  // and the frame race each other; give LCM a moment.
+  const int64_t until = support::monoUs() + static_cast<int64_t>(mapper_->waitMs()) * 1000;
   while (!ok && retry && support::monoUs() < until) {
     waitLcm(1000);
-    ok = mapper_->map(f, meta_, &retry);
+    ok = mapper_->retryMap(f, meta_, &retry);
   }
+  if (!ok && retry) ok = mapper_->giveUp(f, meta_);
   seq_ = f.seq;
   if (!ok) {
     std::lock_guard<std::mutex> lk(mu_);

@@ -34,6 +34,7 @@ struct AravisCounters {
   uint64_t other_failed = 0;   ///< other failed buffer statuses (aborted, size mismatch, ...)
   uint64_t wrong_format = 0;   ///< complete buffers that were not Mono8 or not the configured size
   uint64_t unmatched = 0;      ///< frames no pattern could be attributed to (sim: no rig metadata)
+  uint64_t unknown_pattern = 0;  ///< projector_state: frames published as PATTERN_UNKNOWN (no reported state covers them)
   uint64_t id_gaps = 0;        ///< frames missing from the frame-id sequence (never arrived)
   uint64_t frame_timeouts = 0; ///< periods of frame_timeout_ms without a frame while streaming
   uint64_t opens = 0;          ///< successful opens

@@ -124,9 +124,18 @@ AravisConfig parseAravisConfig(const Config& capture) {
   else
     throw ConfigError(c.where("pattern_source") + ": expected projector_state, line_status or sim, got '" + ps + "'");
   const Config p = c.sectionOr("projector_state");
-  p.rejectUnknown({"binary_per_camera", "binary_fps"});
+  p.rejectUnknown({"binary_per_camera", "binary_fps", "slot_from", "slot_offset", "max_slot_disagreement",
+                   "report_wait_ms"});
   a.binary_per_camera = intIn(p, "binary_per_camera", a.binary_per_camera, 1, 1000);
   a.binary_fps = positive(p, "binary_fps", a.binary_fps, false);
+  const std::string from = p.get<std::string>("slot_from", "time");
+  if (from == "counter") a.slot_from = AravisConfig::SlotFrom::kCounter;
+  else if (from == "time") a.slot_from = AravisConfig::SlotFrom::kTime;
+  else if (from == "both") a.slot_from = AravisConfig::SlotFrom::kBoth;
+  else throw ConfigError(p.where("slot_from") + ": expected counter, time or both, got '" + from + "'");
+  a.slot_offset = p.get<int64_t>("slot_offset", a.slot_offset);
+  a.max_slot_disagreement = positive(p, "max_slot_disagreement", a.max_slot_disagreement, false);
+  a.report_wait_ms = intIn(p, "report_wait_ms", a.report_wait_ms, 0, 5000);
   const Config l = c.sectionOr("line_status");
   l.rejectUnknown({"chunk", "bit"});
   a.line_chunk = l.get<std::string>("chunk", a.line_chunk);

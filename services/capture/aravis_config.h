@@ -55,6 +55,14 @@ struct AravisConfig {
   PatternSource pattern_source = PatternSource::kProjectorState;
   int binary_per_camera = 6;          ///< projector_state: binary frames per camera frame (fiducial every Nth)
   double binary_fps = 2400.0;         ///< projector_state: the DMD's binary frame rate, Hz
+  /// projector_state: an exposure's fiducial slot from the frame counter
+  /// (frame id - 1 + slot_offset: the camera counts the board's triggers),
+  /// its time stamp, or both (they must agree; common/device/exposure_map.h).
+  enum class SlotFrom : uint8_t { kCounter, kTime, kBoth };
+  SlotFrom slot_from = SlotFrom::kTime;
+  int64_t slot_offset = 0;            ///< projector_state: slot of frame id 1
+  double max_slot_disagreement = 0.5; ///< projector_state, slot_from both: slots
+  int report_wait_ms = 20;            ///< projector_state: wait this long for the device to report an exposure's slot
   std::string line_chunk = "ChunkLineStatusAll";  ///< line_status: chunk feature carrying the lines
   int line_bit = 2;                   ///< line_status: bit of the F/~F line (set = F)
   int sim_match_wait_ms = 20;         ///< sim: wait this long for rig_sim's metadata of a frame

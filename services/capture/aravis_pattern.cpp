@@ -6,73 +6,115 @@
 #include <spdlog/spdlog.h>
 
 #include "stickies/projector_cmd_t.hpp"
+#include "support/convert.h"
+#include "support/shown_msg.h"
 
 namespace stickies::capture {
 
-int64_t fiducialSlot(int64_t binary_frame, int64_t state_utime, int64_t exposure_utime, double binary_fps,
-                     int binary_per_camera) {
-  const double frames = static_cast<double>(binary_frame) +
-                        static_cast<double>(exposure_utime - state_utime) * 1e-6 * binary_fps;
-  return static_cast<int64_t>(std::floor(std::round(frames * 1e3) * 1e-3 / binary_per_camera));
-}
-
-int8_t patternForSlot(int8_t mode, int64_t slot, int64_t init_slot0) {
-  if (mode == projector_cmd_t::MODE_TRACK) return (slot % 2 == 0) ? +frame_t::PATTERN_F : +frame_t::PATTERN_NOT_F;
-  if (mode == projector_cmd_t::MODE_INIT) {
-    static constexpr int8_t kCycle[4] = {frame_t::PATTERN_WHITE, frame_t::PATTERN_BLACK, frame_t::PATTERN_ARUCO,
-                                         frame_t::PATTERN_ARUCO_INV};
-    return kCycle[static_cast<size_t>(((slot - init_slot0) % 4 + 4) % 4)];
-  }
-  return frame_t::PATTERN_BLANK;
-}
-
 namespace {
 
-/// The projector's last reported state and the slot arithmetic on it.
+/// The projector's shown-state history (merged into a longer one of our
+/// own) and device/exposure_map.h on it.
 class ProjectorStateMapper : public PatternMapper {
  public:
   ProjectorStateMapper(const AravisConfig& c, support::LcmEndpoint& lcm, const Channels& ch)
-      : binary_fps_(c.binary_fps), per_camera_(c.binary_per_camera) {
-    lcm.subscribe<projector_state_t>(ch.projector_state, [this](const projector_state_t& m, int64_t) {
-      if (!have_ || m.mode != state_.mode) mode_changed_ = true;
-      state_ = m;
-      have_ = true;
-    });
+      : from_(c.slot_from), offset_(c.slot_offset), wait_ms_(c.report_wait_ms) {
+    map_cfg_.binary_per_camera = c.binary_per_camera;
+    map_cfg_.binary_fps = c.binary_fps;
+    map_cfg_.max_slot_disagreement = c.max_slot_disagreement;
+    lcm.subscribe<projector_state_t>(ch.projector_state, [this](const projector_state_t& m, int64_t) { onState(m); });
   }
 
   bool map(const FrameFacts& f, frame_t& meta, bool* retry) override {
-    *retry = false;
-    if (!have_) {  // no projector heard yet: it shows nothing the trackers could use
-      meta.pattern = frame_t::PATTERN_BLANK;
-      meta.projector_cmd_seq = -1;
-      std::memset(meta.projector_corners, 0, sizeof meta.projector_corners);
-      return true;
+    device::Exposure x;
+    if (from_ != AravisConfig::SlotFrom::kTime) {
+      const std::optional<int64_t> n = counter_.unwrap(f.frame_id & 0xffff);
+      if (n) x.slot = *n - 1 + offset_;
     }
-    // A board that reports no counter: the camera's own frame count stands in
-    // (right only while no trigger is missed).
-    const int64_t slot = state_.binary_frame >= 0
-                             ? fiducialSlot(state_.binary_frame, state_.utime, f.exposure_utime, binary_fps_,
-                                            per_camera_)
-                             : f.seq;
-    if (mode_changed_) {
-      init_slot0_ = slot;
-      mode_changed_ = false;
-    }
-    meta.pattern = patternForSlot(state_.mode, slot, init_slot0_);
-    meta.projector_cmd_seq = state_.cmd_seq;
-    std::memcpy(meta.projector_corners, state_.fiducial_corners, sizeof meta.projector_corners);
+    if (from_ != AravisConfig::SlotFrom::kCounter) x.utime = f.exposure_utime;
+    last_ = device::mapExposure(history_, x, map_cfg_);
+    last_facts_ = x;
+    *retry = last_.status == device::MapStatus::kNotYet;
+    if (*retry) return false;
+    fill(meta);
     return true;
   }
+  bool giveUp(const FrameFacts&, frame_t& meta) override {
+    // Waited for a report of this exposure's slot in vain (retry: the
+    // counter is not unwrapped twice, the last result stands).
+    last_ = device::mapExposure(history_, last_facts_, map_cfg_);
+    if (last_.status == device::MapStatus::kNotYet) {
+      last_.status = device::MapStatus::kUnknown;
+      last_.reason = device::UnknownReason::kNotReported;
+    }
+    fill(meta);
+    return true;
+  }
+  bool retryMap(const FrameFacts&, frame_t& meta, bool* retry) override {
+    last_ = device::mapExposure(history_, last_facts_, map_cfg_);
+    *retry = last_.status == device::MapStatus::kNotYet;
+    if (*retry) return false;
+    fill(meta);
+    return true;
+  }
+  int waitMs() const override { return wait_ms_; }
+  uint64_t unknown() const override { return unknown_; }
+  uint64_t badStates() const override { return bad_states_; }
 
  protected:
-  projector_state_t state_{};
-  bool have_ = false;
+  /// The mode of the state the last exposure saw (meaningful after map()).
+  bool lastShownTrack() const {
+    return last_.status == device::MapStatus::kShown && last_.entry.mode == device::BoardMode::kTrack;
+  }
 
  private:
-  double binary_fps_;
-  int per_camera_;
-  bool mode_changed_ = true;
-  int64_t init_slot0_ = 0;
+  void onState(const projector_state_t& m) {
+    device::ShownHistory in;
+    if (const char* why = support::shownHistoryOf(m, in)) {
+      if (bad_states_++ % 1000 == 0)
+        spdlog::warn("capture: aravis: a projector state with a malformed shown history ignored: {} ({} so far)", why,
+                     bad_states_);
+      return;
+    }
+    if (in.known_to < history_.known_to) return;  // an older publication, reordered
+    if (!in.entries.empty()) {
+      // Ours up to the oldest entry it has, then its entries (they may
+      // replace a state that was never seen).
+      std::deque<device::ShownEntry>& e = history_.entries;
+      while (!e.empty() && e.back().first_binary_frame >= in.entries.front().first_binary_frame) e.pop_back();
+      for (const device::ShownEntry& n : in.entries) e.push_back(n);
+      while (e.size() > kKeep) e.pop_front();
+    }
+    history_.known_to = in.known_to;
+    history_.known_to_utime = in.known_to_utime;
+  }
+
+  void fill(frame_t& meta) {
+    if (last_.status != device::MapStatus::kShown) {
+      meta.pattern = frame_t::PATTERN_UNKNOWN;
+      meta.projector_cmd_seq = -1;
+      std::memset(meta.projector_corners, 0, sizeof meta.projector_corners);
+      if (unknown_++ % 1000 == 0)
+        spdlog::warn("capture: aravis: frame {}: what the projector showed is unknown: {} ({} so far)", meta.seq,
+                     device::toString(last_.reason), unknown_);
+      return;
+    }
+    meta.pattern = codeOf(last_.pattern);
+    meta.projector_cmd_seq = last_.entry.cmd_seq;
+    support::fromQuad(last_.entry.mode == device::BoardMode::kInit ? last_.entry.init_rect : last_.entry.fiducial,
+                      meta.projector_corners);
+  }
+
+  static constexpr size_t kKeep = 256;  ///< entries: > 0.5 s of TRACK commands at 400 Hz
+  AravisConfig::SlotFrom from_;
+  int64_t offset_;
+  int wait_ms_;
+  device::ExposureMapConfig map_cfg_;
+  device::CounterUnwrapper counter_{1, 0xffff};
+  device::ShownHistory history_;
+  device::Exposure last_facts_;
+  device::MapResult last_;
+  uint64_t unknown_ = 0, bad_states_ = 0;
 };
 
 /// F/~F from a line in the frame's chunk data; the rest as projector_state.
@@ -82,19 +124,31 @@ class LineStatusMapper final : public ProjectorStateMapper {
       : ProjectorStateMapper(c, lcm, ch), bit_(c.line_bit) {}
 
   bool map(const FrameFacts& f, frame_t& meta, bool* retry) override {
-    ProjectorStateMapper::map(f, meta, retry);
+    if (!ProjectorStateMapper::map(f, meta, retry)) return false;
+    return line(f, meta);
+  }
+  bool retryMap(const FrameFacts& f, frame_t& meta, bool* retry) override {
+    if (!ProjectorStateMapper::retryMap(f, meta, retry)) return false;
+    return line(f, meta);
+  }
+  bool giveUp(const FrameFacts& f, frame_t& meta) override {
+    ProjectorStateMapper::giveUp(f, meta);
+    return line(f, meta);
+  }
+  uint64_t unmatched() const override { return no_chunk_; }
+
+ private:
+  bool line(const FrameFacts& f, frame_t& meta) {
     if (!f.lines) {
       if (no_chunk_++ % 1000 == 0)
         spdlog::warn("capture: aravis: frame {} carries no line status chunk ({} so far): pattern from the "
                      "projector state", f.seq, no_chunk_);
       return true;
     }
-    if (!have_ || state_.mode == projector_cmd_t::MODE_TRACK) meta.pattern = patternFromLine(*f.lines, bit_);
+    // The line says F or ~F; only a TRACK state the devices reported has one.
+    if (lastShownTrack()) meta.pattern = patternFromLine(*f.lines, bit_);
     return true;
   }
-  uint64_t unmatched() const override { return no_chunk_; }
-
- private:
   int bit_;
   uint64_t no_chunk_ = 0;
 };
@@ -102,7 +156,7 @@ class LineStatusMapper final : public ProjectorStateMapper {
 /// rig_sim's metadata of the frame whose GigE id the sim bridge derived from its seq.
 class SimMapper final : public PatternMapper {
  public:
-  SimMapper(support::LcmEndpoint& lcm, const Channels& ch) {
+  SimMapper(support::LcmEndpoint& lcm, const Channels& ch, int wait_ms) : wait_ms_(wait_ms) {
     lcm.subscribe<frame_t>(ch.sim_camera, [this](const frame_t& m, int64_t) {
       recent_.push_back(m);
       recent_.back().ring.clear();
@@ -129,11 +183,13 @@ class SimMapper final : public PatternMapper {
     return false;
   }
   uint64_t unmatched() const override { return unmatched_; }
+  int waitMs() const override { return wait_ms_; }
 
  private:
   static constexpr size_t kKeep = 512;
   std::deque<frame_t> recent_;
   uint64_t unmatched_ = 0;
+  int wait_ms_;
 };
 
 }  // namespace
@@ -142,7 +198,7 @@ std::unique_ptr<PatternMapper> makePatternMapper(const AravisConfig& c, support:
   switch (c.pattern_source) {
     case PatternSource::kProjectorState: return std::make_unique<ProjectorStateMapper>(c, lcm, ch);
     case PatternSource::kLineStatus: return std::make_unique<LineStatusMapper>(c, lcm, ch);
-    case PatternSource::kSim: return std::make_unique<SimMapper>(lcm, ch);
+    case PatternSource::kSim: return std::make_unique<SimMapper>(lcm, ch, c.sim_match_wait_ms);
   }
   return nullptr;
 }

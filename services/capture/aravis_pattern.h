@@ -2,8 +2,11 @@
 // What the projector showed during a camera exposure. A camera does not
 // know: each frame's pattern (F, ~F, the init frames), the projector command
 // in effect and the pattern's corners come from one of
-//   projector_state  STICKIES_PROJECTOR_STATE: the DMD's binary frame
-//                    counter, mode and fiducial corners (the rig's choice)
+//   projector_state  STICKIES_PROJECTOR_STATE's shown-state history (what the
+//                    projector's device reported it showed since which binary
+//                    frame), the exposure's slot from its frame counter or
+//                    time stamp (common/device/exposure_map.h); an exposure
+//                    no reported state covers is PATTERN_UNKNOWN
 //   line_status      a GPIO line carrying the F/~F phase, read per frame
 //                    from chunk data; mode and corners as projector_state
 //   sim              rig_sim's own metadata of the frame (STICKIES_SIM_CAMERA),
@@ -15,6 +18,7 @@
 #include <optional>
 
 #include "aravis_config.h"
+#include "device/exposure_map.h"
 #include "stickies/frame_t.hpp"
 #include "stickies/projector_state_t.hpp"
 #include "support/lcm_node.h"
@@ -34,15 +38,6 @@ struct FrameFacts {
 /// convention: ids are 16 bit and 0 is invalid).
 inline uint64_t simFrameId(int64_t seq) { return static_cast<uint64_t>(seq % 65535) + 1; }
 
-/// projector_state: the fiducial slot (camera frame index in the DMD's
-/// schedule) exposed at `exposure_utime`, from a state that reported binary
-/// frame `binary_frame` at `state_utime`.
-int64_t fiducialSlot(int64_t binary_frame, int64_t state_utime, int64_t exposure_utime, double binary_fps,
-                     int binary_per_camera);
-/// The pattern of fiducial slot `slot` in projector mode `mode`
-/// (projector_cmd_t.MODE_*): TRACK alternates F (even slots) and ~F, INIT
-/// cycles WHITE, BLACK, ARUCO, ARUCO_INV from `init_slot0`, else BLANK.
-int8_t patternForSlot(int8_t mode, int64_t slot, int64_t init_slot0);
 /// line_status: F when bit `bit` of `lines` is set, else ~F.
 inline int8_t patternFromLine(int64_t lines, int bit) {
   return ((lines >> bit) & 1) ? +frame_t::PATTERN_F : +frame_t::PATTERN_NOT_F;
@@ -55,7 +50,18 @@ class PatternMapper {
   /// also seq, times, exposure and gain). False: the frame cannot be
   /// attributed (yet); `retry` says whether waiting for LCM may help.
   virtual bool map(const FrameFacts& f, frame_t& meta, bool* retry) = 0;
+  /// map() again for the same frame after waiting for LCM.
+  virtual bool retryMap(const FrameFacts& f, frame_t& meta, bool* retry) { return map(f, meta, retry); }
+  /// The wait for a retry ran out: true when the frame is still published
+  /// (marked PATTERN_UNKNOWN and counted), false to drop it.
+  virtual bool giveUp(const FrameFacts&, frame_t&) { return false; }
+  /// How long a retry may wait for LCM, ms.
+  virtual int waitMs() const { return 0; }
   virtual uint64_t unmatched() const { return 0; }
+  /// Frames published as PATTERN_UNKNOWN: nothing the devices reported says what was shown.
+  virtual uint64_t unknown() const { return 0; }
+  /// Projector states refused (a malformed shown history).
+  virtual uint64_t badStates() const { return 0; }
 };
 
 /// The mapper named by cfg.pattern_source; subscribes on `lcm`.

@@ -11,6 +11,8 @@
 #include "stickies/mode_t.hpp"
 #include "stickies/projector_state_t.hpp"
 #include "support/clock.h"
+#include "support/convert.h"
+#include "support/shown_msg.h"
 #include "support/lcm_node.h"
 #include "support/service_main.h"
 
@@ -19,27 +21,56 @@ namespace {
 
 projector::Now now() { return {support::monoUs(), support::nowUtime()}; }
 
-/// The backend, and STICKIES_PROJECTOR_STATE after every command it took.
+/// The backend, and STICKIES_PROJECTOR_STATE after every command it took and
+/// after every device report (with the shown-state history built from them).
 class LcmDevice : public projector::ProjectorDevice {
  public:
   LcmDevice(projector::ProjectorBackend& backend, support::LcmEndpoint& lcm, const std::string& channel)
       : backend_(backend), lcm_(lcm), channel_(channel) {}
   bool apply(projector_cmd_t& cmd) override {
     cmd.forward_utime = support::nowUtime();
-    return backend_.apply(cmd);
+    if (!backend_.apply(cmd)) return false;
+    if (cmd.mode >= 0 && cmd.mode < static_cast<int8_t>(device::kModeCount))
+      shown_.onForwarded(static_cast<device::BoardMode>(cmd.mode), cmd.seq, support::toQuad(cmd.fiducial_corners),
+                         support::toQuad(cmd.init_rect));
+    return true;
   }
   void report(const projector_state_t& state) override {
     msg_ = state;
+    publish();
+  }
+  /// Takes the backend's device reports; publishes the state again when one moved the history on.
+  void takeReports() {
+    device::DeviceReport r;
+    bool moved = false;
+    while (backend_.takeReport(r)) {
+      const device::ShownHistoryBuilder::Outcome o = shown_.onReport(r);
+      using O = device::ShownHistoryBuilder::Outcome;
+      if (o == O::kAdded || o == O::kSameState) {
+        moved = true;
+      } else if (shown_.dropped() <= 5 || shown_.dropped() % 1000 == 0) {
+        spdlog::warn("projector: device report of command {} at binary frame {} ignored: {} ({} so far)", r.cmd_seq,
+                     r.binary_frame, device::toString(o), shown_.dropped());
+      }
+    }
+    if (moved) publish();
+  }
+  int64_t reportsDropped() const { return shown_.dropped(); }
+
+ private:
+  void publish() {
     msg_.binary_frame = backend_.binaryFrame();
+    support::fillShown(shown_.history(), msg_);
+    msg_.status_dropped = shown_.dropped();
     msg_.utime = support::nowUtime();
     lcm_.publish(channel_, msg_);
   }
-
- private:
   projector::ProjectorBackend& backend_;
   support::LcmEndpoint& lcm_;
   std::string channel_;
+  static constexpr size_t kShownKept = 16;  ///< capture keeps a longer history of its own (aravis_pattern.cpp)
   projector_state_t msg_{};
+  device::ShownHistoryBuilder shown_{kShownKept};
 };
 
 class ProjectorService {
@@ -69,12 +100,16 @@ class ProjectorService {
       logic_.tick(t);
       lcm_.handle(logic_.waitMs(t.mono_us));
       backend_->poll();
+      device_.takeReports();
       heartbeat_.tick(logic_.state().received, logic_.state().cmd_seq);
     }
     logic_.stop(now());
     const projector_state_t& s = logic_.state();
     spdlog::info("projector: {} received, {} applied, {} rejected, {} blanked by the watchdog, {} stale TRACK held "
                  "during re-initialisation", s.received, s.applied, s.rejected, s.blanked, logic_.heldForInit());
+    if (device_.reportsDropped() > 0)
+      spdlog::info("projector: {} device reports ignored (unknown or old command seq, counter back)",
+                   device_.reportsDropped());
     spdlog::info("projector: rejected by reason: geometry {}, conditioning {}, speed {}, request {}; largest corner "
                  "step accepted {:.2f} px/frame (limit {}), largest condition {:.2f} (limit {})",
                  s.rejected_geometry, s.rejected_conditioning, s.rejected_speed, s.rejected_request,

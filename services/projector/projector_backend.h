@@ -7,6 +7,8 @@
 #include <memory>
 #include <string>
 
+#include "device/shown_history.h"
+
 #include "stickies/projector_cmd_t.hpp"
 #include "support/lcm_node.h"
 #include "util/channels.h"
@@ -21,6 +23,10 @@ class ProjectorBackend {
   virtual bool apply(const projector_cmd_t& cmd) = 0;
   /// Device binary frame counter, -1 when unknown.
   virtual int64_t binaryFrame() const { return -1; }
+  /// The oldest device report not taken yet (what it shows, since which
+  /// binary frame); false when there is none, or the backend's device does
+  /// not report what it shows (the usb board's version-2 status does not).
+  virtual bool takeReport(device::DeviceReport&) { return false; }
   /// Called on every turn of the service loop (at least every 20 ms): device
   /// events, status reads, window redraws. Never blocks for long.
   virtual void poll() {}

@@ -270,6 +270,9 @@ class RigProcess {
     support::fromQuad(shown, cam_msg_.projector_corners);
     cam_msg_.slot = ref.slot;
     cam_msg_.generation = ref.generation;
+    // The device's own report first: a capture that maps exposures from it
+    // (pattern_source projector_state) then rarely has to wait for it.
+    lcm_.publish(ch_.sim_projector_status, rig_sim::deviceStatus(st, t, sc_.binary_per_camera));
     camera_out_.publish(cam_msg_, t);
 
     rig_sim::fillTruth(truth_, cam_msg_, g, st, rig::exposureTruth(g, st, anchor_.texels()), shown_ended_);

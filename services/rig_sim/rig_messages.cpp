@@ -1,7 +1,9 @@
 #include "rig_messages.h"
 
+#include <algorithm>
 #include <cstring>
 
+#include "stickies/projector_cmd_t.hpp"
 #include "support/clock.h"
 #include "support/convert.h"
 
@@ -88,6 +90,20 @@ run_t runMessage(const SimConfig& sc, const Config& root, int8_t state, int64_t 
   e << root.node();
   r.config_yaml = e.c_str();
   return r;
+}
+
+projector_device_status_t deviceStatus(const rig::ShownState& st, int64_t frame, int binary_per_camera) {
+  projector_device_status_t m{};
+  m.utime = support::nowUtime();
+  m.binary_frame = frame * binary_per_camera;
+  m.mode = st.mode == rig::ProjectorMode::kTrack  ? projector_cmd_t::MODE_TRACK
+           : st.mode == rig::ProjectorMode::kInit ? projector_cmd_t::MODE_INIT
+                                                  : projector_cmd_t::MODE_BLANK;
+  m.cmd_seq = st.cmd_seq;
+  m.first_binary_frame = std::min(st.cmd_since, frame) * binary_per_camera;
+  const int64_t start = st.mode == rig::ProjectorMode::kTrack ? st.mode_since - (st.mode_since % 2) : st.mode_since;
+  m.sequence_start_binary_frame = std::min(start, frame) * binary_per_camera;
+  return m;
 }
 
 }  // namespace stickies::rig_sim

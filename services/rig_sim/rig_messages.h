@@ -12,6 +12,7 @@
 #include "rig/shown_alignment.h"
 #include "sim_config.h"
 #include "stickies/frame_t.hpp"
+#include "stickies/projector_device_status_t.hpp"
 #include "stickies/run_t.hpp"
 #include "stickies/truth_t.hpp"
 #include "util/config.h"
@@ -31,6 +32,13 @@ truth_t truthTemplate(int binary_per_camera);
 /// intervals that ended since the last exposure.
 void fillTruth(truth_t& m, const frame_t& cam, const rig::FrameGeometry& g, const rig::ShownState& st,
                const rig::ExposureTruth& truth, const std::vector<rig::ShownInterval>& ended);
+
+/// The virtual projector's status at exposure `frame` in state `st`, as a
+/// DMD board reports its own (binary frame counter, the command in effect and
+/// the binary frame it was first shown at): frame t is binary frame
+/// t * binary_per_camera. TRACK shows F in even frames, so its sequence
+/// starts at an even frame; INIT at the mode's first exposure.
+projector_device_status_t deviceStatus(const rig::ShownState& st, int64_t frame, int binary_per_camera);
 
 /// The run's start or end (run_t::STATE_*), with the whole config as YAML.
 run_t runMessage(const SimConfig& sc, const Config& root, int8_t state, int64_t frames, cv::Size content);

@@ -20,6 +20,7 @@ static_assert(codeOf(FramePattern::kAruco) == frame_t::PATTERN_ARUCO);
 static_assert(codeOf(FramePattern::kArucoInv) == frame_t::PATTERN_ARUCO_INV);
 static_assert(codeOf(FramePattern::kBlank) == frame_t::PATTERN_BLANK);
 static_assert(codeOf(FramePattern::kObserver) == frame_t::PATTERN_OBSERVER);
+static_assert(codeOf(FramePattern::kUnknown) == frame_t::PATTERN_UNKNOWN);
 
 inline Quad toQuad(const double (&c)[4][2]) {
   Quad q;

@@ -14,14 +14,14 @@ using namespace stickies;
 
 TEST(FramePattern, EveryWireCodeRoundTripsAndOthersAreRefused) {
   std::set<std::string> names;
-  for (int code = 0; code <= 7; ++code) {
+  for (int code = 0; code <= 8; ++code) {
     const std::optional<FramePattern> p = framePatternOf(static_cast<int8_t>(code));
     ASSERT_TRUE(p) << code;
     EXPECT_EQ(codeOf(*p), code);
     names.insert(toString(*p));
   }
-  EXPECT_EQ(names.size(), 8u) << "one name per pattern";
-  for (int code : {-128, -1, 8, 127}) EXPECT_FALSE(framePatternOf(static_cast<int8_t>(code))) << code;
+  EXPECT_EQ(names.size(), 9u) << "one name per pattern";
+  for (int code : {-128, -1, 9, 127}) EXPECT_FALSE(framePatternOf(static_cast<int8_t>(code))) << code;
 }
 
 TEST(FramePattern, OnlyFAndNotFAreFiducialFramesWithAPolarity) {
@@ -30,7 +30,7 @@ TEST(FramePattern, OnlyFAndNotFAreFiducialFramesWithAPolarity) {
   EXPECT_EQ(polarityOf(FramePattern::kF), Polarity::kF);
   EXPECT_EQ(polarityOf(FramePattern::kNotF), Polarity::kNotF);
   for (FramePattern p : {FramePattern::kWhite, FramePattern::kBlack, FramePattern::kAruco, FramePattern::kArucoInv,
-                         FramePattern::kBlank, FramePattern::kObserver}) {
+                         FramePattern::kBlank, FramePattern::kObserver, FramePattern::kUnknown}) {
     EXPECT_FALSE(isFiducial(p)) << toString(p);
     EXPECT_FALSE(polarityOf(p)) << toString(p);
   }

@@ -19,6 +19,7 @@
 #include "aravis_camera.h"
 #include "aravis_config.h"
 #include "aravis_pattern.h"
+#include "device/exposure_map.h"
 #include "fake_gv_camera.h"
 #include "stickies/projector_cmd_t.hpp"
 #include "stickies/heartbeat_t.hpp"
@@ -123,17 +124,29 @@ TEST(AravisConfigTest, HardwareConfigParses) {
 }
 
 TEST(AravisPatternTest, ProjectorStateSlotsAndPatterns) {
-  // 2400 binary frames/s, fiducial every 6th: 400 slots/s, 2.5 ms each.
-  EXPECT_EQ(fiducialSlot(600, 1000000, 1000000, 2400.0, 6), 100);
-  EXPECT_EQ(fiducialSlot(600, 1000000, 1002500, 2400.0, 6), 101);  // one camera period later
-  EXPECT_EQ(fiducialSlot(600, 1000000, 1004999, 2400.0, 6), 101);
-  EXPECT_EQ(fiducialSlot(600, 1000000, 997500, 2400.0, 6), 99);    // exposure before the state report
-  EXPECT_EQ(patternForSlot(projector_cmd_t::MODE_TRACK, 100, 0), +frame_t::PATTERN_F);
-  EXPECT_EQ(patternForSlot(projector_cmd_t::MODE_TRACK, 101, 0), +frame_t::PATTERN_NOT_F);
-  EXPECT_EQ(patternForSlot(projector_cmd_t::MODE_INIT, 10, 10), +frame_t::PATTERN_WHITE);
-  EXPECT_EQ(patternForSlot(projector_cmd_t::MODE_INIT, 13, 10), +frame_t::PATTERN_ARUCO_INV);
-  EXPECT_EQ(patternForSlot(projector_cmd_t::MODE_INIT, 14, 10), +frame_t::PATTERN_WHITE);
-  EXPECT_EQ(patternForSlot(projector_cmd_t::MODE_BLANK, 3, 0), +frame_t::PATTERN_BLANK);
+  // 2400 binary frames/s, fiducial every 6th: 400 slots/s, 2.5 ms each; the
+  // device reported binary frame 600 at t = 1 s. The nearest slot start
+  // (device/exposure_map.h; tests/common/device has the rest).
+  device::ShownHistory h;
+  h.known_to = 601;
+  h.known_to_utime = 1000000;
+  const device::ExposureMapConfig c;
+  EXPECT_EQ(device::slotAtTime(h, 1000000, c), 100);
+  EXPECT_EQ(device::slotAtTime(h, 1002500, c), 101);  // one camera period later
+  EXPECT_EQ(device::slotAtTime(h, 1003700, c), 101);  // mid-exposure, 1.2 ms after the trigger
+  EXPECT_EQ(device::slotAtTime(h, 997500, c), 99);    // exposure before the state report
+  device::ShownEntry track;
+  track.mode = device::BoardMode::kTrack;
+  EXPECT_EQ(device::patternInSlot(track, 100, 6), FramePattern::kF);
+  EXPECT_EQ(device::patternInSlot(track, 101, 6), FramePattern::kNotF);
+  device::ShownEntry init;
+  init.mode = device::BoardMode::kInit;
+  init.sequence_start_binary_frame = 60;
+  EXPECT_EQ(device::patternInSlot(init, 10, 6), FramePattern::kWhite);
+  EXPECT_EQ(device::patternInSlot(init, 13, 6), FramePattern::kArucoInv);
+  EXPECT_EQ(device::patternInSlot(init, 14, 6), FramePattern::kWhite);
+  device::ShownEntry blank;
+  EXPECT_EQ(device::patternInSlot(blank, 3, 6), FramePattern::kBlank);
   EXPECT_EQ(patternFromLine(0b100, 2), +frame_t::PATTERN_F);
   EXPECT_EQ(patternFromLine(0b011, 2), +frame_t::PATTERN_NOT_F);
   EXPECT_EQ(simFrameId(0), 1u);
@@ -141,26 +154,46 @@ TEST(AravisPatternTest, ProjectorStateSlotsAndPatterns) {
   EXPECT_EQ(simFrameId(65535), 1u);
 }
 
-// line_status: the chunk's line bit decides F/~F; a frame without the chunk
-// falls back to the projector state (none heard: BLANK) and is counted.
+// line_status: the chunk's line bit decides F/~F in a TRACK state the
+// projector reported; before any report the frame is UNKNOWN whatever the
+// line says; a frame without the chunk takes the state's pattern and is counted.
 TEST(AravisPatternTest, LineStatusMapperUsesTheLineBit) {
   support::LcmEndpoint lcm(kUrl);
+  support::LcmEndpoint pub(kUrl);
   const AravisConfig cfg =
       parseAravisConfig(Config::parse("aravis: {pattern_source: line_status, line_status: {bit: 3}}", "t"));
   const auto mapper = makePatternMapper(cfg, lcm, Channels{});
   frame_t meta{};
   bool retry = true;
   FrameFacts f;
+  f.exposure_utime = 1000000;
   f.lines = 0b1000;
   ASSERT_TRUE(mapper->map(f, meta, &retry));
   EXPECT_FALSE(retry);
+  EXPECT_EQ(meta.pattern, +frame_t::PATTERN_UNKNOWN) << "nothing reported: the line alone does not say TRACK";
+  EXPECT_EQ(mapper->unknown(), 1u);
+  // TRACK (seq 3) since binary frame 0, reported up to 2.5 s after the exposure.
+  projector_state_t st{};
+  st.shown_count = 1;
+  st.shown.resize(1);
+  st.shown[0].mode = projector_cmd_t::MODE_TRACK;
+  st.shown[0].cmd_seq = 3;
+  st.shown_known_to = 6001;
+  st.shown_known_to_utime = f.exposure_utime + 2500000;
+  for (int i = 0; i < 100 && meta.pattern == frame_t::PATTERN_UNKNOWN; ++i) {
+    pub.publish("STICKIES_PROJECTOR_STATE", st);
+    lcm.handle(20);
+    ASSERT_TRUE(mapper->map(f, meta, &retry));
+  }
   EXPECT_EQ(meta.pattern, +frame_t::PATTERN_F);
+  EXPECT_EQ(meta.projector_cmd_seq, 3);
   f.lines = 0b0111;
   ASSERT_TRUE(mapper->map(f, meta, &retry));
   EXPECT_EQ(meta.pattern, +frame_t::PATTERN_NOT_F);
   f.lines.reset();
+  f.exposure_utime += 2500;  // slot 1 of the state: ~F
   ASSERT_TRUE(mapper->map(f, meta, &retry));
-  EXPECT_EQ(meta.pattern, +frame_t::PATTERN_BLANK);
+  EXPECT_EQ(meta.pattern, +frame_t::PATTERN_NOT_F);
   EXPECT_EQ(mapper->unmatched(), 1u);
 }
 
@@ -199,7 +232,7 @@ TEST(AravisStockFake, ProjectorStateGivesPatternCornersAndCommand) {
   ASSERT_TRUE(fake.start());
   support::LcmEndpoint lcm(kUrl);
   AravisCamera cam(configFor("  trigger: free_run\n  frame_rate_hz: 100\n  pattern_source: projector_state\n"
-                             "  projector_state: {binary_per_camera: 24, binary_fps: 2400}\n"),
+                             "  projector_state: {binary_per_camera: 24, binary_fps: 2400, report_wait_ms: 200}\n"),
                    lcm, Channels{});
   int frames = 0, f = 0, not_f = 0, blank = 0, other = 0, bad_corners = 0, no_cmd = 0;
   std::atomic<int> mode{projector_cmd_t::MODE_TRACK};
@@ -227,6 +260,15 @@ TEST(AravisStockFake, ProjectorStateGivesPatternCornersAndCommand) {
       st.binary_frame = (st.utime - t0) * 2400 / 1000000;
       st.mode = static_cast<int8_t>(mode.load());
       st.cmd_seq = i;
+      // The state shown since this binary frame, reported up to it.
+      st.shown_count = 1;
+      st.shown.resize(1);
+      st.shown[0].mode = st.mode;
+      st.shown[0].cmd_seq = i;
+      st.shown[0].first_binary_frame = st.binary_frame;
+      if (st.mode == projector_cmd_t::MODE_TRACK) std::memcpy(st.shown[0].fiducial_corners, quad, sizeof quad);
+      st.shown_known_to = st.binary_frame + 1;
+      st.shown_known_to_utime = st.utime;
       pub.publish("STICKIES_PROJECTOR_STATE", st);
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }

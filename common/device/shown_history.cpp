@@ -1,0 +1,65 @@
+#include "device/shown_history.h"
+
+#include <algorithm>
+
+namespace stickies::device {
+
+ShownHistoryBuilder::ShownHistoryBuilder(size_t keep) : keep_(std::max<size_t>(keep, 1)) {}
+
+void ShownHistoryBuilder::onForwarded(BoardMode mode, int64_t seq, const Quad& fiducial, const Quad& init_rect) {
+  if (mode == BoardMode::kHold) return;
+  forwarded_.push_back({mode, seq, fiducial, init_rect});
+  if (forwarded_.size() > kKeepForwarded) forwarded_.pop_front();
+}
+
+ShownHistoryBuilder::Outcome ShownHistoryBuilder::onReport(const DeviceReport& r) {
+  if (r.mode == BoardMode::kHold) return drop(Outcome::kModeMismatch);
+  if (r.binary_frame < last_binary_frame_ || r.first_binary_frame > r.binary_frame || r.first_binary_frame < 0)
+    return drop(Outcome::kCounterBack);
+  std::deque<ShownEntry>& e = history_.entries;
+  const bool same = !e.empty() && e.back().cmd_seq == r.cmd_seq && e.back().first_binary_frame == r.first_binary_frame;
+  if (!same) {
+    if (isLoopCommand(r.cmd_seq) && r.cmd_seq < newest_loop_seq_) return drop(Outcome::kOldSeq);
+    if (!e.empty() && r.first_binary_frame < e.back().first_binary_frame) return drop(Outcome::kCounterBack);
+    ShownEntry n;
+    n.mode = r.mode;
+    n.cmd_seq = r.cmd_seq;
+    n.first_binary_frame = r.first_binary_frame;
+    n.sequence_start_binary_frame = r.sequence_start_binary_frame;
+    n.utime = r.utime;
+    const auto f = std::find_if(forwarded_.rbegin(), forwarded_.rend(),
+                                [&](const Forwarded& c) { return c.seq == r.cmd_seq; });
+    if (f == forwarded_.rend()) {
+      // The device's power-on state needs no command: nothing is shown.
+      const bool power_on = e.empty() && r.cmd_seq == kStartupSeq && r.mode == BoardMode::kBlank;
+      if (!power_on) return drop(Outcome::kUnknownSeq);
+    } else {
+      if (f->mode != r.mode) return drop(Outcome::kModeMismatch);
+      if (r.mode == BoardMode::kTrack) n.fiducial = f->fiducial;
+      if (r.mode == BoardMode::kInit) n.init_rect = f->init_rect;
+    }
+    // Two commands first shown at the same binary frame: only the later one was seen.
+    if (!e.empty() && e.back().first_binary_frame == n.first_binary_frame) e.pop_back();
+    e.push_back(n);
+    while (e.size() > keep_) e.pop_front();
+    if (isLoopCommand(r.cmd_seq)) newest_loop_seq_ = r.cmd_seq;
+  }
+  last_binary_frame_ = r.binary_frame;
+  history_.known_to = r.binary_frame + 1;
+  history_.known_to_utime = r.utime;
+  return same ? Outcome::kSameState : Outcome::kAdded;
+}
+
+const char* toString(ShownHistoryBuilder::Outcome o) {
+  switch (o) {
+    case ShownHistoryBuilder::Outcome::kAdded: return "added";
+    case ShownHistoryBuilder::Outcome::kSameState: return "same state";
+    case ShownHistoryBuilder::Outcome::kUnknownSeq: return "command seq not forwarded lately";
+    case ShownHistoryBuilder::Outcome::kOldSeq: return "command seq older than the newest reported";
+    case ShownHistoryBuilder::Outcome::kCounterBack: return "binary frame counter went back";
+    case ShownHistoryBuilder::Outcome::kModeMismatch: return "mode differs from the command's";
+  }
+  return "?";
+}
+
+}  // namespace stickies::device
