@@ -28,9 +28,39 @@ add_test(NAME devices.camera.aravis_loop
                  --max-p95 1.3 --max-p50 0.7 --max-tracking-rms 0.9 --max-misaligned-shown 10)
 set_tests_properties(devices.camera.aravis_loop PROPERTIES LABELS devices RESOURCE_LOCK stickies_gige_lo TIMEOUT 150
                      FIXTURES_REQUIRED stickies_arv_rings)
+# The same loop with what was shown taken only from the devices' reports
+# (pattern_source projector_state): the projector service's shown-state
+# history from rig_sim's device status, each exposure's slot from the GigE
+# frame counter (common/device/exposure_map.h). Measured at the first run
+# (2 s): 794 of 800 frames tracked, alignment p50 0.49 p95 0.79 px, 1 frame
+# UNKNOWN (its state was reported later than capture waited); the bounds are
+# aravis_loop's plus tracked >= 97 %.
+add_test(NAME devices.camera.aravis_state_loop
+         COMMAND stickies-loop-run run --bin $<TARGET_FILE_DIR:stickies-supervisor>
+                 --config ${CMAKE_CURRENT_SOURCE_DIR}/aravis_sim_loop.yaml
+                 --work ${CMAKE_BINARY_DIR}/test-out/loop --timeout-s 90 --name arv_state_loop --instance 71
+                 --set transport.ring=/stk_arv_sloop --set rig.camera_ring=/stk_arv_sloopc
+                 --set capture.aravis.pattern_source=projector_state
+                 --max-p95 1.3 --max-p50 0.7 --max-tracking-rms 0.9 --max-misaligned-shown 10
+                 --min-tracked-fraction 0.97 --max-dropped 0)
+set_tests_properties(devices.camera.aravis_state_loop PROPERTIES LABELS devices RESOURCE_LOCK stickies_gige_lo
+                     TIMEOUT 150 FIXTURES_REQUIRED stickies_arv_rings)
+# Re-initialisation on that path: the sheet leaves the view for 0.5 s; the
+# init frames the projector shows again are mapped from its reports too.
+add_test(NAME devices.camera.aravis_state_recover
+         COMMAND stickies-loop-run recover --bin $<TARGET_FILE_DIR:stickies-supervisor>
+                 --config ${CMAKE_CURRENT_SOURCE_DIR}/aravis_sim_loop.yaml
+                 --work ${CMAKE_BINARY_DIR}/test-out/loop --timeout-s 150 --name arv_state_recover --instance 72
+                 --set transport.ring=/stk_arv_srec --set rig.camera_ring=/stk_arv_srecc
+                 --set capture.aravis.pattern_source=projector_state
+                 --event leave --duration-s 2.5 --max-recovery-s 0.05 --max-p95 1.0 --max-shown-from-event 4
+                 --max-p50-shift 0.1)
+set_tests_properties(devices.camera.aravis_state_recover PROPERTIES LABELS devices RESOURCE_LOCK stickies_gige_lo
+                     TIMEOUT 300 FIXTURES_REQUIRED stickies_arv_rings)
 # loop_run removes its own /stk_t_* rings; these are ours.
 add_test(NAME devices.camera.remove_rings
-         COMMAND ${CMAKE_COMMAND} -E rm -f /dev/shm/stk_arv_loop /dev/shm/stk_arv_loopc)
+         COMMAND ${CMAKE_COMMAND} -E rm -f /dev/shm/stk_arv_loop /dev/shm/stk_arv_loopc /dev/shm/stk_arv_sloop
+                 /dev/shm/stk_arv_sloopc /dev/shm/stk_arv_srec /dev/shm/stk_arv_srecc)
 set_tests_properties(devices.camera.remove_rings PROPERTIES LABELS devices FIXTURES_CLEANUP stickies_arv_rings)
 
 # (c) Frame rate and latency through the fake (docs/camera.md has the

@@ -3,7 +3,9 @@
 # stickies-aravis-sim-bridge serves rig_sim's frames as an in-process fake
 # GigE camera on 127.0.0.1, and capture (backend aravis) streams them like a
 # real camera, taking each frame's pattern from rig_sim's metadata matched by
-# the GigE frame id (pattern_source: sim). Everything else is configs/sim.yaml.
+# the GigE frame id (pattern_source: sim), or from the projector's reports
+# of what it showed (--set capture.aravis.pattern_source=projector_state).
+# Everything else is configs/sim.yaml.
 #   build/bin/stickies-supervisor --config tests/devices/camera/aravis_sim_loop.yaml --set run.out=out/arv
 lcm:
   # ttl=0: nothing leaves this machine. For several hosts see
@@ -30,6 +32,11 @@ capture:
     device: 127.0.0.1    # the bridge's fake camera, opened by address (no discovery broadcast)
     trigger: software    # the bridge fires the trigger at each rig frame (software_trigger_hz: 0)
     pattern_source: sim  # F/~F and corners from rig_sim's metadata, matched by frame id
+    # pattern_source: projector_state (the devices' reports only; test
+    # devices.camera.aravis_state_loop): the camera counts the bridge's
+    # triggers, frame id 1 = rig frame 0 = slot 0. Lock-step: the rig waits
+    # for the loop, so a report late by a loaded CPU is worth waiting for.
+    projector_state: {slot_from: counter, report_wait_ms: 200}  # < the 1 s liveness timeout: capture does not heartbeat while it waits
     exposure_us: 400
     gain: 1              # the fake's GainRaw; the pixels come from the rig anyway
     frame_timeout_ms: 2000  # lock-step: the rig may wait for commands that long
