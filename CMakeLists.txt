@@ -24,7 +24,17 @@ endif()
 
 find_package(PkgConfig REQUIRED)
 # OpenCV's video module is only for the ECC baseline of tests/bench.
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d aruco videoio)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio)
+# ArUco: the contrib module up to OpenCV 4.6 (Debian 12), objdetect's
+# ArucoDetector from 4.7 on (Debian 13: 4.10); common/tracking/aruco_marker.cpp
+# has the matching version guard.
+if(OpenCV_VERSION VERSION_GREATER_EQUAL 4.7)
+  find_package(OpenCV 4 REQUIRED COMPONENTS objdetect)
+  set(STICKIES_OPENCV_ARUCO opencv_objdetect)
+else()
+  find_package(OpenCV 4 REQUIRED COMPONENTS aruco)
+  set(STICKIES_OPENCV_ARUCO opencv_aruco)
+endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(spdlog REQUIRED)
 find_package(yaml-cpp REQUIRED)

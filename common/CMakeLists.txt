@@ -60,7 +60,7 @@ add_library(stickies_common STATIC
 )
 target_include_directories(stickies_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stickies_common PUBLIC
-  Eigen3::Eigen opencv_core opencv_imgproc opencv_features2d opencv_calib3d opencv_aruco spdlog::spdlog hwy::hwy yaml-cpp)
+  Eigen3::Eigen opencv_core opencv_imgproc opencv_features2d opencv_calib3d ${STICKIES_OPENCV_ARUCO} spdlog::spdlog hwy::hwy yaml-cpp)
 # The hot loops are float; let the compiler contract a*b+c.
 target_compile_options(stickies_common PRIVATE -ffp-contract=fast -fopenmp-simd)
 target_link_libraries(stickies_common PUBLIC nlohmann_json::nlohmann_json stickies_stats)

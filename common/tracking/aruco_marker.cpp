@@ -2,8 +2,18 @@
 
 #include <map>
 
-#include <opencv2/aruco.hpp>
+#include <opencv2/core/version.hpp>
 #include <opencv2/imgproc.hpp>
+// OpenCV 4.7 moved ArUco into objdetect (cv::aruco::ArucoDetector, a
+// Dictionary by value); 4.6 has the contrib module's free functions on a
+// Ptr<Dictionary>. STICKIES_NEW_ARUCO picks the API; both paths do the same.
+#if CV_VERSION_MAJOR > 4 || (CV_VERSION_MAJOR == 4 && CV_VERSION_MINOR >= 7)
+#define STICKIES_NEW_ARUCO 1
+#include <opencv2/objdetect/aruco_detector.hpp>
+#else
+#define STICKIES_NEW_ARUCO 0
+#include <opencv2/aruco.hpp>
+#endif
 
 #include "geometry/homography.h"
 
@@ -21,11 +31,16 @@ const std::map<std::string, int>& dictionaries() {
   return d;
 }
 
-cv::Ptr<cv::aruco::Dictionary> dictionaryFor(const ArucoSpec& spec) {
+/// The spec's dictionary, when it names one and holds its marker id.
+std::optional<cv::aruco::Dictionary> dictionaryFor(const ArucoSpec& spec) {
   const auto it = dictionaries().find(spec.dictionary);
-  if (it == dictionaries().end()) return nullptr;
-  auto dict = cv::aruco::getPredefinedDictionary(it->second);
-  if (spec.marker_id < 0 || spec.marker_id >= dict->bytesList.rows) return nullptr;
+  if (it == dictionaries().end()) return std::nullopt;
+#if STICKIES_NEW_ARUCO
+  cv::aruco::Dictionary dict = cv::aruco::getPredefinedDictionary(it->second);
+#else
+  cv::aruco::Dictionary dict = *cv::aruco::getPredefinedDictionary(it->second);
+#endif
+  if (spec.marker_id < 0 || spec.marker_id >= dict.bytesList.rows) return std::nullopt;
   return dict;
 }
 
@@ -34,16 +49,20 @@ cv::Ptr<cv::aruco::Dictionary> dictionaryFor(const ArucoSpec& spec) {
 bool isKnownArucoDictionary(const std::string& name) { return dictionaries().count(name) > 0; }
 
 std::optional<cv::Mat> arucoMarkerImage(const ArucoSpec& spec, int side) {
-  auto dict = dictionaryFor(spec);
+  const auto dict = dictionaryFor(spec);
   if (!dict || side < dict->markerSize + 2) return std::nullopt;
   cv::Mat img;
-  cv::aruco::drawMarker(dict, spec.marker_id, side, img, 1);
+#if STICKIES_NEW_ARUCO
+  cv::aruco::generateImageMarker(*dict, spec.marker_id, side, img, 1);
+#else
+  cv::aruco::drawMarker(cv::makePtr<cv::aruco::Dictionary>(*dict), spec.marker_id, side, img, 1);
+#endif
   return img;
 }
 
 bool renderArucoInto(cv::Mat& out, const Quad& corners, const ArucoSpec& spec, bool inverted) {
   if (out.empty() || out.type() != CV_8UC1) return false;
-  auto dict = dictionaryFor(spec);
+  const auto dict = dictionaryFor(spec);
   if (!dict) return false;
   const int cells = dict->markerSize + 2;
   // Draw at one pixel per cell and sample with nearest neighbour: the cell
@@ -69,13 +88,20 @@ bool renderArucoInto(cv::Mat& out, const Quad& corners, const ArucoSpec& spec, b
 
 std::optional<Quad> detectAruco(const cv::Mat& binary, const ArucoSpec& spec) {
   if (binary.empty() || binary.type() != CV_8UC1) return std::nullopt;
-  auto dict = dictionaryFor(spec);
+  const auto dict = dictionaryFor(spec);
   if (!dict) return std::nullopt;
-  auto params = cv::aruco::DetectorParameters::create();
-  params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
   std::vector<std::vector<cv::Point2f>> corners, rejected;
   std::vector<int> ids;
-  cv::aruco::detectMarkers(binary, dict, corners, ids, params, rejected);
+#if STICKIES_NEW_ARUCO
+  cv::aruco::DetectorParameters params;
+  params.cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
+  const cv::aruco::ArucoDetector detector(*dict, params);
+  detector.detectMarkers(binary, corners, ids, rejected);
+#else
+  auto params = cv::aruco::DetectorParameters::create();
+  params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
+  cv::aruco::detectMarkers(binary, cv::makePtr<cv::aruco::Dictionary>(*dict), corners, ids, params, rejected);
+#endif
   for (size_t i = 0; i < ids.size(); ++i) {
     if (ids[i] != spec.marker_id || corners[i].size() != 4) continue;
     Quad q;

@@ -1,8 +1,9 @@
 #pragma once
-// The one place that talks to OpenCV's aruco module. Debian 12 ships OpenCV
+// The one place that talks to OpenCV's ArUco code. Debian 12 ships OpenCV
 // 4.6 with the contrib API (cv::aruco::detectMarkers, drawMarker); OpenCV 4.7+
-// moved it to cv::aruco::ArucoDetector in the main modules. Keeping it here
-// means a port touches one file.
+// (Debian 13: 4.10) moved it to objdetect as cv::aruco::ArucoDetector and
+// generateImageMarker. aruco_marker.cpp has both behind a version guard
+// (only the 4.6 path is compiled and tested here).
 #include <optional>
 #include <string>
 

@@ -18,8 +18,10 @@
 #include "stickies/heartbeat_t.hpp"
 #include "stickies/mode_t.hpp"
 #include "stickies/projector_cmd_t.hpp"
+#include "stickies/projector_device_status_t.hpp"
 #include "stickies/projector_state_t.hpp"
 #include "stickies/run_t.hpp"
+#include "stickies/shown_state_t.hpp"
 #include "stickies/supervisor_request_t.hpp"
 #include "stickies/supervisor_t.hpp"
 #include "stickies/surface_t.hpp"
@@ -66,8 +68,10 @@ const std::map<std::string, Recoder> kRecoders = {
     {"heartbeat_t", recode<stickies::heartbeat_t>},
     {"mode_t", recode<stickies::mode_t>},
     {"projector_cmd_t", recode<stickies::projector_cmd_t>},
+    {"projector_device_status_t", recode<stickies::projector_device_status_t>},
     {"projector_state_t", recode<stickies::projector_state_t>},
     {"run_t", recode<stickies::run_t>},
+    {"shown_state_t", recode<stickies::shown_state_t>},
     {"supervisor_request_t", recode<stickies::supervisor_request_t>},
     {"supervisor_t", recode<stickies::supervisor_t>},
     {"surface_t", recode<stickies::surface_t>},
