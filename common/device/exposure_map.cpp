@@ -80,17 +80,17 @@ MapResult mapExposure(const ShownHistory& h, const Exposure& x, const ExposureMa
   return unknown(UnknownReason::kBeforeHistory);
 }
 
-std::optional<int64_t> CounterUnwrapper::unwrap(uint64_t raw) {
-  if (raw < min_ || raw > max_) return std::nullopt;
-  if (!have_) {
-    count_ = static_cast<int64_t>(raw - min_) + 1;
-  } else {
-    const uint64_t span = max_ - min_ + 1;
-    count_ += static_cast<int64_t>((raw + span - last_) % span);
-  }
-  have_ = true;
-  last_ = raw;
-  return count_;
+std::optional<int64_t> slotFromFrameId(uint64_t raw, int64_t offset, const ShownHistory& h,
+                                       const ExposureMapConfig& c) {
+  constexpr int64_t kIds = 65535;
+  if (raw < 1 || raw > static_cast<uint64_t>(kIds) || h.known_to < 0) return std::nullopt;
+  const int64_t ref = floorDiv(h.known_to - 1, c.binary_per_camera);  // the last reported slot
+  const int64_t want = static_cast<int64_t>(raw) - 1;                 // (slot - offset) mod kIds
+  const int64_t have = ((ref - offset) % kIds + kIds) % kIds;
+  int64_t d = want - have;  // move ref by d (mod kIds) to the nearest such slot
+  if (d > kIds / 2) d -= kIds;
+  if (d < -kIds / 2) d += kIds;
+  return ref + d;
 }
 
 }  // namespace stickies::device

@@ -62,21 +62,14 @@ FramePattern patternInSlot(const ShownEntry& e, int64_t slot, int binary_per_cam
 
 MapResult mapExposure(const ShownHistory& h, const Exposure& x, const ExposureMapConfig& c);
 
-/// Unwraps a counter that wraps from `max` back to `min` (GigE Vision 1.x
-/// frame ids: 1..65535, 0 never sent) into a non-decreasing count: the
-/// first raw value counts as raw - min + 1, each next one as the previous count
-/// plus the forward distance (a repeat counts 0). A raw value outside
-/// [min, max] is nullopt and changes nothing.
-class CounterUnwrapper {
- public:
-  CounterUnwrapper(uint64_t min, uint64_t max) : min_(min), max_(max) {}
-  std::optional<int64_t> unwrap(uint64_t raw);
-
- private:
-  uint64_t min_, max_;
-  bool have_ = false;
-  uint64_t last_ = 0;
-  int64_t count_ = 0;
-};
+/// The slot of an exposure from a frame counter that wraps (GigE Vision 1.x
+/// frame ids: 1..65535, 0 never sent; the camera counts the board's
+/// triggers, id 1 = slot `offset`): of the slots whose id would be `raw`, the
+/// one nearest the device's last reported slot (unique within +-32767
+/// slots, 82 s at 400 Hz). Anchored to the device's 64-bit counter, so a
+/// wrap, a lost frame or a stray first id shifts nothing. nullopt for an id
+/// outside [1, 65535] or without a report.
+std::optional<int64_t> slotFromFrameId(uint64_t raw, int64_t offset, const ShownHistory& h,
+                                       const ExposureMapConfig& c);
 
 }  // namespace stickies::device

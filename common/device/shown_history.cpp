@@ -14,6 +14,12 @@ void ShownHistoryBuilder::onForwarded(BoardMode mode, int64_t seq, const Quad& f
 
 ShownHistoryBuilder::Outcome ShownHistoryBuilder::onReport(const DeviceReport& r) {
   if (r.mode == BoardMode::kHold) return drop(Outcome::kModeMismatch);
+  if (last_binary_frame_ >= 0 && r.binary_frame < last_binary_frame_ - kRestartDrop) {
+    history_ = ShownHistory{};
+    last_binary_frame_ = -1;
+    newest_loop_seq_ = -1;
+    ++restarts_;
+  }
   if (r.binary_frame < last_binary_frame_ || r.first_binary_frame > r.binary_frame || r.first_binary_frame < 0)
     return drop(Outcome::kCounterBack);
   std::deque<ShownEntry>& e = history_.entries;

@@ -15,6 +15,9 @@
 //     reordered or replayed status);
 //   - has a counter that goes back: binary_frame below the last report's, or a
 //     first_binary_frame before the newest entry's, or after binary_frame.
+// A binary_frame more than kRestartDrop below the last report's is a device
+// whose counter started again (power-cycled): the history starts over from
+// that report (counted in restarts()).
 // Binary frames are the device's counter (int64, never wrapped: the USB
 // status carries it as u64 from power-on).
 #include <cstddef>
@@ -72,8 +75,11 @@ class ShownHistoryBuilder {
   const ShownHistory& history() const { return history_; }
   /// Reports ignored so far.
   int64_t dropped() const { return dropped_; }
+  /// Times the device's counter started again.
+  int64_t restarts() const { return restarts_; }
 
   static constexpr size_t kKeepForwarded = 64;
+  static constexpr int64_t kRestartDrop = 2400;  ///< binary frames (1 s at 2400 Hz)
 
  private:
   struct Forwarded {
@@ -91,6 +97,7 @@ class ShownHistoryBuilder {
   int64_t last_binary_frame_ = -1;
   int64_t newest_loop_seq_ = -1;
   int64_t dropped_ = 0;
+  int64_t restarts_ = 0;
 };
 
 const char* toString(ShownHistoryBuilder::Outcome o);

@@ -26,34 +26,19 @@ class ProjectorStateMapper : public PatternMapper {
   }
 
   bool map(const FrameFacts& f, frame_t& meta, bool* retry) override {
-    device::Exposure x;
-    if (from_ != AravisConfig::SlotFrom::kTime) {
-      const std::optional<int64_t> n = counter_.unwrap(f.frame_id & 0xffff);
-      if (n) x.slot = *n - 1 + offset_;
-    }
-    if (from_ != AravisConfig::SlotFrom::kCounter) x.utime = f.exposure_utime;
-    last_ = device::mapExposure(history_, x, map_cfg_);
-    last_facts_ = x;
+    last_ = device::mapExposure(history_, exposureOf(f), map_cfg_);
     *retry = last_.status == device::MapStatus::kNotYet;
     if (*retry) return false;
     fill(meta);
     return true;
   }
-  bool giveUp(const FrameFacts&, frame_t& meta) override {
-    // Waited for a report of this exposure's slot in vain (retry: the
-    // counter is not unwrapped twice, the last result stands).
-    last_ = device::mapExposure(history_, last_facts_, map_cfg_);
+  bool giveUp(const FrameFacts& f, frame_t& meta) override {
+    // Waited for a report of this exposure's slot in vain.
+    last_ = device::mapExposure(history_, exposureOf(f), map_cfg_);
     if (last_.status == device::MapStatus::kNotYet) {
       last_.status = device::MapStatus::kUnknown;
       last_.reason = device::UnknownReason::kNotReported;
     }
-    fill(meta);
-    return true;
-  }
-  bool retryMap(const FrameFacts&, frame_t& meta, bool* retry) override {
-    last_ = device::mapExposure(history_, last_facts_, map_cfg_);
-    *retry = last_.status == device::MapStatus::kNotYet;
-    if (*retry) return false;
     fill(meta);
     return true;
   }
@@ -68,6 +53,15 @@ class ProjectorStateMapper : public PatternMapper {
   }
 
  private:
+  /// The exposure's slot from its frame id (anchored to the reports so far) and / or its time stamp.
+  device::Exposure exposureOf(const FrameFacts& f) const {
+    device::Exposure x;
+    if (from_ != AravisConfig::SlotFrom::kTime)
+      x.slot = device::slotFromFrameId(f.frame_id & 0xffff, offset_, history_, map_cfg_);
+    if (from_ != AravisConfig::SlotFrom::kCounter) x.utime = f.exposure_utime;
+    return x;
+  }
+
   void onState(const projector_state_t& m) {
     device::ShownHistory in;
     if (const char* why = support::shownHistoryOf(m, in)) {
@@ -75,6 +69,13 @@ class ProjectorStateMapper : public PatternMapper {
         spdlog::warn("capture: aravis: a projector state with a malformed shown history ignored: {} ({} so far)", why,
                      bad_states_);
       return;
+    }
+    if (in.known_to < history_.known_to - kRestartDrop) {
+      // The device's counter started again (a power-cycled board, a new
+      // rig): what we kept is of another count.
+      spdlog::warn("capture: aravis: the projector's binary frame counter went back from {} to {}: history restarted",
+                   history_.known_to, in.known_to);
+      history_ = device::ShownHistory{};
     }
     if (in.known_to < history_.known_to) return;  // an older publication, reordered
     if (!in.entries.empty()) {
@@ -106,13 +107,12 @@ class ProjectorStateMapper : public PatternMapper {
   }
 
   static constexpr size_t kKeep = 256;  ///< entries: > 0.5 s of TRACK commands at 400 Hz
+  static constexpr int64_t kRestartDrop = 2400;  ///< binary frames back (1 s at 2400 Hz) = a restarted counter, not reordering
   AravisConfig::SlotFrom from_;
   int64_t offset_;
   int wait_ms_;
   device::ExposureMapConfig map_cfg_;
-  device::CounterUnwrapper counter_{1, 0xffff};
   device::ShownHistory history_;
-  device::Exposure last_facts_;
   device::MapResult last_;
   uint64_t unknown_ = 0, bad_states_ = 0;
 };
@@ -125,10 +125,6 @@ class LineStatusMapper final : public ProjectorStateMapper {
 
   bool map(const FrameFacts& f, frame_t& meta, bool* retry) override {
     if (!ProjectorStateMapper::map(f, meta, retry)) return false;
-    return line(f, meta);
-  }
-  bool retryMap(const FrameFacts& f, frame_t& meta, bool* retry) override {
-    if (!ProjectorStateMapper::retryMap(f, meta, retry)) return false;
     return line(f, meta);
   }
   bool giveUp(const FrameFacts& f, frame_t& meta) override {

@@ -105,25 +105,32 @@ TEST(ExposureMap, AMissedTriggerIsCaughtByTheTimeStamp) {
 }
 
 TEST(ExposureMap, AWrappingFrameCounterCountsOn) {
-  // GigE Vision 1.x frame ids: 1..65535, then 1 again (0 is never sent).
-  CounterUnwrapper u(1, 0xffff);
-  EXPECT_EQ(u.unwrap(65533), 65533);
-  EXPECT_EQ(u.unwrap(65535), 65535) << "a lost frame (65534) is a gap, not a shift";
-  EXPECT_EQ(u.unwrap(1), 65536);
-  EXPECT_EQ(u.unwrap(2), 65537);
-  EXPECT_EQ(u.unwrap(2), 65537) << "a repeat counts nothing";
-  EXPECT_FALSE(u.unwrap(0)) << "0 is not a frame id";
-  EXPECT_FALSE(u.unwrap(70000));
-  EXPECT_EQ(u.unwrap(3), 65538) << "an invalid id changes nothing";
-
-  // The slots after the wrap map as before it: counter - 1 = slot.
+  // GigE Vision 1.x frame ids: 1..65535, then 1 again (0 is never sent);
+  // id 1 = slot 0. The device has reported up to slot 65540.
   ShownHistory h;
   h.entries = {entry(BoardMode::kTrack, 7, 65530, 0)};
-  h.known_to = 65540 * kPer;
+  h.known_to = 65540 * kPer + 1;
   h.known_to_utime = utimeOfSlot(65540);
-  EXPECT_EQ(mapExposure(h, bySlot(65535 - 1), {}).pattern, FramePattern::kF);
-  EXPECT_EQ(mapExposure(h, bySlot(65536 - 1), {}).pattern, FramePattern::kNotF);
-  EXPECT_EQ(mapExposure(h, bySlot(65537 - 1), {}).pattern, FramePattern::kF);
+  const ExposureMapConfig c;
+  EXPECT_EQ(slotFromFrameId(65534, 0, h, c), 65533);
+  EXPECT_EQ(slotFromFrameId(65535, 0, h, c), 65534);
+  EXPECT_EQ(slotFromFrameId(1, 0, h, c), 65535) << "after the wrap the slots count on";
+  EXPECT_EQ(slotFromFrameId(2, 0, h, c), 65536);
+  EXPECT_EQ(slotFromFrameId(6, 0, h, c), 65540);
+  EXPECT_EQ(slotFromFrameId(1, 100, h, c), 65635) << "offset: id 1 = slot 100, and again 65535 slots later";
+  EXPECT_FALSE(slotFromFrameId(0, 0, h, c)) << "0 is not a frame id";
+  EXPECT_FALSE(slotFromFrameId(70000, 0, h, c));
+  EXPECT_FALSE(slotFromFrameId(1, 0, ShownHistory{}, c)) << "no report to anchor to";
+  // Before the wrap, near the start of a run: id 3 = slot 2.
+  ShownHistory early = h;
+  early.known_to = 10 * kPer + 1;
+  EXPECT_EQ(slotFromFrameId(3, 0, early, c), 2);
+  // The slots across the wrap map as any other: F, ~F, F.
+  for (uint64_t id : {65535u, 1u, 2u}) {
+    const std::optional<int64_t> s = slotFromFrameId(id, 0, h, c);
+    ASSERT_TRUE(s);
+    EXPECT_EQ(mapExposure(h, bySlot(*s), c).pattern, (*s % 2 == 0) ? FramePattern::kF : FramePattern::kNotF);
+  }
 }
 
 }  // namespace

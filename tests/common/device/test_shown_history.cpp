@@ -93,5 +93,22 @@ TEST(ShownHistory, ACounterGoingBackIsIgnoredAndCounted) {
   EXPECT_EQ(b.onReport(report(66, BoardMode::kTrack, 11, 66)), O::kAdded) << "a good report after the bad ones";
 }
 
+TEST(ShownHistory, ACounterThatStartsAgainRestartsTheHistory) {
+  // The device was power-cycled: its counter is far below the last report's.
+  ShownHistoryBuilder b;
+  b.onForwarded(BoardMode::kTrack, 10, square(10), Quad{});
+  ASSERT_EQ(b.onReport(report(90000, BoardMode::kTrack, 10, 90000)), O::kAdded);
+  b.onForwarded(BoardMode::kInit, kStartupSeq, Quad{}, square(300));
+  EXPECT_EQ(b.onReport(report(12, BoardMode::kInit, kStartupSeq, 6, 6)), O::kAdded);
+  EXPECT_EQ(b.restarts(), 1);
+  EXPECT_EQ(b.dropped(), 0);
+  ASSERT_EQ(b.history().entries.size(), 1u);
+  EXPECT_EQ(b.history().entries[0].mode, BoardMode::kInit);
+  EXPECT_EQ(b.history().known_to, 13);
+  // Loop seqs count again from the restart too.
+  b.onForwarded(BoardMode::kTrack, 3, square(3), Quad{});
+  EXPECT_EQ(b.onReport(report(18, BoardMode::kTrack, 3, 18)), O::kAdded);
+}
+
 }  // namespace
 }  // namespace stickies::device
