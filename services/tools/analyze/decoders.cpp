@@ -10,6 +10,7 @@
 #include "stickies/heartbeat_t.hpp"
 #include "stickies/mode_t.hpp"
 #include "stickies/projector_cmd_t.hpp"
+#include "stickies/projector_device_status_t.hpp"
 #include "stickies/projector_state_t.hpp"
 #include "stickies/supervisor_request_t.hpp"
 #include "stickies/supervisor_t.hpp"
@@ -226,6 +227,7 @@ const Route kRoutes[] = {
     {&Channels::fiducial, decodeFiducial},
     {&Channels::projector_cmd, decodeCommand},
     {&Channels::sim_projector, decodeSimForward},
+    {&Channels::sim_projector_status, decodeOnly<projector_device_status_t>},
     {&Channels::projector_state, decodeProjectorState},
     {&Channels::templates, decodeTemplates},
     {&Channels::heartbeat, decodeHeartbeat},
