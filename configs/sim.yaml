@@ -98,7 +98,7 @@ rig:
 tracking: {}             # tracker settings: configs/tracking.yaml documents every key
 
 supervisor:              # restarts (docs/loop.md, "Supervision")
-  strategy: rest_for_one # a failed service and every later one restart; one_for_one: only it
+  strategy: one_for_one  # only the failed service restarts (or its spare is promoted); rest_for_one: it and every later one
   max_restarts: 5        # failures allowed in period_s; one more: SAFE (projector blanked, all stopped, exit 3)
   period_s: 10
   backoff_initial_s: 0.05  # n-th failure in the window waits initial x 2^(n-1), capped, jitter 0.8-1.2
@@ -106,7 +106,7 @@ supervisor:              # restarts (docs/loop.md, "Supervision")
   resume: true           # a restarted service gets the templates and the last poses again (no re-init needed)
   hang_inputs: 8         # a pipeline stage owing this many answers to its input ...
   hang_after_ms: 30      # ... the oldest this old, and stopped or asleep on no CPU: hung (0 = off; docs/supervision.md)
-  standby: false         # true: a warm spare of each pipeline service, promoted on a failure (docs/supervision.md); or a list of names
+  standby: true          # a warm spare of each pipeline service on the sim backends, promoted on a failure (docs/supervision.md); or a list of names
   reinit:                # re-initialisation after loss (docs/supervision.md); one supervisor owns it
     # owner: hostA       # the --host that runs it; unset: the supervisor started without --host
     lost_after_frames: 8     # untracked frames while tracking -> LOST (the loss detector can say so sooner)

@@ -30,8 +30,20 @@ RestartKind parseRestart(const Config& e) {
   throw ConfigError(e.where("restart") + ": '" + r + "' (expected permanent, transient or temporary)");
 }
 
-/// supervisor.standby: false (default), true (the pipeline services present)
-/// or a list of service names, each one of `services`.
+/// The device a service opens in its constructors, where a spare would open
+/// it too (a second process on the camera, the board or an X window), or
+/// "" when its backend is the simulator's (reached through LCM, which a
+/// spare does not use before its promotion).
+std::string deviceOpenedBy(const Config& root, const std::string& service) {
+  const auto backend = [&](const char* section) { return root.sectionOr(section).get<std::string>("backend", "sim"); };
+  if (service == "capture" && backend("capture") != "sim") return "capture.backend " + backend("capture");
+  if (service == "projector" && backend("projector") != "sim") return "projector.backend " + backend("projector");
+  return "";
+}
+
+/// supervisor.standby: false (default), true (the pipeline services present
+/// whose backend is the simulator's) or a list of service names, each one
+/// of `services` and none of them owning a device.
 std::vector<std::string> parseStandby(const Config& root, const std::vector<ServiceSpec>& services) {
   const Config sec = root.sectionOr("supervisor");
   if (!sec.has("standby")) return {};
@@ -45,6 +57,9 @@ std::vector<std::string> parseStandby(const Config& root, const std::vector<Serv
         throw ConfigError(sec.where("standby") + ": '" + n + "' is not an enabled service of `services:`");
       const auto it = std::find_if(services.begin(), services.end(), [&](const ServiceSpec& s) { return s.name == n; });
       if (it->main) throw ConfigError(sec.where("standby") + ": '" + n + "' is the main service (its exit ends the run)");
+      if (const std::string device = deviceOpenedBy(root, n); !device.empty())
+        throw ConfigError(sec.where("standby") + ": '" + n + "' opens its device (" + device +
+                          ") before it could wait, so its spare would hold the device too");
       if (std::find(out.begin(), out.end(), n) == out.end()) out.push_back(n);
     }
     return out;
@@ -59,7 +74,7 @@ std::vector<std::string> parseStandby(const Config& root, const std::vector<Serv
   }
   if (on)
     for (const std::string& n : pipelineServices())
-      if (present(n)) out.push_back(n);
+      if (present(n) && deviceOpenedBy(root, n).empty()) out.push_back(n);
   return out;
 }
 

@@ -112,6 +112,9 @@ TEST(SupervisorConfig, StandbyTrueMeansThePipelineServicesPresentAListNamesThem)
             (std::vector<std::string>{"capture", "controller"}));
   EXPECT_EQ(parse(svc + "supervisor: {standby: [extra, capture, extra]}\n").policy.standby,
             (std::vector<std::string>{"extra", "capture"}));
+  // A hardware backend opens its device in the constructors: no spare of it.
+  EXPECT_EQ(parse(svc + "capture: {backend: aravis}\nsupervisor: {standby: true}\n").policy.standby,
+            (std::vector<std::string>{"controller"}));
 }
 
 TEST(SupervisorConfig, EveryBadInputNamesFileAndKey) {
@@ -140,6 +143,8 @@ TEST(SupervisorConfig, EveryBadInputNamesFileAndKey) {
       {"services:\n  - {name: a, argv: [b]}\nsupervisor: {standby: {a: 1}}\n", "sup.yaml: supervisor.standby: expected true, false or a list"},
       {"services:\n  - {name: a, argv: [b]}\nsupervisor: {standby: [nosuch]}\n", "sup.yaml: supervisor.standby: 'nosuch' is not"},
       {"services:\n  - {name: a, argv: [b], main: true}\nsupervisor: {standby: [a]}\n", "sup.yaml: supervisor.standby: 'a' is the main service"},
+      {"services:\n  - {name: projector, argv: [b]}\nprojector: {backend: usb}\nsupervisor: {standby: [projector]}\n",
+       "sup.yaml: supervisor.standby: 'projector' opens its device (projector.backend usb)"},
       {"services:\n  - {name: a, argv: [b]}\nrun: {logger_nice: 30}\n", "sup.yaml: run.logger_nice: must be in [-20, 19]"},
       {"services:\n  - {name: a, argv: [b]}\nrun: {logger_queue_capacity: 5}\n", "sup.yaml: run.logger_queue_capacity"},
   };
