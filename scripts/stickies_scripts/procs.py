@@ -1,5 +1,6 @@
 """/proc scanning: which processes a run started, and what they use."""
 import os
+import signal
 
 
 def pids():
@@ -52,6 +53,22 @@ def rss_fds(pid):
         return None
 
 
+def waiting_spare(pid, av=None):
+    """True for a warm spare not yet promoted (supervisor.standby): its argv has
+    --standby and it does not ignore SIGUSR1, which a spare starts to ignore
+    when it is promoted (services/support/standby.cpp). Such a process runs
+    no part of the loop: faults, samples and growth are about the others."""
+    av = av if av is not None else argv(pid)
+    if not av or "--standby" not in av:
+        return False
+    try:
+        with open(f"/proc/{pid}/status") as f:
+            ign = next(int(line.split()[1], 16) for line in f if line.startswith("SigIgn:"))
+    except (OSError, StopIteration, ValueError):
+        return False
+    return not ign & (1 << (signal.SIGUSR1 - 1))
+
+
 def service_name(av):
     """The stickies service an argv runs: its --name, "lcm-logger FILE", or the program's name."""
     if not av:
@@ -73,9 +90,9 @@ def program_name(av):
 
 
 def find_service(service, marker):
-    """The pid of the process running `service` (--name SERVICE) whose argv has the element `marker`."""
+    """The pid of the process running `service` (--name SERVICE) whose argv has the element `marker` (not a waiting spare)."""
     for pid in pids():
         av = argv(pid)
-        if av and service_name(av) == service and "--name" in av and marker in av:
+        if av and service_name(av) == service and "--name" in av and marker in av and not waiting_spare(pid, av):
             return pid
     return None

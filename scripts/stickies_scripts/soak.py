@@ -25,7 +25,8 @@ def log(msg):
 
 def pid_of(sup, service):
     for p in procs.children(sup.pid):
-        if procs.service_name(procs.argv(p)) == service:
+        av = procs.argv(p)
+        if procs.service_name(av) == service and not procs.waiting_spare(p, av):
             return p
     return None
 
@@ -35,8 +36,11 @@ def sampler(sup, samples, stop):
     while not stop.is_set():
         now = time.time()
         for p in [sup.pid] + procs.children(sup.pid):
+            av = procs.argv(p)
+            if p != sup.pid and procs.waiting_spare(p, av):
+                continue  # a spare's samples start at its promotion: it opens its sockets then
             s = procs.rss_fds(p)
-            name = "supervisor" if p == sup.pid else procs.service_name(procs.argv(p))
+            name = "supervisor" if p == sup.pid else procs.service_name(av)
             if s and name and name != "stickies-analyze":  # the analysis after the run is no service
                 samples.append((now, p, name, s[0], s[1]))
         stop.wait(1.0)

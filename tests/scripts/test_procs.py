@@ -48,6 +48,27 @@ class ProcsTest(unittest.TestCase):
         with self.assertRaises(OSError):
             procs.cpu_ticks(self.child.pid)
 
+    def test_waiting_spare_until_it_ignores_sigusr1(self):
+        # A fake spare: --standby in its argv; "promoted" when it starts to
+        # ignore SIGUSR1, as services/support/standby.cpp does.
+        code = ("import signal, sys; sys.stdin.readline(); signal.signal(signal.SIGUSR1, signal.SIG_IGN); "
+                "print('promoted', flush=True); sys.stdin.readline()")
+        argv = [sys.executable, "-c", code, "--name", "fake_service", "--set", "run.instance=999", "--standby"]
+        with subprocess.Popen(argv, stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True) as spare:
+            for _ in range(100):
+                if procs.argv(spare.pid) and "--standby" in procs.argv(spare.pid):
+                    break
+                time.sleep(0.02)
+            self.assertTrue(procs.waiting_spare(spare.pid))
+            self.assertFalse(procs.waiting_spare(self.child.pid))  # no --standby
+            self.assertIsNone(procs.find_service("fake_service", "run.instance=999"))  # a waiting spare is no service
+            spare.stdin.write("\n")
+            spare.stdin.flush()
+            self.assertEqual(spare.stdout.readline().strip(), "promoted")
+            self.assertFalse(procs.waiting_spare(spare.pid))
+            self.assertEqual(procs.find_service("fake_service", "run.instance=999"), spare.pid)
+            spare.kill()
+
     def test_names(self):
         self.assertEqual(procs.service_name(["/b/stickies-controller", "--name", "controller"]), "controller")
         self.assertEqual(procs.service_name(["/usr/bin/lcm-logger", "-q", "/o/loop.lcmlog", ""]),
