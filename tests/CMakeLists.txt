@@ -237,6 +237,9 @@ endfunction()
 # is the measured count plus one or two: any new misaligned frame fails.
 # circular: measured p50 0.49, p95 0.90, tracking p95 0.59, tracked 395 of 400 (5 init frames).
 stickies_loop_test(circular run 22 --max-p95 1.3 --max-p50 0.7 --max-tracking-rms 0.9 --max-misaligned-shown 10)
+# 0 heap allocations per frame in every pipeline service once it tracks
+# (4 s: enough heartbeats for each one's steady window).
+stickies_loop_test(no_allocations run 30 --duration-s 4 --max-allocs-per-frame 0 --max-misaligned-shown 15)
 # static sheet: measured p50 0.40, p95 0.60, tracking p95 0.45.
 stickies_loop_test(static run 23 --set rig.motion=static --max-p95 0.85 --max-p50 0.6 --max-tracking-rms 0.7)
 # The camera shakes (6 Hz, 15 mm) while the sheet circles: measured p50 0.51, p95 1.04, tracking p95 0.60.

@@ -1,28 +1,34 @@
 #include "device/shown_history.h"
 
 #include <algorithm>
+#include <cstddef>
 
 namespace stickies::device {
 
-ShownHistoryBuilder::ShownHistoryBuilder(size_t keep) : keep_(std::max<size_t>(keep, 1)) {}
+ShownHistoryBuilder::ShownHistoryBuilder(size_t keep) : keep_(std::max<size_t>(keep, 1)) {
+  forwarded_.reserve(kKeepForwarded + 1);
+  history_.entries.reserve(keep_ + 1);
+}
 
 void ShownHistoryBuilder::onForwarded(BoardMode mode, int64_t seq, const Quad& fiducial, const Quad& init_rect) {
   if (mode == BoardMode::kHold) return;
   forwarded_.push_back({mode, seq, fiducial, init_rect});
-  if (forwarded_.size() > kKeepForwarded) forwarded_.pop_front();
+  if (forwarded_.size() > kKeepForwarded) forwarded_.erase(forwarded_.begin());
 }
 
 ShownHistoryBuilder::Outcome ShownHistoryBuilder::onReport(const DeviceReport& r) {
   if (r.mode == BoardMode::kHold) return drop(Outcome::kModeMismatch);
   if (last_binary_frame_ >= 0 && r.binary_frame < last_binary_frame_ - kRestartDrop) {
-    history_ = ShownHistory{};
+    history_.entries.clear();  // keeps its reservation
+    history_.known_to = -1;
+    history_.known_to_utime = 0;
     last_binary_frame_ = -1;
     newest_loop_seq_ = -1;
     ++restarts_;
   }
   if (r.binary_frame < last_binary_frame_ || r.first_binary_frame > r.binary_frame || r.first_binary_frame < 0)
     return drop(Outcome::kCounterBack);
-  std::deque<ShownEntry>& e = history_.entries;
+  std::vector<ShownEntry>& e = history_.entries;
   const bool same = !e.empty() && e.back().cmd_seq == r.cmd_seq && e.back().first_binary_frame == r.first_binary_frame;
   if (!same) {
     if (isLoopCommand(r.cmd_seq) && r.cmd_seq < newest_loop_seq_) return drop(Outcome::kOldSeq);
@@ -47,7 +53,7 @@ ShownHistoryBuilder::Outcome ShownHistoryBuilder::onReport(const DeviceReport& r
     // Two commands first shown at the same binary frame: only the later one was seen.
     if (!e.empty() && e.back().first_binary_frame == n.first_binary_frame) e.pop_back();
     e.push_back(n);
-    while (e.size() > keep_) e.pop_front();
+    if (e.size() > keep_) e.erase(e.begin(), e.end() - static_cast<std::ptrdiff_t>(keep_));
     if (isLoopCommand(r.cmd_seq)) newest_loop_seq_ = r.cmd_seq;
   }
   last_binary_frame_ = r.binary_frame;

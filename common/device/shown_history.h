@@ -22,7 +22,7 @@
 // status carries it as u64 from power-on).
 #include <cstddef>
 #include <cstdint>
-#include <deque>
+#include <vector>
 
 #include "device/command_origin.h"
 #include "device/projector_protocol.h"
@@ -54,8 +54,10 @@ struct DeviceReport {
 };
 
 /// The shown states, oldest first, and how far the device has vouched for them.
+/// A vector, not a deque: kept to a few entries and reserved once, it
+/// allocates nothing per report (a deque allocates a block every few pushes).
 struct ShownHistory {
-  std::deque<ShownEntry> entries;
+  std::vector<ShownEntry> entries;
   int64_t known_to = -1;  ///< every binary frame < known_to was shown before the last report (-1: no report)
   int64_t known_to_utime = 0;  ///< host time of that report: binary frame known_to - 1 was shown then, us
 };
@@ -92,7 +94,7 @@ class ShownHistoryBuilder {
     return o;
   }
   size_t keep_;
-  std::deque<Forwarded> forwarded_;
+  std::vector<Forwarded> forwarded_;  ///< reserved kKeepForwarded + 1
   ShownHistory history_;
   int64_t last_binary_frame_ = -1;
   int64_t newest_loop_seq_ = -1;

@@ -1,7 +1,7 @@
 // The sim backend: accepted commands go to stickies-rig-sim on
 // STICKIES_SIM_PROJECTOR (the virtual device's input); the virtual device's
 // status comes back on STICKIES_SIM_PROJECTOR_STATUS, as a board's would.
-#include <deque>
+#include <array>
 
 #include <spdlog/spdlog.h>
 
@@ -24,16 +24,21 @@ class SimProjector final : public ProjectorBackend {
         return;
       }
       binary_frame_ = m.binary_frame;
-      reports_.push_back(r);
-      if (reports_.size() > kKeep) reports_.pop_front();
+      if (count_ == kKeep) {  // the oldest goes
+        head_ = (head_ + 1) % kKeep;
+        --count_;
+      }
+      reports_[(head_ + count_) % kKeep] = r;
+      ++count_;
     });
   }
   bool apply(const projector_cmd_t& cmd) override { return lcm_.publish(channel_, cmd); }
   int64_t binaryFrame() const override { return binary_frame_; }
   bool takeReport(device::DeviceReport& out) override {
-    if (reports_.empty()) return false;
-    out = reports_.front();
-    reports_.pop_front();
+    if (count_ == 0) return false;
+    out = reports_[head_];
+    head_ = (head_ + 1) % kKeep;
+    --count_;
     return true;
   }
   std::string describe() const override { return "sim (" + channel_ + ")"; }
@@ -42,7 +47,10 @@ class SimProjector final : public ProjectorBackend {
   static constexpr size_t kKeep = 256;
   support::LcmEndpoint& lcm_;
   std::string channel_;
-  std::deque<device::DeviceReport> reports_;
+  // A fixed ring, not a deque: a deque allocates a block every few reports
+  // (one report a camera frame), and the projector allocates nothing per frame.
+  std::array<device::DeviceReport, kKeep> reports_{};
+  size_t head_ = 0, count_ = 0;
   int64_t binary_frame_ = -1;
   uint64_t bad_ = 0;
 };

@@ -82,6 +82,7 @@ struct Options {
   double circle_hz = 0.0, circle_mm = 20.0;  ///< the sheet moves on this circle all along (0 Hz: rests)
   int64_t max_shown_from_event = -1;  ///< misaligned content frames allowed from the event on (-1: not checked)
   double max_p50_shift = -1;          ///< |alignment p50 after - before| bound, px: the same sheet points (-1: off)
+  double max_allocs_per_frame = -1;   ///< heap allocations per frame of each pipeline service, steady state (-1: off)
   bool expect_reinit = true;
   bool expect_failed = false;
   // takeover
@@ -293,6 +294,20 @@ void checkBounds(const Options& o, const json& r) {
       note("note: the log misses records: " + lg["records_missing"].dump());
     else
       fail("the log misses records the loop published: " + lg["records_missing"].dump());
+  }
+  if (o.max_allocs_per_frame >= 0) {
+    // The pipeline allocates nothing per frame once it tracks (the heartbeats'
+    // heap_allocs; report.json services.NAME.steady). A sanitizer build has
+    // its own allocator and counts nothing (null): then there is nothing to bound.
+    for (const char* name : {"capture", "surface_tracker", "fiducial_tracker", "controller", "projector"}) {
+      const json& st = r["services"].value(name, json::object()).value("steady", json());
+      if (!st.is_object()) fail(std::string("no steady window for ") + name + " (too few heartbeats: run longer)");
+      const json& apf = st.value("allocations_per_frame", json());
+      if (apf.is_null()) continue;
+      if (!(num(apf) <= o.max_allocs_per_frame))
+        fail(std::string(name) + " allocates " + apf.dump() + " times per frame (bound " +
+             std::to_string(o.max_allocs_per_frame) + ")");
+    }
   }
   if (r["run"].value("ended", false) != true) fail("run_t END not in the log");
   if (r["run"].value("clock", std::string()) != "lockstep") fail("clock is not lockstep");
@@ -707,6 +722,8 @@ int main(int argc, char** argv) {
   run->add_option("--max-p95", o.max_p95, "alignment_rms_px.p95 bound, px");
   run->add_option("--max-p50", o.max_p50, "alignment_rms_px.p50 bound, px");
   run->add_option("--max-tracking-rms", o.max_tracking_rms, "tracking_rms_px.{surface,fiducial}.p95 bound, px");
+  run->add_option("--max-allocs-per-frame", o.max_allocs_per_frame,
+                  "heap allocations per frame of every pipeline service in its steady window");
   run->add_flag("--lossy-log", o.lossy_log,
                 "accept up to 5% of the per-frame messages missing from the log (inline pixels: lcm-logger on "
                 "the control URL drops datagrams when it is starved of CPU; the loop itself is checked by the report)");

@@ -84,7 +84,7 @@ TEST(ExposureMap, ASlotNotReportedYetWaits) {
 
 TEST(ExposureMap, AnExposureWithNoMatchingShownStateIsUnknown) {
   ShownHistory h = history();
-  h.entries.pop_front();  // the oldest state is no longer kept
+  h.entries.erase(h.entries.begin());  // the oldest state is no longer kept
   MapResult m = mapExposure(h, bySlot(5), {});
   EXPECT_EQ(m.status, MapStatus::kUnknown);
   EXPECT_EQ(m.reason, UnknownReason::kBeforeHistory);
