@@ -26,7 +26,7 @@ add_test(NAME devices.camera.aravis_loop
                  --work ${CMAKE_BINARY_DIR}/test-out/loop --timeout-s 90 --name arv_loop --instance 69
                  --set transport.ring=/stk_arv_loop --set rig.camera_ring=/stk_arv_loopc
                  --max-p95 1.3 --max-p50 0.7 --max-tracking-rms 0.9 --max-misaligned-shown 10)
-set_tests_properties(devices.camera.aravis_loop PROPERTIES LABELS devices RESOURCE_LOCK stickies_gige_lo TIMEOUT 150
+set_tests_properties(devices.camera.aravis_loop PROPERTIES LABELS devices RESOURCE_LOCK stickies_gige_lo RUN_SERIAL TRUE TIMEOUT 150
                      FIXTURES_REQUIRED stickies_arv_rings)
 # The same loop with what was shown taken only from the devices' reports
 # (pattern_source projector_state): the projector service's shown-state
@@ -43,8 +43,13 @@ add_test(NAME devices.camera.aravis_state_loop
                  --set capture.aravis.pattern_source=projector_state
                  --max-p95 1.3 --max-p50 0.7 --max-tracking-rms 0.9 --max-misaligned-shown 10
                  --min-tracked-fraction 0.97 --max-dropped 0)
-set_tests_properties(devices.camera.aravis_state_loop PROPERTIES LABELS devices RESOURCE_LOCK stickies_gige_lo
+set_tests_properties(devices.camera.aravis_state_loop PROPERTIES LABELS devices RESOURCE_LOCK stickies_gige_lo RUN_SERIAL TRUE
                      TIMEOUT 150 FIXTURES_REQUIRED stickies_arv_rings)
+# RUN_SERIAL like every loop test: beside another loop on the two cores, the
+# bridge's warm-up frame (seq 65534) sometimes reaches capture, and on the
+# projector_state path its frame id then shifts every later frame's seq by
+# one against the rig's (401 frames, alignment p50 1.4 px): a known race of
+# the twin's start-up, not yet fixed.
 # Re-initialisation on that path: the sheet leaves the view for 0.5 s; the
 # init frames the projector shows again are mapped from its reports too.
 add_test(NAME devices.camera.aravis_state_recover
@@ -55,7 +60,7 @@ add_test(NAME devices.camera.aravis_state_recover
                  --set capture.aravis.pattern_source=projector_state
                  --event leave --duration-s 2.5 --max-recovery-s 0.05 --max-p95 1.0 --max-shown-from-event 4
                  --max-p50-shift 0.1)
-set_tests_properties(devices.camera.aravis_state_recover PROPERTIES LABELS devices RESOURCE_LOCK stickies_gige_lo
+set_tests_properties(devices.camera.aravis_state_recover PROPERTIES LABELS devices RESOURCE_LOCK stickies_gige_lo RUN_SERIAL TRUE
                      TIMEOUT 300 FIXTURES_REQUIRED stickies_arv_rings)
 # loop_run removes its own /stk_t_* rings; these are ours.
 add_test(NAME devices.camera.remove_rings
