@@ -14,6 +14,7 @@
 
 #include "control/corner_controller.h"
 #include "control/plant_sim.h"
+#include "error_of.h"
 #include "geometry/homography.h"
 
 using namespace stickies;
@@ -21,14 +22,7 @@ using namespace stickies::control;
 
 namespace {
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string errorOf(const std::function<void()>& f) { return test::errorOf<ConfigError>(f); }
 
 ControllerConfig parse(const std::string& yaml) {
   return parseControllerConfig(Config::parse(yaml, "ctl.yaml").section("controller"));

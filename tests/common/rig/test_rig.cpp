@@ -15,6 +15,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "error_of.h"
 #include "geometry/homography.h"
 #include "rig/camera_model.h"
 #include "rig/content.h"
@@ -97,14 +98,7 @@ uint8_t at(const cv::Mat& img, const Vec2& p) {
   return img.at<uint8_t>(static_cast<int>(std::lround(p.y())), static_cast<int>(std::lround(p.x())));
 }
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string errorOf(const std::function<void()>& f) { return test::errorOf<std::exception>(f); }
 
 // ---------------------------------------------------------------- camera
 

@@ -24,6 +24,7 @@
 #include <thread>
 #include <vector>
 
+#include "error_of.h"
 #include "transport/frame_ring.h"
 
 using stickies::transport::FrameInfo;
@@ -75,15 +76,9 @@ bool frameIs(const uint8_t* p, size_t bytes, int64_t seq) {
   return true;
 }
 
-// The message of the std::runtime_error f() throws, or "" if it does not.
 template <typename F>
 std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  return "";
+  return stickies::test::errorOf<std::runtime_error>(std::forward<F>(f));
 }
 
 // Creates a foreign shm object of `bytes` bytes filled by `fill`.

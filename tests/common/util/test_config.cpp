@@ -1,20 +1,14 @@
 // Bad configuration says which file and which key.
 #include <gtest/gtest.h>
 
+#include "error_of.h"
 #include "util/config.h"
 
 using stickies::Config;
 using stickies::ConfigError;
 
 namespace {
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string errorOf(const std::function<void()>& f) { return stickies::test::errorOf<ConfigError>(f); }
 // Bug (found by tests/fuzz, fuzz.config, after 843754 mutations): a complex
 // key made keys() (every parser's unknown-key check) throw yaml-cpp's
 // BadConversion, which names no file.

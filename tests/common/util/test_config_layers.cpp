@@ -8,6 +8,7 @@
 
 #include <unistd.h>
 
+#include "error_of.h"
 #include "util/config.h"
 
 namespace stickies {
@@ -15,14 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string errorOf(const std::function<void()>& f) { return test::errorOf<ConfigError>(f); }
 
 class ConfigLayers : public ::testing::Test {
  protected:
