@@ -67,6 +67,7 @@ controller:
   # hide_drift_px: 2.0   # untracked frames: hide once the sheet's speed x frames held exceeds this
   # show_within_px: 1.5  # hidden content returns when the fiducial is seen this close to the sheet
   # hide_misaligned_px: 4.0  # a tracked frame whose fiducial is seen this far off the sheet hides it (a jump)
+  # seq_restart_frames: 100  # a frame this many frames before the newest used is a restarted camera count, not late
 
 surface_tracker:
   roi_margin_px: 24      # pixels around the quads that are converted for ESM

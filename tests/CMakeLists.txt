@@ -103,9 +103,10 @@ target_link_libraries(stickies-eval-tests PRIVATE stickies_test_support GTest::g
 stickies_discover_tests(stickies-eval-tests unit eval)
 
 # The controller's decisions (services/controller/controller_logic.h) that
-# the law's tests do not reach: when the content may be seen.
+# the law's tests do not reach: when the content may be seen, which frames
+# are taken by seq.
 add_executable(stickies-controller-tests services/controller/test_content_trust.cpp
-               services/controller/test_horizon.cpp)
+               services/controller/test_horizon.cpp services/controller/test_seq_origin.cpp)
 target_link_libraries(stickies-controller-tests PRIVATE stickies_controller_logic stickies_projector_check GTest::gtest_main)
 gtest_discover_tests(stickies-controller-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 

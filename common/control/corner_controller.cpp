@@ -242,7 +242,7 @@ const char* toString(ControlStatus s) {
 ControllerConfig parseControllerConfig(const Config& s) {
   s.rejectUnknown({"type", "k", "kp", "kd", "horizon_frames", "learn_horizon", "degree", "window", "tapered",
                     "max_lead_px", "max_step_px", "hide_content", "hide_drift_px", "show_within_px",
-                    "hide_misaligned_px"});
+                    "hide_misaligned_px", "seq_restart_frames"});
   ControllerConfig c;
   c.type = s.get<std::string>("type", c.type);
   if (c.type != "paper" && c.type != "predictive")
@@ -263,6 +263,7 @@ ControllerConfig parseControllerConfig(const Config& s) {
   c.hide_drift_px = inRange(s, "hide_drift_px", c.hide_drift_px, 0.0, 1e4, false);
   c.show_within_px = inRange(s, "show_within_px", c.show_within_px, 0.0, 1e4, true);
   c.hide_misaligned_px = inRange(s, "hide_misaligned_px", c.hide_misaligned_px, 0.0, 1e4, true);
+  c.seq_restart_frames = intInRange(s, "seq_restart_frames", c.seq_restart_frames, 1, 1000000000);
   if (c.hide_misaligned_px < c.show_within_px)
     throw ConfigError(s.where("hide_misaligned_px") + ": must be >= show_within_px (" + formatNumber(c.show_within_px) +
                       ")");

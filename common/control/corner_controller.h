@@ -88,6 +88,10 @@ struct ControllerConfig {
   double hide_drift_px = 2.0;   ///< untracked frames: hide once the sheet's speed x frames held exceeds this
   double show_within_px = 1.5;  ///< hidden content returns when the fiducial is seen this close to the sheet
   double hide_misaligned_px = 4.0;  ///< a tracked frame whose fiducial is seen this far off the sheet hides it
+  // Frame order (services/controller/controller_logic.h; not the law)
+  /// A frame more than this many frames before the newest one used is a new
+  /// seq origin (the camera's count restarted), not a late frame: 1..1e9.
+  int seq_restart_frames = 100;
 };
 
 constexpr int kMaxK = 8;
@@ -95,7 +99,7 @@ constexpr int kMaxWindow = 64;
 
 /// Reads a controller section: keys type, k, kp, kd, horizon_frames, learn_horizon, degree,
 /// window, tapered, max_lead_px, max_step_px, hide_content, hide_drift_px,
-/// show_within_px, hide_misaligned_px (all optional). Every bad value and every
+/// show_within_px, hide_misaligned_px, seq_restart_frames (all optional). Every bad value and every
 /// unknown key -> ConfigError "file: path.key: ...".
 ControllerConfig parseControllerConfig(const Config& section);
 

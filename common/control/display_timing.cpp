@@ -26,6 +26,13 @@ void DisplayTiming::resetCommands() {
   last_drawn_cmd_ = -1;
 }
 
+void DisplayTiming::restartSeq() {
+  resetCommands();
+  last_seq_ = -1;
+  timed_seq_ = -1;
+  timed_utime_ = 0;
+}
+
 void DisplayTiming::commanded(int64_t seq, const Quad& corners) {
   if (seq < 0 || !allFinite(corners)) return;
   Sent& s = sent_[static_cast<size_t>(seq % kMaxDelay)];

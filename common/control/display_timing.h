@@ -50,6 +50,10 @@ class DisplayTiming {
 
   /// Forgets the commands (a new law start); keeps the period and delay.
   void resetCommands();
+  /// The camera's count started again (a restarted capture): forgets the
+  /// commands and the exposures heard, so the new, lower seqs are not taken
+  /// for late ones; keeps the period and delay.
+  void restartSeq();
   /// The command answering exposure `seq` drew the fiducial at `corners`.
   void commanded(int64_t seq, const Quad& corners);
   /// Exposure `seq`, made at `exposure_utime`, drew the fiducial at `drawn`.

@@ -26,13 +26,23 @@ ControllerLogic::ControllerLogic(const control::ControllerConfig& config, const 
       hide_drift_px_(config.hide_drift_px),
       show_within_px_(config.show_within_px),
       hide_misaligned_px_(config.hide_misaligned_px),
-      hide_content_(config.hide_content) {}
+      hide_content_(config.hide_content),
+      seq_restart_frames_(config.seq_restart_frames) {}
 
 void ControllerLogic::noteSurface(int64_t seq, const Quad& surface_cam) {
   if (last_surface_seq_ >= 0 && seq > last_surface_seq_)
     surface_speed_px_ = maxCornerDistance(surface_cam, last_surface_) / static_cast<double>(seq - last_surface_seq_);
   last_surface_ = surface_cam;
   last_surface_seq_ = seq;
+}
+
+void ControllerLogic::restartSeq(int64_t seq) {
+  spdlog::info("controller: frame {} is more than {} frames before frame {}: the camera's count restarted, a new "
+               "seq origin", seq, seq_restart_frames_, last_update_seq_);
+  ++seq_restarts_;
+  last_update_seq_ = seq - 1;
+  last_surface_seq_ = -1;
+  if (timing_) timing_->restartSeq();
 }
 
 const projector_cmd_t& ControllerLogic::untrusted(const fiducial_t& f, const Quad& goal) {
@@ -76,6 +86,7 @@ void ControllerLogic::onTemplates(const templates_t& m) {
 }
 
 const projector_cmd_t& ControllerLogic::onFiducial(const fiducial_t& f, int64_t now_utime) {
+  if (f.seq >= 0 && last_update_seq_ >= 0 && f.seq < last_update_seq_ - seq_restart_frames_) restartSeq(f.seq);
   if (timing_) timing_->exposed(f.seq, f.exposure_utime, support::toQuad(f.projector_corners));
   cmd_.seq = f.seq;
   cmd_.exposure_utime = f.exposure_utime;

@@ -18,6 +18,14 @@
 // the law was updated with, i.e. one that arrived late, is answered with a
 // HOLD and does not enter the law's history; a dropped frame is a gap of
 // frames (the law's frames_since_last).
+// A new seq origin: a frame (seq >= 0) more than seq_restart_frames (config,
+// default 100) before the last one used is not late but from a camera whose
+// count started again (a restarted capture counts from 0). It is taken as
+// the next frame (a gap of 1): the law goes on from where it was, the
+// sheet's speed and the learnt timing forget the old seqs. So a restart
+// holds the projector for no frame, and a late frame is held however late,
+// up to the window. seq is int64_t: it does not wrap (2.9e8 years at
+// 1000 fps); a negative seq is never an origin (held, as any older frame).
 //
 // The horizon (config learn_horizon, on in real time): before each update
 // the predictive law is told how far ahead its command will be seen, from
@@ -72,6 +80,8 @@ class ControllerLogic {
   const control::CornerController& law() const { return *ctl_; }
   int64_t tracked() const { return tracked_; }
   int64_t heldBad() const { return held_bad_; }
+  /// New seq origins taken (restarted camera counts).
+  int64_t seqRestarts() const { return seq_restarts_; }
   bool contentHidden() const { return hidden_; }
   /// The learnt display timing; nullptr when learn_horizon is off.
   const control::DisplayTiming* timing() const { return timing_ ? &*timing_ : nullptr; }
@@ -82,6 +92,8 @@ class ControllerLogic {
   /// content can no longer be trusted where it is.
   const projector_cmd_t& untrusted(const fiducial_t& f, const Quad& goal);
   void noteSurface(int64_t seq, const Quad& surface_cam);
+  /// `seq` starts a new count: the frame after the last one used.
+  void restartSeq(int64_t seq);
 
   struct Start {
     int64_t id = -1, seq = -1;
@@ -98,13 +110,14 @@ class ControllerLogic {
   int64_t latest_request_ = -1;  ///< newest MODE_INIT request id seen
   int64_t resume_id_ = -1;       ///< templates republished for a resume, until the first tracked frame
   Quad commanded_{};
-  int64_t last_update_seq_ = -1, tracked_ = 0, held_bad_ = 0;
+  int64_t last_update_seq_ = -1, tracked_ = 0, held_bad_ = 0, seq_restarts_ = 0;
   bool hidden_ = false;            ///< the content is hidden until the fiducial is seen on the goal again
   Quad last_surface_{};
   int64_t last_surface_seq_ = -1;  ///< frame of last_surface_, -1 none since the law (re)started
   double surface_speed_px_ = 0;    ///< max corner speed of the sheet in the camera, last two frames, px/frame
   double hide_drift_px_, show_within_px_, hide_misaligned_px_;
   bool hide_content_;
+  int64_t seq_restart_frames_;  ///< config seq_restart_frames
 };
 
 }  // namespace stickies::controller

@@ -95,7 +95,7 @@ TEST(ControllerConfig, ErrorsNameFileAndKey) {
   EXPECT_EQ(errorOf([] { parse("controller:\n  tpye: paper\n"); }),
             "ctl.yaml: controller.tpye: unknown key (expected one of: type, k, kp, kd, horizon_frames, learn_horizon, "
             "degree, window, tapered, max_lead_px, max_step_px, hide_content, hide_drift_px, show_within_px, "
-            "hide_misaligned_px)");
+            "hide_misaligned_px, seq_restart_frames)");
   EXPECT_EQ(errorOf([] { parse("controller:\n  type: pid\n"); }),
             "ctl.yaml: controller.type: expected paper or predictive, got 'pid'");
   EXPECT_EQ(errorOf([] { parse("controller:\n  k: 9\n"); }), "ctl.yaml: controller.k: must be in [0, 8], got 9");

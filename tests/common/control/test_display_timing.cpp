@@ -121,6 +121,25 @@ TEST(DisplayTiming, AFrameHeardLateOrTwiceIsIgnored) {
   EXPECT_DOUBLE_EQ(t.delayFrames(), 1.5);
 }
 
+TEST(DisplayTiming, ARestartedCountIsLearntFromNotIgnored) {
+  DisplayTiming t(1.0, 0.0);
+  Plant p;
+  run(t, p, 0, 100, 1.5);
+  ASSERT_DOUBLE_EQ(t.delayFrames(), 1.5);
+  // The capture restarted: its seqs count from 0 again, through a slower projector.
+  t.restartSeq();
+  Plant restarted;
+  run(t, restarted, 0, DisplayTiming::kSamples + 4, 2.5);
+  EXPECT_DOUBLE_EQ(t.delayFrames(), 2.5) << "the new count's exposures were heard";
+  EXPECT_DOUBLE_EQ(t.periodUs(), 2500.0);
+  // Without restartSeq() the same frames are late ones: nothing learnt.
+  DisplayTiming u(1.0, 0.0);
+  Plant q, r;
+  run(u, q, 0, 100, 1.5);
+  run(u, r, 0, DisplayTiming::kSamples + 4, 2.5);
+  EXPECT_DOUBLE_EQ(u.delayFrames(), 1.5);
+}
+
 TEST(DisplayTiming, APeriodIsTheMedianSoAMissingTimeOrAStallDoesNotSpoilIt) {
   DisplayTiming t(1.5, 0.0);
   t.exposed(0, 0, cornersOf(0));  // no time: ignored for the period (a first step of 1.7e15 us did this)
