@@ -1,5 +1,9 @@
 cmake_minimum_required(VERSION 3.25)
-project(stickies VERSION 0.1.0 LANGUAGES CXX)
+# VERSION: the one place of the project version (the binaries' and the
+# scripts' --version, the package, the CMake package config).
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/VERSION STICKIES_VERSION_FILE LIMIT_COUNT 1)
+project(stickies VERSION ${STICKIES_VERSION_FILE} LANGUAGES CXX)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/VERSION)
 
 # Release by default: the tracker's numbers only mean something optimised.
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

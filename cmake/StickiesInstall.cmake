@@ -18,6 +18,8 @@ if(TARGET stickies-lcm-queue)
 endif()
 
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/configs DESTINATION ${CMAKE_INSTALL_DATADIR}/stickies)
+# What the scripts' --version print (scripts/../VERSION, as in the source tree).
+install(FILES ${PROJECT_SOURCE_DIR}/VERSION DESTINATION ${CMAKE_INSTALL_DATADIR}/stickies)
 # The repository-only scripts (setup: apt + build, test, fuzz: build trees) stay out.
 install(PROGRAMS
         scripts/app scripts/bench-loop scripts/demo scripts/evaluate scripts/experiment scripts/faults

@@ -94,6 +94,9 @@ def plot_conv(ax, table, groups, sigmas_s, title, group_label):
 
 
 def main():
+    if sys.argv[1:] == ["--version"]:
+        print(Path(__file__).name, (Path(__file__).resolve().parent.parent / "VERSION").read_text().strip())
+        return 0
     if sys.argv[1:] in (["--help"], ["-h"]):
         print(__doc__)
         return

@@ -173,6 +173,10 @@ def stages(c, out, suffix, n=400):
 
 
 def main():
+    if sys.argv[1:] == ["--version"]:
+        with open(os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "VERSION")) as f:
+            print(os.path.basename(__file__), f.read().strip())
+        return 0
     if sys.argv[1:] in (["--help"], ["-h"]):
         print(__doc__)
         return 0

@@ -220,6 +220,7 @@ def run_rate(i, fps, a, n_rates):
 
 def main(args=None):
     ap = argparse.ArgumentParser(prog="scripts/bench-loop")
+    cli.add_version(ap)
     cli.add_duration_s(ap, 10.0, "real time per rate", old=[("--seconds", 1.0)])
     ap.add_argument("--fps", default="400,750,1000")
     ap.add_argument("--out", default="out/bench-loop")

@@ -144,6 +144,7 @@ def run_one(i, name, a, types):
 
 def main(args=None):
     ap = argparse.ArgumentParser(prog="scripts/faults")
+    cli.add_version(ap)
     ap.add_argument("--only", default=",".join(ALL))
     ap.add_argument("--out", default="out/faults")
     cli.add_bin_dir(ap)

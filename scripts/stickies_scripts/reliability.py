@@ -16,6 +16,7 @@ def log(msg):
 
 def main(args=None):
     ap = argparse.ArgumentParser(prog="scripts/reliability")
+    cli.add_version(ap)
     ap.add_argument("--fuzz-runs", type=int, default=1000000)
     cli.add_duration_s(ap, 600.0, "the soak's length", old=[("--soak-minutes", 60.0)])
     ap.add_argument("--seed", type=int, default=1)

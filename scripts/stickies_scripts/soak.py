@@ -187,6 +187,7 @@ def check(rc, results, summary, max_lost_fraction):
 
 def main(args=None):
     ap = argparse.ArgumentParser(prog="scripts/soak")
+    cli.add_version(ap)
     cli.add_duration_s(ap, 600.0, "the soak's length", old=[("--minutes", 60.0)])
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--out", default="out/soak")

@@ -16,12 +16,34 @@ add_test(NAME ecosystem.python_roundtrip
           ${CMAKE_BINARY_DIR}/lcmtypes/python ${CMAKE_BINARY_DIR}/test-out/ecosystem-python)
 set_tests_properties(ecosystem.python_roundtrip PROPERTIES LABELS "ecosystem" TIMEOUT 60)
 
-# Every installed program answers --version with the project version
-# (stickies_version.h).
-set(STICKIES_VERSIONED_PROGRAMS ${STICKIES_INSTALLED_PROGRAMS})
-string(REPLACE ";" "," versioned "${STICKIES_VERSIONED_PROGRAMS}")
+# The executables defined outside tests/ (the product's, not the tests'
+# helpers), found in the build system: a new one is checked without being
+# listed anywhere.
+function(stickies_executables_under dir out)
+  set(found "")
+  get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+  foreach(t ${targets})
+    get_target_property(type ${t} TYPE)
+    if(type STREQUAL "EXECUTABLE")
+      list(APPEND found ${t})
+    endif()
+  endforeach()
+  get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+  foreach(d ${subdirs})
+    if(NOT d STREQUAL "${PROJECT_SOURCE_DIR}/tests")
+      stickies_executables_under(${d} sub)
+      list(APPEND found ${sub})
+    endif()
+  endforeach()
+  set(${out} ${found} PARENT_SCOPE)
+endfunction()
+# Each of them is installed and answers --version (stickies_version.h) and
+# --help with the current flag names.
+stickies_executables_under(${PROJECT_SOURCE_DIR} STICKIES_PRODUCT_PROGRAMS)
+string(REPLACE ";" "," product "${STICKIES_PRODUCT_PROGRAMS}")
+string(REPLACE ";" "," installed "${STICKIES_INSTALLED_PROGRAMS}")
 add_test(NAME ecosystem.version_flags
-  COMMAND ${CMAKE_COMMAND} -DBIN=$<TARGET_FILE_DIR:stickies-rig-sim> "-DPROGRAMS=${versioned}"
+  COMMAND ${CMAKE_COMMAND} -DBIN=$<TARGET_FILE_DIR:stickies-rig-sim> "-DPROGRAMS=${product}" "-DINSTALLED=${installed}"
           -DVERSION=${PROJECT_VERSION} -P ${CMAKE_CURRENT_SOURCE_DIR}/version_flags.cmake)
 set_tests_properties(ecosystem.version_flags PROPERTIES LABELS "ecosystem" TIMEOUT 120)
 

@@ -12,7 +12,8 @@ set(STICKIES_SCRIPTS_ENV
     STICKIES_LCMTYPES_PY=${CMAKE_BINARY_DIR}/lcmtypes/python
     STICKIES_LOG_WRITER=$<TARGET_FILE:stickies-scripts-log-writer>
     STICKIES_BIN=$<TARGET_FILE_DIR:stickies-config>
-    STICKIES_SOURCE_DIR=${PROJECT_SOURCE_DIR})
+    STICKIES_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+    STICKIES_VERSION=${PROJECT_VERSION})
 foreach(module lcmlog frames procs fault_eval soak_eval instance multihost cli help)
   add_test(NAME scripts.${module}
            COMMAND ${STICKIES_SCRIPTS_PYTHON} -m unittest -v test_${module}

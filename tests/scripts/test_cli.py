@@ -2,8 +2,13 @@
 thing, the old spellings kept as aliases that warn and convert."""
 import argparse
 import contextlib
+import importlib.util
 import io
+import os
+import shutil
+import tempfile
 import unittest
+from unittest import mock
 
 from stickies_scripts import cli
 
@@ -44,6 +49,33 @@ class CliTest(unittest.TestCase):
         self.assertIn("--duration-s", text)
         for old in ("--bin ", "--minutes", "--seconds"):
             self.assertNotIn(old, text)
+
+
+class InstalledTreeTest(unittest.TestCase):
+    """cli.py as installed (PREFIX/share/stickies/scripts/stickies_scripts):
+    the binaries are PREFIX/bin, the version is PREFIX/share/stickies/VERSION."""
+
+    def test_paths_resolve_in_the_installed_tree(self):
+        with tempfile.TemporaryDirectory() as prefix:
+            pkg = os.path.join(prefix, "share", "stickies", "scripts", "stickies_scripts")
+            os.makedirs(pkg)
+            shutil.copy(cli.__file__, pkg)
+            with open(os.path.join(prefix, "share", "stickies", "VERSION"), "w") as f:
+                f.write("9.8.7\n")
+            os.makedirs(os.path.join(prefix, "bin"))
+            open(os.path.join(prefix, "bin", "stickies-supervisor"), "w").close()
+            spec = importlib.util.spec_from_file_location("installed_cli", os.path.join(pkg, "cli.py"))
+            installed = importlib.util.module_from_spec(spec)
+            spec.loader.exec_module(installed)
+            with mock.patch.dict(os.environ, {"STICKIES_BIN": ""}):
+                self.assertEqual(installed.default_bin_dir(), os.path.join(prefix, "bin"))
+            with mock.patch.dict(os.environ, {"STICKIES_BIN": "/elsewhere"}):
+                self.assertEqual(installed.default_bin_dir(), "/elsewhere")
+            self.assertEqual(installed.version(), "9.8.7")
+
+    def test_the_source_tree_default_is_build_bin(self):
+        with mock.patch.dict(os.environ, {"STICKIES_BIN": ""}):
+            self.assertEqual(cli.default_bin_dir(), "build/bin")
 
 
 if __name__ == "__main__":

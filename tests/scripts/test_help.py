@@ -1,6 +1,8 @@
 """Every script in scripts/ answers --help: exit 0, its usage on stdout,
 naming its flags, and only the current spellings (--bin-dir, --duration-s;
-the old ones are deprecated aliases, stickies_scripts/cli.py)."""
+the old ones are deprecated aliases, stickies_scripts/cli.py); and
+--version: exit 0, "<script> <project version>" as the binaries print it
+(VERSION; $STICKIES_VERSION is CMake's PROJECT_VERSION)."""
 import os
 import subprocess
 import unittest
@@ -51,6 +53,15 @@ class HelpTest(unittest.TestCase):
                     self.assertIn(flag, p.stdout, f"{name} --help does not name {flag}")
                 for old in DEPRECATED:
                     self.assertNotIn(old, p.stdout, f"{name} --help still names {old.strip()}")
+
+    def test_version_exits_0_and_prints_the_project_version(self):
+        version = os.environ["STICKIES_VERSION"]
+        for name in scripts():
+            with self.subTest(script=name):
+                p = subprocess.run([os.path.join(SCRIPTS, name), "--version"], stdin=subprocess.DEVNULL,
+                                   capture_output=True, text=True, timeout=60)
+                self.assertEqual(p.returncode, 0, f"{name} --version: exit {p.returncode}\n{p.stderr}")
+                self.assertEqual(p.stdout, f"{name} {version}\n")
 
 
 if __name__ == "__main__":

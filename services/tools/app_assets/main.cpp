@@ -1,7 +1,7 @@
 // stickies-app-assets: makes the files the applications (configs/apps,
 // scripts/app) need at run time, so that no large binary is committed:
 //
-//   stickies-app-assets video OUT.avi [--seconds S] [--fps F] [--size PX]
+//   stickies-app-assets video OUT.avi [--duration-s S] [--fps F] [--size PX]
 //       a colour video (MJPG, which every OpenCV build writes) of the
 //       generated animation with a frame counter: the "video on paper".
 //   stickies-app-assets guitar IN.png OUT.png [--outside R]
@@ -120,7 +120,9 @@ int main(int argc, char** argv) {
   int size = 256;
   auto* video = app.add_subcommand("video", "a generated colour video (MJPG)");
   video->add_option("out", out, "output .avi")->required();
-  video->add_option("--seconds", seconds, "length, s")->check(CLI::Range(0.1, 600.0));
+  video->add_option("--duration-s", seconds, "length, s")->check(CLI::Range(0.1, 600.0));
+  // The old spelling: still accepted, hidden from --help, warned about below.
+  auto* old_seconds = video->add_option("--seconds", seconds)->check(CLI::Range(0.1, 600.0))->group("");
   video->add_option("--fps", fps, "frame rate")->check(CLI::Range(1.0, 120.0));
   video->add_option("--size", size, "square frame size, px")->check(CLI::Range(16, 2048));
   auto* guitar = app.add_subcommand("guitar", "a print cut to a guitar's outline");
@@ -137,6 +139,7 @@ int main(int argc, char** argv) {
   frames->add_option("--every", every, "take every n-th frame")->check(CLI::Range(1, 100000));
   app.set_version_flag("--version", "stickies-app-assets " STICKIES_VERSION);
   CLI11_PARSE(app, argc, argv);
+  if (old_seconds->count() > 0) std::cerr << "stickies-app-assets: --seconds is deprecated, use --duration-s\n";
   if (*frames) return extractFrames(in, out, every);
   if (*video) return makeVideo(out, seconds, fps, size);
   if (*guitar) return makeGuitar(in, out, outside);

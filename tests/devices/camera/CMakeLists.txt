@@ -36,7 +36,7 @@ set_tests_properties(devices.camera.aravis_loop PROPERTIES LABELS devices RESOUR
 # UNKNOWN (its state was reported later than capture waited); the bounds are
 # aravis_loop's plus tracked >= 97 %.
 add_test(NAME devices.camera.aravis_state_loop
-         COMMAND stickies-loop-run run --bin $<TARGET_FILE_DIR:stickies-supervisor>
+         COMMAND stickies-loop-run run --bin-dir $<TARGET_FILE_DIR:stickies-supervisor>
                  --config ${CMAKE_CURRENT_SOURCE_DIR}/aravis_sim_loop.yaml
                  --work ${CMAKE_BINARY_DIR}/test-out/loop --timeout-s 90 --name arv_state_loop --instance 71
                  --set transport.ring=/stk_arv_sloop --set rig.camera_ring=/stk_arv_sloopc
@@ -55,7 +55,7 @@ set_tests_properties(devices.camera.aravis_state_loop PROPERTIES LABELS "devices
 # Re-initialisation on that path: the sheet leaves the view for 0.5 s; the
 # init frames the projector shows again are mapped from its reports too.
 add_test(NAME devices.camera.aravis_state_recover
-         COMMAND stickies-loop-run recover --bin $<TARGET_FILE_DIR:stickies-supervisor>
+         COMMAND stickies-loop-run recover --bin-dir $<TARGET_FILE_DIR:stickies-supervisor>
                  --config ${CMAKE_CURRENT_SOURCE_DIR}/aravis_sim_loop.yaml
                  --work ${CMAKE_BINARY_DIR}/test-out/loop --timeout-s 150 --name arv_state_recover --instance 72
                  --set transport.ring=/stk_arv_srec --set rig.camera_ring=/stk_arv_srecc
@@ -74,7 +74,7 @@ set_tests_properties(devices.camera.remove_rings PROPERTIES LABELS devices FIXTU
 # figures of a longer run); here briefly, as a smoke test: frames arrive.
 add_executable(stickies-aravis-bench aravis_bench.cpp)
 target_link_libraries(stickies-aravis-bench PRIVATE stickies_capture_aravis)
-add_test(NAME devices.camera.bench_smoke COMMAND stickies-aravis-bench --rates 400 --seconds 1)
+add_test(NAME devices.camera.bench_smoke COMMAND stickies-aravis-bench --rates 400 --duration-s 1)
 set_tests_properties(devices.camera.bench_smoke PROPERTIES LABELS devices RESOURCE_LOCK stickies_gige_lo TIMEOUT 60)
 
 # (d) The backend's buffer and config checks without a camera (unit).

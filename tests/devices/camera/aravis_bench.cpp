@@ -15,7 +15,7 @@
 // (the fake's trigger is a flag). Nothing is asserted on timing: ctest runs
 // it briefly as a smoke test; docs/camera.md has the figures.
 //
-//   stickies-aravis-bench [--rates 400,750,1000] [--seconds 5] [--packet-size 8192] [--grid-hz 5000]
+//   stickies-aravis-bench [--rates 400,750,1000] [--duration-s 5] [--packet-size 8192] [--grid-hz 5000]
 //                         [--stream-priority normal|high|realtime]
 #include <time.h>
 
@@ -146,7 +146,8 @@ int main(int argc, char** argv) {
   std::string priority = "normal";
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
-    if (a == "--seconds") seconds = std::stod(v);
+    if (a == "--seconds") std::fprintf(stderr, "stickies-aravis-bench: --seconds is deprecated, use --duration-s\n");
+    if (a == "--duration-s" || a == "--seconds") seconds = std::stod(v);
     else if (a == "--packet-size") packet_size = std::stoi(v);
     else if (a == "--grid-hz") grid_hz = std::stod(v);
     else if (a == "--stream-priority") priority = v;

@@ -16,7 +16,7 @@ foreach(case track bad_command blank init average bad_setup demo_loop display_lo
   add_test(NAME devices.window.${case}
            COMMAND stickies-window-projector-test ${case} --projector $<TARGET_FILE:stickies-projector>
                    --work ${CMAKE_BINARY_DIR}/test-out/window --port ${port}
-                   --bin $<TARGET_FILE_DIR:stickies-supervisor> --source ${PROJECT_SOURCE_DIR})
+                   --bin-dir $<TARGET_FILE_DIR:stickies-supervisor> --source ${PROJECT_SOURCE_DIR})
   set_tests_properties(devices.window.${case} PROPERTIES LABELS devices TIMEOUT 60)
   if(case STREQUAL demo_loop)  # six processes under the supervisor: 15-34 s measured, room for a loaded machine
     set_tests_properties(devices.window.${case} PROPERTIES TIMEOUT 90 RUN_SERIAL TRUE)

@@ -538,7 +538,7 @@ void caseDisplayLost(const Args& a) {
 }
 
 void caseDemoLoop(const Args& a) {
-  if (a.bin.empty() || a.source.empty()) fail("demo_loop needs --bin and --source");
+  if (a.bin.empty() || a.source.empty()) fail("demo_loop needs --bin-dir and --source");
   Harness h(a);
   h.startXvfb();
   const fs::path out = h.work() / "run";
@@ -613,7 +613,7 @@ int main(int argc, char** argv) {
       if (k == "--projector") a.projector = v;
       else if (k == "--work") a.work = v;
       else if (k == "--port") a.port = std::stoi(v);
-      else if (k == "--bin") a.bin = v;
+      else if (k == "--bin-dir") a.bin = v;
       else if (k == "--source") a.source = v;
       else fail("unknown argument " + k);
     }
