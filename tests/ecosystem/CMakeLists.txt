@@ -109,11 +109,21 @@ if(LIBSYSTEMD_FOUND)
   set_tests_properties(ecosystem.sd_notify PROPERTIES LABELS "ecosystem" TIMEOUT 180 RUN_SERIAL TRUE)
 endif()
 
-# cpack -G DEB: one .deb with its dependencies; unpacked, its supervisor runs.
-add_test(NAME ecosystem.deb_package
-  COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DOUT=${CMAKE_BINARY_DIR}/test-out/deb
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/deb_package.cmake)
-set_tests_properties(ecosystem.deb_package PROPERTIES LABELS "ecosystem;heavy" TIMEOUT 600)
+# cpack -G DEB from this build tree, then dpkg -i: Depends resolve on this
+# system, the installed binaries run from outside the trees, the installed
+# unit verifies, a short loop runs from /usr; dpkg --purge after, also on a
+# failure. Skipped (exit 77, shown as such) when not root or when stickies
+# is installed on the machine already (deb_install.sh).
+add_test(NAME ecosystem.deb_install
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deb_install.sh ${CMAKE_COMMAND} ${CMAKE_BINARY_DIR}
+          ${CMAKE_BINARY_DIR}/test-out/deb ${PROJECT_VERSION} 192)
+set_tests_properties(ecosystem.deb_install PROPERTIES LABELS "ecosystem" TIMEOUT 600 RUN_SERIAL TRUE
+  SKIP_RETURN_CODE 77)
+# The systemd unit passes systemd-analyze verify, which a broken copy does not.
+add_test(NAME ecosystem.systemd_unit
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd_unit.sh ${PROJECT_SOURCE_DIR}/packaging/systemd/stickies-supervisor.service
+          $<TARGET_FILE_DIR:stickies-supervisor> ${CMAKE_BINARY_DIR}/test-out/systemd-unit)
+set_tests_properties(ecosystem.systemd_unit PROPERTIES LABELS "ecosystem" TIMEOUT 60 SKIP_RETURN_CODE 77)
 # BUILD_TESTING=OFF: the services without GoogleTest and Google Benchmark.
 add_test(NAME ecosystem.no_testing_configure
   COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/test-out/no-testing

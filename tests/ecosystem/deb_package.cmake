@@ -1,18 +1,13 @@
 # cmake -DBUILD=<stickies build dir> -DOUT=<scratch dir> -P deb_package.cmake
-# `cpack -G DEB` builds one .deb whose Depends name the libraries the
-# binaries link (dpkg-shlibdeps) and the programs the tree runs; unpacked
-# with dpkg-deb -x, its stickies-supervisor answers --help and --version, and
-# the systemd unit and the kernel drop-ins are in it.
+# `cpack -G DEB` builds one .deb (OUT/stickies_<version>_<arch>.deb) of what
+# `cmake --install` installs, from the build tree as it is (no rebuild). Its
+# Depends name the libraries the binaries link (dpkg-shlibdeps) and the
+# programs the tree runs; unpacked with dpkg-deb -x, it holds every
+# STICKIES_INSTALLED_FILES under /usr and its stickies-supervisor answers
+# --help. The first step of deb_install.sh (which then dpkg -i's it).
+include(${CMAKE_CURRENT_LIST_DIR}/install_steps.cmake)
 file(REMOVE_RECURSE ${OUT})
 file(MAKE_DIRECTORY ${OUT})
-
-function(run)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "failed (${rc}): ${ARGN}\n${out}\n${err}")
-  endif()
-  set(run_out "${out}" PARENT_SCOPE)
-endfunction()
 
 run(cpack -G DEB --config ${BUILD}/CPackConfig.cmake -B ${OUT})
 file(GLOB debs ${OUT}/*.deb)
@@ -29,16 +24,9 @@ foreach(dep liblcm libopencv libyaml-cpp liblcm-bin python3)
 endforeach()
 
 run(dpkg-deb -x ${debs} ${OUT}/root)
-foreach(f usr/bin/stickies-supervisor usr/bin/stickies-controller usr/share/stickies/configs/sim.yaml
-          usr/lib/systemd/system/stickies-supervisor.service usr/lib/sysctl.d/60-stickies.conf
-          usr/lib/modprobe.d/stickies-usbfs.conf)
-  if(NOT EXISTS ${OUT}/root/${f})
-    message(FATAL_ERROR "${debs} has no /${f}")
-  endif()
-endforeach()
+expect_installed(${OUT}/root/usr "${debs}")
 run(${OUT}/root/usr/bin/stickies-supervisor --help)
 if(NOT run_out MATCHES "--config")
   message(FATAL_ERROR "the packaged stickies-supervisor --help does not name --config:\n${run_out}")
 endif()
-run(${OUT}/root/usr/bin/stickies-supervisor --version)
-message(STATUS "${debs}: ${run_out}")
+file(REMOVE_RECURSE ${OUT}/root)

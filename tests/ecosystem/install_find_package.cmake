@@ -7,32 +7,14 @@
 file(REMOVE_RECURSE ${OUT})
 set(prefix ${OUT}/prefix)
 
-function(run)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "failed (${rc}): ${ARGN}\n${out}\n${err}")
-  endif()
-  set(run_out "${out}" PARENT_SCOPE)
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/install_steps.cmake)
 
 run(${CMAKE_COMMAND} --install ${BUILD} --prefix ${prefix})
 
-foreach(f bin/stickies-supervisor bin/stickies-surface-tracker bin/stickies-analyze
-          include/stickies/frame_t.hpp include/stickies/lcmtypes/frame_t.lcm
-          share/stickies/configs/sim.yaml share/stickies/scripts/lcm-spy
-          lib/sysctl.d/60-stickies.conf lib/modprobe.d/stickies-usbfs.conf
-          lib/systemd/system/stickies-supervisor.service)
-  if(NOT EXISTS ${prefix}/${f})
-    message(FATAL_ERROR "not installed: ${prefix}/${f}")
-  endif()
-endforeach()
+expect_installed(${prefix} "cmake --install")
 # The LCM queue module, where the build has it (services/lcm_queue).
 if(EXISTS ${BUILD}/lib/libstickies-lcm-queue.so AND NOT EXISTS ${prefix}/lib/stickies/libstickies-lcm-queue.so)
   message(FATAL_ERROR "not installed: ${prefix}/lib/stickies/libstickies-lcm-queue.so")
-endif()
-file(GLOB unwanted ${prefix}/bin/*test* ${prefix}/bin/*fuzz* ${prefix}/bin/*fake* ${prefix}/bin/*bench*)
-if(unwanted)
-  message(FATAL_ERROR "test binaries installed: ${unwanted}")
 endif()
 
 run(${CMAKE_COMMAND} -S ${SRC}/tests/ecosystem/downstream -B ${OUT}/downstream-build -G Ninja

@@ -36,6 +36,18 @@ namespace {
 std::atomic<bool> g_stop{false};
 void onSignal(int) { g_stop.store(true); }
 
+/// The figure script: the installed tree's (<prefix>/bin/../share/stickies/scripts)
+/// when this binary is installed, else the source tree's (a build tree's binary).
+std::string defaultPlotScript() {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed = self.parent_path().parent_path() / "share/stickies/scripts/plot_loop.py";
+    if (fs::exists(installed, ec)) return installed.lexically_normal().string();
+  }
+  return std::string(STICKIES_SOURCE_DIR) + "/scripts/plot_loop.py";
+}
+
 /// Runs `python script dir`; a failure is a warning.
 void runPlot(const std::string& python, const std::string& script, const fs::path& dir) {
   if (!fs::exists(script)) {
@@ -68,7 +80,7 @@ int main(int argc, char** argv) {
       "tracking RMS, latency per stage, gaps; report.json, frames.csv, observer video, snapshots, figures"};
   std::string log_path, frames_path, out_dir, log_level = "info";
   std::vector<std::string> config_paths;
-  std::string plot_script = std::string(STICKIES_SOURCE_DIR) + "/scripts/plot_loop.py", python = "/usr/bin/python3";
+  std::string plot_script = defaultPlotScript(), python = "/usr/bin/python3";
   std::vector<std::string> overrides;
   bool live = false, no_plot = false, fail_if_not_ok = false;
   analyze::LiveOptions lo;
