@@ -47,6 +47,17 @@ add_test(NAME ecosystem.version_flags
           -DVERSION=${PROJECT_VERSION} -P ${CMAKE_CURRENT_SOURCE_DIR}/version_flags.cmake)
 set_tests_properties(ecosystem.version_flags PROPERTIES LABELS "ecosystem" TIMEOUT 120)
 
+# Subcommand options are outside the top-level --help that version_flags
+# reads: stickies-app-assets video takes --duration-s, and the old --seconds
+# still works (the same length) with a warning.
+add_test(NAME ecosystem.app_assets_duration_flag COMMAND stickies-app-assets video --help)
+set_tests_properties(ecosystem.app_assets_duration_flag PROPERTIES LABELS "ecosystem" TIMEOUT 30
+  PASS_REGULAR_EXPRESSION "--duration-s" FAIL_REGULAR_EXPRESSION "--seconds")
+add_test(NAME ecosystem.app_assets_old_seconds_warns
+  COMMAND stickies-app-assets video ${CMAKE_BINARY_DIR}/test-out/app-assets-seconds.avi --seconds 0.25 --size 32)
+set_tests_properties(ecosystem.app_assets_old_seconds_warns PROPERTIES LABELS "ecosystem" TIMEOUT 30
+  PASS_REGULAR_EXPRESSION "6 frames.*--seconds is deprecated, use --duration-s|--seconds is deprecated, use --duration-s.*6 frames")
+
 # The pipeline services stay slim (no image/video I/O libraries: restarts in
 # milliseconds), and the window backend's binary is said to be missing when it is.
 add_test(NAME ecosystem.slim_pipeline
