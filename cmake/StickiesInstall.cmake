@@ -26,9 +26,9 @@ install(PROGRAMS
         scripts/install-udev scripts/lcm-logger scripts/lcm-logplayer-gui scripts/lcm-spy scripts/reliability scripts/run-loop scripts/soak
         scripts/startup-times scripts/plot_eval.py scripts/plot_loop.py
         DESTINATION ${CMAKE_INSTALL_DATADIR}/stickies/scripts)
-# The Python behind faults, soak, bench-loop and reliability.
+# The Python behind faults, soak, bench-loop and reliability; tree.sh: where the shell scripts run from.
 install(DIRECTORY scripts/stickies_scripts DESTINATION ${CMAKE_INSTALL_DATADIR}/stickies/scripts
-        FILES_MATCHING PATTERN "*.py")
+        FILES_MATCHING PATTERN "*.py" PATTERN "tree.sh")
 
 # Kernel settings as drop-ins, read at boot (systemd-sysctl, modprobe): lib/,
 # not the multiarch LIBDIR, which those tools do not search.

@@ -11,7 +11,8 @@
 #    stickies-analyze's figure script in /usr/share/stickies, the installed
 #    scripts' --version and --bin-dir default (/usr/bin), the installed
 #    unit through systemd-analyze verify, and a 0.5 s lock-step loop of the
-#    installed services from the installed config (its logs and report).
+#    installed services from the installed config (its logs and report), and
+#    the installed scripts/run-loop from a user folder (outputs land there).
 # 4. dpkg --purge, also when a step fails (trap); then none of its files is
 #    left. Exit 77 (ctest: skipped, not passed) when not root, or when a
 #    stickies package or any file of the .deb is on the machine already:
@@ -99,3 +100,14 @@ for f in logs/supervisor.log logs/controller.log logs/projector.log loop.lcmlog 
   [ -s "$work/run/$f" ] || { echo "FAIL: the installed loop wrote no $f"; ls -R "$work/run"; exit 1; }
 done
 echo "installed loop: $(ls "$work/run" | tr '\n' ' ')after $(elapsed)"
+
+# The installed shell scripts run from any directory: binaries from /usr/bin,
+# configs from /usr/share/stickies, outputs under the caller's directory.
+mkdir -p "$work/user"
+(cd "$work/user" && run /usr/share/stickies/scripts/run-loop smoke --set run.duration_s=0.3 \
+    --set run.instance="$instance" --set supervisor.startup_grace_s=30 --set supervisor.liveness_timeout_s=10) \
+    >"$out/run-loop.txt" 2>&1 || { echo "FAIL: the installed scripts/run-loop exited $?:"; tail -30 "$out/run-loop.txt"; exit 1; }
+[ -s "$work/user/out/smoke/report.json" ] ||
+  { echo "FAIL: the installed run-loop wrote no out/smoke/report.json under the caller's directory"; ls -R "$work/user"; exit 1; }
+[ ! -e /usr/share/stickies/out ] || { echo "FAIL: the installed run-loop wrote into /usr/share/stickies/out"; exit 1; }
+echo "installed run-loop: $(grep -c . "$out/run-loop.txt") lines, report under the caller's out/ after $(elapsed)"
