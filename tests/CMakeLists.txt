@@ -81,7 +81,8 @@ gtest_discover_tests(stickies-endpoint-tests DISCOVERY_TIMEOUT 60 PROPERTIES LAB
 
 # The virtual rig (common/rig): models, homographies, trajectories, renderer, config.
 add_executable(stickies-rig-tests common/rig/test_rig.cpp common/rig/test_render_fast_paths.cpp common/rig/test_rig_truth_anchor.cpp
-               common/rig/test_rig_clocks.cpp common/rig/test_rig_command_intake.cpp)
+               common/rig/test_rig_clocks.cpp common/rig/test_rig_command_intake.cpp
+               common/rig/test_observer_pattern.cpp)
 target_link_libraries(stickies-rig-tests PRIVATE stickies_test_support GTest::gtest_main)
 target_compile_definitions(stickies-rig-tests PRIVATE STICKIES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(stickies-rig-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)

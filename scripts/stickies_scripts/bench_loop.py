@@ -35,7 +35,7 @@ def sampler(sup, samples, stop):
                     if av is None:
                         continue
                     names[pid] = procs.program_name(av)
-                row[pid] = (names[pid], procs.cpu_ticks(pid))
+                row[pid] = (names[pid], procs.cpu_ticks(pid), procs.wakeups(pid))
             except OSError:
                 pass
         samples.append((t, row))
@@ -43,10 +43,11 @@ def sampler(sup, samples, stop):
 
 
 def cpu_table(samples, hz):
-    """(utime+stime)/wall per process name over rig_sim's steady window (its life minus 1 s and 0.4 s), window s."""
-    rig = [t for t, row in samples if any(n == "rig-sim" for n, _ in row.values())]
+    """({name: (utime+stime)/wall %}, {name: wake-ups/s}, window s) per process name over rig_sim's steady
+    window (its life minus 1 s and 0.4 s); wake-ups are voluntary context switches of all its threads."""
+    rig = [t for t, row in samples if any(v[0] == "rig-sim" for v in row.values())]
     if len(rig) < 2:
-        return {}, 0.0
+        return {}, {}, 0.0
     t0, t1 = rig[0] + 1.0, rig[-1] - 0.4
     if t1 - t0 < 0.5:
         t0, t1 = rig[0], rig[-1]
@@ -54,16 +55,17 @@ def cpu_table(samples, hz):
     for t, row in samples:
         if t < t0 or t > t1:
             continue
-        for pid, (n, k) in row.items():
-            first.setdefault(pid, (t, n, k))
-            last[pid] = (t, n, k)
-    cpu = {}
-    for pid, (ta, n, ka) in first.items():
-        tb, _, kb = last[pid]
+        for pid, (n, k, w) in row.items():
+            first.setdefault(pid, (t, n, k, w))
+            last[pid] = (t, n, k, w)
+    cpu, wake = {}, {}
+    for pid, (ta, n, ka, wa) in first.items():
+        tb, _, kb, wb = last[pid]
         if tb - ta > 0.2:
             n = last[pid][1]
             cpu[n] = cpu.get(n, 0.0) + 100.0 * (kb - ka) / hz / (tb - ta)
-    return cpu, t1 - t0
+            wake[n] = wake.get(n, 0.0) + (wb - wa) / (tb - ta)
+    return cpu, wake, t1 - t0
 
 
 def delayed_projector_config(config, camera_ring, path):
@@ -131,7 +133,20 @@ def metric_rows():
     for key, label in [("alignment_px", "alignment"), ("alignment_shown_px", "alignment_shown")]:
         for p in ["p50", "p95"]:
             rows.append((f"{label}_{p}_px", lambda r, key=key, p=p: fmt((r.get(key) or {}).get(p), 2)))
+    # Wake-ups (voluntary context switches, all threads) per camera frame in
+    # the CPU window: how many times a frame makes each process sleep and wake.
+    for pr in PROCS:
+        rows.append((f"wakeups_per_frame_{pr.replace('-', '_')}", lambda r, pr=pr: wakeups_per_frame(r, [pr])))
+    rows.append(("wakeups_per_frame_pipeline", lambda r: wakeups_per_frame(r, SERVICES[1:])))
     return rows
+
+
+def wakeups_per_frame(r, names):
+    """Summed wake-ups a second of `names` over the achieved frame rate, "-" when not measured."""
+    w = r.get("wakeups_per_s") or {}
+    if not r.get("achieved_fps") or not any(n in w for n in names):
+        return "-"
+    return fmt(sum(w.get(n, 0.0) for n in names) / r["achieved_fps"], 1)
 
 
 def run_rate(i, fps, a, n_rates):
@@ -190,7 +205,7 @@ def run_rate(i, fps, a, n_rates):
         arc = subprocess.run(an, stdin=subprocess.DEVNULL, stdout=lf, stderr=subprocess.STDOUT).returncode
     if arc != 0:
         log(f"  stickies-analyze exited {arc}: {out}/analyze.log")
-    cpu, window = cpu_table(samples, os.sysconf("SC_CLK_TCK"))
+    cpu, wake, window = cpu_table(samples, os.sysconf("SC_CLK_TCK"))
     rep_path = os.path.join(out, "report.json")
     rep = None
     if os.path.exists(rep_path):
@@ -201,7 +216,7 @@ def run_rate(i, fps, a, n_rates):
         with open(os.path.join(out, "supervisor.log")) as lf:
             sys.stderr.write("".join(lf.readlines()[-15:]))
     r = {"fps": fps, "exit": rc, "wall_s": wall, "cpu_window_s": window, "load_1m_start": load0,
-         "load_1m_end": load1, "cpu_pct": cpu,
+         "load_1m_end": load1, "cpu_pct": cpu, "wakeups_per_s": wake,
          "achieved_fps": lcmlog.rate_hz(os.path.join(out, "loop.lcmlog"), "STICKIES_SIM_CAMERA")}
     if rep:
         for k in ["frames", "tracked_frames", "dropped_frames", "lost_frames", "missing_seqs",

@@ -43,6 +43,19 @@ def cpu_ticks(pid):
     return int(rest[11]) + int(rest[12])
 
 
+def wakeups(pid):
+    """Voluntary context switches of every thread of `pid` (each one a sleep ended by a wake-up: a message, a
+    timer), summed; raises OSError when gone. Countable, unlike CPU time: the machine's load does not change it."""
+    n = 0
+    for tid in os.listdir(f"/proc/{pid}/task"):
+        try:
+            with open(f"/proc/{pid}/task/{tid}/status") as f:
+                n += next(int(line.split()[1]) for line in f if line.startswith("voluntary_ctxt_switches:"))
+        except (OSError, StopIteration, ValueError):
+            pass  # a thread that ended between the listing and the read
+    return n
+
+
 def rss_fds(pid):
     """(VmRSS kB, open fds) of `pid`, None when it is gone."""
     try:

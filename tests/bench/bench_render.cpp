@@ -183,10 +183,32 @@ void BM_CameraFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_CameraFrame)->Unit(benchmark::kMicrosecond);
 
-// rig_sim's observer view (every rig.observer_every-th frame): the
-// time-averaged projector image (content warp + fiducial share) and a
-// noise-free render. cv threads as the process has them (the default pool).
-void BM_ObserverView(benchmark::State& state) {
+// Process CPU time, us: OpenCV's warp runs on its thread pool, whose
+// threads' time a thread clock would miss.
+double processCpuUs() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e6 + ts.tv_nsec * 1e-3;
+}
+
+// CPU us per call of f(i) by the process clock, over enough calls for ~50 ms.
+double referenceProcessUs(const std::function<void(int64_t)>& f) {
+  int64_t n = 0;
+  const double t0 = processCpuUs();
+  double t = t0;
+  while (t - t0 < 50000.0 || n < 10) {
+    f(n++);
+    t = processCpuUs();
+  }
+  return (t - t0) / static_cast<double>(n);
+}
+
+// The observer view's projector image: the time-averaged content warp and
+// fiducial share, drawn in their boxes (composeObserverPattern) against the
+// whole-image warpPerspective and mask (composeObserverPatternReference)
+// measured in the same run: `ref_us` / `speedup` by the process's CPU clock
+// (cv threads as the process has them, the default pool).
+void observerPattern(benchmark::State& state, bool render) {
   PatternScene ps;
   RigConfig cfg = parseRigConfig(Config{});
   RenderSettings s = cfg.render;
@@ -195,13 +217,31 @@ void BM_ObserverView(benchmark::State& state) {
   const cv::Mat content = makeTestCard({512, 512});
   const Mat3 content_h = *homographyFrom4(unitSquare(), ps.fid);
   cv::Mat scratch, pattern, out(480, 640, CV_8UC1);
-  uint64_t i = 0;
+  const double ref = referenceProcessUs([&](int64_t i) {
+    composeObserverPatternReference(content, content_h, ps.at(i), true, 0.5, ps.size, scratch, pattern);
+    if (render) renderer.render(ps.g, pattern, static_cast<uint64_t>(i), out);
+  });
+  int64_t i = 0;
+  const double t0 = processCpuUs();
   for (auto _ : state) {
-    composeObserverPattern(content, content_h, ps.fid, true, 0.5, ps.size, scratch, pattern);
-    renderer.render(ps.g, pattern, i++, out);
+    composeObserverPattern(content, content_h, ps.at(i), true, 0.5, ps.size, scratch, pattern);
+    if (render) renderer.render(ps.g, pattern, static_cast<uint64_t>(i), out);
     benchmark::DoNotOptimize(out.data);
+    benchmark::DoNotOptimize(pattern.data);
+    ++i;
   }
+  const double us = (processCpuUs() - t0) / static_cast<double>(std::max<int64_t>(1, i));
+  state.counters["cpu_us"] = us;
+  state.counters["ref_us"] = ref;
+  state.counters["speedup"] = ref / us;
 }
+
+void BM_ObserverPattern(benchmark::State& state) { observerPattern(state, false); }
+BENCHMARK(BM_ObserverPattern)->Unit(benchmark::kMicrosecond);
+
+// rig_sim's observer view (every rig.observer_every-th frame): the
+// projector image above and a noise-free render.
+void BM_ObserverView(benchmark::State& state) { observerPattern(state, true); }
 BENCHMARK(BM_ObserverView)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -39,6 +39,19 @@ class ProcsTest(unittest.TestCase):
         self.assertGreater(rss, 0)
         self.assertGreaterEqual(fds, 3)
 
+    def test_wakeups_count_sleeps(self):
+        # A child that sleeps 20 times in 0.2 s wakes up at least 20 times.
+        with subprocess.Popen([sys.executable, "-c", "import sys, time\nsys.stdin.readline()\n"
+                               "[time.sleep(0.01) for _ in range(20)]\nprint('done', flush=True)\nsys.stdin.readline()"],
+                              stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True) as c:
+            before = procs.wakeups(c.pid)
+            c.stdin.write("go\n")
+            c.stdin.flush()
+            self.assertEqual(c.stdout.readline().strip(), "done")
+            self.assertGreaterEqual(procs.wakeups(c.pid) - before, 20)
+            c.stdin.write("end\n")
+            c.stdin.flush()
+
     def test_gone_process(self):
         self.child.kill()
         self.child.wait()
@@ -47,6 +60,8 @@ class ProcsTest(unittest.TestCase):
         self.assertNotIn(self.child.pid, procs.children(os.getpid()))
         with self.assertRaises(OSError):
             procs.cpu_ticks(self.child.pid)
+        with self.assertRaises(OSError):
+            procs.wakeups(self.child.pid)
 
     def test_waiting_spare_until_it_ignores_sigusr1(self):
         # A fake spare: --standby in its argv; "promoted" when it starts to
