@@ -45,7 +45,8 @@ def cpu_ticks(pid):
 
 def wakeups(pid):
     """Voluntary context switches of every thread of `pid` (each one a sleep ended by a wake-up: a message, a
-    timer), summed; raises OSError when gone. Countable, unlike CPU time: the machine's load does not change it."""
+    timer), summed; raises OSError when gone. A count, not a time; but on a loaded machine a thread often finds
+    several messages waiting when it runs, so the count per message falls as the load rises."""
     n = 0
     for tid in os.listdir(f"/proc/{pid}/task"):
         try:
