@@ -13,7 +13,7 @@ set(STICKIES_SCRIPTS_ENV
     STICKIES_LOG_WRITER=$<TARGET_FILE:stickies-scripts-log-writer>
     STICKIES_BIN=$<TARGET_FILE_DIR:stickies-config>
     STICKIES_SOURCE_DIR=${PROJECT_SOURCE_DIR})
-foreach(module lcmlog frames procs fault_eval soak_eval instance multihost cli help)
+foreach(module lcmlog frames procs fault_eval soak_eval instance multihost cli help bench_loop)
   add_test(NAME scripts.${module}
            COMMAND ${STICKIES_SCRIPTS_PYTHON} -m unittest -v test_${module}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
