@@ -17,3 +17,12 @@ target_link_libraries(stickies-bench-transport PRIVATE stickies_service_support 
 add_test(NAME bench.transport_smoke
   COMMAND stickies-bench-transport --quick --port 7862 --modes lcm200,ring_lcm,unix200,bus200 --fail-on-loss)
 set_tests_properties(bench.transport_smoke PROPERTIES LABELS "bench" TIMEOUT 60)
+
+# build/bin/stickies-bench-fanout: what the udpm messages a process does not
+# subscribe to cost it, shared URL against a partition (docs/realtime.md).
+# The smoke test checks that it runs and that the wanted messages arrive in
+# both layouts; it asserts no timing.
+add_executable(stickies-bench-fanout bench_fanout.cpp)
+target_link_libraries(stickies-bench-fanout PRIVATE stickies_service_support PkgConfig::LCM)
+add_test(NAME bench.fanout_smoke COMMAND stickies-bench-fanout --frames 200 --port 7874)
+set_tests_properties(bench.fanout_smoke PROPERTIES LABELS "bench" TIMEOUT 60)
