@@ -6,13 +6,18 @@
 // on other channels, at HZ frames a second. This process subscribes to
 // WANTED only, and measures, per frame: its CPU time (every thread, LCM's
 // receive thread included), its voluntary context switches (sleeps ended
-// by a wake-up) and WANTED's one-way latency. Two layouts, each run once:
+// by a wake-up) and WANTED's one-way latency. Three layouts, each run once:
 //   shared       the K others on WANTED's URL (today: one control URL)
 //   partitioned  the K others on a second URL (port + 1) nobody here joins
+//   local        WANTED comes as a UNIX datagram (a local bus), everything
+//                still goes out on udpm (the mirror's part), and this
+//                process joins no udpm group
 // CPU times are skewed by a shared machine's load; the context switches
 // are counts, but a loaded machine batches datagrams per wake-up.
 #include <lcm/lcm-cpp.hpp>
+#include <poll.h>
 #include <sys/resource.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -21,6 +26,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -51,7 +57,12 @@ long voluntarySwitches() {
 std::string url(int port) { return "udpm://239.255.76.67:" + std::to_string(port) + "?ttl=0&recv_buf_size=4194304"; }
 
 // The sender: frame f's WANTED carries (f, send time); the others are padding.
-int runSender(int port, bool partitioned, int frames, double rate, int others) {
+enum class Layout { kShared, kPartitioned, kLocal };
+
+const char* name(Layout l) { return l == Layout::kShared ? "shared" : l == Layout::kPartitioned ? "partitioned" : "local"; }
+
+int runSender(int port, Layout layout, int frames, double rate, int others, int local_fd) {
+  const bool partitioned = layout == Layout::kPartitioned;
   lcm::LCM a(url(port)), b(url(port + 1));
   lcm::LCM& other = partitioned ? b : a;
   if (!a.good() || !b.good()) return 2;
@@ -74,6 +85,7 @@ int runSender(int port, bool partitioned, int frames, double rate, int others) {
     const int64_t now = monoNs();
     std::memcpy(msg.data(), &f, sizeof f);
     std::memcpy(msg.data() + 8, &now, sizeof now);
+    if (local_fd >= 0) (void)send(local_fd, msg.data(), msg.size(), 0);
     a.publish("WANTED", msg.data(), static_cast<unsigned>(msg.size()));
   }
   return 0;
@@ -87,45 +99,66 @@ struct Result {
 struct Listener {
   std::vector<double> lat_us;
   int64_t first = -1, last = -1;
-  void handle(const lcm::ReceiveBuffer* rb, const std::string&) {
-    if (rb->data_size < 16) return;
-    int f = 0;
+  void handle(const lcm::ReceiveBuffer* rb, const std::string&) { onBytes(rb->data, rb->data_size); }
+  void onBytes(const void* data, size_t n) {
+    if (n < 16) return;
     int64_t sent = 0;
-    std::memcpy(&f, rb->data, sizeof f);
-    std::memcpy(&sent, static_cast<const uint8_t*>(rb->data) + 8, sizeof sent);
+    std::memcpy(&sent, static_cast<const uint8_t*>(data) + 8, sizeof sent);
     lat_us.push_back(static_cast<double>(monoNs() - sent) * 1e-3);
   }
 };
 
-Result runLayout(const char* self, int port, bool partitioned, int frames, double rate, int others) {
-  lcm::LCM lcm(url(port));
-  if (!lcm.good()) {
-    std::fprintf(stderr, "stickies-bench-fanout: cannot open %s\n", url(port).c_str());
-    std::exit(2);
-  }
+Result runLayout(const char* self, int port, Layout layout, int frames, double rate, int others) {
   Listener l;
   l.lat_us.reserve(static_cast<size_t>(frames));
-  lcm.subscribe("WANTED", &Listener::handle, &l);
+  std::optional<lcm::LCM> lcm;  // not opened for kLocal: the process joins no group
+  int sv[2] = {-1, -1};
+  if (layout == Layout::kLocal) {
+    if (socketpair(AF_UNIX, SOCK_DGRAM, 0, sv) != 0) {
+      std::perror("socketpair");
+      std::exit(2);
+    }
+  } else {
+    lcm.emplace(url(port));
+    if (!lcm->good()) {
+      std::fprintf(stderr, "stickies-bench-fanout: cannot open %s\n", url(port).c_str());
+      std::exit(2);
+    }
+    lcm->subscribe("WANTED", &Listener::handle, &l);
+  }
   const pid_t pid = fork();
   if (pid < 0) {
     std::perror("fork");
     std::exit(2);
   }
   if (pid == 0) {
+    if (sv[0] >= 0) close(sv[0]);
     const std::string p = std::to_string(port), n = std::to_string(frames), r = std::to_string(rate),
-                      k = std::to_string(others);
-    execl(self, self, "--child", p.c_str(), partitioned ? "1" : "0", n.c_str(), r.c_str(), k.c_str(),
+                      k = std::to_string(others), lay = std::to_string(static_cast<int>(layout)),
+                      fd = std::to_string(sv[1]);
+    execl(self, self, "--child", p.c_str(), lay.c_str(), n.c_str(), r.c_str(), k.c_str(), fd.c_str(),
           static_cast<char*>(nullptr));
     std::perror("execl");
     _exit(127);
   }
+  if (sv[1] >= 0) close(sv[1]);
+  uint8_t buf[4096];
   // Count from the first WANTED to the last: start-up and the tail are not the steady state.
   double cpu0 = 0;
   long sw0 = 0;
   bool started = false, child_done = false;
   int64_t quiet_since = monoNs();
   while (static_cast<int>(l.lat_us.size()) < frames - 1) {  // the first is not counted
-    const int got = lcm.handleTimeout(100);
+    int got = 0;
+    if (lcm) {
+      got = lcm->handleTimeout(100);
+    } else {
+      pollfd pfd{sv[0], POLLIN, 0};
+      if (poll(&pfd, 1, 100) > 0) {
+        for (ssize_t n; (n = recv(sv[0], buf, sizeof buf, MSG_DONTWAIT)) > 0; ++got)
+          l.onBytes(buf, static_cast<size_t>(n));
+      }
+    }
     if (got > 0) quiet_since = monoNs();
     if (!started && !l.lat_us.empty()) {
       started = true;
@@ -147,6 +180,7 @@ Result runLayout(const char* self, int port, bool partitioned, int frames, doubl
   const double cpu1 = cpuUs();
   const long sw1 = voluntarySwitches();
   if (!child_done) waitpid(pid, nullptr, 0);
+  if (sv[0] >= 0) close(sv[0]);
   r.received = static_cast<int>(l.lat_us.size());
   const double n = std::max(1, r.received);
   r.cpu_us_per_frame = (cpu1 - cpu0) / n;
@@ -161,9 +195,9 @@ Result runLayout(const char* self, int port, bool partitioned, int frames, doubl
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc == 7 && std::string(argv[1]) == "--child")
-    return runSender(std::atoi(argv[2]), std::string(argv[3]) == "1", std::atoi(argv[4]), std::atof(argv[5]),
-                     std::atoi(argv[6]));
+  if (argc == 8 && std::string(argv[1]) == "--child")
+    return runSender(std::atoi(argv[2]), static_cast<Layout>(std::atoi(argv[3])), std::atoi(argv[4]),
+                     std::atof(argv[5]), std::atoi(argv[6]), std::atoi(argv[7]));
   int frames = 4000, port = 7870, others = 10;
   double rate = 400;
   for (int i = 1; i < argc; ++i) {
@@ -195,9 +229,9 @@ int main(int argc, char** argv) {
   std::printf("%-12s %9s %14s %16s %10s %10s\n", "layout", "received", "cpu_us/frame", "wakeups/frame", "p50_us",
               "p99_us");
   int rc = 0;
-  for (const bool partitioned : {false, true}) {
-    const Result r = runLayout(argv[0], port, partitioned, frames, rate, others);
-    std::printf("%-12s %9d %14.1f %16.2f %10.1f %10.1f\n", partitioned ? "partitioned" : "shared", r.received,
+  for (const Layout layout : {Layout::kShared, Layout::kPartitioned, Layout::kLocal}) {
+    const Result r = runLayout(argv[0], port, layout, frames, rate, others);
+    std::printf("%-12s %9d %14.1f %16.2f %10.1f %10.1f\n", name(layout), r.received,
                 r.cpu_us_per_frame, r.switches_per_frame, r.p50_us, r.p99_us);
     std::fflush(stdout);
     if (r.received < (frames - 1) / 2) rc = 1;
