@@ -105,6 +105,7 @@ void Renderer::updateLight() {
     kernels::blurRow(row, weights_.data(), radius_, bg_row_.data(), w);
   }
   std::fill(row_ptrs_.begin(), row_ptrs_.end(), bg_row_.data());
+  std::fill(ring_bg_.begin(), ring_bg_.end(), 0);  // the ring's background rows are the old light's
   bg_signal_.assign(w, 0.0f);
   bg_sigma_.assign(w, 0.0f);
   kernels::sensorPrepare(row_ptrs_.data(), weights_.data(), radius_, s_.noise,
@@ -254,11 +255,13 @@ void Renderer::render(const FrameGeometry& g, const cv::Mat& pattern, uint64_t f
   auto produce = [&](int y) {
     int x0 = 0, x1 = 0;
     const bool sheet = sheetSpan(y, x0, x1) || !s_.background_shortcut;
-    ring_bg_[static_cast<size_t>(y % taps)] = !sheet;
-    if (!sheet) {  // all background: the row every frame has
-      std::copy(bg_row_.begin(), bg_row_.end(), ringRow(y));
+    uint8_t& holds_bg = ring_bg_[static_cast<size_t>(y % taps)];
+    if (!sheet) {  // all background: the row every frame has, already there when the slot held it last
+      if (!holds_bg) std::copy(bg_row_.begin(), bg_row_.end(), ringRow(y));
+      holds_bg = 1;
       return;
     }
+    holds_bg = 0;
     if (r == 0) {
       renderRow(y, x0, x1, ht, hp, lit, pat, ringRow(y));
       return;

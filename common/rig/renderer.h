@@ -100,7 +100,7 @@ class Renderer {
   // the noise. Remade when the light changes (setGain).
   std::vector<float> bg_row_;          ///< horizontally blurred background row (width_)
   std::vector<float> bg_signal_, bg_sigma_;
-  std::vector<uint8_t> ring_bg_;       ///< per ring row: it holds bg_row_
+  std::vector<uint8_t> ring_bg_;       ///< per ring row: it holds bg_row_ (kept across frames: not copied again)
   float unlit_ = 0.0f, per_level_ = 0.0f, background_ = 0.0f;  ///< g A, g P / 255, g B
   cv::Mat pattern_copy_;               ///< word-aligned copy of an odd pattern (rarely used)
   int level_ = 0;

@@ -13,6 +13,7 @@
 #include "rig/patterns.h"
 #include "rig/plane.h"
 #include "rig/renderer.h"
+#include "rig/rig_config.h"
 #include "rig/scene.h"
 #include "tracking/aruco_marker.h"
 #include "tracking/fiducial_pattern.h"
@@ -166,6 +167,47 @@ TEST(RigRendererShortcut, BackgroundRowsGiveTheSameBytes) {
   }
   EXPECT_GT(background_rows, rows / 5) << "the scenes hardly have background rows: the test tests little";
   EXPECT_LT(background_rows, rows * 9 / 10);
+}
+
+// The ring's background rows are kept from frame to frame (not copied
+// again): over a moving sheet (rows change between sheet and background)
+// and a gain change halfway (the background row changes), each frame is
+// still the reference's, byte for byte.
+TEST(RigRendererShortcut, BackgroundRowsKeptAcrossFramesGiveTheSameBytes) {
+  const Config c = Config::parse("plane: {motion: {type: circular, frequency_hz: 2, radius_mm: 120}}\n");
+  const RigConfig cfg = parseRigConfig(c);
+  const Scene scene = buildScene(cfg);
+  RenderSettings ref_s = cfg.render;
+  ref_s.background_shortcut = false;
+  Renderer fast(scene, cfg.render), ref(scene, ref_s);
+  cv::Mat pattern, a, b;
+  makeWhite(pattern, kProjector);
+  int changed_rows = 0;
+  std::vector<int> last_sheet_rows;
+  for (int f = 0; f < 24; ++f) {
+    if (f == 12) {
+      fast.setGain(1.7);
+      ref.setGain(1.7);
+    }
+    const FrameGeometry g = scene.at(0.02 * f);
+    fast.render(g, pattern, static_cast<uint64_t>(f), a);
+    ref.render(g, pattern, static_cast<uint64_t>(f), b);
+    ASSERT_EQ(differingPixels(a, b), 0) << "frame " << f;
+    // Which rows show the sheet (noise-free render, rows not constant).
+    RenderSettings clean = cfg.render;
+    clean.noise = false;
+    cv::Mat img;
+    Renderer(scene, clean).render(g, pattern, 0, img);
+    std::vector<int> sheet_rows;
+    for (int y = 0; y < img.rows; ++y) {
+      double lo = 0, hi = 0;
+      cv::minMaxLoc(img.row(y), &lo, &hi);
+      if (lo != hi) sheet_rows.push_back(y);
+    }
+    if (f > 0 && sheet_rows != last_sheet_rows) ++changed_rows;
+    last_sheet_rows = sheet_rows;
+  }
+  EXPECT_GT(changed_rows, 10) << "the sheet must move across rows between frames";
 }
 
 }  // namespace
