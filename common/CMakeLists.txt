@@ -36,6 +36,7 @@ add_library(stickies_common STATIC
   tracking/surface_tracker.cpp
   tracking/fiducial_tracker.cpp
   tracking/aruco_marker.cpp
+  tracking/init_motion.cpp
   tracking/initialiser.cpp
   tracking/reacquire.cpp
   tracking/loss_detector.cpp

@@ -32,6 +32,8 @@ init:
   marker_id: 0
   template_size: 112
   min_contrast: 8.0      # 8-bit WHITE - BLACK below this is background
+  motion_compensation: true         # sample I+ / I- where the marker's sheet points were (tracking/init_motion.h)
+  max_motion_inconsistency_px: 1.5  # unsteady motion across the init frames: the attempt fails
 
 loss:
   max_residual: 40.0          # surface photometric RMS, 8-bit

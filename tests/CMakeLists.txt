@@ -30,6 +30,7 @@ add_executable(stickies-unit-tests
   common/tracking/test_surface_tracker.cpp
   common/tracking/test_fiducial_tracker.cpp
   common/tracking/test_initialiser.cpp
+  common/tracking/test_init_motion.cpp
   common/tracking/test_reacquire.cpp
   common/tracking/test_surface_chain.cpp
   common/tracking/test_loss_detector.cpp

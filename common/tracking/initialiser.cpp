@@ -118,6 +118,7 @@ std::string_view toString(InitFailure f) {
     case InitFailure::kLowContrast: return "low contrast";
     case InitFailure::kNoMarker: return "no marker";
     case InitFailure::kBadQuad: return "bad quad";
+    case InitFailure::kMoving: return "sheet motion during the init frames not measured";
   }
   return "unknown";
 }
@@ -185,8 +186,18 @@ InitResult initialise(const InitFrames& f, const Quad& rect, const InitConfig& c
   lim.image_width = f.white.cols;
   lim.image_height = f.white.rows;
   const auto H = homographyFrom4(surface, rect);
-  auto templates = makeTemplates(f.white, f.black, surface, cfg.template_size);
-  if (checkQuad(surface, lim) != QuadStatus::kOk || !H || !templates) {
+  if (checkQuad(surface, lim) != QuadStatus::kOk || !H) {
+    res.failure = InitFailure::kBadQuad;
+    return res;
+  }
+  res.motion = measureInitMotion(f.white, f.black, f.aruco, f.aruco_inv, surface, cfg.motion);
+  if (!res.motion.ok()) {
+    res.failure = InitFailure::kMoving;
+    return res;
+  }
+  auto templates = makeTemplates(f.white, res.motion.white_corners, f.black, res.motion.black_corners, surface,
+                                 cfg.template_size);
+  if (!templates) {
     res.failure = InitFailure::kBadQuad;
     return res;
   }

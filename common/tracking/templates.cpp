@@ -60,10 +60,15 @@ std::optional<cv::Mat> sampleQuad(const cv::Mat& image, const Quad& corners, int
 
 std::optional<TrackingTemplates> makeTemplates(const cv::Mat& white, const cv::Mat& black, const Quad& corners,
                                                int n) {
-  auto ip = sampleQuad(white, corners, n);
-  auto im = sampleQuad(black, corners, n);
-  auto ipf = sampleQuad(white, corners, n * TrackingTemplates::kDivisorScale);
-  auto imf = sampleQuad(black, corners, n * TrackingTemplates::kDivisorScale);
+  return makeTemplates(white, corners, black, corners, corners, n);
+}
+
+std::optional<TrackingTemplates> makeTemplates(const cv::Mat& white, const Quad& white_corners, const cv::Mat& black,
+                                               const Quad& black_corners, const Quad& corners, int n) {
+  auto ip = sampleQuad(white, white_corners, n);
+  auto im = sampleQuad(black, black_corners, n);
+  auto ipf = sampleQuad(white, white_corners, n * TrackingTemplates::kDivisorScale);
+  auto imf = sampleQuad(black, black_corners, n * TrackingTemplates::kDivisorScale);
   if (!ip || !im || !ipf || !imf) return std::nullopt;
   TrackingTemplates t;
   t.iplus = *ip;

@@ -36,6 +36,11 @@ std::optional<cv::Mat> sampleQuad(const cv::Mat& image, const Quad& corners, int
 
 /// I+ from `white`, I- from `black`, both over `corners`.
 std::optional<TrackingTemplates> makeTemplates(const cv::Mat& white, const cv::Mat& black, const Quad& corners, int n);
+/// The same with I+ over `white_corners` and I- over `black_corners` (where
+/// the sheet points under `corners` were when a moving sheet was captured);
+/// surface_corners = `corners`.
+std::optional<TrackingTemplates> makeTemplates(const cv::Mat& white, const Quad& white_corners, const cv::Mat& black,
+                                               const Quad& black_corners, const Quad& corners, int n);
 
 /// Every pixel of the square template `t` (CV_32FC1) as ESM points: centred
 /// coordinates, value, central-difference gradient w.r.t. (u, v).

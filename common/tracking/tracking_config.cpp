@@ -68,7 +68,8 @@ TrackingConfig parseTrackingConfig(const Config& root) {
     throw ConfigError(f.where("forward_iterations") + ": must be in [0, iterations]");
 
   const Config i = root.sectionOr("init");
-  i.rejectUnknown({"dictionary", "marker_id", "template_size", "min_contrast"});
+  i.rejectUnknown({"dictionary", "marker_id", "template_size", "min_contrast", "motion_compensation",
+                   "max_motion_inconsistency_px"});
   t.init.marker.dictionary = i.get<std::string>("dictionary", t.init.marker.dictionary);
   if (!isKnownArucoDictionary(t.init.marker.dictionary))
     throw ConfigError(i.where("dictionary") + ": unknown ArUco dictionary '" + t.init.marker.dictionary + "'");
@@ -77,6 +78,9 @@ TrackingConfig parseTrackingConfig(const Config& root) {
   t.init.template_size = positive(i, "template_size", t.init.template_size, 1024);
   if (t.init.template_size < 8) throw ConfigError(i.where("template_size") + ": must be >= 8");
   t.init.min_contrast = nonNegative(i, "min_contrast", t.init.min_contrast);
+  t.init.motion.enabled = i.get<bool>("motion_compensation", t.init.motion.enabled);
+  t.init.motion.max_inconsistency_px =
+      nonNegative(i, "max_motion_inconsistency_px", t.init.motion.max_inconsistency_px);
 
   const Config l = root.sectionOr("loss");
   l.rejectUnknown({"max_residual", "max_disagreement_px", "frames", "min_area"});

@@ -81,6 +81,7 @@ struct Options {
   double event_at_s = 1.0, away_s = 0.5, jump_mm = 30.0, max_recovery_s = 0.05, hold_s = 0.1;
   double circle_hz = 0.0, circle_mm = 20.0;  ///< the sheet moves on this circle all along (0 Hz: rests)
   int64_t max_shown_from_event = -1;  ///< misaligned content frames allowed from the event on (-1: not checked)
+  int64_t max_marker_frames_once_visible = -1;  ///< ARUCO / ARUCO_INV frames allowed once the sheet is back (-1: not checked)
   double max_p50_shift = -1;          ///< |alignment p50 after - before| bound, px: the same sheet points (-1: off)
   double max_allocs_per_frame = -1;   ///< heap allocations per frame of each pipeline service, steady state (-1: off)
   bool expect_reinit = true;
@@ -594,6 +595,28 @@ int cmdRecover(const Options& o) {
     if (o.max_p95 > 0 && !(p95 <= o.max_p95))
       fail("alignment p95 after recovery " + std::to_string(p95) + " px > " + std::to_string(o.max_p95));
   }
+  // Once the sheet can be seen again, re-acquisition finds it in the WHITE
+  // frame: no marker is shown to the user (frames.csv pattern ARUCO 4 /
+  // ARUCO_INV 5).
+  if (o.max_marker_frames_once_visible >= 0) {
+    const int c_pat = t.col("pattern");
+    int64_t markers = 0;
+    double first_marker = NAN;
+    if (c_pat < 0) fail("frames.csv lacks pattern");
+    for (const auto& row : t.rows) {
+      if (c_pat < 0 || row[static_cast<size_t>(c_t)] < visible) continue;
+      const double p = row[static_cast<size_t>(c_pat)];
+      if (p == 4 || p == 5) {
+        if (std::isnan(first_marker)) first_marker = row[static_cast<size_t>(c_t)];
+        ++markers;
+      }
+    }
+    note("init marker frames shown once the sheet was visible: " + std::to_string(markers) + " (bound " +
+         std::to_string(o.max_marker_frames_once_visible) + ")");
+    if (markers > o.max_marker_frames_once_visible)
+      fail(std::to_string(markers) + " init marker frames shown once the sheet was visible (the first at t = " +
+           std::to_string(first_marker) + " s)");
+  }
   return g_failures ? 1 : 0;
 }
 
@@ -746,6 +769,8 @@ int main(int argc, char** argv) {
   rec->add_option("--max-p50-shift", o.max_p50_shift, "|alignment p50 after - before| bound, px");
   rec->add_option("--max-shown-from-event", o.max_shown_from_event,
                   "misaligned content frames allowed from the event on (frames.csv misaligned_shown)");
+  rec->add_option("--max-marker-frames-once-visible", o.max_marker_frames_once_visible,
+                  "init marker frames (ARUCO, ARUCO_INV) allowed once the sheet is visible again");
   rec->add_flag("!--no-reinit", o.expect_reinit, "the loop may follow the event without a re-initialisation");
   rec->add_flag("--expect-failed", o.expect_failed, "the re-init must fail: FAILED, SAFE, exit 3");
   CLI::App* take = app.add_subcommand("takeover", "standby on: kill -9 a service, its spare takes over");
