@@ -40,6 +40,7 @@ add_library(stickies_common STATIC
   tracking/initialiser.cpp
   tracking/reacquire.cpp
   tracking/loss_detector.cpp
+  tracking/lock_check.cpp
   supervision/reinit_machine.cpp
   supervision/progress_watch.cpp
   supervision/supervisor_config.cpp

@@ -40,3 +40,7 @@ loss:
   max_disagreement_px: 12.0   # surface vs fiducial corners, camera px
   frames: 5                   # consecutive bad frames before LOST
   min_area: 64.0              # camera px^2
+
+lock:
+  min_ncc: 0.8   # surface lock vs its template over the pixels ESM used; below: doubtful (0 = off)
+  frames: 3      # consecutive doubtful frames: a wrong lock, answered untracked (a loss)

@@ -34,6 +34,7 @@ add_executable(stickies-unit-tests
   common/tracking/test_reacquire.cpp
   common/tracking/test_surface_chain.cpp
   common/tracking/test_loss_detector.cpp
+  common/tracking/test_lock_check.cpp
   common/tracking/test_bad_input.cpp
   common/util/test_config.cpp
   common/util/test_config_layers.cpp
@@ -254,6 +255,15 @@ stickies_loop_test(camera_shake run 24 --set rig.camera_motion=shake --max-p95 1
 # like every other run's.
 stickies_loop_test(inline run 25 --set transport.mode=inline --max-p95 1.3 --max-p50 0.7 --max-tracking-rms 0.9
                    --max-misaligned-shown 10)
+# The start-up initialisation while the sheet already moves (rig.hold_s 0,
+# the circle at full speed): the templates are sampled where the marker's
+# sheet points were and the marker is found again on motion-compensated
+# captures (tracking/init_motion.h). Measured 2026-12-22: p50 0.54, p95 0.98,
+# tracking p95 0.64, 0 misaligned frames (without the compensation, i.e.
+# --set tracking.init.motion_compensation=false: p50 4.33, 260 misaligned
+# frames; with it but on ArUco's raw corners: p50 3.11, 357).
+stickies_loop_test(moving_init run 56 --set rig.hold_s=0 --max-p95 1.35 --max-p50 0.75 --max-tracking-rms 0.9
+                   --max-misaligned-shown 2)
 # Seed 1 twice (identical reports but for wall-clock fields), seed 2 once (different).
 stickies_loop_test(determinism determinism 26 --duration-s 0.5)
 # A bad value in the main service's section, an unknown key in another

@@ -211,6 +211,8 @@ InitMotion measureInitMotion(const cv::Mat& white, const cv::Mat& black, const c
     return res;
   }
   res.failure = InitMotionFailure::kNone;
+  res.aruco_to_white = f2.H;
+  res.aruco_inv_to_white = f3.H;
   if (res.motion_px < cfg.still_px) {
     res.still = true;
     return res;

@@ -32,6 +32,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "geometry/homography.h"
 #include "geometry/quad.h"
 
 namespace stickies {
@@ -59,6 +60,10 @@ struct InitMotion {
   double inconsistency_px = 0.0;
   double correlation = 0.0;   ///< the lower of the two integer searches' peaks
   bool still = false;         ///< motion_px below still_px: white_corners = black_corners = C
+  Mat3 aruco_to_white = Mat3::Identity();      ///< H2: ARUCO px -> WHITE px (the sheet's points)
+  Mat3 aruco_inv_to_white = Mat3::Identity();  ///< H3: ARUCO_INV px -> WHITE px
+  /// ARUCO_INV px -> BLACK px (two of H3's three frames, for a rigid motion).
+  Mat3 arucoInvToBlack() const { return Mat3::Identity() + (2.0 / 3.0) * (aruco_inv_to_white - Mat3::Identity()); }
   bool ok() const { return failure == InitMotionFailure::kNone; }
 };
 

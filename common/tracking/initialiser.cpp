@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <Eigen/Dense>
+#include <opencv2/core/eigen.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace stickies {
@@ -109,6 +110,46 @@ std::optional<Quad> refineOuterCorners(const cv::Mat& D, const cv::Mat& C, const
   return q;
 }
 
+cv::Mat warped(const cv::Mat& src32, const Mat3& dst_to_src) {
+  cv::Mat h, out;
+  cv::eigen2cv(dst_to_src, h);
+  cv::warpPerspective(src32, out, h, src32.size(), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE);
+  return out;
+}
+
+// The marker of a moving sheet on the normalised captures: its corners and
+// whether the edge fit refined them; nullopt when it is not found.
+std::optional<std::pair<Quad, bool>> detectMovingMarker(const cv::Mat& a32, const cv::Mat& ai32, const cv::Mat& w32,
+                                                        const cv::Mat& b32, const InitMotion& m,
+                                                        const InitConfig& cfg, cv::Mat& binary) {
+  const Mat3 I = Mat3::Identity();
+  const cv::Mat w2 = warped(w32, m.aruco_to_white), b2 = warped(b32, I + 0.5 * (m.aruco_to_white - I));
+  const cv::Mat w3 = warped(w32, m.aruco_inv_to_white), b3 = warped(b32, m.arucoInvToBlack());
+  cv::Mat c2 = w2 - b2, c3 = w3 - b3;
+  const float min_c = static_cast<float>(cfg.min_contrast);
+  cv::Mat n2 = (a32 - b2) / cv::max(c2, min_c), n3 = (ai32 - b3) / cv::max(c3, min_c);
+  cv::Mat valid;
+  cv::min(c2, c3, valid);
+  valid = (valid >= min_c) / 255;  // CV_8U 0 / 1
+  valid.convertTo(valid, CV_32F);
+  cv::Mat d_raw = (n3 - n2).mul(valid), c_raw = valid;
+  cv::Mat d, c;
+  cv::GaussianBlur(d_raw, d, cv::Size(0, 0), 1.5);
+  cv::GaussianBlur(c_raw, c, cv::Size(0, 0), 1.5);
+  binary.create(a32.size(), CV_8UC1);
+  for (int y = 0; y < a32.rows; ++y) {
+    const float* dp = d.ptr<float>(y);
+    const float* cp = c.ptr<float>(y);
+    uint8_t* out = binary.ptr<uint8_t>(y);
+    for (int x = 0; x < a32.cols; ++x) out[x] = (cp[x] > 0.25f && dp[x] > 0.5f * cp[x]) ? 0 : 255;
+  }
+  const auto corners = detectAruco(binary, cfg.marker);
+  if (!corners) return std::nullopt;
+  if (cfg.refine_edges)
+    if (const auto r = refineOuterCorners(d_raw, c_raw, *corners)) return std::make_pair(*r, true);
+  return std::make_pair(*corners, false);
+}
+
 }  // namespace
 
 std::string_view toString(InitFailure f) {
@@ -173,7 +214,34 @@ InitResult initialise(const InitFrames& f, const Quad& rect, const InitConfig& c
   }
   res.aruco_corners = *corners;
   Quad surface = *corners;
-  if (cfg.refine_edges) {
+  QuadLimits lim;
+  lim.image_width = f.white.cols;
+  lim.image_height = f.white.rows;
+  if (checkQuad(surface, lim) != QuadStatus::kOk) {
+    res.failure = InitFailure::kBadQuad;
+    return res;
+  }
+  res.motion = measureInitMotion(f.white, f.black, f.aruco, f.aruco_inv, surface, cfg.motion);
+  if (!res.motion.ok()) {
+    res.failure = InitFailure::kMoving;
+    return res;
+  }
+  if (!res.motion.still) {
+    // A moving sheet: WHITE and BLACK moved onto ARUCO's and ARUCO_INV's
+    // sheet points (tracking/init_motion.h) make both marker captures
+    // texture-free, (ARUCO - BLACK) / (WHITE - BLACK) in [0, 1]; their
+    // difference is the marker without the texture that moved between
+    // them. The marker is found again on it: on the raw differences its
+    // corners were 2.8 px RMS off at 3 px of motion (measured in the loop)
+    // and the edge fit gave up.
+    if (const auto q = detectMovingMarker(a32, ai32, w32, b32, res.motion, cfg, res.binary)) {
+      surface = q->first;
+      res.edges_refined = q->second;
+    } else {
+      res.failure = InitFailure::kMoving;
+      return res;
+    }
+  } else if (cfg.refine_edges) {
     thread_local cv::Mat d_raw, c_raw;
     cv::subtract(ai32, a32, d_raw);
     cv::subtract(w32, b32, c_raw);
@@ -182,18 +250,17 @@ InitResult initialise(const InitFrames& f, const Quad& rect, const InitConfig& c
       res.edges_refined = true;
     }
   }
-  QuadLimits lim;
-  lim.image_width = f.white.cols;
-  lim.image_height = f.white.rows;
   const auto H = homographyFrom4(surface, rect);
   if (checkQuad(surface, lim) != QuadStatus::kOk || !H) {
     res.failure = InitFailure::kBadQuad;
     return res;
   }
-  res.motion = measureInitMotion(f.white, f.black, f.aruco, f.aruco_inv, surface, cfg.motion);
-  if (!res.motion.ok()) {
-    res.failure = InitFailure::kMoving;
-    return res;
+  if (!res.motion.still) {
+    // The sheet points under the refined corners at ARUCO's time, in WHITE and BLACK.
+    res.motion.white_corners = applyH(res.motion.aruco_to_white, surface);
+    for (int k = 0; k < 4; ++k) res.motion.black_corners[k] = 0.5 * (surface[k] + res.motion.white_corners[k]);
+  } else {
+    res.motion.white_corners = res.motion.black_corners = surface;
   }
   auto templates = makeTemplates(f.white, res.motion.white_corners, f.black, res.motion.black_corners, surface,
                                  cfg.template_size);

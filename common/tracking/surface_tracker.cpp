@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "tracking/lock_check.h"
 #include "tracking/sampler_kernels.h"
 #include "tracking/samplers.h"
 
@@ -54,6 +55,7 @@ void SurfaceTracker::select(Polarity p, const Mat3& Ps, const Mat3& Pf) {
 
 esm::Result SurfaceTracker::track(const FrameRoi& roi, Polarity p, const Quad& surface_prev,
                                   const Quad& fiducial_prev) {
+  ncc_ = NAN;
   esm::Result bad;
   bad.corners = surface_prev;
   bad.corners_by_iteration.fill(surface_prev);
@@ -77,8 +79,10 @@ esm::Result SurfaceTracker::track(const FrameRoi& roi, Polarity p, const Quad& s
     select(p, *Ps, *Pf);
     points = &selected_;
   }
-  if (cfg_.gain) return esm::align<CameraSampler, esm::UniformGain>(*points, sampler, *Ps, opt, scratch_);
-  return esm::align<CameraSampler, esm::NoAppearance>(*points, sampler, *Ps, opt, scratch_);
+  const esm::Result r = cfg_.gain ? esm::align<CameraSampler, esm::UniformGain>(*points, sampler, *Ps, opt, scratch_)
+                                  : esm::align<CameraSampler, esm::NoAppearance>(*points, sampler, *Ps, opt, scratch_);
+  if (r.ok()) ncc_ = lockNcc(*points, scratch_);
+  return r;
 }
 
 }  // namespace stickies

@@ -43,6 +43,9 @@ class SurfaceTracker {
   /// bad input gives status kInvalid and the start corners.
   esm::Result track(const FrameRoi& roi, Polarity p, const Quad& surface_prev, const Quad& fiducial_prev);
 
+  /// NCC of the last call's warped pixels with the template over the pixels
+  /// it used (tracking/lock_check.h); NaN when it did not track.
+  double lastNcc() const { return ncc_; }
   /// Pixels selected in the last call (for tests and pictures).
   int selectedPixels() const { return selected_.count; }
   const esm::TemplatePoints& selected() const { return selected_; }
@@ -56,6 +59,7 @@ class SurfaceTracker {
   esm::Scratch scratch_;
   std::vector<float> mask_;   ///< per template pixel, 1 = selected (SIMD kernel output)
   std::vector<float> lines_;  ///< the layout's grid lines in float
+  double ncc_ = 0.0;
 };
 
 }  // namespace stickies

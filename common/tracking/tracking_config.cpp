@@ -88,6 +88,12 @@ TrackingConfig parseTrackingConfig(const Config& root) {
   t.loss.max_disagreement_px = nonNegative(l, "max_disagreement_px", t.loss.max_disagreement_px);
   t.loss.frames = positive(l, "frames", t.loss.frames);
   t.loss.min_area = nonNegative(l, "min_area", t.loss.min_area);
+
+  const Config k = root.sectionOr("lock");
+  k.rejectUnknown({"min_ncc", "frames"});
+  t.lock.min_ncc = nonNegative(k, "min_ncc", t.lock.min_ncc);
+  if (t.lock.min_ncc > 1.0) throw ConfigError(k.where("min_ncc") + ": must be in [0, 1]");
+  t.lock.frames = positive(k, "frames", t.lock.frames);
   return t;
 }
 

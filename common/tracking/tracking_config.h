@@ -7,10 +7,13 @@
 //   surface:  {iterations: 8, pixel_selection: true, gain: true, erosion_px: 4, ...}
 //   fiducial: {template_size: 48, iterations: 5, low_ambient_threshold: 16,
 //              low_ambient_mode: divide_by_iplus | gain_adapted, ...}
-//   init:     {dictionary: DICT_4X4_50, marker_id: 0, template_size: 112, min_contrast: 8}
+//   init:     {dictionary: DICT_4X4_50, marker_id: 0, template_size: 112, min_contrast: 8,
+//              motion_compensation: true, max_motion_inconsistency_px: 1.5}
 //   loss:     {max_residual: 40, max_disagreement_px: 12, frames: 5, min_area: 64}
+//   lock:     {min_ncc: 0.8, frames: 3}   # the surface tracker's wrong-lock check
 #include "tracking/fiducial_tracker.h"
 #include "tracking/initialiser.h"
+#include "tracking/lock_check.h"
 #include "tracking/loss_detector.h"
 #include "tracking/surface_tracker.h"
 #include "util/config.h"
@@ -22,6 +25,7 @@ struct TrackingConfig {
   FiducialTrackerConfig fiducial;
   InitConfig init;
   LossConfig loss;
+  LockCheckConfig lock;
 };
 
 /// `root` holds the sections above (missing sections: defaults).

@@ -75,9 +75,11 @@ class SurfaceService {
       publishStatusIfDue();
     }
     spdlog::info("surface_tracker: {} frames, {} initialisations ({} of them re-acquisitions, {} WHITE frames searched "
-                 "in vain), {} fiducial waits timed out, {} frames dropped, {} outside the region of interest", logic_.answered(),
+                 "in vain), {} fiducial waits timed out, {} frames dropped, {} outside the region of interest; "
+                 "lock ncc min {:.3f}, {} doubtful frames, {} wrong locks", logic_.answered(),
                  logic_.initialisations(), logic_.reacquired(), logic_.reacquireMisses(),
-                 logic_.fiducialWaitsTimedOut(), logic_.framesDropped(), logic_.framesOutsideCrop());
+                 logic_.fiducialWaitsTimedOut(), logic_.framesDropped(), logic_.framesOutsideCrop(),
+                 logic_.minLockNcc(), logic_.doubtfulLockFrames(), logic_.wrongLocks());
     return 0;
   }
 

@@ -1,5 +1,7 @@
 #include "surface_tracker_logic.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include <spdlog/spdlog.h>
@@ -36,6 +38,7 @@ SurfaceTrackerLogic::SurfaceTrackerLogic(const SurfaceTrackerConfig& config, Sur
       inbox_(config.max_width, config.max_height),
       roi_(config.max_width, config.max_height),
       tracker_(config.tracking.surface),
+      lock_(config.tracking.lock),
       templates_id_base_(templates_id_base) {}
 
 double SurfaceTrackerLogic::elapsedMs(int64_t since_us) const { return (stopwatch() - since_us) / 1000.0; }
@@ -119,6 +122,7 @@ void SurfaceTrackerLogic::onTemplates(const templates_t& m) {
   h_pc_templates_ = support::toMat3(m.h_pc);
   have_last_ok_fiducial_ = false;
   setAnchor(*t);  // the same I+ whether these came from a full initialisation or a re-acquisition
+  lock_.reset();
   init_next_ = 0;
   chain_.start(m.resume_seq, surface, fiducial);
   spdlog::info("surface_tracker: resumed from templates {} at the poses of frame {}", m.id, m.resume_seq);
@@ -182,10 +186,13 @@ void SurfaceTrackerLogic::handleInitFrame(const support::FrameMeta& f) {
   h_pc_templates_ = r.H_pc;
   have_last_ok_fiducial_ = false;
   setAnchor(r.templates);
+  lock_.reset();
   initialised_ = true;
   chain_.start(f.seq, r.surface_corners);  // the fiducial will be drawn at the rectangle = these corners
-  spdlog::info("surface_tracker: initialised at frame {} after {} attempt(s) (templates {}; initialiser {:.1f} ms)",
-               f.seq, init_attempts_, templates_id_, init_ms);
+  spdlog::info("surface_tracker: initialised at frame {} after {} attempt(s) (templates {}; initialiser {:.1f} ms; "
+               "edges {}; the sheet moved {:.2f} px from WHITE to ARUCO, {:.2f} px off a steady motion)",
+               f.seq, init_attempts_, templates_id_, init_ms, r.edges_refined ? "refined" : "not refined",
+               r.motion.motion_px, r.motion.inconsistency_px);
   init_attempts_ = 0;
   support::fromQuad(r.surface_corners, msg_.corners);
   answer(f.seq, f.exposure_utime, surface_t::STATUS_INIT_OK, "");
@@ -235,6 +242,7 @@ bool SurfaceTrackerLogic::tryReacquire(const support::FrameMeta& f) {
   templates_id_ = t.id;
   templates_seq_ = f.seq;
   out_.templates(t);
+  lock_.reset();
   initialised_ = true;
   reacquire_ = false;
   init_next_ = 0;
@@ -317,6 +325,22 @@ void SurfaceTrackerLogic::processTracking(int64_t seq) {
   // would seed the next frame with garbage.
   if (const QuadStatus q = checkQuad(r.corners); q != QuadStatus::kOk) {
     answer(seq, f->exposure_utime, surface_t::STATUS_FAILED, "ESM gave an unusable quad: " + std::string(toString(q)));
+    return;
+  }
+  // A converged lock on other sheet points than the template's is a loss:
+  // untracked answers until new templates (tracking/lock_check.h).
+  const LockVerdict before = lock_.verdict();
+  if (const double ncc = tracker_.lastNcc(); std::isfinite(ncc)) {
+    min_ncc_ = std::min(min_ncc_, ncc);
+    doubtful_frames_ += ncc < cfg_.tracking.lock.min_ncc;
+  }
+  if (lock_.update(tracker_.lastNcc()) == LockVerdict::kWrong) {
+    if (before != LockVerdict::kWrong) {
+      ++wrong_locks_;
+      spdlog::warn("surface_tracker: wrong lock at frame {}: the tracked patch does not look like the template "
+                   "(ncc {:.2f} for {} frames)", seq, tracker_.lastNcc(), cfg_.tracking.lock.frames);
+    }
+    answer(seq, f->exposure_utime, surface_t::STATUS_FAILED, "wrong lock (the patch does not match the template)");
     return;
   }
   chain_.tracked(seq, r.corners);

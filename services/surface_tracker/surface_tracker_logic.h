@@ -24,7 +24,10 @@
 //     projector_cmd_seq is older than the frame the templates were made at
 //     (they show the fiducial of a command from before). Lost pixels:
 //     STATUS_FRAME_DROPPED; ROI outside the image or ESM diverged or not
-//     finite: STATUS_FAILED, the chain keeps its last poses.
+//     finite: STATUS_FAILED, the chain keeps its last poses. A lock whose
+//     patch does not correlate with the template for tracking.lock.frames
+//     frames (tracking/lock_check.h) is a wrong lock: STATUS_FAILED until
+//     new templates or a resume, so the supervisor sees a loss.
 //   RESUME: templates republished with resume = true (after a restart) and
 //     finite poses make an uninitialised tracker track at once.
 // Nothing non-finite ever enters the chain or a TRACKED answer.
@@ -41,6 +44,7 @@
 #include "support/frame_inbox.h"
 #include "tracking/frame_roi.h"
 #include "tracking/initialiser.h"
+#include "tracking/lock_check.h"
 #include "tracking/reacquire.h"
 #include "tracking/surface_chain.h"
 #include "tracking/surface_tracker.h"
@@ -109,6 +113,10 @@ class SurfaceTrackerLogic {
   int64_t reacquired() const { return reacquired_; }
   int64_t reacquireMisses() const { return reacquire_misses_; }
   int64_t fiducialWaitsTimedOut() const { return fiducial_waits_timed_out_; }
+  int64_t wrongLocks() const { return wrong_locks_; }
+  /// The lowest lock NCC of a converged frame, and the frames below tracking.lock.min_ncc.
+  double minLockNcc() const { return min_ncc_; }
+  int64_t doubtfulLockFrames() const { return doubtful_frames_; }
   uint64_t framesDropped() const { return inbox_.dropped(); }
   /// Frames whose region of interest did not hold the quads (inline crops).
   uint64_t framesOutsideCrop() const { return inbox_.outsideCrop(); }
@@ -130,6 +138,9 @@ class SurfaceTrackerLogic {
   support::FrameInbox inbox_;
   FrameRoi roi_;
   SurfaceTracker tracker_;
+  LockCheck lock_;
+  int64_t wrong_locks_ = 0, doubtful_frames_ = 0;
+  double min_ncc_ = 1.0;
   surface_t msg_{};
   tracking_status_t status_{};
   bool status_changed_ = true;
