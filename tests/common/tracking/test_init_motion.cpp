@@ -125,9 +125,10 @@ TEST(InitMotion, StillSheetKeepsTheMarkerCorners) {
 // The deliberately biased template: initialised under 4 px/frame, without
 // the measurement the tracker locks ~2 frames of motion (7-9 px) off the
 // init's corners; with it, within 0.3 px of them (camera px, corner RMS;
-// noise 1 DN, seeds 1-6; measured 0.01-0.14 px for the motion alone). The
-// corners themselves are off the true marker by the initialiser's own error
-// under motion (measured 0.56-0.82 px here, docs/tracking.md), not by this.
+// noise 1 DN, seeds 1-6; measured 0.04-0.25 px). The corners themselves
+// (found on the motion-compensated captures, edges refined) are 0.70 px
+// RMS off the rendered marker here, as on a still sheet (< 1 px bound of
+// test_initialiser.cpp).
 TEST(InitMotion, BiasedTemplatesAreCorrected) {
   cv::RNG rng(11);
   const Quad rect = rectQuad(412, 284, 200, 200);
@@ -141,6 +142,7 @@ TEST(InitMotion, BiasedTemplatesAreCorrected) {
     ASSERT_TRUE(biased.ok()) << "seed " << seed << ": " << toString(biased.failure);
     ASSERT_TRUE(fixed.ok()) << "seed " << seed << ": " << toString(fixed.failure);
     EXPECT_LT(cornerRms(fixed.surface_corners, m.marker), 1.0);
+    EXPECT_TRUE(fixed.edges_refined) << "seed " << seed;
     const double bias_off = cornerRms(lockOnPlacement(biased.templates, m), biased.surface_corners);
     const Quad lock = lockOnPlacement(fixed.templates, m);
     EXPECT_GT(bias_off, 1.5 * v.norm()) << "seed " << seed << ": the uncorrected templates should be off";
