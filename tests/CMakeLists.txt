@@ -306,11 +306,16 @@ stickies_loop_test(bad_motion bad-config 29 --set rig.motion=wobble
 # the p50 before and after may differ by 0.1 px (truth is anchored to the
 # first initialisation). From the event on, at most the frames already
 # commanded when it happened show misaligned content (controller: content
-# hidden while not trusted).
+# hidden while not trusted). Once the sheet can be seen again no init marker
+# is shown (re-acquisition in the WHITE frame): at most the ARUCO and
+# ARUCO_INV of a cycle begun while it was away (measured 2 for leave, 0 for
+# jump, 2026-12-22).
 stickies_recover_test(recover_leave 47 --event leave --duration-s 2.5 --max-recovery-s 0.05 --max-p95 1.0
-                      --max-shown-from-event 4 --max-p50-shift 0.1)
+                      --max-shown-from-event 4 --max-p50-shift 0.1
+                      --max-marker-frames-once-visible 2)
 stickies_recover_test(recover_jump 48 --event jump --duration-s 2.0 --max-recovery-s 0.05 --max-p95 1.0
-                      --max-shown-from-event 4 --max-p50-shift 0.1)
+                      --max-shown-from-event 4 --max-p50-shift 0.1
+                      --max-marker-frames-once-visible 0)
 # The same while the sheet moves on a circle (20 mm radius) all along, so it
 # leaves and comes back moving, or jumps while moving: 1 Hz (125 mm/s) and
 # 4 Hz (500 mm/s, the speed of rig.motion circular). Measured (lock-step):
@@ -319,13 +324,17 @@ stickies_recover_test(recover_jump 48 --event jump --duration-s 2.0 --max-recove
 # 0.82 / 0.94 / 0.93 px; p50 moved by 0.02 / 0.00 / 0.01 / 0.05 px
 # (docs/supervision.md, Re-acquisition).
 stickies_recover_test(recover_leave_circle1 50 --event leave --circle-hz 1 --duration-s 2.5 --max-recovery-s 0.05
-                      --max-p95 1.3 --max-shown-from-event 4 --max-p50-shift 0.1)
+                      --max-p95 1.3 --max-shown-from-event 4 --max-p50-shift 0.1
+                      --max-marker-frames-once-visible 2)
 stickies_recover_test(recover_leave_circle4 51 --event leave --circle-hz 4 --duration-s 2.5 --max-recovery-s 0.05
-                      --max-p95 1.3 --max-shown-from-event 4 --max-p50-shift 0.1)
+                      --max-p95 1.3 --max-shown-from-event 4 --max-p50-shift 0.1
+                      --max-marker-frames-once-visible 2)
 stickies_recover_test(recover_jump_circle1 52 --event jump --circle-hz 1 --duration-s 2.5 --max-recovery-s 0.05
-                      --max-p95 1.3 --max-shown-from-event 4 --max-p50-shift 0.1)
+                      --max-p95 1.3 --max-shown-from-event 4 --max-p50-shift 0.1
+                      --max-marker-frames-once-visible 0)
 stickies_recover_test(recover_jump_circle4 53 --event jump --circle-hz 4 --duration-s 2.5 --max-recovery-s 0.075
-                      --max-p95 1.3 --max-shown-from-event 4 --max-p50-shift 0.1)
+                      --max-p95 1.3 --max-shown-from-event 4 --max-p50-shift 0.1
+                      --max-marker-frames-once-visible 0)
 stickies_recover_test(reinit_failed 49 --event leave --away-s 30 --duration-s 3.0 --expect-failed
                       --set supervisor.reinit.fail_after_s=0.5)
 # Warm standby (docs/supervision.md): kill -9 of a service once the loop
