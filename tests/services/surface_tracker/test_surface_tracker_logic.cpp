@@ -207,6 +207,46 @@ TEST(SurfaceTrackerLogic, AFailedFrameKeepsTheChain) {
   EXPECT_EQ(t.logic.status().state, int8_t{tracking_status_t::STATE_INIT});
 }
 
+// A lock on something that does not look like the template (here another
+// sheet put where this one was) is answered untracked after
+// tracking.lock.frames frames, until new templates: the supervisor then
+// sees a loss (tracking/lock_check.h). The right sheet is never doubtful.
+TEST(SurfaceTrackerLogic, AWrongLockIsAnsweredUntrackedUntilNewTemplates) {
+  Scene scene;
+  const Scene other(77);
+  Tracker t;
+  ASSERT_TRUE(t.init(scene, 10));
+  for (int64_t seq = 14; seq < 20; ++seq) {
+    t.frame(scene.fiducialFrame(seq, seq - 1));
+    ASSERT_EQ(t.last().status, kTracked) << "frame " << seq << ": " << t.last().detail;
+    t.fiducial(seq, scene.surface, t.logic.templatesId());
+  }
+  EXPECT_EQ(t.logic.doubtfulLockFrames(), 0);
+  EXPECT_GT(t.logic.minLockNcc(), 0.95);
+  int64_t first_wrong = -1;
+  for (int64_t seq = 20; seq < 30; ++seq) {
+    t.frame(other.fiducialFrame(seq, seq - 1));
+    const bool wrong = t.last().status == kFailed && t.last().detail.find("wrong lock") != std::string::npos;
+    if (wrong && first_wrong < 0) first_wrong = seq;
+    if (first_wrong >= 0) {
+      EXPECT_TRUE(wrong) << "frame " << seq << ": sticky, got " << t.last().detail;
+    }
+    t.fiducial(seq, scene.surface, t.logic.templatesId());
+  }
+  // Within the 3 frames of the rule (one more if ESM fails outright on the first).
+  ASSERT_GE(first_wrong, 22);
+  EXPECT_LE(first_wrong, 23);
+  EXPECT_EQ(t.logic.wrongLocks(), 1);
+  // Even the right sheet again stays untracked: the templates are not trusted.
+  t.frame(scene.fiducialFrame(30, 29));
+  EXPECT_EQ(t.last().status, kFailed);
+  // New templates end it.
+  t.logic.onMode(initRequest(1, false));
+  ASSERT_TRUE(t.init(scene, 31));
+  t.frame(scene.fiducialFrame(35, 34));
+  EXPECT_EQ(t.last().status, kTracked) << t.last().detail;
+}
+
 TEST(SurfaceTrackerLogic, RepeatedAndOlderInitRequestsAreIgnored) {
   Scene scene;
   Tracker t;
