@@ -258,10 +258,11 @@ stickies_loop_test(inline run 25 --set transport.mode=inline --max-p95 1.3 --max
 # The start-up initialisation while the sheet already moves (rig.hold_s 0,
 # the circle at full speed): the templates are sampled where the marker's
 # sheet points were and the marker is found again on motion-compensated
-# captures (tracking/init_motion.h). Measured 2026-12-22: p50 0.54, p95 0.98,
-# tracking p95 0.64, 0 misaligned frames (without the compensation, i.e.
-# --set tracking.init.motion_compensation=false: p50 4.33, 260 misaligned
-# frames; with it but on ArUco's raw corners: p50 3.11, 357).
+# captures (tracking/init_motion.h). Measured 2026-12-22: p50 0.55, p95 1.02,
+# tracking p95 0.75, 0 misaligned frames, initialised in the 5th attempt
+# (without the compensation, i.e. --set tracking.init.motion_compensation=false:
+# p50 4.33, 260 misaligned frames; with it but on ArUco's raw corners: p50
+# 3.11, 357).
 stickies_loop_test(moving_init run 56 --set rig.hold_s=0 --max-p95 1.35 --max-p50 0.75 --max-tracking-rms 0.9
                    --max-misaligned-shown 2)
 # Seed 1 twice (identical reports but for wall-clock fields), seed 2 once (different).

@@ -150,6 +150,21 @@ std::optional<std::pair<Quad, bool>> detectMovingMarker(const cv::Mat& a32, cons
   return std::make_pair(*corners, false);
 }
 
+// The bounding box of the pixels where ARUCO and ARUCO_INV differ by more
+// than min_contrast (the marker's lit cells either way), opened to drop
+// texture speckle; nullopt when it is too small to hold a marker.
+std::optional<Quad> litRegion(const cv::Mat& a32, const cv::Mat& ai32, const InitConfig& cfg) {
+  cv::Mat diff = cv::abs(ai32 - a32), lit;
+  lit = diff > cfg.min_contrast;
+  cv::morphologyEx(lit, lit, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(5, 5)));
+  std::vector<cv::Point> pts;
+  cv::findNonZero(lit, pts);
+  if (pts.size() < 256) return std::nullopt;
+  const cv::Rect r = cv::boundingRect(pts);
+  if (r.width < 24 || r.height < 24) return std::nullopt;
+  return rectQuad(r.x, r.y, r.width - 1, r.height - 1);
+}
+
 }  // namespace
 
 std::string_view toString(InitFailure f) {
@@ -207,7 +222,19 @@ InitResult initialise(const InitFrames& f, const Quad& rect, const InitConfig& c
     res.failure = InitFailure::kLowContrast;
     return res;
   }
-  const auto corners = detectAruco(res.binary, cfg.marker);
+  auto corners = detectAruco(res.binary, cfg.marker);
+  if (!corners) {
+    // Not found on the raw captures: on a moving sheet the texture that
+    // moved between ARUCO and ARUCO_INV speckles the marker. Its lit region
+    // (where the two differ) still shows where it is: the motion measured
+    // there compensates the captures, and the marker is looked for again.
+    if (const auto box = litRegion(a32, ai32, cfg)) {
+      const InitMotion m = measureInitMotion(f.white, f.black, f.aruco, f.aruco_inv, *box, cfg.motion);
+      cv::Mat binary;
+      if (m.ok() && !m.still)
+        if (const auto q = detectMovingMarker(a32, ai32, w32, b32, m, cfg, binary); q && q->second) corners = q->first;
+    }
+  }
   if (!corners) {
     res.failure = InitFailure::kNoMarker;
     return res;
@@ -234,13 +261,15 @@ InitResult initialise(const InitFrames& f, const Quad& rect, const InitConfig& c
     // them. The marker is found again on it: on the raw differences its
     // corners were 2.8 px RMS off at 3 px of motion (measured in the loop)
     // and the edge fit gave up.
-    if (const auto q = detectMovingMarker(a32, ai32, w32, b32, res.motion, cfg, res.binary)) {
-      surface = q->first;
-      res.edges_refined = q->second;
-    } else {
+    // Unrefined corners of a moving marker were 2.8 px off (above): not a
+    // placement to track from, the attempt fails instead.
+    const auto q = detectMovingMarker(a32, ai32, w32, b32, res.motion, cfg, res.binary);
+    if (!q || (cfg.refine_edges && !q->second)) {
       res.failure = InitFailure::kMoving;
       return res;
     }
+    surface = q->first;
+    res.edges_refined = q->second;
   } else if (cfg.refine_edges) {
     thread_local cv::Mat d_raw, c_raw;
     cv::subtract(ai32, a32, d_raw);
