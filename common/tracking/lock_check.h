@@ -9,8 +9,9 @@
 // allow dark, low-contrast sheets). The normalised cross-correlation of the
 // warped live pixels with the template over the same pixels (the ones ESM
 // used: the lit cells) does not depend on contrast or gain: a lock on the
-// right sheet points correlates (0.95-1 measured in the lock-step loop on
-// the three motions), a lock elsewhere does not.
+// right sheet points correlates (lowest 0.989-0.998 over the lock-step loop
+// runs: still, circle, camera shake, moving start-up init, standby
+// takeover), a lock elsewhere does not (-0.2 to 0.6 on another sheet).
 //
 // The rule: a tracked frame with ncc below min_ncc is doubtful; `frames`
 // consecutive doubtful frames are a wrong lock, which the caller treats as
