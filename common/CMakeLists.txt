@@ -36,9 +36,11 @@ add_library(stickies_common STATIC
   tracking/surface_tracker.cpp
   tracking/fiducial_tracker.cpp
   tracking/aruco_marker.cpp
+  tracking/init_motion.cpp
   tracking/initialiser.cpp
   tracking/reacquire.cpp
   tracking/loss_detector.cpp
+  tracking/lock_check.cpp
   supervision/reinit_machine.cpp
   supervision/progress_watch.cpp
   supervision/supervisor_config.cpp

@@ -32,9 +32,15 @@ init:
   marker_id: 0
   template_size: 112
   min_contrast: 8.0      # 8-bit WHITE - BLACK below this is background
+  motion_compensation: true         # sample I+ / I- where the marker's sheet points were (tracking/init_motion.h)
+  max_motion_inconsistency_px: 1.5  # unsteady motion across the init frames: the attempt fails
 
 loss:
   max_residual: 40.0          # surface photometric RMS, 8-bit
   max_disagreement_px: 12.0   # surface vs fiducial corners, camera px
   frames: 5                   # consecutive bad frames before LOST
   min_area: 64.0              # camera px^2
+
+lock:
+  min_ncc: 0.8   # surface lock vs its template over the pixels ESM used; below: doubtful (0 = off)
+  frames: 3      # consecutive doubtful frames: a wrong lock, answered untracked (a loss)

@@ -30,9 +30,11 @@ add_executable(stickies-unit-tests
   common/tracking/test_surface_tracker.cpp
   common/tracking/test_fiducial_tracker.cpp
   common/tracking/test_initialiser.cpp
+  common/tracking/test_init_motion.cpp
   common/tracking/test_reacquire.cpp
   common/tracking/test_surface_chain.cpp
   common/tracking/test_loss_detector.cpp
+  common/tracking/test_lock_check.cpp
   common/tracking/test_bad_input.cpp
   common/util/test_config.cpp
   common/util/test_config_layers.cpp
@@ -255,6 +257,16 @@ stickies_loop_test(camera_shake run 24 --set rig.camera_motion=shake --max-p95 1
 # like every other run's.
 stickies_loop_test(inline run 25 --set transport.mode=inline --max-p95 1.3 --max-p50 0.7 --max-tracking-rms 0.9
                    --max-misaligned-shown 10)
+# The start-up initialisation while the sheet already moves (rig.hold_s 0,
+# the circle at full speed): the templates are sampled where the marker's
+# sheet points were and the marker is found again on motion-compensated
+# captures (tracking/init_motion.h). Measured 2026-12-22: p50 0.55, p95 1.02,
+# tracking p95 0.75, 0 misaligned frames, initialised in the 5th attempt
+# (without the compensation, i.e. --set tracking.init.motion_compensation=false:
+# p50 4.33, 260 misaligned frames; with it but on ArUco's raw corners: p50
+# 3.11, 357).
+stickies_loop_test(moving_init run 56 --set rig.hold_s=0 --max-p95 1.35 --max-p50 0.75 --max-tracking-rms 0.9
+                   --max-misaligned-shown 2)
 # Seed 1 twice (identical reports but for wall-clock fields), seed 2 once (different).
 stickies_loop_test(determinism determinism 26 --duration-s 0.5)
 # A bad value in the main service's section, an unknown key in another
@@ -297,11 +309,16 @@ stickies_loop_test(bad_motion bad-config 29 --set rig.motion=wobble
 # the p50 before and after may differ by 0.1 px (truth is anchored to the
 # first initialisation). From the event on, at most the frames already
 # commanded when it happened show misaligned content (controller: content
-# hidden while not trusted).
+# hidden while not trusted). Once the sheet can be seen again no init marker
+# is shown (re-acquisition in the WHITE frame): at most the ARUCO and
+# ARUCO_INV of a cycle begun while it was away (measured 2 for leave, 0 for
+# jump, 2026-12-22).
 stickies_recover_test(recover_leave 47 --event leave --duration-s 2.5 --max-recovery-s 0.05 --max-p95 1.0
-                      --max-shown-from-event 4 --max-p50-shift 0.1)
+                      --max-shown-from-event 4 --max-p50-shift 0.1
+                      --max-marker-frames-once-visible 2)
 stickies_recover_test(recover_jump 48 --event jump --duration-s 2.0 --max-recovery-s 0.05 --max-p95 1.0
-                      --max-shown-from-event 4 --max-p50-shift 0.1)
+                      --max-shown-from-event 4 --max-p50-shift 0.1
+                      --max-marker-frames-once-visible 0)
 # The same while the sheet moves on a circle (20 mm radius) all along, so it
 # leaves and comes back moving, or jumps while moving: 1 Hz (125 mm/s) and
 # 4 Hz (500 mm/s, the speed of rig.motion circular). Measured (lock-step):
@@ -310,13 +327,17 @@ stickies_recover_test(recover_jump 48 --event jump --duration-s 2.0 --max-recove
 # 0.82 / 0.94 / 0.93 px; p50 moved by 0.02 / 0.00 / 0.01 / 0.05 px
 # (docs/supervision.md, Re-acquisition).
 stickies_recover_test(recover_leave_circle1 50 --event leave --circle-hz 1 --duration-s 2.5 --max-recovery-s 0.05
-                      --max-p95 1.3 --max-shown-from-event 4 --max-p50-shift 0.1)
+                      --max-p95 1.3 --max-shown-from-event 4 --max-p50-shift 0.1
+                      --max-marker-frames-once-visible 2)
 stickies_recover_test(recover_leave_circle4 51 --event leave --circle-hz 4 --duration-s 2.5 --max-recovery-s 0.05
-                      --max-p95 1.3 --max-shown-from-event 4 --max-p50-shift 0.1)
+                      --max-p95 1.3 --max-shown-from-event 4 --max-p50-shift 0.1
+                      --max-marker-frames-once-visible 2)
 stickies_recover_test(recover_jump_circle1 52 --event jump --circle-hz 1 --duration-s 2.5 --max-recovery-s 0.05
-                      --max-p95 1.3 --max-shown-from-event 4 --max-p50-shift 0.1)
+                      --max-p95 1.3 --max-shown-from-event 4 --max-p50-shift 0.1
+                      --max-marker-frames-once-visible 0)
 stickies_recover_test(recover_jump_circle4 53 --event jump --circle-hz 4 --duration-s 2.5 --max-recovery-s 0.075
-                      --max-p95 1.3 --max-shown-from-event 4 --max-p50-shift 0.1)
+                      --max-p95 1.3 --max-shown-from-event 4 --max-p50-shift 0.1
+                      --max-marker-frames-once-visible 0)
 stickies_recover_test(reinit_failed 49 --event leave --away-s 30 --duration-s 3.0 --expect-failed
                       --set supervisor.reinit.fail_after_s=0.5)
 # Warm standby (docs/supervision.md): kill -9 of a service once the loop

@@ -68,7 +68,8 @@ TrackingConfig parseTrackingConfig(const Config& root) {
     throw ConfigError(f.where("forward_iterations") + ": must be in [0, iterations]");
 
   const Config i = root.sectionOr("init");
-  i.rejectUnknown({"dictionary", "marker_id", "template_size", "min_contrast"});
+  i.rejectUnknown({"dictionary", "marker_id", "template_size", "min_contrast", "motion_compensation",
+                   "max_motion_inconsistency_px"});
   t.init.marker.dictionary = i.get<std::string>("dictionary", t.init.marker.dictionary);
   if (!isKnownArucoDictionary(t.init.marker.dictionary))
     throw ConfigError(i.where("dictionary") + ": unknown ArUco dictionary '" + t.init.marker.dictionary + "'");
@@ -77,6 +78,9 @@ TrackingConfig parseTrackingConfig(const Config& root) {
   t.init.template_size = positive(i, "template_size", t.init.template_size, 1024);
   if (t.init.template_size < 8) throw ConfigError(i.where("template_size") + ": must be >= 8");
   t.init.min_contrast = nonNegative(i, "min_contrast", t.init.min_contrast);
+  t.init.motion.enabled = i.get<bool>("motion_compensation", t.init.motion.enabled);
+  t.init.motion.max_inconsistency_px =
+      nonNegative(i, "max_motion_inconsistency_px", t.init.motion.max_inconsistency_px);
 
   const Config l = root.sectionOr("loss");
   l.rejectUnknown({"max_residual", "max_disagreement_px", "frames", "min_area"});
@@ -84,6 +88,12 @@ TrackingConfig parseTrackingConfig(const Config& root) {
   t.loss.max_disagreement_px = nonNegative(l, "max_disagreement_px", t.loss.max_disagreement_px);
   t.loss.frames = positive(l, "frames", t.loss.frames);
   t.loss.min_area = nonNegative(l, "min_area", t.loss.min_area);
+
+  const Config k = root.sectionOr("lock");
+  k.rejectUnknown({"min_ncc", "frames"});
+  t.lock.min_ncc = nonNegative(k, "min_ncc", t.lock.min_ncc);
+  if (t.lock.min_ncc > 1.0) throw ConfigError(k.where("min_ncc") + ": must be in [0, 1]");
+  t.lock.frames = positive(k, "frames", t.lock.frames);
   return t;
 }
 
