@@ -16,6 +16,7 @@
 #include "support/clock.h"
 #include "support/convert.h"
 #include "support/frame_inbox.h"
+#include "support/frame_lag.h"
 #include "support/frame_source.h"
 #include "support/lcm_node.h"
 #include "support/service_main.h"
@@ -60,6 +61,7 @@ class FiducialService {
     }
     spdlog::info("fiducial_tracker: {} frames, {} tracked, {} dropped, {} outside the region of interest",
                  out_.progress(), tracked_, inbox_.dropped(), inbox_.outsideCrop());
+    spdlog::info("fiducial_tracker: frame lag (to the surface answer), {}", lag_.summary());
     return 0;
   }
 
@@ -123,6 +125,7 @@ class FiducialService {
       return;
     }
     input_utime_ = support::nowUtime();
+    lag_.started(f->exposure_utime, f->receive_utime, input_utime_);
     if (s.status == surface_t::STATUS_INIT_OK) {
       fiducial_prev_ = support::toQuad(s.corners);
       fiducial_seq_ = s.seq;
@@ -166,7 +169,7 @@ class FiducialService {
       return;
     }
     if (!inbox_.covers(s.seq, roi_.x0(), roi_.y0(), roi_.width(), roi_.height())) {
-      answer(s, f, fiducial_t::STATUS_FRAME_DROPPED, "the quads left the frame's region of interest");
+      answer(s, f, fiducial_t::STATUS_FRAME_DROPPED, support::kOutsideCropDetail);
       return;
     }
     const esm::Result r = tracker_.track(roi_, support::polarityOf(f->pattern), surface_now, fiducial_prev_);
@@ -243,6 +246,7 @@ class FiducialService {
   support::Heartbeat heartbeat_;
   support::StampedPublisher<fiducial_t> out_;
   support::FrameInbox inbox_;
+  support::FrameLag lag_;
   FrameRoi roi_;
   FiducialTracker tracker_;
   LossDetector loss_;

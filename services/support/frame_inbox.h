@@ -19,6 +19,10 @@
 
 namespace stickies::support {
 
+/// The detail of a tracker's FRAME_DROPPED answer when its quads were not
+/// inside the frame's inline crop; capture answers it with a whole frame.
+inline constexpr const char* kOutsideCropDetail = "the quads left the frame's region of interest";
+
 /// What a tracker needs of a frame_t, without its strings and vectors.
 struct FrameMeta {
   int64_t seq = -1;

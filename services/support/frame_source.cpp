@@ -5,6 +5,7 @@
 #include <cerrno>
 
 #include "transport/local_bus.h"
+#include "util/loop_mode.h"
 
 namespace stickies::support {
 
@@ -14,6 +15,11 @@ std::string frameTransport(const Config& root) {
   if (mode != "shm" && mode != "inline")
     throw ConfigError(t.where("mode") + ": expected shm or inline, got '" + mode + "'");
   return mode;
+}
+
+bool newestFrameOnly(const Config& root) {
+  const bool realtime = parseLoopMode(root) != LoopMode::kLockstep;
+  return framesOnBulk(root) && root.sectionOr("transport").get<bool>("newest_frame_only", realtime);
 }
 
 int handleBoth(LcmEndpoint& frames, LcmEndpoint& control, int timeout_ms) {

@@ -12,6 +12,11 @@ namespace stickies::support {
 std::string frameTransport(const Config& root);
 /// True when STICKIES_FRAME is on the bulk URL (transport.mode: inline).
 inline bool framesOnBulk(const Config& root) { return frameTransport(root) == "inline"; }
+/// transport.newest_frame_only (inline only; default: true in real time,
+/// false in lock-step, where every frame is answered in order): a tracker
+/// takes only the newest frame of each drain of the bulk URL and answers the
+/// older ones as dropped (support/latest_frame.h).
+bool newestFrameOnly(const Config& root);
 
 /// Waits up to `timeout_ms` for a message on either endpoint and dispatches
 /// everything waiting, `frames` first (a frame can then precede the answers

@@ -16,7 +16,10 @@
 #include "stickies/templates_t.hpp"
 #include "stickies/tracking_status_t.hpp"
 #include "support/clock.h"
+#include "support/convert.h"
+#include "support/frame_lag.h"
 #include "support/frame_source.h"
+#include "support/latest_frame.h"
 #include "support/lcm_node.h"
 #include "support/service_main.h"
 #include "support/stamped_publisher.h"
@@ -58,8 +61,17 @@ class SurfaceService {
     cv::setNumThreads(threads);
     // Inline pixels come on the bulk URL (support/frame_source.h).
     if (support::framesOnBulk(ctx.root)) frames_lcm_.emplace(support::parseLcmUrls(ctx.root).bulk);
-    (frames_lcm_ ? *frames_lcm_ : lcm_).subscribe<frame_t>(
-        ch_.frame, [this](const frame_t& m, int64_t rt) { logic_.onFrame(m, rt, now()); });
+    newest_only_ = support::newestFrameOnly(ctx.root);
+    // Only fiducial frames while tracking may be superseded: an init set is
+    // four consecutive frames, each of them needed.
+    (frames_lcm_ ? *frames_lcm_ : lcm_).subscribe<frame_t>(ch_.frame, [this](const frame_t& m, int64_t rt) {
+      if (newest_only_ && logic_.initialised() && support::isFiducialPattern(m.pattern)) {
+        latest_.put(m, rt);
+        return;
+      }
+      latest_.take(on_frame_);
+      onFrame(m, rt);
+    });
     lcm_.subscribe<fiducial_t>(ch_.fiducial, [this](const fiducial_t& m, int64_t) { logic_.onFiducial(m, now()); });
     lcm_.subscribe<mode_t>(ch_.mode, [this](const mode_t& m, int64_t) { logic_.onMode(m); });
     lcm_.subscribe<templates_t>(ch_.templates, [this](const templates_t& m, int64_t) { logic_.onTemplates(m); });
@@ -70,6 +82,7 @@ class SurfaceService {
     while (!ctx_.stopRequested()) {
       const int timeout_ms = logic_.waiting() ? 1 : 20;
       frames_lcm_ ? support::handleBoth(*frames_lcm_, lcm_, timeout_ms) : lcm_.handle(timeout_ms);
+      latest_.take(on_frame_);
       logic_.tick(now());
       heartbeat_.tick(logic_.answered(), logic_.lastSeq());
       publishStatusIfDue();
@@ -78,10 +91,18 @@ class SurfaceService {
                  "in vain), {} fiducial waits timed out, {} frames dropped, {} outside the region of interest", logic_.answered(),
                  logic_.initialisations(), logic_.reacquired(), logic_.reacquireMisses(),
                  logic_.fiducialWaitsTimedOut(), logic_.framesDropped(), logic_.framesOutsideCrop());
+    spdlog::info("surface_tracker: frame lag, {}; {} superseded (at most {} arrived between two frames handled)",
+                 lag_.summary(), latest_.superseded(), latest_.maxBurst());
     return 0;
   }
 
  private:
+  void onFrame(const frame_t& m, int64_t receive_utime) {
+    const surface_tracker::Now t = now();
+    lag_.started(m.exposure_utime, receive_utime, t.utime);
+    logic_.onFrame(m, receive_utime, t);
+  }
+
   void publishStatusIfDue() {
     const int64_t t = support::monoUs();
     if (logic_.takeStatusChange()) status_due_us_ = 0;
@@ -101,6 +122,10 @@ class SurfaceService {
   support::Heartbeat heartbeat_;
   LcmOutput out_;
   surface_tracker::SurfaceTrackerLogic logic_;
+  bool newest_only_ = false;  ///< transport.newest_frame_only (inline)
+  support::LatestFrame latest_{[this](const frame_t& m, int64_t) { logic_.onFrameSuperseded(m, now()); }};
+  support::LatestFrame::Handler on_frame_{[this](const frame_t& m, int64_t rt) { onFrame(m, rt); }};
+  support::FrameLag lag_;
   int64_t status_due_us_ = 0;
 };
 

@@ -71,6 +71,12 @@ void SurfaceTrackerLogic::onFrame(const frame_t& m, int64_t receive_utime, const
   processTracking(f.seq);
 }
 
+void SurfaceTrackerLogic::onFrameSuperseded(const frame_t& m, const Now& now) {
+  now_ = now;
+  if (pending_ >= 0 && pending_ < m.seq) processTracking(pending_);
+  answer(m.seq, m.exposure_utime, surface_t::STATUS_FRAME_DROPPED, "superseded by a newer frame before it was handled");
+}
+
 void SurfaceTrackerLogic::onFiducial(const fiducial_t& m, const Now& now) {
   now_ = now;
   if (m.status == fiducial_t::STATUS_TRACKED && m.templates_id == templates_id_ &&
@@ -300,7 +306,7 @@ void SurfaceTrackerLogic::processTracking(int64_t seq) {
     return;
   }
   if (!inbox_.covers(seq, roi_.x0(), roi_.y0(), roi_.width(), roi_.height())) {
-    answer(seq, f->exposure_utime, surface_t::STATUS_FRAME_DROPPED, "the quads left the frame's region of interest");
+    answer(seq, f->exposure_utime, surface_t::STATUS_FRAME_DROPPED, support::kOutsideCropDetail);
     return;
   }
   const esm::Result r = tracker_.track(roi_, support::polarityOf(f->pattern), surface_prev, fiducial_prev);

@@ -85,6 +85,10 @@ class SurfaceTrackerLogic {
 
   /// `receive_utime`: when the notification arrived (FrameInbox).
   void onFrame(const frame_t& m, int64_t receive_utime, const Now& now);
+  /// A frame the service did not hand to onFrame() because a newer one came
+  /// in the same drain (support/latest_frame.h): answered FRAME_DROPPED at
+  /// once; a frame waiting for its fiducial is tracked first.
+  void onFrameSuperseded(const frame_t& m, const Now& now);
   void onFiducial(const fiducial_t& m, const Now& now);
   void onMode(const mode_t& m);
   /// STICKIES_TEMPLATES: only a resume (resume = true) is acted on.

@@ -131,6 +131,29 @@ TEST(SurfaceTrackerLogic, TheFiducialWaitEndsAtItsDeadlineOrWithANewerFrame) {
   EXPECT_EQ(t.logic.fiducialWaitsTimedOut(), 1);
 }
 
+TEST(SurfaceTrackerLogic, ASupersededFrameIsAnsweredDroppedAfterTheWaitingOne) {
+  Scene scene;
+  Tracker t;
+  ASSERT_TRUE(t.init(scene, 10));
+  t.frame(scene.fiducialFrame(14, 13), 0);
+  t.frame(scene.fiducialFrame(15, 14), 1000);
+  ASSERT_TRUE(t.logic.waiting());  // 15 waits for the fiducial of 14
+  const size_t before = t.out.surfaces.size();
+  t.logic.onFrameSuperseded(scene.fiducialFrame(16, 15), at(2000));
+  // 15 is tracked first (a newer frame ends the wait), then 16 is a drop.
+  ASSERT_EQ(t.out.surfaces.size(), before + 2);
+  EXPECT_EQ(t.out.surfaces[before].seq, 15);
+  EXPECT_EQ(t.out.surfaces[before].status, kTracked) << t.out.surfaces[before].detail;
+  EXPECT_EQ(t.last().seq, 16);
+  EXPECT_EQ(t.last().status, kDropped);
+  EXPECT_FALSE(t.logic.waiting());
+  // The chain goes on from 15 with the next frame handed over.
+  t.frame(scene.fiducialFrame(17, 16), 3000);
+  t.logic.tick(at(3000 + 2000000));
+  EXPECT_EQ(t.last().seq, 17);
+  EXPECT_EQ(t.last().status, kTracked) << t.last().detail;
+}
+
 TEST(SurfaceTrackerLogic, NoWaitWhenWaitFiducialIsZero) {
   Scene scene;
   SurfaceTrackerConfig c = Tracker::config();
