@@ -26,7 +26,7 @@ run:
 
 transport:
   mode: inline           # pixels in the message: the trackers are on another host
-  crop: {enabled: true, margin_px: 40, max_age_frames: 8}
+  crop: {enabled: true, margin_px: 25, max_age_frames: 8}   # margin beyond the predicted quads: the trackers need 24
 
 projector:
   init_rect_px: [351.5, 223.5, 320, 320]

@@ -285,6 +285,9 @@ set_tests_properties(multihost.realtime_goal PROPERTIES LABELS "multihost;heavy"
                      SKIP_RETURN_CODE 77)
 stickies_loop_test(bad_motion bad-config 29 --set rig.motion=wobble
                    --expect "configs/sim.yaml: rig.plane.motion.type: unknown motion 'wobble'")
+# An inline crop that cannot hold the trackers' own ROI would be refused on every frame.
+stickies_loop_test(bad_crop_margin bad-config 56 --set transport.mode=inline --set transport.crop.margin_px=24
+                   --expect "configs/sim.yaml: transport.crop.margin_px: must exceed the trackers' roi_margin_px (24)")
 
 # Loss and re-initialisation, lock-step: the sheet leaves the
 # camera's view for 0.5 s, or jumps 30 mm; the supervisor's state machine

@@ -21,10 +21,12 @@
 #include "stickies/surface_t.hpp"
 #include "support/clock.h"
 #include "support/convert.h"
+#include "support/frame_inbox.h"
 #include "support/frame_source.h"
 #include "support/lcm_node.h"
 #include "support/service_main.h"
 #include "support/stamped_publisher.h"
+#include "support/tracker_config.h"
 #include "tracking/frame_crop.h"
 #include "transport/frame_ring.h"
 
@@ -47,11 +49,20 @@ CaptureConfig parseCaptureConfig(const Config& root) {
   const Config t = root.sectionOr("transport");
   c.transport = support::frameTransport(root);
   const Config crop = t.sectionOr("crop");
-  crop.rejectUnknown({"enabled", "margin_px", "max_age_frames"});
+  crop.rejectUnknown({"enabled", "margin_px", "max_extra_px", "max_age_frames"});
   c.crop = crop.get<bool>("enabled", c.crop);
   c.crop_settings.margin_px = crop.get<int>("margin_px", c.crop_settings.margin_px);
   if (c.crop_settings.margin_px < 4 || c.crop_settings.margin_px > 1024)
     throw ConfigError(crop.where("margin_px") + ": must be in [4, 1024]");
+  // A crop that does not hold the trackers' own ROI is refused by them on every frame.
+  const int roi_margin = std::max(support::parseRoiMargin(root, "surface_tracker"),
+                                  support::parseRoiMargin(root, "fiducial_tracker"));
+  if (c.crop && c.transport == "inline" && c.crop_settings.margin_px <= roi_margin)
+    throw ConfigError(crop.where("margin_px") + ": must exceed the trackers' roi_margin_px (" +
+                      std::to_string(roi_margin) + ")");
+  c.crop_settings.max_extra_px = crop.get<int>("max_extra_px", c.crop_settings.max_extra_px);
+  if (c.crop_settings.max_extra_px < 0 || c.crop_settings.max_extra_px > 1024)
+    throw ConfigError(crop.where("max_extra_px") + ": must be in [0, 1024]");
   c.crop_settings.max_age_frames = crop.get<int>("max_age_frames", static_cast<int>(c.crop_settings.max_age_frames));
   if (c.crop_settings.max_age_frames < 1 || c.crop_settings.max_age_frames > 10000)
     throw ConfigError(crop.where("max_age_frames") + ": must be in [1, 10000]");
@@ -109,13 +120,21 @@ int runCapture(const support::ServiceContext& ctx) {
   // The trackers' answers say where the quads are, a re-initialisation
   // that whole frames are needed again.
   CropChooser crops(cc.crop_settings);
-  int64_t latest_seq = -1, crop_bytes = 0, crop_frames = 0, full_frames = 0;
+  int64_t latest_seq = -1, crop_bytes = 0, crop_frames = 0, full_frames = 0, missed = 0, crop_margin_sum = 0;
   if (inline_frames && cc.crop) {
     lcm.subscribe<surface_t>(ch.surface, [&](const surface_t& m, int64_t) {
       crops.onSurface(m.seq, m.status == surface_t::STATUS_TRACKED, support::toQuad(m.corners));
+      if (m.status == surface_t::STATUS_FRAME_DROPPED && m.detail == support::kOutsideCropDetail) {
+        crops.onMissed(m.seq);
+        ++missed;
+      }
     });
     lcm.subscribe<fiducial_t>(ch.fiducial, [&](const fiducial_t& m, int64_t) {
       crops.onFiducial(m.seq, m.status == fiducial_t::STATUS_TRACKED, support::toQuad(m.corners));
+      if (m.status == fiducial_t::STATUS_FRAME_DROPPED && m.detail == support::kOutsideCropDetail) {
+        crops.onMissed(m.seq);
+        ++missed;
+      }
     });
     lcm.subscribe<mode_t>(ch.mode, [&](const mode_t& m, int64_t) {
       if (m.mode == mode_t::MODE_INIT) crops.onInitRequest(latest_seq);
@@ -159,6 +178,7 @@ int runCapture(const support::ServiceContext& ctx) {
       }
       (r.full ? full_frames : crop_frames) += 1;
       crop_bytes += r.full ? 0 : r.bytes();
+      crop_margin_sum += r.full ? 0 : crops.marginPx();
     }
     latest_seq = std::max(latest_seq, f.meta->seq);
     frames_out.publish(out, f.meta->seq);
@@ -177,8 +197,11 @@ int runCapture(const support::ServiceContext& ctx) {
   spdlog::info("capture: {} frames published, {} torn, {} dropped by the camera", frames_out.progress(), torn,
                camera->dropped());
   if (inline_frames)
-    spdlog::info("capture: inline on the bulk URL: {} whole frames, {} crops of {:.0f} bytes on average", full_frames,
-                 crop_frames, crop_frames > 0 ? static_cast<double>(crop_bytes) / static_cast<double>(crop_frames) : 0.0);
+    spdlog::info("capture: inline on the bulk URL: {} whole frames, {} crops of {:.0f} bytes on average (margin "
+                 "{:.1f} px on average), {} crops missed by a tracker",
+                 full_frames, crop_frames,
+                 crop_frames > 0 ? static_cast<double>(crop_bytes) / static_cast<double>(crop_frames) : 0.0,
+                 crop_frames > 0 ? static_cast<double>(crop_margin_sum) / static_cast<double>(crop_frames) : 0.0, missed);
   return 0;
 }
 
