@@ -48,6 +48,7 @@ add_library(stickies_common STATIC
   supervision/recording.cpp
   supervision/user_request.cpp
   supervision/standby_policy.cpp
+  supervision/clock_offset.cpp
   util/log.cpp
   util/pgm.cpp
   util/loop_mode.cpp
