@@ -183,7 +183,7 @@ add_subdirectory(bench)
 add_library(stickies_analyze_synth STATIC services/tools/analyze/synth_log.cpp)
 target_include_directories(stickies_analyze_synth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/analyze)
 target_link_libraries(stickies_analyze_synth PUBLIC stickies_lcmtypes ${OpenCV_LIBS})
-add_executable(stickies-analyze-tests services/tools/analyze/test_analyze.cpp
+add_executable(stickies-analyze-tests services/tools/analyze/test_analyze.cpp services/tools/analyze/test_clock_alignment.cpp
                                       services/tools/analyze/test_browser_video.cpp)
 target_link_libraries(stickies-analyze-tests PRIVATE stickies_analyze stickies_analyze_synth GTest::gtest_main)
 stickies_discover_tests(stickies-analyze-tests unit analyze)

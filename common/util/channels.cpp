@@ -25,6 +25,8 @@ const std::vector<std::pair<const char*, std::string Channels::*>>& Channels::ta
       {"supervisor", &Channels::supervisor},
       {"mode_request", &Channels::mode_request},
       {"supervisor_request", &Channels::supervisor_request},
+      {"clock_sync", &Channels::clock_sync},
+      {"clock_offset", &Channels::clock_offset},
   };
   return t;
 }

@@ -41,6 +41,9 @@ struct Channels {
   std::string mode_request = "STICKIES_MODE_REQUEST";
   /// A person's start / stop / restart of one service (`stickies-supervisor --stop NAME`).
   std::string supervisor_request = "STICKIES_SUPERVISOR_REQUEST";
+  /// Clock exchanges between the supervisors of two hosts (clock_sync_t) and their estimates (clock_offset_t).
+  std::string clock_sync = "STICKIES_CLOCK_SYNC";
+  std::string clock_offset = "STICKIES_CLOCK_OFFSET";
 
   /// (config key, member) for every channel, in the order above.
   static const std::vector<std::pair<const char*, std::string Channels::*>>& table();

@@ -161,6 +161,34 @@ def check_report(r, bounds):
     for ch in bounds["channels_published"]:
         if not pub.get(ch):
             fails.append(f"no publish count for {ch}: that host's messages were not counted")
+    fails += check_clocks(r, bounds.get("vision_clock_offset_ms"), bounds.get("cross_host_latencies", True))
+    return fails
+
+
+# Cross-host latencies that the clock offset would make absurd: the answer
+# of the other host must come after the message it answers, and soon.
+CROSS_HOST_LATENCIES = ("surface_in", "controller_in")
+MAX_CROSS_HOST_P50_MS = 50.0
+
+
+def check_clocks(r, injected_ms, latencies=True):
+    """With `injected_ms` added to the vision host's clock: the analysis found it (within the
+    estimate's error bound plus 1 ms) and (`latencies`) the cross-host latencies are in one clock."""
+    if injected_ms is None:
+        return []
+    fails = []
+    clocks = r.get("clocks") or {}
+    shift = (clocks.get("shift_ms") or {}).get("vision")
+    bound = (clocks.get("error_bound_ms") or {}).get("vision") or 0.0
+    if shift is None:
+        fails.append(f"no clock offset for host vision (clocks: {clocks})")
+    elif abs(shift + injected_ms) > bound + 1.0:
+        fails.append(f"vision's clock moved by {shift} ms, expected {-injected_ms} +- {bound + 1.0} ms")
+    lat = r.get("latency_ms") or {}
+    for k in CROSS_HOST_LATENCIES if latencies else ():
+        p50 = (lat.get(k) or {}).get("p50")
+        if p50 is None or not 0.0 <= p50 <= MAX_CROSS_HOST_P50_MS:
+            fails.append(f"latency {k} p50 {p50} ms outside [0, {MAX_CROSS_HOST_P50_MS}]: two clocks mixed")
     return fails
 
 
@@ -206,8 +234,9 @@ def logger_url(url):
     return url + ("&" if "?" in url else "?") + key + str(32 << 20)
 
 
-def run_mode(net, bin_dir, config, out, sets, duration_s, timeout_s):
-    """One run of both hosts into `out`; the report (dict) and the supervisors' exit codes."""
+def run_mode(net, bin_dir, config, out, sets, duration_s, timeout_s, vision_clock_offset_ms=0.0):
+    """One run of both hosts into `out`; the report (dict) and the supervisors' exit codes.
+    `vision_clock_offset_ms` is added to every time stamp of the vision host (STICKIES_CLOCK_OFFSET_US)."""
     shutil.rmtree(out, ignore_errors=True)
     counts = os.path.join(out, "publish_counts")
     rec = os.path.join(out, "recorder")
@@ -227,7 +256,8 @@ def run_mode(net, bin_dir, config, out, sets, duration_s, timeout_s):
         sup = [os.path.join(bin_dir, "stickies-supervisor"), "--config", config, "--no-analyze"]
         for s in sets:
             sup += ["--set", s]
-        vision = procs.start(net.argv("vision", sup + ["--host", "vision"]), os.path.join(out, "vision.log"))
+        vision_env = {"STICKIES_CLOCK_OFFSET_US": str(int(round(vision_clock_offset_ms * 1000)))}
+        vision = procs.start(net.argv("vision", sup + ["--host", "vision"]), os.path.join(out, "vision.log"), vision_env)
         rig = procs.start(net.argv("rig", sup + ["--host", "rig"]), os.path.join(out, "rig.log"))
         try:
             rig_rc = rig.wait(timeout_s)

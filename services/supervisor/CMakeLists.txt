@@ -1,5 +1,6 @@
 add_executable(stickies-supervisor main.cpp supervisor.cpp status_cli.cpp recording.cpp paths.cpp child_process.cpp
-                                   reinit_driver.cpp resume_keeper.cpp hang_watch.cpp systemd_notify.cpp spare_pool.cpp)
+                                   reinit_driver.cpp resume_keeper.cpp hang_watch.cpp systemd_notify.cpp spare_pool.cpp
+                                   clock_sync.cpp)
 target_link_libraries(stickies-supervisor PRIVATE stickies_service_support)
 # sd_notify for the systemd unit (packaging/systemd): optional, without it the
 # supervisor runs as before and Type=notify units do not fit.

@@ -130,6 +130,8 @@ int runLoop(Options o) {
   }
   supervisor::Supervisor sup(children, cfg.policy, channels, *lcm, o.host.empty() ? support::hostName() : o.host,
                             reinit_settings);
+  // One host of several: the time stamps of the others need their offsets.
+  if (!o.host.empty()) sup.enableClockSync();
   int rc = 1;
   if (sup.startAll()) {
     supervisor::notifySystemd("READY=1");

@@ -91,6 +91,7 @@ int Supervisor::run(const std::atomic<bool>& stop) {
     for (int k = 0; k < 200 && lcm_.handle(0) > 0; ++k) {
     }
     if (!reinit_failed_.empty()) enterSafe(reinit_failed_);
+    if (clock_) clock_->tick();
     step();
     if (changed_ || now() - last_status_ >= 0.5) publishStatus();
   }

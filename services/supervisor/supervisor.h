@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "child_process.h"
+#include "clock_sync.h"
 #include "hang_watch.h"
 #include "reinit_driver.h"
 #include "resume_keeper.h"
@@ -57,6 +58,9 @@ class Supervisor {
   /// Stops everything in reverse order (SIGTERM, SIGKILL after each shutdown timeout).
   void stopAll();
 
+  /// Exchanges clocks with the other hosts' supervisors (clock_sync.h); for a supervisor started with --host.
+  void enableClockSync() { clock_.emplace(lcm_, ch_, host_); }
+
   bool mainDone() const { return main_done_; }
   bool safe() const { return safe_; }
 
@@ -99,6 +103,7 @@ class Supervisor {
   std::optional<ResumeKeeper> keeper_;
   std::optional<SparePool> spares_;      ///< warm spares; only with supervisor.standby
   std::optional<HangWatch> hang_watch_;  ///< frame-rate hangs; off with hang_after_ms: 0
+  std::optional<ClockSync> clock_;       ///< the clock exchange between hosts; only with --host
   std::string last_reinit_state_, reinit_failed_;
   std::map<std::string, int64_t> last_request_;  ///< source -> last request id acted on
   bool changed_ = true, done_ = false, safe_ = false, main_done_ = false;

@@ -56,6 +56,19 @@ class MultihostTest(unittest.TestCase):
         self.assertEqual(len(fails), 1)
         self.assertIn("STICKIES_SURFACE", fails[0])
 
+    def test_an_injected_clock_offset_must_be_found_and_taken_off(self):
+        good = report(clocks={"shift_ms": {"vision": -250.2}, "error_bound_ms": {"vision": 0.1}},
+                      latency_ms={"surface_in": {"p50": 0.4}, "controller_in": {"p50": 0.3}})
+        b = {**BOUNDS, "vision_clock_offset_ms": 250.0}
+        self.assertEqual(multihost.check_report(good, b), [])
+        self.assertTrue(multihost.check_report(report(), b))  # no estimate at all
+        off = dict(good, clocks={"shift_ms": {"vision": -240.0}, "error_bound_ms": {"vision": 0.1}})
+        self.assertTrue(any("moved by" in f for f in multihost.check_report(off, b)))
+        mixed = dict(good, latency_ms={"surface_in": {"p50": 250.4}, "controller_in": {"p50": -249.6}})
+        self.assertEqual(len(multihost.check_report(mixed, b)), 2)
+        self.assertEqual(multihost.check_report(mixed, {**b, "cross_host_latencies": False}), [])
+        self.assertEqual(multihost.check_report(mixed, BOUNDS), [])  # nothing injected: not checked
+
     def test_logger_url_gets_at_least_32_mb(self):
         # The URLs of configs/two_hosts.yaml, which opts in with lcm.multi_host: true.
         self.assertEqual(multihost.logger_url("udpm://239.255.76.67:7667?ttl=1&recv_buf_size=4194304"),

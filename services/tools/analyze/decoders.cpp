@@ -5,6 +5,8 @@
 #include <spdlog/spdlog.h>
 
 #include "frame_images.h"
+#include "stickies/clock_offset_t.hpp"
+#include "stickies/clock_sync_t.hpp"
 #include "stickies/fiducial_t.hpp"
 #include "stickies/frame_t.hpp"
 #include "stickies/heartbeat_t.hpp"
@@ -209,6 +211,20 @@ bool decodeMode(const uint8_t* d, int n, const DecodeContext&, RunRecords&) {
   return decodeExact(m, d, n) && finite4x2(m.rect);
 }
 
+bool decodeSupervisor(const uint8_t* d, int n, const DecodeContext&, RunRecords& out) {
+  supervisor_t m{};
+  if (!decodeExact(m, d, n)) return false;
+  for (const child_status_t& c : m.children) out.service_hosts[c.name] = m.host;
+  return true;
+}
+
+bool decodeClockOffset(const uint8_t* d, int n, const DecodeContext&, RunRecords& out) {
+  clock_offset_t m{};
+  if (!decodeExact(m, d, n) || m.error_bound_us < 0) return false;
+  out.clock_offsets[{m.host, m.peer}] = ClockOffsetRecord{m.offset_us, m.error_bound_us, m.samples};
+  return true;
+}
+
 struct Route {
   std::string Channels::*channel;
   Decoder decode;
@@ -234,8 +250,10 @@ const Route kRoutes[] = {
     {&Channels::tracking_status, decodeOnly<tracking_status_t>},
     {&Channels::mode, decodeMode},
     {&Channels::mode_request, decodeMode},
-    {&Channels::supervisor, decodeOnly<supervisor_t>},
+    {&Channels::supervisor, decodeSupervisor},
     {&Channels::supervisor_request, decodeOnly<supervisor_request_t>},
+    {&Channels::clock_sync, decodeOnly<clock_sync_t>},
+    {&Channels::clock_offset, decodeClockOffset},
 };
 
 }  // namespace

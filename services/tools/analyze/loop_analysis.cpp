@@ -87,10 +87,28 @@ void LoopAnalysis::onRun(const std::string& channel, const uint8_t* d, int n) {
   has_run_ = true;
 }
 
-json LoopAnalysis::report() const { return buildReport(records_, run_, opt_); }
+RunRecords LoopAnalysis::aligned(ClockAlignment* how) const {
+  RunRecords r = records_;
+  const ClockAlignment a = alignClocks(r);
+  if (how) *how = a;
+  return r;
+}
+
+json LoopAnalysis::report() const {
+  ClockAlignment a;
+  const RunRecords r = aligned(&a);
+  json rep = buildReport(r, run_, opt_);
+  json clocks = {{"reference_host", a.reference_host}, {"shift_ms", json::object()}, {"error_bound_ms", json::object()},
+                 {"hosts_without_offset", a.unknown_hosts}};
+  for (const auto& [host, us] : a.shift_us) clocks["shift_ms"][host] = static_cast<double>(us) / 1e3;
+  for (const auto& [host, us] : a.error_bound_us) clocks["error_bound_ms"][host] = static_cast<double>(us) / 1e3;
+  rep["clocks"] = clocks;
+  return rep;
+}
 
 void LoopAnalysis::writeCsv(const std::filesystem::path& file) const {
-  writeFramesCsv(file, records_, classifyRun(records_, opt_.gap_threshold_px));
+  const RunRecords r = aligned();
+  writeFramesCsv(file, r, classifyRun(r, opt_.gap_threshold_px));
 }
 
 void LoopAnalysis::writeOutputs(const std::filesystem::path& dir) const {
@@ -100,8 +118,9 @@ void LoopAnalysis::writeOutputs(const std::filesystem::path& dir) const {
     std::ofstream out(dir / "report.json");
     out << r.dump(2) << '\n';
   }
-  const auto frames = classifyRun(records_, opt_.gap_threshold_px);
-  writeFramesCsv(dir / "frames.csv", records_, frames);
+  const RunRecords records = aligned();
+  const auto frames = classifyRun(records, opt_.gap_threshold_px);
+  writeFramesCsv(dir / "frames.csv", records, frames);
   std::map<int64_t, bool> tracking;
   for (const auto& [seq, c] : frames) tracking[seq] = c.tracking;
   const auto prefer = [&](int64_t s) {

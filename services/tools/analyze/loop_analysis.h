@@ -19,6 +19,7 @@
 
 #include "options.h"
 #include "records.h"
+#include "clock_alignment.h"
 #include "report.h"
 #include "util/channels.h"
 
@@ -49,6 +50,8 @@ class LoopAnalysis {
 
  private:
   void onRun(const std::string& channel, const uint8_t* data, int size);
+  /// The records with every host's stamps in capture's host's clock (clock_alignment.h).
+  RunRecords aligned(ClockAlignment* how = nullptr) const;
 
   Options opt_;
   RunRecords records_;

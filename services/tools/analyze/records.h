@@ -9,6 +9,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace stickies::analyze {
@@ -98,6 +99,13 @@ struct TemplatesRecord {
 };
 
 /// Messages received on one channel, and how many of them were malformed.
+/// A supervisor's last estimate of another host's clock (clock_offset_t).
+struct ClockOffsetRecord {
+  int64_t offset_us = 0;       ///< the peer's clock minus the estimating host's
+  int64_t error_bound_us = 0;
+  int32_t samples = 0;
+};
+
 struct ChannelCount {
   int64_t count = 0, malformed = 0;
 };
@@ -111,6 +119,8 @@ struct RunRecords {
   int64_t resumes = 0;     ///< templates republished with resume = true
   int64_t reacquired = 0;  ///< initialisations that re-acquired the last surface
   std::map<std::string, std::vector<BeatRecord>> beats;  ///< by service name, in arrival order
+  std::map<std::string, std::string> service_hosts;  ///< service -> host, from the supervisors' status
+  std::map<std::pair<std::string, std::string>, ClockOffsetRecord> clock_offsets;  ///< (host, peer) -> the last estimate
   FrameImages* images = nullptr;  ///< observer and recorded camera pixels (not owned)
 };
 
