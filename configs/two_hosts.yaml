@@ -6,7 +6,7 @@
 #   vision:  build/bin/stickies-supervisor --config configs/two_hosts.yaml --host vision
 # Frames cross the network inside STICKIES_FRAME (transport: inline) on the
 # bulk URL, so no shared memory is needed between the hosts: while the sheet
-# is tracked only the crop around the trackers' last quads (transport.crop),
+# is tracked only the crop around the trackers' predicted quads (transport.crop),
 # whole frames while initialising. scripts/multihost runs this file on three
 # network namespaces (docs/multihost.md).
 #
