@@ -404,7 +404,9 @@ TEST(Channels, DefaultsOverridesAndErrors) {
   EXPECT_EQ(d.supervisor, "STICKIES_SUPERVISOR");
   EXPECT_EQ(d.mode_request, "STICKIES_MODE_REQUEST");
   EXPECT_EQ(d.supervisor_request, "STICKIES_SUPERVISOR_REQUEST");
-  EXPECT_EQ(Channels::table().size(), 19u);
+  EXPECT_EQ(d.clock_sync, "STICKIES_CLOCK_SYNC");
+  EXPECT_EQ(d.clock_offset, "STICKIES_CLOCK_OFFSET");
+  EXPECT_EQ(Channels::table().size(), 21u);
   Config c = Config::parse("lcm:\n  channels:\n    truth: T2\n", "sim.yaml");
   EXPECT_EQ(parseChannels(c).truth, "T2");
   EXPECT_EQ(parseChannels(c).surface, "STICKIES_SURFACE");
