@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "stickies/child_status_t.hpp"
+#include "stickies/clock_offset_t.hpp"
+#include "stickies/clock_sync_t.hpp"
 #include "stickies/fiducial_t.hpp"
 #include "stickies/frame_t.hpp"
 #include "stickies/heartbeat_t.hpp"
@@ -63,6 +65,8 @@ bool recode(const Bytes& in, Bytes& out) {
 using Recoder = bool (*)(const Bytes&, Bytes&);
 const std::map<std::string, Recoder> kRecoders = {
     {"child_status_t", recode<stickies::child_status_t>},
+    {"clock_offset_t", recode<stickies::clock_offset_t>},
+    {"clock_sync_t", recode<stickies::clock_sync_t>},
     {"fiducial_t", recode<stickies::fiducial_t>},
     {"frame_t", recode<stickies::frame_t>},
     {"heartbeat_t", recode<stickies::heartbeat_t>},
