@@ -40,14 +40,9 @@ Quad CropChooser::Track::at(int64_t at_seq) const {
 void CropChooser::onSurface(int64_t seq, bool tracked, const Quad& corners) {
   if (!tracked || !finiteQuad(corners) || seq <= surface_.seq) return;
   const bool after_init = init_pending_ && seq > init_after_seq_;
-  const Prediction& p = predicted_[static_cast<size_t>(seq) % predicted_.size()];
-  if (p.seq == seq && !after_init) {
-    double e = 0;
-    for (size_t i = 0; i < corners.size(); ++i) e = std::max(e, (p.surface[i] - corners[i]).norm());
-    error_px_ = std::max(0.9 * error_px_, e);
-  } else {
-    error_px_ *= 0.9;
-  }
+  error_px_ *= 0.9;
+  const Prediction& p = predicted_surface_[static_cast<size_t>(seq) % predicted_surface_.size()];
+  if (p.seq == seq && !after_init) observeError(p.quad, corners);
   surface_.add(seq, corners, s_.max_age_frames);
   if (after_init) {
     init_pending_ = false;
@@ -59,9 +54,16 @@ void CropChooser::onSurface(int64_t seq, bool tracked, const Quad& corners) {
   }
 }
 
+void CropChooser::observeError(const Quad& predicted, const Quad& q) {
+  double e = 0;
+  for (size_t i = 0; i < q.size(); ++i) e = std::max(e, (predicted[i] - q[i]).norm());
+  error_px_ = std::max(error_px_, e);
+}
+
 void CropChooser::onFiducial(int64_t seq, bool tracked, const Quad& corners) {
-  if (!tracked) return;
-  fiducial_.add(seq, corners, s_.max_age_frames);
+  if (!tracked || !fiducial_.add(seq, corners, s_.max_age_frames)) return;
+  const Prediction& p = predicted_fiducial_[static_cast<size_t>(seq) % predicted_fiducial_.size()];
+  if (p.seq == seq) observeError(p.quad, corners);
 }
 
 void CropChooser::onMissed(int64_t) {
@@ -105,11 +107,13 @@ CropRect CropChooser::choose(int64_t seq, int width, int height) {
   add(surface_.at(seq - 1));
   const Quad now = surface_.at(seq);
   add(now);
-  predicted_[static_cast<size_t>(seq) % predicted_.size()] = Prediction{seq, now};
+  predicted_surface_[static_cast<size_t>(seq) % predicted_surface_.size()] = Prediction{seq, now};
+  // Both trackers start from their last tracked fiducial: of seq - 1 at the latest.
   if (fiducial_.seq >= 0 && seq - fiducial_.seq <= s_.max_age_frames) {
     add(fiducial_.last);
-    add(fiducial_.at(seq - 1));
-    add(fiducial_.at(seq));
+    const Quad before = fiducial_.at(seq - 1);
+    add(before);
+    predicted_fiducial_[static_cast<size_t>(seq - 1) % predicted_fiducial_.size()] = Prediction{seq - 1, before};
   }
   const int margin = marginPx();
   // Clamped before the casts, so that absurd corners stay defined.

@@ -6,16 +6,19 @@
 // will start from, predicted, grown by a margin and clipped to the image.
 // For frame `seq` the surface tracker starts from its last tracked poses
 // (of seq - 1 when it keeps up, older when it skipped frames) and the
-// fiducial tracker from the surface of seq; capture knows the answers of
-// some frames before. So each quad (the surface, and the fiducial when
-// recent) is extrapolated from its last two answers at constant velocity
-// per frame to seq - 1 and to seq, and the box covers the last answer and
-// both predictions (at a constant velocity, every pose in between). The margin is `margin_px` (which must exceed the
+// fiducial tracker from the surface of seq and its last fiducial; capture
+// knows the answers of some frames before. So each quad is extrapolated
+// from its last two answers at constant velocity per frame: the surface to
+// seq - 1 and seq, the fiducial (when recent) to seq - 1. The box covers the
+// last answers and those predictions (at a constant velocity, every pose in
+// between). The margin is `margin_px` (which must exceed the
 // trackers' roi_margin_px) plus twice the recent prediction error, at most
 // `max_extra_px` more. The error is that of the crops themselves: when the
-// answer for a frame comes, its largest corner distance from the surface
-// predicted for that frame when its crop was chosen; it decays by 10 % per
-// answer. A re-initialisation forgets the velocities
+// surface or fiducial answer for a frame comes, its largest corner distance
+// from the quad predicted for that frame when a crop was chosen (the
+// surface for the crop of that frame, the fiducial for the crop of the next
+// one; the fiducial follows the commands, which change speed when the sheet
+// does); it decays by 10 % per surface answer. A re-initialisation forgets the velocities
 // and the error.
 //
 // The whole frame otherwise: before the first tracked surface, from a
@@ -91,10 +94,12 @@ class CropChooser {
   Track surface_, fiducial_;
   /// The surface predicted for the last frames cropped, by seq % size.
   struct Prediction {
-    int64_t seq = -1;
-    Quad surface{};
+    int64_t seq = -1;  ///< the frame predicted
+    Quad quad{};
   };
-  std::array<Prediction, 32> predicted_{};
+  /// Raises the error to the largest corner distance of `q` from `predicted`.
+  void observeError(const Quad& predicted, const Quad& q);
+  std::array<Prediction, 32> predicted_surface_{}, predicted_fiducial_{};
   double error_px_ = 0;
   int64_t init_after_seq_ = -1;  ///< full frames until a surface tracked in a frame after this
   bool init_pending_ = false;

@@ -3,7 +3,9 @@
 // frame's arrival in the process (LCM's receive time) to the tracker
 // starting on it (the queue), and from its exposure to then (the age: the
 // same clock on one host; across hosts it includes the offset between
-// their clocks). A growing queue is a tracker that fell behind.
+// their clocks). A growing queue is a tracker that fell behind. With an
+// injected STICKIES_CLOCK_OFFSET_US both include it: LCM's receive times
+// are not shifted.
 // Samples go into storage reserved at construction (no allocation per
 // frame); past `capacity` frames only the count grows.
 #include <cstddef>

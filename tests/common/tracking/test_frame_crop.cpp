@@ -190,6 +190,23 @@ TEST(FrameCrop, TheErrorIsThatOfTheCropsPredictionForLateAnswers) {
   EXPECT_GT(c.marginPx(), 28 + 2);
 }
 
+TEST(FrameCrop, AFiducialOffItsPredictionWidensTheMarginToo) {
+  CropSettings s;
+  s.margin_px = 25;
+  CropChooser c(s);
+  for (int64_t seq = 1; seq <= 3; ++seq) {
+    c.onSurface(seq, true, square(200, 200, 100));
+    c.onFiducial(seq, true, square(200, 200, 100));
+  }
+  c.choose(5, kW, kH);  // predicts the fiducial of frame 4 (the trackers start from it)
+  EXPECT_EQ(c.marginPx(), 25);
+  c.onFiducial(4, true, square(206, 200, 100));  // the command sped up: 6 px off the still prediction
+  EXPECT_NEAR(c.predictionErrorPx(), 6.0, 1e-9);
+  EXPECT_EQ(c.marginPx(), 25 + 12);
+  c.onSurface(4, true, square(200, 200, 100));  // a surface as predicted keeps the error (decayed)
+  EXPECT_NEAR(c.predictionErrorPx(), 5.4, 1e-9);
+}
+
 TEST(FrameCrop, AMissedCropGivesOneWholeFrameThenWiderCrops) {
   CropChooser c(CropSettings{});
   c.onSurface(1, true, square(100, 100, 50));
@@ -224,8 +241,9 @@ TEST(FrameCrop, TheFiducialIsPredictedToo) {
     c.onFiducial(seq, true, square(300 + 4.0 * static_cast<double>(seq), 200, 20));  // outside the surface, moving
   }
   const CropRect r = c.choose(9, kW, kH);
-  EXPECT_TRUE(inside(square(300 + 4.0 * 8, 200, 20), r, s.margin_px));
-  EXPECT_TRUE(inside(square(300 + 4.0 * 9, 200, 20), r, s.margin_px));
+  EXPECT_TRUE(inside(square(300 + 4.0 * 5, 200, 20), r, s.margin_px));  // the last answer
+  EXPECT_TRUE(inside(square(300 + 4.0 * 8, 200, 20), r, s.margin_px));  // predicted for seq - 1
+  EXPECT_FALSE(inside(square(300 + 4.0 * 9, 200, 20), r, s.margin_px));  // no tracker starts from frame 9's fiducial
 }
 
 }  // namespace
