@@ -53,6 +53,7 @@ add_executable(stickies-unit-tests
   common/supervision/test_watchdog_feed.cpp
   common/supervision/test_user_request.cpp
   common/supervision/test_standby_policy.cpp
+  common/supervision/test_clock_offset.cpp
   common/util/test_loop_mode.cpp
   common/util/test_stats.cpp
   common/tracking/test_frame_pattern.cpp
@@ -77,7 +78,8 @@ gtest_discover_tests(stickies-alloc-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS
 
 # svc::LcmEndpoint over real LCM with the local bus (every message once, no
 # allocation on the steady path) and the process allocation counter.
-add_executable(stickies-endpoint-tests services/support/test_lcm_endpoint.cpp services/support/test_stamped_publish.cpp)
+add_executable(stickies-endpoint-tests services/support/test_lcm_endpoint.cpp services/support/test_stamped_publish.cpp
+               services/support/test_latest_frame.cpp)
 target_link_libraries(stickies-endpoint-tests PRIVATE stickies_service_support GTest::gtest_main)
 gtest_discover_tests(stickies-endpoint-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
@@ -185,7 +187,7 @@ add_subdirectory(bench)
 add_library(stickies_analyze_synth STATIC services/tools/analyze/synth_log.cpp)
 target_include_directories(stickies_analyze_synth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/analyze)
 target_link_libraries(stickies_analyze_synth PUBLIC stickies_lcmtypes ${OpenCV_LIBS})
-add_executable(stickies-analyze-tests services/tools/analyze/test_analyze.cpp
+add_executable(stickies-analyze-tests services/tools/analyze/test_analyze.cpp services/tools/analyze/test_clock_alignment.cpp
                                       services/tools/analyze/test_browser_video.cpp)
 target_link_libraries(stickies-analyze-tests PRIVATE stickies_analyze stickies_analyze_synth GTest::gtest_main)
 stickies_discover_tests(stickies-analyze-tests unit analyze)
@@ -298,6 +300,9 @@ set_tests_properties(multihost.realtime_goal PROPERTIES LABELS "multihost;heavy"
                      SKIP_RETURN_CODE 77)
 stickies_loop_test(bad_motion bad-config 29 --set rig.motion=wobble
                    --expect "configs/sim.yaml: rig.plane.motion.type: unknown motion 'wobble'")
+# An inline crop that cannot hold the trackers' own ROI would be refused on every frame.
+stickies_loop_test(bad_crop_margin bad-config 56 --set transport.mode=inline --set transport.crop.margin_px=24
+                   --expect "configs/sim.yaml: transport.crop.margin_px: must exceed the trackers' roi_margin_px (24)")
 
 # Loss and re-initialisation, lock-step: the sheet leaves the
 # camera's view for 0.5 s, or jumps 30 mm; the supervisor's state machine
