@@ -1,11 +1,16 @@
 #include "aravis_session.h"
 
+#include <arpa/inet.h>
+#include <dirent.h>
+#include <netinet/in.h>
 #include <pthread.h>
 #include <sched.h>
 #include <sys/resource.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 
 #include <arv.h>
@@ -129,6 +134,36 @@ void setStreamProperty(ArvStream* s, const char* name, int value) {
   g_object_set(s, name, value, nullptr);
 }
 
+/// The receive buffer of this process's UDP socket bound to local `port`
+/// set to `bytes` now. Aravis applies its fixed socket buffer only when the
+/// first frame's first packet is read, so that frame meets the kernel's
+/// default (~208 KB, less than one 640x480 frame) and loses packets when the
+/// stream thread wakes late. Aravis keeps the socket private: it is found
+/// among our descriptors by its port. False when none matched or the kernel
+/// refused.
+bool presizeStreamSocket(uint16_t port, int bytes) {
+  DIR* d = opendir("/proc/self/fd");
+  if (!d) return false;
+  bool done = false;
+  while (const dirent* e = readdir(d)) {
+    char* end = nullptr;
+    const long fd = std::strtol(e->d_name, &end, 10);
+    if (end == e->d_name || *end != '\0' || fd == dirfd(d)) continue;
+    int type = 0;
+    socklen_t len = sizeof type;
+    if (getsockopt(static_cast<int>(fd), SOL_SOCKET, SO_TYPE, &type, &len) != 0 || type != SOCK_DGRAM) continue;
+    sockaddr_in a{};
+    len = sizeof a;
+    if (getsockname(static_cast<int>(fd), reinterpret_cast<sockaddr*>(&a), &len) != 0 || a.sin_family != AF_INET ||
+        ntohs(a.sin_port) != port)
+      continue;
+    done = setsockopt(static_cast<int>(fd), SOL_SOCKET, SO_RCVBUF, &bytes, sizeof bytes) == 0;
+    break;
+  }
+  closedir(d);
+  return done;
+}
+
 }  // namespace
 
 std::unique_ptr<AravisSession> AravisSession::open(const AravisConfig& c) {
@@ -227,6 +262,10 @@ std::unique_ptr<AravisSession> AravisSession::open(const AravisConfig& c) {
                       c.packet_resend ? ARV_GV_STREAM_PACKET_RESEND_ALWAYS : ARV_GV_STREAM_PACKET_RESEND_NEVER);
     setStreamProperty(s->stream_, "packet-timeout", c.packet_timeout_us);
     setStreamProperty(s->stream_, "frame-retention", c.frame_retention_us);
+    if (c.socket_buffer_fixed && !presizeStreamSocket(arv_gv_stream_get_port(ARV_GV_STREAM(s->stream_)),
+                                                      c.socket_buffer_bytes))
+      spdlog::warn("capture: aravis: the stream socket's buffer could not be set before the first frame (Aravis "
+                   "sets it at that frame's first packet)");
   }
   // Preallocated and touched now: first touches of fresh pages cost on the
   // frame path (DESIGN, measured facts).

@@ -19,8 +19,11 @@
 // the default 5 kHz), and a second trigger before the first was served
 // would merge with it: frames are queued and the trigger re-armed per frame.
 //
-// Heartbeats start once a client acquires (and got a warm-up frame), so rig_sim (rig.wait_for: ...,
+// Heartbeats start once a client acquires, so rig_sim (rig.wait_for: ...,
 // aravis_bridge) renders its first frame only when the camera path is up.
+// Only rig frames are sent: no frame without a rig exposure (a client that
+// counts frame ids, as the projector_state pattern source does, would be
+// shifted by one).
 #include <deque>
 #include <mutex>
 #include <optional>
@@ -161,39 +164,22 @@ int runBridge(const support::ServiceContext& ctx) {
     if (staged.queue.size() == 1) staged.arm();
   });
 
+  // Every frame sent is one rig exposure, as a triggered camera sends one
+  // frame per trigger: the client's frame ids count the rig's frames from 1.
+  // (The client sizes its socket buffer before the first frame, so that
+  // frame is not lost to the kernel's default buffer.)
   bool acquiring = false;
-  int64_t warmups = 0;
   while (!ctx.stopRequested()) {
     lcm.handle(20);
     const bool now_acquiring = arv_fake_camera_get_acquisition_status(fake) != 0;
-    if (now_acquiring && !acquiring) {
-      // Aravis applies the stream's fixed socket buffer when the first
-      // frame's leader arrives, so the first frame meets the kernel's default
-      // (~208 KB, less than a 300 KB frame): on a loaded machine the first
-      // two rig frames were lost (measured). A black warm-up frame with an
-      // id no rig frame has this early (seq 65534) goes first; the client
-      // counts it as unmatched. Heartbeats start after it.
-      guint32 w = 0, h = 0;
-      arv_fake_camera_read_register(fake, ARV_FAKE_CAMERA_REGISTER_WIDTH, &w);
-      arv_fake_camera_read_register(fake, ARV_FAKE_CAMERA_REGISTER_HEIGHT, &h);
-      std::lock_guard<std::mutex> lk(staged.mu);
-      Staged::Frame f;
-      f.width = static_cast<int>(w);
-      f.height = static_cast<int>(h);
-      f.pixels.assign(static_cast<size_t>(w) * h, 0);
-      f.seq = 65534;
-      staged.queue.push_front(std::move(f));
-      if (staged.queue.size() == 1) staged.arm();
-      ++warmups;
-      spdlog::info("aravis_bridge: a client acquires ({}x{}): warm-up frame", w, h);
-    }
+    if (now_acquiring && !acquiring) spdlog::info("aravis_bridge: a client acquires");
     acquiring = now_acquiring;
     int64_t served;
     {
       std::lock_guard<std::mutex> lk(staged.mu);
       served = staged.served;
     }
-    if (acquiring && served >= warmups) heartbeat.tick(announced, served - warmups);
+    if (acquiring) heartbeat.tick(announced, served);
   }
   {
     std::lock_guard<std::mutex> lk(staged.mu);

@@ -43,15 +43,12 @@ add_test(NAME devices.camera.aravis_state_loop
                  --set capture.aravis.pattern_source=projector_state
                  --max-p95 1.3 --max-p50 0.7 --max-tracking-rms 0.9 --max-misaligned-shown 10
                  --min-tracked-fraction 0.97 --max-dropped 0)
-set_tests_properties(devices.camera.aravis_state_loop PROPERTIES LABELS "devices;heavy" RESOURCE_LOCK stickies_gige_lo RUN_SERIAL TRUE
+# RUN_SERIAL like every loop test. It was out of the default run while the
+# bridge sent a warm-up frame that sometimes reached capture and anchored its
+# seq count one frame early (docs/camera.md); the bridge now sends only rig
+# frames and capture sizes its socket buffer before the first one.
+set_tests_properties(devices.camera.aravis_state_loop PROPERTIES LABELS devices RESOURCE_LOCK stickies_gige_lo RUN_SERIAL TRUE
                      TIMEOUT 150 FIXTURES_REQUIRED stickies_arv_rings)
-# RUN_SERIAL like every loop test: beside another loop on the two cores, the
-# bridge's warm-up frame (seq 65534) sometimes reaches capture, and on the
-# projector_state path its frame id then shifts every later frame's seq by
-# one against the rig's (401 frames, alignment p50 1.4 px): a known race of
-# the twin's start-up, not yet fixed. It failed about one run in two, serial
-# too, so aravis_state_loop is out of the default run (label heavy) until the
-# warm-up frame no longer anchors the seq count; aravis_state_recover stays.
 # Re-initialisation on that path: the sheet leaves the view for 0.5 s; the
 # init frames the projector shows again are mapped from its reports too.
 add_test(NAME devices.camera.aravis_state_recover
