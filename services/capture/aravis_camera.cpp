@@ -47,6 +47,7 @@ AravisCamera::AravisCamera(const AravisConfig& cfg, support::LcmEndpoint& lcm, c
 }
 
 AravisCamera::~AravisCamera() {
+  if (session_) dropPending();
   {
     std::lock_guard<std::mutex> lk(mu_);
     stop_ = true;
@@ -212,13 +213,15 @@ void AravisCamera::spin(int timeout_ms) {
     const int64_t left = end - support::monoUs();
     if (!session_) {
       if (left > 0) waitLcm(std::min<int64_t>(left, 10000));
+    } else if (pending_.buffer) {
+      // A frame waits for the report of what was shown: LCM only, no new
+      // buffer before it (frames go out in order), and spin() returns on
+      // time so that the service keeps its heartbeat meanwhile.
+      if (!retryPending() && left > 0) waitLcm(std::min<int64_t>(left, 1000));
     } else {
       ArvBuffer* b = session_->pop(std::clamp<int64_t>(left, 0, kPopSliceUs));
-      if (b) {
-        onBuffer(b);
-        session_->push(b);
-      }
-      checkHealth();
+      if (b && onBuffer(b)) session_->push(b);
+      if (session_) checkHealth();
     }
     if (support::monoUs() >= end) break;
   }
@@ -230,7 +233,7 @@ void AravisCamera::spin(int timeout_ms) {
   status_.tick(static_cast<int64_t>(delivered), seq_, state());
 }
 
-void AravisCamera::onBuffer(ArvBuffer* b) {
+bool AravisCamera::onBuffer(ArvBuffer* b) {
   const ArvBufferStatus st = arv_buffer_get_status(b);
   if (st != ARV_BUFFER_STATUS_SUCCESS) {
     uint64_t n;
@@ -244,7 +247,7 @@ void AravisCamera::onBuffer(ArvBuffer* b) {
     if (failed_logged_++ < 10 || n % 1000 == 0)
       spdlog::warn("capture: aravis: frame {} dropped: buffer {} ({} failed buffers so far)", arv_buffer_get_frame_id(b),
                    statusName(st), n);
-    return;
+    return true;
   }
   last_frame_us_ = support::monoUs();
   starved_ = false;
@@ -270,7 +273,7 @@ void AravisCamera::onBuffer(ArvBuffer* b) {
                     lastError());
       format_reported_ = true;
     }
-    return;
+    return true;
   }
 
   FrameFacts f;
@@ -316,34 +319,60 @@ void AravisCamera::onBuffer(ArvBuffer* b) {
   meta_.exposure_us = static_cast<float>(session_->exposureUs());
   meta_.gain = 1.0f;  // the configured operating point
   bool retry = false;
-  bool ok = mapper_->map(f, meta_, &retry);
-  // The report of what was shown (rig_sim's metadata, the projector's state)
-  // and the frame race each other; give LCM a moment.
-  const int64_t until = support::monoUs() + static_cast<int64_t>(mapper_->waitMs()) * 1000;
-  while (!ok && retry && support::monoUs() < until) {
-    waitLcm(1000);
-    ok = mapper_->retryMap(f, meta_, &retry);
-  }
-  if (!ok && retry) ok = mapper_->giveUp(f, meta_);
+  const bool ok = mapper_->map(f, meta_, &retry);
   seq_ = f.seq;
-  if (!ok) {
+  Pending p{b, f, px, w, h, stride, 0};
+  if (!ok && retry && mapper_->waitMs() > 0) {
+    // The report of what was shown (rig_sim's metadata, the projector's
+    // state) and the frame race each other: the frame waits for it, and
+    // spin() goes on handling LCM (retryPending).
+    p.until_us = support::monoUs() + static_cast<int64_t>(mapper_->waitMs()) * 1000;
+    pending_ = p;
+    return false;
+  }
+  finish(p, ok || (retry && mapper_->giveUp(f, meta_)));
+  return true;
+}
+
+bool AravisCamera::retryPending() {
+  Pending& p = pending_;
+  bool retry = false;
+  bool ok = mapper_->retryMap(p.facts, meta_, &retry);
+  if (!ok && retry && support::monoUs() < p.until_us) return false;
+  if (!ok && retry) ok = mapper_->giveUp(p.facts, meta_);
+  finish(p, ok);
+  ArvBuffer* b = p.buffer;
+  pending_ = Pending{};
+  session_->push(b);
+  return true;
+}
+
+void AravisCamera::finish(const Pending& p, bool mapped) {
+  if (!mapped) {
     std::lock_guard<std::mutex> lk(mu_);
     if (counters_.unmatched++ % 100 == 0)
-      spdlog::warn("capture: aravis: frame id {} matches no {} metadata ({} so far): dropped", f.frame_id,
+      spdlog::warn("capture: aravis: frame id {} matches no {} metadata ({} so far): dropped", p.facts.frame_id,
                    toString(cfg_.pattern_source), counters_.unmatched);
     return;
   }
-  meta_.width = static_cast<int16_t>(w);
-  meta_.height = static_cast<int16_t>(h);
+  meta_.width = static_cast<int16_t>(p.width);
+  meta_.height = static_cast<int16_t>(p.height);
   CapturedFrame out;
   out.meta = &meta_;
-  out.pixels = px;
-  out.width = w;
-  out.height = h;
-  out.stride = stride;
+  out.pixels = p.pixels;
+  out.width = p.width;
+  out.height = p.height;
+  out.stride = p.stride;
   if (sink_) sink_(out);
   std::lock_guard<std::mutex> lk(mu_);
   ++counters_.delivered;
+}
+
+void AravisCamera::dropPending() {
+  if (!pending_.buffer) return;
+  finish(pending_, false);  // its session goes: counted as unmatched
+  session_->push(pending_.buffer);
+  pending_ = Pending{};
 }
 
 void AravisCamera::checkHealth() {
@@ -378,6 +407,7 @@ void AravisCamera::checkHealth() {
 
 void AravisCamera::disconnect(const std::string& why) {
   spdlog::error("capture: aravis: camera lost: {}; reconnecting", why);
+  dropPending();
   {
     std::lock_guard<std::mutex> lk(mu_);
     ++counters_.disconnects;

@@ -63,7 +63,19 @@ class AravisCamera final : public CameraBackend {
   void adopt();
   void drainLcm();
   void waitLcm(int64_t us);
-  void onBuffer(ArvBuffer* b);
+  /// A frame to the sink; false when it waits for a report (pending_: the buffer is kept).
+  bool onBuffer(ArvBuffer* b);
+  struct Pending {
+    ArvBuffer* buffer = nullptr;  ///< kept from the stream until the frame is finished
+    FrameFacts facts;
+    const uint8_t* pixels = nullptr;
+    int width = 0, height = 0, stride = 0;
+    int64_t until_us = 0;         ///< monotonic: give up waiting for the report then
+  };
+  /// Maps the waiting frame again; true when it is finished (delivered or dropped, buffer pushed back).
+  bool retryPending();
+  void finish(const Pending& p, bool mapped);
+  void dropPending();
   void checkHealth();
   void disconnect(const std::string& why);
   int8_t state() const;
@@ -101,6 +113,7 @@ class AravisCamera final : public CameraBackend {
   bool format_reported_ = false;
   uint64_t failed_logged_ = 0;
   int8_t last_pattern_ = -1;
+  Pending pending_;
 };
 
 }  // namespace stickies::capture

@@ -36,7 +36,7 @@ capture:
     # devices.camera.aravis_state_loop): the camera counts the bridge's
     # triggers, frame id 1 = rig frame 0 = slot 0. Lock-step: the rig waits
     # for the loop, so a report late by a loaded CPU is worth waiting for.
-    projector_state: {slot_from: counter, report_wait_ms: 200}  # < the 1 s liveness timeout: capture does not heartbeat while it waits
+    projector_state: {slot_from: counter, report_wait_ms: 200}  # capture heartbeats while a frame waits
     exposure_us: 400
     gain: 1              # the fake's GainRaw; the pixels come from the rig anyway
     frame_timeout_ms: 2000  # lock-step: the rig may wait for commands that long
