@@ -57,6 +57,7 @@ add_executable(stickies-unit-tests
   common/tracking/test_frame_crop.cpp
   common/device/test_shown_history.cpp
   common/device/test_exposure_map.cpp
+  common/device/test_board_sequencer.cpp
 )
 target_link_libraries(stickies-unit-tests PRIVATE stickies_test_support GTest::gtest_main)
 target_compile_definitions(stickies-unit-tests PRIVATE STICKIES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

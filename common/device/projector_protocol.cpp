@@ -13,10 +13,11 @@ constexpr size_t kCmdLinkSeq = 8, kCmdMode = 12, kCmdFlags = 13, kCmdReserved = 
                  kCmdContentH = 32, kCmdFiducial = 68, kCmdInitRect = 100, kCmdCrc = 132;
 // Status offsets.
 constexpr size_t kStStatusSeq = 8, kStAppliedLinkSeq = 12, kStBinaryFrame = 16, kStAppliedFrameSeq = 24,
-                 kStMode = 32, kStPhase = 33, kStTemperature = 34, kStFaults = 36, kStRejected = 40, kStCrc = 44;
+                 kStMode = 32, kStPhase = 33, kStTemperature = 34, kStFaults = 36, kStRejected = 40,
+                 kStShownFrameSeq = 44, kStShownSince = 52, kStSequenceStart = 60, kStCrc = 68;
 // Header (both frames).
 constexpr size_t kMagic = 0, kVersion = 4, kLength = 6;
-static_assert(kCmdCrc + 4 == kCommandSize && kStCrc + 4 == kStatusSize);
+static_assert(kCmdCrc + 4 == kCommandSize && kStCrc + 4 == kStatusSize && kStSequenceStart + 8 == kStCrc);
 static_assert(kCmdInitRect + 8 * 4 == kCmdCrc && kCmdFiducial + 8 * 4 == kCmdInitRect &&
               kCmdContentH + 9 * 4 == kCmdFiducial);
 
@@ -66,9 +67,10 @@ bool allInRange(const std::array<float, N>& a) {
 
 // Magic, version, length and CRC of a frame of `size` bytes.
 WireError checkEnvelope(std::span<const uint8_t> b, size_t size, uint32_t magic) {
+  // Another version first: its frames may have another size.
+  if (const uint16_t v = claimedVersion(b, magic); v != 0 && v != kProtocolVersion) return WireError::kVersion;
   if (b.size() != size) return WireError::kSize;
   if (get<uint32_t>(&b[kMagic]) != magic) return WireError::kMagic;
-  if (get<uint16_t>(&b[kVersion]) != kProtocolVersion) return WireError::kVersion;
   if (get<uint16_t>(&b[kLength]) != size) return WireError::kLength;
   if (get<uint32_t>(&b[size - 4]) != crc32(b.first(size - 4))) return WireError::kCrc;
   return WireError::kOk;
@@ -103,6 +105,11 @@ const char* toString(WireError e) {
   return "unknown error";
 }
 
+uint16_t claimedVersion(std::span<const uint8_t> b, uint32_t magic) {
+  if (b.size() < kLength || get<uint32_t>(&b[kMagic]) != magic) return 0;
+  return get<uint16_t>(&b[kVersion]);
+}
+
 uint32_t crc32(std::span<const uint8_t> bytes) {
   uint32_t c = 0xFFFFFFFFu;
   for (uint8_t b : bytes) c = kCrcTable[(c ^ b) & 0xFFu] ^ (c >> 8);
@@ -131,7 +138,9 @@ WireError validate(const BoardStatus& s) {
       (s.temperature_centi_c < kTemperatureMinCentiC || s.temperature_centi_c > kTemperatureMaxCentiC))
     return WireError::kTemperature;
   if (s.faults & ~fault::kFaultMask) return WireError::kFaultBits;
-  if (s.applied_frame_seq < kLocalSeq) return WireError::kRange;
+  if (s.applied_frame_seq < kLocalSeq || s.shown_frame_seq < kLocalSeq) return WireError::kRange;
+  if (s.shown_since_binary_frame > s.binary_frame || s.sequence_start_binary_frame > s.binary_frame)
+    return WireError::kRange;
   return WireError::kOk;
 }
 
@@ -165,6 +174,9 @@ WireError encode(const BoardStatus& s, StatusFrame& out) {
   put<int16_t>(p + kStTemperature, s.temperature_centi_c);
   put<uint32_t>(p + kStFaults, s.faults);
   put<uint32_t>(p + kStRejected, s.rejected);
+  put<int64_t>(p + kStShownFrameSeq, s.shown_frame_seq);
+  put<uint64_t>(p + kStShownSince, s.shown_since_binary_frame);
+  put<uint64_t>(p + kStSequenceStart, s.sequence_start_binary_frame);
   put<uint32_t>(p + kStCrc, crc32(std::span<const uint8_t>(p, kStCrc)));
   return WireError::kOk;
 }
@@ -201,6 +213,9 @@ WireError decodeStatus(std::span<const uint8_t> b, BoardStatus& out) {
   s.temperature_centi_c = get<int16_t>(&b[kStTemperature]);
   s.faults = get<uint32_t>(&b[kStFaults]);
   s.rejected = get<uint32_t>(&b[kStRejected]);
+  s.shown_frame_seq = get<int64_t>(&b[kStShownFrameSeq]);
+  s.shown_since_binary_frame = get<uint64_t>(&b[kStShownSince]);
+  s.sequence_start_binary_frame = get<uint64_t>(&b[kStSequenceStart]);
   if (const WireError e = validate(s); e != WireError::kOk) return e;
   out = s;
   return WireError::kOk;

@@ -23,9 +23,13 @@ namespace stickies::device {
 
 inline constexpr uint32_t kCommandMagic = 0x434B5453;  ///< bytes "STKC"
 inline constexpr uint32_t kStatusMagic = 0x534B5453;   ///< bytes "STKS"
-inline constexpr uint16_t kProtocolVersion = 2;  ///< 2: the command's flags byte (content hidden)
+/// 2: the command's flags byte (content hidden); 3: the status names the
+/// command in effect, the binary frame it was first shown at and where its
+/// pattern sequence starts.
+inline constexpr uint16_t kProtocolVersion = 3;
 inline constexpr size_t kCommandSize = 136;
-inline constexpr size_t kStatusSize = 48;
+inline constexpr size_t kStatusSize = 72;
+inline constexpr size_t kStatusSizeV2 = 48;  ///< an older board's status, refused by its version
 inline constexpr float kMaxCoordinatePx = 32768.0f;
 inline constexpr int16_t kTemperatureUnknown = INT16_MIN;
 inline constexpr int16_t kTemperatureMinCentiC = -4000;  ///< -40.00 degC
@@ -67,6 +71,10 @@ struct BoardCommand {
   bool operator==(const BoardCommand&) const = default;
 };
 
+/// The protocol version a frame claims (bytes 4-5) when it starts with
+/// `magic`; 0 for a frame too short or of another kind (for error messages).
+uint16_t claimedVersion(std::span<const uint8_t> bytes, uint32_t magic);
+
 /// What a status carries.
 struct BoardStatus {
   uint32_t status_seq = 0;        ///< board's counter, +1 per status sent
@@ -78,6 +86,11 @@ struct BoardStatus {
   int16_t temperature_centi_c = kTemperatureUnknown;
   uint32_t faults = 0;            ///< fault:: bits
   uint32_t rejected = 0;          ///< commands the board refused since power-on
+  // Version 3: the state on the mirrors at binary_frame. HOLD changes none
+  // of these; a command applied but not shown yet is not in effect.
+  int64_t shown_frame_seq = kStartupSeq;       ///< frame_seq of the command in effect (power-on: kStartupSeq, BLANK)
+  uint64_t shown_since_binary_frame = 0;       ///< first binary frame it was shown at, <= binary_frame
+  uint64_t sequence_start_binary_frame = 0;    ///< its pattern sequence starts here (TRACK: an F frame; INIT: WHITE), <= binary_frame
   bool operator==(const BoardStatus&) const = default;
 };
 
@@ -115,8 +128,10 @@ WireError validate(const BoardStatus& s);
 WireError encode(const BoardCommand& c, CommandFrame& out);
 WireError encode(const BoardStatus& s, StatusFrame& out);
 
-/// Checks size, magic, version, length, CRC, reserved bytes, then the
-/// fields; `out` is untouched unless kOk.
+/// Checks magic and version (a frame of another version is kVersion
+/// whatever its size: an older board's 48-byte status is named as such),
+/// size, length, CRC, reserved bytes, then the fields; `out` is untouched
+/// unless kOk.
 WireError decodeCommand(std::span<const uint8_t> bytes, BoardCommand& out);
 WireError decodeStatus(std::span<const uint8_t> bytes, BoardStatus& out);
 

@@ -39,13 +39,14 @@ ShownHistoryBuilder::Outcome ShownHistoryBuilder::onReport(const DeviceReport& r
     n.first_binary_frame = r.first_binary_frame;
     n.sequence_start_binary_frame = r.sequence_start_binary_frame;
     n.utime = r.utime;
+    // The device's power-on state needs no command: nothing is shown (the
+    // projector's start-up INIT, forwarded with the same seq, may still be
+    // on its way).
+    const bool power_on = e.empty() && r.cmd_seq == kStartupSeq && r.mode == BoardMode::kBlank;
     const auto f = std::find_if(forwarded_.rbegin(), forwarded_.rend(),
                                 [&](const Forwarded& c) { return c.seq == r.cmd_seq; });
-    if (f == forwarded_.rend()) {
-      // The device's power-on state needs no command: nothing is shown.
-      const bool power_on = e.empty() && r.cmd_seq == kStartupSeq && r.mode == BoardMode::kBlank;
-      if (!power_on) return drop(Outcome::kUnknownSeq);
-    } else {
+    if (!power_on) {
+      if (f == forwarded_.rend()) return drop(Outcome::kUnknownSeq);
       if (f->mode != r.mode) return drop(Outcome::kModeMismatch);
       if (r.mode == BoardMode::kTrack) n.fiducial = f->fiducial;
       if (r.mode == BoardMode::kInit) n.init_rect = f->init_rect;
@@ -60,6 +61,17 @@ ShownHistoryBuilder::Outcome ShownHistoryBuilder::onReport(const DeviceReport& r
   history_.known_to = r.binary_frame + 1;
   history_.known_to_utime = r.utime;
   return same ? Outcome::kSameState : Outcome::kAdded;
+}
+
+DeviceReport reportOfStatus(const BoardStatus& s, int64_t utime) {
+  DeviceReport r;
+  r.utime = utime;
+  r.binary_frame = static_cast<int64_t>(s.binary_frame);
+  r.mode = s.mode;
+  r.cmd_seq = s.shown_frame_seq;
+  r.first_binary_frame = static_cast<int64_t>(s.shown_since_binary_frame);
+  r.sequence_start_binary_frame = static_cast<int64_t>(s.sequence_start_binary_frame);
+  return r;
 }
 
 const char* toString(ShownHistoryBuilder::Outcome o) {

@@ -53,6 +53,10 @@ struct DeviceReport {
   int64_t sequence_start_binary_frame = 0;
 };
 
+/// A version-3 USB status as a report: the state in effect at its binary
+/// frame (docs/projector-protocol.md), received at host time `utime` (us).
+DeviceReport reportOfStatus(const BoardStatus& s, int64_t utime);
+
 /// The shown states, oldest first, and how far the device has vouched for them.
 /// A vector, not a deque: kept to a few entries and reserved once, it
 /// allocates nothing per report (a deque allocates a block every few pushes).

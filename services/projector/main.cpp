@@ -3,6 +3,8 @@
 // decided by projector_logic.h (without LCM or a clock, so that tests reach
 // every decision); this file wires it to LCM, the clock and the backend
 // (projector_backend.h), and reports STICKIES_PROJECTOR_STATE.
+#include <algorithm>
+
 #include <spdlog/spdlog.h>
 
 #include "projector_backend.h"
@@ -21,25 +23,30 @@ namespace {
 
 projector::Now now() { return {support::monoUs(), support::nowUtime()}; }
 
-/// The backend, and STICKIES_PROJECTOR_STATE after every command it took and
-/// after every device report (with the shown-state history built from them).
+/// The backend, and STICKIES_PROJECTOR_STATE after every command it took and,
+/// with projector.state_per_report, after every device report that moved
+/// the shown-state history on (the history rides along either way).
 class LcmDevice : public projector::ProjectorDevice {
  public:
-  LcmDevice(projector::ProjectorBackend& backend, support::LcmEndpoint& lcm, const std::string& channel)
-      : backend_(backend), lcm_(lcm), channel_(channel) {}
+  LcmDevice(projector::ProjectorBackend& backend, support::LcmEndpoint& lcm, const std::string& channel,
+            bool per_report)
+      : backend_(backend), lcm_(lcm), channel_(channel), per_report_(per_report) {}
   bool apply(projector_cmd_t& cmd) override {
     cmd.forward_utime = support::nowUtime();
-    if (!backend_.apply(cmd)) return false;
+    // Recorded even when the device does not take it now: the usb link
+    // re-sends the last mode once the board is connected, and the board's
+    // report of it must find its geometry here.
     if (cmd.mode >= 0 && cmd.mode < static_cast<int8_t>(device::kModeCount))
       shown_.onForwarded(static_cast<device::BoardMode>(cmd.mode), cmd.seq, support::toQuad(cmd.fiducial_corners),
                          support::toQuad(cmd.init_rect));
-    return true;
+    return backend_.apply(cmd);
   }
   void report(const projector_state_t& state) override {
     msg_ = state;
     publish();
   }
-  /// Takes the backend's device reports; publishes the state again when one moved the history on.
+  /// Takes the backend's device reports; publishes the state again when one
+  /// moved the history on and per_report is set.
   void takeReports() {
     device::DeviceReport r;
     bool moved = false;
@@ -53,7 +60,7 @@ class LcmDevice : public projector::ProjectorDevice {
                      r.binary_frame, device::toString(o), shown_.dropped());
       }
     }
-    if (moved) publish();
+    if (moved && per_report_) publish();
   }
   int64_t reportsDropped() const { return shown_.dropped(); }
 
@@ -68,6 +75,7 @@ class LcmDevice : public projector::ProjectorDevice {
   projector::ProjectorBackend& backend_;
   support::LcmEndpoint& lcm_;
   std::string channel_;
+  bool per_report_;
   static constexpr size_t kShownKept = 16;  ///< capture keeps a longer history of its own (aravis_pattern.cpp)
   projector_state_t msg_{};
   device::ShownHistoryBuilder shown_{kShownKept};
@@ -82,7 +90,7 @@ class ProjectorService {
         lcm_(support::parseLcmUrls(ctx.root).control),
         heartbeat_(lcm_, ch_.heartbeat, ctx.name),
         backend_(projector::makeProjectorBackend(ctx.root.sectionOr("projector"), lcm_, ch_)),
-        device_(*backend_, lcm_, ch_.projector_state),
+        device_(*backend_, lcm_, ch_.projector_state, cfg_.state_per_report),
         logic_(cfg_, device_) {
     lcm_.subscribe<projector_cmd_t>(ch_.projector_cmd,
                                     [this](const projector_cmd_t& m, int64_t) { logic_.onCommand(m, now()); });
@@ -92,13 +100,14 @@ class ProjectorService {
   int run() {
     const projector::ProjectorConfig& cfg = cfg_;
     spdlog::info("projector: backend {}, init rectangle at ({:.1f}, {:.1f}), content hidden after {} ms and blanked "
-                 "after {} ms without commands", backend_->describe(), cfg.init_rect[0].x(), cfg.init_rect[0].y(),
-                 cfg.hide_after_ms, cfg.watchdog_ms);
+                 "after {} ms without commands; state published after every command{}", backend_->describe(),
+                 cfg.init_rect[0].x(), cfg.init_rect[0].y(), cfg.hide_after_ms, cfg.watchdog_ms,
+                 cfg.state_per_report ? " and every device report" : "");
     logic_.start(now());
     while (!ctx_.stopRequested()) {
       const projector::Now t = now();
       logic_.tick(t);
-      lcm_.handle(logic_.waitMs(t.mono_us));
+      lcm_.handle(std::min(logic_.waitMs(t.mono_us), backend_->pollIntervalMs()));
       backend_->poll();
       device_.takeReports();
       heartbeat_.tick(logic_.state().received, logic_.state().cmd_seq);

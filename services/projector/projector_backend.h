@@ -25,11 +25,15 @@ class ProjectorBackend {
   virtual int64_t binaryFrame() const { return -1; }
   /// The oldest device report not taken yet (what it shows, since which
   /// binary frame); false when there is none, or the backend's device does
-  /// not report what it shows (the usb board's version-2 status does not).
+  /// not report what it shows (the window backend).
   virtual bool takeReport(device::DeviceReport&) { return false; }
   /// Called on every turn of the service loop (at least every 20 ms): device
   /// events, status reads, window redraws. Never blocks for long.
   virtual void poll() {}
+  /// The longest the service may wait between poll()s, ms: a device whose
+  /// reports arrive outside LCM (the usb board's status) needs them soon,
+  /// since a capture mapping exposures waits for them.
+  virtual int pollIntervalMs() const { return 20; }
   virtual std::string describe() const = 0;
 };
 

@@ -25,6 +25,10 @@ ProjectorConfig parseProjectorConfig(const Config& root) {
   if (!(c.hide_after_ms >= 0)) throw ConfigError(p.where("hide_after_ms") + ": must be >= 0");
   c.startup_quiet_ms = p.get<double>("startup_quiet_ms", lockstep ? 0.0 : 100.0);
   if (!(c.startup_quiet_ms >= 0)) throw ConfigError(p.where("startup_quiet_ms") + ": must be >= 0");
+  const Config cap = root.sectionOr("capture");
+  const bool maps_reports = cap.get<std::string>("backend", "sim") == "aravis" &&
+                            cap.sectionOr("aravis").get<std::string>("pattern_source", "projector_state") != "sim";
+  c.state_per_report = p.get<bool>("state_per_report", maps_reports);
   if (lockstep) c.watchdog_ms = c.hide_after_ms = 0;  // wall time means nothing in lock-step
   return c;
 }

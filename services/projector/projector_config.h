@@ -13,10 +13,17 @@ struct ProjectorConfig {
   double watchdog_ms = 100;     ///< no command this long in TRACK: blank (0 = off)
   double hide_after_ms = 10;    ///< no command this long in TRACK: content hidden, fiducial kept (0 = off)
   double startup_quiet_ms = 0;  ///< listen this long for commands before announcing the init frames
+  /// Publish STICKIES_PROJECTOR_STATE after every device report that moved
+  /// the shown history on, not only after every command: only a capture that
+  /// maps exposures from the reports (aravis, pattern_source projector_state
+  /// or line_status) waits for them.
+  bool state_per_report = false;
 };
 
 /// projector.{margin_px, max_condition, max_corner_step_px, watchdog_ms,
-/// hide_after_ms, startup_quiet_ms} and the projector geometry; ConfigError
+/// hide_after_ms, startup_quiet_ms, state_per_report} and the projector
+/// geometry (state_per_report defaults to true exactly when capture.backend
+/// is aravis with a pattern_source other than sim); ConfigError
 /// naming the key for a value out of range. In lock-step the watchdogs are
 /// off (wall time means nothing there) and startup_quiet_ms defaults to 0,
 /// in real time to 100.

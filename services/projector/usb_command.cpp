@@ -21,4 +21,20 @@ device::BoardCommand toBoardCommand(const projector_cmd_t& cmd, uint32_t link_se
   return b;
 }
 
+projector_cmd_t fromBoardCommand(const device::BoardCommand& b) {
+  projector_cmd_t c{};
+  c.seq = b.frame_seq;
+  c.mode = static_cast<int8_t>(b.mode);
+  c.request_id = b.request_id;
+  c.content_hidden = (b.flags & device::kFlagContentHidden) != 0;
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k) c.content_h[r][k] = b.content_h[3 * r + k];
+  for (int i = 0; i < 4; ++i)
+    for (int k = 0; k < 2; ++k) {
+      c.fiducial_corners[i][k] = b.fiducial_corners[2 * i + k];
+      c.init_rect[i][k] = b.init_rect[2 * i + k];
+    }
+  return c;
+}
+
 }  // namespace stickies::projector

@@ -1,5 +1,5 @@
 #pragma once
-// projector_cmd_t -> the board's command (device/projector_protocol.h).
+// projector_cmd_t <-> the board's command (device/projector_protocol.h).
 // Only the fields the mode uses are copied (float32, projector px); the
 // others go out as zeros, as the protocol requires, so a HOLD that stands
 // in for a rejected command never carries its NaNs to the board.
@@ -19,5 +19,10 @@ static_assert(projector_cmd_t::MODE_TRACK == static_cast<int>(device::BoardMode:
 /// link_seq is the connection's counter (+1 per command sent). The result
 /// may still fail device::validate (mode out of range, NaN, too far out).
 device::BoardCommand toBoardCommand(const projector_cmd_t& cmd, uint32_t link_seq);
+
+/// What a board received, as the projector command it stands for (seq,
+/// mode, request id, content hidden, the fields the mode uses; the rest
+/// zero): the twin's board hands it to the virtual rig's projector.
+projector_cmd_t fromBoardCommand(const device::BoardCommand& b);
 
 }  // namespace stickies::projector

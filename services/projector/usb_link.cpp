@@ -77,6 +77,7 @@ UsbBoardLink::UsbBoardLink(const UsbConfig& cfg)
   in_.link = this;
   in_.transfer = libusb_alloc_transfer(0);
   in_.buffer.assign(kInBufferBytes, 0);
+  reports_.reserve(kReportsKept);
   queue_.resize(static_cast<size_t>(cfg_.queue_depth));
   if (libusb_has_capability(LIBUSB_CAP_HAS_HOTPLUG)) {
     const int r = libusb_hotplug_register_callback(
@@ -276,12 +277,15 @@ void UsbBoardLink::handleStatus(const uint8_t* data, int length) {
   const device::WireError e = device::decodeStatus(std::span<const uint8_t>(data, static_cast<size_t>(length)), s);
   if (e != device::WireError::kOk) {
     ++stats_.status_invalid;
-    if (length < static_cast<int>(device::kStatusSize)) ++stats_.status_short;
+    if (e == device::WireError::kSize && length < static_cast<int>(device::kStatusSize)) ++stats_.status_short;
     if (worthLogging(stats_.status_invalid)) {
-      if (e == device::WireError::kVersion && length >= 6)
-        spdlog::error("usb: the board speaks protocol version {}, this host version {} (docs/projector-protocol.md); "
-                      "its status is ignored and it refuses our commands: update the board or the host",
-                      data[4] | data[5] << 8, device::kProtocolVersion);
+      if (e == device::WireError::kVersion)
+        spdlog::error("usb: the board speaks protocol version {}, this host version {} (docs/projector-protocol.md; "
+                      "version 3's status says what the board shows since which binary frame); its status is "
+                      "ignored and it refuses our commands: update the board's firmware or the host",
+                      device::claimedVersion(std::span<const uint8_t>(data, static_cast<size_t>(length)),
+                                             device::kStatusMagic),
+                      device::kProtocolVersion);
       else
         spdlog::warn("usb: status of {} bytes ignored: {} ({} so far)", length, device::toString(e),
                      stats_.status_invalid);
@@ -299,6 +303,16 @@ void UsbBoardLink::handleStatus(const uint8_t* data, int length) {
     last_faults_ = s.faults;
   }
   status_ = s;
+  if (reports_.size() == kReportsKept) reports_.erase(reports_.begin());  // nobody took them: the oldest goes
+  reports_.push_back({s, std::chrono::system_clock::now()});
+}
+
+bool UsbBoardLink::takeStatus(device::BoardStatus& out, std::chrono::system_clock::time_point& received) {
+  if (reports_.empty()) return false;
+  out = reports_.front().status;
+  received = reports_.front().received;
+  reports_.erase(reports_.begin());
+  return true;
 }
 
 // --- connection ------------------------------------------------------------

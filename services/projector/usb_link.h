@@ -60,6 +60,9 @@ class UsbBoardLink {
   bool connected() const { return state_ == State::kConnected; }
   /// The last valid status of this connection; empty while disconnected.
   const std::optional<device::BoardStatus>& status() const { return status_; }
+  /// The oldest valid status not taken yet, with the host time it was read
+  /// (kept: the last kReportsKept); false when none is waiting.
+  bool takeStatus(device::BoardStatus& out, std::chrono::system_clock::time_point& received);
   const Stats& stats() const { return stats_; }
   bool hotplugAvailable() const { return hotplug_ != 0; }
   /// "1209:0001 serial X, connected" and the like.
@@ -116,6 +119,12 @@ class UsbBoardLink {
   uint32_t link_seq_ = 0;
   std::optional<device::BoardCommand> last_mode_;  // the last non-HOLD command, re-sent on connect
   std::optional<device::BoardStatus> status_;
+  struct Received {
+    device::BoardStatus status;
+    std::chrono::system_clock::time_point received;
+  };
+  static constexpr size_t kReportsKept = 64;
+  std::vector<Received> reports_;  // reserved once: no allocation per status
   uint32_t last_faults_ = 0;
   bool close_requested_ = false, clear_halt_out_ = false, clear_halt_in_ = false, hotplug_arrived_ = false;
   bool status_silent_ = false;

@@ -14,6 +14,15 @@ int64_t UsbProjector::binaryFrame() const {
   return s ? static_cast<int64_t>(s->binary_frame) : -1;
 }
 
+bool UsbProjector::takeReport(device::DeviceReport& out) {
+  device::BoardStatus s;
+  std::chrono::system_clock::time_point at;
+  if (!link_.takeStatus(s, at)) return false;
+  out = device::reportOfStatus(
+      s, std::chrono::duration_cast<std::chrono::microseconds>(at.time_since_epoch()).count());
+  return true;
+}
+
 std::unique_ptr<UsbProjector> makeUsbProjectorFor(const Config& p) {
   return std::make_unique<UsbProjector>(parseUsbConfig(p.sectionOr("usb")));
 }

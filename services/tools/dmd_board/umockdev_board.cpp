@@ -1,9 +1,10 @@
-// The fake board of fake_board.h. usbdevfs as the kernel presents it to
+// The board of umockdev_board.h. usbdevfs as the kernel presents it to
 // libusb: SUBMITURB hands over a URB (its buffer resolved through umockdev,
 // so a client in another process works too), REAPURBNDELAY returns one
 // finished URB or EAGAIN, DISCARDURB cancels (reaped with -ENOENT), and a
 // halted endpoint fails every URB with -EPIPE until CLEAR_HALT.
-#include "fake_board.h"
+#include "umockdev_board.h"
+#include "device/board_sequencer.h"
 
 #include <linux/usbdevice_fs.h>
 #include <sys/ioctl.h>
@@ -23,7 +24,7 @@
 #include <stdexcept>
 #include <thread>
 
-namespace stickies::test {
+namespace stickies::dmd_board {
 
 int64_t nowNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
@@ -87,7 +88,7 @@ struct PendingUrb {
   int length() const { return buffer ? buffer->data_len : 0; }
 };
 
-struct FakeBoard::Impl {
+struct UmockdevBoard::Impl {
   Options opt;
   UMockdevTestbed* testbed = nullptr;
   UMockdevIoctlBase* handler = nullptr;
@@ -102,9 +103,11 @@ struct FakeBoard::Impl {
   std::deque<std::unique_ptr<PendingUrb>> done, pending_in, pending_out, discarded;
 
   // The board's own state.
-  device::BoardMode mode = device::BoardMode::kBlank;
-  uint32_t applied_link_seq = 0, status_seq = 0, rejected = 0, faults = 0;
-  int64_t applied_frame_seq = 0;
+  device::BoardSequencer sequencer;  // what is on the mirrors since which binary frame
+  UmockdevBoard::Mirrors shown;      // mirrors_from_show: the same, from show()
+  int64_t last_frame_seq = 0;        // of the last valid command received
+  std::vector<device::BoardCommand> fresh;  // valid commands not taken yet
+  uint32_t last_link_seq = 0, status_seq = 0, rejected = 0, faults = 0;
   int64_t power_on_ns = 0, last_status_ns = 0;
   bool status_due = false;
   bool halted_out = false, halted_in = false, stall_next_out = false, stall_next_in = false, silent = false;
@@ -341,22 +344,30 @@ struct FakeBoard::Impl {
     r.error = device::decodeCommand(r.bytes, r.command);
     if (r.error == device::WireError::kOk) {
       // link_seq 1 opens a new session (the host reconnected): not a gap.
-      if (r.command.link_seq != applied_link_seq + 1 && r.command.link_seq != 1) faults |= device::fault::kSequenceGap;
-      if (r.command.mode != device::BoardMode::kHold) mode = r.command.mode;
-      applied_link_seq = r.command.link_seq;
-      applied_frame_seq = r.command.frame_seq;
+      if (r.command.link_seq != last_link_seq + 1 && r.command.link_seq != 1) faults |= device::fault::kSequenceGap;
+      last_link_seq = r.command.link_seq;
+      last_frame_seq = r.command.frame_seq;
+      fresh.push_back(r.command);
+      if (!opt.mirrors_from_show)
+        sequencer.onCommand(r.command, binaryFrame(r.recv_ns));  // answered once it is on the mirrors
     } else {
       ++rejected;
       faults |= device::fault::kCommandRejected;
+      status_due = true;
     }
-    status_due = true;
-    received.push_back(std::move(r));
+    if (opt.keep_record) received.push_back(std::move(r));
     u.actual = u.length();
+  }
+
+  /// The board's counter at steady time `ns`.
+  uint64_t binaryFrame(int64_t ns) const {
+    return static_cast<uint64_t>(double(ns - power_on_ns) * 1e-9 * opt.binary_fps);
   }
 
   // Answers the oldest waiting IN URB when a status is due.
   void serveStatus() {
     const int64_t now = nowNs();
+    if (!opt.mirrors_from_show && sequencer.advance(binaryFrame(now))) status_due = true;
     if (silent || pending_in.empty()) return;
     if (!status_due && now - last_status_ns < int64_t(opt.status_period_ms) * 1000000) return;
     std::unique_ptr<PendingUrb> u = std::move(pending_in.front());
@@ -370,12 +381,22 @@ struct FakeBoard::Impl {
     }
     device::BoardStatus s;
     s.status_seq = ++status_seq;
-    s.applied_link_seq = applied_link_seq;
-    s.applied_frame_seq = applied_frame_seq;
-    s.binary_frame = static_cast<uint64_t>(double(now - power_on_ns) * 1e-9 * opt.binary_fps);
-    s.mode = mode;
-    s.phase = mode == device::BoardMode::kTrack ? (s.binary_frame % 2 ? device::Phase::kNotF : device::Phase::kF)
-                                                : device::Phase::kNone;
+    if (opt.mirrors_from_show) {
+      s.binary_frame = shown.binary_frame;
+      s.applied_link_seq = last_link_seq;
+      s.applied_frame_seq = last_frame_seq;
+      s.mode = shown.mode;
+      s.shown_frame_seq = shown.frame_seq;
+      s.shown_since_binary_frame = shown.since;
+      s.sequence_start_binary_frame = shown.sequence_start;
+      const int64_t per = opt.binary_per_slot;
+      const int64_t n = static_cast<int64_t>(shown.binary_frame) / per - static_cast<int64_t>(shown.sequence_start) / per;
+      s.phase = shown.mode != device::BoardMode::kTrack ? device::Phase::kNone
+                                                        : (n % 2 == 0 ? device::Phase::kF : device::Phase::kNotF);
+    } else {
+      s.binary_frame = binaryFrame(now);
+      sequencer.fill(s, s.binary_frame);
+    }
     s.temperature_centi_c = 4200;
     s.faults = faults;
     s.rejected = rejected;
@@ -391,7 +412,7 @@ struct FakeBoard::Impl {
       ++bad_sent;
     } else {
       faults &= ~(device::fault::kSequenceGap | device::fault::kCommandRejected);  // "since the last status"
-      status_sent.push_back(s);
+      if (opt.keep_record) status_sent.push_back(s);
       status_due = false;
     }
     last_status_ns = now;
@@ -420,13 +441,13 @@ struct FakeBoard::Impl {
   }
 };
 
-FakeBoard::FakeBoard(Options options) : impl_(std::make_unique<Impl>()) {
+UmockdevBoard::UmockdevBoard(Options options) : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.opt = std::move(options);
   m.testbed = umockdev_testbed_new();
   if (!umockdev_in_mock_environment()) {
     g_clear_object(&m.testbed);
-    throw std::runtime_error("FakeBoard needs the umockdev preload: run the test under umockdev-wrapper");
+    throw std::runtime_error("UmockdevBoard needs the umockdev preload: run the test under umockdev-wrapper");
   }
   m.ctx = g_main_context_new();
   m.loop = g_main_loop_new(m.ctx, FALSE);
@@ -443,7 +464,7 @@ FakeBoard::FakeBoard(Options options) : impl_(std::make_unique<Impl>()) {
   });
 }
 
-FakeBoard::~FakeBoard() {
+UmockdevBoard::~UmockdevBoard() {
   Impl& m = *impl_;
   m.inLoop([&m] {
     {
@@ -464,7 +485,7 @@ FakeBoard::~FakeBoard() {
   g_main_context_unref(m.ctx);
 }
 
-void FakeBoard::plug() {
+void UmockdevBoard::plug() {
   Impl& m = *impl_;
   std::string devnode, syspath;
   {
@@ -477,9 +498,8 @@ void FakeBoard::plug() {
     devnode = m.devnode = node;
     syspath = m.syspath = sys;
     m.plugged = true;
-    m.mode = device::BoardMode::kBlank;  // power-on state
-    m.applied_link_seq = 0;
-    m.applied_frame_seq = 0;
+    m.sequencer = device::BoardSequencer(m.opt.binary_per_slot);  // power-on state: BLANK
+    m.last_link_seq = 0;
     m.status_seq = 0;
     m.faults = 0;
     m.status_due = false;
@@ -511,7 +531,7 @@ void FakeBoard::plug() {
   });
 }
 
-void FakeBoard::unplug() {
+void UmockdevBoard::unplug() {
   Impl& m = *impl_;
   std::string syspath;
   {
@@ -532,70 +552,91 @@ void FakeBoard::unplug() {
   m.inLoop([&] { umockdev_testbed_remove_device(m.testbed, ("/sys" + syspath).c_str()); });
 }
 
-bool FakeBoard::plugged() const {
+bool UmockdevBoard::plugged() const {
   std::lock_guard<std::mutex> l(impl_->mu);
   return impl_->plugged;
 }
-void FakeBoard::stallNextCommand() {
+void UmockdevBoard::stallNextCommand() {
   std::lock_guard<std::mutex> l(impl_->mu);
   impl_->stall_next_out = true;
 }
-void FakeBoard::stallNextStatus() {
+void UmockdevBoard::stallNextStatus() {
   std::lock_guard<std::mutex> l(impl_->mu);
   impl_->stall_next_in = true;
 }
-void FakeBoard::sendBadReply(BadReply kind) {
+void UmockdevBoard::sendBadReply(BadReply kind) {
   std::lock_guard<std::mutex> l(impl_->mu);
   impl_->bad_replies.push_back(kind);
 }
-void FakeBoard::setSilent(bool silent) {
+void UmockdevBoard::setSilent(bool silent) {
   std::lock_guard<std::mutex> l(impl_->mu);
   impl_->silent = silent;
 }
-void FakeBoard::setStuck(bool stuck) {
+void UmockdevBoard::setStuck(bool stuck) {
   std::lock_guard<std::mutex> l(impl_->mu);
   impl_->stuck = stuck;
 }
-std::vector<FakeBoard::Received> FakeBoard::received() const {
+void UmockdevBoard::show(const Mirrors& m) {
+  std::lock_guard<std::mutex> l(impl_->mu);
+  impl_->shown = m;
+  impl_->status_due = true;
+  impl_->serveStatus();  // into the IN URB the host keeps pending: reaped at its next poll
+}
+
+std::vector<device::BoardCommand> UmockdevBoard::takeCommands() {
+  std::lock_guard<std::mutex> l(impl_->mu);
+  std::vector<device::BoardCommand> out;
+  out.swap(impl_->fresh);
+  return out;
+}
+
+std::string UmockdevBoard::testbedDir() const {
+  gchar* d = umockdev_testbed_get_root_dir(impl_->testbed);
+  std::string out = d ? d : "";
+  g_free(d);
+  return out;
+}
+
+std::vector<UmockdevBoard::Received> UmockdevBoard::received() const {
   std::lock_guard<std::mutex> l(impl_->mu);
   return impl_->received;
 }
-size_t FakeBoard::receivedCount() const {
+size_t UmockdevBoard::receivedCount() const {
   std::lock_guard<std::mutex> l(impl_->mu);
   return impl_->received.size();
 }
-std::vector<device::BoardStatus> FakeBoard::statusSent() const {
+std::vector<device::BoardStatus> UmockdevBoard::statusSent() const {
   std::lock_guard<std::mutex> l(impl_->mu);
   return impl_->status_sent;
 }
-size_t FakeBoard::badRepliesSent() const {
+size_t UmockdevBoard::badRepliesSent() const {
   std::lock_guard<std::mutex> l(impl_->mu);
   return impl_->bad_sent;
 }
-int FakeBoard::clearHalts(uint8_t endpoint) const {
+int UmockdevBoard::clearHalts(uint8_t endpoint) const {
   std::lock_guard<std::mutex> l(impl_->mu);
   auto it = impl_->clear_halts.find(endpoint);
   return it == impl_->clear_halts.end() ? 0 : it->second;
 }
-int FakeBoard::claims() const {
+int UmockdevBoard::claims() const {
   std::lock_guard<std::mutex> l(impl_->mu);
   return impl_->claims;
 }
-int64_t FakeBoard::lastStatusNs() const {
+int64_t UmockdevBoard::lastStatusNs() const {
   std::lock_guard<std::mutex> l(impl_->mu);
   return impl_->status_sent.empty() ? 0 : impl_->last_status_ns;
 }
-uint64_t FakeBoard::ioctls() const {
+uint64_t UmockdevBoard::ioctls() const {
   std::lock_guard<std::mutex> l(impl_->mu);
   return impl_->ioctls;
 }
-uint64_t FakeBoard::emptyReaps() const {
+uint64_t UmockdevBoard::emptyReaps() const {
   std::lock_guard<std::mutex> l(impl_->mu);
   return impl_->empty_reaps;
 }
-std::string FakeBoard::devnode() const {
+std::string UmockdevBoard::devnode() const {
   std::lock_guard<std::mutex> l(impl_->mu);
   return impl_->devnode;
 }
 
-}  // namespace stickies::test
+}  // namespace stickies::dmd_board

@@ -4,8 +4,9 @@
 // served by an ioctl handler that speaks usbdevfs (SUBMITURB, REAPURB,
 // DISCARDURB, CLAIMINTERFACE, CLEAR_HALT, ...) and the board's side of
 // docs/projector-protocol.md: commands are decoded and recorded byte for
-// byte, every applied command and every status_period is answered with a
-// status on the bulk IN endpoint.
+// byte, each command takes effect at the next slot start (BoardSequencer),
+// and every command once in effect, every rejected command and every
+// status_period is answered with a version-3 status on the bulk IN endpoint.
 //
 // The process must run under umockdev-wrapper (LD_PRELOAD of
 // libumockdev-preload); the constructor throws otherwise. The handler runs
@@ -23,15 +24,31 @@
 
 #include "device/projector_protocol.h"
 
-namespace stickies::test {
+namespace stickies::dmd_board {
 
-class FakeBoard {
+class UmockdevBoard {
  public:
   struct Options {
     uint16_t vid = 0x1209, pid = 0x0001;
     std::string serial = "STK-TEST-0001";
     double binary_fps = 2400.0;   ///< the binary frame counter's rate
+    int binary_per_slot = 6;      ///< a command takes effect at the next slot start (device/board_sequencer.h)
     int status_period_ms = 10;    ///< status without a command at least this often
+    /// The binary frame counter and what is on the mirrors come from show()
+    /// (the twin: the virtual rig is the DMD's sequencer and mirrors), not
+    /// from the clock and the board's own sequencer.
+    bool mirrors_from_show = false;
+    /// Keep every command and status for received() / statusSent() (tests);
+    /// off for a long-running emulator.
+    bool keep_record = true;
+  };
+  /// What is on the mirrors at a binary frame (mirrors_from_show).
+  struct Mirrors {
+    uint64_t binary_frame = 0;
+    device::BoardMode mode = device::BoardMode::kBlank;  ///< never HOLD
+    int64_t frame_seq = device::kStartupSeq;  ///< the command in effect
+    uint64_t since = 0;                       ///< its first binary frame, <= binary_frame
+    uint64_t sequence_start = 0;              ///< <= binary_frame
   };
   struct Received {
     std::vector<uint8_t> bytes;   ///< exactly what the host sent
@@ -42,11 +59,11 @@ class FakeBoard {
   /// A status reply the host should refuse (sent instead of the next status).
   enum class BadReply { kShort, kGarbage, kBadCrc, kOversized, kBadField };
 
-  explicit FakeBoard(Options options);
-  FakeBoard() : FakeBoard(Options{}) {}
-  ~FakeBoard();
-  FakeBoard(const FakeBoard&) = delete;
-  FakeBoard& operator=(const FakeBoard&) = delete;
+  explicit UmockdevBoard(Options options);
+  UmockdevBoard() : UmockdevBoard(Options{}) {}
+  ~UmockdevBoard();
+  UmockdevBoard(const UmockdevBoard&) = delete;
+  UmockdevBoard& operator=(const UmockdevBoard&) = delete;
 
   void plug();    ///< adds the device (next device number); the board powers on BLANK
   void unplug();  ///< pulls it: in-flight URBs fail, the device leaves the testbed
@@ -57,6 +74,12 @@ class FakeBoard {
   void sendBadReply(BadReply kind);  ///< queued; each replaces one status
   void setSilent(bool silent);       ///< hold IN URBs unanswered
   void setStuck(bool stuck);         ///< hold OUT URBs untaken (a wedged board); false takes them
+  /// mirrors_from_show: the state shown now; a status goes out with it.
+  void show(const Mirrors& m);
+  /// The valid commands received since the last call, in order.
+  std::vector<device::BoardCommand> takeCommands();
+  /// The testbed's root (UMOCKDEV_DIR for a host in another process).
+  std::string testbedDir() const;
 
   std::vector<Received> received() const;
   size_t receivedCount() const;
@@ -78,4 +101,4 @@ class FakeBoard {
 /// Steady clock in ns (the board's and the tests' timestamps).
 int64_t nowNs();
 
-}  // namespace stickies::test
+}  // namespace stickies::dmd_board

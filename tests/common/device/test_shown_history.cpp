@@ -46,6 +46,21 @@ TEST(ShownHistory, EntriesTakeTheForwardedGeometryAndTheReportedFrames) {
   EXPECT_EQ(b.dropped(), 0);
 }
 
+// The projector's start-up INIT (seq kStartupSeq) is forwarded before the
+// device reports its power-on BLANK under the same seq: still the power-on
+// state, not a mode mismatch; the INIT once shown takes its rectangle.
+TEST(ShownHistory, PowerOnBlankBeforeTheStartupInitIsShown) {
+  ShownHistoryBuilder b(4);
+  b.onForwarded(BoardMode::kInit, kStartupSeq, Quad{}, square(300));
+  EXPECT_EQ(b.onReport(report(58, BoardMode::kBlank, kStartupSeq, 0)), O::kAdded);
+  EXPECT_EQ(b.onReport(report(66, BoardMode::kInit, kStartupSeq, 60, 60)), O::kAdded);
+  ASSERT_EQ(b.history().entries.size(), 2u);
+  EXPECT_EQ(b.history().entries[1].init_rect[0], square(300)[0]);
+  EXPECT_EQ(b.dropped(), 0);
+  EXPECT_EQ(b.onReport(report(72, BoardMode::kBlank, kStartupSeq, 72)), O::kModeMismatch)
+      << "only before any entry: later a BLANK under the INIT's seq is a mismatch";
+}
+
 TEST(ShownHistory, KeepsTheNewestEntries) {
   ShownHistoryBuilder b(3);
   for (int64_t s = 0; s < 6; ++s) {

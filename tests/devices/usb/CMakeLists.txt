@@ -1,6 +1,6 @@
 # Tests of the usb backend (label "devices"): the wire protocol (pure unit
 # tests), then the backend against a board played by umockdev
-# (fake_board.cpp) inside the test binary, which runs under umockdev-wrapper
+# (services/tools/dmd_board/umockdev_board.cpp) inside the test binary, which runs under umockdev-wrapper
 # (LD_PRELOAD of libumockdev-preload). Without umockdev the configure step
 # fails rather than the tests being skipped: scripts/setup installs it.
 add_executable(stickies-usb-protocol-tests test_projector_protocol.cpp)
@@ -11,14 +11,16 @@ gtest_discover_tests(stickies-usb-protocol-tests DISCOVERY_TIMEOUT 60 TEST_PREFI
 # by a script ctest runs after the discovered tests are declared.
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/protocol_labels.cmake)
 
-pkg_check_modules(UMOCKDEV REQUIRED IMPORTED_TARGET umockdev-1.0)
+if(NOT TARGET stickies_umockdev_board)
+  message(FATAL_ERROR "tests/devices/usb needs umockdev-1.0 (libumockdev-dev, umockdev): scripts/setup installs them")
+endif()
 find_program(UMOCKDEV_WRAPPER umockdev-wrapper REQUIRED)
-add_executable(stickies-usb-board-tests fake_board.cpp test_usb_projector.cpp test_usb_service.cpp)
+add_executable(stickies-usb-board-tests test_usb_projector.cpp test_usb_service.cpp)
 # test_usb_service.cpp runs the real service against the board.
 add_dependencies(stickies-usb-board-tests stickies-projector)
 target_compile_definitions(stickies-usb-board-tests PRIVATE STICKIES_PROJECTOR_BIN="$<TARGET_FILE:stickies-projector>"
                            STICKIES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(stickies-usb-board-tests PRIVATE stickies_projector_usb stickies_projector_check PkgConfig::UMOCKDEV
+target_link_libraries(stickies-usb-board-tests PRIVATE stickies_projector_usb stickies_projector_check stickies_umockdev_board
                       GTest::gtest_main)
 # One ctest entry per case, each in its own umockdev-wrapper (a fresh testbed
 # and preload per process).

@@ -49,6 +49,9 @@ BoardStatus trackStatus() {
   s.temperature_centi_c = 4125;
   s.faults = fault::kSequenceGap | fault::kCommandRejected;
   s.rejected = 3;
+  s.shown_frame_seq = 123456789010LL;  // the command in effect: two before the last one applied
+  s.shown_since_binary_frame = 0x0123456789ABCD00ULL;
+  s.sequence_start_binary_frame = 0x0123456789AB0000ULL;
   return s;
 }
 
@@ -112,7 +115,7 @@ TEST(ProjectorProtocol, CommandLayoutMatchesTheDocument) {
   CommandFrame f{};
   ASSERT_EQ(encode(trackCommand(), f), WireError::kOk);
   EXPECT_EQ(std::string(reinterpret_cast<const char*>(f.data()), 4), "STKC");
-  EXPECT_EQ(f[4], 2);  // version 2, little-endian
+  EXPECT_EQ(f[4], 3);  // version 3, little-endian
   EXPECT_EQ(f[5], 0);
   EXPECT_EQ(f[6], kCommandSize & 0xFF);
   EXPECT_EQ(f[7], kCommandSize >> 8);
@@ -146,6 +149,18 @@ TEST(ProjectorProtocol, StatusLayoutMatchesTheDocument) {
   EXPECT_EQ(f[34] | f[35] << 8, 4125);
   EXPECT_EQ(f[36], fault::kSequenceGap | fault::kCommandRejected);
   EXPECT_EQ(f[40], 3);
+  // Version 3: the command in effect, since when, and its sequence start.
+  const int64_t shown = 123456789010LL;
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(f[44 + i], static_cast<uint8_t>(shown >> (8 * i)));
+  EXPECT_EQ(f[52], 0x00);
+  EXPECT_EQ(f[53], 0xCD);
+  EXPECT_EQ(f[59], 0x01);
+  EXPECT_EQ(f[60], 0x00);
+  EXPECT_EQ(f[62], 0xAB);
+  EXPECT_EQ(f[67], 0x01);
+  const uint32_t crc = crc32(std::span<const uint8_t>(f.data(), 68));
+  EXPECT_EQ(f[68] | f[69] << 8 | f[70] << 16 | static_cast<uint32_t>(f[71]) << 24, crc);
+  EXPECT_EQ(kStatusSize, 72u);
 }
 
 TEST(ProjectorProtocol, RefusesWrongSize) {
@@ -172,7 +187,7 @@ TEST(ProjectorProtocol, RefusesBadMagicVersionLength) {
   f[0] ^= 1;
   refreshCrc(f);
   EXPECT_EQ(decodeCommand(f, c), WireError::kMagic);
-  for (uint8_t v : {1, 3}) {  // version 1 (before the flags byte) and a future one
+  for (uint8_t v : {1, 2, 4}) {  // version 1 (before the flags byte), 2 (before the shown state) and a future one
     f = good;
     f[4] = v;
     refreshCrc(f);
@@ -225,7 +240,7 @@ TEST(ProjectorProtocol, CrcErrorIsNamed) {
   EXPECT_EQ(decodeCommand(f, c), WireError::kCrc);
   StatusFrame s{};
   ASSERT_EQ(encode(trackStatus(), s), WireError::kOk);
-  s[47] ^= 1;  // the CRC itself
+  s[kStatusSize - 1] ^= 1;  // the CRC itself
   BoardStatus st;
   EXPECT_EQ(decodeStatus(s, st), WireError::kCrc);
 }
@@ -370,6 +385,39 @@ TEST(ProjectorProtocol, RefusesBadStatusFields) {
   refreshCrc(f);
   BoardStatus back;
   EXPECT_EQ(decodeStatus(f, back), WireError::kPhase);
+  // Version 3: what is shown was shown at or before the status's binary frame.
+  s = trackStatus();
+  s.shown_since_binary_frame = s.binary_frame + 1;
+  EXPECT_EQ(encode(s, f), WireError::kRange);
+  s = trackStatus();
+  s.sequence_start_binary_frame = s.binary_frame + 1;
+  EXPECT_EQ(encode(s, f), WireError::kRange);
+  s = trackStatus();
+  s.shown_frame_seq = -3;
+  EXPECT_EQ(encode(s, f), WireError::kRange);
+  s = trackStatus();
+  s.shown_frame_seq = kLocalSeq;
+  s.shown_since_binary_frame = s.sequence_start_binary_frame = s.binary_frame;
+  EXPECT_EQ(encode(s, f), WireError::kOk);
+}
+
+// A version-2 board's 48-byte status (before the shown state) is refused by
+// its version, not as a wrong size, so the host can say what to update.
+TEST(ProjectorProtocol, RefusesAVersionTwoBoardByItsVersion) {
+  std::vector<uint8_t> v2(kStatusSizeV2, 0);
+  std::memcpy(v2.data(), "STKS", 4);
+  v2[4] = 2;
+  v2[6] = kStatusSizeV2;
+  v2[32] = static_cast<uint8_t>(BoardMode::kBlank);
+  v2[33] = static_cast<uint8_t>(Phase::kNone);
+  const uint32_t crc = crc32(std::span<const uint8_t>(v2.data(), kStatusSizeV2 - 4));
+  for (int i = 0; i < 4; ++i) v2[kStatusSizeV2 - 4 + i] = static_cast<uint8_t>(crc >> (8 * i));
+  BoardStatus st, before = st;
+  EXPECT_EQ(decodeStatus(v2, st), WireError::kVersion);
+  EXPECT_EQ(st, before);
+  EXPECT_EQ(claimedVersion(v2, kStatusMagic), 2);
+  EXPECT_EQ(claimedVersion(v2, kCommandMagic), 0) << "a status is not a command";
+  EXPECT_EQ(claimedVersion(std::span<const uint8_t>(v2.data(), 5), kStatusMagic), 0) << "too short to say";
 }
 
 TEST(ProjectorProtocol, EncodeLeavesOutputAloneOnError) {
@@ -395,7 +443,7 @@ TEST(ProjectorProtocol, GarbageIsRefused) {
     // Same garbage with a correct envelope: only field validation stands
     // between it and the board.
     std::memcpy(f.data(), "STKC", 4);
-    f[4] = 1;
+    f[4] = kProtocolVersion;
     f[5] = 0;
     f[6] = kCommandSize;
     f[7] = 0;

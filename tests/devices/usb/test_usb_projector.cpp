@@ -23,7 +23,7 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include "command_check.h"
-#include "fake_board.h"
+#include "umockdev_board.h"
 #include "geometry/homography.h"
 #include "support/convert.h"
 #include "usb_command.h"
@@ -34,8 +34,8 @@
 namespace stickies::projector {
 namespace {
 
-using test::FakeBoard;
-using test::nowNs;
+using FakeBoard = dmd_board::UmockdevBoard;
+using dmd_board::nowNs;
 
 // Short backoff and timeouts so that the tests are quick; the defaults are
 // for a real board.

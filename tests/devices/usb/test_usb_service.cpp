@@ -30,7 +30,7 @@
 
 #include <lcm/lcm-cpp.hpp>
 
-#include "fake_board.h"
+#include "umockdev_board.h"
 #include "geometry/homography.h"
 #include "stickies/heartbeat_t.hpp"
 #include "stickies/projector_cmd_t.hpp"
@@ -43,8 +43,8 @@ extern char** environ;
 namespace stickies {
 namespace {
 
-using test::FakeBoard;
-using test::nowNs;
+using FakeBoard = dmd_board::UmockdevBoard;
+using dmd_board::nowNs;
 
 // Each test its own pair of ports (7820-7839 are this folder's).
 std::string lcmUrl(int port) {
@@ -150,7 +150,8 @@ TEST(UsbService, EndToEnd) {
   Listener l;
   lcm.subscribe("STICKIES_PROJECTOR_STATE", &Listener::onState, &l);
   lcm.subscribe("STICKIES_HEARTBEAT", &Listener::onHeartbeat, &l);
-  Service svc(7820);
+  // A state after every board status too (what a capture mapping exposures needs).
+  Service svc(7820, {"projector.state_per_report=true"});
   ASSERT_GT(svc.pid(), 0);
   l.pid = svc.pid();
   auto spin = [&](double seconds, const std::function<bool()>& until = {}) { return spinLcm(lcm, seconds, until); };
@@ -226,6 +227,25 @@ TEST(UsbService, EndToEnd) {
   EXPECT_GE(st.binary_frame, 0);
   EXPECT_LE(static_cast<uint64_t>(st.binary_frame), board.statusSent().back().binary_frame);
   EXPECT_EQ(static_cast<int>(st.mode), static_cast<int>(projector_cmd_t::MODE_TRACK));
+  // Protocol version 3: the board's statuses say what it shows since which
+  // binary frame, so the state carries a shown history capture can map
+  // exposures with (the command in effect once the board put it up).
+  ASSERT_TRUE(spin(5.0, [&] {
+    const projector_state_t& b = l.states.back();
+    return b.shown_count > 0 && b.shown[static_cast<size_t>(b.shown_count - 1)].cmd_seq == 209;
+  })) << diagnose() << ", shown entries " << l.states.back().shown_count;
+  {
+    const projector_state_t& b = l.states.back();
+    const shown_state_t& e = b.shown[static_cast<size_t>(b.shown_count - 1)];
+    EXPECT_EQ(static_cast<int>(e.mode), static_cast<int>(projector_cmd_t::MODE_TRACK));
+    const projector_cmd_t want = track(209);
+    for (int k = 0; k < 4; ++k) EXPECT_NEAR(e.fiducial_corners[k][0], want.fiducial_corners[k][0], 1e-3);
+    EXPECT_EQ(e.first_binary_frame % 6, 0) << "the board switches at a slot start";
+    EXPECT_LT(e.first_binary_frame, b.shown_known_to);
+    EXPECT_EQ(b.status_dropped, 0) << "every board status named a command the service forwarded";
+    for (int32_t i = 1; i < b.shown_count; ++i)
+      EXPECT_GT(b.shown[static_cast<size_t>(i)].first_binary_frame, b.shown[static_cast<size_t>(i - 1)].first_binary_frame);
+  }
 
   // Unplugged while commands flow: the service keeps running; replugged: they flow again.
   board.unplug();

@@ -320,5 +320,17 @@ TEST(ProjectorConfig, LockstepTurnsTheWatchdogsOffAndBadValuesNameTheKey) {
   }
 }
 
+// STICKIES_PROJECTOR_STATE after every device report only where a capture
+// maps exposures from the reports (aravis, not pattern_source sim).
+TEST(ProjectorConfig, StatePerReportFollowsTheCapturesPatternSource) {
+  auto parse = [](const std::string& y) { return parseProjectorConfig(Config::parse(y, "p.yaml")).state_per_report; };
+  EXPECT_FALSE(parse("rig:\n  clock: lockstep\n")) << "the sim backend's capture";
+  EXPECT_TRUE(parse("capture:\n  backend: aravis\n")) << "aravis defaults to projector_state";
+  EXPECT_TRUE(parse("capture:\n  backend: aravis\n  aravis: {pattern_source: line_status}\n"));
+  EXPECT_FALSE(parse("capture:\n  backend: aravis\n  aravis: {pattern_source: sim}\n"));
+  EXPECT_TRUE(parse("projector:\n  state_per_report: true\n")) << "the key wins";
+  EXPECT_FALSE(parse("capture:\n  backend: aravis\nprojector:\n  state_per_report: false\n"));
+}
+
 }  // namespace
 }  // namespace stickies::projector::test
