@@ -73,6 +73,7 @@ struct Options {
   int64_t max_dropped = 0, max_lost = 0, max_misaligned_shown = 0;
   double max_p95 = -1, max_p50 = -1, max_tracking_rms = -1;
   bool lossy_log = false;  ///< the log may miss messages (inline pixels on the logged control URL)
+  bool no_sim_metadata = false;  ///< every STICKIES_FRAME has sim_time_us = -1 (the twin)
   // bad-config
   std::vector<std::string> expect;
   double max_seconds = 15.0;
@@ -266,8 +267,20 @@ void summarise(const json& r) {
        r["tracking_rms_px"]["fiducial"]["p95"].dump());
 }
 
+/// The twin: no pipeline service saw the simulator's metadata, so every
+/// frame capture published has sim_time_us = -1 (and there were frames).
+void checkNoSimMetadata(const Options& o, const json& r) {
+  if (!o.no_sim_metadata) return;
+  const int64_t captured = r.value("captured_frames", int64_t{-1});
+  const int64_t with_sim = r.value("frames_with_sim_time", int64_t{-1});
+  note("frames captured " + std::to_string(captured) + ", with the simulator's time " + std::to_string(with_sim));
+  if (captured <= 0) fail("no STICKIES_FRAME in the log");
+  if (with_sim != 0) fail(std::to_string(with_sim) + " STICKIES_FRAME carry sim_time_us != -1: simulator metadata reached the pipeline");
+}
+
 void checkBounds(const Options& o, const json& r) {
   summarise(r);
+  checkNoSimMetadata(o, r);
   const int64_t expect_frames = std::llround(o.duration_s * 400.0);
   const int64_t frames = r.value("frames", int64_t{0});
   if (frames != expect_frames)
@@ -477,6 +490,7 @@ int cmdRecover(const Options& o) {
                          o.expect_failed ? 3 : 0, &log);
   removeRings(o);
   if (r.is_null()) return 1;
+  if (!o.expect_failed) checkNoSimMetadata(o, r);
   const bool reinit = log.find("re-init attempt 1 ") != std::string::npos;
   const bool recovered_log = log.find("after ") != std::string::npos && log.find("attempt(s)") != std::string::npos;
   if (o.expect_failed) {
@@ -711,6 +725,8 @@ int main(int argc, char** argv) {
     s->add_option("--timeout-s", o.timeout_s, "per supervisor run");
     s->add_option("--duration-s", o.duration_s, "simulated seconds");
     s->add_option("--set", o.sets, "extra config overrides");
+    s->add_flag("--no-sim-metadata", o.no_sim_metadata,
+                "every STICKIES_FRAME must carry sim_time_us = -1 (the twin: no simulator metadata in the pipeline)");
   };
   CLI::App* run = app.add_subcommand("run", "one run, bounds on report.json");
   common(run);

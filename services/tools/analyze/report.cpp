@@ -98,6 +98,16 @@ json buildReport(const RunRecords& r, const RunInfo& run_info, const Options& op
       seqs.empty() ? 0 : (seqs.back() - seqs.front() + 1) - static_cast<int64_t>(seqs.size());
   rep["missing_seqs"] = missing_seqs;
   rep["has_truth"] = any_truth;
+  // Frames capture published with the simulator's time on them: only the
+  // sim paths do (the sim backend, pattern_source sim); a twin run has none.
+  int64_t captured = 0, with_sim_time = 0;
+  for (const auto& [seq, f] : r.frames)
+    if (f.capture) {
+      ++captured;
+      with_sim_time += f.capture->sim_time_us != -1;
+    }
+  rep["captured_frames"] = captured;
+  rep["frames_with_sim_time"] = with_sim_time;
   rep["tracking_phase_frames"] = phase;
   rep["tracked_frames"] = tracked;
   rep["misaligned_shown_frames"] = misaligned_shown;

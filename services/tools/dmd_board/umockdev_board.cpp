@@ -105,6 +105,10 @@ struct UmockdevBoard::Impl {
   // The board's own state.
   device::BoardSequencer sequencer;  // what is on the mirrors since which binary frame
   UmockdevBoard::Mirrors shown;      // mirrors_from_show: the same, from show()
+  bool shown_known = false;          // mirrors_from_show: no status before the first show()
+  // mirrors_from_show: every show() is reported, in order, one status each
+  // (a board's status FIFO): coalescing two would hide the first state.
+  std::deque<UmockdevBoard::Mirrors> to_report;
   int64_t last_frame_seq = 0;        // of the last valid command received
   std::vector<device::BoardCommand> fresh;  // valid commands not taken yet
   uint32_t last_link_seq = 0, status_seq = 0, rejected = 0, faults = 0;
@@ -369,6 +373,8 @@ struct UmockdevBoard::Impl {
     const int64_t now = nowNs();
     if (!opt.mirrors_from_show && sequencer.advance(binaryFrame(now))) status_due = true;
     if (silent || pending_in.empty()) return;
+    // The rig is the counter: before its first frame no binary frame was shown.
+    if (opt.mirrors_from_show && !shown_known) return;
     if (!status_due && now - last_status_ns < int64_t(opt.status_period_ms) * 1000000) return;
     std::unique_ptr<PendingUrb> u = std::move(pending_in.front());
     pending_in.pop_front();
@@ -382,6 +388,7 @@ struct UmockdevBoard::Impl {
     device::BoardStatus s;
     s.status_seq = ++status_seq;
     if (opt.mirrors_from_show) {
+      const UmockdevBoard::Mirrors& shown = to_report.empty() ? this->shown : to_report.front();
       s.binary_frame = shown.binary_frame;
       s.applied_link_seq = last_link_seq;
       s.applied_frame_seq = last_frame_seq;
@@ -414,6 +421,10 @@ struct UmockdevBoard::Impl {
       faults &= ~(device::fault::kSequenceGap | device::fault::kCommandRejected);  // "since the last status"
       if (opt.keep_record) status_sent.push_back(s);
       status_due = false;
+      if (opt.mirrors_from_show && !to_report.empty()) {
+        to_report.pop_front();
+        status_due = !to_report.empty();
+      }
     }
     last_status_ns = now;
     const int n = std::min(static_cast<int>(bytes.size()), u->length());
@@ -499,6 +510,8 @@ void UmockdevBoard::plug() {
     syspath = m.syspath = sys;
     m.plugged = true;
     m.sequencer = device::BoardSequencer(m.opt.binary_per_slot);  // power-on state: BLANK
+    m.shown_known = false;
+    m.to_report.clear();
     m.last_link_seq = 0;
     m.status_seq = 0;
     m.faults = 0;
@@ -579,6 +592,9 @@ void UmockdevBoard::setStuck(bool stuck) {
 void UmockdevBoard::show(const Mirrors& m) {
   std::lock_guard<std::mutex> l(impl_->mu);
   impl_->shown = m;
+  impl_->shown_known = true;
+  if (impl_->to_report.size() >= 256) impl_->to_report.pop_front();  // the host reads none: keep the newest
+  impl_->to_report.push_back(m);
   impl_->status_due = true;
   impl_->serveStatus();  // into the IN URB the host keeps pending: reaped at its next poll
 }

@@ -36,7 +36,8 @@ class UmockdevBoard {
     int status_period_ms = 10;    ///< status without a command at least this often
     /// The binary frame counter and what is on the mirrors come from show()
     /// (the twin: the virtual rig is the DMD's sequencer and mirrors), not
-    /// from the clock and the board's own sequencer.
+    /// from the clock and the board's own sequencer; no status is sent
+    /// before the first show().
     bool mirrors_from_show = false;
     /// Keep every command and status for received() / statusSent() (tests);
     /// off for a long-running emulator.
@@ -74,7 +75,8 @@ class UmockdevBoard {
   void sendBadReply(BadReply kind);  ///< queued; each replaces one status
   void setSilent(bool silent);       ///< hold IN URBs unanswered
   void setStuck(bool stuck);         ///< hold OUT URBs untaken (a wedged board); false takes them
-  /// mirrors_from_show: the state shown now; a status goes out with it.
+  /// mirrors_from_show: the state shown now; one status goes out with each
+  /// show(), in order (queued while the host has no IN transfer pending).
   void show(const Mirrors& m);
   /// The valid commands received since the last call, in order.
   std::vector<device::BoardCommand> takeCommands();
