@@ -24,6 +24,7 @@ const char* toString(UnknownReason r) {
     case UnknownReason::kBeforeHistory: return "older than the shown states kept";
     case UnknownReason::kCounterClockMismatch: return "frame counter and time stamp disagree (missed trigger?)";
     case UnknownReason::kNotReported: return "the device did not report that binary frame in time";
+    case UnknownReason::kReportsLost: return "the device's reports of that time were lost";
   }
   return "?";
 }
@@ -72,6 +73,7 @@ MapResult mapExposure(const ShownHistory& h, const Exposure& x, const ExposureMa
   }
   for (auto it = h.entries.rbegin(); it != h.entries.rend(); ++it) {
     if (it->first_binary_frame > binary) continue;
+    if (it->unreported) return unknown(UnknownReason::kReportsLost);
     m.status = MapStatus::kShown;
     m.entry = *it;
     m.pattern = patternInSlot(*it, slot, c.binary_per_camera);

@@ -42,6 +42,7 @@ enum class UnknownReason : uint8_t {
   kBeforeHistory,          ///< older than the oldest entry kept
   kCounterClockMismatch,   ///< counter and time stamp name different slots (a missed trigger?)
   kNotReported,            ///< the caller waited for kNotYet in vain
+  kReportsLost,            ///< the device's reports of that stretch were lost (ShownEntry::unreported)
 };
 const char* toString(UnknownReason r);
 

@@ -22,9 +22,18 @@ ShownHistoryBuilder::Outcome ShownHistoryBuilder::onReport(const DeviceReport& r
     history_.entries.clear();  // keeps its reservation
     history_.known_to = -1;
     history_.known_to_utime = 0;
+    ++history_.epoch;
     last_binary_frame_ = -1;
     newest_loop_seq_ = -1;
     ++restarts_;
+  }
+  if (r.after_gap && last_binary_frame_ >= 0) {
+    history_.entries.clear();  // keeps its reservation
+    history_.known_to = -1;
+    history_.known_to_utime = 0;
+    ++history_.epoch;
+    newest_loop_seq_ = -1;
+    ++gaps_;
   }
   if (r.binary_frame < last_binary_frame_ || r.first_binary_frame > r.binary_frame || r.first_binary_frame < 0)
     return drop(Outcome::kCounterBack);
@@ -72,6 +81,28 @@ DeviceReport reportOfStatus(const BoardStatus& s, int64_t utime) {
   r.first_binary_frame = static_cast<int64_t>(s.shown_since_binary_frame);
   r.sequence_start_binary_frame = static_cast<int64_t>(s.sequence_start_binary_frame);
   return r;
+}
+
+bool mergeShown(ShownHistory& mine, const ShownHistory& in, size_t keep) {
+  if (in.known_to < mine.known_to) return false;
+  std::vector<ShownEntry>& e = mine.entries;
+  if (!in.entries.empty()) {
+    const int64_t from = in.entries.front().first_binary_frame;
+    const bool gap = in.epoch != mine.epoch && mine.known_to >= 0 && from > mine.known_to;
+    while (!e.empty() && e.back().first_binary_frame >= from) e.pop_back();
+    if (gap) {
+      ShownEntry u;
+      u.first_binary_frame = mine.known_to;
+      u.unreported = true;
+      e.push_back(u);
+    }
+    for (const ShownEntry& n : in.entries) e.push_back(n);
+    if (e.size() > keep) e.erase(e.begin(), e.end() - static_cast<std::ptrdiff_t>(keep));
+  }
+  mine.known_to = in.known_to;
+  mine.known_to_utime = in.known_to_utime;
+  mine.epoch = in.epoch;
+  return true;
 }
 
 const char* toString(ShownHistoryBuilder::Outcome o) {

@@ -15,6 +15,9 @@
 //     reordered or replayed status);
 //   - has a counter that goes back: binary_frame below the last report's, or a
 //     first_binary_frame before the newest entry's, or after binary_frame.
+// A report after a gap (after_gap: statuses were lost) starts the history
+// over from that report, as a restart does (counted in gaps()): what was
+// shown between the last report taken and this one is not known.
 // A binary_frame more than kRestartDrop below the last report's is a device
 // whose counter started again (power-cycled): the history starts over from
 // that report (counted in restarts()).
@@ -41,6 +44,10 @@ struct ShownEntry {
   int64_t utime = 0;                      ///< host time of the report, us since the epoch
   Quad fiducial = zeroQuad();             ///< kTrack: fiducial corners, projector px; else zeros
   Quad init_rect = zeroQuad();            ///< kInit: init rectangle, projector px; else zeros
+  /// A stretch no report covers (statuses were lost, the projector was
+  /// down): what was shown from first_binary_frame on is not known. Only in
+  /// capture's merged history (mergeShown), never on the wire.
+  bool unreported = false;
 };
 
 /// A device's report (USB status, the sim device's status).
@@ -51,6 +58,9 @@ struct DeviceReport {
   int64_t cmd_seq = kStartupSeq;          ///< seq of the command in effect
   int64_t first_binary_frame = 0;         ///< when that command was first shown
   int64_t sequence_start_binary_frame = 0;
+  /// Reports before this one were lost (the device's status counter
+  /// skipped): the binary frames since the last report taken are not known.
+  bool after_gap = false;
 };
 
 /// A version-3 USB status as a report: the state in effect at its binary
@@ -64,6 +74,7 @@ struct ShownHistory {
   std::vector<ShownEntry> entries;
   int64_t known_to = -1;  ///< every binary frame < known_to was shown before the last report (-1: no report)
   int64_t known_to_utime = 0;  ///< host time of that report: binary frame known_to - 1 was shown then, us
+  int64_t epoch = 0;           ///< +1 each time the history started over (reports lost, the counter restarted)
 };
 
 class ShownHistoryBuilder {
@@ -83,6 +94,8 @@ class ShownHistoryBuilder {
   int64_t dropped() const { return dropped_; }
   /// Times the device's counter started again.
   int64_t restarts() const { return restarts_; }
+  /// Reports taken after lost ones (the history started over).
+  int64_t gaps() const { return gaps_; }
 
   static constexpr size_t kKeepForwarded = 64;
   static constexpr int64_t kRestartDrop = 2400;  ///< binary frames (1 s at 2400 Hz)
@@ -104,7 +117,18 @@ class ShownHistoryBuilder {
   int64_t newest_loop_seq_ = -1;
   int64_t dropped_ = 0;
   int64_t restarts_ = 0;
+  int64_t gaps_ = 0;
 };
+
+/// Capture's side: `in` (a projector publication) merged into `mine` (a
+/// longer history of its own): ours up to the oldest entry `in` has, then
+/// its entries, keeping the newest `keep`. When `in` is of another epoch (the
+/// projector's history started over: lost reports, a restarted projector)
+/// and starts after the binary frames `mine` knows, an unreported entry
+/// covers the frames between, so their exposures are unknown rather than
+/// the older state's. A publication older than `mine` (reordered) is
+/// ignored; false then.
+bool mergeShown(ShownHistory& mine, const ShownHistory& in, size_t keep);
 
 const char* toString(ShownHistoryBuilder::Outcome o);
 

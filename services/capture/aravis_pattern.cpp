@@ -77,17 +77,7 @@ class ProjectorStateMapper : public PatternMapper {
                    history_.known_to, in.known_to);
       history_ = device::ShownHistory{};
     }
-    if (in.known_to < history_.known_to) return;  // an older publication, reordered
-    if (!in.entries.empty()) {
-      // Ours up to the oldest entry it has, then its entries (they may
-      // replace a state that was never seen).
-      std::vector<device::ShownEntry>& e = history_.entries;
-      while (!e.empty() && e.back().first_binary_frame >= in.entries.front().first_binary_frame) e.pop_back();
-      for (const device::ShownEntry& n : in.entries) e.push_back(n);
-      if (e.size() > kKeep) e.erase(e.begin(), e.end() - static_cast<std::ptrdiff_t>(kKeep));
-    }
-    history_.known_to = in.known_to;
-    history_.known_to_utime = in.known_to_utime;
+    device::mergeShown(history_, in, kKeep);  // an older publication (reordered) changes nothing
   }
 
   void fill(frame_t& meta) {

@@ -60,6 +60,12 @@ class LcmDevice : public projector::ProjectorDevice {
                      r.binary_frame, device::toString(o), shown_.dropped());
       }
     }
+    if (shown_.gaps() != gaps_logged_) {
+      gaps_logged_ = shown_.gaps();
+      if (gaps_logged_ <= 5 || gaps_logged_ % 1000 == 0)
+        spdlog::warn("projector: device reports were lost ({} times so far): the shown history starts over, what "
+                     "was shown meanwhile is unknown", gaps_logged_);
+    }
     if (moved && per_report_) publish();
   }
   int64_t reportsDropped() const { return shown_.dropped(); }
@@ -76,6 +82,7 @@ class LcmDevice : public projector::ProjectorDevice {
   support::LcmEndpoint& lcm_;
   std::string channel_;
   bool per_report_;
+  int64_t gaps_logged_ = 0;
   static constexpr size_t kShownKept = 16;  ///< capture keeps a longer history of its own (aravis_pattern.cpp)
   projector_state_t msg_{};
   device::ShownHistoryBuilder shown_{kShownKept};

@@ -20,6 +20,10 @@ bool UsbProjector::takeReport(device::DeviceReport& out) {
   if (!link_.takeStatus(s, at)) return false;
   out = device::reportOfStatus(
       s, std::chrono::duration_cast<std::chrono::microseconds>(at.time_since_epoch()).count());
+  // The board counts its statuses: a skip is a status never taken (lost on
+  // the link, the ring overflowing, a reconnect), its time unreported.
+  out.after_gap = last_status_seq_ && s.status_seq != *last_status_seq_ + 1;
+  last_status_seq_ = s.status_seq;
   return true;
 }
 

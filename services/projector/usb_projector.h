@@ -6,6 +6,7 @@
 // (usb_config.h). While the board is missing apply() returns false and
 // the service keeps running; the link reconnects by itself.
 #include <memory>
+#include <optional>
 
 #include "projector_backend.h"
 #include "usb_link.h"
@@ -28,6 +29,7 @@ class UsbProjector final : public ProjectorBackend {
 
  private:
   UsbBoardLink link_;
+  std::optional<uint32_t> last_status_seq_;  ///< of the last status taken
 };
 
 /// makeUsbProjector's concrete type, for tests that read the link's counters.

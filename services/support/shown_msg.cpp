@@ -39,6 +39,7 @@ void fillShown(const device::ShownHistory& h, projector_state_t& m) {
   }
   m.shown_known_to = h.known_to;
   m.shown_known_to_utime = h.known_to_utime;
+  m.shown_epoch = h.epoch;
 }
 
 const char* shownHistoryOf(const projector_state_t& m, device::ShownHistory& out) {
@@ -46,6 +47,7 @@ const char* shownHistoryOf(const projector_state_t& m, device::ShownHistory& out
   device::ShownHistory h;
   h.known_to = m.shown_known_to;
   h.known_to_utime = m.shown_known_to_utime;
+  h.epoch = m.shown_epoch;
   for (const shown_state_t& s : m.shown) {
     device::ShownEntry e;
     if (!modeOf(s.mode, e.mode)) return "an entry's mode is not TRACK, INIT, BLANK or TEST";

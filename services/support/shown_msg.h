@@ -7,7 +7,7 @@
 
 namespace stickies::support {
 
-/// Writes `h` into m.shown, shown_count, shown_known_to and shown_known_to_utime.
+/// Writes `h` into m.shown, shown_count, shown_known_to, shown_known_to_utime and shown_epoch.
 void fillShown(const device::ShownHistory& h, projector_state_t& m);
 /// The history in `m`, or (`out` untouched) why it is malformed: a count
 /// that disagrees with the entries, a mode that is not TRACK, INIT, BLANK or

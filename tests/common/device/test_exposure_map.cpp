@@ -76,6 +76,24 @@ TEST(ExposureMap, TheTimeStampGivesTheSameSlots) {
   }
 }
 
+// An unreported stretch (lost statuses) is unknown, never the older state.
+TEST(ExposureMap, AnUnreportedStretchIsUnknown) {
+  ShownHistory h = history();
+  ShownEntry gap;
+  gap.first_binary_frame = 34 * kPer;
+  gap.unreported = true;
+  h.entries.push_back(gap);
+  h.entries.push_back(entry(BoardMode::kTrack, 22, 37, 30, 22));
+  const ExposureMapConfig c;
+  EXPECT_EQ(mapExposure(h, bySlot(33), c).entry.cmd_seq, 21);
+  for (int64_t s : {34, 35, 36}) {
+    const MapResult m = mapExposure(h, bySlot(s), c);
+    EXPECT_EQ(m.status, MapStatus::kUnknown) << "slot " << s;
+    EXPECT_EQ(m.reason, UnknownReason::kReportsLost);
+  }
+  EXPECT_EQ(mapExposure(h, bySlot(37), c).entry.cmd_seq, 22);
+}
+
 TEST(ExposureMap, ASlotNotReportedYetWaits) {
   const ShownHistory h = history();
   EXPECT_EQ(mapExposure(h, bySlot(40), {}).status, MapStatus::kShown);

@@ -61,6 +61,63 @@ TEST(ShownHistory, PowerOnBlankBeforeTheStartupInitIsShown) {
       << "only before any entry: later a BLANK under the INIT's seq is a mismatch";
 }
 
+// Statuses were lost (the device's status counter skipped): the history
+// starts over from the report after the gap, so nothing extends an older
+// state over binary frames no report covered.
+TEST(ShownHistory, AReportAfterLostOnesStartsOver) {
+  ShownHistoryBuilder b(8);
+  b.onForwarded(BoardMode::kTrack, 7, square(10), Quad{});
+  b.onForwarded(BoardMode::kTrack, 8, square(11), Quad{});
+  b.onForwarded(BoardMode::kTrack, 9, square(12), Quad{});
+  ASSERT_EQ(b.onReport(report(42, BoardMode::kTrack, 7, 42)), O::kAdded);
+  DeviceReport r = report(60, BoardMode::kTrack, 9, 54);  // 8's report (48) was lost
+  r.after_gap = true;
+  ASSERT_EQ(b.onReport(r), O::kAdded);
+  ASSERT_EQ(b.history().entries.size(), 1u);
+  EXPECT_EQ(b.history().entries[0].cmd_seq, 9);
+  EXPECT_EQ(b.history().known_to, 61);
+  EXPECT_EQ(b.gaps(), 1);
+  EXPECT_EQ(b.dropped(), 0);
+}
+
+// Capture's merge: a publication that starts after what capture knew leaves
+// an unreported stretch between; a reordered older one changes nothing.
+TEST(MergeShown, AHistoryThatStartsOverLeavesAnUnreportedStretch) {
+  ShownHistoryBuilder p(8);
+  p.onForwarded(BoardMode::kTrack, 7, square(10), Quad{});
+  p.onForwarded(BoardMode::kTrack, 9, square(12), Quad{});
+  ASSERT_EQ(p.onReport(report(42, BoardMode::kTrack, 7, 42)), O::kAdded);
+  ShownHistory mine;
+  ASSERT_TRUE(mergeShown(mine, p.history(), 64));
+  const ShownHistory before = p.history();
+  ASSERT_EQ(mine.entries.size(), 1u);
+  DeviceReport r = report(60, BoardMode::kTrack, 9, 54);
+  r.after_gap = true;
+  ASSERT_EQ(p.onReport(r), O::kAdded);
+  ASSERT_TRUE(mergeShown(mine, p.history(), 64));
+  ASSERT_EQ(mine.entries.size(), 3u);
+  EXPECT_EQ(mine.entries[0].cmd_seq, 7);
+  EXPECT_TRUE(mine.entries[1].unreported);
+  EXPECT_EQ(mine.entries[1].first_binary_frame, 43) << "from the first binary frame capture did not know";
+  EXPECT_EQ(mine.entries[2].cmd_seq, 9);
+  EXPECT_FALSE(mine.entries[2].unreported);
+  EXPECT_EQ(mine.known_to, 61);
+  EXPECT_FALSE(mergeShown(mine, before, 64)) << "an older publication";
+  EXPECT_EQ(mine.entries.size(), 3u);
+  EXPECT_EQ(mine.epoch, 1);
+  // The same epoch: a publication that starts later (a publisher that sends
+  // only its newest state) continues the history, no stretch.
+  ShownHistory again;
+  ASSERT_TRUE(mergeShown(again, before, 64));
+  ShownHistory later = before;
+  later.entries[0].first_binary_frame = 50;
+  later.entries[0].cmd_seq = 8;
+  later.known_to = 51;
+  ASSERT_TRUE(mergeShown(again, later, 64));
+  ASSERT_EQ(again.entries.size(), 2u);
+  for (const ShownEntry& e : again.entries) EXPECT_FALSE(e.unreported);
+}
+
 TEST(ShownHistory, KeepsTheNewestEntries) {
   ShownHistoryBuilder b(3);
   for (int64_t s = 0; s < 6; ++s) {
