@@ -22,9 +22,18 @@ ShownHistoryBuilder::Outcome ShownHistoryBuilder::onReport(const DeviceReport& r
     history_.entries.clear();  // keeps its reservation
     history_.known_to = -1;
     history_.known_to_utime = 0;
+    ++history_.epoch;
     last_binary_frame_ = -1;
     newest_loop_seq_ = -1;
     ++restarts_;
+  }
+  if (r.after_gap && last_binary_frame_ >= 0) {
+    history_.entries.clear();  // keeps its reservation
+    history_.known_to = -1;
+    history_.known_to_utime = 0;
+    ++history_.epoch;
+    newest_loop_seq_ = -1;
+    ++gaps_;
   }
   if (r.binary_frame < last_binary_frame_ || r.first_binary_frame > r.binary_frame || r.first_binary_frame < 0)
     return drop(Outcome::kCounterBack);
@@ -39,13 +48,14 @@ ShownHistoryBuilder::Outcome ShownHistoryBuilder::onReport(const DeviceReport& r
     n.first_binary_frame = r.first_binary_frame;
     n.sequence_start_binary_frame = r.sequence_start_binary_frame;
     n.utime = r.utime;
+    // The device's power-on state needs no command: nothing is shown (the
+    // projector's start-up INIT, forwarded with the same seq, may still be
+    // on its way).
+    const bool power_on = e.empty() && r.cmd_seq == kStartupSeq && r.mode == BoardMode::kBlank;
     const auto f = std::find_if(forwarded_.rbegin(), forwarded_.rend(),
                                 [&](const Forwarded& c) { return c.seq == r.cmd_seq; });
-    if (f == forwarded_.rend()) {
-      // The device's power-on state needs no command: nothing is shown.
-      const bool power_on = e.empty() && r.cmd_seq == kStartupSeq && r.mode == BoardMode::kBlank;
-      if (!power_on) return drop(Outcome::kUnknownSeq);
-    } else {
+    if (!power_on) {
+      if (f == forwarded_.rend()) return drop(Outcome::kUnknownSeq);
       if (f->mode != r.mode) return drop(Outcome::kModeMismatch);
       if (r.mode == BoardMode::kTrack) n.fiducial = f->fiducial;
       if (r.mode == BoardMode::kInit) n.init_rect = f->init_rect;
@@ -60,6 +70,39 @@ ShownHistoryBuilder::Outcome ShownHistoryBuilder::onReport(const DeviceReport& r
   history_.known_to = r.binary_frame + 1;
   history_.known_to_utime = r.utime;
   return same ? Outcome::kSameState : Outcome::kAdded;
+}
+
+DeviceReport reportOfStatus(const BoardStatus& s, int64_t utime) {
+  DeviceReport r;
+  r.utime = utime;
+  r.binary_frame = static_cast<int64_t>(s.binary_frame);
+  r.mode = s.mode;
+  r.cmd_seq = s.shown_frame_seq;
+  r.first_binary_frame = static_cast<int64_t>(s.shown_since_binary_frame);
+  r.sequence_start_binary_frame = static_cast<int64_t>(s.sequence_start_binary_frame);
+  return r;
+}
+
+bool mergeShown(ShownHistory& mine, const ShownHistory& in, size_t keep) {
+  if (in.known_to < mine.known_to) return false;
+  std::vector<ShownEntry>& e = mine.entries;
+  if (!in.entries.empty()) {
+    const int64_t from = in.entries.front().first_binary_frame;
+    const bool gap = in.epoch != mine.epoch && mine.known_to >= 0 && from > mine.known_to;
+    while (!e.empty() && e.back().first_binary_frame >= from) e.pop_back();
+    if (gap) {
+      ShownEntry u;
+      u.first_binary_frame = mine.known_to;
+      u.unreported = true;
+      e.push_back(u);
+    }
+    for (const ShownEntry& n : in.entries) e.push_back(n);
+    if (e.size() > keep) e.erase(e.begin(), e.end() - static_cast<std::ptrdiff_t>(keep));
+  }
+  mine.known_to = in.known_to;
+  mine.known_to_utime = in.known_to_utime;
+  mine.epoch = in.epoch;
+  return true;
 }
 
 const char* toString(ShownHistoryBuilder::Outcome o) {
