@@ -10,6 +10,10 @@ set(STICKIES_INSTALLED_PROGRAMS
     stickies-supervisor stickies-rig-sim stickies-capture stickies-aravis-sim-bridge
     stickies-surface-tracker stickies-fiducial-tracker stickies-controller stickies-projector stickies-projector-window
     stickies-eval stickies-analyze stickies-replay stickies-app-assets stickies-config)
+# The twin's DMD board (configs/twin.yaml's projector launcher), built where umockdev is.
+if(TARGET stickies-dmd-board)
+  list(APPEND STICKIES_INSTALLED_PROGRAMS stickies-dmd-board)
+endif()
 install(TARGETS ${STICKIES_INSTALLED_PROGRAMS} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The LCM queue module is built by services/lcm_queue where present.
 if(TARGET stickies-lcm-queue)

@@ -39,6 +39,7 @@
 #include "umockdev_board.h"
 #include "usb_command.h"
 #include "util/channels.h"
+#include "stickies_version.h"
 
 namespace stickies {
 namespace {
@@ -110,8 +111,22 @@ std::string awaitBoard(int fd) {
 }  // namespace stickies
 
 int main(int argc, char** argv) {
+  constexpr const char* kUsage =
+      "usage: umockdev-wrapper stickies-dmd-board <projector binary> [its arguments]\n"
+      "The twin's DMD board at its USB wire interface: the projector's launcher in configs/twin.yaml\n"
+      "(docs/twin.md). The arguments after the projector binary are the service's own (--config ...).\n"
+      "  -h, --help     this text\n"
+      "  --version      the version\n";
+  if (argc == 2 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0)) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  if (argc == 2 && std::strcmp(argv[1], "--version") == 0) {
+    std::puts("stickies-dmd-board " STICKIES_VERSION);
+    return 0;
+  }
   if (argc < 2 || argv[1][0] == '-') {
-    std::fprintf(stderr, "usage: umockdev-wrapper %s <projector binary> [its arguments]\n", argv[0]);
+    std::fputs(kUsage, stderr);
     return 2;
   }
   int fds[2];
