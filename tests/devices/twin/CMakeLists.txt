@@ -25,8 +25,8 @@ add_test(NAME devices.twin.recover
                  --max-p50-shift 0.1)
 set_tests_properties(devices.twin.circle devices.twin.recover PROPERTIES LABELS "devices;twin"
                      RESOURCE_LOCK stickies_gige_lo RUN_SERIAL TRUE TIMEOUT 300 FIXTURES_REQUIRED stickies_twin_rings)
-# Shake and spin: the same loop on the other two motions (heavy: a minute
-# each on a loaded machine).
+# Shake and spin: the same loop on the other two motions (4.5 s each on a
+# quiet machine, 2026-12-22; about a minute each under a load of 10).
 set(instance 75)
 foreach(motion shake spin)
   add_test(NAME devices.twin.${motion}
@@ -37,7 +37,7 @@ foreach(motion shake spin)
                    --set rig.motion=${motion} --no-sim-metadata
                    --max-p95 1.3 --max-p50 0.7 --max-tracking-rms 0.9 --max-misaligned-shown 10
                    --min-tracked-fraction 0.97 --max-dropped 0)
-  set_tests_properties(devices.twin.${motion} PROPERTIES LABELS "devices;twin;heavy" RESOURCE_LOCK stickies_gige_lo
+  set_tests_properties(devices.twin.${motion} PROPERTIES LABELS "devices;twin" RESOURCE_LOCK stickies_gige_lo
                        RUN_SERIAL TRUE TIMEOUT 300 FIXTURES_REQUIRED stickies_twin_rings)
   math(EXPR instance "${instance} + 1")
 endforeach()
