@@ -9,6 +9,7 @@
 
 #include "geometry/homography.h"
 #include "rig/content.h"
+#include "random_quad.h"
 
 namespace {
 
@@ -17,23 +18,9 @@ using namespace stickies::rig;
 
 const cv::Size kProjector(1024, 768);
 
-Quad randomQuad(std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  Quad q;
-  if (rng() % 8 == 0) {  // four independent points: often not convex, the map then has a pole
-    for (Vec2& p : q) p = Vec2(-300 + 1624 * u(rng), -300 + 1368 * u(rng));
-    return q;
-  }
-  const double cx = -150 + 1324 * u(rng), cy = -150 + 1068 * u(rng);
-  const double side = 4 + 700 * u(rng) * u(rng), a = 6.283 * u(rng);
-  const double c = std::cos(a), s = std::sin(a);
-  const Vec2 unit[4] = {Vec2(-1, -1), Vec2(1, -1), Vec2(1, 1), Vec2(-1, 1)};
-  for (int i = 0; i < 4; ++i) {
-    const double x = unit[i].x() * (1 + 0.4 * (2 * u(rng) - 1)), y = unit[i].y() * (1 + 0.4 * (2 * u(rng) - 1));
-    q[static_cast<size_t>(i)] = Vec2(cx + 0.5 * side * (c * x - s * y), cy + 0.5 * side * (s * x + c * y));
-  }
-  return q;
-}
+// Placements of every kind (tests/support/random_quad.h), up to 300 px
+// outside the projector image and up to 704 px on a side.
+Quad randomQuad(std::mt19937_64& rng) { return test::randomQuad(rng, {1024, 768, 300, 4, 700}); }
 
 struct Diff {
   int differing = 0;  ///< pixels that differ at all

@@ -17,6 +17,7 @@
 #include "rig/scene.h"
 #include "tracking/aruco_marker.h"
 #include "tracking/fiducial_pattern.h"
+#include "random_quad.h"
 
 namespace {
 
@@ -25,28 +26,11 @@ using namespace stickies::rig;
 
 const cv::Size kProjector(1024, 768);
 
-// A random quad: a rotated, scaled, perspective-distorted square somewhere
-// around (and sometimes partly or wholly outside) the projector image; one
-// in eight is four independent random points (often non-convex: the
-// homography's pole then crosses rows of the box, the per-pixel fallback).
-Quad randomQuad(std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  Quad q;
-  if (rng() % 8 == 0) {
-    for (Vec2& p : q) p = Vec2(-200 + 1424 * u(rng), -200 + 1168 * u(rng));
-    return q;
-  }
-  const double cx = -100 + 1224 * u(rng), cy = -100 + 968 * u(rng);
-  const double side = 2 + 500 * u(rng) * u(rng), a = 6.283 * u(rng);
-  const double c = std::cos(a), s = std::sin(a);
-  const Vec2 unit[4] = {Vec2(-1, -1), Vec2(1, -1), Vec2(1, 1), Vec2(-1, 1)};
-  for (int i = 0; i < 4; ++i) {
-    // Each corner moved by up to 40 % of the side: strong perspective.
-    const double x = unit[i].x() * (1 + 0.4 * (2 * u(rng) - 1)), y = unit[i].y() * (1 + 0.4 * (2 * u(rng) - 1));
-    q[static_cast<size_t>(i)] = Vec2(cx + 0.5 * side * (c * x - s * y), cy + 0.5 * side * (s * x + c * y));
-  }
-  return q;
-}
+// A random quad around (sometimes partly or wholly outside) the projector
+// image (tests/support/random_quad.h); one in eight is four independent
+// points, often non-convex: the homography's pole then crosses rows of the
+// box, the per-pixel fallback.
+Quad randomQuad(std::mt19937_64& rng) { return test::randomQuad(rng, {1024, 768, 200, 2, 500}); }
 
 int differingPixels(const cv::Mat& a, const cv::Mat& b) {
   cv::Mat d;
