@@ -794,6 +794,8 @@ int main(int argc, char** argv) {
   take->add_option("--victim", o.victim, "the service to kill (a pipeline service)");
   CLI11_PARSE(app, argc, argv);
   signal(SIGPIPE, SIG_IGN);
+  // Relative paths mean the caller's directory, whatever directory the children run in.
+  for (std::string* path : {&o.bin, &o.config, &o.work}) *path = std::filesystem::absolute(*path).string();
   if (o.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos) {
     std::cerr << "--name: lower-case letters, digits and _ only\n";
     return 2;
