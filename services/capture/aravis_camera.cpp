@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <random>
 
@@ -62,6 +63,8 @@ AravisCamera::~AravisCamera() {
                "unmatched {}, id gaps {}; {} opens, {} failed, {} disconnects",
                c.delivered, c.incomplete, c.timeouts, c.other_failed, c.wrong_format, c.unmatched, c.id_gaps, c.opens,
                c.open_failures, c.disconnects);
+  if (latency_.frames() > 0)
+    spdlog::info("capture: aravis: where a frame's time went ({} frames): {}", latency_.frames(), latency_.summary());
   if (cfg_.pattern_source != PatternSource::kSim)
     spdlog::info("capture: aravis: {} frames with an unknown pattern (no reported projector state covers them), {} "
                  "projector states refused", c.unknown_pattern, mapper_->badStates());
@@ -234,6 +237,9 @@ void AravisCamera::spin(int timeout_ms) {
 }
 
 bool AravisCamera::onBuffer(ArvBuffer* b) {
+  FrameStamps stamps;
+  stamps.popped_utime = support::nowUtime();
+  stamps.done_utime = AravisSession::takeDoneUtime(b);
   const ArvBufferStatus st = arv_buffer_get_status(b);
   if (st != ARV_BUFFER_STATUS_SUCCESS) {
     uint64_t n;
@@ -306,6 +312,10 @@ bool AravisCamera::onBuffer(ArvBuffer* b) {
   } else {
     f.exposure_utime = sys_ns ? sys_ns / 1000 : support::nowUtime();
   }
+  stamps.first_utime = sys_ns / 1000;
+  // A device clock within 10 s of ours is ours (the sim bridge's camera, a
+  // PTP-synchronised one): its stamp then says when the exposure was.
+  if (dev_ns != 0 && std::abs(sys_ns - dev_ns) < 10'000'000'000LL) stamps.device_utime = dev_ns / 1000;
   if (cfg_.pattern_source == PatternSource::kLineStatus && session_->chunkParser() && arv_buffer_has_chunks(b)) {
     GError* err = nullptr;
     const gint64 v = arv_chunk_parser_get_integer_value(session_->chunkParser(), b, cfg_.line_chunk.c_str(), &err);
@@ -321,7 +331,7 @@ bool AravisCamera::onBuffer(ArvBuffer* b) {
   bool retry = false;
   const bool ok = mapper_->map(f, meta_, &retry);
   seq_ = f.seq;
-  Pending p{b, f, px, w, h, stride, 0};
+  Pending p{b, f, px, w, h, stride, 0, stamps};
   if (!ok && retry && mapper_->waitMs() > 0) {
     // The report of what was shown (rig_sim's metadata, the projector's
     // state) and the frame race each other: the frame waits for it, and
@@ -348,6 +358,8 @@ bool AravisCamera::retryPending() {
 }
 
 void AravisCamera::finish(const Pending& p, bool mapped) {
+  FrameStamps stamps = p.stamps;
+  stamps.mapped_utime = support::nowUtime();
   if (!mapped) {
     std::lock_guard<std::mutex> lk(mu_);
     if (counters_.unmatched++ % 100 == 0)
@@ -364,6 +376,8 @@ void AravisCamera::finish(const Pending& p, bool mapped) {
   out.height = p.height;
   out.stride = p.stride;
   if (sink_) sink_(out);
+  stamps.published_utime = support::nowUtime();
+  latency_.record(stamps);
   std::lock_guard<std::mutex> lk(mu_);
   ++counters_.delivered;
 }

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "aravis_config.h"
+#include "aravis_latency.h"
 #include "aravis_pattern.h"
 #include "aravis_session.h"
 #include "camera_backend.h"
@@ -57,6 +58,8 @@ class AravisCamera final : public CameraBackend {
   bool streaming() const { return static_cast<bool>(session_); }
   /// The last failure, one line ("" when none yet).
   std::string lastError() const;
+  /// Per-stage times of the frames delivered (read on spin()'s thread).
+  const LatencyStages& latency() const { return latency_; }
 
  private:
   void worker();
@@ -71,6 +74,7 @@ class AravisCamera final : public CameraBackend {
     const uint8_t* pixels = nullptr;
     int width = 0, height = 0, stride = 0;
     int64_t until_us = 0;         ///< monotonic: give up waiting for the report then
+    FrameStamps stamps;
   };
   /// Maps the waiting frame again; true when it is finished (delivered or dropped, buffer pushed back).
   bool retryPending();
@@ -114,6 +118,7 @@ class AravisCamera final : public CameraBackend {
   uint64_t failed_logged_ = 0;
   int8_t last_pattern_ = -1;
   Pending pending_;
+  LatencyStages latency_;
 };
 
 }  // namespace stickies::capture

@@ -109,11 +109,18 @@ void configureTrigger(ArvCamera* cam, const AravisConfig& c) {
   }
 }
 
-/// Aravis' stream thread, at its start: the priority asked for, directly
-/// (root or CAP_SYS_NICE), else through rtkit as Aravis does it.
-void onStreamEvent(void* user_data, ArvStreamCallbackType type, ArvBuffer*) {
-  if (type != ARV_STREAM_CALLBACK_TYPE_INIT) return;
-  const bool realtime = reinterpret_cast<intptr_t>(user_data) == 2;
+/// Aravis' stream thread: at its start the priority asked for, directly
+/// (root or CAP_SYS_NICE), else through rtkit as Aravis does it; at each
+/// completed buffer (its last packet received) the time, in the buffer's stamp.
+void onStreamEvent(void* user_data, ArvStreamCallbackType type, ArvBuffer* b) {
+  if (type == ARV_STREAM_CALLBACK_TYPE_BUFFER_DONE) {
+    if (auto* done = b ? static_cast<std::atomic<int64_t>*>(const_cast<void*>(arv_buffer_get_user_data(b))) : nullptr)
+      done->store(g_get_real_time(), std::memory_order_release);
+    return;
+  }
+  const intptr_t priority = reinterpret_cast<intptr_t>(user_data);
+  if (type != ARV_STREAM_CALLBACK_TYPE_INIT || priority == 0) return;
+  const bool realtime = priority == 2;
   bool ok;
   if (realtime) {
     sched_param sp{};
@@ -233,6 +240,17 @@ std::unique_ptr<AravisSession> AravisSession::open(const AravisConfig& c) {
   configureTrigger(cam, c);
   for (const auto& [name, value] : c.features) applyOverride(cam, name, value);
   if (hasFeature(cam, "AcquisitionMode")) setEnum(cam, "AcquisitionMode", "Continuous");
+  // line_status without the chunk would fall back to projector_state on
+  // every frame: refused, so that a config meant for a wired F/~F line does
+  // not run silently without it.
+  if (c.pattern_source == PatternSource::kLineStatus) {
+    const bool chunks = arv_camera_are_chunks_available(cam, nullptr);
+    if (!chunks || !hasFeature(cam, c.line_chunk.c_str()))
+      throw AravisError("capture.aravis.pattern_source: line_status reads the F/~F line from the chunk '" +
+                        c.line_chunk + "' (capture.aravis.line_status.chunk), and this camera has " +
+                        (chunks ? "no such chunk" : "no chunk data") +
+                        " (the Aravis fake GigE cameras send none: use projector_state)");
+  }
 
   if (s->gige_) {
     if (c.packet_size > 0) {
@@ -251,8 +269,7 @@ std::unique_ptr<AravisSession> AravisSession::open(const AravisConfig& c) {
   const guint payload = arv_camera_get_payload(cam, &err);
   check(err, "reading the payload size");
   const intptr_t priority = c.stream_priority == "realtime" ? 2 : c.stream_priority == "high" ? 1 : 0;
-  s->stream_ = priority ? arv_camera_create_stream(cam, &onStreamEvent, reinterpret_cast<void*>(priority), &err)
-                        : arv_camera_create_stream(cam, nullptr, nullptr, &err);
+  s->stream_ = arv_camera_create_stream(cam, &onStreamEvent, reinterpret_cast<void*>(priority), &err);
   if (!s->stream_) throw AravisError("creating the stream: " + take(err));
   if (ARV_IS_GV_STREAM(s->stream_)) {
     setStreamProperty(s->stream_, "socket-buffer",
@@ -269,8 +286,10 @@ std::unique_ptr<AravisSession> AravisSession::open(const AravisConfig& c) {
   }
   // Preallocated and touched now: first touches of fresh pages cost on the
   // frame path (DESIGN, measured facts).
+  s->done_utime_.reserve(static_cast<size_t>(c.buffers));
   for (int i = 0; i < c.buffers; ++i) {
-    ArvBuffer* b = arv_buffer_new_allocate(payload);
+    s->done_utime_.push_back(std::make_unique<std::atomic<int64_t>>(0));
+    ArvBuffer* b = arv_buffer_new_full(payload, nullptr, s->done_utime_.back().get(), nullptr);
     size_t n = 0;
     std::memset(const_cast<void*>(arv_buffer_get_data(b, &n)), 0, n);
     arv_stream_push_buffer(s->stream_, b);
@@ -306,6 +325,11 @@ ArvBuffer* AravisSession::pop(int64_t timeout_us) {
 }
 
 void AravisSession::push(ArvBuffer* b) { arv_stream_push_buffer(stream_, b); }
+
+int64_t AravisSession::takeDoneUtime(ArvBuffer* b) {
+  auto* done = static_cast<std::atomic<int64_t>*>(const_cast<void*>(arv_buffer_get_user_data(b)));
+  return done ? done->exchange(0, std::memory_order_acquire) : 0;
+}
 
 bool AravisSession::probe(std::string* why) {
   GError* err = nullptr;

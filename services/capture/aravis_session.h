@@ -14,6 +14,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "aravis_config.h"
 
@@ -43,6 +44,9 @@ class AravisSession {
   ArvBuffer* pop(int64_t timeout_us);
   /// Gives a popped buffer back to the stream.
   void push(ArvBuffer* b);
+  /// When Aravis' stream thread completed popped buffer `b` (its last
+  /// packet), host clock us; 0 when not known (yet).
+  static int64_t takeDoneUtime(ArvBuffer* b);
   /// The device's control channel was lost (GigE heartbeat failed, USB unplugged).
   bool controlLost() const { return control_lost_.load(); }
   /// Reads a register: false when the device does not answer (blocks up to
@@ -75,6 +79,7 @@ class AravisSession {
   unsigned long control_lost_handler_ = 0;
   std::atomic<bool> control_lost_{false};
   std::atomic<bool> dead_{false};
+  std::vector<std::unique_ptr<std::atomic<int64_t>>> done_utime_;  ///< per buffer: stream thread -> spin()
   bool acquiring_ = false;
   bool gige_ = false;
   int width_ = 0, height_ = 0;

@@ -61,6 +61,15 @@ add_test(NAME devices.camera.aravis_state_recover
                  --max-p50-shift 0.1)
 set_tests_properties(devices.camera.aravis_state_recover PROPERTIES LABELS devices RESOURCE_LOCK stickies_gige_lo RUN_SERIAL TRUE
                      TIMEOUT 300 FIXTURES_REQUIRED stickies_arv_rings)
+# The twin's camera cannot carry chunk data: the bridge refuses a client
+# config with pattern_source line_status (exit 2, naming the key) before it
+# opens anything.
+add_test(NAME devices.camera.bridge_refuses_line_status
+         COMMAND stickies-aravis-sim-bridge --config ${PROJECT_SOURCE_DIR}/configs/twin.yaml
+                 --set capture.aravis.pattern_source=line_status)
+set_tests_properties(devices.camera.bridge_refuses_line_status PROPERTIES LABELS devices RESOURCE_LOCK stickies_gige_lo
+                     TIMEOUT 30 PASS_REGULAR_EXPRESSION
+                     "capture\\.aravis\\.pattern_source: line_status needs the camera's chunk data")
 # loop_run removes its own /stk_t_* rings; these are ours.
 add_test(NAME devices.camera.remove_rings
          COMMAND ${CMAKE_COMMAND} -E rm -f /dev/shm/stk_arv_loop /dev/shm/stk_arv_loopc /dev/shm/stk_arv_sloop

@@ -11,6 +11,10 @@
 //           thread, the backend's pop and checks: what a real camera adds
 //           to its exposure and wire time
 //   total   trigger -> sink
+// and, from the backend's own stage stamps (aravis_latency.h), path split
+// into transfer (first packet -> last packet: the wire, here loopback) and
+// ours (last packet -> sink returned: Aravis' hand-over, spin()'s pop,
+// the mapping, the sink).
 // Triggers that find the previous one not yet taken are counted as merged
 // (the fake's trigger is a flag). Nothing is asserted on timing: ctest runs
 // it briefly as a smoke test; docs/camera.md has the figures.
@@ -65,6 +69,7 @@ struct Result {
   double rate = 0, fps = 0;
   int64_t triggers = 0, merged = 0, delivered = 0, dropped = 0;
   std::vector<double> grid_us, path_us, total_us;
+  double transfer_p50 = 0, transfer_p99 = 0, ours_p50 = 0, ours_p99 = 0;
 };
 
 Result run(double rate, double seconds, int packet_size, double grid_hz, const std::string& priority) {
@@ -132,6 +137,11 @@ Result run(double rate, double seconds, int packet_size, double grid_hz, const s
   while (support::monoUs() < tail) cam->spin(20);
   r.fps = r.delivered / seconds;
   r.dropped = static_cast<int64_t>(cam->dropped());
+  using capture::LatencyStage;
+  r.transfer_p50 = cam->latency().percentileUs(LatencyStage::kTransfer, 0.5);
+  r.transfer_p99 = cam->latency().percentileUs(LatencyStage::kTransfer, 0.99);
+  r.ours_p50 = cam->latency().percentileUs(LatencyStage::kOurs, 0.5);
+  r.ours_p99 = cam->latency().percentileUs(LatencyStage::kOurs, 0.99);
   cam.reset();  // the client goes before the fake camera
   g_object_unref(gv);
   return r;
@@ -164,16 +174,19 @@ int main(int argc, char** argv) {
   spdlog::set_level(spdlog::level::warn);
   std::printf("640x480 Mono8, packet size %d, fake trigger grid %.0f Hz, stream thread %s, %.1f s per rate\n",
               packet_size, grid_hz, priority.c_str(), seconds);
-  std::printf("%8s %8s %9s %7s %8s %8s | %-23s | %-23s | %-23s\n", "rate", "fps", "triggers", "merged", "frames",
-              "dropped", "grid us p50/p99/max", "path us p50/p99/max", "total us p50/p99/max");
+  std::printf("%8s %8s %9s %7s %8s %8s | %-23s | %-23s | %-23s | %-17s | %-15s\n", "rate", "fps", "triggers", "merged",
+              "frames", "dropped", "grid us p50/p99/max", "path us p50/p99/max", "total us p50/p99/max",
+              "transfer p50/p99", "ours p50/p99");
   int failures = 0;
   for (double rate : rates) {
     const Result r = run(rate, seconds, packet_size, grid_hz, priority);
-    std::printf("%8.0f %8.1f %9lld %7lld %8lld %8lld | %6.0f %7.0f %8.0f | %6.0f %7.0f %8.0f | %6.0f %7.0f %8.0f\n",
+    std::printf("%8.0f %8.1f %9lld %7lld %8lld %8lld | %6.0f %7.0f %8.0f | %6.0f %7.0f %8.0f | %6.0f %7.0f %8.0f | "
+                "%8.0f %8.0f | %7.0f %7.0f\n",
                 r.rate, r.fps, static_cast<long long>(r.triggers), static_cast<long long>(r.merged),
                 static_cast<long long>(r.delivered), static_cast<long long>(r.dropped), pct(r.grid_us, 50),
                 pct(r.grid_us, 99), pct(r.grid_us, 100), pct(r.path_us, 50), pct(r.path_us, 99), pct(r.path_us, 100),
-                pct(r.total_us, 50), pct(r.total_us, 99), pct(r.total_us, 100));
+                pct(r.total_us, 50), pct(r.total_us, 99), pct(r.total_us, 100), r.transfer_p50, r.transfer_p99,
+                r.ours_p50, r.ours_p99);
     if (r.delivered == 0) ++failures;
   }
   return failures ? 1 : 0;

@@ -102,7 +102,6 @@ rig:
 aravis_bridge:
   interface: 127.0.0.1
   serial: STKSIM0
-  trigger_frequency_hz: 5000   # the fake looks for a trigger every 0.2 ms
 
 tracking: {}             # tracker settings: configs/tracking.yaml documents every key
 

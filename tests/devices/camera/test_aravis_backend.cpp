@@ -15,6 +15,7 @@
 #include <thread>
 #include <chrono>
 #include <functional>
+#include <vector>
 
 #include "aravis_camera.h"
 #include "aravis_config.h"
@@ -294,6 +295,91 @@ TEST(AravisStockFake, ProjectorStateGivesPatternCornersAndCommand) {
   EXPECT_GE(frames, 20);
   EXPECT_EQ(blank, frames);
   EXPECT_EQ(other, 0);
+}
+
+// A frame whose slot the projector has not reported yet waits for the
+// report (report_wait_ms, here 3 s) while spin() keeps returning on time and
+// the camera's heartbeat goes on; later frames wait behind it; when the wait
+// runs out the frame goes out UNKNOWN. (A spin() that waited inside the
+// mapping, as it once did, blocks for the whole 3 s and fails here.)
+TEST(AravisStockFake, HeartbeatGoesOnWhileAFrameWaitsForItsReport) {
+  test::FakeGvCamera fake("STKA8");
+  ASSERT_TRUE(fake.start());
+  support::LcmEndpoint lcm(kUrl);
+  AravisCamera cam(configFor("  trigger: free_run\n  frame_rate_hz: 50\n  pattern_source: projector_state\n"
+                             "  projector_state: {slot_from: counter, report_wait_ms: 3000}\n"),
+                   lcm, Channels{});
+  std::vector<int8_t> patterns;
+  cam.start([&](const CapturedFrame& fr) { patterns.push_back(fr.meta->pattern); });
+  // TRACK since binary frame 0, reported only up to binary frame 0: slot 0
+  // (frame id 1) is known, every later slot is not yet.
+  projector_state_t st{};
+  st.shown_count = 1;
+  st.shown.resize(1);
+  st.shown[0].mode = projector_cmd_t::MODE_TRACK;
+  st.shown[0].cmd_seq = 1;
+  st.shown_known_to = 1;
+  st.shown_known_to_utime = support::nowUtime();
+  support::LcmEndpoint pub(kUrl);
+  support::LcmEndpoint listen(kUrl);
+  int beats = 0;
+  listen.subscribe<heartbeat_t>("STICKIES_HEARTBEAT", [&](const heartbeat_t& m, int64_t) {
+    if (m.service == "capture.camera") ++beats;
+  });
+  // Streaming, the state heard, and 0.5 s for a frame beyond slot 0 to arrive and wait.
+  // (A frame before the state was heard goes out UNKNOWN at once: no report yet.)
+  spinUntil(cam, [&] {
+    pub.publish("STICKIES_PROJECTOR_STATE", st);
+    return cam.streaming();
+  }, 15.0);
+  const int64_t settle = support::monoUs() + 500000;
+  while (support::monoUs() < settle) {
+    pub.publish("STICKIES_PROJECTOR_STATE", st);
+    cam.spin(20);
+  }
+  ASSERT_TRUE(cam.streaming()) << cam.lastError();
+  const size_t delivered_before = patterns.size();
+  const uint64_t unknown_before = cam.counters().unknown_pattern;
+  listen.drain();
+  beats = 0;
+  // 2 s of the 3 s wait: spin() returns on time, heartbeats go on, nothing is delivered.
+  double longest_ms = 0;
+  const int64_t end = support::monoUs() + 2000000;
+  while (support::monoUs() < end) {
+    const int64_t t0 = support::monoUs();
+    cam.spin(20);
+    longest_ms = std::max(longest_ms, (support::monoUs() - t0) / 1e3);
+    listen.drain();
+  }
+  EXPECT_LT(longest_ms, 200.0) << "spin(20) blocked while a frame waited for its report";
+  EXPECT_GE(beats, 3) << "the camera's heartbeat (0.5 s) stopped while a frame waited";
+  EXPECT_EQ(patterns.size(), delivered_before) << "a frame went out before its report or its wait's end";
+  EXPECT_EQ(cam.counters().unknown_pattern, unknown_before);
+  // The wait runs out: that frame goes out UNKNOWN (and the next one waits in turn).
+  spinUntil(cam, [&] { return patterns.size() > delivered_before; }, 5.0);
+  ASSERT_GT(patterns.size(), delivered_before);
+  EXPECT_EQ(patterns.back(), +frame_t::PATTERN_UNKNOWN);
+  EXPECT_EQ(cam.counters().unknown_pattern, unknown_before + 1);
+}
+
+// line_status on a camera without chunk data (the fake): the open is
+// refused, naming the key, instead of every frame falling back silently.
+TEST(AravisStockFake, LineStatusWithoutChunksIsRefused) {
+  test::FakeGvCamera fake("STKA9");
+  ASSERT_TRUE(fake.start());
+  support::LcmEndpoint lcm(kUrl);
+  AravisCamera cam(configFor("  trigger: free_run\n  pattern_source: line_status\n"), lcm, Channels{});
+  int frames = 0;
+  cam.start([&](const CapturedFrame&) { ++frames; });
+  spinUntil(cam, [&] { return cam.counters().open_failures > 0; }, 10.0);
+  EXPECT_GE(cam.counters().open_failures, 1u);
+  EXPECT_EQ(cam.counters().opens, 0u);
+  EXPECT_EQ(frames, 0);
+  EXPECT_NE(cam.lastError().find("capture.aravis.pattern_source: line_status reads the F/~F line from the chunk "
+                                 "'ChunkLineStatusAll'"),
+            std::string::npos)
+      << cam.lastError();
+  EXPECT_NE(cam.lastError().find("no chunk data"), std::string::npos) << cam.lastError();
 }
 
 TEST(AravisStockFake, SoftwareTriggerAndRegionFromConfig) {
