@@ -307,12 +307,12 @@ TEST(AravisStockFake, HeartbeatGoesOnWhileAFrameWaitsForItsReport) {
   ASSERT_TRUE(fake.start());
   support::LcmEndpoint lcm(kUrl);
   AravisCamera cam(configFor("  trigger: free_run\n  frame_rate_hz: 50\n  pattern_source: projector_state\n"
-                             "  projector_state: {slot_from: counter, report_wait_ms: 3000}\n"),
+                             "  projector_state: {slot_from: time, report_wait_ms: 3000}\n"),
                    lcm, Channels{});
   std::vector<int8_t> patterns;
   cam.start([&](const CapturedFrame& fr) { patterns.push_back(fr.meta->pattern); });
-  // TRACK since binary frame 0, reported only up to binary frame 0: slot 0
-  // (frame id 1) is known, every later slot is not yet.
+  // TRACK since binary frame 0, reported only up to binary frame 0, now:
+  // every exposure from here on is in a slot not reported yet.
   projector_state_t st{};
   st.shown_count = 1;
   st.shown.resize(1);
