@@ -238,7 +238,7 @@ void AravisCamera::spin(int timeout_ms) {
 
 bool AravisCamera::onBuffer(ArvBuffer* b) {
   FrameStamps stamps;
-  stamps.popped_utime = support::nowUtime();
+  stamps.popped_utime = stampUtime();
   stamps.done_utime = AravisSession::takeDoneUtime(b);
   const ArvBufferStatus st = arv_buffer_get_status(b);
   if (st != ARV_BUFFER_STATUS_SUCCESS) {
@@ -313,6 +313,10 @@ bool AravisCamera::onBuffer(ArvBuffer* b) {
     f.exposure_utime = sys_ns ? sys_ns / 1000 : support::nowUtime();
   }
   stamps.first_utime = sys_ns / 1000;
+  // The stream thread stamps a buffer just after queueing it, so spin() can
+  // pop it first and a stamp can be left from the buffer's previous frame:
+  // only a time between this frame's first packet and its pop is its own.
+  if (stamps.done_utime < stamps.first_utime || stamps.done_utime > stamps.popped_utime) stamps.done_utime = 0;
   // A device clock within 10 s of ours is ours (the sim bridge's camera, a
   // PTP-synchronised one): its stamp then says when the exposure was.
   if (dev_ns != 0 && std::abs(sys_ns - dev_ns) < 10'000'000'000LL) stamps.device_utime = dev_ns / 1000;
@@ -359,7 +363,7 @@ bool AravisCamera::retryPending() {
 
 void AravisCamera::finish(const Pending& p, bool mapped) {
   FrameStamps stamps = p.stamps;
-  stamps.mapped_utime = support::nowUtime();
+  stamps.mapped_utime = stampUtime();
   if (!mapped) {
     std::lock_guard<std::mutex> lk(mu_);
     if (counters_.unmatched++ % 100 == 0)
@@ -376,7 +380,7 @@ void AravisCamera::finish(const Pending& p, bool mapped) {
   out.height = p.height;
   out.stride = p.stride;
   if (sink_) sink_(out);
-  stamps.published_utime = support::nowUtime();
+  stamps.published_utime = stampUtime();
   latency_.record(stamps);
   std::lock_guard<std::mutex> lk(mu_);
   ++counters_.delivered;

@@ -1,6 +1,7 @@
 #include "aravis_latency.h"
 
 #include <cmath>
+#include <ctime>
 #include <limits>
 
 #include <spdlog/fmt/fmt.h>
@@ -8,6 +9,12 @@
 #include "util/stats.h"
 
 namespace stickies::capture {
+
+int64_t stampUtime() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<int64_t>(ts.tv_sec) * 1000000 + ts.tv_nsec / 1000;
+}
 
 const char* toString(LatencyStage s) {
   switch (s) {

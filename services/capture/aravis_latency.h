@@ -40,6 +40,10 @@ struct FrameStamps {
   int64_t published_utime = 0;
 };
 
+/// CLOCK_REALTIME, us, as Aravis stamps packets (g_get_real_time): without
+/// the test clock offset support::nowUtime() may add.
+int64_t stampUtime();
+
 enum class LatencyStage : uint8_t { kCamera, kTransfer, kWake, kMap, kPublish, kOurs, kCount };
 const char* toString(LatencyStage s);
 

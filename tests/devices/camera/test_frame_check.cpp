@@ -1,13 +1,16 @@
 // The checks of the Aravis backend without a camera (found by tests/fuzz):
 // a buffer of the wrong size, format or padding (aravis_frame_check.h) and
-// the capture.aravis config.
+// the capture.aravis config; the latency stages from a frame's stamps
+// (aravis_latency.h).
 #include <gtest/gtest.h>
 
 #include <climits>
+#include <cmath>
 #include <cstdint>
 
 #include "aravis_config.h"
 #include "aravis_frame_check.h"
+#include "aravis_latency.h"
 #include "util/config.h"
 
 namespace stickies {
@@ -62,3 +65,45 @@ TEST(CameraConfig, FeatureNameMustBeAString) {
 
 }  // namespace
 }  // namespace stickies
+
+namespace stickies::capture {
+namespace {
+
+// The latency stages of one frame from its stamps; a done stamp that is not
+// known is taken as the pop (no wake time), a missing device stamp leaves
+// the camera stage unknown.
+TEST(AravisLatency, StagesFromStamps) {
+  FrameStamps s;
+  s.device_utime = 1000;
+  s.first_utime = 1400;
+  s.done_utime = 3900;
+  s.popped_utime = 3950;
+  s.mapped_utime = 4000;
+  s.published_utime = 4120;
+  auto d = stageDurations(s);
+  EXPECT_DOUBLE_EQ(d[static_cast<size_t>(LatencyStage::kCamera)], 400);
+  EXPECT_DOUBLE_EQ(d[static_cast<size_t>(LatencyStage::kTransfer)], 2500);
+  EXPECT_DOUBLE_EQ(d[static_cast<size_t>(LatencyStage::kWake)], 50);
+  EXPECT_DOUBLE_EQ(d[static_cast<size_t>(LatencyStage::kMap)], 50);
+  EXPECT_DOUBLE_EQ(d[static_cast<size_t>(LatencyStage::kPublish)], 120);
+  EXPECT_DOUBLE_EQ(d[static_cast<size_t>(LatencyStage::kOurs)], 220);
+  s.done_utime = 0;
+  s.device_utime = 0;
+  d = stageDurations(s);
+  EXPECT_TRUE(std::isnan(d[static_cast<size_t>(LatencyStage::kCamera)]));
+  EXPECT_DOUBLE_EQ(d[static_cast<size_t>(LatencyStage::kTransfer)], 2550);
+  EXPECT_DOUBLE_EQ(d[static_cast<size_t>(LatencyStage::kWake)], 0);
+  EXPECT_DOUBLE_EQ(d[static_cast<size_t>(LatencyStage::kOurs)], 170);
+  LatencyStages stages;
+  for (int i = 0; i < 5; ++i) {
+    s.published_utime = 4000 + 100 * i;
+    stages.record(s);
+  }
+  EXPECT_EQ(stages.frames(), 5u);
+  EXPECT_DOUBLE_EQ(stages.percentileUs(LatencyStage::kPublish, 0.5), 200);
+  EXPECT_TRUE(std::isnan(stages.percentileUs(LatencyStage::kCamera, 0.5)));
+  EXPECT_NE(stages.summary().find("ours p50/p99"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace stickies::capture
