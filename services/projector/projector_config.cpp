@@ -29,6 +29,14 @@ ProjectorConfig parseProjectorConfig(const Config& root) {
   const bool maps_reports = cap.get<std::string>("backend", "sim") == "aravis" &&
                             cap.sectionOr("aravis").get<std::string>("pattern_source", "projector_state") != "sim";
   c.state_per_report = p.get<bool>("state_per_report", maps_reports);
+  // The window backend cannot say what was on the screen during an exposure
+  // (docs/window-projector.md): every frame such a capture maps would be UNKNOWN.
+  if (maps_reports && p.get<std::string>("backend", "sim") == "window")
+    throw ConfigError(p.where("backend") + ": window reports nothing of what the display showed when, so capture." +
+                      "aravis.pattern_source " +
+                      cap.sectionOr("aravis").get<std::string>("pattern_source", "projector_state") +
+                      " would find every exposure UNKNOWN: use the usb or sim backend, or pattern_source sim with "
+                      "the sim bridge (docs/window-projector.md)");
   if (lockstep) c.watchdog_ms = c.hide_after_ms = 0;  // wall time means nothing in lock-step
   return c;
 }

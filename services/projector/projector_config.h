@@ -24,7 +24,8 @@ struct ProjectorConfig {
 /// hide_after_ms, startup_quiet_ms, state_per_report} and the projector
 /// geometry (state_per_report defaults to true exactly when capture.backend
 /// is aravis with a pattern_source other than sim); ConfigError
-/// naming the key for a value out of range. In lock-step the watchdogs are
+/// naming the key for a value out of range, and for projector.backend
+/// window with such a capture (the window reports nothing it showed). In lock-step the watchdogs are
 /// off (wall time means nothing there) and startup_quiet_ms defaults to 0,
 /// in real time to 100.
 ProjectorConfig parseProjectorConfig(const Config& root);

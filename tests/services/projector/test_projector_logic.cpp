@@ -332,5 +332,28 @@ TEST(ProjectorConfig, StatePerReportFollowsTheCapturesPatternSource) {
   EXPECT_FALSE(parse("capture:\n  backend: aravis\nprojector:\n  state_per_report: false\n"));
 }
 
+// The window backend reports nothing of what the display showed: a capture
+// that maps exposures from the reports is refused with it, naming the key.
+TEST(ProjectorConfig, WindowBackendWithReportMappingCaptureIsRefused) {
+  auto error = [](const std::string& y) {
+    try {
+      parseProjectorConfig(Config::parse(y, "p.yaml"));
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string e = error("projector:\n  backend: window\ncapture:\n  backend: aravis\n");
+  EXPECT_NE(e.find("p.yaml: projector.backend: window reports nothing"), std::string::npos) << e;
+  EXPECT_NE(e.find("pattern_source projector_state"), std::string::npos) << e;
+  EXPECT_NE(error("projector: {backend: window}\ncapture: {backend: aravis, aravis: {pattern_source: line_status}}\n")
+                .find("pattern_source line_status"),
+            std::string::npos);
+  EXPECT_EQ(error("projector: {backend: window}\ncapture: {backend: aravis, aravis: {pattern_source: sim}}\n"),
+            "no error");
+  EXPECT_EQ(error("projector: {backend: window}\n"), "no error") << "the sim capture maps nothing";
+  EXPECT_EQ(error("projector: {backend: usb}\ncapture: {backend: aravis}\n"), "no error");
+}
+
 }  // namespace
 }  // namespace stickies::projector::test
