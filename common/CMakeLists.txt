@@ -39,6 +39,8 @@ add_library(stickies_common STATIC
   tracking/init_motion.cpp
   tracking/initialiser.cpp
   tracking/reacquire.cpp
+  tracking/reacquire_near.cpp
+  tracking/surface_prediction.cpp
   tracking/loss_detector.cpp
   tracking/lock_check.cpp
   supervision/reinit_machine.cpp

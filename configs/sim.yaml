@@ -72,6 +72,8 @@ controller:
 surface_tracker:
   roi_margin_px: 24      # pixels around the quads that are converted for ESM
   # wait_fiducial_ms: 1000 in lockstep, 2 in realtime
+  # reacquire_fresh_ms: 0 in lockstep, 8 in realtime (an older re-acquired pose is searched again in the next WHITE frame)
+  # reacquire_near_levels: 4  # pyramid levels of the re-acquisition near the predicted pose (0: whole-frame search only)
   # opencv_threads: 1    # OpenCV worker threads for the initialiser (1: measured 10-20 ms per re-init, vs 70-100 ms with the pool)
 
 fiducial_tracker:

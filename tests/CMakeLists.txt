@@ -32,6 +32,8 @@ add_executable(stickies-unit-tests
   common/tracking/test_initialiser.cpp
   common/tracking/test_init_motion.cpp
   common/tracking/test_reacquire.cpp
+  common/tracking/test_reacquire_near.cpp
+  common/tracking/test_surface_prediction.cpp
   common/tracking/test_surface_chain.cpp
   common/tracking/test_loss_detector.cpp
   common/tracking/test_lock_check.cpp

@@ -73,6 +73,22 @@ std::optional<ReacquireReference> makeReacquireReference(const TrackingTemplates
   return ref;
 }
 
+bool plausibleReacquiredQuad(const Quad& q, const TrackingTemplates& templates, int image_width, int image_height,
+                              double min_area_ratio) {
+  // A convex quad in the image, of an area near the one the templates were sampled over.
+  QuadLimits lim;
+  lim.image_width = image_width;
+  lim.image_height = image_height;
+  if (checkQuad(q, lim) != QuadStatus::kOk || !(signedArea(q) > 0)) return false;
+  const double ratio = quadArea(q) / quadArea(templates.surface_corners);
+  return ratio >= min_area_ratio && ratio <= 1.0 / min_area_ratio;
+}
+
+double reacquiredNcc(const cv::Mat& white, const Quad& corners, const TrackingTemplates& templates) {
+  const auto live = sampleQuad(white, corners, templates.iplus.cols);
+  return live ? normalisedCrossCorrelation(*live, templates.iplus) : 0.0;
+}
+
 ReacquireResult reacquire(const ReacquireReference& ref, const TrackingTemplates& templates, const cv::Mat& white,
                           const ReacquireConfig& cfg) {
   ReacquireResult res;
@@ -106,17 +122,9 @@ ReacquireResult reacquire(const ReacquireReference& ref, const TrackingTemplates
   Mat3 h;
   cv::cv2eigen(H, h);
   const Quad coarse = applyH(h, ref.corners);
-  QuadLimits lim;
-  lim.image_width = white.cols;
-  lim.image_height = white.rows;
   res.failure = ReacquireFailure::kBadQuad;
-  // Plausible: a convex quad in the image, of an area near the one the
-  // templates were sampled over.
-  const double ref_area = quadArea(templates.surface_corners);
   auto plausible = [&](const Quad& q) {
-    if (checkQuad(q, lim) != QuadStatus::kOk || !(signedArea(q) > 0)) return false;
-    const double ratio = quadArea(q) / ref_area;
-    return ratio >= cfg.min_area_ratio && ratio <= 1.0 / cfg.min_area_ratio;
+    return plausibleReacquiredQuad(q, templates, white.cols, white.rows, cfg.min_area_ratio);
   };
   if (!plausible(coarse)) return res;
 
@@ -136,8 +144,7 @@ ReacquireResult reacquire(const ReacquireReference& ref, const TrackingTemplates
   if (!plausible(r.corners)) return res;
 
   // 4. Verification against I+.
-  const auto live = sampleQuad(white, r.corners, templates.iplus.cols);
-  res.ncc = live ? normalisedCrossCorrelation(*live, templates.iplus) : 0.0;
+  res.ncc = reacquiredNcc(white, r.corners, templates);
   res.failure = res.ncc >= cfg.min_ncc ? ReacquireFailure::kNone : ReacquireFailure::kLowNcc;
   return res;
 }

@@ -76,6 +76,14 @@ struct ReacquireResult {
 ReacquireResult reacquire(const ReacquireReference& ref, const TrackingTemplates& templates, const cv::Mat& white,
                           const ReacquireConfig& cfg = {});
 
+/// Step 4's geometry: a convex quad inside the image whose area is within
+/// [min_area_ratio, 1 / min_area_ratio] of the templates' quad.
+bool plausibleReacquiredQuad(const Quad& q, const TrackingTemplates& templates, int image_width, int image_height,
+                              double min_area_ratio);
+/// Step 4's appearance: NCC of `white` sampled over `corners` with I+ (0
+/// when the quad cannot be sampled).
+double reacquiredNcc(const cv::Mat& white, const Quad& corners, const TrackingTemplates& templates);
+
 /// Normalised cross-correlation of two same-size CV_32FC1 images; 0 when
 /// either is flat.
 double normalisedCrossCorrelation(const cv::Mat& a, const cv::Mat& b);

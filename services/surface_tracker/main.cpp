@@ -87,10 +87,10 @@ class SurfaceService {
       heartbeat_.tick(logic_.answered(), logic_.lastSeq());
       publishStatusIfDue();
     }
-    spdlog::info("surface_tracker: {} frames, {} initialisations ({} of them re-acquisitions, {} WHITE frames searched "
-                 "in vain), {} fiducial waits timed out, {} frames dropped, {} outside the region of interest; "
-                 "lock ncc min {:.3f}, {} doubtful frames, {} wrong locks", logic_.answered(),
-                 logic_.initialisations(), logic_.reacquired(), logic_.reacquireMisses(),
+    spdlog::info("surface_tracker: {} frames, {} initialisations ({} of them re-acquisitions, {} near the "
+                 "prediction, {} WHITE frames searched in vain), {} fiducial waits timed out, {} frames dropped, {} "
+                 "outside the region of interest; lock ncc min {:.3f}, {} doubtful frames, {} wrong locks", logic_.answered(),
+                 logic_.initialisations(), logic_.reacquired(), logic_.reacquiredNear(), logic_.reacquireMisses(),
                  logic_.fiducialWaitsTimedOut(), logic_.framesDropped(), logic_.framesOutsideCrop(),
                  logic_.minLockNcc(), logic_.doubtfulLockFrames(), logic_.wrongLocks());
     spdlog::info("surface_tracker: frame lag, {}; {} superseded (at most {} arrived between two frames handled)",

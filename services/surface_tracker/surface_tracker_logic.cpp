@@ -22,6 +22,11 @@ SurfaceTrackerConfig parseSurfaceTrackerConfig(const Config& root) {
   c.wait_fiducial_ms = s.get<double>("wait_fiducial_ms", lockstep ? 1000.0 : 2.0);
   if (!(c.wait_fiducial_ms >= 0)) throw ConfigError(s.where("wait_fiducial_ms") + ": must be >= 0");
   c.roi_margin_px = support::parseRoiMargin(root, "surface_tracker");
+  c.reacquire_fresh_ms = s.get<double>("reacquire_fresh_ms", lockstep ? 0.0 : 8.0);
+  if (!(c.reacquire_fresh_ms >= 0)) throw ConfigError(s.where("reacquire_fresh_ms") + ": must be >= 0");
+  c.reacquire_near_levels = s.get<int>("reacquire_near_levels", c.reacquire_near_levels);
+  if (c.reacquire_near_levels < 0 || c.reacquire_near_levels > 6)
+    throw ConfigError(s.where("reacquire_near_levels") + ": must be in [0, 6]");
   c.save_init_dir = s.get<std::string>("save_init_dir", "");
   const support::ProjectorGeometry g = support::parseProjectorGeometry(root);
   c.projector_width = g.width_px;
@@ -39,7 +44,9 @@ SurfaceTrackerLogic::SurfaceTrackerLogic(const SurfaceTrackerConfig& config, Sur
       roi_(config.max_width, config.max_height),
       tracker_(config.tracking.surface),
       lock_(config.tracking.lock),
-      templates_id_base_(templates_id_base) {}
+      templates_id_base_(templates_id_base) {
+  near_cfg_.levels = config.reacquire_near_levels;
+}
 
 double SurfaceTrackerLogic::elapsedMs(int64_t since_us) const { return (stopwatch() - since_us) / 1000.0; }
 
@@ -110,6 +117,7 @@ void SurfaceTrackerLogic::onMode(const mode_t& m) {
   request_id_ = m.request_id;
   init_next_ = 0;
   pending_ = -1;
+  stale_finds_ = 0;
 }
 
 void SurfaceTrackerLogic::onTemplates(const templates_t& m) {
@@ -131,6 +139,8 @@ void SurfaceTrackerLogic::onTemplates(const templates_t& m) {
   lock_.reset();
   init_next_ = 0;
   chain_.start(m.resume_seq, surface, fiducial);
+  prediction_.reset();
+  prediction_.tracked(m.resume_seq, surface);
   spdlog::info("surface_tracker: resumed from templates {} at the poses of frame {}", m.id, m.resume_seq);
 }
 
@@ -195,6 +205,8 @@ void SurfaceTrackerLogic::handleInitFrame(const support::FrameMeta& f) {
   lock_.reset();
   initialised_ = true;
   chain_.start(f.seq, r.surface_corners);  // the fiducial will be drawn at the rectangle = these corners
+  prediction_.reset();
+  prediction_.tracked(f.seq, r.surface_corners);
   spdlog::info("surface_tracker: initialised at frame {} after {} attempt(s) (templates {}; initialiser {:.1f} ms; "
                "edges {}; the sheet moved {:.2f} px from WHITE to ARUCO, {:.2f} px off a steady motion)",
                f.seq, init_attempts_, templates_id_, init_ms, r.edges_refined ? "refined" : "not refined",
@@ -215,7 +227,12 @@ void SurfaceTrackerLogic::setAnchor(const TrackingTemplates& t) {
 
 bool SurfaceTrackerLogic::tryReacquire(const support::FrameMeta& f) {
   const int64_t t0 = stopwatch();
-  const ReacquireResult r = reacquire(*anchor_ref_, anchor_templates_, init_.white, rcfg_);
+  // Near the prediction first (a few ms, so the pose is still fresh when
+  // tracking goes on from it); the whole frame when that finds nothing.
+  ReacquireResult r;
+  if (near_cfg_.levels > 0) r = reacquireNear(anchor_templates_, init_.white, prediction_.starts(f.seq), near_cfg_);
+  const bool near = r.ok();
+  if (!near) r = reacquire(*anchor_ref_, anchor_templates_, init_.white, rcfg_);
   const double ms = elapsedMs(t0);
   Mat3 h_pc = h_pc_templates_;
   if (have_last_ok_fiducial_)
@@ -225,7 +242,7 @@ bool SurfaceTrackerLogic::tryReacquire(const support::FrameMeta& f) {
   QuadLimits lim;
   lim.image_width = cfg_.projector_width;
   lim.image_height = cfg_.projector_height;
-  if (!r.ok() || checkQuad(rect, lim) != QuadStatus::kOk || !tracker_.setTemplates(anchor_templates_)) {
+  if (!r.ok() || checkQuad(rect, lim) != QuadStatus::kOk) {
     ++reacquire_misses_;
     if (reacquire_misses_ <= 10 || reacquire_misses_ % 100 == 0)
       spdlog::info("surface_tracker: re-acquisition at frame {} failed: {}{} ({} matches, {} inliers, ncc {:.2f}; "
@@ -233,6 +250,25 @@ bool SurfaceTrackerLogic::tryReacquire(const support::FrameMeta& f) {
                    r.matches, r.inliers, r.ncc, ms);
     return false;
   }
+  // The poses found in this request (a first find forgets those from before
+  // the loss: the gap is a jump, not a speed) start the next search.
+  if (stale_finds_ == 0) prediction_.reset();
+  prediction_.tracked(f.seq, r.corners);
+  // How old the find is once made: the frame's age when handled (it may
+  // have queued behind a long search) plus this search.
+  const double age_ms =
+      ms + (f.exposure_utime > 0 && now_.utime > f.exposure_utime ? (now_.utime - f.exposure_utime) / 1000.0 : 0.0);
+  if (cfg_.reacquire_fresh_ms > 0 && age_ms > cfg_.reacquire_fresh_ms && stale_finds_ < kMaxStaleFinds) {
+    ++stale_finds_;
+    ++stale_finds_total_;
+    spdlog::info("surface_tracker: found at frame {} {} but {:.1f} ms old ({:.1f} ms searching): searching the "
+                 "next WHITE frame near it", f.seq, near ? "near the prediction" : "by the global search", age_ms, ms);
+    // The sheet is there: no full initialisation on this cycle's other frames.
+    init_next_ = 0;
+    answer(f.seq, f.exposure_utime, surface_t::STATUS_INIT_WAITING, "re-acquisition found a stale pose");
+    return true;
+  }
+  if (!tracker_.setTemplates(anchor_templates_)) return false;  // cannot happen for templates that were received
   templates_t t{};
   t.id = templates_id_base_ + inits_ + 1;
   t.seq = f.seq;
@@ -244,6 +280,7 @@ bool SurfaceTrackerLogic::tryReacquire(const support::FrameMeta& f) {
   support::fromMat3(h_pc, t.h_pc);
   if (!support::templatesToMessage(sent, t)) return false;  // cannot happen for templates that were received
   ++reacquired_;
+  reacquired_near_ += near;
   ++inits_;
   templates_id_ = t.id;
   templates_seq_ = f.seq;
@@ -253,9 +290,11 @@ bool SurfaceTrackerLogic::tryReacquire(const support::FrameMeta& f) {
   reacquire_ = false;
   init_next_ = 0;
   chain_.start(f.seq, r.corners);  // the fiducial is drawn onto these corners
+  stale_finds_ = 0;
   init_attempts_ = 0;
-  spdlog::info("surface_tracker: re-acquired at frame {} (templates {}; {} inliers, ncc {:.2f}, {:.1f} ms)", f.seq,
-               templates_id_, r.inliers, r.ncc, ms);
+  spdlog::info("surface_tracker: re-acquired at frame {} {} (templates {}; {} inliers, ncc {:.2f}, {:.1f} ms, "
+               "{:.1f} ms old)", f.seq, near ? "near the prediction" : "by the global search", templates_id_, r.inliers,
+               r.ncc, ms, age_ms);
   support::fromQuad(r.corners, msg_.corners);
   answer(f.seq, f.exposure_utime, surface_t::STATUS_INIT_OK, "re-acquired");
   return true;
@@ -302,7 +341,11 @@ void SurfaceTrackerLogic::processTracking(int64_t seq) {
     answer(seq, f->exposure_utime, surface_t::STATUS_FRAME_DROPPED, "frame overwritten before it was read");
     return;
   }
-  const Quad surface_prev = chain_.surface(), fiducial_prev = chain_.fiducialPose();
+  // The first frame after a re-acquisition that searched several WHITE
+  // frames starts where the sheet's speed since then puts it.
+  Quad surface_prev = chain_.surface();
+  if (chain_.trackedSeq() < 0 && prediction_.hasVelocity()) surface_prev = prediction_.starts(seq).front();
+  const Quad fiducial_prev = chain_.fiducialPose();
   const bool roi_ok = roi_.build(px, {&surface_prev, &fiducial_prev}, cfg_.roi_margin_px);
   const bool intact = inbox_.release(seq);
   if (!intact) {
@@ -350,6 +393,7 @@ void SurfaceTrackerLogic::processTracking(int64_t seq) {
     return;
   }
   chain_.tracked(seq, r.corners);
+  prediction_.tracked(seq, r.corners);
   support::fromQuad(r.corners, msg_.corners);
   answer(seq, f->exposure_utime, surface_t::STATUS_TRACKED, "");
 }

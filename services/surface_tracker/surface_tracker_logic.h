@@ -11,7 +11,13 @@
 //     templates_t (a new id), then STATUS_INIT_OK at the surface corners.
 //   RE-ACQUISITION (a MODE_INIT request with reacquire, after a full
 //     initialisation): each WHITE init frame is first searched for the
-//     surface of the last full initialisation (tracking/reacquire.h). Found,
+//     surface of the last full initialisation: first near where the poses
+//     tracked before predict it now (tracking/reacquire_near.h, a few ms),
+//     then over the whole frame (tracking/reacquire.h, 20-40 ms). A find
+//     older than reacquire_fresh_ms once made (the frame's age when handled,
+//     utime - exposure_utime, plus the search) is stale (the sheet moved on): it becomes the start of the search in the next
+//     WHITE frames, up to kMaxStaleFinds times, and the poses found give the
+//     sheet's velocity for the first tracked frame. Found,
 //     and the fiducial (the found corners through the last trusted
 //     fiducial's H_pc, else the templates') inside the projector: templates_t
 //     with reacquired = true, STATUS_INIT_OK, tracking from the next frame.
@@ -46,7 +52,9 @@
 #include "tracking/initialiser.h"
 #include "tracking/lock_check.h"
 #include "tracking/reacquire.h"
+#include "tracking/reacquire_near.h"
 #include "tracking/surface_chain.h"
+#include "tracking/surface_prediction.h"
 #include "tracking/surface_tracker.h"
 #include "tracking/tracking_config.h"
 #include "util/config.h"
@@ -60,6 +68,12 @@ struct SurfaceTrackerConfig {
   std::string save_init_dir;        ///< write the init frames of failed attempts here (PGM), "" = off
   int max_width = 1280, max_height = 1024;
   double projector_width = 1024, projector_height = 768;  ///< a re-acquired fiducial must be drawn inside
+  /// surface_tracker.reacquire_fresh_ms: a re-acquired pose older than this (ms) is one the sheet has left;
+  /// real time 8, lock-step 0 (= off: the rig waits for the search, so no find is stale)
+  double reacquire_fresh_ms = 0.0;
+  /// surface_tracker.reacquire_near_levels: pyramid levels of the search near the prediction (0 = no such
+  /// search, the whole frame only; at most 6)
+  int reacquire_near_levels = 4;
 };
 /// ConfigError naming the file and the key for a bad value.
 SurfaceTrackerConfig parseSurfaceTrackerConfig(const Config& root);
@@ -116,6 +130,10 @@ class SurfaceTrackerLogic {
   int64_t initialisations() const { return inits_; }
   int64_t reacquired() const { return reacquired_; }
   int64_t reacquireMisses() const { return reacquire_misses_; }
+  /// Re-acquisitions found near the prediction (the rest by the global search).
+  int64_t reacquiredNear() const { return reacquired_near_; }
+  /// Finds not answered because their search took too long (searched again near them).
+  int64_t staleFinds() const { return stale_finds_total_; }
   int64_t fiducialWaitsTimedOut() const { return fiducial_waits_timed_out_; }
   int64_t wrongLocks() const { return wrong_locks_; }
   /// The lowest lock NCC of a converged frame, and the frames below tracking.lock.min_ncc.
@@ -128,6 +146,7 @@ class SurfaceTrackerLogic {
  private:
   void handleInitFrame(const support::FrameMeta& f);
   void setAnchor(const TrackingTemplates& t);
+  /// True when the WHITE frame was answered (found, or found stale).
   bool tryReacquire(const support::FrameMeta& f);
   void saveInitFrames(int64_t seq, const cv::Mat& binary) const;
   void publishTemplates(int64_t seq, const InitResult& r, const Quad& rect);
@@ -161,13 +180,17 @@ class SurfaceTrackerLogic {
 
   // Re-acquisition: the last full initialisation's surface, and what gives H_pc.
   ReacquireConfig rcfg_;
+  NearSearchConfig near_cfg_;
+  SurfacePrediction prediction_;  ///< the poses tracked (or resumed, found) with the templates in use
   std::optional<ReacquireReference> anchor_ref_;
   TrackingTemplates anchor_templates_;
   Mat3 h_pc_templates_ = Mat3::Identity();  ///< H_pc of the templates in use (init or resume)
   Quad last_ok_fiducial_cam_{}, last_ok_fiducial_proj_{};  ///< the last trusted fiducial of these templates
   bool have_last_ok_fiducial_ = false;
   bool reacquire_ = false;  ///< the current request asks for a re-acquisition first
-  int64_t reacquired_ = 0, reacquire_misses_ = 0;
+  int64_t reacquired_ = 0, reacquire_misses_ = 0, reacquired_near_ = 0, stale_finds_total_ = 0;
+  static constexpr int kMaxStaleFinds = 3;
+  int stale_finds_ = 0;  ///< stale finds in the current request
 
   SurfaceChain chain_;
   int64_t pending_ = -1, pending_deadline_us_ = 0;

@@ -344,6 +344,55 @@ TEST(SurfaceTrackerLogic, AFailedReacquisitionFallsBackToTheFourFrames) {
   EXPECT_EQ(u.logic.reacquired(), 0);
 }
 
+// Every read of this clock is 10 ms after the one before: each search "takes" 10 ms.
+int64_t g_slow_clock_us = 0;
+int64_t slowClock() { return g_slow_clock_us += 10000; }
+
+TEST(SurfaceTrackerLogic, AStaleFindIsSearchedAgainInTheNextWhiteFrames) {
+  // Real time: a search longer than reacquire_fresh_ms found a pose the
+  // sheet has left. It is searched again near that pose in the next WHITE
+  // frames (no templates, no full initialisation meanwhile), at most three
+  // times; then answered, and the first tracked frame starts where the
+  // speed of the finds puts the sheet. The sheet moves 4 px per frame.
+  Scene scene;
+  SurfaceTrackerConfig c = Tracker::config();
+  c.reacquire_fresh_ms = 5;
+  RecordingOutput out;
+  SurfaceTrackerLogic logic(c, out, 1000, &slowClock);
+  for (const frame_t& f : scene.initFrames(10)) logic.onFrame(f, 0, Now{});
+  ASSERT_EQ(out.surfaces.back().status, kInitOk);
+  logic.onMode(initRequest(1, true));
+  auto at = [&](int64_t seq) {
+    Scene moved = scene;
+    moved.surface = rectQuad(250 + 4.0 * static_cast<double>(seq - 30), 150, 180, 180);
+    return moved;
+  };
+  for (int k = 0; k < 3; ++k) {
+    const int64_t w = 30 + 4 * k;
+    for (const frame_t& f : at(w).initFrames(w)) logic.onFrame(f, 0, Now{});
+    EXPECT_EQ(out.sent.size(), 1u) << "templates after the WHITE frame " << w;
+    EXPECT_EQ(logic.staleFinds(), k + 1);
+    EXPECT_FALSE(logic.initialised());
+  }
+  logic.onFrame(at(42).initFrames(42)[0], 0, Now{});
+  ASSERT_EQ(out.sent.size(), 2u);
+  EXPECT_TRUE(out.sent[1].reacquired);
+  EXPECT_EQ(out.surfaces.back().status, kInitOk);
+  EXPECT_LT(cornerRms(support::toQuad(out.surfaces.back().corners), at(42).surface), 1.0);
+  EXPECT_EQ(logic.reacquired(), 1);
+  // Frame 48, the sheet 24 px on, the fiducial drawn where it was found:
+  // tracked from the predicted pose.
+  testing::SceneSpec spec;
+  spec.surface = at(48).surface;
+  spec.fiducial = at(42).surface;
+  spec.light = Light::kFiducial;
+  spec.polarity = Polarity::kF;
+  spec.noise_seed = 48;
+  logic.onFrame(inlineFrame(48, kF, testing::renderScene(scene.texture, spec), 43, scene.rect), 0, Now{});
+  EXPECT_EQ(out.surfaces.back().status, kTracked) << out.surfaces.back().detail;
+  EXPECT_LT(cornerRms(support::toQuad(out.surfaces.back().corners), at(48).surface), 1.0);
+}
+
 TEST(SurfaceTrackerLogic, NoReacquisitionBeforeAFullInitialisation) {
   Scene scene;
   Tracker t;
@@ -390,6 +439,21 @@ TEST(SurfaceTrackerLogic, ResumesFromRepublishedTemplates) {
 TEST(SurfaceTrackerConfig, DefaultsPerLoopModeAndBadValuesNameTheKey) {
   EXPECT_EQ(parseSurfaceTrackerConfig(Config::parse("rig:\n  clock: lockstep\n", "s.yaml")).wait_fiducial_ms, 1000);
   EXPECT_EQ(parseSurfaceTrackerConfig(Config::parse("rig:\n  clock: realtime\n", "s.yaml")).wait_fiducial_ms, 2);
+  EXPECT_EQ(parseSurfaceTrackerConfig(Config::parse("rig:\n  clock: lockstep\n", "s.yaml")).reacquire_fresh_ms, 0);
+  EXPECT_EQ(parseSurfaceTrackerConfig(Config::parse("rig:\n  clock: realtime\n", "s.yaml")).reacquire_fresh_ms, 8);
+  try {
+    parseSurfaceTrackerConfig(Config::parse("surface_tracker:\n  reacquire_fresh_ms: -1\n", "s.yaml"));
+    FAIL() << "accepted a negative reacquire_fresh_ms";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("s.yaml: surface_tracker.reacquire_fresh_ms"), std::string::npos) << e.what();
+  }
+  try {
+    parseSurfaceTrackerConfig(Config::parse("surface_tracker:\n  reacquire_near_levels: 9\n", "s.yaml"));
+    FAIL() << "accepted 9 pyramid levels";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("s.yaml: surface_tracker.reacquire_near_levels"), std::string::npos)
+        << e.what();
+  }
   try {
     parseSurfaceTrackerConfig(Config::parse("surface_tracker:\n  wait_fiducial_ms: -1\n", "s.yaml"));
     FAIL() << "accepted a negative wait";
