@@ -139,4 +139,17 @@ ReacquireResult reacquireNear(const TrackingTemplates& templates, const cv::Mat&
   return best;
 }
 
+bool warmUpReacquisition() {
+  cv::Mat noise(240, 320, CV_8UC1), white;
+  cv::RNG rng(1);
+  rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
+  cv::GaussianBlur(noise, white, cv::Size(0, 0), 2.0);
+  const Quad q = {Vec2(100, 60), Vec2(220, 60), Vec2(220, 180), Vec2(100, 180)};
+  const auto t = makeTemplates(white, white, q, 112);
+  if (!t) return false;
+  const bool near = reacquireNear(*t, white, {q}).ok();
+  const auto ref = makeReacquireReference(*t);
+  return near && ref && reacquire(*ref, *t, white).ok();
+}
+
 }  // namespace stickies

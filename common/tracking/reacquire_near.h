@@ -48,4 +48,10 @@ struct NearSearchConfig {
 ReacquireResult reacquireNear(const TrackingTemplates& templates, const cv::Mat& white, const std::vector<Quad>& starts,
                               const NearSearchConfig& cfg = {});
 
+/// Runs both searches (this one and the global one) once on a synthetic
+/// scene: the first call in a process pays OpenCV's first-use costs (a
+/// promoted spare's first search took 145 ms against 1-3 ms later), which a
+/// service pays at start-up instead. Returns whether both found the sheet.
+bool warmUpReacquisition();
+
 }  // namespace stickies

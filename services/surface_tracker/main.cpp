@@ -24,6 +24,7 @@
 #include "support/service_main.h"
 #include "support/stamped_publisher.h"
 #include "surface_tracker_logic.h"
+#include "tracking/reacquire_near.h"
 
 namespace stickies {
 namespace {
@@ -78,6 +79,11 @@ class SurfaceService {
   }
 
   int run() {
+    // Before the first dispatch, which is where a spare waits for promotion.
+    const int64_t t0 = support::monoUs();
+    const bool warm = warmUpReacquisition();
+    spdlog::info("surface_tracker: re-acquisition warmed up in {:.1f} ms{}", (support::monoUs() - t0) / 1000.0,
+                 warm ? "" : " (the synthetic scene was not found: check the build)");
     spdlog::info("surface_tracker: waiting for init frames on {}", ch_.frame);
     while (!ctx_.stopRequested()) {
       const int timeout_ms = logic_.waiting() ? 1 : 20;

@@ -113,5 +113,7 @@ TEST(ReacquireNear, BadInputIsAResult) {
   EXPECT_FALSE(reacquireNear(s.templates, white, {square(5000, 5000, 130, 0)}).ok());
 }
 
+TEST(ReacquireNear, TheWarmUpFindsItsScene) { EXPECT_TRUE(warmUpReacquisition()); }
+
 }  // namespace
 }  // namespace stickies
