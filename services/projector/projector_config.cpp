@@ -23,13 +23,17 @@ ProjectorConfig parseProjectorConfig(const Config& root) {
   if (!(c.watchdog_ms >= 0)) throw ConfigError(p.where("watchdog_ms") + ": must be >= 0");
   c.hide_after_ms = p.get<double>("hide_after_ms", c.hide_after_ms);
   if (!(c.hide_after_ms >= 0)) throw ConfigError(p.where("hide_after_ms") + ": must be >= 0");
+  c.hide_moving_after_ms = p.get<double>("hide_moving_after_ms", c.hide_moving_after_ms);
+  if (!(c.hide_moving_after_ms >= 0)) throw ConfigError(p.where("hide_moving_after_ms") + ": must be >= 0");
+  c.moving_px = p.get<double>("moving_px", c.moving_px);
+  if (!(c.moving_px >= 0)) throw ConfigError(p.where("moving_px") + ": must be >= 0");
   c.startup_quiet_ms = p.get<double>("startup_quiet_ms", lockstep ? 0.0 : 100.0);
   if (!(c.startup_quiet_ms >= 0)) throw ConfigError(p.where("startup_quiet_ms") + ": must be >= 0");
   const Config cap = root.sectionOr("capture");
   const bool maps_reports = cap.get<std::string>("backend", "sim") == "aravis" &&
                             cap.sectionOr("aravis").get<std::string>("pattern_source", "projector_state") != "sim";
   c.state_per_report = p.get<bool>("state_per_report", maps_reports);
-  if (lockstep) c.watchdog_ms = c.hide_after_ms = 0;  // wall time means nothing in lock-step
+  if (lockstep) c.watchdog_ms = c.hide_after_ms = c.hide_moving_after_ms = 0;  // wall time means nothing in lock-step
   return c;
 }
 

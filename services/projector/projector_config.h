@@ -12,6 +12,11 @@ struct ProjectorConfig {
   Quad init_rect{};             ///< projector.init_rect_px (support/projector_geometry.h), projector px
   double watchdog_ms = 100;     ///< no command this long in TRACK: blank (0 = off)
   double hide_after_ms = 10;    ///< no command this long in TRACK: content hidden, fiducial kept (0 = off)
+  /// The same, sooner, while the content moves: no command for this long (ms) after TRACK commands whose
+  /// fiducial moved more than moving_px per camera frame hides the content (0 = off; never later than
+  /// hide_after_ms). Held one frame, content that moves is already that far off the sheet.
+  double hide_moving_after_ms = 4;
+  double moving_px = 2.0;       ///< projector px per camera frame, max over the fiducial's corners
   double startup_quiet_ms = 0;  ///< listen this long for commands before announcing the init frames
   /// Publish STICKIES_PROJECTOR_STATE after every device report that moved
   /// the shown history on, not only after every command: only a capture that
@@ -21,7 +26,7 @@ struct ProjectorConfig {
 };
 
 /// projector.{margin_px, max_condition, max_corner_step_px, watchdog_ms,
-/// hide_after_ms, startup_quiet_ms, state_per_report} and the projector
+/// hide_after_ms, hide_moving_after_ms, moving_px, startup_quiet_ms, state_per_report} and the projector
 /// geometry (state_per_report defaults to true exactly when capture.backend
 /// is aravis with a pattern_source other than sim); ConfigError
 /// naming the key for a value out of range. In lock-step the watchdogs are

@@ -1,6 +1,7 @@
 #include "projector_logic.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include <spdlog/spdlog.h>
@@ -33,9 +34,10 @@ void ProjectorLogic::tick(const Now& now) {
   // Once per silence: a device that refuses the BLANK (usb board unplugged)
   // leaves the mode at TRACK, and this must not fire on every loop turn.
   const int64_t silent_us = now.mono_us - last_command_us_;
-  if (cfg_.hide_after_ms > 0 && contentShown() && silent_us > static_cast<int64_t>(cfg_.hide_after_ms * 1000)) {
+  if (const int64_t hide_us = hideAfterUs(); hide_us > 0 && contentShown() && silent_us > hide_us) {
     if (state_.hidden < 10 || state_.hidden % 1000 == 0)
-      spdlog::info("projector: no command for {} ms: content hidden, fiducial kept", cfg_.hide_after_ms);
+      spdlog::info("projector: no command for {} ms (content moving {:.1f} px per frame): content hidden, fiducial "
+                   "kept", hide_us / 1000.0, content_speed_px_);
     ++state_.hidden;
     showFiducialOnly(now);
   }
@@ -53,12 +55,19 @@ void ProjectorLogic::stop(const Now& now) {
   if (cfg_.hide_after_ms > 0 && contentShown()) showFiducialOnly(now);
 }
 
+int64_t ProjectorLogic::hideAfterUs() const {
+  if (!(cfg_.hide_after_ms > 0)) return 0;
+  double ms = cfg_.hide_after_ms;
+  if (cfg_.hide_moving_after_ms > 0 && content_speed_px_ > cfg_.moving_px) ms = std::min(ms, cfg_.hide_moving_after_ms);
+  return static_cast<int64_t>(ms * 1000);
+}
+
 int ProjectorLogic::waitMs(int64_t mono_us) const {
   int64_t wait_us = 20000;
   const int64_t since = mono_us - last_command_us_;
-  for (double ms : {cfg_.hide_after_ms, cfg_.watchdog_ms})
-    if (ms > 0) {
-      const int64_t left = static_cast<int64_t>(ms * 1000) - since;
+  for (int64_t limit_us : {hideAfterUs(), static_cast<int64_t>(cfg_.watchdog_ms * 1000)})
+    if (limit_us > 0) {
+      const int64_t left = limit_us - since;
       if (left > 0) wait_us = std::min(wait_us, left);
     }
   return static_cast<int>(std::max<int64_t>(1, (wait_us + 999) / 1000));
@@ -171,6 +180,13 @@ void ProjectorLogic::forward(const projector_cmd_t& m) {
   if (m.seq >= 0 || m.mode != projector_cmd_t::MODE_HOLD) ++state_.applied;
   if (m.mode != projector_cmd_t::MODE_HOLD) state_.mode = m.mode;
   if (m.mode == projector_cmd_t::MODE_TRACK) {
+    // The speed from two loop commands of known frames (the projector's own have seq < 0).
+    content_speed_px_ = 0;
+    if (have_last_track_ && m.seq > last_track_.seq && last_track_.seq >= 0)
+      content_speed_px_ =
+          maxCornerDistance(support::toQuad(m.fiducial_corners), support::toQuad(last_track_.fiducial_corners)) /
+          static_cast<double>(m.seq - last_track_.seq);
+    if (!std::isfinite(content_speed_px_)) content_speed_px_ = 0;
     std::memcpy(state_.fiducial_corners, m.fiducial_corners, sizeof state_.fiducial_corners);
     last_track_ = m;
     have_last_track_ = true;

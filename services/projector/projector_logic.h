@@ -16,7 +16,9 @@
 //   - until the first command, the init frames are announced every 500 ms,
 //     the first time startup_quiet_ms after start();
 //   - watchdogs (0 = off): no command for hide_after_ms while TRACK content is
-//     up hides it (the fiducial stays); no command for watchdog_ms in TRACK
+//     up hides it (the fiducial stays), for hide_moving_after_ms already when
+//     the last two TRACK commands' fiducial moved more than moving_px per
+//     camera frame (content held on a moving sheet is off it within a frame); no command for watchdog_ms in TRACK
 //     blanks, once per silence. When commands are back after a blank, the
 //     last fiducial is shown again, content hidden (the trackers need one to
 //     find; the sheet may have moved, so not its content);
@@ -97,6 +99,9 @@ class ProjectorLogic {
   int64_t init_request_ = -1;   ///< the newest MODE_INIT request id
   int64_t held_for_init_ = 0;
   bool watchdog_fired_ = false;  ///< blanked for the current silence already
+  double content_speed_px_ = 0;  ///< the fiducial's speed over the last two TRACK commands, projector px per frame
+  /// The silence (us) after which the content is hidden now; 0 = never.
+  int64_t hideAfterUs() const;
 };
 
 }  // namespace stickies::projector

@@ -199,6 +199,42 @@ TEST(ProjectorLogic, ContentHiddenAfterHideAfterMsWithoutCommands) {
   EXPECT_EQ(p.logic.state().hidden, 1);
 }
 
+TEST(ProjectorLogic, MovingContentIsHiddenSoonerThanStillContent) {
+  // The fiducial moves 3 projector px per frame (over moving_px 2): hidden
+  // after 4 ms without a command, not 10.
+  Projector p;
+  p.logic.onCommand(track(1, 352), at(0));
+  p.logic.onCommand(track(2, 355), at(2.5));
+  p.logic.tick(at(6.5));  // 4 ms after the last command: not yet
+  EXPECT_TRUE(p.logic.contentShown());
+  EXPECT_EQ(p.logic.waitMs(at(6.0).mono_us), 1);
+  p.logic.tick(at(6.501));
+  EXPECT_FALSE(p.logic.contentShown());
+  EXPECT_TRUE(p.last().content_hidden);
+  EXPECT_EQ(p.logic.state().hidden, 1);
+  // The next command shows its content again.
+  p.logic.onCommand(track(3, 358), at(8));
+  EXPECT_TRUE(p.logic.contentShown());
+  // A gap of frames: the speed is per frame (6 px over 3 frames = 2, not over 2).
+  Projector q;
+  q.logic.onCommand(track(1, 352), at(0));
+  q.logic.onCommand(track(4, 358), at(7.5));
+  q.logic.tick(at(12));
+  EXPECT_TRUE(q.logic.contentShown());
+  q.logic.tick(at(17.501));
+  EXPECT_FALSE(q.logic.contentShown());
+  // Still content keeps hide_after_ms; hide_moving_after_ms 0 turns the early hide off.
+  ProjectorConfig c = realtimeConfig();
+  c.hide_moving_after_ms = 0;
+  Projector r(c);
+  r.logic.onCommand(track(1, 352), at(0));
+  r.logic.onCommand(track(2, 360), at(2.5));
+  r.logic.tick(at(12.5));
+  EXPECT_TRUE(r.logic.contentShown());
+  r.logic.tick(at(12.501));
+  EXPECT_FALSE(r.logic.contentShown());
+}
+
 TEST(ProjectorLogic, WatchdogBlanksOncePerSilence) {
   Projector p;
   p.logic.onCommand(track(1), at(0));
@@ -307,16 +343,27 @@ TEST(ProjectorConfig, LockstepTurnsTheWatchdogsOffAndBadValuesNameTheKey) {
   const ProjectorConfig ls = parseProjectorConfig(Config::parse("rig:\n  clock: lockstep\n", "p.yaml"));
   EXPECT_EQ(ls.watchdog_ms, 0);
   EXPECT_EQ(ls.hide_after_ms, 0);
+  EXPECT_EQ(ls.hide_moving_after_ms, 0);
   EXPECT_EQ(ls.startup_quiet_ms, 0);
   const ProjectorConfig rt = parseProjectorConfig(Config::parse("rig:\n  clock: realtime\n", "p.yaml"));
   EXPECT_EQ(rt.watchdog_ms, 100);
   EXPECT_EQ(rt.hide_after_ms, 10);
+  EXPECT_EQ(rt.hide_moving_after_ms, 4);
+  EXPECT_EQ(rt.moving_px, 2);
   EXPECT_EQ(rt.startup_quiet_ms, 100);
   try {
     parseProjectorConfig(Config::parse("projector:\n  hide_after_ms: -1\n", "p.yaml"));
     FAIL() << "accepted a negative hide_after_ms";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("p.yaml: projector.hide_after_ms"), std::string::npos) << e.what();
+  }
+  for (const char* key : {"hide_moving_after_ms", "moving_px"}) {
+    try {
+      parseProjectorConfig(Config::parse(std::string("projector:\n  ") + key + ": -1\n", "p.yaml"));
+      FAIL() << "accepted a negative " << key;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("p.yaml: projector.") + key), std::string::npos) << e.what();
+    }
   }
 }
 
