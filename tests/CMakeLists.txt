@@ -348,6 +348,11 @@ stickies_recover_test(recover_jump_circle4 53 --event jump --circle-hz 4 --durat
                       --max-marker-frames-once-visible 0)
 stickies_recover_test(reinit_failed 49 --event leave --away-s 30 --duration-s 3.0 --expect-failed
                       --set supervisor.reinit.fail_after_s=0.5)
+# The same while the sheet moves on the 4 Hz circle when it leaves: the
+# searches near the predicted pose and over the whole frame find nothing,
+# no frame is tracked and none shows content from 50 ms after it left.
+stickies_recover_test(reinit_failed_circle4 57 --event leave --circle-hz 4 --away-s 30 --duration-s 3.0 --expect-failed
+                      --set supervisor.reinit.fail_after_s=0.5)
 # Warm standby (docs/supervision.md): kill -9 of a service once the loop
 # tracks and its spare waits; the supervisor promotes exactly that spare and
 # the last 0.1 s of frames are tracked and aligned (lock-step; the rig's wait

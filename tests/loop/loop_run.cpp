@@ -499,6 +499,28 @@ int cmdRecover(const Options& o) {
     if (log.find("SAFE") == std::string::npos) fail("the supervisor did not enter SAFE");
     if (log.find("projector blank requested") == std::string::npos) fail("no projector blank on SAFE");
     note(std::string("re-init failed as expected; SAFE: ") + (log.find("SAFE") != std::string::npos ? "yes" : "no"));
+    // The sheet never came back: the searches must lock onto nothing. From
+    // the loss on (lost_after_frames, and the frames already commanded: 50 ms)
+    // every frame is untracked and shows no content, and nothing was re-acquired.
+    if (log.find("re-acquired at frame") != std::string::npos) fail("the surface tracker re-acquired a sheet that is not there");
+    const CsvTable t = readCsv(out / "frames.csv");
+    const int c_t = t.col("t_s"), c_tracked = t.col("tracked"), c_shown = t.col("misaligned_shown");
+    if (c_t < 0 || c_tracked < 0 || c_shown < 0) {
+      fail("frames.csv lacks t_s, tracked or misaligned_shown");
+      return 1;
+    }
+    int64_t away = 0, tracked_away = 0, shown_away = 0;
+    for (const auto& row : t.rows) {
+      if (row[static_cast<size_t>(c_t)] < o.event_at_s + 0.05) continue;
+      ++away;
+      tracked_away += row[static_cast<size_t>(c_tracked)] == 1;
+      shown_away += row[static_cast<size_t>(c_shown)] == 1;
+    }
+    note(std::to_string(away) + " frames from 50 ms after the sheet left: " + std::to_string(tracked_away) +
+         " tracked, " + std::to_string(shown_away) + " with content shown");
+    if (away == 0) fail("no frames after the sheet left");
+    if (tracked_away > 0) fail(std::to_string(tracked_away) + " frames tracked a sheet that is not there");
+    if (shown_away > 0) fail(std::to_string(shown_away) + " frames showed content while the sheet was away");
     return g_failures ? 1 : 0;
   }
   summarise(r);
