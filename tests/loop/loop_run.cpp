@@ -238,7 +238,9 @@ json loopRun(const Options& o, const fs::path& out, const std::vector<std::strin
     fail("supervisor " + r.describe() + " (expected exit " + std::to_string(expect_rc) + "); log:\n" + tail(r.output));
     return nullptr;
   }
-  if (expect_rc != 0) return json::object();
+  // Exit 3 (SAFE after a failed re-initialisation) is still analysed: what
+  // the loop showed meanwhile is what such a test checks.
+  if (expect_rc != 0 && expect_rc != 3) return json::object();
   std::vector<std::string> a = {o.bin + "/stickies-analyze", (out / "loop.lcmlog").string(), "--config", o.config,
                                 "--out", out.string(), "--no-plot"};
   for (const std::string& s : sets) a.insert(a.end(), {"--set", s});
