@@ -42,12 +42,12 @@ bool FrameRoi::build(const cv::Mat& image, std::initializer_list<const Quad*> qu
 bool FrameRoi::fill(const cv::Mat& image, int x0, int y0, int x1, int y1) {
   width_ = 0;
   if (image.empty() || image.type() != CV_8UC1 || image.dims != 2) return false;
-  if (image.cols > max_width_ || image.rows > max_height_) return false;
   x0 = std::max(x0, 0);
   y0 = std::max(y0, 0);
   x1 = std::min(x1, image.cols);
   y1 = std::min(y1, image.rows);
   if (x1 - x0 < 3 || y1 - y0 < 3) return false;
+  if (x1 - x0 > max_width_ || y1 - y0 > max_height_) return false;  // the region, not the image, must fit
   x0_ = x0;
   y0_ = y0;
   width_ = x1 - x0;

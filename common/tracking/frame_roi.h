@@ -22,13 +22,14 @@ struct RoiTexel {
 class FrameRoi {
  public:
   FrameRoi() = default;
-  /// Preallocates for images up to max_width x max_height and touches the memory.
+  /// Preallocates for regions up to max_width x max_height and touches the memory.
   explicit FrameRoi(int max_width, int max_height);
 
   /// Converts the part of `image` (CV_8UC1) inside the bounding box of
   /// `quads` grown by `margin` px into texels. Returns false (and leaves the
-  /// ROI empty) for an empty image, a wrong type, an image larger than the
-  /// preallocation, or a box that does not meet the image.
+  /// ROI empty) for an empty image, a wrong type, a region (the box clipped
+  /// to the image) larger than the preallocation, or a box that does not
+  /// meet the image. So a small preallocation serves a region of a large image.
   bool build(const cv::Mat& image, std::initializer_list<const Quad*> quads, int margin);
   /// The whole image.
   bool buildFull(const cv::Mat& image);

@@ -51,8 +51,15 @@ Found findInWhite(const cv::Mat& lit32, const cv::Mat& mask, const cv::Rect& box
   // region to fix a homography's perspective terms, which then throw the
   // extrapolated corners by tenths of a pixel on a still sheet) with a
   // uniform gain.
-  FrameRoi roi(white.cols, white.rows);
-  if (!roi.buildFull(white)) {
+  // Over the search region only (the refinement stays within 3 px of the
+  // integer peak, inside it): a whole-frame ROI cost a 1280 x 1024 texel
+  // conversion, ~6 ms of CPU, twice per initialisation.
+  const cv::Rect region = cv::Rect(search.x - 4, search.y - 4, search.width + 8, search.height + 8) & image;
+  const Quad region_quad = {Vec2(region.x, region.y), Vec2(region.x + region.width - 1, region.y),
+                            Vec2(region.x + region.width - 1, region.y + region.height - 1),
+                            Vec2(region.x, region.y + region.height - 1)};
+  FrameRoi roi(region.width, region.height);
+  if (!roi.build(white, {&region_quad}, 0)) {
     res.failure = InitMotionFailure::kBadInput;
     return res;
   }
@@ -81,8 +88,8 @@ Found findInWhite(const cv::Mat& lit32, const cv::Mat& mask, const cv::Rect& box
     for (const Point& q : pts) {
       const double rx = c * q.x - sn * q.y, ry = sn * q.x + c * q.y;
       float v, gx, gy;
-      if (!sampleTexel(roi.texels(), roi.width(), roi.height(), static_cast<float>(cx + rx + p[0]),
-                       static_cast<float>(cy + ry + p[1]), v, gx, gy))
+      if (!sampleTexel(roi.texels(), roi.width(), roi.height(), static_cast<float>(cx + rx + p[0] - roi.x0()),
+                       static_cast<float>(cy + ry + p[1] - roi.y0()), v, gx, gy))
         continue;
       val.push_back(v), jx.push_back(gx), jy.push_back(gy);
       jr.push_back(static_cast<float>(-gx * ry + gy * rx));  // d/dtheta of the rotated point
