@@ -14,9 +14,10 @@ struct ProjectorConfig {
   double hide_after_ms = 10;    ///< no command this long in TRACK: content hidden, fiducial kept (0 = off)
   /// The same, sooner, while the content moves: no command for this long (ms) after TRACK commands whose
   /// fiducial moved more than moving_px per camera frame hides the content (0 = off; never later than
-  /// hide_after_ms). Held one frame, content that moves is already that far off the sheet.
+  /// hide_after_ms). 4 projector px are ~1.8 camera px: content held 1.6 frames at that speed is ~3 camera
+  /// px off the sheet, over the 2 px that count as misaligned, so such a hide is no false blank.
   double hide_moving_after_ms = 4;
-  double moving_px = 2.0;       ///< projector px per camera frame, max over the fiducial's corners
+  double moving_px = 4.0;       ///< projector px per camera frame, max over the fiducial's corners
   double startup_quiet_ms = 0;  ///< listen this long for commands before announcing the init frames
   /// Publish STICKIES_PROJECTOR_STATE after every device report that moved
   /// the shown history on, not only after every command: only a capture that

@@ -200,11 +200,11 @@ TEST(ProjectorLogic, ContentHiddenAfterHideAfterMsWithoutCommands) {
 }
 
 TEST(ProjectorLogic, MovingContentIsHiddenSoonerThanStillContent) {
-  // The fiducial moves 3 projector px per frame (over moving_px 2): hidden
+  // The fiducial moves 5 projector px per frame (over moving_px 4): hidden
   // after 4 ms without a command, not 10.
   Projector p;
   p.logic.onCommand(track(1, 352), at(0));
-  p.logic.onCommand(track(2, 355), at(2.5));
+  p.logic.onCommand(track(2, 357), at(2.5));
   p.logic.tick(at(6.5));  // 4 ms after the last command: not yet
   EXPECT_TRUE(p.logic.contentShown());
   EXPECT_EQ(p.logic.waitMs(at(6.0).mono_us), 1);
@@ -213,12 +213,12 @@ TEST(ProjectorLogic, MovingContentIsHiddenSoonerThanStillContent) {
   EXPECT_TRUE(p.last().content_hidden);
   EXPECT_EQ(p.logic.state().hidden, 1);
   // The next command shows its content again.
-  p.logic.onCommand(track(3, 358), at(8));
+  p.logic.onCommand(track(3, 362), at(8));
   EXPECT_TRUE(p.logic.contentShown());
-  // A gap of frames: the speed is per frame (6 px over 3 frames = 2, not over 2).
+  // A gap of frames: the speed is per frame (12 px over 3 frames = 4, not over 4).
   Projector q;
   q.logic.onCommand(track(1, 352), at(0));
-  q.logic.onCommand(track(4, 358), at(7.5));
+  q.logic.onCommand(track(4, 364), at(7.5));
   q.logic.tick(at(12));
   EXPECT_TRUE(q.logic.contentShown());
   q.logic.tick(at(17.501));
@@ -349,7 +349,7 @@ TEST(ProjectorConfig, LockstepTurnsTheWatchdogsOffAndBadValuesNameTheKey) {
   EXPECT_EQ(rt.watchdog_ms, 100);
   EXPECT_EQ(rt.hide_after_ms, 10);
   EXPECT_EQ(rt.hide_moving_after_ms, 4);
-  EXPECT_EQ(rt.moving_px, 2);
+  EXPECT_EQ(rt.moving_px, 4);
   EXPECT_EQ(rt.startup_quiet_ms, 100);
   try {
     parseProjectorConfig(Config::parse("projector:\n  hide_after_ms: -1\n", "p.yaml"));
