@@ -436,6 +436,48 @@ TEST(SurfaceTrackerLogic, ResumesFromRepublishedTemplates) {
   EXPECT_EQ(t.logic.templatesId(), r.id);
 }
 
+TEST(SurfaceTrackerLogic, AResumeTheSheetMovedAwayFromIsReacquiredInTheFirstWhiteFrame) {
+  // A promoted spare resumes at the poses of the last tracked frame, but
+  // the sheet moved on 49 px while the loop was without it (the fiducial is
+  // still drawn where it was). Tracking from there must not report the
+  // sheet found for long (the lock check: at most tracking.lock.frames
+  // frames), and the supervisor's re-acquisition then finds it near the
+  // resume pose in the first WHITE frame: no marker frames, one attempt.
+  Scene scene;
+  Tracker first;
+  ASSERT_TRUE(first.init(scene, 10));
+  templates_t r = first.out.sent[0];
+  r.resume = true;
+  r.resume_seq = 99;
+  support::fromQuad(scene.surface, r.resume_surface_corners);
+  support::fromQuad(scene.surface, r.resume_fiducial_corners);
+  Tracker t;
+  t.logic.onTemplates(r);
+  ASSERT_TRUE(t.logic.initialised());
+  Scene moved = scene;
+  moved.surface = rectQuad(275, 170, 180, 180);
+  int tracked_far = 0;
+  for (int64_t seq = 100; seq < 106; ++seq) {
+    testing::SceneSpec spec;
+    spec.surface = moved.surface;
+    spec.fiducial = scene.surface;
+    spec.light = Light::kFiducial;
+    spec.polarity = seq % 2 == 0 ? Polarity::kF : Polarity::kNotF;
+    spec.noise_seed = static_cast<uint64_t>(seq);
+    t.frame(inlineFrame(seq, seq % 2 == 0 ? kF : kNotF, testing::renderScene(scene.texture, spec), 99, scene.rect));
+    tracked_far += t.last().status == kTracked &&
+                   cornerRms(support::toQuad(t.last().corners), moved.surface) > 2.0;
+  }
+  EXPECT_LE(tracked_far, Tracker::config().tracking.lock.frames);
+  EXPECT_NE(t.last().status, kTracked);
+  t.logic.onMode(initRequest(1, true));
+  t.frame(moved.initFrames(110)[0]);
+  EXPECT_EQ(t.last().status, kInitOk) << t.last().detail;
+  EXPECT_EQ(t.last().detail, "re-acquired");
+  EXPECT_EQ(t.logic.reacquiredNear(), 1);
+  EXPECT_LT(cornerRms(support::toQuad(t.last().corners), moved.surface), 1.0);
+}
+
 TEST(SurfaceTrackerConfig, DefaultsPerLoopModeAndBadValuesNameTheKey) {
   EXPECT_EQ(parseSurfaceTrackerConfig(Config::parse("rig:\n  clock: lockstep\n", "s.yaml")).wait_fiducial_ms, 1000);
   EXPECT_EQ(parseSurfaceTrackerConfig(Config::parse("rig:\n  clock: realtime\n", "s.yaml")).wait_fiducial_ms, 2);
