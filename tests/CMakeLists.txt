@@ -32,6 +32,8 @@ add_executable(stickies-unit-tests
   common/tracking/test_initialiser.cpp
   common/tracking/test_init_motion.cpp
   common/tracking/test_reacquire.cpp
+  common/tracking/test_reacquire_near.cpp
+  common/tracking/test_surface_prediction.cpp
   common/tracking/test_surface_chain.cpp
   common/tracking/test_loss_detector.cpp
   common/tracking/test_lock_check.cpp
@@ -345,6 +347,11 @@ stickies_recover_test(recover_jump_circle4 53 --event jump --circle-hz 4 --durat
                       --max-p95 1.3 --max-shown-from-event 4 --max-p50-shift 0.1
                       --max-marker-frames-once-visible 0)
 stickies_recover_test(reinit_failed 49 --event leave --away-s 30 --duration-s 3.0 --expect-failed
+                      --set supervisor.reinit.fail_after_s=0.5)
+# The same while the sheet moves on the 4 Hz circle when it leaves: the
+# searches near the predicted pose and over the whole frame find nothing,
+# no frame is tracked and none shows content from 50 ms after it left.
+stickies_recover_test(reinit_failed_circle4 57 --event leave --circle-hz 4 --away-s 30 --duration-s 3.0 --expect-failed
                       --set supervisor.reinit.fail_after_s=0.5)
 # Warm standby (docs/supervision.md): kill -9 of a service once the loop
 # tracks and its spare waits; the supervisor promotes exactly that spare and

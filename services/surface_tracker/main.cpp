@@ -24,6 +24,7 @@
 #include "support/service_main.h"
 #include "support/stamped_publisher.h"
 #include "surface_tracker_logic.h"
+#include "tracking/reacquire_near.h"
 
 namespace stickies {
 namespace {
@@ -78,6 +79,11 @@ class SurfaceService {
   }
 
   int run() {
+    // Before the first dispatch, which is where a spare waits for promotion.
+    const int64_t t0 = support::monoUs();
+    const bool warm = warmUpReacquisition();
+    spdlog::info("surface_tracker: re-acquisition warmed up in {:.1f} ms{}", (support::monoUs() - t0) / 1000.0,
+                 warm ? "" : " (the synthetic scene was not found: check the build)");
     spdlog::info("surface_tracker: waiting for init frames on {}", ch_.frame);
     while (!ctx_.stopRequested()) {
       const int timeout_ms = logic_.waiting() ? 1 : 20;
@@ -87,10 +93,10 @@ class SurfaceService {
       heartbeat_.tick(logic_.answered(), logic_.lastSeq());
       publishStatusIfDue();
     }
-    spdlog::info("surface_tracker: {} frames, {} initialisations ({} of them re-acquisitions, {} WHITE frames searched "
-                 "in vain), {} fiducial waits timed out, {} frames dropped, {} outside the region of interest; "
-                 "lock ncc min {:.3f}, {} doubtful frames, {} wrong locks", logic_.answered(),
-                 logic_.initialisations(), logic_.reacquired(), logic_.reacquireMisses(),
+    spdlog::info("surface_tracker: {} frames, {} initialisations ({} of them re-acquisitions, {} near the "
+                 "prediction, {} WHITE frames searched in vain), {} fiducial waits timed out, {} frames dropped, {} "
+                 "outside the region of interest; lock ncc min {:.3f}, {} doubtful frames, {} wrong locks", logic_.answered(),
+                 logic_.initialisations(), logic_.reacquired(), logic_.reacquiredNear(), logic_.reacquireMisses(),
                  logic_.fiducialWaitsTimedOut(), logic_.framesDropped(), logic_.framesOutsideCrop(),
                  logic_.minLockNcc(), logic_.doubtfulLockFrames(), logic_.wrongLocks());
     spdlog::info("surface_tracker: frame lag, {}; {} superseded (at most {} arrived between two frames handled)",

@@ -344,6 +344,55 @@ TEST(SurfaceTrackerLogic, AFailedReacquisitionFallsBackToTheFourFrames) {
   EXPECT_EQ(u.logic.reacquired(), 0);
 }
 
+// Every read of this clock is 10 ms after the one before: each search "takes" 10 ms.
+int64_t g_slow_clock_us = 0;
+int64_t slowClock() { return g_slow_clock_us += 10000; }
+
+TEST(SurfaceTrackerLogic, AStaleFindIsSearchedAgainInTheNextWhiteFrames) {
+  // Real time: a search longer than reacquire_fresh_ms found a pose the
+  // sheet has left. It is searched again near that pose in the next WHITE
+  // frames (no templates, no full initialisation meanwhile), at most three
+  // times; then answered, and the first tracked frame starts where the
+  // speed of the finds puts the sheet. The sheet moves 4 px per frame.
+  Scene scene;
+  SurfaceTrackerConfig c = Tracker::config();
+  c.reacquire_fresh_ms = 5;
+  RecordingOutput out;
+  SurfaceTrackerLogic logic(c, out, 1000, &slowClock);
+  for (const frame_t& f : scene.initFrames(10)) logic.onFrame(f, 0, Now{});
+  ASSERT_EQ(out.surfaces.back().status, kInitOk);
+  logic.onMode(initRequest(1, true));
+  auto at = [&](int64_t seq) {
+    Scene moved = scene;
+    moved.surface = rectQuad(250 + 4.0 * static_cast<double>(seq - 30), 150, 180, 180);
+    return moved;
+  };
+  for (int k = 0; k < 3; ++k) {
+    const int64_t w = 30 + 4 * k;
+    for (const frame_t& f : at(w).initFrames(w)) logic.onFrame(f, 0, Now{});
+    EXPECT_EQ(out.sent.size(), 1u) << "templates after the WHITE frame " << w;
+    EXPECT_EQ(logic.staleFinds(), k + 1);
+    EXPECT_FALSE(logic.initialised());
+  }
+  logic.onFrame(at(42).initFrames(42)[0], 0, Now{});
+  ASSERT_EQ(out.sent.size(), 2u);
+  EXPECT_TRUE(out.sent[1].reacquired);
+  EXPECT_EQ(out.surfaces.back().status, kInitOk);
+  EXPECT_LT(cornerRms(support::toQuad(out.surfaces.back().corners), at(42).surface), 1.0);
+  EXPECT_EQ(logic.reacquired(), 1);
+  // Frame 48, the sheet 24 px on, the fiducial drawn where it was found:
+  // tracked from the predicted pose.
+  testing::SceneSpec spec;
+  spec.surface = at(48).surface;
+  spec.fiducial = at(42).surface;
+  spec.light = Light::kFiducial;
+  spec.polarity = Polarity::kF;
+  spec.noise_seed = 48;
+  logic.onFrame(inlineFrame(48, kF, testing::renderScene(scene.texture, spec), 43, scene.rect), 0, Now{});
+  EXPECT_EQ(out.surfaces.back().status, kTracked) << out.surfaces.back().detail;
+  EXPECT_LT(cornerRms(support::toQuad(out.surfaces.back().corners), at(48).surface), 1.0);
+}
+
 TEST(SurfaceTrackerLogic, NoReacquisitionBeforeAFullInitialisation) {
   Scene scene;
   Tracker t;
@@ -387,9 +436,66 @@ TEST(SurfaceTrackerLogic, ResumesFromRepublishedTemplates) {
   EXPECT_EQ(t.logic.templatesId(), r.id);
 }
 
+TEST(SurfaceTrackerLogic, AResumeTheSheetMovedAwayFromIsReacquiredInTheFirstWhiteFrame) {
+  // A promoted spare resumes at the poses of the last tracked frame, but
+  // the sheet moved on 49 px while the loop was without it (the fiducial is
+  // still drawn where it was). Tracking from there must not report the
+  // sheet found for long (the lock check: at most tracking.lock.frames
+  // frames), and the supervisor's re-acquisition then finds it near the
+  // resume pose in the first WHITE frame: no marker frames, one attempt.
+  Scene scene;
+  Tracker first;
+  ASSERT_TRUE(first.init(scene, 10));
+  templates_t r = first.out.sent[0];
+  r.resume = true;
+  r.resume_seq = 99;
+  support::fromQuad(scene.surface, r.resume_surface_corners);
+  support::fromQuad(scene.surface, r.resume_fiducial_corners);
+  Tracker t;
+  t.logic.onTemplates(r);
+  ASSERT_TRUE(t.logic.initialised());
+  Scene moved = scene;
+  moved.surface = rectQuad(275, 170, 180, 180);
+  int tracked_far = 0;
+  for (int64_t seq = 100; seq < 106; ++seq) {
+    testing::SceneSpec spec;
+    spec.surface = moved.surface;
+    spec.fiducial = scene.surface;
+    spec.light = Light::kFiducial;
+    spec.polarity = seq % 2 == 0 ? Polarity::kF : Polarity::kNotF;
+    spec.noise_seed = static_cast<uint64_t>(seq);
+    t.frame(inlineFrame(seq, seq % 2 == 0 ? kF : kNotF, testing::renderScene(scene.texture, spec), 99, scene.rect));
+    tracked_far += t.last().status == kTracked &&
+                   cornerRms(support::toQuad(t.last().corners), moved.surface) > 2.0;
+  }
+  EXPECT_LE(tracked_far, Tracker::config().tracking.lock.frames);
+  EXPECT_NE(t.last().status, kTracked);
+  t.logic.onMode(initRequest(1, true));
+  t.frame(moved.initFrames(110)[0]);
+  EXPECT_EQ(t.last().status, kInitOk) << t.last().detail;
+  EXPECT_EQ(t.last().detail, "re-acquired");
+  EXPECT_EQ(t.logic.reacquiredNear(), 1);
+  EXPECT_LT(cornerRms(support::toQuad(t.last().corners), moved.surface), 1.0);
+}
+
 TEST(SurfaceTrackerConfig, DefaultsPerLoopModeAndBadValuesNameTheKey) {
   EXPECT_EQ(parseSurfaceTrackerConfig(Config::parse("rig:\n  clock: lockstep\n", "s.yaml")).wait_fiducial_ms, 1000);
   EXPECT_EQ(parseSurfaceTrackerConfig(Config::parse("rig:\n  clock: realtime\n", "s.yaml")).wait_fiducial_ms, 2);
+  EXPECT_EQ(parseSurfaceTrackerConfig(Config::parse("rig:\n  clock: lockstep\n", "s.yaml")).reacquire_fresh_ms, 0);
+  EXPECT_EQ(parseSurfaceTrackerConfig(Config::parse("rig:\n  clock: realtime\n", "s.yaml")).reacquire_fresh_ms, 8);
+  try {
+    parseSurfaceTrackerConfig(Config::parse("surface_tracker:\n  reacquire_fresh_ms: -1\n", "s.yaml"));
+    FAIL() << "accepted a negative reacquire_fresh_ms";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("s.yaml: surface_tracker.reacquire_fresh_ms"), std::string::npos) << e.what();
+  }
+  try {
+    parseSurfaceTrackerConfig(Config::parse("surface_tracker:\n  reacquire_near_levels: 9\n", "s.yaml"));
+    FAIL() << "accepted 9 pyramid levels";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("s.yaml: surface_tracker.reacquire_near_levels"), std::string::npos)
+        << e.what();
+  }
   try {
     parseSurfaceTrackerConfig(Config::parse("surface_tracker:\n  wait_fiducial_ms: -1\n", "s.yaml"));
     FAIL() << "accepted a negative wait";
