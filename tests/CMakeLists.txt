@@ -78,9 +78,11 @@ target_link_libraries(stickies-alloc-tests PRIVATE stickies_test_support GTest::
 gtest_discover_tests(stickies-alloc-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # svc::LcmEndpoint over real LCM with the local bus (every message once, no
-# allocation on the steady path) and the process allocation counter.
+# allocation on the steady path), the process allocation counter, the frame
+# inbox and the fiducial tracker's pairing of surface answers with frames.
 add_executable(stickies-endpoint-tests services/support/test_lcm_endpoint.cpp services/support/test_stamped_publish.cpp
-               services/support/test_latest_frame.cpp)
+               services/support/test_latest_frame.cpp services/support/test_surface_pairing.cpp
+               services/support/test_frame_inbox.cpp)
 target_link_libraries(stickies-endpoint-tests PRIVATE stickies_service_support GTest::gtest_main)
 gtest_discover_tests(stickies-endpoint-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 

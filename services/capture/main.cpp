@@ -112,7 +112,7 @@ int runCapture(const support::ServiceContext& ctx) {
   support::LcmEndpoint lcm(urls.control);
   const bool inline_frames = cc.transport == "inline";
   std::optional<support::LcmEndpoint> bulk_lcm;
-  if (cc.record || inline_frames) bulk_lcm.emplace(urls.bulk);
+  if (cc.record || inline_frames) bulk_lcm.emplace(urls.bulk, support::kFramesLocalBus);
   std::optional<support::StampedPublisher<frame_t>> record_out;
   if (cc.record) record_out.emplace(*bulk_lcm, ch.frame_record);
   // Inline pixels on the bulk URL: the control subscribers never get them.

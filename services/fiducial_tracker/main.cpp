@@ -4,6 +4,7 @@
 // binary template of the frame's polarity, from the previous fiducial pose;
 // the loss detector rates each frame. Templates come from
 // STICKIES_TEMPLATES (so a restarted tracker resumes from the last ones).
+#include <algorithm>
 #include <optional>
 
 #include <spdlog/spdlog.h>
@@ -21,6 +22,7 @@
 #include "support/lcm_node.h"
 #include "support/service_main.h"
 #include "support/stamped_publisher.h"
+#include "support/surface_pairing.h"
 #include "support/templates_msg.h"
 #include "support/tracker_config.h"
 #include "tracking/fiducial_tracker.h"
@@ -40,14 +42,14 @@ class FiducialService {
         lcm_(support::parseLcmUrls(ctx.root).control),
         heartbeat_(lcm_, ch_.heartbeat, ctx.name),
         out_(lcm_, ch_.fiducial),
-        inbox_(kMaxW, kMaxH),
+        inbox_(kMaxW, kMaxH, kInboxFrames),
         roi_(kMaxW, kMaxH),
         tracker_(tcfg_.fiducial),
         loss_(lossConfig()) {
     margin_ = support::parseRoiMargin(ctx.root, "fiducial_tracker");
-    if (support::framesOnBulk(ctx.root)) frames_lcm_.emplace(support::parseLcmUrls(ctx.root).bulk);
+    if (support::framesOnBulk(ctx.root)) frames_lcm_.emplace(support::parseLcmUrls(ctx.root).bulk, support::kFramesLocalBus);
     frames().subscribe<frame_t>(ch_.frame, [this](const frame_t& m, int64_t rt) { onFrame(m, rt); });
-    lcm_.subscribe<surface_t>(ch_.surface, [this](const surface_t& m, int64_t) { onSurface(m); });
+    lcm_.subscribe<surface_t>(ch_.surface, [this](const surface_t& m, int64_t) { onSurfaceAnswer(m); });
     lcm_.subscribe<templates_t>(ch_.templates, [this](const templates_t& m, int64_t) { onTemplates(m); });
     lcm_.subscribe<mode_t>(ch_.mode, [this](const mode_t& m, int64_t) {
       if (m.mode == mode_t::MODE_INIT) latest_request_ = std::max(latest_request_, m.request_id);
@@ -57,16 +59,23 @@ class FiducialService {
   int run() {
     while (!ctx_.stopRequested()) {
       frames_lcm_ ? support::handleBoth(*frames_lcm_, lcm_, 20) : lcm_.handle(20);
+      pairing_.tick(support::monoUs());
       heartbeat_.tick(out_.progress(), out_.lastSeq());
     }
     spdlog::info("fiducial_tracker: {} frames, {} tracked, {} dropped, {} outside the region of interest",
                  out_.progress(), tracked_, inbox_.dropped(), inbox_.outsideCrop());
     spdlog::info("fiducial_tracker: frame lag (to the surface answer), {}", lag_.summary());
+    spdlog::info("fiducial_tracker: {} surface answers came before their frame, {} of them given up", pairing_.waited(),
+                 pairing_.gaveUp());
     return 0;
   }
 
  private:
   static constexpr int kMaxW = 1280, kMaxH = 1024;
+  /// Frames kept for the surface answers: 80 ms at 400 fps. The surface
+  /// tracker answers a frame after it arrives here; behind after a slow step
+  /// (an initialisation), its answers would otherwise find their frames gone.
+  static constexpr int kInboxFrames = 32;
 
   /// Where frames arrive: the bulk URL for inline pixels, else the control URL.
   support::LcmEndpoint& frames() { return frames_lcm_ ? *frames_lcm_ : lcm_; }
@@ -104,24 +113,22 @@ class FiducialService {
   }
 
   void onFrame(const frame_t& m, int64_t recv) {
-    inbox_.add(m, recv);
-    if (waiting_surface_.seq == m.seq) {
-      const surface_t s = waiting_surface_;
-      waiting_surface_.seq = -1;
-      onSurface(s);
-    }
+    if (!inbox_.add(m, recv)) return;
+    newest_frame_seq_ = std::max(newest_frame_seq_, m.seq);
+    pairing_.onFrame(m.seq);
+  }
+
+  /// A surface answer is looked at when its frame is here or cannot come
+  /// any more (support/surface_pairing.h).
+  void onSurfaceAnswer(const surface_t& s) {
+    pairing_.onSurface(s, newest_frame_seq_, support::monoUs());
   }
 
   void onSurface(const surface_t& s) {
     const support::FrameMeta* f = inbox_.find(s.seq);
     if (!f) {
-      // The frame notification can trail the surface result: hold one.
-      if (waiting_surface_.seq >= 0) answer(waiting_surface_, nullptr, fiducial_t::STATUS_FRAME_DROPPED, "no frame");
-      waiting_surface_ = s;
-      if (s.seq > out_.lastSeq() + 2) {
-        answer(s, nullptr, fiducial_t::STATUS_FRAME_DROPPED, "frame not received");
-        waiting_surface_.seq = -1;
-      }
+      // Lost, or older than the inbox: the surface tracker is that far behind.
+      answer(s, nullptr, fiducial_t::STATUS_FRAME_DROPPED, "no frame");
       return;
     }
     input_utime_ = support::nowUtime();
@@ -251,7 +258,8 @@ class FiducialService {
   FiducialTracker tracker_;
   LossDetector loss_;
   fiducial_t msg_{};
-  surface_t waiting_surface_{};
+  support::SurfacePairing pairing_{[this](const surface_t& s) { onSurface(s); }};  // onSurface never calls back
+  int64_t newest_frame_seq_ = -1;
   int64_t latest_request_ = -1;  ///< newest MODE_INIT request id seen
   int margin_ = 24;
   int64_t templates_id_ = -1;

@@ -1,5 +1,6 @@
 #include "support/frame_inbox.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include <spdlog/spdlog.h>
@@ -8,22 +9,20 @@
 
 namespace stickies::support {
 
-FrameInbox::FrameInbox(int max_width, int max_height) : max_w_(max_width), max_h_(max_height) {
-  for (Entry& e : entries_) {
-    e.pixels = cv::Mat(max_h_, max_w_, CV_8UC1, cv::Scalar(0));
-    e.meta.seq = -1;
-  }
+FrameInbox::FrameInbox(int max_width, int max_height, int capacity)
+    : entries_(static_cast<size_t>(capacity < 1 ? 1 : capacity)), max_w_(max_width), max_h_(max_height) {
+  for (Entry& e : entries_) e.meta.seq = -1;
 }
 
 FrameInbox::Entry* FrameInbox::entry(int64_t seq) {
   if (seq < 0) return nullptr;
-  Entry& e = entries_[static_cast<size_t>(seq % kCapacity)];
+  Entry& e = entries_[static_cast<size_t>(seq) % entries_.size()];
   return e.meta.seq == seq ? &e : nullptr;
 }
 
 const FrameMeta* FrameInbox::find(int64_t seq) const {
   if (seq < 0) return nullptr;
-  const Entry& e = entries_[static_cast<size_t>(seq % kCapacity)];
+  const Entry& e = entries_[static_cast<size_t>(seq) % entries_.size()];
   return e.meta.seq == seq ? &e.meta : nullptr;
 }
 
@@ -42,7 +41,7 @@ bool FrameInbox::add(const frame_t& m, int64_t receive_utime) {
   };
   if (m.seq < 0) return bad("negative seq");
   if (m.width <= 0 || m.height <= 0 || m.width > max_w_ || m.height > max_h_) return bad("bad image size");
-  Entry& e = entries_[static_cast<size_t>(m.seq % kCapacity)];
+  Entry& e = entries_[static_cast<size_t>(m.seq) % entries_.size()];
   if (m.transport == frame_t::TRANSPORT_INLINE) {
     const bool roi_ok = m.roi_x >= 0 && m.roi_y >= 0 && m.roi_width > 0 && m.roi_height > 0 &&
                         m.roi_x + m.roi_width <= m.width && m.roi_y + m.roi_height <= m.height;
@@ -50,6 +49,9 @@ bool FrameInbox::add(const frame_t& m, int64_t receive_utime) {
     if (static_cast<int64_t>(m.data_size) != static_cast<int64_t>(m.roi_width) * m.roi_height ||
         m.data.size() != static_cast<size_t>(m.data_size))
       return bad("data_size does not match the region of interest");
+    // Allocated once per slot and size (a no-op when it already fits).
+    if (e.pixels.rows < m.height || e.pixels.cols < m.width)
+      e.pixels.create(std::max<int>(m.height, e.pixels.rows), std::max<int>(m.width, e.pixels.cols), CV_8UC1);
     cv::Mat full = e.pixels(cv::Rect(0, 0, m.width, m.height));
     if (m.roi_width != m.width || m.roi_height != m.height) full.setTo(0);
     for (int y = 0; y < m.roi_height; ++y)

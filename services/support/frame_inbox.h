@@ -7,7 +7,7 @@
 // The trackers never see which transport was used, except that a tracker
 // asks covers() whether the pixels it is about to use were carried: a quad
 // that left an inline crop is a counted drop, not a track on black.
-#include <array>
+#include <vector>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -41,8 +41,10 @@ struct FrameMeta {
 class FrameInbox {
  public:
   static constexpr int kCapacity = 8;
-  /// `max_width` x `max_height`: the largest frame (inline buffers).
-  FrameInbox(int max_width, int max_height);
+  /// `max_width` x `max_height`: the largest frame. `capacity`: the frames
+  /// kept (the newest, by seq). An inline frame's buffer is allocated at the
+  /// first frame of a new size that lands in its slot (then reused).
+  FrameInbox(int max_width, int max_height, int capacity = kCapacity);
 
   /// Stores the notification (and, inline, the pixels). False for a frame
   /// that is malformed (sizes, ROI, data_size), logged and counted.
@@ -50,6 +52,7 @@ class FrameInbox {
   /// The stored metadata of `seq`, or null.
   const FrameMeta* find(int64_t seq) const;
   const FrameMeta* latest() const;
+  int capacity() const { return static_cast<int>(entries_.size()); }
 
   /// The pixels of `seq`; empty Mat when the frame is gone (not stored,
   /// ring slot overwritten, ring not found). Must be followed by release().
@@ -71,11 +74,11 @@ class FrameInbox {
  private:
   struct Entry {
     FrameMeta meta;
-    cv::Mat pixels;  ///< inline transport: full-size copy
+    cv::Mat pixels;  ///< inline transport: full-size copy (allocated at the first inline frame)
   };
   Entry* entry(int64_t seq);
   bool ensureRing(const std::string& name);
-  std::array<Entry, kCapacity> entries_;
+  std::vector<Entry> entries_;
   int max_w_, max_h_;
   std::optional<transport::FrameRingReader> ring_;
   std::string ring_name_;

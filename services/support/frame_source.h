@@ -8,6 +8,15 @@
 
 namespace stickies::support {
 
+/// The local bus of the bulk URL's endpoints (capture and the trackers):
+/// off. Frames are large, and a message that comes by both paths is
+/// recognised by hashing all of its bytes (transport::DuplicateFilter): for a
+/// whole 640 x 480 frame that is ~0.4 ms of CPU per copy in every receiver,
+/// the most expensive thing the trackers did while initialising in real
+/// time. A frame too large for a full bus socket also came by LCM alone,
+/// behind later ones: out of order. LCM alone delivers the frames in order.
+inline constexpr const char* kFramesLocalBus = "off";
+
 /// transport.mode: "shm" (default) or "inline"; ConfigError naming the key otherwise.
 std::string frameTransport(const Config& root);
 /// True when STICKIES_FRAME is on the bulk URL (transport.mode: inline).
