@@ -29,6 +29,7 @@
 #include "tracking/frame_roi.h"
 #include "tracking/loss_detector.h"
 #include "tracking/tracking_config.h"
+#include "util/loop_mode.h"
 
 namespace stickies {
 namespace {
@@ -45,7 +46,13 @@ class FiducialService {
         inbox_(kMaxW, kMaxH, kInboxFrames),
         roi_(kMaxW, kMaxH),
         tracker_(tcfg_.fiducial),
-        loss_(lossConfig()) {
+        loss_(lossConfig()),
+        // onSurface never calls back into the pairing. An answer waits for
+        // its frame at most 20 ms in real time (8 frames at 400 fps: the
+        // supervisor's hang watch suspects a stage after 8 inputs and 30 ms),
+        // 1 s in lock-step, where one frame at a time is in flight.
+        pairing_([this](const surface_t& s) { onSurface(s); }, kInboxFrames,
+                 parseLoopMode(ctx.root) == LoopMode::kLockstep ? 1000000 : 20000) {
     margin_ = support::parseRoiMargin(ctx.root, "fiducial_tracker");
     if (support::framesOnBulk(ctx.root)) frames_lcm_.emplace(support::parseLcmUrls(ctx.root).bulk, support::kFramesLocalBus);
     frames().subscribe<frame_t>(ch_.frame, [this](const frame_t& m, int64_t rt) { onFrame(m, rt); });
@@ -58,7 +65,8 @@ class FiducialService {
 
   int run() {
     while (!ctx_.stopRequested()) {
-      frames_lcm_ ? support::handleBoth(*frames_lcm_, lcm_, 20) : lcm_.handle(20);
+      const int timeout_ms = pairing_.waiting() > 0 ? 1 : 20;  // a waiting answer is given up on time
+      frames_lcm_ ? support::handleBoth(*frames_lcm_, lcm_, timeout_ms) : lcm_.handle(timeout_ms);
       pairing_.tick(support::monoUs());
       heartbeat_.tick(out_.progress(), out_.lastSeq());
     }
@@ -258,7 +266,7 @@ class FiducialService {
   FiducialTracker tracker_;
   LossDetector loss_;
   fiducial_t msg_{};
-  support::SurfacePairing pairing_{[this](const surface_t& s) { onSurface(s); }};  // onSurface never calls back
+  support::SurfacePairing pairing_;
   int64_t newest_frame_seq_ = -1;
   int64_t latest_request_ = -1;  ///< newest MODE_INIT request id seen
   int margin_ = 24;
