@@ -54,7 +54,8 @@ class FiducialService {
         pairing_([this](const surface_t& s) { onSurface(s); }, kInboxFrames,
                  parseLoopMode(ctx.root) == LoopMode::kLockstep ? 1000000 : 20000) {
     margin_ = support::parseRoiMargin(ctx.root, "fiducial_tracker");
-    if (support::framesOnBulk(ctx.root)) frames_lcm_.emplace(support::parseLcmUrls(ctx.root).bulk, support::kFramesLocalBus);
+    if (support::framesOnBulk(ctx.root))
+      frames_lcm_.emplace(support::parseLcmUrls(ctx.root).bulk, support::kFramesLocalBus);
     frames().subscribe<frame_t>(ch_.frame, [this](const frame_t& m, int64_t rt) { onFrame(m, rt); });
     lcm_.subscribe<surface_t>(ch_.surface, [this](const surface_t& m, int64_t) { onSurfaceAnswer(m); });
     lcm_.subscribe<templates_t>(ch_.templates, [this](const templates_t& m, int64_t) { onTemplates(m); });

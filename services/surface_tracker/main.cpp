@@ -60,7 +60,8 @@ class SurfaceService {
     if (threads < 0) throw ConfigError(ctx.root.sectionOr("surface_tracker").where("opencv_threads") + ": must be >= 0");
     cv::setNumThreads(threads);
     // Inline pixels come on the bulk URL (support/frame_source.h).
-    if (support::framesOnBulk(ctx.root)) frames_lcm_.emplace(support::parseLcmUrls(ctx.root).bulk, support::kFramesLocalBus);
+    if (support::framesOnBulk(ctx.root))
+      frames_lcm_.emplace(support::parseLcmUrls(ctx.root).bulk, support::kFramesLocalBus);
     newest_only_ = support::newestFrameOnly(ctx.root);
     // Only fiducial frames while tracking may be superseded: an init set is
     // four consecutive frames, each of them needed.
