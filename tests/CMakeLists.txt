@@ -80,7 +80,7 @@ gtest_discover_tests(stickies-alloc-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS
 # svc::LcmEndpoint over real LCM with the local bus (every message once, no
 # allocation on the steady path) and the process allocation counter.
 add_executable(stickies-endpoint-tests services/support/test_lcm_endpoint.cpp services/support/test_stamped_publish.cpp
-               services/support/test_latest_frame.cpp)
+               services/support/test_latest_frame.cpp services/support/test_lcm_groups.cpp)
 target_link_libraries(stickies-endpoint-tests PRIVATE stickies_service_support GTest::gtest_main)
 gtest_discover_tests(stickies-endpoint-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 

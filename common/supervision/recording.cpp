@@ -26,9 +26,9 @@ std::string loggerUrl(const std::string& url) {
 
 std::vector<Command> loggerCommands(const std::string& logger_program, const std::string& control_url,
                                     const std::string& bulk_url, const std::string& out_dir,
-                                    const LoggerRotation& rotation) {
+                                    const LoggerRotation& rotation, const std::vector<std::string>& group_urls) {
   const std::filesystem::path dir(out_dir);
-  const auto one = [&](const char* name, const std::string& url, const char* file) {
+  const auto one = [&](const std::string& name, const std::string& url, const std::string& file) {
     Command c{name, {logger_program, "--lcm-url=" + loggerUrl(url)}};
     if (!rotation.splits()) {
       c.argv.push_back("-f");
@@ -40,8 +40,13 @@ std::vector<Command> loggerCommands(const std::string& logger_program, const std
     c.argv.insert(c.argv.end(), {"-q", "-m", "4000", (dir / file).string()});
     return c;
   };
-  return {one("logger", control_url, "loop.lcmlog"), one("bulk_logger", bulk_url, "frames.lcmlog")};
+  std::vector<Command> commands{one("logger", control_url, "loop.lcmlog"), one("bulk_logger", bulk_url, "frames.lcmlog")};
+  for (size_t k = 0; k < group_urls.size(); ++k)
+    commands.push_back(one("logger_g" + std::to_string(k), group_urls[k], groupLogName(k)));
+  return commands;
 }
+
+std::string groupLogName(size_t k) { return "loop.g" + std::to_string(k) + ".lcmlog"; }
 
 Command analyzeCommand(const std::string& bin_dir, const std::string& out_dir,
                        const std::vector<std::string>& config_paths, const std::vector<std::string>& sets) {

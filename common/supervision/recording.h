@@ -35,9 +35,14 @@ struct Command {
 
 /// "logger" and "bulk_logger". -m 4000: lcm-logger's default 100 MB of
 /// unwritten messages overflows with inline frames on a loaded machine.
+/// Then one "logger_gK" per URL of `group_urls` (lcm.groups, K from 0) into
+/// DIR/groupLogName(K), merged into loop.lcmlog when the run ends.
 std::vector<Command> loggerCommands(const std::string& logger_program, const std::string& control_url,
                                     const std::string& bulk_url, const std::string& out_dir,
-                                    const LoggerRotation& rotation = {});
+                                    const LoggerRotation& rotation = {},
+                                    const std::vector<std::string>& group_urls = {});
+/// "loop.gK.lcmlog": the log of the K-th group (from 0).
+std::string groupLogName(size_t k);
 
 /// stickies-analyze over DIR/loop.lcmlog with the run's configs (one --config
 /// each, in order) and overrides.

@@ -40,6 +40,8 @@ const std::vector<InstanceKey>& instanceKeys();
 /// -> "...:7669?ttl=0" for 1). Throws std::invalid_argument when `base` has no
 /// numeric ":PORT" after its host, or the port leaves 1..65535.
 std::string instanceUrl(const std::string& base, int instance);
+/// `base` with its port moved by `delta` (any sign); the same errors.
+std::string shiftedPortUrl(const std::string& base, long delta);
 /// `base` + "_i" + instance; `base` itself for instance 0.
 std::string instanceShmName(const std::string& base, int instance);
 /// The value of `key` for `instance`, derived from `base`.

@@ -91,6 +91,7 @@ int runLoop(Options o) {
     cfg = supervision::parseSupervisorConfig(root, o.bin, o.host);
     channels = parseChannels(root);
     urls = support::parseLcmUrls(root);
+    support::LcmEndpoint::setDefaultGroups(urls.control, urls.groups);
     // What every process publishes is counted (support/publish_counts.h), the supervisor's too.
     const std::string counts_dir = supervisor::preparePublishCounts(root, cfg.recording.out_dir, o.sets);
     support::PublishCounts::setProcessDefaults(counts_dir, "supervisor");
@@ -114,7 +115,9 @@ int runLoop(Options o) {
   if (recording.enabled()) {
     std::string err;
     int code = 1;
-    if (!recording.start(root, urls.control, urls.bulk, &err, &code)) {
+    std::vector<std::string> group_urls;
+    for (const support::LcmGroup& g : urls.groups) group_urls.push_back(g.url);
+    if (!recording.start(root, urls.control, urls.bulk, group_urls, &err, &code)) {
       spdlog::error("supervisor: {}", err);
       return code;
     }

@@ -14,6 +14,7 @@
 #include <spdlog/spdlog.h>
 
 #include "paths.h"
+#include "support/event_log_merge.h"
 #include "supervision/recording.h"
 
 namespace fs = std::filesystem;
@@ -32,7 +33,7 @@ std::string preparePublishCounts(const Config& root, const std::string& out_dir,
 }
 
 bool Recording::start(const Config& root, const std::string& control_url, const std::string& bulk_url,
-                      std::string* err, int* exit_code) {
+                      const std::vector<std::string>& group_urls, std::string* err, int* exit_code) {
   std::error_code ec;
   fs::create_directories(cfg_.out_dir, ec);
   if (ec) {
@@ -58,7 +59,8 @@ bool Recording::start(const Config& root, const std::string& control_url, const 
                  queue_module.string());
   const char* preload = std::getenv("LD_PRELOAD");
   const auto commands = supervision::loggerCommands(findOnPath(cfg_.logger), control_url, bulk_url, cfg_.out_dir,
-                                                    cfg_.rotation);
+                                                    cfg_.rotation, group_urls);
+  group_logs_ = group_urls.size();
   loggers_.reserve(commands.size());  // no reallocation moves a started process
   for (const supervision::Command& c : commands) {
     ChildProcess& l = loggers_.emplace_back(c.name, c.argv);
@@ -89,6 +91,16 @@ void Recording::stop() {
     l.signalGroup(SIGINT);
     l.stop(3.0);
   }
+  if (group_logs_ == 0 || cfg_.rotation.splits()) return;
+  const fs::path dir(cfg_.out_dir);
+  std::vector<std::string> logs{(dir / "loop.lcmlog").string()};
+  for (size_t k = 0; k < group_logs_; ++k) logs.push_back((dir / supervision::groupLogName(k)).string());
+  std::string err;
+  if (!support::mergeEventLogs(logs, logs.front(), &err)) {
+    spdlog::error("supervisor: the groups' logs are not merged into loop.lcmlog: {}", err);
+    return;
+  }
+  for (size_t k = 1; k < logs.size(); ++k) fs::remove(logs[k]);
 }
 
 bool Recording::analyze(const std::vector<std::string>& config_paths, const std::vector<std::string>& sets, std::string* err) const {

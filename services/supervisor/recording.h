@@ -29,9 +29,12 @@ class Recording {
   /// Makes DIR, writes DIR/config.yaml and starts the loggers, then gives
   /// them time to subscribe before anyone publishes. False with `err` set
   /// (`exit_code` 2 for a folder that cannot be made, 1 for a logger that cannot start).
-  bool start(const Config& root, const std::string& control_url, const std::string& bulk_url, std::string* err,
-             int* exit_code);
-  /// Lets the loggers write what is still in flight, then stops them.
+  /// `group_urls`: lcm.groups' URLs, one more logger each.
+  bool start(const Config& root, const std::string& control_url, const std::string& bulk_url,
+             const std::vector<std::string>& group_urls, std::string* err, int* exit_code);
+  /// Lets the loggers write what is still in flight, then stops them, and
+  /// merges the groups' logs into loop.lcmlog (not a split log's: they stay
+  /// DIR/loop.gK.lcmlog*).
   void stop();
   /// Runs stickies-analyze over the log (not over a split one:
   /// run.logger_split_mb); false with `err` when it cannot start or fails.
@@ -41,6 +44,7 @@ class Recording {
   supervision::RecordingConfig cfg_;
   std::string bin_;
   std::vector<ChildProcess> loggers_;
+  size_t group_logs_ = 0;
 };
 
 }  // namespace stickies::supervisor

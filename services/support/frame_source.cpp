@@ -26,13 +26,10 @@ int handleBoth(LcmEndpoint& frames, LcmEndpoint& control, int timeout_ms) {
   int n = frames.drain();
   n += control.drain();
   if (n > 0) return n;
-  pollfd fds[4];
-  nfds_t k = 0;
-  for (LcmEndpoint* e : {&frames, &control}) {
-    fds[k++] = {e->lcm().getFileno(), POLLIN, 0};
-    if (const transport::LocalBus* bus = e->localBus()) fds[k++] = {bus->fd(), POLLIN, 0};
-  }
-  const int r = ::poll(fds, k, timeout_ms < 0 ? -1 : timeout_ms);
+  pollfd fds[2 * LcmEndpoint::kMaxPollFds];
+  int k = frames.pollFds(fds);
+  k += control.pollFds(fds + k);
+  const int r = ::poll(fds, static_cast<nfds_t>(k), timeout_ms < 0 ? -1 : timeout_ms);
   if (r <= 0) return 0;
   return frames.drain() + control.drain();
 }

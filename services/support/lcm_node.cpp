@@ -15,6 +15,7 @@
 #include <stdexcept>
 
 #include "util/alloc_counter.h"
+#include "util/run_instance.h"
 
 namespace stickies::support {
 
@@ -31,6 +32,26 @@ LcmUrls parseLcmUrls(const Config& root, const char* lcm_default_url) {
     throw ConfigError(s.where("local_bus") + ": expected auto, off or an absolute directory, got '" + u.local_bus + "'");
   if (u.control.empty()) throw ConfigError(s.where("url") + ": empty LCM URL");
   if (u.bulk.empty()) throw ConfigError(s.where("bulk_url") + ": empty LCM URL");
+  for (const Config& g : s.has("groups") ? s.list("groups") : std::vector<Config>{}) {
+    g.rejectUnknown({"port_offset", "channels"});
+    LcmGroup group;
+    const int offset = g.get<int>("port_offset");
+    if (offset == 0) throw ConfigError(g.where("port_offset") + ": 0 is the control URL's own port");
+    try {
+      group.url = shiftedPortUrl(u.control, offset);
+    } catch (const std::exception& e) {
+      throw ConfigError(g.where("port_offset") + ": " + e.what());
+    }
+    group.channels = g.get<std::vector<std::string>>("channels");
+    if (group.channels.empty()) throw ConfigError(g.where("channels") + ": empty list");
+    for (const std::string& c : group.channels)
+      for (const LcmGroup& other : u.groups)
+        for (const std::string& o : other.channels)
+          if (o == c) throw ConfigError(g.where("channels") + ": " + c + " is in two groups");
+    for (const LcmGroup& other : u.groups)
+      if (other.url == group.url) throw ConfigError(g.where("port_offset") + ": two groups on " + group.url);
+    u.groups.push_back(std::move(group));
+  }
   if (!s.get<bool>("multi_host", false)) {
     for (const auto& [key, url] : {std::pair<const char*, const std::string*>{"url", &u.control}, {"bulk_url", &u.bulk}})
       if (lcmUrlTtl(*url) > 0)
@@ -65,9 +86,16 @@ int lcmUrlTtl(const std::string& url) {
 
 namespace {
 std::string g_default_local_bus = "off";
-}
+std::string g_groups_control_url;
+std::vector<LcmGroup> g_default_groups;
+}  // namespace
 
 void LcmEndpoint::setDefaultLocalBus(const std::string& mode) { g_default_local_bus = mode; }
+
+void LcmEndpoint::setDefaultGroups(const std::string& control_url, const std::vector<LcmGroup>& groups) {
+  g_groups_control_url = control_url;
+  g_default_groups = groups;
+}
 
 std::string LcmEndpoint::localBusDir(const std::string& url, const std::string& mode) {
   if (mode == "off" || mode.empty()) return "";
@@ -90,6 +118,8 @@ LcmEndpoint::LcmEndpoint(const std::string& url, const std::string& local_bus) :
   if (!lcm_.good()) throw std::runtime_error("cannot open LCM at '" + url + "'");
   gated_ = g_held || g_stopped;  // a spare's endpoint waits at its first use
   buffer_.resize(4096);
+  if (url == g_groups_control_url)
+    for (const LcmGroup& g : g_default_groups) groups_.push_back({g.url, g.channels, nullptr, false});
   if (!PublishCounts::processDir().empty())
     counts_ = std::make_unique<PublishCounts>(PublishCounts::processDir(), PublishCounts::processService(), url);
   const std::string dir = localBusDir(url, local_bus.empty() ? g_default_local_bus : local_bus);
@@ -107,12 +137,62 @@ bool LcmEndpoint::publishBytes(const std::string& channel, const uint8_t* data, 
   // Local peers first: the LCM send delivers to every process on the URL
   // inside the syscall, and the local copy is the one the receiver uses.
   if (bus_) bus_->publish(channel, data, n);
-  if (lcm_.publish(channel, data, static_cast<unsigned>(n)) != 0) {
+  lcm::LCM* lcm = lcmFor(channel, false);
+  if (!lcm || lcm->publish(channel, data, static_cast<unsigned>(n)) != 0) {
     spdlog::warn("LCM publish on {} failed", channel);
     return false;
   }
   if (counts_) counts_->count(channel);
   return true;
+}
+
+lcm::LCM* LcmEndpoint::lcmFor(const std::string& channel, bool subscribing) {
+  for (Group& g : groups_) {
+    bool member = false;
+    for (const std::string& c : g.channels) member = member || c == channel;
+    if (!member) continue;
+    if (!g.lcm) {
+      g.lcm = std::make_unique<lcm::LCM>(g.url);
+      if (!g.lcm->good()) {
+        spdlog::error("cannot open LCM at '{}' (lcm.groups, for {})", g.url, channel);
+        g.lcm.reset();
+        return nullptr;
+      }
+    }
+    g.receiving = g.receiving || subscribing;
+    return g.lcm.get();
+  }
+  return &lcm_;
+}
+
+int LcmEndpoint::pollFds(pollfd* out) {
+  int k = 0;
+  out[k++] = {lcm_.getFileno(), POLLIN, 0};
+  for (const Group& g : groups_)
+    if (g.receiving && g.lcm && k < kMaxPollFds - 1) out[k++] = {g.lcm->getFileno(), POLLIN, 0};
+  if (bus_) out[k++] = {bus_->fd(), POLLIN, 0};
+  return k;
+}
+
+int LcmEndpoint::drainLcm() {
+  pollfd fds[kMaxPollFds];
+  lcm::LCM* owners[kMaxPollFds];
+  int k = 0;
+  owners[k] = &lcm_;
+  fds[k++] = {lcm_.getFileno(), POLLIN, 0};
+  for (Group& g : groups_)
+    if (g.receiving && g.lcm && k < kMaxPollFds) {
+      owners[k] = g.lcm.get();
+      fds[k++] = {g.lcm->getFileno(), POLLIN, 0};
+    }
+  if (::poll(fds, static_cast<nfds_t>(k), 0) <= 0) return 0;
+  int n = 0;
+  for (int i = 0; i < k; ++i) {
+    if (!(fds[i].revents & POLLIN)) continue;
+    if (owners[i]->handle() != 0) return -1;
+    ++n;
+  }
+  return n;
 }
 
 void LcmEndpoint::Raw::onMessage(const lcm_recv_buf_t* rb, const char*, void* user) {
@@ -147,10 +227,12 @@ void LcmEndpoint::addSubscription(std::unique_ptr<Sub> sub) {
 void LcmEndpoint::attach(Sub& sub) {
   sub.attached = true;
   sub.dedup = bus_ && bus_->join(sub.channel);
-  deepenQueue(lcm_subscribe(lcm_.getUnderlyingLCM(), sub.channel.c_str(), sub.on_lcm, &sub));
+  lcm::LCM* lcm = lcmFor(sub.channel, true);
+  if (!lcm) return;  // logged; the channel's group cannot be opened
+  deepenQueue(lcm_subscribe(lcm->getUnderlyingLCM(), sub.channel.c_str(), sub.on_lcm, &sub));
   // LCM opens its receive socket lazily, on the first handle(): until
   // then, messages sent to this process are lost. Open it now.
-  (void)lcm_.getFileno();
+  (void)lcm->getFileno();
 }
 
 bool LcmEndpoint::openGate() {
@@ -185,12 +267,13 @@ int LcmEndpoint::drainLocal() {
 
 int LcmEndpoint::handle(int timeout_ms) {
   if (!passGate()) return 0;
-  if (!bus_) return lcm_.handleTimeout(timeout_ms);
+  if (!bus_ && groups_.empty()) return lcm_.handleTimeout(timeout_ms);
   // Both paths every time: the LCM copies must not queue up behind a busy
   // local stream (the duplicate filter only remembers the last messages).
   if (const int n = drain()) return n;
-  pollfd fds[2] = {{lcm_.getFileno(), POLLIN, 0}, {bus_->fd(), POLLIN, 0}};
-  const int r = ::poll(fds, 2, timeout_ms < 0 ? -1 : timeout_ms);
+  pollfd fds[kMaxPollFds];
+  const int k = pollFds(fds);
+  const int r = ::poll(fds, static_cast<nfds_t>(k), timeout_ms < 0 ? -1 : timeout_ms);
   if (r < 0) return errno == EINTR ? 0 : -1;
   return r == 0 ? 0 : drain();
 }
@@ -199,24 +282,22 @@ int LcmEndpoint::drain() {
   if (!passGate()) return 0;
   int n = 0;
   for (;;) {
-    int round = bus_ ? drainLocal() : 0;
-    pollfd p{lcm_.getFileno(), POLLIN, 0};
-    if (::poll(&p, 1, 0) > 0 && (p.revents & POLLIN)) {
-      if (lcm_.handle() != 0) return n;
-      ++round;
-    }
-    if (round == 0) return n;
-    n += round;
+    const int local = bus_ ? drainLocal() : 0;
+    const int lcm = drainLcm();
+    if (lcm < 0) return n + local;
+    if (local + lcm == 0) return n;
+    n += local + lcm;
   }
 }
 
 int LcmEndpoint::wait(int64_t timeout_us) {
   if (!passGate()) return 0;
   if (const int n = drain()) return n;
-  pollfd fds[2] = {{lcm_.getFileno(), POLLIN, 0}, {bus_ ? bus_->fd() : -1, POLLIN, 0}};
+  pollfd fds[kMaxPollFds];
+  const int k = pollFds(fds);
   const int64_t t = timeout_us < 0 ? 0 : timeout_us;
   const timespec ts{static_cast<time_t>(t / 1000000), static_cast<long>((t % 1000000) * 1000)};
-  if (::ppoll(fds, bus_ ? 2 : 1, &ts, nullptr) <= 0) return 0;
+  if (::ppoll(fds, static_cast<nfds_t>(k), &ts, nullptr) <= 0) return 0;
   return drain();
 }
 

@@ -8,6 +8,8 @@
 //
 // Threading: everything runs on the thread that calls handle(); handlers
 // must not block.
+#include <poll.h>
+
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -38,10 +40,22 @@ namespace stickies::support {
 /// A URL whose ttl is above 0 reaches other machines, and LCM has no
 /// authentication: the URL used (config, variable or default) is a
 /// ConfigError unless lcm.multi_host is true.
+/// lcm.groups: channels moved off the control URL onto udpm groups of
+/// their own. LCM hands every datagram on a URL to every process that joined
+/// it, whatever it subscribed to; a channel on its own group (port) wakes only
+/// its subscribers. Each entry: {port_offset: N, channels: [NAME, ...]}; its
+/// URL is the control URL with the port moved by N (after run.instance).
+/// Every channel not listed stays on the control URL. The loggers record
+/// each group and merge them into loop.lcmlog (supervision/recording.h).
+struct LcmGroup {
+  std::string url;
+  std::vector<std::string> channels;
+};
 struct LcmUrls {
   std::string control = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304";
   std::string bulk = "udpm://239.255.76.67:7668?ttl=0&recv_buf_size=16777216";
   std::string local_bus = "auto";
+  std::vector<LcmGroup> groups;  ///< empty: every control channel on the control URL
 };
 LcmUrls parseLcmUrls(const Config& root);
 /// The same with the value of LCM_DEFAULT_URL given (nullptr or "": unset).
@@ -54,10 +68,21 @@ class LcmEndpoint {
   /// Throws std::runtime_error naming the URL when LCM cannot be opened.
   /// `local_bus`: "auto", "off" or a directory (see LcmUrls); "" = the
   /// process default (setDefaultLocalBus; "off" unless runService set it).
+  /// `url` equal to the control URL given to setDefaultGroups: the channels
+  /// of those groups are published and subscribed on their group's URL.
   explicit LcmEndpoint(const std::string& url, const std::string& local_bus = "");
+  /// The URL's own LCM (not the groups': poll with pollFds()).
   lcm::LCM& lcm() { return lcm_; }
   const std::string& url() const { return url_; }
   static void setDefaultLocalBus(const std::string& mode);
+  /// The groups of the endpoints later made on `control_url` (runService
+  /// and the supervisor set them from lcm.groups).
+  static void setDefaultGroups(const std::string& control_url, const std::vector<LcmGroup>& groups);
+  /// The descriptors to wait on for this endpoint's messages (its LCM, the
+  /// groups it receives on, the local bus) into `out`; returns how many
+  /// (at most kMaxPollFds).
+  static constexpr int kMaxPollFds = 16;
+  int pollFds(pollfd* out);
   /// The bus directory for `url` under `mode`; "" when off.
   static std::string localBusDir(const std::string& url, const std::string& mode);
   /// The local bus, or null when off.
@@ -166,6 +191,19 @@ class LcmEndpoint {
     void deliver(const uint8_t* data, size_t n, int64_t recv_utime) override { handler(data, n, recv_utime); }
   };
   int drainLocal();
+  /// A group's LCM, made at the first publish or subscription on it.
+  struct Group {
+    std::string url;
+    std::vector<std::string> channels;
+    std::unique_ptr<lcm::LCM> lcm;
+    bool receiving = false;  ///< a subscription was made on it
+  };
+  /// The LCM that carries `channel` (a group's, else lcm_); null when a group's cannot be opened.
+  lcm::LCM* lcmFor(const std::string& channel, bool subscribing);
+  /// Dispatches one message of each LCM (the URL's, the groups') that has one
+  /// waiting; how many, -1 on an LCM error.
+  int drainLcm();
+  std::vector<Group> groups_;
   bool gated_ = false;  ///< a spare's endpoint, not yet past its promotion
   /// LCM drops the 31st message queued for a subscription that has not been
   /// dispatched yet (silently, in user space); a process descheduled for a

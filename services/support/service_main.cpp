@@ -110,7 +110,9 @@ int runService(const std::string& name, int argc, char** argv, const std::functi
     const double period = hb.get<double>("period_s", 0.5);
     if (!(period >= 0.001 && period <= 10)) throw ConfigError(hb.where("period_s") + ": must be in [0.001, 10] s");
     Heartbeat::setDefaultPeriod(period);
-    LcmEndpoint::setDefaultLocalBus(parseLcmUrls(ctx.root).local_bus);
+    const LcmUrls urls = parseLcmUrls(ctx.root);
+    LcmEndpoint::setDefaultLocalBus(urls.local_bus);
+    LcmEndpoint::setDefaultGroups(urls.control, urls.groups);
     applyRealtime(ctx.root, ctx.name);
     // scripts/soak: injected faults (off unless faults.enabled) and publish counts.
     faults::configure(ctx.root);
