@@ -41,8 +41,10 @@ static void applyRealtime(const Config& root, const std::string& name) {
   if (prio > 0) {
     sched_param sp{};
     sp.sched_priority = prio;
-    // RESET_ON_FORK: what this process starts (the supervisor's children) chooses its own.
-    if (sched_setscheduler(0, SCHED_FIFO | SCHED_RESET_ON_FORK, &sp) != 0)
+    // Without RESET_ON_FORK: the threads made later (LCM's receive thread,
+    // OpenCV's pool) inherit the priority; with it they ran SCHED_OTHER and
+    // the FIFO main thread waited for them behind every other process.
+    if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0)
       spdlog::warn("{}: SCHED_FIFO {} not permitted ({}); normal scheduling", name, prio, std::strerror(errno));
   }
   if (lock && mlockall(MCL_CURRENT | MCL_FUTURE) != 0)

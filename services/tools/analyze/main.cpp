@@ -17,6 +17,7 @@
 
 #include "loop_analysis.h"
 #include "sources.h"
+#include "support/lcm_node.h"
 #include "util/channels.h"
 #include "util/config.h"
 #include "util/log.h"
@@ -129,6 +130,7 @@ int main(int argc, char** argv) {
     const Config lcm = cfg.sectionOr("lcm");
     lo.url = lcm.get<std::string>("url", "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304");
     lo.bulk_url = lcm.get<std::string>("bulk_url", "udpm://239.255.76.67:7668?ttl=0&recv_buf_size=16777216");
+    for (const support::LcmGroup& g : support::parseLcmUrls(cfg, nullptr).groups) lo.group_urls.push_back(g.url);
     if (opt.publish_counts_dir.empty()) {
       const fs::path guess = log_path.empty() ? fs::path() : fs::path(log_path).parent_path() / "publish_counts";
       if (!guess.empty() && fs::is_directory(guess))

@@ -62,6 +62,10 @@ std::string runLive(LoopAnalysis& a, const LiveOptions& o) {
     lcms.push_back(std::make_unique<lcm::LCM>(o.bulk_url));
     if (!lcms.back()->good()) throw std::runtime_error("cannot open LCM at '" + o.bulk_url + "'");
   }
+  for (const std::string& url : o.group_urls) {
+    lcms.push_back(std::make_unique<lcm::LCM>(url));
+    if (!lcms.back()->good()) throw std::runtime_error("cannot open LCM at '" + url + "' (lcm.groups)");
+  }
   Feed feed;
   feed.a = &a;
   for (auto& l : lcms) l->subscribe(".*", &Feed::onMessage, &feed);

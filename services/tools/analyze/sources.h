@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "loop_analysis.h"
 
@@ -19,12 +20,13 @@ int64_t readLogs(LoopAnalysis& a, const std::filesystem::path& log,
 struct LiveOptions {
   std::string url;       // control
   std::string bulk_url;  // observer / frame record; not opened twice when equal to url
+  std::vector<std::string> group_urls;  // lcm.groups: the channels moved off the control URL
   double timeout_s = 5;  // finish after this much silence
   double linger_s = 1;   // keep collecting this long after run_t END (late replies of the last frames)
   const std::atomic<bool>* stop = nullptr;  // set from a signal handler or another thread
 };
 
-/// Subscribes to every channel of both URLs and feeds `a` until run_t END
+/// Subscribes to every channel of every URL (control, bulk, groups) and feeds `a` until run_t END
 /// (+ linger), `*stop`, or silence. Throws std::runtime_error when LCM
 /// cannot be opened. Returns why it finished ("end", "stopped", "timeout").
 std::string runLive(LoopAnalysis& a, const LiveOptions& o);
