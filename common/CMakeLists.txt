@@ -57,6 +57,7 @@ add_library(stickies_common STATIC
   util/alloc_counter.cpp
   util/config.cpp
   util/run_instance.cpp
+  util/realtime_policy.cpp
   transport/frame_ring.cpp
   transport/local_bus.cpp
   util/channels.cpp

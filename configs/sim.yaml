@@ -13,6 +13,21 @@ lcm:
   # control subscribers never receive it.
   bulk_url: udpm://239.255.76.67:7668?ttl=0&recv_buf_size=16777216
   # channels: {frame: STICKIES_FRAME, ...}   # names, see common/util/channels.h
+  # The hot channels on udpm groups of their own (the control URL with its
+  # port moved by port_offset): LCM hands every datagram on a URL to every
+  # process on it, so a channel on its own group wakes only its subscribers.
+  # The loggers record each group (DIR/loop.gK.lcmlog) and merge them into
+  # loop.lcmlog at the end; lcm-spy: one per group URL (docs/realtime.md).
+  groups:
+    - {port_offset: 12000, channels: [STICKIES_SIM_CAMERA]}
+    - {port_offset: 13000, channels: [STICKIES_FRAME]}
+    - {port_offset: 14000, channels: [STICKIES_SURFACE]}
+    - {port_offset: 15000, channels: [STICKIES_FIDUCIAL]}
+    - {port_offset: 16000, channels: [STICKIES_PROJECTOR_CMD]}
+    - {port_offset: 17000, channels: [STICKIES_SIM_PROJECTOR]}
+    - {port_offset: 18000, channels: [STICKIES_SIM_PROJECTOR_STATUS]}
+    - {port_offset: 19000, channels: [STICKIES_PROJECTOR_STATE]}
+    - {port_offset: 20000, channels: [STICKIES_TRUTH]}
 
 run:
   # Several runs on one machine: instance N moves both LCM ports by 2N and
@@ -115,6 +130,12 @@ supervisor:              # restarts (docs/loop.md, "Supervision")
     attempt_timeout_s: 0.1   # loop time per attempt (> the init round trip: 0.03 livelocked in real time); then a new request id, at the other rectangle
     fail_after_s: 5          # LOST this long -> FAILED -> SAFE; 0 = keep trying
     startup_fail_after_s: 0  # the same for the start-up initialisation; 0 = wait for the user
+
+realtime:                # scheduling of every service (docs/realtime.md, "Scheduling")
+  priority: 10           # SCHED_FIFO 1-99 for the service and its threads, in real time only
+                         # (lockstep: true for lock-step too); refused without root or
+                         # RLIMIT_RTPRIO (a warning, normal scheduling); 0 = off
+  # services: [...]      # only these; mlockall: true also locks their memory
 
 heartbeat:
   period_s: 0.5          # every service's STICKIES_HEARTBEAT; keep liveness_timeout_s a few periods

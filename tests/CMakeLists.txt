@@ -55,6 +55,7 @@ add_executable(stickies-unit-tests
   common/supervision/test_standby_policy.cpp
   common/supervision/test_clock_offset.cpp
   common/util/test_loop_mode.cpp
+  common/util/test_realtime_policy.cpp
   common/util/test_stats.cpp
   common/tracking/test_frame_pattern.cpp
   common/tracking/test_frame_crop.cpp

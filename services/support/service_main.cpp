@@ -1,4 +1,5 @@
 #include "support/service_main.h"
+#include "util/realtime_policy.h"
 
 #include "support/lcm_node.h"
 
@@ -26,18 +27,17 @@ std::atomic<bool> g_stop{false};
 extern "C" void onServiceSignal(int) { g_stop.store(true); }
 }  // namespace
 
-/// realtime.priority (SCHED_FIFO priority, 0 = normal scheduling) and
-/// realtime.mlockall: used when permitted, a warning when not (an
-/// unprivileged user without RLIMIT_RTPRIO / RLIMIT_MEMLOCK).
-/// realtime.services: the service names that apply them (default: every
-/// service started with this config), e.g. the pipeline but not rig_sim.
+/// realtime.priority (SCHED_FIFO, util/realtime_policy.h: real time only
+/// unless realtime.lockstep) and realtime.mlockall: used when permitted, a
+/// warning when not (an unprivileged user without RLIMIT_RTPRIO /
+/// RLIMIT_MEMLOCK). realtime.services: the service names that apply them
+/// (default: every service started with this config).
 static void applyRealtime(const Config& root, const std::string& name) {
   const Config rt = root.sectionOr("realtime");
   const auto only = rt.get<std::vector<std::string>>("services", {});
-  if (!only.empty() && std::find(only.begin(), only.end(), name) == only.end()) return;
-  const int prio = rt.get<int>("priority", 0);
-  if (prio < 0 || prio > 99) throw ConfigError(rt.where("priority") + ": SCHED_FIFO priority must be 0 (off) to 99");
-  const bool lock = rt.get<bool>("mlockall", false);
+  const bool listed = only.empty() || std::find(only.begin(), only.end(), name) != only.end();
+  const int prio = fifoPriority(root, name);
+  const bool lock = listed && rt.get<bool>("mlockall", false);
   if (prio > 0) {
     sched_param sp{};
     sp.sched_priority = prio;
