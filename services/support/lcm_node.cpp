@@ -227,12 +227,18 @@ void LcmEndpoint::addSubscription(std::unique_ptr<Sub> sub) {
 void LcmEndpoint::attach(Sub& sub) {
   sub.attached = true;
   sub.dedup = bus_ && bus_->join(sub.channel);
-  lcm::LCM* lcm = lcmFor(sub.channel, true);
-  if (!lcm) return;  // logged; the channel's group cannot be opened
-  deepenQueue(lcm_subscribe(lcm->getUnderlyingLCM(), sub.channel.c_str(), sub.on_lcm, &sub));
-  // LCM opens its receive socket lazily, on the first handle(): until
-  // then, messages sent to this process are lost. Open it now.
-  (void)lcm->getFileno();
+  // A grouped channel is heard on the control URL too: a publisher that
+  // does not know the groups (lcm-logplayer, a raw lcm::LCM, another
+  // host's older config) still reaches it, and it costs nothing while
+  // nobody publishes it there.
+  lcm::LCM* group = lcmFor(sub.channel, true);
+  for (lcm::LCM* lcm : {group, group == &lcm_ ? nullptr : &lcm_}) {
+    if (!lcm) continue;  // logged; the channel's group cannot be opened
+    deepenQueue(lcm_subscribe(lcm->getUnderlyingLCM(), sub.channel.c_str(), sub.on_lcm, &sub));
+    // LCM opens its receive socket lazily, on the first handle(): until
+    // then, messages sent to this process are lost. Open it now.
+    (void)lcm->getFileno();
+  }
 }
 
 bool LcmEndpoint::openGate() {

@@ -45,7 +45,10 @@ namespace stickies::support {
 /// it, whatever it subscribed to; a channel on its own group (port) wakes only
 /// its subscribers. Each entry: {port_offset: N, channels: [NAME, ...]}; its
 /// URL is the control URL with the port moved by N (after run.instance).
-/// Every channel not listed stays on the control URL. The loggers record
+/// Every channel not listed stays on the control URL. A grouped channel is
+/// published on its group only and subscribed on both its group and the
+/// control URL, so publishers that do not know the groups (lcm-logplayer,
+/// raw LCM tools, a peer without lcm.groups) still reach its subscribers. The loggers record
 /// each group and merge them into loop.lcmlog (supervision/recording.h).
 struct LcmGroup {
   std::string url;

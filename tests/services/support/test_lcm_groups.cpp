@@ -1,6 +1,7 @@
 // lcm.groups: a grouped channel travels on its group's URL only (a process
 // on the control URL never receives its datagrams), an endpoint waits on
-// every group it subscribed on, the config is checked, and the groups' logs
+// every group it subscribed on and still hears the channel published on the
+// control URL by a publisher that does not know the groups, the config is checked, and the groups' logs
 // merge into one in time order. Real LCM on loopback (ports 8081-8089,
 // ttl=0), local bus off so that LCM itself is what is tested.
 #include <gtest/gtest.h>
@@ -105,6 +106,22 @@ TEST(LcmGroups, EndpointWaitsOnItsGroupsAndControlAlike) {
     ASSERT_EQ(static_cast<int64_t>(cold.size()), i + 1);
   }
   for (int64_t i = 0; i < 50; ++i) EXPECT_EQ(hot[static_cast<size_t>(i)], i);
+}
+
+TEST(LcmGroups, PublisherThatDoesNotKnowTheGroupsStillReachesTheSubscriber) {
+  GroupsSet groups;
+  support::LcmEndpoint sub(kControl, "off");
+  std::vector<int64_t> got;
+  sub.subscribe<Mode>("STK_GR_HOT", [&](const Mode& m, int64_t) { got.push_back(m.request_id); });
+  lcm::LCM raw(kControl);  // lcm-logplayer, a peer without lcm.groups
+  for (int64_t i = 0; i < 20; ++i) {
+    const Mode m = modeMsg(i);
+    ASSERT_EQ(raw.publish("STK_GR_HOT", &m), 0);
+  }
+  const int64_t t0 = support::monoUs();
+  while (got.size() < 20 && support::monoUs() - t0 < 2000000) sub.handle(50);
+  ASSERT_EQ(got.size(), 20u);
+  for (int64_t i = 0; i < 20; ++i) EXPECT_EQ(got[static_cast<size_t>(i)], i);
 }
 
 TEST(LcmGroups, SubscriberOfControlOnlyNeverJoinsAGroup) {
