@@ -1,7 +1,8 @@
 #pragma once
-// What a recorded run starts (run.out=DIR): two lcm-loggers, one per URL,
-// before the services, and stickies-analyze over the log after them.
-//   DIR/loop.lcmlog    the control URL
+// What a recorded run starts (run.out=DIR): one lcm-logger per URL, before
+// the services, and stickies-analyze over the log after them.
+//   DIR/loop.lcmlog    the control URL (and, merged in at the end, every
+//                      lcm.groups URL: DIR/loop.gK.lcmlog while running)
 //   DIR/frames.lcmlog  the bulk URL (frames through shared memory leave only
 //                      their headers here; inline frames their pixels)
 // Pure command construction; services/supervisor/recording.h runs them.

@@ -1,7 +1,7 @@
 #pragma once
 // A recorded run (run.out=DIR): the folder, the merged config, the
 // supervisor's log (DIR/logs/supervisor.log; each service writes its own
-// DIR/logs/NAME.log), the two lcm-loggers around the services, and
+// DIR/logs/NAME.log), the lcm-loggers around the services (one per URL), and
 // stickies-analyze after them (commands: common/supervision/recording.h).
 #include <optional>
 #include <string>
