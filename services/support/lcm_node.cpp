@@ -51,6 +51,8 @@ LcmUrls parseLcmUrls(const Config& root, const char* lcm_default_url) {
     for (const LcmGroup& other : u.groups)
       if (other.url == group.url) throw ConfigError(g.where("port_offset") + ": two groups on " + group.url);
     u.groups.push_back(std::move(group));
+    if (u.groups.size() > kMaxLcmGroups)
+      throw ConfigError(s.where("groups") + ": more than " + std::to_string(kMaxLcmGroups) + " groups");
   }
   if (!s.get<bool>("multi_host", false)) {
     for (const auto& [key, url] : {std::pair<const char*, const std::string*>{"url", &u.control}, {"bulk_url", &u.bulk}})
@@ -169,7 +171,7 @@ int LcmEndpoint::pollFds(pollfd* out) {
   int k = 0;
   out[k++] = {lcm_.getFileno(), POLLIN, 0};
   for (const Group& g : groups_)
-    if (g.receiving && g.lcm && k < kMaxPollFds - 1) out[k++] = {g.lcm->getFileno(), POLLIN, 0};
+    if (g.receiving && g.lcm) out[k++] = {g.lcm->getFileno(), POLLIN, 0};
   if (bus_) out[k++] = {bus_->fd(), POLLIN, 0};
   return k;
 }
@@ -181,7 +183,7 @@ int LcmEndpoint::drainLcm() {
   owners[k] = &lcm_;
   fds[k++] = {lcm_.getFileno(), POLLIN, 0};
   for (Group& g : groups_)
-    if (g.receiving && g.lcm && k < kMaxPollFds) {
+    if (g.receiving && g.lcm) {
       owners[k] = g.lcm.get();
       fds[k++] = {g.lcm->getFileno(), POLLIN, 0};
     }

@@ -50,6 +50,8 @@ namespace stickies::support {
 /// control URL, so publishers that do not know the groups (lcm-logplayer,
 /// raw LCM tools, a peer without lcm.groups) still reach its subscribers. The loggers record
 /// each group and merge them into loop.lcmlog (supervision/recording.h).
+/// At most this many (each is one more descriptor an endpoint waits on).
+inline constexpr size_t kMaxLcmGroups = 12;
 struct LcmGroup {
   std::string url;
   std::vector<std::string> channels;
@@ -85,6 +87,7 @@ class LcmEndpoint {
   /// groups it receives on, the local bus) into `out`; returns how many
   /// (at most kMaxPollFds).
   static constexpr int kMaxPollFds = 16;
+  static_assert(static_cast<int>(kMaxLcmGroups) + 2 <= kMaxPollFds, "the URL's LCM, every group and the bus");
   int pollFds(pollfd* out);
   /// The bus directory for `url` under `mode`; "" when off.
   static std::string localBusDir(const std::string& url, const std::string& mode);

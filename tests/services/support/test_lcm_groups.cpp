@@ -31,6 +31,8 @@ namespace {
 
 const std::string kControl = "udpm://239.255.76.67:8081?ttl=0&recv_buf_size=4194304";
 const std::string kGroupUrl = "udpm://239.255.76.67:8083?ttl=0&recv_buf_size=4194304";
+const std::string kHot0 = "STK_GR_HOT0", kHot1 = "STK_GR_HOT1", kHot2 = "STK_GR_HOT2", kHot3 = "STK_GR_HOT3";
+const std::string kCold0 = "STK_GR_COLD0", kCold1 = "STK_GR_COLD1", kCold2 = "STK_GR_COLD2", kCold3 = "STK_GR_COLD3";
 
 Mode modeMsg(int64_t id) {
   Mode m{};
@@ -62,45 +64,47 @@ struct Listener {
   std::vector<std::string> channels;
 };
 
+/// Each test its own channel names: ctest runs the tests of this file as
+/// parallel processes on the same ports.
 struct GroupsSet {
-  GroupsSet() { support::LcmEndpoint::setDefaultGroups(kControl, {{kGroupUrl, {"STK_GR_HOT"}}}); }
+  explicit GroupsSet(const std::string& hot) { support::LcmEndpoint::setDefaultGroups(kControl, {{kGroupUrl, {hot}}}); }
   ~GroupsSet() { support::LcmEndpoint::setDefaultGroups("", {}); }
 };
 
 }  // namespace
 
 TEST(LcmGroups, GroupedChannelTravelsOnItsGroupOnly) {
-  GroupsSet groups;
+  GroupsSet groups(kHot0);
   Listener on_control(kControl), on_group(kGroupUrl);
   support::LcmEndpoint pub(kControl, "off");
   for (int i = 0; i < 20; ++i) {
-    ASSERT_TRUE(pub.publish("STK_GR_HOT", modeMsg(i)));
-    ASSERT_TRUE(pub.publish("STK_GR_COLD", modeMsg(i)));
+    ASSERT_TRUE(pub.publish(kHot0, modeMsg(i)));
+    ASSERT_TRUE(pub.publish(kCold0, modeMsg(i)));
   }
   on_control.handleFor(200000);
   on_group.handleFor(200000);
-  EXPECT_EQ(on_control.count("STK_GR_HOT"), 0);
-  EXPECT_EQ(on_control.count("STK_GR_COLD"), 20);
-  EXPECT_EQ(on_group.count("STK_GR_HOT"), 20);
-  EXPECT_EQ(on_group.count("STK_GR_COLD"), 0);
+  EXPECT_EQ(on_control.count(kHot0), 0);
+  EXPECT_EQ(on_control.count(kCold0), 20);
+  EXPECT_EQ(on_group.count(kHot0), 20);
+  EXPECT_EQ(on_group.count(kCold0), 0);
 }
 
 TEST(LcmGroups, EndpointWaitsOnItsGroupsAndControlAlike) {
-  GroupsSet groups;
+  GroupsSet groups(kHot1);
   support::LcmEndpoint pub(kControl, "off"), sub(kControl, "off");
   std::vector<int64_t> hot, cold;
-  sub.subscribe<Mode>("STK_GR_HOT", [&](const Mode& m, int64_t) { hot.push_back(m.request_id); });
-  sub.subscribe<Mode>("STK_GR_COLD", [&](const Mode& m, int64_t) { cold.push_back(m.request_id); });
+  sub.subscribe<Mode>(kHot1, [&](const Mode& m, int64_t) { hot.push_back(m.request_id); });
+  sub.subscribe<Mode>(kCold1, [&](const Mode& m, int64_t) { cold.push_back(m.request_id); });
   pollfd fds[support::LcmEndpoint::kMaxPollFds];
   EXPECT_EQ(sub.pollFds(fds), 2);  // the control URL and the one group
   for (int64_t i = 0; i < 50; ++i) {
-    ASSERT_TRUE(pub.publish("STK_GR_HOT", modeMsg(i)));
+    ASSERT_TRUE(pub.publish(kHot1, modeMsg(i)));
     // handle() must wake for a group's message: a long timeout would fail the deadline below.
     const int64_t t0 = support::monoUs();
     while (static_cast<int64_t>(hot.size()) <= i && support::monoUs() - t0 < 1000000) sub.handle(1000);
     ASSERT_EQ(static_cast<int64_t>(hot.size()), i + 1);
     EXPECT_LT(support::monoUs() - t0, 500000);
-    ASSERT_TRUE(pub.publish("STK_GR_COLD", modeMsg(i)));
+    ASSERT_TRUE(pub.publish(kCold1, modeMsg(i)));
     const int64_t t1 = support::monoUs();
     while (static_cast<int64_t>(cold.size()) <= i && support::monoUs() - t1 < 1000000) sub.wait(1000000);
     ASSERT_EQ(static_cast<int64_t>(cold.size()), i + 1);
@@ -109,14 +113,14 @@ TEST(LcmGroups, EndpointWaitsOnItsGroupsAndControlAlike) {
 }
 
 TEST(LcmGroups, PublisherThatDoesNotKnowTheGroupsStillReachesTheSubscriber) {
-  GroupsSet groups;
+  GroupsSet groups(kHot2);
   support::LcmEndpoint sub(kControl, "off");
   std::vector<int64_t> got;
-  sub.subscribe<Mode>("STK_GR_HOT", [&](const Mode& m, int64_t) { got.push_back(m.request_id); });
+  sub.subscribe<Mode>(kHot2, [&](const Mode& m, int64_t) { got.push_back(m.request_id); });
   lcm::LCM raw(kControl);  // lcm-logplayer, a peer without lcm.groups
   for (int64_t i = 0; i < 20; ++i) {
     const Mode m = modeMsg(i);
-    ASSERT_EQ(raw.publish("STK_GR_HOT", &m), 0);
+    ASSERT_EQ(raw.publish(kHot2, &m), 0);
   }
   const int64_t t0 = support::monoUs();
   while (got.size() < 20 && support::monoUs() - t0 < 2000000) sub.handle(50);
@@ -125,13 +129,13 @@ TEST(LcmGroups, PublisherThatDoesNotKnowTheGroupsStillReachesTheSubscriber) {
 }
 
 TEST(LcmGroups, SubscriberOfControlOnlyNeverJoinsAGroup) {
-  GroupsSet groups;
+  GroupsSet groups(kHot3);
   support::LcmEndpoint sub(kControl, "off");
-  sub.subscribe<Mode>("STK_GR_COLD", [](const Mode&, int64_t) {});
+  sub.subscribe<Mode>(kCold3, [](const Mode&, int64_t) {});
   pollfd fds[support::LcmEndpoint::kMaxPollFds];
   EXPECT_EQ(sub.pollFds(fds), 1);
   support::LcmEndpoint other("udpm://239.255.76.67:8085?ttl=0", "off");  // not the control URL: no groups
-  other.subscribe<Mode>("STK_GR_HOT", [](const Mode&, int64_t) {});
+  other.subscribe<Mode>(kHot3, [](const Mode&, int64_t) {});
   EXPECT_EQ(other.pollFds(fds), 1);
 }
 
@@ -164,6 +168,9 @@ TEST(LcmGroups, BadGroupsAreConfigErrorsNamingTheKey) {
   bad("[{port_offset: 10, channels: []}]", "channels");
   bad("[{port_offset: 10, channel: [A]}]", "channel");
   bad("[{channels: [A]}]", "port_offset");
+  std::string many = "[";
+  for (int i = 1; i <= 13; ++i) many += "{port_offset: " + std::to_string(i * 10) + ", channels: [C" + std::to_string(i) + "]},";
+  bad(many + "]", "more than 12 groups");
 }
 
 TEST(LcmGroups, LoggersRecordEveryGroup) {
