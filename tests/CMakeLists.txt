@@ -57,6 +57,7 @@ add_executable(stickies-unit-tests
   common/supervision/test_standby_policy.cpp
   common/supervision/test_clock_offset.cpp
   common/util/test_loop_mode.cpp
+  common/util/test_realtime_policy.cpp
   common/util/test_stats.cpp
   common/tracking/test_frame_pattern.cpp
   common/tracking/test_frame_crop.cpp
@@ -84,7 +85,7 @@ gtest_discover_tests(stickies-alloc-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS
 # inbox and the fiducial tracker's pairing of surface answers with frames.
 add_executable(stickies-endpoint-tests services/support/test_lcm_endpoint.cpp services/support/test_stamped_publish.cpp
                services/support/test_latest_frame.cpp services/support/test_surface_pairing.cpp
-               services/support/test_frame_inbox.cpp)
+               services/support/test_frame_inbox.cpp services/support/test_lcm_groups.cpp)
 target_link_libraries(stickies-endpoint-tests PRIVATE stickies_service_support GTest::gtest_main)
 gtest_discover_tests(stickies-endpoint-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 

@@ -1,4 +1,5 @@
 #include "support/service_main.h"
+#include "util/realtime_policy.h"
 
 #include "support/lcm_node.h"
 
@@ -26,23 +27,24 @@ std::atomic<bool> g_stop{false};
 extern "C" void onServiceSignal(int) { g_stop.store(true); }
 }  // namespace
 
-/// realtime.priority (SCHED_FIFO priority, 0 = normal scheduling) and
-/// realtime.mlockall: used when permitted, a warning when not (an
-/// unprivileged user without RLIMIT_RTPRIO / RLIMIT_MEMLOCK).
-/// realtime.services: the service names that apply them (default: every
-/// service started with this config), e.g. the pipeline but not rig_sim.
+/// realtime.priority (SCHED_FIFO, util/realtime_policy.h: real time only
+/// unless realtime.lockstep) and realtime.mlockall: used when permitted, a
+/// warning when not (an unprivileged user without RLIMIT_RTPRIO /
+/// RLIMIT_MEMLOCK). realtime.services: the service names that apply them
+/// (default: every service started with this config).
 static void applyRealtime(const Config& root, const std::string& name) {
   const Config rt = root.sectionOr("realtime");
   const auto only = rt.get<std::vector<std::string>>("services", {});
-  if (!only.empty() && std::find(only.begin(), only.end(), name) == only.end()) return;
-  const int prio = rt.get<int>("priority", 0);
-  if (prio < 0 || prio > 99) throw ConfigError(rt.where("priority") + ": SCHED_FIFO priority must be 0 (off) to 99");
-  const bool lock = rt.get<bool>("mlockall", false);
+  const bool listed = only.empty() || std::find(only.begin(), only.end(), name) != only.end();
+  const int prio = fifoPriority(root, name);
+  const bool lock = listed && rt.get<bool>("mlockall", false);
   if (prio > 0) {
     sched_param sp{};
     sp.sched_priority = prio;
-    // RESET_ON_FORK: what this process starts (the supervisor's children) chooses its own.
-    if (sched_setscheduler(0, SCHED_FIFO | SCHED_RESET_ON_FORK, &sp) != 0)
+    // Without RESET_ON_FORK: the threads made later (LCM's receive thread,
+    // OpenCV's pool) inherit the priority; with it they ran SCHED_OTHER and
+    // the FIFO main thread waited for them behind every other process.
+    if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0)
       spdlog::warn("{}: SCHED_FIFO {} not permitted ({}); normal scheduling", name, prio, std::strerror(errno));
   }
   if (lock && mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
@@ -110,7 +112,9 @@ int runService(const std::string& name, int argc, char** argv, const std::functi
     const double period = hb.get<double>("period_s", 0.5);
     if (!(period >= 0.001 && period <= 10)) throw ConfigError(hb.where("period_s") + ": must be in [0.001, 10] s");
     Heartbeat::setDefaultPeriod(period);
-    LcmEndpoint::setDefaultLocalBus(parseLcmUrls(ctx.root).local_bus);
+    const LcmUrls urls = parseLcmUrls(ctx.root);
+    LcmEndpoint::setDefaultLocalBus(urls.local_bus);
+    LcmEndpoint::setDefaultGroups(urls.control, urls.groups);
     applyRealtime(ctx.root, ctx.name);
     // scripts/soak: injected faults (off unless faults.enabled) and publish counts.
     faults::configure(ctx.root);
