@@ -27,11 +27,17 @@ bool ProjectorTimeline::add(const ProjectorCommand& c, double effective) {
   }
   ++received_;
   if (!c.hold) {
+    // The projector's own commands (INIT, BLANK, a hide) take effect after
+    // every loop command that came before them, as a device applies what
+    // it is sent in order. Without this a TRACK forwarded just before the
+    // projector's INIT (a loop command, due 1.5 frames later) took effect
+    // after it: the init frames were cut after one WHITE and that TRACK's
+    // content stayed up, frozen on the moving sheet, until the attempt
+    // timed out. Loop commands are ordered by their effect, whatever the
+    // arrival order (lock-step: by seq); equal effects keep arrival order.
+    if (!device::isLoopCommand(c.seq) && !pending_.empty())
+      effective = std::max(effective, pending_.back().effective);
     Pending p{c, effective};
-    // Equal effect times keep their arrival order, as a device applies them:
-    // a TRACK that arrived before the projector's own INIT must not override
-    // it (ordering them by seq did: in real time the first re-init attempt
-    // never showed its init frames).
     auto it = std::upper_bound(pending_.begin(), pending_.end(), p,
                                [](const Pending& a, const Pending& b) { return a.effective < b.effective; });
     pending_.insert(it, p);

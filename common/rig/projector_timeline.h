@@ -6,9 +6,12 @@
 // A command carries the seq of the camera frame it descends from and takes
 // effect at frame `effective` (fractional): lock-step uses seq + latency
 // (the simulated arrival), real time the arrival on the wall clock plus the
-// device latency. The state during exposure t is the latest command with
-// effective <= t (commands are applied in order of effect; HOLD keeps the
-// state but still counts as arrived).
+// device latency. The projector's own commands (seq < 0) never take effect
+// before a loop command that arrived earlier (a device applies what it is
+// sent in order): their effective frame is raised to the last pending one's.
+// The state during exposure t is the
+// latest command with effective <= t (HOLD keeps the state but still counts
+// as arrived).
 //
 // Lock-step gate: frame t may be rendered once every command that is due
 // before its exposure has arrived, i.e. every seq s with s + latency <= t.
@@ -86,7 +89,7 @@ class ProjectorTimeline {
   bool arrived(int64_t seq) const;
   void setArrived(int64_t seq);
   double latency_;
-  std::vector<Pending> pending_;     ///< sorted by effective, then seq
+  std::vector<Pending> pending_;     ///< sorted by effective, then arrival
   std::vector<int64_t> window_;      ///< arrival marks: window_[s % size] == s
   int64_t gate_done_ = -1;           ///< every seq <= this has arrived or timed out
   ShownState state_;

@@ -165,6 +165,23 @@ TEST(ProjectorTimeline, CommandsAppliedInOrderOfEffectWhateverTheArrivalOrder) {
   EXPECT_DOUBLE_EQ(s.fiducial[0].x(), 140.0);
 }
 
+// The projector service forwards a TRACK, then its own INIT (a re-init
+// request came in between). The TRACK is due 1.5 frames after its seq, the
+// INIT at the next frame: the device still applies them in the order it got
+// them, so the init frames are shown, not the TRACK's content over them.
+TEST(ProjectorTimeline, TheProjectorsOwnCommandIsNotOvertakenByAnEarlierTrack) {
+  ProjectorTimeline tl(1.5);
+  tl.add(track(10, 100.0), 11.5);
+  tl.add(init(device::kLocalSeq, square(300.0, 200.0, 300.0)), 11.0);
+  tl.add(track(11, 110.0), 12.5);  // arrived after the INIT: ordered by its effect, after the INIT
+  const ShownState& a = tl.at(12);
+  EXPECT_EQ(a.mode, ProjectorMode::kInit);
+  EXPECT_EQ(patternAt(a, 12), kWhite);
+  // The later TRACK comes into effect at 12.5 on the timeline; the projector
+  // service holds such TRACKs during INIT, this one shows the order only.
+  EXPECT_EQ(tl.at(13).mode, ProjectorMode::kTrack);
+}
+
 TEST(ProjectorTimeline, SkippedFramesApplyEveryDueCommandLatestWins) {
   ProjectorTimeline tl(1.0);
   for (int64_t s = 0; s < 5; ++s) tl.addLockstep(track(s, 100.0 + s));
