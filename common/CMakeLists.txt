@@ -44,6 +44,7 @@ add_library(stickies_common STATIC
   tracking/loss_detector.cpp
   tracking/lock_check.cpp
   supervision/reinit_machine.cpp
+  supervision/owner_failover.cpp
   supervision/progress_watch.cpp
   supervision/supervisor_config.cpp
   supervision/restart_policy.cpp

@@ -45,6 +45,7 @@ add_executable(stickies-unit-tests
   common/control/test_display_timing.cpp
   common/transport/test_frame_ring.cpp
   common/supervision/test_reinit_machine.cpp
+  common/supervision/test_owner_failover.cpp
   common/transport/test_local_bus.cpp
   common/util/test_pgm.cpp
   common/supervision/test_progress_watch.cpp

@@ -129,4 +129,10 @@ ReinitAction ReinitMachine::onUserRequest(double time_s, const std::string& who)
   return lose(time_s, "requested by " + who);
 }
 
+ReinitAction ReinitMachine::onTakeover(double time_s, const std::string& why) {
+  if (state_ == ReinitState::kFailed) return {};
+  now_ = time_s;
+  return lose(time_s, why);
+}
+
 }  // namespace stickies::supervision

@@ -8,6 +8,7 @@
 //   INIT(n) --attempt_timeout_s without an answer--> INIT(n+1)
 //   INIT(n) --fail_after_s since LOST--> FAILED (the owner enters SAFE)
 //   any state but FAILED --user request--> INIT(1)
+//   any state but FAILED --takeover (another host's owner was lost)--> INIT(1)
 //
 // Loss: the fiducial tracker's detector says LOST, or `lost_after_frames`
 // consecutive frames came back untracked (surface or fiducial failed, or no
@@ -94,6 +95,10 @@ class ReinitMachine {
   ReinitAction onTemplates(int64_t templates_id, int64_t request_id);
   /// A user asks for a re-initialisation at loop time `time_s`.
   ReinitAction onUserRequest(double time_s, const std::string& who);
+  /// This supervisor takes re-initialisation over from a lost owner at loop
+  /// time `time_s`: it never saw the owner's requests, so it cannot tell
+  /// which templates are current, and starts an attempt (re-acquisition first).
+  ReinitAction onTakeover(double time_s, const std::string& why);
 
   ReinitState state() const { return state_; }
   int attempt() const { return attempt_; }           ///< n of INIT(n); 0 = start-up

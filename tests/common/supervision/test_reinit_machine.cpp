@@ -55,6 +55,23 @@ TEST_F(ReinitTest, StartupInitThenTracking) {
   EXPECT_EQ(m_.recoveries(), 0);
 }
 
+TEST_F(ReinitTest, TakeoverStartsAReacquisitionAttemptWithItsOwnIds) {
+  // A taker saw none of the owner's requests: it starts attempt 1 at once,
+  // from INIT(0) as from TRACKING, and its answer ends it.
+  frame(Kind::kNeutral);
+  const ReinitAction a = m_.onTakeover(0.5, "host vision lost");
+  ASSERT_EQ(a.kind, ReinitAction::Kind::kRequestInit);
+  EXPECT_TRUE(a.reacquire);
+  EXPECT_EQ(a.request_id, 1001);
+  EXPECT_EQ(m_.attempt(), 1);
+  EXPECT_EQ(m_.reason(), "host vision lost");
+  m_.onTemplates(9, -1);  // the start-up init's answer no longer ends it
+  EXPECT_EQ(m_.state(), ReinitState::kInit);
+  m_.onTemplates(9, 1001);
+  EXPECT_EQ(m_.state(), ReinitState::kTracking);
+  EXPECT_EQ(m_.recoveries(), 1);
+}
+
 TEST_F(ReinitTest, UntrackedFramesMakeLostThenInitAtLastGoodQuad) {
   track(20);
   // The tracked fiducial quad is 150 px wide at (300 + seq/100, 200);
