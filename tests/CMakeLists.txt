@@ -304,6 +304,23 @@ add_test(NAME multihost.realtime_goal
                  --bin-dir ${CMAKE_BINARY_DIR}/bin --work ${CMAKE_BINARY_DIR}/test-out/multihost_goal)
 set_tests_properties(multihost.realtime_goal PROPERTIES LABELS "multihost;heavy" TIMEOUT 240 RUN_SERIAL TRUE
                      SKIP_RETURN_CODE 77)
+# Failover (docs/multihost.md, "Failover"): the vision host killed while it
+# owns re-initialisation; the rig takes over (its status says so) or goes
+# SAFE, per supervisor.reinit.on_owner_lost. Lock-step, about 4 s per case.
+add_test(NAME multihost.failover
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/multihost --mode failover
+                 --failover-case owner_dies_takeover --failover-case owner_dies_safe
+                 --bin-dir ${CMAKE_BINARY_DIR}/bin --work ${CMAKE_BINARY_DIR}/test-out/multihost_failover)
+set_tests_properties(multihost.failover PROPERTIES LABELS multihost TIMEOUT 120 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+# The vision host killed while the rig owns and tracks, in real time: the
+# projector's watchdog blanks within watchdog_ms + 150 ms, SAFE after
+# fail_after_s. Heavy: it needs the real-time inline loop to track, which it
+# does at nice 0 but not at nice 19 on the loaded shared machine.
+add_test(NAME multihost.failover_realtime
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/multihost --mode failover --failover-case vision_dies
+                 --bin-dir ${CMAKE_BINARY_DIR}/bin --work ${CMAKE_BINARY_DIR}/test-out/multihost_failover_rt)
+set_tests_properties(multihost.failover_realtime PROPERTIES LABELS "multihost;heavy" TIMEOUT 120 RUN_SERIAL TRUE
+                     SKIP_RETURN_CODE 77)
 stickies_loop_test(bad_motion bad-config 29 --set rig.motion=wobble
                    --expect "configs/sim.yaml: rig.plane.motion.type: unknown motion 'wobble'")
 # An inline crop that cannot hold the trackers' own ROI would be refused on every frame.

@@ -287,3 +287,147 @@ def run_mode(net, bin_dir, config, out, sets, duration_s, timeout_s, vision_cloc
     # Which children either supervisor restarted: a healthy run restarts none.
     report["multihost_restarts"] = {h: restarts(os.path.join(out, f"{h}.log")) for h in ("rig", "vision")}
     return report, None
+
+
+# Failover: one host dies (every process of its namespace SIGKILLed) while
+# the other runs on. The supervisors' and services' log lines carry wall
+# time to the ms ("[HH:MM:SS.mmm]"), the same clock as the kill's.
+LOG_TIME = re.compile(r"^\[(\d\d):(\d\d):(\d\d)\.(\d\d\d)\]")
+
+
+def log_lines(path):
+    """(seconds since midnight, line) of every stamped line of a log."""
+    out = []
+    try:
+        with open(path, errors="replace") as f:
+            for line in f:
+                m = LOG_TIME.match(line)
+                if m:
+                    h, mi, s, ms = (int(g) for g in m.groups())
+                    out.append((h * 3600 + mi * 60 + s + ms / 1000.0, line.rstrip("\n")))
+    except OSError:
+        pass
+    return out
+
+
+def seconds_of_day(t):
+    lt = time.localtime(t)
+    return lt.tm_hour * 3600 + lt.tm_min * 60 + lt.tm_sec + (t % 1.0)
+
+
+def first_after(lines, t, pattern):
+    """The first (time, line) at or after `t` (seconds of day) whose line matches `pattern`, else None."""
+    rx = re.compile(pattern)
+    for ts, line in lines:
+        if ts >= t - 0.0005 and rx.search(line):
+            return ts, line
+    return None
+
+
+def wait_for_line(path, pattern, timeout_s, proc=None):
+    rx = re.compile(pattern)
+    t_end = time.time() + timeout_s
+    while time.time() < t_end:
+        if any(rx.search(line) for _, line in log_lines(path)):
+            return True
+        if proc is not None and proc.poll() is not None:
+            return False
+        time.sleep(0.05)
+    return False
+
+
+def kill_namespace(ns):
+    """SIGKILL every process in network namespace `ns` (this run's): the host dies at once."""
+    r = _ip("netns", "pids", ns, check=False)
+    pids = [int(p) for p in r.stdout.split()]
+    for pid in pids:
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+    return pids
+
+
+def check_failover(case, kill_t, lines, rig_rc, status_text, bounds):
+    """The failures of one failover case, as sentences. `kill_t`: seconds of day of the kill."""
+    fails = []
+    if rig_rc != 3:
+        fails.append(f"rig supervisor exit {rig_rc}, expected 3 (SAFE)")
+    safe = first_after(lines, kill_t, r"supervisor: SAFE: ")
+    if safe is None:
+        fails.append("no 'supervisor: SAFE' line after the kill")
+    else:
+        dt = safe[0] - kill_t
+        lo, hi = bounds["safe_after_s"]
+        if not lo <= dt <= hi:
+            fails.append(f"SAFE {dt:.3f} s after the kill, expected in [{lo}, {hi}] s")
+        if bounds["safe_reason"] not in safe[1]:
+            fails.append(f"SAFE for another reason: {safe[1]}")
+    if case == "vision_dies":
+        tracked = [ts for ts, line in lines if "supervisor: first tracked frame" in line and ts <= kill_t]
+        reinit = tracked and first_after(lines, tracked[-1], r"supervisor: re-init attempt")
+        if reinit and reinit[0] <= kill_t:
+            fails.append("inconclusive: the loop lost tracking before the kill (the projector was re-initialising)")
+        blank = first_after(lines, kill_t, r"projector: no command for .* content blanked")
+        if blank is None:
+            fails.append("the projector's watchdog did not blank after the kill")
+        elif blank[0] - kill_t > bounds["max_blank_s"]:
+            fails.append(f"projector blanked {1e3 * (blank[0] - kill_t):.0f} ms after the kill, "
+                         f"bound {1e3 * bounds['max_blank_s']:.0f} ms")
+    if case == "owner_dies_takeover":
+        took = first_after(lines, kill_t, r"supervisor: takes over re-initialisation: host vision lost")
+        if took is None:
+            fails.append("the rig supervisor did not take over re-initialisation")
+        else:
+            lo, hi = bounds["takeover_after_s"]
+            if not lo <= took[0] - kill_t <= hi:
+                fails.append(f"took over {took[0] - kill_t:.3f} s after the kill, expected in [{lo}, {hi}] s")
+        if not re.search(r"supervisor host rig .*\n  re-init: .*taken over \(host vision lost", status_text or ""):
+            fails.append(f"the rig supervisor's status does not say it took over: {status_text!r}")
+    return fails
+
+
+def run_failover(net, bin_dir, config, out, sets, case, bounds, timeout_s):
+    """Both hosts, then the vision host killed (after the rig tracked, or heard it); the
+    rig supervisor must end SAFE as `bounds` say. Returns (facts dict, failures list)."""
+    shutil.rmtree(out, ignore_errors=True)
+    os.makedirs(out)
+    procs = Processes()
+    rig_log, status_text = os.path.join(out, "rig.log"), None
+    try:
+        sup = [os.path.join(bin_dir, "stickies-supervisor"), "--config", config, "--no-analyze"]
+        for s in sets:
+            sup += ["--set", s]
+        procs.start(net.argv("vision", sup + ["--host", "vision"]), os.path.join(out, "vision.log"))
+        rig = procs.start(net.argv("rig", sup + ["--host", "rig"]), rig_log)
+        # vision_dies: the rig owns and tracked (the projector shows content);
+        # owner_dies_*: the rig heard the vision host (its first clock estimate comes after statuses).
+        ready = r"supervisor: first tracked frame" if case == "vision_dies" else r"supervisor: clock of host vision"
+        if not wait_for_line(rig_log, ready, bounds["ready_timeout_s"], rig):
+            return {}, [f"not ready ('{ready}' in rig.log) within {bounds['ready_timeout_s']} s; see {rig_log}"]
+        time.sleep(bounds.get("settle_s", 0.0))
+        kill_wall = time.time()
+        killed = kill_namespace(net.ns["vision"])
+        if case == "owner_dies_takeover" and wait_for_line(rig_log, r"supervisor: takes over", 10.0, rig):
+            st = subprocess.run(net.argv("recorder", [os.path.join(bin_dir, "stickies-supervisor"), "--status",
+                                                      "--config", config] + [a for s in sets for a in ("--set", s)]),
+                                capture_output=True, text=True, timeout=30)
+            status_text = st.stdout
+            with open(os.path.join(out, "status.txt"), "w") as f:
+                f.write(st.stdout + st.stderr)
+        try:
+            rig_rc = rig.wait(timeout_s)
+        except subprocess.TimeoutExpired:
+            rig_rc = None
+    finally:
+        procs.stop_all()
+    kill_t = seconds_of_day(kill_wall)
+    lines = log_lines(rig_log)
+    facts = {"killed_pids": len(killed), "rig_rc": rig_rc}
+    for key, pattern in (("blank", r"projector: no command for .* content blanked"), ("safe", r"supervisor: SAFE: "),
+                         ("takeover", r"supervisor: takes over")):
+        hit = first_after(lines, kill_t, pattern)
+        facts[f"{key}_after_ms"] = None if hit is None else round(1e3 * (hit[0] - kill_t), 1)
+    if not killed:
+        return facts, ["no process found in the vision namespace to kill"]
+    return facts, check_failover(case, kill_t, lines, rig_rc, status_text, bounds)

@@ -86,6 +86,7 @@ int runLoop(Options o) {
   support::LcmUrls urls;
   Channels channels;
   std::optional<supervisor::ReinitSettings> reinit_settings;
+  bool reinit_owner = false;
   try {
     root = support::loadConfig(o.config_paths, o.sets);
     cfg = supervision::parseSupervisorConfig(root, o.bin, o.host);
@@ -95,7 +96,8 @@ int runLoop(Options o) {
     const std::string counts_dir = supervisor::preparePublishCounts(root, cfg.recording.out_dir, o.sets);
     support::PublishCounts::setProcessDefaults(counts_dir, "supervisor");
     const supervisor::ReinitSettings rs = supervisor::parseReinitSettings(root);
-    if (rs.enabled && (rs.owner.empty() ? o.host.empty() : rs.owner == o.host)) reinit_settings = rs;
+    if (rs.enabled) reinit_settings = rs;
+    reinit_owner = rs.enabled && (rs.owner.empty() ? o.host.empty() : rs.owner == o.host);
   } catch (const std::exception& e) {
     spdlog::error("supervisor: {}", e.what());
     return 2;
@@ -129,9 +131,12 @@ int runLoop(Options o) {
     children.emplace_back(s, supervisor::ChildProcess(s.name, a));
   }
   supervisor::Supervisor sup(children, cfg.policy, channels, *lcm, o.host.empty() ? support::hostName() : o.host,
-                            reinit_settings);
-  // One host of several: the time stamps of the others need their offsets.
-  if (!o.host.empty()) sup.enableClockSync();
+                            reinit_settings, reinit_owner);
+  // One host of several: the time stamps of the others need their offsets, and a lost host its failover.
+  if (!o.host.empty()) {
+    sup.enableClockSync();
+    sup.enableFailover();
+  }
   int rc = 1;
   if (sup.startAll()) {
     supervisor::notifySystemd("READY=1");

@@ -1,5 +1,6 @@
 #include "reinit_driver.h"
 
+#include <algorithm>
 #include <cstdio>
 
 #include <spdlog/spdlog.h>
@@ -14,7 +15,7 @@ ReinitSettings parseReinitSettings(const Config& root) {
   ReinitSettings s;
   const Config r = root.sectionOr("supervisor").sectionOr("reinit");
   r.rejectUnknown({"enabled", "owner", "lost_after_frames", "attempt_timeout_s", "fail_after_s", "startup_fail_after_s",
-                   "camera_fps", "stall_frames", "reacquire"});
+                   "camera_fps", "stall_frames", "reacquire", "on_owner_lost", "owner_lost_after_s"});
   s.enabled = r.get<bool>("enabled", s.enabled);
   s.owner = r.get<std::string>("owner", s.owner);
   const Config rig = root.sectionOr("rig");
@@ -33,6 +34,18 @@ ReinitSettings parseReinitSettings(const Config& root) {
   m.reacquire = r.get<bool>("reacquire", m.reacquire);
   m.startup_fail_after_s = r.get<double>("startup_fail_after_s", m.startup_fail_after_s);
   if (!(m.startup_fail_after_s >= 0)) throw ConfigError(r.where("startup_fail_after_s") + ": must be >= 0 (0 = never)");
+  const std::string lost = r.get<std::string>("on_owner_lost", std::string(supervision::toString(s.failover.on_owner_lost)));
+  if (lost == "safe") s.failover.on_owner_lost = supervision::OnOwnerLost::kSafe;
+  else if (lost == "takeover") s.failover.on_owner_lost = supervision::OnOwnerLost::kTakeover;
+  else throw ConfigError(r.where("on_owner_lost") + ": must be safe or takeover, not '" + lost + "'");
+  s.failover.owner_lost_after_s = r.get<double>("owner_lost_after_s", s.failover.owner_lost_after_s);
+  if (!(s.failover.owner_lost_after_s > 0)) throw ConfigError(r.where("owner_lost_after_s") + ": must be > 0");
+  s.failover.host_lost_safe_after_s = m.fail_after_s;
+  for (const Config& svc : root.has("services") ? root.list("services") : std::vector<Config>{}) {
+    const std::string host = svc.get<std::string>("host", "");
+    if (!host.empty() && std::find(s.loop_hosts.begin(), s.loop_hosts.end(), host) == s.loop_hosts.end())
+      s.loop_hosts.push_back(host);
+  }
   const support::ProjectorGeometry g = support::parseProjectorGeometry(root);
   m.rect = g.init_rect;
   m.projector_width = g.width_px;
@@ -40,9 +53,12 @@ ReinitSettings parseReinitSettings(const Config& root) {
   return s;
 }
 
-ReinitDriver::ReinitDriver(const ReinitSettings& s, support::LcmEndpoint& lcm, const Channels& ch, OnFailed on_failed)
-    : s_(s), lcm_(lcm), ch_(ch), on_failed_(std::move(on_failed)), machine_(s.machine, support::nowUtime() * 1000) {
+ReinitDriver::ReinitDriver(const ReinitSettings& s, support::LcmEndpoint& lcm, const Channels& ch, OnFailed on_failed,
+                           bool active)
+    : s_(s), lcm_(lcm), ch_(ch), on_failed_(std::move(on_failed)), machine_(s.machine, support::nowUtime() * 1000),
+      active_(active) {
   lcm_.subscribe<mode_t>(ch_.mode_request, [this](const mode_t& m, int64_t) {
+    if (!active_) return;  // the owner answers
     if (m.mode != mode_t::MODE_INIT) {
       spdlog::warn("supervisor: mode request {} from '{}' ignored (only MODE_INIT can be requested)", m.mode, m.source);
       return;
@@ -53,7 +69,17 @@ ReinitDriver::ReinitDriver(const ReinitSettings& s, support::LcmEndpoint& lcm, c
   });
 }
 
+void ReinitDriver::takeOver(const std::string& why) {
+  machine_ = supervision::ReinitMachine(s_.machine, support::nowUtime() * 1000);
+  logged_state_ = supervision::ReinitState::kInit;
+  logged_attempt_ = 0;
+  active_ = true;
+  act(machine_.onTakeover(last_time_s_, "taken over (" + why + ")"));
+  logChange();
+}
+
 void ReinitDriver::onTemplates(const templates_t& m) {
+  if (!active_) return;
   const int64_t before = machine_.ignoredReplies();
   act(machine_.onTemplates(m.id, m.request_id));
   if (machine_.ignoredReplies() != before)
@@ -68,6 +94,7 @@ void ReinitDriver::onFiducial(const fiducial_t& f) {
   r.seq = f.seq;
   r.time_s = static_cast<double>(f.seq) / s_.camera_fps;
   last_time_s_ = r.time_s;
+  if (!active_) return;
   switch (f.status) {
     case fiducial_t::STATUS_TRACKED: r.kind = Kind::kTracked; break;
     case fiducial_t::STATUS_FAILED:
@@ -80,6 +107,12 @@ void ReinitDriver::onFiducial(const fiducial_t& f) {
   r.projector_corners = support::toQuad(f.projector_corners);
   act(machine_.onFrame(r));
   logChange();
+  // Once per tracking phase: the loop runs closed from here (scripts/multihost's failover waits for it).
+  if (!first_tracked_logged_ && machine_.state() == supervision::ReinitState::kTracking && r.kind == Kind::kTracked &&
+      r.templates_id == machine_.templatesId()) {
+    first_tracked_logged_ = true;
+    spdlog::info("supervisor: first tracked frame {} with templates {}", r.seq, r.templates_id);
+  }
 }
 
 void ReinitDriver::act(const supervision::ReinitAction& a) {
@@ -105,6 +138,7 @@ void ReinitDriver::act(const supervision::ReinitAction& a) {
 void ReinitDriver::logChange() {
   const auto st = machine_.state();
   if (st == logged_state_ && machine_.attempt() == logged_attempt_) return;
+  if (st != supervision::ReinitState::kTracking) first_tracked_logged_ = false;
   if (st == supervision::ReinitState::kTracking && logged_state_ != st)
     spdlog::info("supervisor: tracking (templates {}){}", machine_.templatesId(),
                  machine_.attempt() > 0 ? " after " + std::to_string(machine_.attempt()) + " attempt(s)" : "");

@@ -8,8 +8,10 @@
 //   STICKIES_MODE_REQUEST  -> a user's request (stickies-supervisor --reinit)
 //   STICKIES_MODE          <- MODE_INIT with the attempt's request id and rectangle
 //
-// Only the owner runs it (supervisor.reinit.owner: a --host name; without
-// one, the supervisor started without --host). Config, all optional:
+// Only the owner acts (supervisor.reinit.owner: a --host name; without
+// one, the supervisor started without --host); another host's supervisor
+// keeps an inactive driver that follows the loop time and acts once it
+// takes over (owner_failover.h). Config, all optional:
 //   supervisor:
 //     reinit:
 //       enabled: true
@@ -19,13 +21,17 @@
 //       fail_after_s: 5           # LOST -> FAILED -> SAFE; 0 = keep trying
 //       startup_fail_after_s: 0   # the same for the start-up init; 0 = wait
 //       camera_fps: 400           # loop clock; default rig.camera_fps, else 400
+//       on_owner_lost: safe       # the owner host silent: safe | takeover (docs/multihost.md, "Failover")
+//       owner_lost_after_s: 1.5   # s of the owner's silence before that (three status periods)
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "stickies/fiducial_t.hpp"
 #include "stickies/mode_t.hpp"
 #include "stickies/templates_t.hpp"
+#include "supervision/owner_failover.h"
 #include "supervision/reinit_machine.h"
 #include "support/lcm_node.h"
 #include "util/channels.h"
@@ -38,6 +44,9 @@ struct ReinitSettings {
   std::string owner;  ///< host name; "" = the supervisor without --host
   double camera_fps = 400.0;
   supervision::ReinitConfig machine;
+  /// host_lost_safe_after_s is machine.fail_after_s: a lost loop host costs the owner what a failed re-init does.
+  supervision::FailoverConfig failover;
+  std::vector<std::string> loop_hosts;  ///< the `host` of every service, each once
 };
 
 /// supervisor.reinit (ConfigError naming the key); the rectangle is projector.init_rect_px.
@@ -46,7 +55,14 @@ ReinitSettings parseReinitSettings(const Config& root);
 class ReinitDriver {
  public:
   using OnFailed = std::function<void(const std::string& why)>;
-  ReinitDriver(const ReinitSettings& s, support::LcmEndpoint& lcm, const Channels& ch, OnFailed on_failed);
+  /// `active`: this supervisor owns re-initialisation now (else it only follows the loop time).
+  ReinitDriver(const ReinitSettings& s, support::LcmEndpoint& lcm, const Channels& ch, OnFailed on_failed, bool active);
+
+  bool active() const { return active_; }
+  /// Owns from now: a new machine (ids from now) starts an attempt at once (ReinitMachine::onTakeover).
+  void takeOver(const std::string& why);
+  /// Stops acting (the configured owner is back); the machine's state stays for the status.
+  void handBack() { active_ = false; }
 
   const supervision::ReinitMachine& machine() const { return machine_; }
   /// The supervisor's one subscription to each channel feeds these (the
@@ -68,6 +84,8 @@ class ReinitDriver {
   supervision::ReinitState logged_state_ = supervision::ReinitState::kInit;
   int logged_attempt_ = 0;
   double last_time_s_ = 0;
+  bool active_;
+  bool first_tracked_logged_ = false;  ///< this tracking phase's first tracked frame was logged
 };
 
 }  // namespace stickies::supervisor

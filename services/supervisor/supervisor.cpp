@@ -23,9 +23,10 @@ static_assert(int(ChildState::kStopped) == child_status_t::STOPPED && int(ChildS
               int(ChildState::kBackoff) == child_status_t::BACKOFF && int(ChildState::kExited) == child_status_t::EXITED);
 
 Supervisor::Supervisor(std::vector<Child>& children, const supervision::SupervisorPolicy& policy, const Channels& ch,
-                       support::LcmEndpoint& lcm, std::string host, const std::optional<ReinitSettings>& reinit)
+                       support::LcmEndpoint& lcm, std::string host, const std::optional<ReinitSettings>& reinit,
+                       bool reinit_owner)
     : c_(children), policy_(policy), restarts_(policy), ch_(ch), lcm_(lcm), host_(std::move(host)),
-      rng_(std::random_device{}()), state_(supervisor_t::RUNNING) {
+      rng_(std::random_device{}()), state_(supervisor_t::RUNNING), reinit_settings_(reinit) {
   for (const Child& c : c_) specs_.push_back(c.spec);
   lcm_.subscribe<heartbeat_t>(ch_.heartbeat, [this](const heartbeat_t& m, int64_t) { onHeartbeat(m); });
   lcm_.subscribe<supervisor_request_t>(ch_.supervisor_request,
@@ -55,7 +56,9 @@ Supervisor::Supervisor(std::vector<Child>& children, const supervision::Supervis
   }
   if (reinit) {
     // Called from inside an LCM handler: SAFE waits for the loop (enterSafe handles LCM itself).
-    reinit_.emplace(*reinit, lcm_, ch_, [this](const std::string& why) { reinit_failed_ = why; });
+    reinit_.emplace(*reinit, lcm_, ch_, [this](const std::string& why) { reinit_failed_ = why; }, reinit_owner);
+  }
+  if (reinit && reinit_owner) {
     spdlog::info("supervisor: owns re-initialisation after loss (lost after {} untracked frames, attempts of {} s, "
                  "FAILED after {} s)", reinit->machine.lost_after_frames, reinit->machine.attempt_timeout_s,
                  reinit->machine.fail_after_s);
@@ -92,6 +95,7 @@ int Supervisor::run(const std::atomic<bool>& stop) {
     }
     if (!reinit_failed_.empty()) enterSafe(reinit_failed_);
     if (clock_) clock_->tick();
+    if (failover_ && !done_) failoverStep();
     step();
     if (changed_ || now() - last_status_ >= 0.5) publishStatus();
   }
@@ -371,6 +375,40 @@ void Supervisor::setState(size_t i, ChildState s) {
                c.restarts, c.last_exit.empty() ? "" : "  last exit: " + c.last_exit);
 }
 
+void Supervisor::enableFailover() {
+  if (!reinit_settings_) return;
+  const ReinitSettings& r = *reinit_settings_;
+  failover_.emplace(r.failover, host_, r.owner, r.loop_hosts);
+  lcm_.subscribe<supervisor_t>(ch_.supervisor, [this](const supervisor_t& m, int64_t) {
+    if (failover_ && m.host != host_) failover_->onStatus(m.host, now(), m.reinit_owner);
+  });
+  spdlog::info("supervisor: failover: re-initialisation owner host {}; owner silent for {} s -> {}; "
+               "the owner goes SAFE after {} s without a loop host{}", r.owner.empty() ? "(none)" : r.owner,
+               formatNumber(r.failover.owner_lost_after_s), supervision::toString(r.failover.on_owner_lost),
+               formatNumber(r.failover.host_lost_safe_after_s),
+               r.failover.host_lost_safe_after_s > 0 ? "" : " (0: never)");
+}
+
+void Supervisor::failoverStep() {
+  using Kind = supervision::FailoverAction::Kind;
+  const supervision::FailoverAction a = failover_->step(now());
+  switch (a.kind) {
+    case Kind::kNone: return;
+    case Kind::kTakeOver:
+      taken_over_ = a.why;
+      spdlog::warn("supervisor: takes over re-initialisation: {} (supervisor.reinit.on_owner_lost: takeover)", a.why);
+      reinit_->takeOver(a.why);
+      break;
+    case Kind::kHandBack:
+      taken_over_.clear();
+      spdlog::info("supervisor: hands re-initialisation back: {}", a.why);
+      reinit_->handBack();
+      break;
+    case Kind::kSafe: return enterSafe(a.why);
+  }
+  changed_ = true;
+}
+
 void Supervisor::publishStatus() {
   supervisor_t m{};
   m.utime = support::nowUtime();
@@ -378,10 +416,10 @@ void Supervisor::publishStatus() {
   m.pid = static_cast<int32_t>(getpid());
   m.state = state_;
   m.reason = state_ == supervisor_t::RUNNING ? "" : reason_;
-  m.reinit_owner = reinit_.has_value();
+  m.reinit_owner = reinit_ && reinit_->active();
   m.reinit_attempt = 0;
   m.reinit_request_id = m.reinit_losses = m.reinit_recoveries = m.reinit_ignored = -1;
-  if (reinit_) {
+  if (m.reinit_owner) {
     const auto& r = reinit_->machine();
     m.reinit_state = std::string(supervision::toString(r.state()));
     m.reinit_attempt = r.attempt();
@@ -390,6 +428,7 @@ void Supervisor::publishStatus() {
     m.reinit_recoveries = r.recoveries();
     m.reinit_ignored = r.ignoredReplies();
     m.reinit_reason = r.reason();
+    if (!taken_over_.empty() && r.reason().rfind("taken over", 0) != 0) m.reinit_reason = "taken over (" + taken_over_ + "); " + r.reason();
     if (m.reinit_state != last_reinit_state_) changed_ = true;
     last_reinit_state_ = m.reinit_state;
   }

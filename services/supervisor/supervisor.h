@@ -47,8 +47,11 @@ struct Child {
 
 class Supervisor {
  public:
+  /// `reinit`: supervisor.reinit when enabled; `reinit_owner`: this supervisor is its configured owner
+  /// (otherwise it keeps the driver inactive, for a takeover).
   Supervisor(std::vector<Child>& children, const supervision::SupervisorPolicy& policy, const Channels& ch,
-             support::LcmEndpoint& lcm, std::string host, const std::optional<ReinitSettings>& reinit);
+             support::LcmEndpoint& lcm, std::string host, const std::optional<ReinitSettings>& reinit,
+             bool reinit_owner);
 
   /// Starts every child in order; false when one cannot be started.
   bool startAll();
@@ -60,6 +63,10 @@ class Supervisor {
 
   /// Exchanges clocks with the other hosts' supervisors (clock_sync.h); for a supervisor started with --host.
   void enableClockSync() { clock_.emplace(lcm_, ch_, host_); }
+  /// Listens to the other hosts' supervisors and takes over re-initialisation,
+  /// hands it back or goes SAFE (supervision/owner_failover.h); for a
+  /// supervisor started with --host, with supervisor.reinit enabled.
+  void enableFailover();
 
   bool mainDone() const { return main_done_; }
   bool safe() const { return safe_; }
@@ -85,6 +92,7 @@ class Supervisor {
   void enterSafe(const std::string& why);
   void setState(size_t i, supervision::ChildState s);
   void publishStatus();
+  void failoverStep();
 
   std::vector<Child>& c_;
   std::vector<supervision::ServiceSpec> specs_;  ///< c_'s specs, in order (they never change)
@@ -104,6 +112,9 @@ class Supervisor {
   std::optional<SparePool> spares_;      ///< warm spares; only with supervisor.standby
   std::optional<HangWatch> hang_watch_;  ///< frame-rate hangs; off with hang_after_ms: 0
   std::optional<ClockSync> clock_;       ///< the clock exchange between hosts; only with --host
+  std::optional<ReinitSettings> reinit_settings_;
+  std::optional<supervision::OwnerFailover> failover_;  ///< only with --host and supervisor.reinit
+  std::string taken_over_;  ///< why this supervisor took re-initialisation over, "" when it did not
   std::string last_reinit_state_, reinit_failed_;
   std::map<std::string, int64_t> last_request_;  ///< source -> last request id acted on
   bool changed_ = true, done_ = false, safe_ = false, main_done_ = false;

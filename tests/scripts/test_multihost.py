@@ -1,5 +1,6 @@
 """scripts/multihost's pieces that need no root: which namespaces are a
-dead run's leftovers, the bounds on a report, the loggers' URL."""
+dead run's leftovers, the bounds on a report, the loggers' URL, the
+failover checks on a rig log."""
 import unittest
 
 from stickies_scripts import multihost
@@ -77,6 +78,70 @@ class MultihostTest(unittest.TestCase):
                          "udpm://239.255.76.67:7668?ttl=1&recv_buf_size=67108864")
         self.assertEqual(multihost.logger_url("udpm://239.255.76.67:7667?ttl=1"),
                          "udpm://239.255.76.67:7667?ttl=1&recv_buf_size=33554432")
+
+
+# A rig log of the vision_dies case, killed at 10:00:00.000.
+KILL_T = 10 * 3600.0
+VISION_DIES = [
+    "[09:59:59.900] [supervisor] [info] supervisor: first tracked frame 500 with templates 7",
+    "[10:00:00.118] [projector] [warning] projector: no command for 100 ms: content blanked",
+    "[10:00:02.980] [supervisor] [error] supervisor: SAFE: host vision lost: no supervisor status for 3.0 s: ...",
+]
+VISION_BOUNDS = {"max_blank_s": 0.25, "safe_after_s": (2.45, 4.0), "safe_reason": "host vision lost"}
+TAKEOVER = [
+    "[10:00:01.480] [supervisor] [warning] supervisor: takes over re-initialisation: host vision lost: no ...",
+    "[10:00:02.950] [supervisor] [error] supervisor: SAFE: host vision lost: no supervisor status for 3.0 s: ...",
+]
+TAKEOVER_BOUNDS = {"takeover_after_s": (0.95, 2.5), "safe_after_s": (2.45, 4.0), "safe_reason": "host vision lost"}
+STATUS = ("supervisor host rig pid 5: RUNNING\n  re-init: INIT attempt 1 (request 9), 1 losses, 0 recoveries, "
+          "0 late replies ignored; last: taken over (host vision lost: no supervisor status for 1.5 s)\n")
+
+
+def parsed(lines):
+    out = []
+    for line in lines:
+        h, m, s = line[1:13].split(":")
+        out.append((int(h) * 3600 + int(m) * 60 + float(s), line))
+    return out
+
+
+class FailoverCheckTest(unittest.TestCase):
+    def test_log_lines_read_the_stamps(self):
+        import tempfile
+        with tempfile.NamedTemporaryFile("w", suffix=".log", delete=False) as f:
+            f.write("\n".join(VISION_DIES) + "\nunstamped\n")
+        got = multihost.log_lines(f.name)
+        self.assertEqual(len(got), 3)
+        self.assertAlmostEqual(got[1][0], KILL_T + 0.118)
+
+    def test_a_good_vision_death_passes(self):
+        self.assertEqual(multihost.check_failover("vision_dies", KILL_T, parsed(VISION_DIES), 3, None, VISION_BOUNDS), [])
+
+    def test_a_late_or_missing_blank_fails(self):
+        late = [VISION_DIES[0], VISION_DIES[1].replace("00.118", "00.300"), VISION_DIES[2]]
+        self.assertIn("blanked 300 ms", " ".join(
+            multihost.check_failover("vision_dies", KILL_T, parsed(late), 3, None, VISION_BOUNDS)))
+        none = [VISION_DIES[0], VISION_DIES[2]]
+        self.assertTrue(multihost.check_failover("vision_dies", KILL_T, parsed(none), 3, None, VISION_BOUNDS))
+
+    def test_a_loss_before_the_kill_is_inconclusive(self):
+        lost = VISION_DIES[:1] + ["[09:59:59.950] [supervisor] [info] supervisor: re-init attempt 1 (request 2): ..."] + \
+            VISION_DIES[1:]
+        fails = multihost.check_failover("vision_dies", KILL_T, parsed(lost), 3, None, VISION_BOUNDS)
+        self.assertIn("inconclusive", " ".join(fails))
+
+    def test_safe_out_of_its_window_or_no_exit_3_fails(self):
+        early = VISION_DIES[:2] + [VISION_DIES[2].replace("02.980", "01.000")]
+        self.assertTrue(multihost.check_failover("vision_dies", KILL_T, parsed(early), 3, None, VISION_BOUNDS))
+        self.assertTrue(multihost.check_failover("vision_dies", KILL_T, parsed(VISION_DIES), 0, None, VISION_BOUNDS))
+
+    def test_takeover_needs_the_line_and_the_status(self):
+        self.assertEqual(multihost.check_failover("owner_dies_takeover", KILL_T, parsed(TAKEOVER), 3, STATUS,
+                                                  TAKEOVER_BOUNDS), [])
+        self.assertTrue(multihost.check_failover("owner_dies_takeover", KILL_T, parsed(TAKEOVER), 3,
+                                                 STATUS.replace("taken over", "x"), TAKEOVER_BOUNDS))
+        self.assertTrue(multihost.check_failover("owner_dies_takeover", KILL_T, parsed(TAKEOVER[1:]), 3, STATUS,
+                                                 TAKEOVER_BOUNDS))
 
 
 if __name__ == "__main__":
