@@ -43,6 +43,8 @@ rig:
 supervisor:
   reinit:
     owner: rig             # the supervisor that runs re-initialisation after loss (the other one only reports)
+    on_owner_lost: safe    # the owner's status silent for owner_lost_after_s: safe | takeover (docs/multihost.md, "Failover")
+    owner_lost_after_s: 1.5
 
 # In pipeline order: a service's upstream for the supervisor's progress rule
 # is the one before it here, and that rule applies only when both run on the
