@@ -306,10 +306,11 @@ set_tests_properties(multihost.realtime_goal PROPERTIES LABELS "multihost;heavy"
                      SKIP_RETURN_CODE 77)
 # Failover (docs/multihost.md, "Failover"): the vision host killed while it
 # owns re-initialisation; the rig takes over (its status says so) or goes
-# SAFE, per supervisor.reinit.on_owner_lost. Lock-step, about 4 s per case.
+# SAFE, per supervisor.reinit.on_owner_lost, and hands back when the vision
+# host returns. Lock-step, about 4 s per case.
 add_test(NAME multihost.failover
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/multihost --mode failover
-                 --failover-case owner_dies_takeover --failover-case owner_dies_safe
+                 --failover-case owner_dies_takeover --failover-case owner_dies_safe --failover-case owner_returns
                  --bin-dir ${CMAKE_BINARY_DIR}/bin --work ${CMAKE_BINARY_DIR}/test-out/multihost_failover)
 set_tests_properties(multihost.failover PROPERTIES LABELS multihost TIMEOUT 120 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 # The vision host killed while the rig owns and tracks, in real time: the

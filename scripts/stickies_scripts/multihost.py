@@ -387,6 +387,31 @@ def check_failover(case, kill_t, lines, rig_rc, status_text, bounds):
     return fails
 
 
+def _status(net, bin_dir, config, sets, out):
+    """`stickies-supervisor --status` from the recorder's namespace (every host's supervisor), also into status.txt."""
+    st = subprocess.run(net.argv("recorder", [os.path.join(bin_dir, "stickies-supervisor"), "--status", "--config", config]
+                                 + [a for s in sets for a in ("--set", s)]), capture_output=True, text=True, timeout=30)
+    with open(os.path.join(out, "status.txt"), "w") as f:
+        f.write(st.stdout + st.stderr)
+    return st.stdout
+
+
+def check_handback(kill_wall, lines, status_text, bounds):
+    """owner_returns: taken over after the kill, handed back after the owner's return, one owner (vision) in the status."""
+    kill_t = seconds_of_day(kill_wall)
+    fails = []
+    took = first_after(lines, kill_t, r"supervisor: takes over re-initialisation")
+    back = first_after(lines, kill_t, r"supervisor: hands re-initialisation back")
+    if took is None:
+        fails.append("the rig supervisor did not take over")
+    if back is None or (took is not None and back[0] < took[0]):
+        fails.append("the rig supervisor did not hand re-initialisation back when the vision host returned")
+    owners = re.findall(r"supervisor host (\S+) pid \d+: \S+.*\n  re-init:", status_text or "")
+    if owners != ["vision"]:
+        fails.append(f"owners in the status after the hand-back: {owners}, expected ['vision']: {status_text!r}")
+    return fails
+
+
 def run_failover(net, bin_dir, config, out, sets, case, bounds, timeout_s):
     """Both hosts, then the vision host killed (after the rig tracked, or heard it); the
     rig supervisor must end SAFE as `bounds` say. Returns (facts dict, failures list)."""
@@ -401,20 +426,25 @@ def run_failover(net, bin_dir, config, out, sets, case, bounds, timeout_s):
         procs.start(net.argv("vision", sup + ["--host", "vision"]), os.path.join(out, "vision.log"))
         rig = procs.start(net.argv("rig", sup + ["--host", "rig"]), rig_log)
         # vision_dies: the rig owns and tracked (the projector shows content);
-        # owner_dies_*: the rig heard the vision host (its first clock estimate comes after statuses).
+        # owner_dies_*: the rig heard the vision host (a clock exchange, then settle_s: two status periods).
         ready = r"supervisor: first tracked frame" if case == "vision_dies" else r"supervisor: clock of host vision"
         if not wait_for_line(rig_log, ready, bounds["ready_timeout_s"], rig):
             return {}, [f"not ready ('{ready}' in rig.log) within {bounds['ready_timeout_s']} s; see {rig_log}"]
         time.sleep(bounds.get("settle_s", 0.0))
         kill_wall = time.time()
         killed = kill_namespace(net.ns["vision"])
+        if case == "owner_returns":
+            # Taken over, then the vision host comes back: the rig must hand back; one owner in the status.
+            if wait_for_line(rig_log, r"supervisor: takes over", 10.0, rig):
+                procs.start(net.argv("vision", sup + ["--host", "vision"]), os.path.join(out, "vision_again.log"))
+                if wait_for_line(rig_log, r"supervisor: hands re-initialisation back", 20.0, rig):
+                    time.sleep(0.6)  # one more status period of both
+                    status_text = _status(net, bin_dir, config, sets, out)
+            lines = log_lines(rig_log)
+            procs.stop_all()
+            return {"killed_pids": len(killed)}, check_handback(kill_wall, lines, status_text, bounds)
         if case == "owner_dies_takeover" and wait_for_line(rig_log, r"supervisor: takes over", 10.0, rig):
-            st = subprocess.run(net.argv("recorder", [os.path.join(bin_dir, "stickies-supervisor"), "--status",
-                                                      "--config", config] + [a for s in sets for a in ("--set", s)]),
-                                capture_output=True, text=True, timeout=30)
-            status_text = st.stdout
-            with open(os.path.join(out, "status.txt"), "w") as f:
-                f.write(st.stdout + st.stderr)
+            status_text = _status(net, bin_dir, config, sets, out)
         try:
             rig_rc = rig.wait(timeout_s)
         except subprocess.TimeoutExpired:
