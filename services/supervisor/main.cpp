@@ -12,7 +12,8 @@
 // backoff and SAFE, status on STICKIES_SUPERVISOR; docs/loop.md,
 // "Supervision"). One supervisor of the loop (supervisor.reinit.owner) also
 // runs the re-initialisation after loss (reinit_driver.h); a failed re-init
-// is SAFE.
+// is SAFE. With --host, a lost host makes the others take re-init over or go
+// SAFE (supervision/owner_failover.h).
 //   stickies-supervisor --status    the live table of every supervisor
 //   stickies-supervisor --reinit    ask the owner for a re-initialisation
 //   stickies-supervisor --stop NAME / --start NAME / --restart NAME

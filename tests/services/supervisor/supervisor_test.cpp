@@ -590,6 +590,14 @@ int caseBadConfig(Harness& h) {
   const std::string log = h.log();
   if (h.rc() != 2 || log.find("config.yaml: services[0].restarts: unknown key") == std::string::npos)
     fail("unknown key: exit " + std::to_string(h.rc()) + ", log: " + log);
+  // A failover policy that is neither safe nor takeover: exit 2, the key named.
+  h.exited = false;
+  h.start(h.writeConfig(svcLine("main", f, "main: true"), "reinit: {on_owner_lost: elect}"));
+  if (!h.waitFor([&] { return h.poll(); }, 10)) fail("supervisor did not stop on a bad on_owner_lost");
+  const std::string log2 = h.log();
+  if (h.rc() != 2 ||
+      log2.find("config.yaml: supervisor.reinit.on_owner_lost: must be safe or takeover, not 'elect'") == std::string::npos)
+    fail("bad on_owner_lost: exit " + std::to_string(h.rc()) + ", log: " + log2);
   return 0;
 }
 
