@@ -97,6 +97,9 @@ class Service {
                                      "--set", "projector.backend=usb",
                                      "--set", "lcm.url=" + lcmUrl(port),
                                      "--set", "lcm.bulk_url=" + lcmUrl(port + 1),
+                                     // every channel on the control URL, where the test listens
+                                     // (sim.yaml puts STICKIES_PROJECTOR_STATE on a group of its own)
+                                     "--set", "lcm.groups=[]",
                                      "--set", "projector.usb.reconnect_initial_ms=20",
                                      "--set", "projector.usb.reconnect_max_ms=200"};
     for (const auto& e : extra) args.insert(args.end(), {"--set", e});
