@@ -40,6 +40,11 @@ rig:
   # the rig waits for the trackers on the other host too
   wait_for: [capture, surface_tracker, fiducial_tracker, controller, projector]
 
+realtime:                # SCHED_FIFO for every service in real time, as configs/sim.yaml (docs/realtime.md,
+  priority: 10           # "Scheduling"); refused without root (a warning, normal scheduling). Measured on
+                         # two namespaces, 8 s: 2 dropped and p50 0.79 ms capture-to-command with it, 142
+                         # dropped, 16 lost and 1.18 ms without (docs/multihost.md)
+
 supervisor:
   reinit:
     owner: rig             # the supervisor that runs re-initialisation after loss (the other one only reports)
