@@ -34,6 +34,15 @@ Quad randomSurfaceQuad(cv::RNG& rng, double cx, double cy, double side, double j
   return q;
 }
 
+Quad rotatedSquare(double cx, double cy, double side, double angle_deg) {
+  const double a = angle_deg * M_PI / 180.0, h = side / 2;
+  const double c = std::cos(a), s = std::sin(a);
+  Quad q;
+  const double xy[4][2] = {{-h, -h}, {h, -h}, {h, h}, {-h, h}};
+  for (int i = 0; i < 4; ++i) q[i] = Vec2(cx + c * xy[i][0] - s * xy[i][1], cy + s * xy[i][0] + c * xy[i][1]);
+  return q;
+}
+
 Quad perturb(const Quad& q, double sigma, cv::RNG& rng) {
   Quad out = q;
   for (Vec2& p : out) p += Vec2(rng.gaussian(sigma), rng.gaussian(sigma));

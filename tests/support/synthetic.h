@@ -19,6 +19,9 @@ cv::Mat proceduralTexture(int size, uint64_t seed, float lo = 0.15f, float hi = 
 /// side ~`side` px, corners jittered by `jitter` px.
 Quad randomSurfaceQuad(cv::RNG& rng, double cx, double cy, double side, double jitter);
 
+/// A square of `side` px centred at (cx, cy), turned by `angle_deg` (TL TR BR BL before the turn).
+Quad rotatedSquare(double cx, double cy, double side, double angle_deg);
+
 /// Quad + N(0, sigma^2) on every coordinate.
 Quad perturb(const Quad& q, double sigma, cv::RNG& rng);
 

@@ -18,12 +18,7 @@ using testing::Light;
 using testing::SceneSpec;
 
 Quad square(double cx, double cy, double side, double angle_deg) {
-  const double a = angle_deg * M_PI / 180.0, h = side / 2;
-  const double c = std::cos(a), s = std::sin(a);
-  Quad q;
-  const double xy[4][2] = {{-h, -h}, {h, -h}, {h, h}, {-h, h}};
-  for (int i = 0; i < 4; ++i) q[i] = Vec2(cx + c * xy[i][0] - s * xy[i][1], cy + s * xy[i][0] + c * xy[i][1]);
-  return q;
+  return testing::rotatedSquare(cx, cy, side, angle_deg);
 }
 
 cv::Mat capture(const cv::Mat& texture, const Quad& where, Light light, uint64_t noise_seed) {
