@@ -266,6 +266,11 @@ stickies_loop_test(camera_shake run 24 --set rig.camera_motion=shake --max-p95 1
 # like every other run's.
 stickies_loop_test(inline run 25 --set transport.mode=inline --max-p95 1.3 --max-p50 0.7 --max-tracking-rms 0.9
                    --max-misaligned-shown 10)
+# configs/one_url.yaml over sim.yaml: every channel on the control URL (no
+# udpm groups), one logger; the log must be as complete (the publish counts)
+# and the loop as good (bounds as loop.circular) as with the groups.
+stickies_loop_test(one_url run 58 --overlay ${PROJECT_SOURCE_DIR}/configs/one_url.yaml --max-p95 1.3
+                   --max-p50 0.7 --max-tracking-rms 0.9 --max-misaligned-shown 10)
 # The start-up initialisation while the sheet already moves (rig.hold_s 0,
 # the circle at full speed): the templates are sampled where the marker's
 # sheet points were and the marker is found again on motion-compensated

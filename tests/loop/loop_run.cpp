@@ -64,6 +64,7 @@ void note(const std::string& what) { std::cout << what << "\n"; }
 
 struct Options {
   std::string bin, config, work, name;
+  std::vector<std::string> overlays;  ///< more configs merged over `config`, in order (--overlay)
   int instance = 0;
   double timeout_s = 150.0;
   double duration_s = 1.0;
@@ -200,10 +201,19 @@ void checkNoLeftovers(const Options& o) {
   }
 }
 
+/// `--config FILE` for the loop config and each overlay, as the supervisor and stickies-analyze take them.
+std::vector<std::string> configArgs(const Options& o) {
+  std::vector<std::string> a = {"--config", o.config};
+  for (const std::string& f : o.overlays) a.insert(a.end(), {"--config", f});
+  return a;
+}
+
 /// The shm rings of this test's instance, as the services resolve them.
 void removeRings(const Options& o) {
   try {
-    stickies::Config c = stickies::Config::load(o.config);
+    std::vector<std::string> files = {o.config};
+    files.insert(files.end(), o.overlays.begin(), o.overlays.end());
+    stickies::Config c = stickies::Config::load(files);
     for (const std::string& s : o.sets) c.applyOverride(s);
     c.applyOverride(instanceSet(o));
     std::error_code ec;
@@ -225,7 +235,8 @@ json loopRun(const Options& o, const fs::path& out, const std::vector<std::strin
   sets.push_back("run.out=" + out.string());
   sets.insert(sets.end(), o.sets.begin(), o.sets.end());
   sets.insert(sets.end(), extra.begin(), extra.end());
-  std::vector<std::string> argv = {o.bin + "/stickies-supervisor", "--config", o.config, "--no-analyze"};
+  std::vector<std::string> argv = {o.bin + "/stickies-supervisor", "--no-analyze"};
+  for (const std::string& a : configArgs(o)) argv.push_back(a);
   for (const std::string& s : sets) argv.insert(argv.end(), {"--set", s});
   std::string cmdline;
   for (const std::string& a : argv) cmdline += a + " ";
@@ -241,8 +252,9 @@ json loopRun(const Options& o, const fs::path& out, const std::vector<std::strin
   // Exit 3 (SAFE after a failed re-initialisation) is still analysed: what
   // the loop showed meanwhile is what such a test checks.
   if (expect_rc != 0 && expect_rc != 3) return json::object();
-  std::vector<std::string> a = {o.bin + "/stickies-analyze", (out / "loop.lcmlog").string(), "--config", o.config,
-                                "--out", out.string(), "--no-plot"};
+  std::vector<std::string> a = {o.bin + "/stickies-analyze", (out / "loop.lcmlog").string(), "--out", out.string(),
+                                "--no-plot"};
+  for (const std::string& c : configArgs(o)) a.push_back(c);
   for (const std::string& s : sets) a.insert(a.end(), {"--set", s});
   const Result an = runProcess(a, out / "analyze.log", 120.0);
   if (!an.exitedWith(0)) {
@@ -666,7 +678,8 @@ int cmdBadConfig(const Options& o) {
   fs::create_directories(out);
   std::vector<std::string> sets = isolation(o);
   sets.insert(sets.end(), o.sets.begin(), o.sets.end());
-  std::vector<std::string> argv = {o.bin + "/stickies-supervisor", "--config", o.config, "--no-analyze"};
+  std::vector<std::string> argv = {o.bin + "/stickies-supervisor", "--no-analyze"};
+  for (const std::string& a : configArgs(o)) argv.push_back(a);
   for (const std::string& s : sets) argv.insert(argv.end(), {"--set", s});
   const Result r = runProcess(argv, out / "supervisor.log", o.max_seconds + 30.0);
   note("supervisor: " + r.describe() + " after " + std::to_string(r.seconds) + " s; output:\n" + tail(r.output));
@@ -766,6 +779,7 @@ int main(int argc, char** argv) {
   auto common = [&](CLI::App* s) {
     s->add_option("--bin-dir,--bin", o.bin, "directory of the stickies binaries (--bin: the old name)")->required();
     s->add_option("--config", o.config, "loop config (configs/sim.yaml)")->required();
+    s->add_option("--overlay", o.overlays, "a config merged over --config (repeatable, in order)");
     s->add_option("--work", o.work, "output root")->required();
     s->add_option("--name", o.name, "test name: output dir and shm ring names")->required();
     s->add_option("--instance", o.instance, "run.instance: this test's LCM ports and shm rings")->required();
@@ -820,6 +834,7 @@ int main(int argc, char** argv) {
   signal(SIGPIPE, SIG_IGN);
   // Relative paths mean the caller's directory, whatever directory the children run in.
   for (std::string* path : {&o.bin, &o.config, &o.work}) *path = std::filesystem::absolute(*path).string();
+  for (std::string& path : o.overlays) path = std::filesystem::absolute(path).string();
   if (o.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos) {
     std::cerr << "--name: lower-case letters, digits and _ only\n";
     return 2;
