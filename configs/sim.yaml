@@ -42,6 +42,11 @@ transport:
   mode: shm              # shm: frames in a shared-memory ring; inline: pixels in STICKIES_FRAME
   ring: /stickies_frames
   slots: 16
+  # inline only, real time: a tracker behind on the bulk URL handles the
+  # frames exposed up to newest_frame_keep_ms before the newest, in order,
+  # and answers older ones as superseded (newest_frame_only: true by default
+  # in real time; docs/multihost.md "Newest frame first")
+  # newest_frame_keep_ms: 20
 
 capture:
   backend: sim

@@ -22,6 +22,13 @@ bool newestFrameOnly(const Config& root) {
   return framesOnBulk(root) && root.sectionOr("transport").get<bool>("newest_frame_only", realtime);
 }
 
+int64_t newestFrameKeepUs(const Config& root) {
+  const Config t = root.sectionOr("transport");
+  const double ms = t.get<double>("newest_frame_keep_ms", 20.0);
+  if (!(ms >= 0.0 && ms <= 1000.0)) throw ConfigError(t.where("newest_frame_keep_ms") + ": must be in [0, 1000]");
+  return static_cast<int64_t>(ms * 1000.0);
+}
+
 int handleBoth(LcmEndpoint& frames, LcmEndpoint& control, int timeout_ms) {
   int n = frames.drain();
   n += control.drain();

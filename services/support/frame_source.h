@@ -26,6 +26,10 @@ inline bool framesOnBulk(const Config& root) { return frameTransport(root) == "i
 /// takes only the newest frame of each drain of the bulk URL and answers the
 /// older ones as dropped (support/latest_frame.h).
 bool newestFrameOnly(const Config& root);
+/// transport.newest_frame_keep_ms (default 20, >= 0; ConfigError naming the
+/// key otherwise), in us: with newest_frame_only, the frames exposed this
+/// long before the newest are still handled, in order (support/latest_frame.h).
+int64_t newestFrameKeepUs(const Config& root);
 
 /// Waits up to `timeout_ms` for a message on either endpoint and dispatches
 /// everything waiting, `frames` first (a frame can then precede the answers

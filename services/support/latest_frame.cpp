@@ -4,22 +4,31 @@
 
 namespace stickies::support {
 
+void LatestFrame::dropOldest() {
+  ++superseded_count_;
+  const Slot& s = at(0);
+  superseded_(s.frame, s.receive_utime);
+  head_ = (head_ + 1) % kCapacity;
+  --count_;
+}
+
 void LatestFrame::put(const frame_t& m, int64_t receive_utime) {
-  if (holding_) {
-    ++superseded_count_;
-    superseded_(held_, held_receive_utime_);
-  }
-  held_ = m;
-  held_receive_utime_ = receive_utime;
-  holding_ = true;
+  while (count_ > 0 && (count_ == kCapacity || m.exposure_utime - at(0).frame.exposure_utime > keep_within_us_))
+    dropOldest();
+  Slot& s = at(count_);
+  s.frame = m;  // reuses the slot's buffer when it is large enough
+  s.receive_utime = receive_utime;
+  ++count_;
   max_burst_ = std::max(max_burst_, ++burst_);
 }
 
 bool LatestFrame::take(const Handler& handle) {
   burst_ = 0;
-  if (!holding_) return false;
-  holding_ = false;  // first: the handler may put() again (it does not today)
-  handle(held_, held_receive_utime_);
+  if (count_ == 0) return false;
+  const Slot& s = at(0);
+  handle(s.frame, s.receive_utime);  // precondition: `handle` does not put()
+  head_ = (head_ + 1) % kCapacity;
+  --count_;
   return true;
 }
 

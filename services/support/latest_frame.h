@@ -1,19 +1,26 @@
 #pragma once
-// The newest STICKIES_FRAME a tracker has received and not yet handled, for
+// The newest STICKIES_FRAMEs a tracker has received and not yet handled, for
 // frames on the bulk URL (transport.mode: inline). LCM queues every inline
 // frame for its subscriber: a tracker that fell behind (descheduled, a slow
 // initialisation) would work through the queue one old frame at a time,
 // each answer later than the one before, and the crops capture chooses from
 // those late answers miss the moving sheet. (The shm ring has no such
 // queue: a frame older than the ring is gone.) So the frame handler only
-// put()s, and the tracker take()s after the endpoint is drained: it is
-// never more than one frame behind what has arrived.
+// put()s, and the tracker take()s after the endpoint is drained.
 //
-// Rule: put() keeps the frame given; a frame already held is handed to the
-// `superseded` callback first, so that the tracker still answers it (as
-// dropped). LCM keeps the order of one channel, so the held frame is the
-// newest. Copies reuse the held frame's buffers: a steady stream of one
-// size allocates nothing.
+// Rule: the frames kept are those exposed at most `keep_within_us` before
+// the newest one put, at most kCapacity of them, handed out oldest first by
+// take(). A frame that falls out (older than that, or the oldest of a full
+// set) is handed to the `superseded` callback, so that the tracker still
+// answers it (as dropped). With keep_within_us = 0 only the newest is kept.
+// A tracker a frame or two behind (its first frame after an
+// initialisation) thus catches up without dropping, since a frame takes it
+// a fraction of a frame period; one far behind still jumps to the newest.
+// LCM keeps the order of one channel, so the frames come oldest first.
+// Copies reuse the slots' buffers: a steady stream of one size allocates
+// nothing once every slot has held a frame.
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 
@@ -23,25 +30,39 @@ namespace stickies::support {
 
 class LatestFrame {
  public:
+  static constexpr size_t kCapacity = 8;
   using Handler = std::function<void(const frame_t&, int64_t receive_utime)>;
-  /// `superseded`: called with a held frame that a newer one replaces.
-  explicit LatestFrame(Handler superseded) : superseded_(std::move(superseded)) {}
+  /// `superseded`: called with a kept frame that newer ones push out.
+  /// `keep_within_us` >= 0: exposure time span kept behind the newest frame.
+  explicit LatestFrame(Handler superseded, int64_t keep_within_us = 0)
+      : superseded_(std::move(superseded)), keep_within_us_(keep_within_us) {}
 
-  /// Holds `m` (received at `receive_utime`, us since the epoch).
+  /// Sets keep_within_us (>= 0), e.g. from the config once it is read.
+  void keepWithin(int64_t keep_within_us) { keep_within_us_ = keep_within_us; }
+  /// Keeps `m` (received at `receive_utime`, us since the epoch).
   void put(const frame_t& m, int64_t receive_utime);
-  /// Hands the held frame to `handle` and forgets it; false when none is held.
+  /// Hands the oldest kept frame to `handle` (which must not put()) and
+  /// forgets it; false when none is kept.
   bool take(const Handler& handle);
 
   /// Frames handed to `superseded` so far.
   uint64_t superseded() const { return superseded_count_; }
   /// The most frames put between two take()s (1 = the tracker kept up).
   int maxBurst() const { return max_burst_; }
+  size_t kept() const { return count_; }
 
  private:
+  struct Slot {
+    frame_t frame{};
+    int64_t receive_utime = 0;
+  };
+  Slot& at(size_t i) { return slots_[(head_ + i) % kCapacity]; }
+  void dropOldest();
+
   Handler superseded_;
-  frame_t held_{};
-  int64_t held_receive_utime_ = 0;
-  bool holding_ = false;
+  int64_t keep_within_us_ = 0;
+  std::array<Slot, kCapacity> slots_{};
+  size_t head_ = 0, count_ = 0;
   int burst_ = 0, max_burst_ = 0;
   uint64_t superseded_count_ = 0;
 };

@@ -64,6 +64,7 @@ class SurfaceService {
     if (support::framesOnBulk(ctx.root))
       frames_lcm_.emplace(support::parseLcmUrls(ctx.root).bulk, support::kFramesLocalBus);
     newest_only_ = support::newestFrameOnly(ctx.root);
+    latest_.keepWithin(support::newestFrameKeepUs(ctx.root));
     // Only fiducial frames while tracking may be superseded: an init set is
     // four consecutive frames, each of them needed.
     (frames_lcm_ ? *frames_lcm_ : lcm_).subscribe<frame_t>(ch_.frame, [this](const frame_t& m, int64_t rt) {

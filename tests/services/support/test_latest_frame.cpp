@@ -1,8 +1,10 @@
 // LatestFrame (services/support/latest_frame.h): a tracker on the bulk URL
-// handles only the newest frame of each drain; every older one is handed
+// handles the newest frames of each drain (those exposed within
+// keep_within_us of the newest, oldest first); every older one is handed
 // back to be answered, none is lost or handled twice.
 #include <gtest/gtest.h>
 
+#include <set>
 #include <vector>
 
 #include "support/latest_frame.h"
@@ -13,6 +15,7 @@ namespace {
 frame_t frameOf(int64_t seq, size_t bytes) {
   frame_t f{};
   f.seq = seq;
+  f.exposure_utime = 1'000'000 + seq * 2500;  // 400 fps
   f.transport = frame_t::TRANSPORT_INLINE;
   f.data_size = static_cast<int32_t>(bytes);
   f.data.assign(bytes, static_cast<uint8_t>(seq));
@@ -40,18 +43,53 @@ TEST(LatestFrame, KeepsTheNewestAndHandsBackTheOthers) {
   EXPECT_EQ(latest.maxBurst(), 4);
 }
 
-TEST(LatestFrame, ASteadyStreamReusesTheHeldBuffer) {
-  LatestFrame latest([](const frame_t&, int64_t) {});
+// A tracker one or two frames behind (its first frame after an
+// initialisation took longer) handles them all, in order; one behind by more
+// than keep_within_us jumps: the older ones are answered as superseded.
+TEST(LatestFrame, FramesWithinTheKeptSpanAreHandledInOrder) {
+  std::vector<int64_t> superseded, handled;
+  LatestFrame latest([&](const frame_t& f, int64_t) { superseded.push_back(f.seq); }, 5000);  // 2 frame periods
+  const LatestFrame::Handler handle = [&](const frame_t& f, int64_t) { handled.push_back(f.seq); };
+  for (int64_t s = 1; s <= 3; ++s) latest.put(frameOf(s, 100), 0);  // 2 frames behind: 1 is 5 ms before 3
+  while (latest.take(handle)) {
+  }
+  EXPECT_EQ(handled, (std::vector<int64_t>{1, 2, 3}));
+  EXPECT_TRUE(superseded.empty());
+  for (int64_t s = 4; s <= 9; ++s) latest.put(frameOf(s, 100), 0);  // 5 behind: only 7, 8, 9 are within 5 ms of 9
+  while (latest.take(handle)) {
+  }
+  EXPECT_EQ(handled, (std::vector<int64_t>{1, 2, 3, 7, 8, 9}));
+  EXPECT_EQ(superseded, (std::vector<int64_t>{4, 5, 6}));
+  EXPECT_EQ(latest.superseded(), 3u);
+}
+
+// A span longer than the slots: the oldest of a full set goes first.
+TEST(LatestFrame, AFullSetSupersedesItsOldest) {
+  std::vector<int64_t> superseded, handled;
+  LatestFrame latest([&](const frame_t& f, int64_t) { superseded.push_back(f.seq); }, 1'000'000);
+  const auto n = static_cast<int64_t>(LatestFrame::kCapacity);
+  for (int64_t s = 1; s <= n + 2; ++s) latest.put(frameOf(s, 100), 0);
+  EXPECT_EQ(latest.kept(), LatestFrame::kCapacity);
+  while (latest.take([&](const frame_t& f, int64_t) { handled.push_back(f.seq); })) {
+  }
+  EXPECT_EQ(superseded, (std::vector<int64_t>{1, 2}));
+  std::vector<int64_t> want;
+  for (int64_t s = 3; s <= n + 2; ++s) want.push_back(s);
+  EXPECT_EQ(handled, want);
+}
+
+TEST(LatestFrame, ASteadyStreamReusesTheSlotsBuffers) {
+  LatestFrame latest([](const frame_t&, int64_t) {}, 5000);
   const LatestFrame::Handler none = [](const frame_t&, int64_t) {};
-  latest.put(frameOf(1, 5000), 0);
-  const uint8_t* first = nullptr;
-  latest.take([&](const frame_t& f, int64_t) { first = f.data.data(); });
-  for (int64_t s = 2; s < 50; ++s) {
-    latest.put(frameOf(s, 4000 + static_cast<size_t>(s)), 0);  // no larger than the first
+  std::set<const uint8_t*> buffers;
+  for (int64_t s = 1; s < 80; ++s) {
+    const bool first_round = s <= static_cast<int64_t>(LatestFrame::kCapacity);
+    latest.put(frameOf(s, first_round ? 5000 : 4000 + static_cast<size_t>(s % 50)), 0);  // none larger than the first ones
     const uint8_t* p = nullptr;
     latest.take([&](const frame_t& f, int64_t) { p = f.data.data(); });
-    EXPECT_EQ(p, first) << "frame " << s << " reallocated the held buffer";
+    buffers.insert(p);
   }
+  EXPECT_LE(buffers.size(), LatestFrame::kCapacity) << "a slot reallocated its buffer";
   EXPECT_FALSE(latest.take(none));
   EXPECT_EQ(latest.maxBurst(), 1);
 }
