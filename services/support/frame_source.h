@@ -23,8 +23,9 @@ std::string frameTransport(const Config& root);
 inline bool framesOnBulk(const Config& root) { return frameTransport(root) == "inline"; }
 /// transport.newest_frame_only (inline only; default: true in real time,
 /// false in lock-step, where every frame is answered in order): a tracker
-/// takes only the newest frame of each drain of the bulk URL and answers the
-/// older ones as dropped (support/latest_frame.h).
+/// takes only the newest frames of each drain of the bulk URL (those within
+/// newestFrameKeepUs of the newest) and answers the older ones as dropped
+/// (support/latest_frame.h).
 bool newestFrameOnly(const Config& root);
 /// transport.newest_frame_keep_ms (default 20, >= 0; ConfigError naming the
 /// key otherwise), in us: with newest_frame_only, the frames exposed this

@@ -13,9 +13,9 @@
 // take(). A frame that falls out (older than that, or the oldest of a full
 // set) is handed to the `superseded` callback, so that the tracker still
 // answers it (as dropped). With keep_within_us = 0 only the newest is kept.
-// A tracker a frame or two behind (its first frame after an
-// initialisation) thus catches up without dropping, since a frame takes it
-// a fraction of a frame period; one far behind still jumps to the newest.
+// A tracker a few frames behind (after the first initialisation it is up to
+// 9 behind for a moment) thus catches up without dropping, since a frame
+// takes it a fraction of a frame period; one far behind still jumps.
 // LCM keeps the order of one channel, so the frames come oldest first.
 // Copies reuse the slots' buffers: a steady stream of one size allocates
 // nothing once every slot has held a frame.
