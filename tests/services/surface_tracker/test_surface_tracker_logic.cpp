@@ -402,15 +402,20 @@ TEST(SurfaceTrackerLogic, NoReacquisitionBeforeAFullInitialisation) {
   EXPECT_FALSE(t.out.sent.back().reacquired);
 }
 
+/// `sent` republished as the resume of a spare: the poses of frame `seq`, both at `at`.
+templates_t resumeOf(templates_t sent, const Quad& at, int64_t seq) {
+  sent.resume = true;
+  sent.resume_seq = seq;
+  support::fromQuad(at, sent.resume_surface_corners);
+  support::fromQuad(at, sent.resume_fiducial_corners);
+  return sent;
+}
+
 TEST(SurfaceTrackerLogic, ResumesFromRepublishedTemplates) {
   Scene scene;
   Tracker first;
   ASSERT_TRUE(first.init(scene, 10));
-  templates_t r = first.out.sent[0];
-  r.resume = true;
-  r.resume_seq = 99;
-  support::fromQuad(scene.surface, r.resume_surface_corners);
-  support::fromQuad(scene.surface, r.resume_fiducial_corners);
+  const templates_t r = resumeOf(first.out.sent[0], scene.surface, 99);
   // Bad poses: refused.
   templates_t bad = r;
   bad.resume_fiducial_corners[0][0] = std::nan("");
@@ -446,11 +451,7 @@ TEST(SurfaceTrackerLogic, AResumeTheSheetMovedAwayFromIsReacquiredInTheFirstWhit
   Scene scene;
   Tracker first;
   ASSERT_TRUE(first.init(scene, 10));
-  templates_t r = first.out.sent[0];
-  r.resume = true;
-  r.resume_seq = 99;
-  support::fromQuad(scene.surface, r.resume_surface_corners);
-  support::fromQuad(scene.surface, r.resume_fiducial_corners);
+  const templates_t r = resumeOf(first.out.sent[0], scene.surface, 99);
   Tracker t;
   t.logic.onTemplates(r);
   ASSERT_TRUE(t.logic.initialised());
