@@ -88,7 +88,8 @@ class SurfaceService {
                  warm ? "" : " (the synthetic scene was not found: check the build)");
     spdlog::info("surface_tracker: waiting for init frames on {}", ch_.frame);
     while (!ctx_.stopRequested()) {
-      const int timeout_ms = logic_.waiting() ? 1 : 20;
+      // One kept frame a turn, the fiducial answers drained between them: no wait while frames are kept.
+      const int timeout_ms = latest_.kept() > 0 ? 0 : logic_.waiting() ? 1 : 20;
       frames_lcm_ ? support::handleBoth(*frames_lcm_, lcm_, timeout_ms) : lcm_.handle(timeout_ms);
       latest_.take(on_frame_);
       logic_.tick(now());
