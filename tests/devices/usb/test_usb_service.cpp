@@ -363,9 +363,14 @@ TEST(UsbService, LogsOncePerStateChange) {
     lcm.publish("STICKIES_PROJECTOR_CMD", &c);
     spin(0.0025);
   }
+  // Seq 19 reached the board. Not necessarily last: once commands stop, the
+  // projector's own hide (hide_after_ms, 10 ms) follows it, and a test that
+  // polls slower than that (the service runs SCHED_FIFO as root) misses the
+  // moment when 19 was the last.
   ASSERT_TRUE(spin(10.0, [&] {
-    const auto r = board.received();
-    return !r.empty() && r.back().command.frame_seq == 19;
+    for (const auto& r : board.received())
+      if (r.command.frame_seq == 19) return true;
+    return false;
   }));
   board.unplug();  // and no more commands: the watchdog blanks, the board cannot take it
   spin(1.5);
