@@ -67,6 +67,7 @@ add_library(stickies_common STATIC
   tracking/tracking_config.cpp
   control/corner_controller.cpp control/display_timing.cpp control/plant_sim.cpp
   device/projector_protocol.cpp device/shown_history.cpp device/exposure_map.cpp device/board_sequencer.cpp
+  device/shown_prediction.cpp
 )
 target_include_directories(stickies_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stickies_common PUBLIC

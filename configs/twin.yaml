@@ -43,7 +43,16 @@ capture:
     # = slot 0. Lock-step: the rig waits for the loop, so a report late by a
     # loaded CPU is worth waiting for (capture heartbeats meanwhile).
     pattern_source: projector_state
-    projector_state: {slot_from: counter, report_wait_ms: 200}
+    # An exposure the board has not reported yet goes out at once when the
+    # projector's commands make its state certain by the lock-step rules (a
+    # loop command of frame s is shown from slot s + effect_slots =
+    # ceil(rig.latency_frames)); else it waits for the report. A report that
+    # contradicts a published prediction is counted, and the frames wait for
+    # reports for fallback_slots (docs/camera.md, "Predicted shown states").
+    projector_state:
+      slot_from: counter
+      report_wait_ms: 200
+      predict: {rule: lockstep, effect_slots: 2, horizon_slots: 4, fallback_slots: 400}
     exposure_us: 400
     gain: 1              # the fake's GainRaw; the pixels come from the rig anyway
     frame_timeout_ms: 2000  # lock-step: the rig may wait for commands that long

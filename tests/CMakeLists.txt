@@ -65,6 +65,7 @@ add_executable(stickies-unit-tests
   common/device/test_shown_history.cpp
   common/device/test_exposure_map.cpp
   common/device/test_board_sequencer.cpp
+  common/device/test_shown_prediction.cpp
 )
 target_link_libraries(stickies-unit-tests PRIVATE stickies_test_support GTest::gtest_main)
 target_compile_definitions(stickies-unit-tests PRIVATE STICKIES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -9,8 +9,7 @@ BoardSequencer::BoardSequencer(int binary_per_slot) : binary_per_slot_(std::max(
 }
 
 void BoardSequencer::onCommand(const BoardCommand& c, uint64_t now) {
-  const uint64_t per = static_cast<uint64_t>(binary_per_slot_);
-  waiting_.push_back({c, (now / per + 1) * per});
+  waiting_.push_back({c, effectBinaryFrame(now, binary_per_slot_)});
 }
 
 bool BoardSequencer::advance(uint64_t now) {
@@ -20,11 +19,7 @@ bool BoardSequencer::advance(uint64_t now) {
     applied_link_seq_ = w.command.link_seq;
     applied_frame_seq_ = w.command.frame_seq;
     if (w.command.mode == BoardMode::kHold) continue;
-    if (w.command.mode != mode_) {
-      const uint64_t slot = w.effect / static_cast<uint64_t>(binary_per_slot_);
-      const uint64_t first = w.command.mode == BoardMode::kTrack ? slot - slot % 2 : slot;  // TRACK: F on even slots
-      sequence_start_ = first * static_cast<uint64_t>(binary_per_slot_);
-    }
+    if (w.command.mode != mode_) sequence_start_ = sequenceStartBinaryFrame(w.command.mode, w.effect, binary_per_slot_);
     mode_ = w.command.mode;
     shown_frame_seq_ = w.command.frame_seq;
     shown_since_ = w.effect;

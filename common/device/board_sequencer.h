@@ -24,6 +24,22 @@
 
 namespace stickies::device {
 
+/// The binary frame at which a command received while binary frame `received_at`
+/// is shown takes effect: the next slot start after it. binary_per_slot >= 1.
+inline uint64_t effectBinaryFrame(uint64_t received_at, int binary_per_slot) {
+  const uint64_t per = static_cast<uint64_t>(binary_per_slot);
+  return (received_at / per + 1) * per;
+}
+
+/// Where the pattern sequence of `mode` starts when that mode begins at
+/// binary frame `effect` (a slot start): TRACK at an even slot (F on even
+/// slots of the counter), INIT at its own slot (WHITE first). binary_per_slot >= 1.
+inline uint64_t sequenceStartBinaryFrame(BoardMode mode, uint64_t effect, int binary_per_slot) {
+  const uint64_t per = static_cast<uint64_t>(binary_per_slot);
+  const uint64_t slot = effect / per;
+  return (mode == BoardMode::kTrack ? slot - slot % 2 : slot) * per;
+}
+
 class BoardSequencer {
  public:
   /// binary_per_slot >= 1.

@@ -68,6 +68,11 @@ AravisCamera::~AravisCamera() {
   if (cfg_.pattern_source != PatternSource::kSim)
     spdlog::info("capture: aravis: {} frames with an unknown pattern (no reported projector state covers them), {} "
                  "projector states refused", c.unknown_pattern, mapper_->badStates());
+  if (cfg_.pattern_source != PatternSource::kSim && cfg_.predict)
+    spdlog::info("capture: aravis: {} frames published from a predicted shown state: {} confirmed by the device's "
+                 "report, {} contradicted, {} not checkable, {} not checked yet", c.predicted, c.prediction_confirmed,
+                 c.prediction_contradicted, c.prediction_unconfirmable,
+                 c.predicted - c.prediction_confirmed - c.prediction_contradicted - c.prediction_unconfirmable);
 }
 
 std::string AravisCamera::describe() const {
@@ -80,6 +85,11 @@ AravisCounters AravisCamera::counters() const {
   std::lock_guard<std::mutex> lk(mu_);
   AravisCounters c = counters_;
   c.unknown_pattern = mapper_->unknown();  // the mapper runs on the spin() thread, as its callers
+  const PatternMapper::Predictions p = mapper_->predictions();
+  c.predicted = p.published;
+  c.prediction_confirmed = p.confirmed;
+  c.prediction_contradicted = p.contradicted;
+  c.prediction_unconfirmable = p.unconfirmable;
   return c;
 }
 
@@ -332,6 +342,10 @@ bool AravisCamera::onBuffer(ArvBuffer* b) {
   meta_.sim_time_us = -1;
   meta_.exposure_us = static_cast<float>(session_->exposureUs());
   meta_.gain = 1.0f;  // the configured operating point
+  // Every projector state already here first: a prediction relies on
+  // knowing each of the projector's own commands published before the
+  // exposure (device/shown_prediction.h).
+  if (cfg_.predict) drainLcm();
   bool retry = false;
   const bool ok = mapper_->map(f, meta_, &retry);
   seq_ = f.seq;

@@ -36,6 +36,10 @@ struct AravisCounters {
   uint64_t wrong_format = 0;   ///< complete buffers that were not Mono8 or not the configured size
   uint64_t unmatched = 0;      ///< frames no pattern could be attributed to (sim: no rig metadata)
   uint64_t unknown_pattern = 0;  ///< projector_state: frames published as PATTERN_UNKNOWN (no reported state covers them)
+  uint64_t predicted = 0;       ///< projector_state predict: frames published from a predicted shown state
+  uint64_t prediction_confirmed = 0;     ///< of those, confirmed by the device's later report
+  uint64_t prediction_contradicted = 0;  ///< contradicted by it (each starts the fallback to waiting for reports)
+  uint64_t prediction_unconfirmable = 0; ///< not checkable (the device's reports of that slot were lost)
   uint64_t id_gaps = 0;        ///< frames missing from the frame-id sequence (never arrived)
   uint64_t frame_timeouts = 0; ///< periods of frame_timeout_ms without a frame while streaming
   uint64_t opens = 0;          ///< successful opens

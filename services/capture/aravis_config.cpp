@@ -125,7 +125,7 @@ AravisConfig parseAravisConfig(const Config& capture) {
     throw ConfigError(c.where("pattern_source") + ": expected projector_state, line_status or sim, got '" + ps + "'");
   const Config p = c.sectionOr("projector_state");
   p.rejectUnknown({"binary_per_camera", "binary_fps", "slot_from", "slot_offset", "max_slot_disagreement",
-                   "report_wait_ms"});
+                   "report_wait_ms", "predict"});
   a.binary_per_camera = intIn(p, "binary_per_camera", a.binary_per_camera, 1, 1000);
   a.binary_fps = positive(p, "binary_fps", a.binary_fps, false);
   const std::string from = p.get<std::string>("slot_from", "time");
@@ -136,6 +136,16 @@ AravisConfig parseAravisConfig(const Config& capture) {
   a.slot_offset = p.get<int64_t>("slot_offset", a.slot_offset);
   a.max_slot_disagreement = positive(p, "max_slot_disagreement", a.max_slot_disagreement, false);
   a.report_wait_ms = intIn(p, "report_wait_ms", a.report_wait_ms, 0, 5000);
+  if (p.has("predict")) {
+    const Config q = p.section("predict");
+    q.rejectUnknown({"rule", "effect_slots", "horizon_slots", "fallback_slots"});
+    const std::string rule = q.get<std::string>("rule", "off");
+    if (rule == "lockstep") a.predict = true;
+    else if (rule != "off") throw ConfigError(q.where("rule") + ": expected off or lockstep, got '" + rule + "'");
+    a.predict_effect_slots = intIn(q, "effect_slots", a.predict_effect_slots, 1, 1000);
+    a.predict_horizon_slots = intIn(q, "horizon_slots", a.predict_horizon_slots, 1, 1000);
+    a.predict_fallback_slots = intIn(q, "fallback_slots", a.predict_fallback_slots, 0, 1000000);
+  }
   const Config l = c.sectionOr("line_status");
   l.rejectUnknown({"chunk", "bit"});
   a.line_chunk = l.get<std::string>("chunk", a.line_chunk);

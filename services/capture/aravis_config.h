@@ -63,6 +63,13 @@ struct AravisConfig {
   int64_t slot_offset = 0;            ///< projector_state: slot of frame id 1
   double max_slot_disagreement = 0.5; ///< projector_state, slot_from both: slots
   int report_wait_ms = 20;            ///< projector_state: wait this long for the device to report an exposure's slot
+  /// projector_state: publish an exposure the device has not reported yet
+  /// from the projector's forward log when that is certain by the lock-step
+  /// device's rules (common/device/shown_prediction.h); off = always wait.
+  bool predict = false;
+  int predict_effect_slots = 2;       ///< a loop command of frame s is shown from slot s + this (ceil of rig.latency_frames)
+  int predict_horizon_slots = 4;      ///< predict at most this many slots past the last report
+  int predict_fallback_slots = 400;   ///< after a contradicted prediction: wait for reports this many slots
   std::string line_chunk = "ChunkLineStatusAll";  ///< line_status: chunk feature carrying the lines
   int line_bit = 2;                   ///< line_status: bit of the F/~F line (set = F)
   int sim_match_wait_ms = 20;         ///< sim: wait this long for rig_sim's metadata of a frame

@@ -1,10 +1,12 @@
 #include "aravis_pattern.h"
 
+#include <array>
 #include <cmath>
 #include <cstring>
 
 #include <spdlog/spdlog.h>
 
+#include "device/shown_prediction.h"
 #include "stickies/projector_cmd_t.hpp"
 #include "support/convert.h"
 #include "support/shown_msg.h"
@@ -22,15 +24,37 @@ class ProjectorStateMapper : public PatternMapper {
     map_cfg_.binary_per_camera = c.binary_per_camera;
     map_cfg_.binary_fps = c.binary_fps;
     map_cfg_.max_slot_disagreement = c.max_slot_disagreement;
+    if (c.predict) {
+      device::PredictionConfig pc;
+      pc.binary_per_camera = c.binary_per_camera;
+      pc.effect_slots = c.predict_effect_slots;
+      pc.horizon_slots = c.predict_horizon_slots;
+      pc.fallback_slots = c.predict_fallback_slots;
+      predictor_.emplace(pc);
+    }
     lcm.subscribe<projector_state_t>(ch.projector_state, [this](const projector_state_t& m, int64_t) { onState(m); });
   }
 
   bool map(const FrameFacts& f, frame_t& meta, bool* retry) override {
     last_ = device::mapExposure(history_, exposureOf(f), map_cfg_);
+    if (last_.status == device::MapStatus::kNotYet && predictor_) {
+      const device::Prediction p = predictor_->predict(history_, last_.slot);
+      if (p.certain) {
+        predictor_->onPublished(p);
+        last_.status = device::MapStatus::kShown;
+        last_.entry = p.entry;
+        last_.pattern = p.pattern;
+      }
+    }
     *retry = last_.status == device::MapStatus::kNotYet;
     if (*retry) return false;
     fill(meta);
     return true;
+  }
+  Predictions predictions() const override {
+    if (!predictor_) return {};
+    return {static_cast<uint64_t>(predictor_->predicted()), static_cast<uint64_t>(predictor_->confirmed()),
+            static_cast<uint64_t>(predictor_->contradicted()), static_cast<uint64_t>(predictor_->unconfirmable())};
   }
   bool giveUp(const FrameFacts& f, frame_t& meta) override {
     // Waited for a report of this exposure's slot in vain.
@@ -78,6 +102,34 @@ class ProjectorStateMapper : public PatternMapper {
       history_ = device::ShownHistory{};
     }
     device::mergeShown(history_, in, kKeep);  // an older publication (reordered) changes nothing
+    if (predictor_) onForwardLog(m);
+  }
+
+  /// The publication's newest forwarded command into the predictor's log,
+  /// and every published prediction the reports now cover checked.
+  void onForwardLog(const projector_state_t& m) {
+    if (m.forwarded > 0) {
+      const bool mode_ok = m.forwarded_mode >= 0 && m.forwarded_mode < static_cast<int8_t>(device::kModeCount);
+      const Quad q = support::toQuad(m.forwarded_fiducial);
+      bool finite = true;
+      for (const Vec2& v : q) finite = finite && v.allFinite();
+      if (mode_ok && finite) {
+        device::ForwardedCommand fc;
+        fc.index = m.forwarded;
+        fc.seq = m.forwarded_seq;
+        fc.mode = static_cast<device::BoardMode>(m.forwarded_mode);
+        fc.fiducial = q;
+        predictor_->onForwarded(fc);
+      } else if (bad_states_++ % 1000 == 0) {
+        spdlog::warn("capture: aravis: a projector state naming a malformed forwarded command ignored ({} so far)",
+                     bad_states_);
+      }
+    }
+    const std::array<int64_t, 3> n = predictor_->check(history_);
+    if (n[1] + n[2] > 0 && (check_logs_++ < 20 || check_logs_ % 1000 == 0))
+      spdlog::warn("capture: aravis: {} published prediction(s) contradicted, {} not checkable (reports lost), by the "
+                   "device's report ({} and {} so far): waiting for reports up to binary frame {}",
+                   n[1], n[2], predictor_->contradicted(), predictor_->unconfirmable(), predictor_->fallbackUntil());
   }
 
   void fill(frame_t& meta) {
@@ -104,7 +156,8 @@ class ProjectorStateMapper : public PatternMapper {
   device::ExposureMapConfig map_cfg_;
   device::ShownHistory history_;
   device::MapResult last_;
-  uint64_t unknown_ = 0, bad_states_ = 0;
+  std::optional<device::ShownPredictor> predictor_;  ///< with capture.aravis.projector_state.predict
+  uint64_t unknown_ = 0, bad_states_ = 0, check_logs_ = 0;
 };
 
 /// F/~F from a line in the frame's chunk data; the rest as projector_state.

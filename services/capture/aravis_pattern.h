@@ -6,7 +6,11 @@
 //                    projector's device reported it showed since which binary
 //                    frame), the exposure's slot from its frame counter or
 //                    time stamp (common/device/exposure_map.h); an exposure
-//                    no reported state covers is PATTERN_UNKNOWN
+//                    no reported state covers is PATTERN_UNKNOWN. With
+//                    `predict`, an exposure not reported yet goes out at once
+//                    when the forward log makes its state certain
+//                    (common/device/shown_prediction.h), else it waits
+//                    for the report
 //   line_status      a GPIO line carrying the F/~F phase, read per frame
 //                    from chunk data; mode and corners as projector_state
 //   sim              rig_sim's own metadata of the frame (STICKIES_SIM_CAMERA),
@@ -62,6 +66,12 @@ class PatternMapper {
   virtual uint64_t unknown() const { return 0; }
   /// Projector states refused (a malformed shown history).
   virtual uint64_t badStates() const { return 0; }
+  /// Frames published from a predicted shown state, and how the device's
+  /// reports judged them (device/shown_prediction.h).
+  struct Predictions {
+    uint64_t published = 0, confirmed = 0, contradicted = 0, unconfirmable = 0;
+  };
+  virtual Predictions predictions() const { return {}; }
 };
 
 /// The mapper named by cfg.pattern_source; subscribes on `lcm`.

@@ -4,9 +4,11 @@
 // every decision); this file wires it to LCM, the clock and the backend
 // (projector_backend.h), and reports STICKIES_PROJECTOR_STATE.
 #include <algorithm>
+#include <cstring>
 
 #include <spdlog/spdlog.h>
 
+#include "device/command_origin.h"
 #include "projector_backend.h"
 #include "projector_config.h"
 #include "projector_logic.h"
@@ -39,7 +41,17 @@ class LcmDevice : public projector::ProjectorDevice {
     if (cmd.mode >= 0 && cmd.mode < static_cast<int8_t>(device::kModeCount))
       shown_.onForwarded(static_cast<device::BoardMode>(cmd.mode), cmd.seq, support::toQuad(cmd.fiducial_corners),
                          support::toQuad(cmd.init_rect));
-    return backend_.apply(cmd);
+    // The projector's own commands take effect whenever the device next
+    // renders: capture must know of one before it can be shown, so it is
+    // published before the device has it (device/shown_prediction.h).
+    const bool own = !device::isLoopCommand(cmd.seq);
+    if (own) {
+      noteForwarded(cmd, true);
+      publish();
+    }
+    const bool taken = backend_.apply(cmd);
+    if (taken && !own) noteForwarded(cmd, false);
+    return taken;
   }
   void report(const projector_state_t& state) override {
     msg_ = state;
@@ -71,7 +83,22 @@ class LcmDevice : public projector::ProjectorDevice {
   int64_t reportsDropped() const { return shown_.dropped(); }
 
  private:
+  /// The newest command handed over, as every publication names it.
+  void noteForwarded(const projector_cmd_t& cmd, bool announced) {
+    ++forwarded_;
+    fwd_seq_ = cmd.seq;
+    fwd_mode_ = cmd.mode;
+    fwd_announced_ = announced;
+    if (cmd.mode == projector_cmd_t::MODE_TRACK) std::memcpy(fwd_fiducial_, cmd.fiducial_corners, sizeof fwd_fiducial_);
+    else std::memset(fwd_fiducial_, 0, sizeof fwd_fiducial_);
+  }
+
   void publish() {
+    msg_.forwarded = forwarded_;
+    msg_.forwarded_seq = fwd_seq_;
+    msg_.forwarded_mode = fwd_mode_;
+    msg_.forwarded_announced = fwd_announced_;
+    std::memcpy(msg_.forwarded_fiducial, fwd_fiducial_, sizeof fwd_fiducial_);
     msg_.binary_frame = backend_.binaryFrame();
     support::fillShown(shown_.history(), msg_);
     msg_.status_dropped = shown_.dropped();
@@ -83,6 +110,11 @@ class LcmDevice : public projector::ProjectorDevice {
   std::string channel_;
   bool per_report_;
   int64_t gaps_logged_ = 0;
+  int64_t forwarded_ = 0;  ///< commands handed to the device (the projector's own counted when announced)
+  int64_t fwd_seq_ = device::kStartupSeq;
+  int8_t fwd_mode_ = projector_cmd_t::MODE_HOLD;
+  bool fwd_announced_ = false;
+  double fwd_fiducial_[4][2] = {};
   static constexpr size_t kShownKept = 16;  ///< capture keeps a longer history of its own (aravis_pattern.cpp)
   projector_state_t msg_{};
   device::ShownHistoryBuilder shown_{kShownKept};
