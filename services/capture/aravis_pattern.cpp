@@ -36,6 +36,12 @@ class ProjectorStateMapper : public PatternMapper {
   }
 
   bool map(const FrameFacts& f, frame_t& meta, bool* retry) override {
+    if (from_ != AravisConfig::SlotFrom::kTime && history_.known_to < 0) {
+      // The frame id becomes a slot only against a report: the first frames
+      // can beat the first one (they were marked unknown at once).
+      *retry = true;
+      return false;
+    }
     last_ = device::mapExposure(history_, exposureOf(f), map_cfg_);
     if (last_.status == device::MapStatus::kNotYet && predictor_) {
       const device::Prediction p = predictor_->predict(history_, last_.slot);
@@ -59,7 +65,10 @@ class ProjectorStateMapper : public PatternMapper {
   bool giveUp(const FrameFacts& f, frame_t& meta) override {
     // Waited for a report of this exposure's slot in vain.
     last_ = device::mapExposure(history_, exposureOf(f), map_cfg_);
-    if (last_.status == device::MapStatus::kNotYet) {
+    if (from_ != AravisConfig::SlotFrom::kTime && history_.known_to < 0) {
+      last_ = device::MapResult{};
+      last_.reason = device::UnknownReason::kNoReport;
+    } else if (last_.status == device::MapStatus::kNotYet) {
       last_.status = device::MapStatus::kUnknown;
       last_.reason = device::UnknownReason::kNotReported;
     }
