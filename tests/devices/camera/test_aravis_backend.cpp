@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <atomic>
 #include <cstring>
 #include <thread>
@@ -101,9 +102,30 @@ TEST(AravisConfigTest, BadValuesNameFileAndKey) {
   EXPECT_NE(msg("aravis: {stream_priority: max}").find("t.yaml: aravis.stream_priority: expected normal, high or realtime"),
             std::string::npos);
   EXPECT_NE(msg("aravis: {features: [a, b]}").find("t.yaml: aravis.features: expected a map"), std::string::npos);
+  EXPECT_NE(msg("aravis: {projector_state: {predict: {rule: always}}}")
+                .find("t.yaml: aravis.projector_state.predict.rule: expected off or lockstep"),
+            std::string::npos);
+  EXPECT_NE(msg("aravis: {projector_state: {predict: {rule: lockstep, effect_slots: 0}}}")
+                .find("t.yaml: aravis.projector_state.predict.effect_slots"),
+            std::string::npos);
+  EXPECT_NE(msg("aravis: {projector_state: {predict: {rule: lockstep, latency: 2}}}")
+                .find("t.yaml: aravis.projector_state.predict.latency: unknown key"),
+            std::string::npos);
+  EXPECT_FALSE(parseAravisConfig(Config::parse("backend: aravis", "t.yaml")).predict) << "off unless asked for";
   const AravisConfig f = parseAravisConfig(Config::parse("aravis: {features: {ExposureAuto: 'Off', Gamma: 1.0}}", "t"));
   ASSERT_EQ(f.features.size(), 2u);
   EXPECT_EQ(f.features[0], (std::pair<std::string, std::string>("ExposureAuto", "Off")));
+}
+
+// configs/twin.yaml predicts with the rig's own lock-step latency: a loop
+// command of frame s is shown from exposure ceil(s + latency_frames).
+TEST(AravisConfigTest, TwinPredictsWithTheRigsLatency) {
+  const Config root = Config::load(STICKIES_SOURCE_DIR "/configs/twin.yaml");
+  const AravisConfig a = parseAravisConfig(root.section("capture"));
+  ASSERT_TRUE(a.predict);
+  EXPECT_EQ(root.section("rig").get<std::string>("clock"), "lockstep") << "the prediction's rules are lock-step's";
+  EXPECT_EQ(a.predict_effect_slots, static_cast<int>(std::ceil(root.section("rig").get<double>("latency_frames"))));
+  EXPECT_EQ(a.binary_per_camera, root.section("rig").get<int>("binary_per_camera"));
 }
 
 // configs/hardware/basler_acA640-750um.yaml: the camera section parses and
