@@ -25,6 +25,16 @@ add_test(NAME devices.twin.recover
                  --max-p50-shift 0.1)
 set_tests_properties(devices.twin.circle devices.twin.recover PROPERTIES LABELS "devices;twin"
                      RESOURCE_LOCK stickies_gige_lo RUN_SERIAL TRUE TIMEOUT 300 FIXTURES_REQUIRED stickies_twin_rings)
+set_tests_properties(devices.twin.circle PROPERTIES FIXTURES_SETUP stickies_twin_circle_run)
+# The circle run's capture published most frames from predicted shown states
+# (common/device/shown_prediction.h), every one confirmed by the board's
+# later report: 0 contradicted (400 frames; the start-up and the frames
+# behind a late projector publication wait for the report).
+add_test(NAME devices.twin.predictions
+         COMMAND ${CMAKE_COMMAND} -DLOG=${CMAKE_BINARY_DIR}/test-out/loop/twin_circle/logs/capture.log
+                 -DMIN_PREDICTED=300 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_predictions.cmake)
+set_tests_properties(devices.twin.predictions PROPERTIES LABELS "devices;twin"
+                     FIXTURES_REQUIRED stickies_twin_circle_run)
 # Shake and spin: the same loop on the other two motions (4.5 s each on a
 # quiet machine, 2026-12-22; about a minute each under a load of 10).
 set(instance 75)
