@@ -71,7 +71,7 @@ enum class WaitReason : uint8_t {
   kLogGap,             ///< a log entry after it is missing (a lost publication)
   kLocalCommand,       ///< one of the projector's own commands after it is not reported yet
   kCommandNotSeen,     ///< a loop command that could be in effect is not in the log yet
-  kNoGeometry,         ///< a predicted change to a mode whose geometry the log does not carry
+  kNoGeometry,         ///< a predicted change to a mode whose geometry the log does not carry (keep last: counters are sized by it)
 };
 const char* toString(WaitReason r);
 

@@ -73,6 +73,9 @@ AravisCamera::~AravisCamera() {
                  "report, {} contradicted, {} not checkable, {} not checked yet", c.predicted, c.prediction_confirmed,
                  c.prediction_contradicted, c.prediction_unconfirmable,
                  c.predicted - c.prediction_confirmed - c.prediction_contradicted - c.prediction_unconfirmable);
+  if (cfg_.pattern_source != PatternSource::kSim && cfg_.predict && !mapper_->predictions().waits.empty())
+    spdlog::info("capture: aravis: frames that waited for the device's report instead: {}",
+                 mapper_->predictions().waits);
 }
 
 std::string AravisCamera::describe() const {

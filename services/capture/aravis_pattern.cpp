@@ -50,6 +50,9 @@ class ProjectorStateMapper : public PatternMapper {
         last_.status = device::MapStatus::kShown;
         last_.entry = p.entry;
         last_.pattern = p.pattern;
+      } else if (f.seq != last_wait_seq_) {
+        last_wait_seq_ = f.seq;
+        ++waits_[static_cast<size_t>(p.wait)];
       }
     }
     *retry = last_.status == device::MapStatus::kNotYet;
@@ -59,8 +62,14 @@ class ProjectorStateMapper : public PatternMapper {
   }
   Predictions predictions() const override {
     if (!predictor_) return {};
-    return {static_cast<uint64_t>(predictor_->predicted()), static_cast<uint64_t>(predictor_->confirmed()),
-            static_cast<uint64_t>(predictor_->contradicted()), static_cast<uint64_t>(predictor_->unconfirmable())};
+    Predictions r{static_cast<uint64_t>(predictor_->predicted()), static_cast<uint64_t>(predictor_->confirmed()),
+                  static_cast<uint64_t>(predictor_->contradicted()),
+                  static_cast<uint64_t>(predictor_->unconfirmable()), ""};
+    for (size_t i = 0; i < waits_.size(); ++i)
+      if (waits_[i] > 0)
+        r.waits += (r.waits.empty() ? "" : ", ") + std::string(device::toString(static_cast<device::WaitReason>(i))) +
+                   " " + std::to_string(waits_[i]);
+    return r;
   }
   bool giveUp(const FrameFacts& f, frame_t& meta) override {
     // Waited for a report of this exposure's slot in vain.
@@ -166,6 +175,8 @@ class ProjectorStateMapper : public PatternMapper {
   device::ShownHistory history_;
   device::MapResult last_;
   std::optional<device::ShownPredictor> predictor_;  ///< with capture.aravis.projector_state.predict
+  std::array<uint64_t, static_cast<size_t>(device::WaitReason::kNoGeometry) + 1> waits_{};  ///< by WaitReason
+  int64_t last_wait_seq_ = -1;  ///< a frame's retries are not counted again
   uint64_t unknown_ = 0, bad_states_ = 0, check_logs_ = 0;
 };
 

@@ -20,6 +20,7 @@
 #include <deque>
 #include <memory>
 #include <optional>
+#include <string>
 
 #include "aravis_config.h"
 #include "device/exposure_map.h"
@@ -70,6 +71,7 @@ class PatternMapper {
   /// reports judged them (device/shown_prediction.h).
   struct Predictions {
     uint64_t published = 0, confirmed = 0, contradicted = 0, unconfirmable = 0;
+    std::string waits;  ///< why the others waited for their report: "reason n, ..." (first attempt of each frame)
   };
   virtual Predictions predictions() const { return {}; }
 };
