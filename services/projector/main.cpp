@@ -32,7 +32,12 @@ class LcmDevice : public projector::ProjectorDevice {
  public:
   LcmDevice(projector::ProjectorBackend& backend, support::LcmEndpoint& lcm, const std::string& channel,
             bool per_report)
-      : backend_(backend), lcm_(lcm), channel_(channel), per_report_(per_report) {}
+      : backend_(backend), lcm_(lcm), channel_(channel), per_report_(per_report) {
+    // What a publication before the first report() says (an announced
+    // command of the projector's own): no command applied yet.
+    msg_.cmd_seq = -1;
+    msg_.mode = projector_cmd_t::MODE_BLANK;
+  }
   bool apply(projector_cmd_t& cmd) override {
     cmd.forward_utime = support::nowUtime();
     // Recorded even when the device does not take it now: the usb link

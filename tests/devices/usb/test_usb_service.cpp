@@ -30,6 +30,7 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "device/command_origin.h"
 #include "umockdev_board.h"
 #include "geometry/homography.h"
 #include "stickies/heartbeat_t.hpp"
@@ -227,6 +228,31 @@ TEST(UsbService, EndToEnd) {
   publishRange(200, 210);
   ASSERT_TRUE(spin(5.0, [&] { return !l.states.empty() && l.states.back().cmd_seq == 209; })) << diagnose();
   const projector_state_t st = l.states.back();
+  // The forward log capture predicts with (device/shown_prediction.h): every
+  // state names the newest command handed over, counted one by one; the
+  // projector's own (the start-up INIT, seq -1, announced while the board
+  // was missing) is published before it is sent, when no command is applied.
+  {
+    int64_t last = 0, skips = 0;
+    bool announced = false;
+    for (const projector_state_t& s : l.states) {
+      EXPECT_GE(s.forwarded, last) << "the count never goes back";
+      if (s.forwarded > last + 1) ++skips;
+      last = s.forwarded;
+      if (s.forwarded_seq == device::kStartupSeq && s.forwarded_announced) {
+        announced = true;
+        EXPECT_EQ(static_cast<int>(s.forwarded_mode), static_cast<int>(projector_cmd_t::MODE_INIT));
+        EXPECT_LT(s.cmd_seq, 0) << "announced before any loop command was applied";
+      }
+    }
+    EXPECT_EQ(skips, 0) << "one publication per command handed over";
+    EXPECT_TRUE(announced);
+    EXPECT_EQ(st.forwarded_seq, 209);
+    EXPECT_EQ(static_cast<int>(st.forwarded_mode), static_cast<int>(projector_cmd_t::MODE_TRACK));
+    EXPECT_FALSE(st.forwarded_announced) << "a loop command is published once the device took it";
+    const projector_cmd_t want = track(209);
+    for (int k = 0; k < 4; ++k) EXPECT_EQ(st.forwarded_fiducial[k][0], want.fiducial_corners[k][0]);
+  }
   EXPECT_GE(st.binary_frame, 0);
   EXPECT_LE(static_cast<uint64_t>(st.binary_frame), board.statusSent().back().binary_frame);
   EXPECT_EQ(static_cast<int>(st.mode), static_cast<int>(projector_cmd_t::MODE_TRACK));
