@@ -73,9 +73,8 @@ AravisCamera::~AravisCamera() {
                  "report, {} contradicted, {} not checkable, {} not checked yet", c.predicted, c.prediction_confirmed,
                  c.prediction_contradicted, c.prediction_unconfirmable,
                  c.predicted - c.prediction_confirmed - c.prediction_contradicted - c.prediction_unconfirmable);
-  if (cfg_.pattern_source != PatternSource::kSim && cfg_.predict && !mapper_->predictions().waits.empty())
-    spdlog::info("capture: aravis: frames that waited for the device's report instead: {}",
-                 mapper_->predictions().waits);
+  if (const std::string waits = mapper_->predictionWaits(); !waits.empty())
+    spdlog::info("capture: aravis: frames that waited for the device's report instead: {}", waits);
 }
 
 std::string AravisCamera::describe() const {

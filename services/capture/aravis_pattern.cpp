@@ -62,13 +62,15 @@ class ProjectorStateMapper : public PatternMapper {
   }
   Predictions predictions() const override {
     if (!predictor_) return {};
-    Predictions r{static_cast<uint64_t>(predictor_->predicted()), static_cast<uint64_t>(predictor_->confirmed()),
-                  static_cast<uint64_t>(predictor_->contradicted()),
-                  static_cast<uint64_t>(predictor_->unconfirmable()), ""};
+    return {static_cast<uint64_t>(predictor_->predicted()), static_cast<uint64_t>(predictor_->confirmed()),
+            static_cast<uint64_t>(predictor_->contradicted()), static_cast<uint64_t>(predictor_->unconfirmable())};
+  }
+  std::string predictionWaits() const override {
+    std::string r;
     for (size_t i = 0; i < waits_.size(); ++i)
       if (waits_[i] > 0)
-        r.waits += (r.waits.empty() ? "" : ", ") + std::string(device::toString(static_cast<device::WaitReason>(i))) +
-                   " " + std::to_string(waits_[i]);
+        r += (r.empty() ? "" : ", ") + std::string(device::toString(static_cast<device::WaitReason>(i))) + " " +
+             std::to_string(waits_[i]);
     return r;
   }
   bool giveUp(const FrameFacts& f, frame_t& meta) override {

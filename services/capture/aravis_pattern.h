@@ -71,9 +71,11 @@ class PatternMapper {
   /// reports judged them (device/shown_prediction.h).
   struct Predictions {
     uint64_t published = 0, confirmed = 0, contradicted = 0, unconfirmable = 0;
-    std::string waits;  ///< why the others waited for their report: "reason n, ..." (first attempt of each frame)
   };
   virtual Predictions predictions() const { return {}; }
+  /// Why the frames not predicted waited for their report: "reason n, ..."
+  /// (each frame counted once); "" when none did. For the exit line.
+  virtual std::string predictionWaits() const { return ""; }
 };
 
 /// The mapper named by cfg.pattern_source; subscribes on `lcm`.
