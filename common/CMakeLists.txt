@@ -42,6 +42,7 @@ add_library(stickies_common STATIC
   tracking/reacquire_near.cpp
   tracking/surface_prediction.cpp
   tracking/loss_detector.cpp
+  tracking/drawn_fiducial.cpp
   tracking/lock_check.cpp
   supervision/reinit_machine.cpp
   supervision/owner_failover.cpp

@@ -36,6 +36,7 @@ add_executable(stickies-unit-tests
   common/tracking/test_surface_prediction.cpp
   common/tracking/test_surface_chain.cpp
   common/tracking/test_loss_detector.cpp
+  common/tracking/test_drawn_fiducial.cpp
   common/tracking/test_lock_check.cpp
   common/tracking/test_bad_input.cpp
   common/util/test_config.cpp

@@ -24,7 +24,7 @@ std::string_view toString(LossReason r) {
   return "unknown";
 }
 
-TrackingState LossDetector::update(const esm::Result& s, const esm::Result& f) {
+TrackingState LossDetector::update(const esm::Result& s, const esm::Result& f, bool fiducial_as_drawn) {
   if (state_ == TrackingState::kLost) return state_;  // sticky until reset() (re-initialisation)
   QuadLimits lim;
   lim.image_width = cfg_.image_width;
@@ -51,8 +51,12 @@ TrackingState LossDetector::update(const esm::Result& s, const esm::Result& f) {
     soft = LossReason::kDiverged;
   else if (!(s.residual_rms <= cfg_.max_residual))
     soft = LossReason::kResidual;
-  else if (!(cornerRms(s.corners, f.corners) <= cfg_.max_disagreement_px))
-    soft = LossReason::kDisagreement;
+  else if (!(cornerRms(s.corners, f.corners) <= cfg_.max_disagreement_px)) {
+    if (fiducial_as_drawn)
+      ++drawn_off_sheet_;
+    else
+      soft = LossReason::kDisagreement;
+  }
   if (soft == LossReason::kNone) {
     bad_ = 0;
     reason_ = LossReason::kNone;

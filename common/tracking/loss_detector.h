@@ -4,6 +4,11 @@
 // or one that leaves the image. Persistent loss: the surface residual or the
 // surface/fiducial corner disagreement above its threshold for N consecutive
 // frames (a single bad frame is only SUSPECT).
+// A disagreement while the fiducial is tracked where the projector drew it
+// (`fiducial_as_drawn`, tracking/drawn_fiducial.h) is not bad: the fiducial
+// was drawn off the sheet (a stalled controller or projector while the sheet
+// moved on), both trackers hold, and the controller re-places it; the
+// content is hidden meanwhile by the controller's own misalignment rule.
 #include <string_view>
 
 #include "geometry/quad.h"
@@ -27,15 +32,18 @@ struct LossConfig {
 class LossDetector {
  public:
   explicit LossDetector(LossConfig cfg = {}) : cfg_(cfg) {}
-  TrackingState update(const esm::Result& surface, const esm::Result& fiducial);
+  TrackingState update(const esm::Result& surface, const esm::Result& fiducial, bool fiducial_as_drawn = false);
   void reset() { bad_ = 0, state_ = TrackingState::kTracking, reason_ = LossReason::kNone; }
   TrackingState state() const { return state_; }
   LossReason reason() const { return reason_; }
   int consecutiveBad() const { return bad_; }
+  /// Frames whose disagreement the drawn fiducial explained (not counted bad).
+  long drawnOffSheet() const { return drawn_off_sheet_; }
 
  private:
   LossConfig cfg_;
   int bad_ = 0;
+  long drawn_off_sheet_ = 0;
   TrackingState state_ = TrackingState::kTracking;
   LossReason reason_ = LossReason::kNone;
 };

@@ -25,6 +25,7 @@
 #include "support/surface_pairing.h"
 #include "support/templates_msg.h"
 #include "support/tracker_config.h"
+#include "tracking/drawn_fiducial.h"
 #include "tracking/fiducial_tracker.h"
 #include "tracking/frame_roi.h"
 #include "tracking/loss_detector.h"
@@ -109,11 +110,17 @@ class FiducialService {
       return;
     }
     templates_id_ = m.id;
+    drawn_.reset();
+    drawn_.setHomography(support::toMat3(m.h_pc));
+    templates_rect_ = support::toQuad(m.projector_rect);
     fiducial_prev_ = t->surface_corners;
+    fiducial_prev_drawn_ = templates_rect_;
     fiducial_seq_ = m.seq;
     if (m.resume && support::allFinite(support::toQuad(m.resume_fiducial_corners))) {
       // Restarted: go on from the last tracked pose, not the init marker's.
       fiducial_prev_ = support::toQuad(m.resume_fiducial_corners);
+      fiducial_prev_drawn_.reset();
+      if (const Quad d = support::toQuad(m.resume_projector_corners); support::allFinite(d)) fiducial_prev_drawn_ = d;
       fiducial_seq_ = m.resume_seq;
     }
     loss_.reset();
@@ -144,6 +151,7 @@ class FiducialService {
     lag_.started(f->exposure_utime, f->receive_utime, input_utime_);
     if (s.status == surface_t::STATUS_INIT_OK) {
       fiducial_prev_ = support::toQuad(s.corners);
+      fiducial_prev_drawn_ = templates_rect_;  // the first TRACK draws the fiducial at the templates' rectangle
       fiducial_seq_ = s.seq;
       loss_.reset();
       answer(s, f, fiducial_t::STATUS_SKIPPED, "initialised");
@@ -175,7 +183,11 @@ class FiducialService {
       answer(s, f, fiducial_t::STATUS_FRAME_DROPPED, "frame overwritten before it was read");
       return;
     }
-    const bool roi_ok = roi_.build(px, {&surface_now, &fiducial_prev_}, margin_);
+    // Drawn somewhere new (a controller back from a stall re-places the
+    // fiducial in one step): start where the drawn corners put it.
+    const Quad drawn = support::toQuad(f->projector_corners);
+    const Quad start = drawn_.start(drawn, fiducial_prev_, fiducial_prev_drawn_);
+    const bool roi_ok = roi_.build(px, {&surface_now, &start}, margin_);
     if (!inbox_.release(s.seq)) {
       answer(s, f, fiducial_t::STATUS_FRAME_DROPPED, "frame torn while read");
       return;
@@ -188,12 +200,18 @@ class FiducialService {
       answer(s, f, fiducial_t::STATUS_FRAME_DROPPED, support::kOutsideCropDetail);
       return;
     }
-    const esm::Result r = tracker_.track(roi_, support::polarityOf(f->pattern), surface_now, fiducial_prev_);
+    const esm::Result r = tracker_.track(roi_, support::polarityOf(f->pattern), surface_now, start);
     esm::Result sr;
     sr.status = s.converged ? esm::Status::kConverged : esm::Status::kMaxIterations;
     sr.corners = surface_now;
     sr.residual_rms = s.residual;
-    loss_.update(sr, r);
+    const bool as_drawn = r.ok() && drawn_.asDrawn(r.corners, drawn, DrawnFiducial::kAsDrawnPx);
+    loss_.update(sr, r, as_drawn);
+    // Only a fiducial that sits on the sheet teaches H_pc: a wrong fiducial
+    // lock must not become the reference it is judged by.
+    if (r.ok() && loss_.state() == TrackingState::kTracking &&
+        cornerRms(surface_now, r.corners) <= tcfg_.loss.max_disagreement_px)
+      drawn_.trusted(r.corners, drawn);
     msg_.iterations = static_cast<int16_t>(r.iterations);
     msg_.residual = static_cast<float>(r.residual_rms);
     msg_.converged = r.status == esm::Status::kConverged;
@@ -202,6 +220,7 @@ class FiducialService {
       return;
     }
     fiducial_prev_ = r.corners;
+    fiducial_prev_drawn_ = drawn;
     fiducial_seq_ = s.seq;
     support::fromQuad(r.corners, msg_.corners);
     ++tracked_;
@@ -266,6 +285,7 @@ class FiducialService {
   FrameRoi roi_;
   FiducialTracker tracker_;
   LossDetector loss_;
+  DrawnFiducial drawn_;  ///< H_pc of the sheet: where a fiducial drawn somewhere is seen
   fiducial_t msg_{};
   support::SurfacePairing pairing_;
   int64_t newest_frame_seq_ = -1;
@@ -273,6 +293,8 @@ class FiducialService {
   int margin_ = 24;
   int64_t templates_id_ = -1;
   Quad fiducial_prev_{};
+  std::optional<Quad> fiducial_prev_drawn_;  ///< projector px where fiducial_prev_ was drawn, if known
+  Quad templates_rect_{};       ///< the templates' projector rectangle
   int64_t fiducial_seq_ = -1;
   int64_t input_utime_ = 0, tracked_ = 0;
   TrackingState last_state_ = TrackingState::kTracking;

@@ -89,13 +89,18 @@ void SurfaceTrackerLogic::onFrameSuperseded(const frame_t& m, const Now& now) {
 
 void SurfaceTrackerLogic::onFiducial(const fiducial_t& m, const Now& now) {
   now_ = now;
-  if (m.status == fiducial_t::STATUS_TRACKED && m.templates_id == templates_id_ &&
-      chain_.fiducial(m.seq, support::toQuad(m.corners)) && m.tracking_state == fiducial_t::TRACKING_OK) {
+  const bool chained = m.status == fiducial_t::STATUS_TRACKED && m.templates_id == templates_id_ &&
+                       chain_.fiducial(m.seq, support::toQuad(m.corners));
+  if (chained) fiducial_drawn_ = support::toQuad(m.projector_corners);
+  if (chained && m.tracking_state == fiducial_t::TRACKING_OK) {
     // The last trusted fiducial, camera and projector: its H_pc places a
     // re-acquired surface's fiducial (computed then, not every frame).
     last_ok_fiducial_cam_ = chain_.fiducialPose();
     last_ok_fiducial_proj_ = support::toQuad(m.projector_corners);
     have_last_ok_fiducial_ = true;
+    if (cornerRms(last_ok_fiducial_cam_, support::toQuad(m.surface_corners)) <=
+        cfg_.tracking.loss.max_disagreement_px)
+      drawn_.trusted(last_ok_fiducial_cam_, last_ok_fiducial_proj_);
   }
   if (pending_ >= 0 && m.seq >= pending_ - 1) processTracking(pending_);
 }
@@ -135,10 +140,14 @@ void SurfaceTrackerLogic::onTemplates(const templates_t& m) {
   initialised_ = true;
   h_pc_templates_ = support::toMat3(m.h_pc);
   have_last_ok_fiducial_ = false;
+  drawn_.reset();
+  drawn_.setHomography(h_pc_templates_);
   setAnchor(*t);  // the same I+ whether these came from a full initialisation or a re-acquisition
   lock_.reset();
   init_next_ = 0;
   chain_.start(m.resume_seq, surface, fiducial);
+  fiducial_drawn_.reset();
+  if (const Quad d = support::toQuad(m.resume_projector_corners); support::allFinite(d)) fiducial_drawn_ = d;
   prediction_.reset();
   prediction_.tracked(m.resume_seq, surface);
   spdlog::info("surface_tracker: resumed from templates {} at the poses of frame {}", m.id, m.resume_seq);
@@ -201,10 +210,13 @@ void SurfaceTrackerLogic::handleInitFrame(const support::FrameMeta& f) {
   publishTemplates(f.seq, r, rect);
   h_pc_templates_ = r.H_pc;
   have_last_ok_fiducial_ = false;
+  drawn_.reset();
+  drawn_.setHomography(h_pc_templates_);
   setAnchor(r.templates);
   lock_.reset();
   initialised_ = true;
   chain_.start(f.seq, r.surface_corners);  // the fiducial will be drawn at the rectangle = these corners
+  fiducial_drawn_ = rect;
   prediction_.reset();
   prediction_.tracked(f.seq, r.surface_corners);
   spdlog::info("surface_tracker: initialised at frame {} after {} attempt(s) (templates {}; initialiser {:.1f} ms; "
@@ -285,11 +297,14 @@ bool SurfaceTrackerLogic::tryReacquire(const support::FrameMeta& f) {
   templates_id_ = t.id;
   templates_seq_ = f.seq;
   out_.templates(t);
+  drawn_.reset();
+  drawn_.setHomography(h_pc);
   lock_.reset();
   initialised_ = true;
   reacquire_ = false;
   init_next_ = 0;
   chain_.start(f.seq, r.corners);  // the fiducial is drawn onto these corners
+  fiducial_drawn_ = rect;
   stale_finds_ = 0;
   init_attempts_ = 0;
   spdlog::info("surface_tracker: re-acquired at frame {} {} (templates {}; {} inliers, ncc {:.2f}, {:.1f} ms, "
@@ -342,10 +357,13 @@ void SurfaceTrackerLogic::processTracking(int64_t seq) {
     return;
   }
   // The first frame after a re-acquisition that searched several WHITE
-  // frames starts where the sheet's speed since then puts it.
+  // frames, or after frames that never came (a stalled capture), starts
+  // where the sheet's speed since then puts it.
   Quad surface_prev = chain_.surface();
-  if (chain_.trackedSeq() < 0 && prediction_.hasVelocity()) surface_prev = prediction_.starts(seq).front();
-  const Quad fiducial_prev = chain_.fiducialPose();
+  if ((chain_.trackedSeq() < 0 || seq - chain_.trackedSeq() > kGapFrames) && prediction_.hasVelocity())
+    surface_prev = prediction_.starts(seq).front();
+  // The fiducial where this frame drew it, when that is somewhere new.
+  const Quad fiducial_prev = drawn_.start(support::toQuad(f->projector_corners), chain_.fiducialPose(), fiducial_drawn_);
   const bool roi_ok = roi_.build(px, {&surface_prev, &fiducial_prev}, cfg_.roi_margin_px);
   const bool intact = inbox_.release(seq);
   if (!intact) {

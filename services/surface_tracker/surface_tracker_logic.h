@@ -23,7 +23,10 @@
 //     with reacquired = true, STATUS_INIT_OK, tracking from the next frame.
 //   TRACKING: ESM on the fiducial frames (F / ~F) from the SurfaceChain
 //     (tracking/surface_chain.h), whose fiducial pose comes from
-//     STICKIES_FIDUCIAL of the current templates. A frame right after one
+//     STICKIES_FIDUCIAL of the current templates; a fiducial drawn somewhere
+//     new in this frame starts where its drawn corners put it
+//     (tracking/drawn_fiducial.h), and the first frame after a gap of more
+//     than kGapFrames starts where the sheet's speed puts the surface. A frame right after one
 //     this tracker tracked waits for that frame's fiducial (at most
 //     wait_fiducial_ms, 0 = never; a newer frame ends the wait). Skipped
 //     (STATUS_SKIPPED): frames that are not fiducial frames, and frames whose
@@ -48,6 +51,7 @@
 #include "stickies/templates_t.hpp"
 #include "stickies/tracking_status_t.hpp"
 #include "support/frame_inbox.h"
+#include "tracking/drawn_fiducial.h"
 #include "tracking/frame_roi.h"
 #include "tracking/initialiser.h"
 #include "tracking/lock_check.h"
@@ -187,6 +191,11 @@ class SurfaceTrackerLogic {
   Mat3 h_pc_templates_ = Mat3::Identity();  ///< H_pc of the templates in use (init or resume)
   Quad last_ok_fiducial_cam_{}, last_ok_fiducial_proj_{};  ///< the last trusted fiducial of these templates
   bool have_last_ok_fiducial_ = false;
+  DrawnFiducial drawn_;  ///< where a fiducial drawn somewhere is seen (H_pc of the trusted fiducials)
+  std::optional<Quad> fiducial_drawn_;  ///< projector px where the chain's fiducial pose was drawn, if known
+  /// More frames than this since the last tracked one (frames that never
+  /// came: a stalled or restarted capture) is a gap the sheet moved across.
+  static constexpr int64_t kGapFrames = 2;
   bool reacquire_ = false;  ///< the current request asks for a re-acquisition first
   int64_t reacquired_ = 0, reacquire_misses_ = 0, reacquired_near_ = 0, stale_finds_total_ = 0;
   static constexpr int kMaxStaleFinds = 3;

@@ -57,3 +57,33 @@ TEST(LossDetector, ImmediateAndPersistentLoss) {
     EXPECT_EQ(d.reason(), LossReason::kDiverged);
   }
 }
+
+TEST(LossDetector, AFiducialDrawnOffTheSheetIsNoLoss) {
+  // A stalled controller leaves the fiducial where it was drawn while the
+  // sheet moves on: both trackers hold, the fiducial is where it was drawn.
+  LossConfig cfg;
+  cfg.frames = 3;
+  const Quad fid = rectQuad(200, 200, 120, 120);
+  LossDetector d(cfg);
+  for (int i = 1; i <= 10; ++i) {
+    const Quad sheet = rectQuad(200 + 4.0 * i, 200, 120, 120);  // 40 px away at the end
+    EXPECT_EQ(d.update(good(sheet), good(fid), /*fiducial_as_drawn=*/true), TrackingState::kTracking) << i;
+  }
+  EXPECT_EQ(d.drawnOffSheet(), 7);  // frames 4..10 disagree by more than 12 px
+  // The same disagreement with the fiducial not where it was drawn is a loss.
+  const Quad far = rectQuad(240, 200, 120, 120);
+  d.update(good(far), good(fid));
+  d.update(good(far), good(fid));
+  EXPECT_EQ(d.update(good(far), good(fid)), TrackingState::kLost);
+  EXPECT_EQ(d.reason(), LossReason::kDisagreement);
+}
+
+TEST(LossDetector, TheDrawnFiducialExcusesOnlyADisagreement) {
+  LossConfig cfg;
+  cfg.frames = 2;
+  const Quad q = rectQuad(200, 200, 120, 120);
+  LossDetector d(cfg);
+  d.update(good(q, 100.0), good(q), true);
+  EXPECT_EQ(d.update(good(q, 100.0), good(q), true), TrackingState::kLost);
+  EXPECT_EQ(d.reason(), LossReason::kResidual);
+}

@@ -388,9 +388,43 @@ TEST(SurfaceTrackerLogic, AStaleFindIsSearchedAgainInTheNextWhiteFrames) {
   spec.light = Light::kFiducial;
   spec.polarity = Polarity::kF;
   spec.noise_seed = 48;
-  logic.onFrame(inlineFrame(48, kF, testing::renderScene(scene.texture, spec), 43, scene.rect), 0, Now{});
+  logic.onFrame(inlineFrame(48, kF, testing::renderScene(scene.texture, spec), 43,
+                            support::toQuad(out.sent[1].projector_rect)), 0, Now{});
   EXPECT_EQ(out.surfaces.back().status, kTracked) << out.surfaces.back().detail;
   EXPECT_LT(cornerRms(support::toQuad(out.surfaces.back().corners), at(48).surface), 1.0);
+}
+
+TEST(SurfaceTrackerLogic, AFrameAfterAGapStartsWhereTheSheetsSpeedPutsIt) {
+  // A stalled capture: frames 20-33 never come while the sheet moves on at
+  // 3 px per frame. Frame 34 starts where the speed tracked before puts the
+  // sheet (45 px from the last tracked pose, outside ESM's basin).
+  Scene scene;
+  SurfaceTrackerConfig c = Tracker::config();
+  c.wait_fiducial_ms = 0;
+  Tracker t(c);
+  ASSERT_TRUE(t.init(scene, 10));
+  auto frameAt = [&](int64_t seq) {
+    testing::SceneSpec spec;
+    spec.surface = rectQuad(230 + 3.0 * static_cast<double>(seq - 14), 150, 180, 180);
+    spec.fiducial = scene.surface;  // drawn where it was (the controller holds)
+    spec.light = Light::kFiducial;
+    spec.polarity = seq % 2 == 0 ? Polarity::kF : Polarity::kNotF;
+    spec.noise_seed = static_cast<uint64_t>(seq);
+    return std::make_pair(inlineFrame(seq, seq % 2 == 0 ? kF : kNotF, testing::renderScene(scene.texture, spec), 13,
+                                      scene.rect), spec.surface);
+  };
+  for (int64_t seq = 14; seq < 20; ++seq) {
+    const auto [f, truth] = frameAt(seq);
+    t.frame(f);
+    ASSERT_EQ(t.last().status, kTracked) << seq << ": " << t.last().detail;
+    EXPECT_LT(cornerRms(support::toQuad(t.last().corners), truth), 1.0) << seq;
+  }
+  // From the last pose this frame locks 45 px off; the 1.4 px left is the
+  // held fiducial, 60 px off the sheet by now, not the start.
+  const auto [f, truth] = frameAt(34);
+  t.frame(f);
+  ASSERT_EQ(t.last().status, kTracked) << t.last().detail;
+  EXPECT_LT(cornerRms(support::toQuad(t.last().corners), truth), 2.0);
 }
 
 TEST(SurfaceTrackerLogic, NoReacquisitionBeforeAFullInitialisation) {
