@@ -5,6 +5,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "stickies/tracking_status_t.hpp"
 #include "support/clock.h"
 #include "support/convert.h"
 #include "support/projector_geometry.h"
@@ -67,6 +68,12 @@ ReinitDriver::ReinitDriver(const ReinitSettings& s, support::LcmEndpoint& lcm, c
     act(machine_.onUserRequest(last_time_s_, m.source.empty() ? "user" : m.source));
     logChange();
   });
+  // A tracker that says LOST for its templates (the surface tracker after a
+  // wrong lock answers untracked until new templates): a loss at the next
+  // fiducial answer, not after lost_after_frames of them.
+  lcm_.subscribe<tracking_status_t>(ch_.tracking_status, [this](const tracking_status_t& m, int64_t) {
+    if (m.state == tracking_status_t::STATE_LOST && m.templates_id >= 0) lost_templates_id_ = m.templates_id;
+  });
 }
 
 void ReinitDriver::takeOver(const std::string& why) {
@@ -101,7 +108,8 @@ void ReinitDriver::onFiducial(const fiducial_t& f) {
     case fiducial_t::STATUS_NO_SURFACE: r.kind = Kind::kUntracked; break;
     default: r.kind = Kind::kNeutral; break;  // skipped (not a fiducial frame), dropped by the transport
   }
-  r.detector_lost = f.tracking_state == fiducial_t::TRACKING_LOST;
+  r.detector_lost = f.tracking_state == fiducial_t::TRACKING_LOST ||
+                    (lost_templates_id_ >= 0 && f.templates_id == lost_templates_id_);
   r.suspect = f.tracking_state != fiducial_t::TRACKING_OK;
   r.templates_id = f.templates_id;
   r.projector_corners = support::toQuad(f.projector_corners);

@@ -86,6 +86,7 @@ class ReinitDriver {
   double last_time_s_ = 0;
   bool active_;
   bool first_tracked_logged_ = false;  ///< this tracking phase's first tracked frame was logged
+  int64_t lost_templates_id_ = -1;     ///< templates a tracker's STICKIES_TRACKING_STATUS called LOST
 };
 
 }  // namespace stickies::supervisor

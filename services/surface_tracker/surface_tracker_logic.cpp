@@ -430,10 +430,15 @@ void SurfaceTrackerLogic::answer(int64_t seq, int64_t exposure_utime, int8_t sta
   out_.surface(msg_);
   ++progress_;
   last_seq_ = seq;
-  const int8_t state = initialised_ ? tracking_status_t::STATE_TRACKING : tracking_status_t::STATE_INIT;
+  // A wrong lock is LOST at once (the supervisor re-acquires from the next
+  // fiducial answer, not after lost_after_frames untracked ones).
+  const bool wrong = initialised_ && lock_.verdict() == LockVerdict::kWrong;
+  const int8_t state = !initialised_ ? tracking_status_t::STATE_INIT
+                       : wrong       ? tracking_status_t::STATE_LOST
+                                     : tracking_status_t::STATE_TRACKING;
   if (state != status_.state) status_changed_ = true;
   status_.state = state;
-  status_.reason = status == surface_t::STATUS_INIT_FAILED ? detail : std::string();
+  status_.reason = status == surface_t::STATUS_INIT_FAILED ? detail : wrong ? std::string("wrong lock") : std::string();
 }
 
 tracking_status_t SurfaceTrackerLogic::status() const {

@@ -36,7 +36,8 @@
 //     finite: STATUS_FAILED, the chain keeps its last poses. A lock whose
 //     patch does not correlate with the template for tracking.lock.frames
 //     frames (tracking/lock_check.h) is a wrong lock: STATUS_FAILED until
-//     new templates or a resume, so the supervisor sees a loss.
+//     new templates or a resume, and status() LOST ("wrong lock"), so the
+//     supervisor sees a loss at once.
 //   RESUME: templates republished with resume = true (after a restart) and
 //     finite poses make an uninitialised tracker track at once.
 // Nothing non-finite ever enters the chain or a TRACKED answer.

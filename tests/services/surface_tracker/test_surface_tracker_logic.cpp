@@ -260,6 +260,12 @@ TEST(SurfaceTrackerLogic, AWrongLockIsAnsweredUntrackedUntilNewTemplates) {
   ASSERT_GE(first_wrong, 22);
   EXPECT_LE(first_wrong, 23);
   EXPECT_EQ(t.logic.wrongLocks(), 1);
+  // The status says LOST at once, with these templates, so the supervisor
+  // need not count untracked frames.
+  EXPECT_EQ(t.logic.status().state, int8_t{tracking_status_t::STATE_LOST});
+  EXPECT_EQ(t.logic.status().reason, "wrong lock");
+  EXPECT_EQ(t.logic.status().templates_id, t.logic.templatesId());
+  EXPECT_TRUE(t.logic.takeStatusChange());
   // Even the right sheet again stays untracked: the templates are not trusted.
   t.frame(scene.fiducialFrame(30, 29));
   EXPECT_EQ(t.last().status, kFailed);
@@ -268,6 +274,7 @@ TEST(SurfaceTrackerLogic, AWrongLockIsAnsweredUntrackedUntilNewTemplates) {
   ASSERT_TRUE(t.init(scene, 31));
   t.frame(scene.fiducialFrame(35, 34));
   EXPECT_EQ(t.last().status, kTracked) << t.last().detail;
+  EXPECT_EQ(t.logic.status().state, int8_t{tracking_status_t::STATE_TRACKING});
 }
 
 TEST(SurfaceTrackerLogic, RepeatedAndOlderInitRequestsAreIgnored) {
