@@ -66,7 +66,10 @@ class ReinitDriver {
 
   const supervision::ReinitMachine& machine() const { return machine_; }
   /// The supervisor's one subscription to each channel feeds these (the
-  /// resume keeper reads the same messages: decoded once for both).
+  /// resume keeper reads the same messages: decoded once for both). A
+  /// fiducial answer of templates some tracker's STICKIES_TRACKING_STATUS
+  /// called LOST (the surface tracker's wrong lock) is reported to the
+  /// machine as the loss detector's LOST.
   void onFiducial(const fiducial_t& f);
   void onTemplates(const templates_t& m);
   /// One line for the console and the status message.
