@@ -66,7 +66,10 @@ class ReinitDriver {
 
   const supervision::ReinitMachine& machine() const { return machine_; }
   /// The supervisor's one subscription to each channel feeds these (the
-  /// resume keeper reads the same messages: decoded once for both).
+  /// resume keeper reads the same messages: decoded once for both). A
+  /// fiducial answer of templates some tracker's STICKIES_TRACKING_STATUS
+  /// called LOST (the surface tracker's wrong lock) is reported to the
+  /// machine as the loss detector's LOST.
   void onFiducial(const fiducial_t& f);
   void onTemplates(const templates_t& m);
   /// One line for the console and the status message.
@@ -86,6 +89,7 @@ class ReinitDriver {
   double last_time_s_ = 0;
   bool active_;
   bool first_tracked_logged_ = false;  ///< this tracking phase's first tracked frame was logged
+  int64_t lost_templates_id_ = -1;     ///< templates a tracker's STICKIES_TRACKING_STATUS called LOST
 };
 
 }  // namespace stickies::supervisor

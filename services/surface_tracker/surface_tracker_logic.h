@@ -23,7 +23,10 @@
 //     with reacquired = true, STATUS_INIT_OK, tracking from the next frame.
 //   TRACKING: ESM on the fiducial frames (F / ~F) from the SurfaceChain
 //     (tracking/surface_chain.h), whose fiducial pose comes from
-//     STICKIES_FIDUCIAL of the current templates. A frame right after one
+//     STICKIES_FIDUCIAL of the current templates; a fiducial drawn somewhere
+//     new in this frame starts where its drawn corners put it
+//     (tracking/drawn_fiducial.h), and the first frame after a gap of more
+//     than kGapFrames starts where the sheet's speed puts the surface. A frame right after one
 //     this tracker tracked waits for that frame's fiducial (at most
 //     wait_fiducial_ms, 0 = never; a newer frame ends the wait). Skipped
 //     (STATUS_SKIPPED): frames that are not fiducial frames, and frames whose
@@ -33,7 +36,8 @@
 //     finite: STATUS_FAILED, the chain keeps its last poses. A lock whose
 //     patch does not correlate with the template for tracking.lock.frames
 //     frames (tracking/lock_check.h) is a wrong lock: STATUS_FAILED until
-//     new templates or a resume, so the supervisor sees a loss.
+//     new templates or a resume, and status() LOST ("wrong lock"), so the
+//     supervisor sees a loss at once.
 //   RESUME: templates republished with resume = true (after a restart) and
 //     finite poses make an uninitialised tracker track at once.
 // Nothing non-finite ever enters the chain or a TRACKED answer.
@@ -48,6 +52,7 @@
 #include "stickies/templates_t.hpp"
 #include "stickies/tracking_status_t.hpp"
 #include "support/frame_inbox.h"
+#include "tracking/drawn_fiducial.h"
 #include "tracking/frame_roi.h"
 #include "tracking/initialiser.h"
 #include "tracking/lock_check.h"
@@ -187,6 +192,11 @@ class SurfaceTrackerLogic {
   Mat3 h_pc_templates_ = Mat3::Identity();  ///< H_pc of the templates in use (init or resume)
   Quad last_ok_fiducial_cam_{}, last_ok_fiducial_proj_{};  ///< the last trusted fiducial of these templates
   bool have_last_ok_fiducial_ = false;
+  DrawnFiducial drawn_;  ///< where a fiducial drawn somewhere is seen (H_pc of the trusted fiducials)
+  std::optional<Quad> fiducial_drawn_;  ///< projector px where the chain's fiducial pose was drawn, if known
+  /// More frames than this since the last tracked one (frames that never
+  /// came: a stalled or restarted capture) is a gap the sheet moved across.
+  static constexpr int64_t kGapFrames = 2;
   bool reacquire_ = false;  ///< the current request asks for a re-acquisition first
   int64_t reacquired_ = 0, reacquire_misses_ = 0, reacquired_near_ = 0, stale_finds_total_ = 0;
   static constexpr int kMaxStaleFinds = 3;
