@@ -79,7 +79,7 @@ add_library(stickies_rig STATIC
   rig/pose.cpp rig/camera_model.cpp rig/plane.cpp rig/trajectory.cpp rig/scene.cpp
   rig/render_kernels.cpp rig/renderer.cpp rig/patterns.cpp rig/pattern_canvas.cpp
   rig/rig_config.cpp rig/projector_timeline.cpp rig/shown_alignment.cpp rig/content.cpp
-  rig/truth_anchor.cpp rig/command_intake.cpp rig/lockstep_clock.cpp rig/realtime_clock.cpp
+  rig/truth_anchor.cpp rig/command_intake.cpp rig/lockstep_clock.cpp rig/lockstep_outage.cpp rig/realtime_clock.cpp
   eval/protocol.cpp eval/report.cpp
   display/projector_picture.cpp display/display_sequence.cpp display/window_placement.cpp
 )

@@ -92,7 +92,7 @@ gtest_discover_tests(stickies-endpoint-tests DISCOVERY_TIMEOUT 60 PROPERTIES LAB
 
 # The virtual rig (common/rig): models, homographies, trajectories, renderer, config.
 add_executable(stickies-rig-tests common/rig/test_rig.cpp common/rig/test_render_fast_paths.cpp common/rig/test_rig_truth_anchor.cpp
-               common/rig/test_rig_clocks.cpp common/rig/test_rig_command_intake.cpp
+               common/rig/test_rig_clocks.cpp common/rig/test_rig_command_intake.cpp common/rig/test_rig_lockstep_outage.cpp
                common/rig/test_observer_pattern.cpp)
 target_link_libraries(stickies-rig-tests PRIVATE stickies_test_support GTest::gtest_main)
 target_compile_definitions(stickies-rig-tests PRIVATE STICKIES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -387,6 +387,46 @@ stickies_recover_test(reinit_failed_circle4 57 --event leave --circle-hz 4 --awa
 # surface tracker's case promotes the rest_for_one chain after it too.
 stickies_loop_test(standby_takeover takeover 54 --victim controller --duration-s 4)
 stickies_loop_test(standby_takeover_surface takeover 55 --victim surface_tracker --duration-s 4)
+
+# A pipeline service away while the sheet moves on the 4 Hz circle
+# (rig.outage, common/rig/lockstep_outage.h): frozen before frame 400, the
+# sheet moves on for D frames, then it is killed and the supervisor promotes
+# its spare (resume) with the simulated clock stopped. D is the takeover
+# measured in real time (scripts/faults --motion circular, 2026-12-22, load
+# 5-11): kill -9 -> running again 25-31 ms (D = 12 frames, 30 ms); SIGSTOP
+# -> detected and running again 54-58 ms for the trackers (D = 24, 60 ms).
+# Every frame from the event on is checked. The goals (docs/supervision.md,
+# "Outages in lock-step"): aligned again <= 20 frames (50 ms) after a kill,
+# <= 40 (100 ms) after a SIGSTOP, <= 4 misaligned content frames, no init
+# pattern. Measured 2026-12-22 (deterministic: the same every run) and
+# bounded at that figure (+2 frames for the alignment, +1 misaligned frame);
+# the tests labelled goal_unmet hold the honest bound, not the goal:
+#   case           aligned after  misaligned  init frames (markers)
+#   kill9 capture      38             8          2 (0)   WHITE, BLACK: re-acquired
+#   kill9 surface      37             8          2 (0)
+#   kill9 fiducial     26            11          0
+#   kill9 controller   19             8          0        (alignment goal met)
+#   kill9 projector    31             8          6 (2)   resume failed: a full init cycle
+#   stop surface       44             8          2 (0)
+#   stop fiducial      53             9          0
+# The misaligned frames are the stale content the device keeps showing
+# while no command comes, until its own dead-man hides it after
+# rig.device_hide_after_ms (20 ms = 8 frames, run on the simulated clock in an
+# outage); the projector's 10 ms hide runs in real time only.
+function(stickies_outage_test name instance victim frames aligned shown init markers)
+  add_test(NAME loop.${name}
+           COMMAND stickies-loop-run outage ${STICKIES_LOOP_ARGS} --name ${name} --instance ${instance} --duration-s 1.5
+                   --victim ${victim} --at-frame 400 --outage-frames ${frames} --max-aligned-after-frames ${aligned}
+                   --max-shown-from-event ${shown} --max-init-frames ${init} --max-marker-frames ${markers})
+  set_tests_properties(loop.${name} PROPERTIES LABELS "${ARGN}" TIMEOUT 240 RUN_SERIAL TRUE)
+endfunction()
+stickies_outage_test(outage_kill9_capture 59 capture 12 40 9 2 0 loop goal_unmet)
+stickies_outage_test(outage_kill9_surface_tracker 60 surface_tracker 12 39 9 2 0 loop goal_unmet)
+stickies_outage_test(outage_kill9_fiducial_tracker 61 fiducial_tracker 12 28 12 0 0 loop goal_unmet)
+stickies_outage_test(outage_kill9_controller 62 controller 12 20 9 0 0 loop goal_unmet)
+stickies_outage_test(outage_kill9_projector 63 projector 12 33 9 6 2 loop goal_unmet)
+stickies_outage_test(outage_stop_surface_tracker 64 surface_tracker 24 46 9 2 0 loop goal_unmet)
+stickies_outage_test(outage_stop_fiducial_tracker 66 fiducial_tracker 24 55 10 0 0 loop goal_unmet)
 
 # The supervisor with fake children (label "supervisor"): tests/services/supervisor.
 add_subdirectory(services/supervisor)

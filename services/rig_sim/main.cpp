@@ -11,8 +11,12 @@
 // header: when a frame may render (rig/lockstep_clock.h,
 // rig/realtime_clock.h), when a command takes effect and the device's
 // dead-man (rig/command_intake.h), what is shown (rig/projector_timeline.h)
-// and the sheet points the truth is measured on (rig/truth_anchor.h). This
-// file wires them to LCM, the frame ring and the wall clock.
+// and the sheet points the truth is measured on (rig/truth_anchor.h), a
+// service's outage on the simulated clock (rig/lockstep_outage.h). This
+// file wires them to LCM, the frame ring, the wall clock and, for an
+// outage, the victim's signals.
+#include <signal.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -27,6 +31,7 @@
 #include "rig_messages.h"
 #include "rig/command_intake.h"
 #include "rig/lockstep_clock.h"
+#include "rig/lockstep_outage.h"
 #include "rig/pattern_canvas.h"
 #include "rig/projector_timeline.h"
 #include "rig/realtime_clock.h"
@@ -34,10 +39,12 @@
 #include "rig/shown_alignment.h"
 #include "rig/truth_anchor.h"
 #include "sim_config.h"
+#include "stickies/fiducial_t.hpp"
 #include "stickies/frame_t.hpp"
 #include "stickies/heartbeat_t.hpp"
 #include "stickies/projector_cmd_t.hpp"
 #include "stickies/run_t.hpp"
+#include "stickies/surface_t.hpp"
 #include "stickies/templates_t.hpp"
 #include "stickies/truth_t.hpp"
 #include "support/clock.h"
@@ -105,6 +112,7 @@ class RigProcess {
         timeline_(sc_.latency_frames),
         shown_(sc_.binary_per_camera, sc_.camera_fps, sc_.hold_s),
         lockstep_(sc_.latency_frames, sc_.lockstep_timeout_ms),
+        outage_(sc_.outage),
         realtime_(sc_.camera_fps, sc_.latency_frames, sc_.device_latency_us, sc_.observer_every),
         intake_(sc_.device_hide_after_ms),
         observer_(root_, sc_, tracking_.surface.layout, scene_),
@@ -123,9 +131,10 @@ class RigProcess {
     lcm_.subscribe<projector_cmd_t>(ch_.sim_projector, [this](const projector_cmd_t& m, int64_t recv_utime) {
       onProjector(m, recv_utime);
     });
-    lcm_.subscribe<heartbeat_t>(ch_.heartbeat, [this](const heartbeat_t& m, int64_t) { seen_.insert(m.service); });
+    lcm_.subscribe<heartbeat_t>(ch_.heartbeat, [this](const heartbeat_t& m, int64_t) { onHeartbeat(m); });
     lcm_.subscribe<templates_t>(ch_.templates, [this](const templates_t& m, int64_t) { onTemplates(m); });
     shown_ended_.reserve(static_cast<size_t>(sc_.binary_per_camera));  // at most one per binary frame
+    if (outage_.enabled()) subscribePacing();
   }
 
   int run() {
@@ -138,7 +147,7 @@ class RigProcess {
     int64_t t = 0;
     for (; t < frames && !ctx_.stopRequested(); ++t) {
       if (sc_.loop == LoopMode::kLockstep) {
-        gate(t);
+        stepLockstep(t);
       } else {
         waitUntil(lcm_, realtime_.dueUs(t));
         if (intake_.checkDeadman(support::monoUs(), t, timeline_) && intake_.deviceHidden() <= 10)
@@ -163,6 +172,9 @@ class RigProcess {
     spdlog::info("rig_sim: done, {} frames, {} commands received, {} timed out, observer view deferred {} times, "
                  "content hidden by the device {} times", t, timeline_.received(), timeline_.timedOut(),
                  realtime_.observerDeferred(), intake_.deviceHidden());
+    if (outage_.enabled())
+      spdlog::info("rig_sim: outage: {} late command(s) answering its frames dropped, {} replacement(s) heard within it",
+                   outage_late_, outage_.earlyReplacements());
     return 0;
   }
 
@@ -193,6 +205,122 @@ class RigProcess {
     }
   }
 
+  /// Lock-step: the usual gate, or the outage's schedule (rig/lockstep_outage.h).
+  void stepLockstep(int64_t t) {
+    switch (outage_.phase(t)) {
+      case rig::LockstepOutage::Phase::kNormal: gate(t); break;
+      case rig::LockstepOutage::Phase::kFreeze: freezeVictim(t); break;
+      case rig::LockstepOutage::Phase::kOutage: waitForPacing(t, sc_.lockstep_timeout_ms); break;
+      case rig::LockstepOutage::Phase::kTakeover:
+        takeOver(t);
+        gate(t);
+        break;
+    }
+    // With an outage the device's dead-man runs on the simulated clock: the
+    // outage's frames pass in no wall time, and a board hides content after
+    // its silence in the world's time.
+    if (outage_.enabled() && intake_.checkDeadman(simUs(t), t, timeline_))
+      spdlog::info("rig_sim: frame {}: no projector command for {} ms (simulated): the device hides the content", t,
+                   sc_.device_hide_after_ms);
+  }
+
+  int64_t simUs(int64_t frame) const { return std::llround(static_cast<double>(frame) / sc_.camera_fps * 1e6); }
+
+  void onHeartbeat(const heartbeat_t& m) {
+    seen_.insert(m.service);
+    if (!outage_.enabled() || m.service != outage_.config().service) return;
+    if (outage_.onVictimHeartbeat(m.pid))
+      spdlog::error("rig_sim: outage: {} pid {} heard while pid {} is frozen: replaced within the outage (the "
+                    "supervisor's hang rules must be off), this run is not deterministic",
+                    m.service, m.pid, outage_.frozenPid());
+    victim_pid_ = m.pid;
+  }
+
+  /// The answers of the stage before the victim (their seqs pace the outage's frames).
+  void subscribePacing() {
+    const std::optional<rig::PipelineStage> s = outage_.pacingStage();
+    if (!s) return;
+    auto seen = [this](int64_t seq) { pacing_seq_ = std::max(pacing_seq_, seq); };
+    switch (*s) {
+      case rig::PipelineStage::kCapture:
+        lcm_.subscribe<frame_t>(ch_.frame, [seen](const frame_t& m, int64_t) { seen(m.seq); });
+        break;
+      case rig::PipelineStage::kSurfaceTracker:
+        lcm_.subscribe<surface_t>(ch_.surface, [seen](const surface_t& m, int64_t) { seen(m.seq); });
+        break;
+      case rig::PipelineStage::kFiducialTracker:
+        lcm_.subscribe<fiducial_t>(ch_.fiducial, [seen](const fiducial_t& m, int64_t) { seen(m.seq); });
+        break;
+      case rig::PipelineStage::kController:
+        lcm_.subscribe<projector_cmd_t>(ch_.projector_cmd, [seen](const projector_cmd_t& m, int64_t) { seen(m.seq); });
+        break;
+      case rig::PipelineStage::kProjector: break;  // the victim's upstream is never the last stage
+    }
+  }
+
+  /// Dispatches LCM (heartbeat ticking) until `done` or `wait_ms` of wall time; false on the timeout.
+  template <class Done>
+  bool waitFor(Done done, double wait_ms) {
+    const int64_t deadline = support::monoUs() + static_cast<int64_t>(wait_ms * 1000.0);
+    while (!done()) {
+      if (ctx_.stopRequested() || support::monoUs() >= deadline) return false;
+      heartbeat_.tick(camera_out_.progress(), camera_out_.lastSeq());
+      lcm_.handle(5);
+    }
+    return true;
+  }
+
+  /// kFreeze: the pipeline idle after frame t-1 (every command up to seq
+  /// t-1: the gate of frame t+1), then the victim stopped.
+  void freezeVictim(int64_t t) {
+    gate(t + 1);
+    const std::string& name = outage_.config().service;
+    if (victim_pid_ <= 0 || ::kill(victim_pid_, SIGSTOP) != 0) {
+      spdlog::error("rig_sim: outage: cannot stop {} (pid {} from its heartbeats): no outage", name, victim_pid_);
+      return;
+    }
+    outage_.frozen(victim_pid_);
+    spdlog::info("rig_sim: outage: {} (pid {}) frozen before frame {}; away for {} frames ({:.1f} ms simulated)",
+                 name, victim_pid_, t, outage_.config().frames, 1e3 * outage_.config().frames / sc_.camera_fps);
+    waitForPacing(t, sc_.lockstep_timeout_ms);
+  }
+
+  /// kOutage: no command gate; the victim's upstream has answered frame pacingSeq(t).
+  void waitForPacing(int64_t t, double wait_ms) {
+    if (!outage_.pacingStage()) return;
+    const int64_t need = outage_.pacingSeq(t);
+    if (!waitFor([&] { return pacing_seq_ >= need; }, wait_ms))
+      spdlog::warn("rig_sim: outage: frame {}: {} did not answer frame {} within {} ms", t,
+                   rig::serviceName(*outage_.pacingStage()), need, wait_ms);
+  }
+
+  /// kTakeover: the last outage frame answered upstream (the surface
+  /// tracker may hold it for its fiducial wait), the victim killed, the
+  /// supervisor's replacement listening and its resume state sent, with the
+  /// simulated clock stopped; the commands that cannot come given up.
+  void takeOver(int64_t t) {
+    if (outage_.frozenPid() <= 0) return;  // the freeze failed: nothing to take over
+    waitForPacing(t, 1e3 * sc_.start_timeout_s);
+    const std::string& name = outage_.config().service;
+    outage_.takeoverBegun();
+    resume_seen_ = false;
+    ::kill(outage_.frozenPid(), SIGKILL);
+    const int64_t t0 = support::monoUs();
+    const bool back = waitFor([&] { return victim_pid_ != outage_.frozenPid() && victim_pid_ > 0; },
+                              1e3 * sc_.start_timeout_s);
+    const bool resumed = back && waitFor([&] { return resume_seen_; }, 2000.0);
+    // The resume templates reach the other peers on their own sockets: a moment for them to arrive.
+    waitFor([] { return false; }, 100.0);
+    // Every seq up to t-1 went to the frozen victim or through it: none of them can come.
+    int64_t through = t;
+    while (timeline_.dueSeq(through + 1) <= t - 1) ++through;
+    const int missing = timeline_.markTimedOut(through);
+    spdlog::info("rig_sim: outage: {} killed before frame {}; {} (pid {}) {:.1f} ms (wall) later, resume {}; {} "
+                 "command(s) of the outage given up",
+                 name, t, back ? "replaced" : "NOT replaced", victim_pid_, (support::monoUs() - t0) / 1e3,
+                 resumed ? "sent" : "not heard", missing);
+  }
+
   /// Lock-step: waits (dispatching LCM) until frame t may render.
   void gate(int64_t t) {
     for (;;) {
@@ -221,15 +349,21 @@ class RigProcess {
   /// there, not from this call: while the rig draws an observer view (~3 ms)
   /// the device would still have received the command.
   void onProjector(const projector_cmd_t& m, int64_t recv_utime) {
+    if (outage_.answersOutageFrame(m.seq)) {
+      ++outage_late_;
+      return;
+    }
     const int64_t now = support::monoUs();
     const int64_t queued = support::nowUtime() - recv_utime;
     const int64_t arrived = recv_utime > 0 && queued > 0 ? now - queued : now;
     const double loop_effective = sc_.loop == LoopMode::kLockstep ? lockstep_.effectiveFrame(m.seq)
                                                                    : realtime_.effectiveFrame(m.seq, arrived);
-    intake_.take(toCommand(m), now, next_frame_, loop_effective, timeline_);
+    // An outage's dead-man counts the silence on the simulated clock (stepLockstep).
+    intake_.take(toCommand(m), outage_.enabled() ? simUs(next_frame_) : now, next_frame_, loop_effective, timeline_);
   }
 
   void onTemplates(const templates_t& m) {
+    if (m.resume) resume_seen_ = true;
     if (anchor_.onTemplates(templatesKind(m), m.seq) == rig::TruthAnchor::Outcome::kNoArucoFrame)
       spdlog::warn("rig_sim: templates {} of frame {}: no ARUCO frame recorded just before it; truth keeps the old "
                    "anchor", m.id, m.seq);
@@ -322,6 +456,7 @@ class RigProcess {
   rig::ShownAlignment shown_;                    ///< the alignment over every binary frame of the display
   std::vector<rig::ShownInterval> shown_ended_;  ///< display intervals that ended since the last exposure
   rig::LockstepClock lockstep_;
+  rig::LockstepOutage outage_;
   rig::RealtimeClock realtime_;
   rig::CommandIntake intake_;
   rig::TruthAnchor anchor_;
@@ -340,6 +475,10 @@ class RigProcess {
   truth_t truth_;
   std::set<std::string> seen_;
   int64_t next_frame_ = 0;
+  int32_t victim_pid_ = 0;    ///< outage: the victim's pid from its latest heartbeat
+  int64_t pacing_seq_ = -1;   ///< outage: the newest seq the victim's upstream stage answered
+  bool resume_seen_ = false;  ///< outage: templates with resume = true heard since the takeover began
+  int64_t outage_late_ = 0;   ///< outage: commands answering the outage's frames, dropped
   int timed_out_logged_ = 0;
   bool observer_due_ = false;  ///< an observer view is owed (real time: deferred while frames are due)
 };

@@ -71,7 +71,7 @@ SimConfig parseSimConfig(Config& root) {
   const Config rig = root.sectionOr("rig");
   rig.rejectUnknown({"camera", "projector", "plane", "render",  // the rig model (common/rig/rig_config.h)
                      "clock", "camera_fps", "binary_per_camera", "latency_frames", "device_latency_us", "device_hide_after_ms",
-                     "lockstep_timeout_ms", "start_timeout_s", "wait_for", "camera_ring", "ring_slots",
+                     "lockstep_timeout_ms", "outage", "start_timeout_s", "wait_for", "camera_ring", "ring_slots",
                      "observer_every", "hold_s", "observer_gain", "observer_ambient_dn"},
                     ", or the shorthands motion, trajectory, texture, camera_motion");
   s.rig = rig::parseRigConfig(rig);
@@ -92,6 +92,19 @@ SimConfig parseSimConfig(Config& root) {
   if (!(s.device_hide_after_ms >= 0)) throw ConfigError(rig.where("device_hide_after_ms") + ": must be >= 0 (0 = off)");
   s.lockstep_timeout_ms = rig.get<double>("lockstep_timeout_ms", s.lockstep_timeout_ms);
   if (!(s.lockstep_timeout_ms > 0)) throw ConfigError(rig.where("lockstep_timeout_ms") + ": must be > 0");
+  if (rig.has("outage")) {
+    const Config o = rig.section("outage");
+    o.rejectUnknown({"service", "at_frame", "frames"});
+    s.outage.service = o.get<std::string>("service");
+    s.outage.at_frame = o.get<int64_t>("at_frame");
+    s.outage.frames = o.get<int64_t>("frames");
+    if (!rig::stageOfService(s.outage.service))
+      throw ConfigError(o.where("service") + ": '" + s.outage.service +
+                        "' is not a pipeline service (capture, surface_tracker, fiducial_tracker, controller, projector)");
+    if (s.outage.at_frame < 1) throw ConfigError(o.where("at_frame") + ": must be >= 1");
+    if (s.outage.frames < 1) throw ConfigError(o.where("frames") + ": must be >= 1");
+    if (s.loop != LoopMode::kLockstep) throw ConfigError(rig.where("outage") + ": lock-step only (rig.clock: lockstep)");
+  }
   s.start_timeout_s = rig.get<double>("start_timeout_s", s.start_timeout_s);
   s.wait_for = rig.get<std::vector<std::string>>("wait_for", s.wait_for);
   s.camera_ring = rig.get<std::string>("camera_ring", s.camera_ring);

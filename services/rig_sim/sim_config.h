@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "rig/lockstep_outage.h"
 #include "rig/rig_config.h"
 #include "util/config.h"
 #include "util/loop_mode.h"
@@ -29,6 +30,10 @@ struct SimConfig {
   /// covers the projector service itself dying, which its watchdogs cannot.
   double device_hide_after_ms = 20.0;
   double lockstep_timeout_ms = 1000.0;  ///< give up on a missing command after this (wall) time
+  /// rig.outage: {service, at_frame, frames}, lock-step only: the service is
+  /// away for that many frames while the sheet moves (rig/lockstep_outage.h);
+  /// the device's dead-man then runs on the simulated clock. Absent: none.
+  rig::OutageConfig outage;
   double start_timeout_s = 20.0;    ///< lock-step: wait this long for the peers at start
   std::vector<std::string> wait_for = {"capture", "surface_tracker", "fiducial_tracker", "controller", "projector"};
   /// The sheet (and camera) hold still for this long before their motion

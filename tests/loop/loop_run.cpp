@@ -7,6 +7,7 @@
 //   stickies-loop-run bad-config  --name N --instance I --expect TEXT... [--set K=V]...
 //   stickies-loop-run recover     --name N --instance I --event leave|jump [bounds]
 //   stickies-loop-run takeover    --name N --instance I --victim SERVICE
+//   stickies-loop-run outage      --name N --instance I --victim SERVICE --at-frame F --outage-frames D
 //
 // recover: the sheet rests, then at --event-at-s it leaves the camera's view
 // (and comes back --away-s later) or jumps by --jump-mm; the supervisor must
@@ -17,6 +18,15 @@
 // spare waits, the victim is killed with SIGKILL; the supervisor must promote exactly that
 // spare, which listens under the victim's name, and the loop must track
 // and be aligned again on the last frames of the run.
+//
+// outage: rig.outage (rig/lockstep_outage.h): the victim is frozen before
+// frame F, the sheet moves on for D frames, then it is killed and the
+// supervisor's takeover completes with the simulated clock stopped. Every
+// frame from F on is checked: init patterns (--max-init-frames, of them markers
+// --max-marker-frames; both 0 unless given), at most --max-shown-from-event
+// misaligned content frames, and aligned (TRACK content, fiducial tracked,
+// true error < 2 px) on every frame from F + --max-aligned-after-frames to
+// the end.
 //
 // Every test has its own name and run.instance I (its LCM ports and shm
 // rings, util/run_instance.h), output in --work/N. So tests can run in
@@ -88,8 +98,12 @@ struct Options {
   double max_allocs_per_frame = -1;   ///< heap allocations per frame of each pipeline service, steady state (-1: off)
   bool expect_reinit = true;
   bool expect_failed = false;
-  // takeover
+  // takeover, outage
   std::string victim = "controller";
+  int64_t at_frame = 400, outage_frames = 8;
+  int64_t max_aligned_after_frames = 20;  ///< outage: aligned on every frame from F + this on
+  int64_t max_marker_frames = 0;          ///< outage: ARUCO / ARUCO_INV frames allowed from F on
+  int64_t max_init_frames = 0;            ///< outage: init pattern frames (WHITE, BLACK, markers) allowed from F on
 };
 
 std::string instanceSet(const Options& o) { return std::string(stickies::kRunInstanceKey) + "=" + std::to_string(o.instance); }
@@ -772,6 +786,88 @@ int cmdTakeover(const Options& o) {
   return g_failures ? 1 : 0;
 }
 
+// ---- outage on the simulated clock -------------------------------------
+
+int cmdOutage(const Options& o) {
+  const int64_t F = o.at_frame, D = o.outage_frames;
+  // The supervisor's hang rules run on the wall clock: off, so that only the
+  // rig's schedule decides when the victim is replaced (rig/lockstep_outage.h).
+  std::string log;
+  const json r = loopRun(o, fs::path(o.work) / o.name,
+                         {"rig.outage.service=" + o.victim, "rig.outage.at_frame=" + std::to_string(F),
+                          "rig.outage.frames=" + std::to_string(D), "supervisor.hang_after_ms=0",
+                          "supervisor.liveness_timeout_s=30"},
+                         0, &log);
+  removeRings(o);
+  if (r.is_null()) return 1;
+  summarise(r);
+  const std::string frozen = "rig_sim: outage: " + o.victim + " (pid ";
+  const std::string frozen_at = "frozen before frame " + std::to_string(F) + ";";
+  const std::string taken = "rig_sim: outage: " + o.victim + " killed before frame " + std::to_string(F + D) + "; replaced";
+  if (log.find(frozen) == std::string::npos || log.find(frozen_at) == std::string::npos)
+    fail("no '" + frozen + "... " + frozen_at + "' line from rig_sim");
+  if (log.find(taken) == std::string::npos) fail("no '" + taken + "' line from rig_sim");
+  if (log.find("resume sent") == std::string::npos) fail("the resume templates were not heard after the takeover");
+  if (log.find("replaced within the outage") != std::string::npos)
+    fail("the victim was replaced within the outage: the run is not deterministic");
+  if (log.find(o.victim + " listening") == std::string::npos || log.find("(start 1)") == std::string::npos)
+    fail("the supervisor never heard " + o.victim + "'s replacement listening");
+  const int64_t frames = r.value("frames", int64_t{0});
+  if (frames != std::llround(o.duration_s * 400.0)) fail("frames " + std::to_string(frames) + " != duration x 400 Hz");
+
+  const CsvTable t = readCsv(fs::path(o.work) / o.name / "frames.csv");
+  const int c_seq = t.col("seq"), c_align = t.col("alignment_rms"), c_track = t.col("track_cmd"),
+            c_fid = t.col("fiducial_err"), c_shown = t.col("misaligned_shown"), c_pat = t.col("pattern");
+  if (c_seq < 0 || c_align < 0 || c_track < 0 || c_fid < 0 || c_shown < 0 || c_pat < 0) {
+    fail("frames.csv lacks seq, alignment_rms, track_cmd, fiducial_err, misaligned_shown or pattern");
+    return 1;
+  }
+  auto at = [](const std::vector<double>& row, int c) { return row[static_cast<size_t>(c)]; };
+  auto good = [&](const std::vector<double>& row) {
+    return at(row, c_track) == 1 && std::isfinite(at(row, c_fid)) && at(row, c_align) < 2.0;
+  };
+  int64_t before = 0, before_good = 0, shown = 0, init_frames = 0, markers = 0, last_bad = -1, after = 0;
+  double first_init = NAN;
+  for (const auto& row : t.rows) {
+    const int64_t seq = std::llround(at(row, c_seq));
+    if (seq >= 200 && seq < F) {
+      ++before;
+      before_good += good(row);
+    }
+    if (seq < F) continue;
+    ++after;
+    const double p = at(row, c_pat);
+    if (p == 2 || p == 3 || p == 4 || p == 5) {  // WHITE, BLACK, ARUCO, ARUCO_INV
+      if (std::isnan(first_init)) first_init = static_cast<double>(seq);
+      ++init_frames;
+      markers += p == 4 || p == 5;
+    }
+    shown += at(row, c_shown) == 1;
+    if (!good(row)) last_bad = seq;
+  }
+  if (before == 0 || before_good < before * 9 / 10)
+    fail("before the outage only " + std::to_string(before_good) + " of " + std::to_string(before) + " frames aligned");
+  if (after < 2 * o.max_aligned_after_frames) fail("too few frames after the outage (longer --duration-s)");
+  const int64_t aligned_after = last_bad < 0 ? 0 : last_bad + 1 - F;
+  note("outage of " + o.victim + " at frame " + std::to_string(F) + " for " + std::to_string(D) +
+       " frames: aligned on every frame from " + std::to_string(aligned_after) + " frames (" +
+       std::to_string(aligned_after * 2.5) + " ms) after the event on (bound " +
+       std::to_string(o.max_aligned_after_frames) + "); misaligned content frames from the event " +
+       std::to_string(shown) + " (bound " + std::to_string(o.max_shown_from_event) + "); init pattern frames " +
+       std::to_string(init_frames) + " (bound " + std::to_string(o.max_init_frames) + "), of them markers " +
+       std::to_string(markers) + " (bound " + std::to_string(o.max_marker_frames) + ")");
+  if (init_frames > o.max_init_frames || markers > o.max_marker_frames)
+    fail(std::to_string(init_frames) + " init pattern frames (" + std::to_string(markers) +
+         " markers) shown after the event (the first: frame " + std::to_string(static_cast<int64_t>(first_init)) + ")");
+  if (o.max_shown_from_event >= 0 && shown > o.max_shown_from_event)
+    fail(std::to_string(shown) + " misaligned content frames from the event on > " +
+         std::to_string(o.max_shown_from_event));
+  if (aligned_after > o.max_aligned_after_frames)
+    fail("frame " + std::to_string(last_bad) + " not aligned: " + std::to_string(aligned_after) +
+         " frames after the event > " + std::to_string(o.max_aligned_after_frames));
+  return g_failures ? 1 : 0;
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"stickies closed-loop integration tests"};
   app.require_subcommand(1);
@@ -830,6 +926,17 @@ int main(int argc, char** argv) {
   CLI::App* take = app.add_subcommand("takeover", "standby on: kill -9 a service, its spare takes over");
   common(take);
   take->add_option("--victim", o.victim, "the service to kill (a pipeline service)");
+  CLI::App* out = app.add_subcommand("outage", "rig.outage: a service away for some frames while the sheet moves");
+  common(out);
+  out->add_option("--victim", o.victim, "the pipeline service that is away")->required();
+  out->add_option("--at-frame", o.at_frame, "the frame before which it is frozen");
+  out->add_option("--outage-frames", o.outage_frames, "frames rendered while it is away (then killed and replaced)");
+  out->add_option("--max-aligned-after-frames", o.max_aligned_after_frames,
+                  "every frame from this many after the event on is aligned");
+  out->add_option("--max-shown-from-event", o.max_shown_from_event, "misaligned content frames allowed from the event on");
+  out->add_option("--max-marker-frames", o.max_marker_frames, "ARUCO / ARUCO_INV frames allowed from the event on");
+  out->add_option("--max-init-frames", o.max_init_frames,
+                  "init pattern frames (WHITE, BLACK, ARUCO, ARUCO_INV) allowed from the event on");
   CLI11_PARSE(app, argc, argv);
   signal(SIGPIPE, SIG_IGN);
   // Relative paths mean the caller's directory, whatever directory the children run in.
@@ -845,6 +952,7 @@ int main(int argc, char** argv) {
   if (*bad) rc = cmdBadConfig(o);
   if (*rec) rc = cmdRecover(o);
   if (*take) rc = cmdTakeover(o);
+  if (*out) rc = cmdOutage(o);
   note(rc == 0 ? "PASS" : "FAILED (" + std::to_string(g_failures) + " check(s))");
   return rc;
 }

@@ -262,3 +262,42 @@ TEST(SimConfig, RigSectionsThatAreNotMaps) {
 
 }  // namespace
 }  // namespace stickies::rig_sim
+
+// ---- rig.outage ---------------------------------------------------------
+
+namespace stickies::rig_sim {
+namespace {
+
+TEST(SimConfig, OutageOffByDefault) { EXPECT_FALSE(parse({}).outage.enabled()); }
+
+TEST(SimConfig, OutageKeys) {
+  const SimConfig s = parse({"rig.outage.service=fiducial_tracker", "rig.outage.at_frame=400", "rig.outage.frames=16"});
+  EXPECT_EQ(s.outage.service, "fiducial_tracker");
+  EXPECT_EQ(s.outage.at_frame, 400);
+  EXPECT_EQ(s.outage.frames, 16);
+}
+
+TEST(SimConfig, OutageErrorsNameTheKey) {
+  const std::vector<std::string> ok = {"rig.outage.at_frame=400", "rig.outage.frames=8"};
+  auto with = [&](std::vector<std::string> more) {
+    more.insert(more.end(), ok.begin(), ok.end());
+    return more;
+  };
+  EXPECT_NE(errorOf(with({"rig.outage.service=rig_sim"})).find("configs/loop-test.yaml: rig.outage.service: 'rig_sim' is not a pipeline service"),
+            std::string::npos);
+  EXPECT_NE(errorOf({"rig.outage.service=controller", "rig.outage.at_frame=0", "rig.outage.frames=8"})
+                .find("rig.outage.at_frame: must be >= 1"),
+            std::string::npos);
+  EXPECT_NE(errorOf({"rig.outage.service=controller", "rig.outage.at_frame=5", "rig.outage.frames=0"})
+                .find("rig.outage.frames: must be >= 1"),
+            std::string::npos);
+  EXPECT_NE(errorOf(with({"rig.outage.service=controller", "rig.outage.typo=1"})).find("rig.outage.typo: unknown key"),
+            std::string::npos);
+  EXPECT_NE(errorOf(with({"rig.outage.service=controller", "rig.clock=realtime"})).find("rig.outage: lock-step only"),
+            std::string::npos);
+  EXPECT_NE(errorOf({"rig.outage.service=controller"}).find("rig.outage.at_frame"), std::string::npos)
+      << "at_frame and frames are required";
+}
+
+}  // namespace
+}  // namespace stickies::rig_sim
