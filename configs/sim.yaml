@@ -105,6 +105,8 @@ rig:
   binary_per_camera: 6   # binary frames per camera frame: 2400 Hz, fiducial every 6th
   latency_frames: 1.5    # projector delay from the exposure a command answers, camera frames, both clocks (paper: 1-2)
   lockstep_timeout_ms: 1000
+  # outage: {service: controller, at_frame: 400, frames: 12}  # lock-step: that service away for 12 frames
+  #   while the sheet moves, then killed and taken over (docs/loop.md, "A service's outage on the simulated clock")
   observer_every: 13     # observer-view frames: every 13th camera frame (~30 fps)
   # observer_gain: 1.6   # the observer's exposure; observer_ambient_dn: its room light (< 0: the camera's 60)
   # hold_s: the sheet holds still this long before moving, s (initialisation;
