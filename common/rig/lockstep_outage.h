@@ -31,6 +31,9 @@
 // clock): the loop tests turn them off; a replacement heard early is
 // counted (earlyReplacement) and the run is then not deterministic.
 //
+// The victim runs on the rig's host: rig_sim signals the pid of its latest
+// heartbeat.
+//
 // Pure schedule: frames in, phases and seqs out; no clock, no signals.
 #include <cstdint>
 #include <optional>
