@@ -39,6 +39,7 @@ std::optional<PipelineStage> LockstepOutage::pacingStage() const {
 LockstepOutage::Phase LockstepOutage::phase(int64_t frame) const {
   if (!enabled() || frame < c_.at_frame || frame > c_.at_frame + c_.frames) return Phase::kNormal;
   if (frame == c_.at_frame) return Phase::kFreeze;
+  if (frozen_pid_ <= 0) return Phase::kNormal;  // the victim could not be stopped: no outage
   if (frame == c_.at_frame + c_.frames) return Phase::kTakeover;
   return Phase::kOutage;
 }

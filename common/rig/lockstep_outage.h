@@ -70,6 +70,8 @@ class LockstepOutage {
   /// nullopt for capture (nothing runs upstream of it but the rig).
   std::optional<PipelineStage> pacingStage() const;
 
+  /// After kFreeze, kOutage and kTakeover only once frozen() was called:
+  /// a victim that could not be stopped leaves the usual gate on.
   Phase phase(int64_t frame) const;
   /// kFreeze: commands up to this seq must have arrived before the freeze.
   int64_t drainSeq() const { return c_.at_frame - 1; }
@@ -81,7 +83,7 @@ class LockstepOutage {
   /// promoted spare handling what queued up while it waited) arrives at a
   /// wall-clock moment, so the rig drops it to stay deterministic.
   bool answersOutageFrame(int64_t seq) const {
-    return enabled() && seq >= c_.at_frame && seq < c_.at_frame + c_.frames;
+    return frozen_pid_ > 0 && seq >= c_.at_frame && seq < c_.at_frame + c_.frames;
   }
 
   /// A heartbeat of the victim's name from `pid` while it is frozen (kFreeze

@@ -19,9 +19,10 @@ TEST(RigLockstepOutage, OffIsTheUsualGateOnEveryFrame) {
 }
 
 TEST(RigLockstepOutage, ScheduleFreezeOutageTakeover) {
-  const LockstepOutage o(OutageConfig{"controller", 400, 8});
+  LockstepOutage o(OutageConfig{"controller", 400, 8});
   EXPECT_EQ(o.phase(399), Phase::kNormal);
   EXPECT_EQ(o.phase(400), Phase::kFreeze);
+  o.frozen(1234);
   for (int64_t t = 401; t < 408; ++t) EXPECT_EQ(o.phase(t), Phase::kOutage) << t;
   EXPECT_EQ(o.phase(408), Phase::kTakeover);
   EXPECT_EQ(o.phase(409), Phase::kNormal);
@@ -37,10 +38,19 @@ TEST(RigLockstepOutage, ScheduleFreezeOutageTakeover) {
 }
 
 TEST(RigLockstepOutage, OneFrameOutage) {
-  const LockstepOutage o(OutageConfig{"projector", 10, 1});
+  LockstepOutage o(OutageConfig{"projector", 10, 1});
   EXPECT_EQ(o.phase(10), Phase::kFreeze);
+  o.frozen(1234);
   EXPECT_EQ(o.phase(11), Phase::kTakeover);
   EXPECT_EQ(o.phase(12), Phase::kNormal);
+}
+
+TEST(RigLockstepOutage, AVictimThatCouldNotBeStoppedLeavesTheGateOn) {
+  const LockstepOutage o(OutageConfig{"controller", 400, 8});  // frozen() never called
+  EXPECT_EQ(o.phase(400), Phase::kFreeze);
+  EXPECT_EQ(o.phase(401), Phase::kNormal);
+  EXPECT_EQ(o.phase(408), Phase::kNormal);
+  EXPECT_FALSE(o.answersOutageFrame(401));
 }
 
 TEST(RigLockstepOutage, PacedByTheStageBeforeTheVictim) {
