@@ -47,6 +47,7 @@ add_library(stickies_common STATIC
   supervision/reinit_machine.cpp
   supervision/owner_failover.cpp
   supervision/progress_watch.cpp
+  supervision/proc_sample.cpp
   supervision/supervisor_config.cpp
   supervision/restart_policy.cpp
   supervision/liveness.cpp

@@ -50,6 +50,7 @@ add_executable(stickies-unit-tests
   common/transport/test_local_bus.cpp
   common/util/test_pgm.cpp
   common/supervision/test_progress_watch.cpp
+  common/supervision/test_proc_sample.cpp
   common/supervision/test_supervisor_config.cpp
   common/supervision/test_restart_policy.cpp
   common/supervision/test_liveness.cpp

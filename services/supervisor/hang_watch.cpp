@@ -1,47 +1,8 @@
 #include "hang_watch.h"
 
 #include <chrono>
-#include <cstdio>
-#include <cstdlib>
-#include <fstream>
-#include <iterator>
-#include <sstream>
 
 namespace stickies::supervisor {
-
-ProcStat readProcStat(pid_t pid) {
-  ProcStat r;
-  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
-  const std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const size_t p = stat.rfind(')');  // the command name may hold spaces and parentheses
-  if (p == std::string::npos || p + 2 >= stat.size()) return r;
-  r.state = stat[p + 2];
-  std::istringstream f(stat.substr(p + 2));
-  std::string field;
-  long long utime = 0, stime = 0;
-  for (int k = 3; k <= 15 && f >> field; ++k) {  // field 3 = state, 14 = utime, 15 = stime
-    if (k == 14) utime = std::atoll(field.c_str());
-    if (k == 15) stime = std::atoll(field.c_str());
-  }
-  r.cpu_ticks = utime + stime;
-  return r;
-}
-
-supervision::ProcSample sampleProcess(pid_t pid) {
-  using State = supervision::ProcSample::State;
-  supervision::ProcSample s;
-  switch (readProcStat(pid).state) {
-    case 'T': case 't': s.state = State::kStopped; break;
-    case 'S': case 'D': case 'I': s.state = State::kSleeping; break;
-    case 0: case 'Z': case 'X': return s;  // gone
-    default: s.state = State::kRunning; break;  // R, W, P: running or waiting for a CPU
-  }
-  // schedstat: ns on a CPU, ns waiting for one, time slices (the main thread).
-  std::ifstream ss("/proc/" + std::to_string(pid) + "/schedstat");
-  long long on_cpu = -1;
-  if (ss >> on_cpu) s.cpu_ns = on_cpu;
-  return s;
-}
 
 HangWatch::HangWatch(const HangWatchSettings& settings, const std::vector<std::string>& services,
                      support::LcmEndpoint& lcm, const Channels& ch)

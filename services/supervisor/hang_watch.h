@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "supervision/proc_sample.h"
 #include "supervision/progress_watch.h"
 #include "support/lcm_node.h"
 #include "util/channels.h"
@@ -34,16 +35,9 @@ struct HangWatchSettings {
   bool frames_on_control = true;
 };
 
-/// /proc/PID/stat: the state letter (0 when the process is gone or the file
-/// unreadable) and utime + stime in clock ticks (-1 when unknown).
-struct ProcStat {
-  char state = 0;
-  long long cpu_ticks = -1;
-};
-ProcStat readProcStat(pid_t pid);
-
-/// The process's main-thread state and CPU time (/proc/PID/stat, schedstat).
-supervision::ProcSample sampleProcess(pid_t pid);
+using supervision::ProcStat;
+using supervision::readProcStat;
+using supervision::sampleProcess;
 
 class HangWatch {
  public:
