@@ -38,6 +38,7 @@ add_library(stickies_common STATIC
   tracking/aruco_marker.cpp
   tracking/init_motion.cpp
   tracking/initialiser.cpp
+  tracking/init_warm_up.cpp
   tracking/reacquire.cpp
   tracking/reacquire_near.cpp
   tracking/surface_prediction.cpp
@@ -56,6 +57,7 @@ add_library(stickies_common STATIC
   supervision/clock_offset.cpp
   util/log.cpp
   util/pgm.cpp
+  util/prefaulted_buffer.cpp
   util/loop_mode.cpp
   util/alloc_counter.cpp
   util/config.cpp

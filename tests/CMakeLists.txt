@@ -30,6 +30,7 @@ add_executable(stickies-unit-tests
   common/tracking/test_surface_tracker.cpp
   common/tracking/test_fiducial_tracker.cpp
   common/tracking/test_initialiser.cpp
+  common/tracking/test_init_warm_up.cpp
   common/tracking/test_init_motion.cpp
   common/tracking/test_reacquire.cpp
   common/tracking/test_reacquire_near.cpp
@@ -60,6 +61,7 @@ add_executable(stickies-unit-tests
   common/util/test_loop_mode.cpp
   common/util/test_realtime_policy.cpp
   common/util/test_stats.cpp
+  common/util/test_prefaulted_buffer.cpp
   common/tracking/test_frame_pattern.cpp
   common/tracking/test_frame_crop.cpp
   common/device/test_shown_history.cpp

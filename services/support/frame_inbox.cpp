@@ -49,9 +49,7 @@ bool FrameInbox::add(const frame_t& m, int64_t receive_utime) {
     if (static_cast<int64_t>(m.data_size) != static_cast<int64_t>(m.roi_width) * m.roi_height ||
         m.data.size() != static_cast<size_t>(m.data_size))
       return bad("data_size does not match the region of interest");
-    // Allocated once per slot and size (a no-op when it already fits).
-    if (e.pixels.rows < m.height || e.pixels.cols < m.width)
-      e.pixels.create(std::max<int>(m.height, e.pixels.rows), std::max<int>(m.width, e.pixels.cols), CV_8UC1);
+    if (e.pixels.rows < m.height || e.pixels.cols < m.width) allocate(e, m.width, m.height);
     cv::Mat full = e.pixels(cv::Rect(0, 0, m.width, m.height));
     if (m.roi_width != m.width || m.roi_height != m.height) full.setTo(0);
     for (int y = 0; y < m.roi_height; ++y)
@@ -82,6 +80,22 @@ bool FrameInbox::add(const frame_t& m, int64_t receive_utime) {
   f.carried = m.transport == frame_t::TRANSPORT_INLINE ? cv::Rect(m.roi_x, m.roi_y, m.roi_width, m.roi_height)
                                                         : cv::Rect(0, 0, m.width, m.height);
   return true;
+}
+
+void FrameInbox::allocate(Entry& landing, int width, int height) {
+  if (!arena_) {
+    const size_t slot = static_cast<size_t>(width) * static_cast<size_t>(height);
+    arena_.emplace(slot * entries_.size());
+    for (size_t i = 0; i < entries_.size(); ++i) entries_[i].pixels = cv::Mat(height, width, CV_8UC1, arena_->data() + i * slot);
+    return;
+  }
+  landing.pixels.create(std::max(height, landing.pixels.rows), std::max(width, landing.pixels.cols), CV_8UC1);
+}
+
+size_t FrameInbox::bufferBytes() const {
+  size_t n = 0;
+  for (const Entry& e : entries_) n += e.pixels.total() * e.pixels.elemSize();
+  return n;
 }
 
 bool FrameInbox::covers(int64_t seq, int x0, int y0, int width, int height) {

@@ -16,6 +16,7 @@
 
 #include "stickies/frame_t.hpp"
 #include "transport/frame_ring.h"
+#include "util/prefaulted_buffer.h"
 
 namespace stickies::support {
 
@@ -42,8 +43,13 @@ class FrameInbox {
  public:
   static constexpr int kCapacity = 8;
   /// `max_width` x `max_height`: the largest frame. `capacity`: the frames
-  /// kept (the newest, by seq). An inline frame's buffer is allocated at the
-  /// first frame of a new size that lands in its slot (then reused).
+  /// kept (the newest, by seq). The first inline frame allocates the
+  /// buffers of all slots at its size, at once, with every page written
+  /// (util/prefaulted_buffer.h), and they are reused: copied into fresh
+  /// slots one by one, the whole frames of the first initialisation spent
+  /// about half of their copy faulting pages in, just when the tracker was
+  /// behind (docs/multihost.md, "Start-up"). A larger frame later grows its
+  /// own slot only.
   FrameInbox(int max_width, int max_height, int capacity = kCapacity);
 
   /// Stores the notification (and, inline, the pixels). False for a frame
@@ -70,15 +76,21 @@ class FrameInbox {
   /// Frames refused by covers(): the quads had left the region of interest.
   uint64_t outsideCrop() const { return outside_crop_; }
   uint64_t malformed() const { return malformed_; }
+  /// Bytes of the slots' inline pixel buffers (all made at the first inline frame).
+  size_t bufferBytes() const;
 
  private:
   struct Entry {
     FrameMeta meta;
-    cv::Mat pixels;  ///< inline transport: full-size copy (allocated at the first inline frame)
+    cv::Mat pixels;  ///< inline transport: full-size copy (in arena_, or its own when a larger frame came)
   };
   Entry* entry(int64_t seq);
+  /// The first inline frame: every slot width x height in arena_; later
+  /// `landing` alone, grown to at least width x height.
+  void allocate(Entry& landing, int width, int height);
   bool ensureRing(const std::string& name);
   std::vector<Entry> entries_;
+  std::optional<PrefaultedBuffer> arena_;  ///< every slot's pixels, from the first inline frame
   int max_w_, max_h_;
   std::optional<transport::FrameRingReader> ring_;
   std::string ring_name_;

@@ -12,6 +12,12 @@ void LatestFrame::dropOldest() {
   --count_;
 }
 
+void LatestFrame::reserve(size_t data_bytes) {
+  if (count_ > 0) return;
+  for (Slot& s : slots_)
+    if (s.frame.data.capacity() < data_bytes) s.frame.data.assign(data_bytes, 0);
+}
+
 void LatestFrame::put(const frame_t& m, int64_t receive_utime) {
   while (count_ > 0 && (count_ == kCapacity || m.exposure_utime - at(0).frame.exposure_utime > keep_within_us_))
     dropOldest();

@@ -18,7 +18,10 @@
 // takes it a fraction of a frame period; one far behind still jumps.
 // LCM keeps the order of one channel, so the frames come oldest first.
 // Copies reuse the slots' buffers: a steady stream of one size allocates
-// nothing once every slot has held a frame.
+// nothing once every slot has held a frame, or once reserve() sized them all
+// (the service does so at its first frame, a whole one: the first frames
+// kept come right after the first initialisation, when the tracker is
+// behind, and copying them into fresh buffers faulted their pages in then).
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -39,6 +42,10 @@ class LatestFrame {
 
   /// Sets keep_within_us (>= 0), e.g. from the config once it is read.
   void keepWithin(int64_t keep_within_us) { keep_within_us_ = keep_within_us; }
+  /// Every slot's pixel buffer at least `data_bytes` (capacity), its pages
+  /// written now. A no-op when they are that large, and while frames are
+  /// kept (it would overwrite their pixels).
+  void reserve(size_t data_bytes);
   /// Keeps `m` (received at `receive_utime`, us since the epoch).
   void put(const frame_t& m, int64_t receive_utime);
   /// Hands the oldest kept frame to `handle` (which must not put()) and

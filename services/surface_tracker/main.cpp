@@ -24,6 +24,7 @@
 #include "support/service_main.h"
 #include "support/stamped_publisher.h"
 #include "surface_tracker_logic.h"
+#include "tracking/init_warm_up.h"
 #include "tracking/reacquire_near.h"
 
 namespace stickies {
@@ -68,6 +69,7 @@ class SurfaceService {
     // Only fiducial frames while tracking may be superseded: an init set is
     // four consecutive frames, each of them needed.
     (frames_lcm_ ? *frames_lcm_ : lcm_).subscribe<frame_t>(ch_.frame, [this](const frame_t& m, int64_t rt) {
+      if (newest_only_) latest_.reserve(m.data.size());  // sized at the first (whole) frame, long before it keeps any
       if (newest_only_ && logic_.initialised() && support::isFiducialPattern(m.pattern)) {
         latest_.put(m, rt);
         return;
@@ -84,8 +86,11 @@ class SurfaceService {
     // Before the first dispatch, which is where a spare waits for promotion.
     const int64_t t0 = support::monoUs();
     const bool warm = warmUpReacquisition();
-    spdlog::info("surface_tracker: re-acquisition warmed up in {:.1f} ms{}", (support::monoUs() - t0) / 1000.0,
-                 warm ? "" : " (the synthetic scene was not found: check the build)");
+    const int64_t t1 = support::monoUs();
+    const bool init_warm = warmUpInitialiser(cfg_.tracking.init);
+    spdlog::info("surface_tracker: re-acquisition warmed up in {:.1f} ms{}, the initialiser in {:.1f} ms{}",
+                 (t1 - t0) / 1000.0, warm ? "" : " (the synthetic scene was not found: check the build)",
+                 (support::monoUs() - t1) / 1000.0, init_warm ? "" : " (its marker was not found: check tracking.init)");
     spdlog::info("surface_tracker: waiting for init frames on {}", ch_.frame);
     while (!ctx_.stopRequested()) {
       // One kept frame a turn, the fiducial answers drained between them: no wait while frames are kept.

@@ -1,6 +1,6 @@
 // FrameInbox (services/support/frame_inbox.h): the capacity given is the
 // window of frames kept, and an inline crop lands in a black full-size image
-// whose buffer is allocated once.
+// whose buffer is allocated once: every slot's at the first inline frame.
 #include <gtest/gtest.h>
 
 #include "support/frame_inbox.h"
@@ -52,6 +52,26 @@ TEST(FrameInbox, ACropAfterAWholeFrameIsBlackOutsideTheCrop) {
   EXPECT_TRUE(inbox.release(2));
   EXPECT_TRUE(inbox.covers(2, 10, 5, 20, 10));
   EXPECT_FALSE(inbox.covers(2, 9, 5, 20, 10));
+}
+
+// The first frame makes the buffers of all slots; frames of that size make
+// none, and a larger one later grows its own slot only.
+TEST(FrameInbox, TheFirstInlineFrameAllocatesEverySlot) {
+  FrameInbox inbox(128, 96, 4);
+  EXPECT_EQ(inbox.bufferBytes(), 0u);
+  ASSERT_TRUE(inbox.add(inlineFrame(0, 64, 48, 0, 0, 64, 48, 1), 0));
+  EXPECT_EQ(inbox.bufferBytes(), 4u * 64 * 48);
+  for (int64_t s = 1; s < 9; ++s) ASSERT_TRUE(inbox.add(inlineFrame(s, 64, 48, 8, 8, 16, 16, static_cast<uint8_t>(s)), 0));
+  EXPECT_EQ(inbox.bufferBytes(), 4u * 64 * 48);
+  ASSERT_TRUE(inbox.add(inlineFrame(9, 80, 60, 0, 0, 80, 60, 9), 0));  // slot 1 grows
+  EXPECT_EQ(inbox.bufferBytes(), 3u * 64 * 48 + 80u * 60);
+  for (int64_t s = 6; s < 10; ++s) {
+    cv::Mat px = inbox.acquire(s);
+    ASSERT_FALSE(px.empty()) << s;
+    EXPECT_EQ(px.at<uint8_t>(10, 10), static_cast<uint8_t>(s)) << s;
+    EXPECT_TRUE(inbox.release(s));
+  }
+  EXPECT_EQ(inbox.acquire(9).cols, 80);
 }
 
 TEST(FrameInbox, AFrameLargerThanTheMaximumIsRefused) {

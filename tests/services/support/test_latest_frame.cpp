@@ -94,5 +94,33 @@ TEST(LatestFrame, ASteadyStreamReusesTheSlotsBuffers) {
   EXPECT_EQ(latest.maxBurst(), 1);
 }
 
+// reserve() at the first frame sizes every slot: the frames kept later
+// (none larger) are copied into those buffers, none is allocated then. While
+// frames are kept it changes nothing.
+TEST(LatestFrame, ReserveSizesEverySlotBeforeAnyIsKept) {
+  LatestFrame latest([](const frame_t&, int64_t) {}, 1'000'000);
+  latest.reserve(5000);
+  std::set<const uint8_t*> reserved, used;
+  for (size_t i = 0; i < LatestFrame::kCapacity; ++i) {
+    latest.put(frameOf(static_cast<int64_t>(i), 1), 0);
+  }
+  while (latest.take([&](const frame_t& f, int64_t) { reserved.insert(f.data.data()); })) {
+  }
+  EXPECT_EQ(reserved.size(), LatestFrame::kCapacity);
+  latest.put(frameOf(100, 5000), 0);
+  latest.reserve(9000);  // a frame is kept: no-op, its pixels stay
+  for (int64_t s = 101; s < 140; ++s) latest.put(frameOf(s, 3000 + static_cast<size_t>(s)), 0);
+  bool first = true;
+  while (latest.take([&](const frame_t& f, int64_t) {
+    used.insert(f.data.data());
+    if (first) {
+      EXPECT_EQ(f.data.size(), 3000u + 132);  // the oldest of the last 8 kept
+    }
+    first = false;
+  })) {
+  }
+  for (const uint8_t* p : used) EXPECT_TRUE(reserved.count(p)) << "a slot reallocated its buffer";
+}
+
 }  // namespace
 }  // namespace stickies::support
