@@ -47,6 +47,7 @@ add_executable(stickies-unit-tests
   common/transport/test_frame_ring.cpp
   common/supervision/test_reinit_machine.cpp
   common/supervision/test_owner_failover.cpp
+  common/supervision/test_reinit_request_ids.cpp
   common/transport/test_local_bus.cpp
   common/util/test_pgm.cpp
   common/supervision/test_progress_watch.cpp
@@ -329,6 +330,21 @@ add_test(NAME multihost.failover_realtime
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/multihost --mode failover --failover-case vision_dies
                  --bin-dir ${CMAKE_BINARY_DIR}/bin --work ${CMAKE_BINARY_DIR}/test-out/multihost_failover_rt)
 set_tests_properties(multihost.failover_realtime PROPERTIES LABELS "multihost;heavy" TIMEOUT 120 RUN_SERIAL TRUE
+                     SKIP_RETURN_CODE 77)
+# A network split (docs/multihost.md, "Network split"): the vision host's
+# link cut instead of a kill. Lock-step, about 19 s at nice 19: both sides
+# go SAFE (on_owner_lost: safe); or the vision side takes over, the link
+# comes back, it hands back and the loop tracks again (takeover).
+add_test(NAME multihost.split
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/multihost --mode split
+                 --bin-dir ${CMAKE_BINARY_DIR}/bin --work ${CMAKE_BINARY_DIR}/test-out/multihost_split)
+set_tests_properties(multihost.split PROPERTIES LABELS multihost TIMEOUT 120 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+# The split in real time: the projector's watchdog blanks within watchdog_ms +
+# 150 ms, both sides SAFE. Heavy, as multihost.failover_realtime.
+add_test(NAME multihost.split_realtime
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/multihost --mode split --split-case split_blank
+                 --bin-dir ${CMAKE_BINARY_DIR}/bin --work ${CMAKE_BINARY_DIR}/test-out/multihost_split_rt)
+set_tests_properties(multihost.split_realtime PROPERTIES LABELS "multihost;heavy" TIMEOUT 120 RUN_SERIAL TRUE
                      SKIP_RETURN_CODE 77)
 stickies_loop_test(bad_motion bad-config 29 --set rig.motion=wobble
                    --expect "configs/sim.yaml: rig.plane.motion.type: unknown motion 'wobble'")

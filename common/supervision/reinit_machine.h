@@ -37,6 +37,7 @@
 //
 // Time is the loop's own (camera seq / camera fps, see FrameReport), so
 // the machine is exact in lock-step runs and testable without a wall clock.
+#include <algorithm>
 #include <cstdint>
 #include <deque>
 #include <optional>
@@ -99,6 +100,12 @@ class ReinitMachine {
   /// time `time_s`: it never saw the owner's requests, so it cannot tell
   /// which templates are current, and starts an attempt (re-acquisition first).
   ReinitAction onTakeover(double time_s, const std::string& why);
+  /// A MODE_INIT request id that another supervisor sent: this machine's
+  /// next ids come after it. The trackers ignore a request not newer than
+  /// the last they saw, and a supervisor that took over during a network
+  /// split made its ids from its takeover time, after those of the owner it
+  /// hands back to (docs/multihost.md, "Network split").
+  void observeRequestId(int64_t id) { next_id_ = std::max(next_id_, id); }
 
   ReinitState state() const { return state_; }
   int attempt() const { return attempt_; }           ///< n of INIT(n); 0 = start-up

@@ -17,6 +17,8 @@ import signal
 import subprocess
 import time
 
+from . import lcmlog, lcmtypes
+
 PREFIX = "stkmh"
 SUBNET = "10.200.76"  # only inside the namespaces this module creates
 ROLES = {"rig": 1, "vision": 2, "recorder": 3}
@@ -79,6 +81,11 @@ class Network:
         _ip("-n", name, "addr", "add", f"{SUBNET}.{ROLES[role]}/24", "dev", dev)
         _ip("-n", name, "link", "set", dev, "up", "multicast", "on")
         _ip("-n", name, "route", "add", MCAST, "dev", dev)
+
+    def set_link(self, role, up):
+        """Cuts (`up` False) or restores `role`'s link: its port on the bridge goes down or up. The host's
+        own eth0 stays up with its address and routes (it sees no carrier), as a pulled cable would leave it."""
+        _ip("-n", self.ns["recorder"], "link", "set", f"p{role}", "up" if up else "down")
 
     def down(self):
         for name in self.created:
@@ -461,3 +468,132 @@ def run_failover(net, bin_dir, config, out, sets, case, bounds, timeout_s):
     if not killed:
         return facts, ["no process found in the vision namespace to kill"]
     return facts, check_failover(case, kill_t, lines, rig_rc, status_text, bounds)
+
+
+# A network split: the vision host's link cut while both hosts run on, then
+# (split_heals) restored. Times are from the cut; a host's silence counts
+# from the last status the other heard, up to 0.5 s before the cut.
+SAFE_LINE = r"supervisor: SAFE: "
+
+
+def _after(lines, t, pattern):
+    hit = first_after(lines, t, pattern)
+    return None if hit is None else round(hit[0] - t, 3)
+
+
+def check_split(case, cut_t, heal_t, rig, vision, rcs, status_text, tracked_after_heal, bounds):
+    """The failures of one split case, as sentences. `rig`, `vision`: each host's stamped log lines;
+    `rcs`: (rig, vision) exit codes (None: still running when the case ended); `tracked_after_heal`: surface
+    answers TRACKED that the recorder received after the link came back; times in seconds of day."""
+    fails = []
+
+    def within(what, dt, key):
+        lo, hi = bounds[key]
+        if dt is None:
+            fails.append(f"no {what} after the cut")
+        elif not lo <= dt <= hi:
+            fails.append(f"{what} {dt:.3f} s after the cut, expected in [{lo}, {hi}] s")
+
+    if case in ("split_safe", "split_blank"):
+        # Each side decides alone: the vision host has lost its owner, the rig (the owner) its trackers' host.
+        for name, lines, rc, reason, key in (("vision", vision, rcs[1], "the re-initialisation owner", "vision_safe_after_s"),
+                                             ("rig", rig, rcs[0], "host vision lost", "rig_safe_after_s")):
+            safe = first_after(lines, cut_t, SAFE_LINE)
+            within(f"{name} SAFE", None if safe is None else safe[0] - cut_t, key)
+            if safe is not None and reason not in safe[1]:
+                fails.append(f"{name} SAFE for another reason: {safe[1]}")
+            if rc != 3:
+                fails.append(f"{name} supervisor exit {rc}, expected 3 (SAFE)")
+    if case == "split_blank":
+        blank = _after(rig, cut_t, r"projector: no command for .* content blanked")
+        if blank is None:
+            fails.append("the projector's watchdog did not blank after the cut")
+        elif blank > bounds["max_blank_s"]:
+            fails.append(f"projector blanked {1e3 * blank:.0f} ms after the cut, bound {1e3 * bounds['max_blank_s']:.0f} ms")
+    if case == "split_heals":
+        took = first_after(vision, cut_t, r"supervisor: takes over re-initialisation: host rig lost")
+        within("vision takeover", None if took is None else took[0] - cut_t, "takeover_after_s")
+        for name, lines in (("rig", rig), ("vision", vision)):
+            if first_after(lines, cut_t, SAFE_LINE):
+                fails.append(f"{name} went SAFE during the split (fail_after_s=0 keeps both running)")
+        if heal_t is None:
+            fails.append("the link was not restored (no takeover to wait for)")
+            return fails
+        back = _after(vision, heal_t, r"supervisor: hands re-initialisation back")
+        if back is None or back > bounds["handback_within_s"]:
+            fails.append(f"vision handed re-initialisation back {back} s after the link came back, "
+                         f"expected within {bounds['handback_within_s']} s")
+        if tracked_after_heal < bounds["min_tracked_after_heal"]:
+            fails.append(f"{tracked_after_heal} surface answers TRACKED in the recorder's log after the link came back, "
+                         f"expected at least {bounds['min_tracked_after_heal']}: the loop did not track again")
+        owners = re.findall(r"supervisor host (\S+) pid \d+: \S+.*\n  re-init:", status_text or "")
+        if owners != ["rig"]:
+            fails.append(f"owners in the status after the link came back: {owners}, expected ['rig']: {status_text!r}")
+    return fails
+
+
+def run_split(net, bin_dir, config, out, sets, case, bounds, timeout_s):
+    """Both hosts track, then the vision host's link is cut (and, split_heals, restored after the takeover).
+    Returns (facts dict, failures list)."""
+    shutil.rmtree(out, ignore_errors=True)
+    os.makedirs(out)
+    procs = Processes()
+    rig_log, vision_log = os.path.join(out, "rig.log"), os.path.join(out, "vision.log")
+    loop_log = os.path.join(out, "loop.lcmlog")  # the control URL, recorded from the third namespace
+    status_text, heal_wall, rcs = None, None, (None, None)
+    try:
+        sup = [os.path.join(bin_dir, "stickies-supervisor"), "--config", config, "--no-analyze"]
+        for s in sets:
+            sup += ["--set", s]
+        url, _ = config_urls(bin_dir, config, sets)
+        procs.start(net.argv("recorder", ["lcm-logger", f"--lcm-url={logger_url(url)}", "-f", "-q", loop_log]),
+                    os.path.join(out, "logger.log"))
+        time.sleep(0.5)  # subscribed before anyone publishes
+        vision = procs.start(net.argv("vision", sup + ["--host", "vision"]), vision_log)
+        rig = procs.start(net.argv("rig", sup + ["--host", "rig"]), rig_log)
+        # The loop tracks (the rig owner's first tracked frame), and both have heard each other since.
+        if not wait_for_line(rig_log, r"supervisor: first tracked frame", bounds["ready_timeout_s"], rig):
+            return {}, [f"the loop did not track within {bounds['ready_timeout_s']} s; see {rig_log}"]
+        time.sleep(bounds["settle_s"])
+        cut_wall = time.time()
+        net.set_link("vision", False)
+        if case == "split_heals":
+            if wait_for_line(vision_log, r"supervisor: takes over", 10.0, vision):
+                time.sleep(bounds["heal_after_takeover_s"])
+                heal_wall = time.time()
+                net.set_link("vision", True)
+                if wait_for_line(vision_log, r"supervisor: hands re-initialisation back", 10.0, vision):
+                    time.sleep(bounds["run_after_heal_s"])  # the loop goes on: does it track again?
+                    status_text = _status(net, bin_dir, config, sets, out)
+            rcs = (rig.poll(), vision.poll())
+        else:
+            t_end = time.time() + timeout_s
+            while time.time() < t_end and (rig.poll() is None or vision.poll() is None):
+                time.sleep(0.05)
+            rcs = (rig.poll(), vision.poll())
+    finally:
+        procs.stop_all()
+        net.set_link("vision", True)
+    cut_t = seconds_of_day(cut_wall)
+    heal_t = None if heal_wall is None else seconds_of_day(heal_wall)
+    rig_lines, vision_lines = log_lines(rig_log), log_lines(vision_log)
+    facts = {"rig_rc": rcs[0], "vision_rc": rcs[1]}
+    for key, lines, pattern in (("blank", rig_lines, r"projector: no command for .* content blanked"),
+                                ("rig_safe", rig_lines, SAFE_LINE), ("vision_safe", vision_lines, SAFE_LINE),
+                                ("vision_takeover", vision_lines, r"supervisor: takes over")):
+        dt = _after(lines, cut_t, pattern)
+        facts[f"{key}_after_s"] = dt
+    if heal_t is not None:
+        facts["healed_after_s"] = round(heal_t - cut_t, 3)
+        facts["handback_after_heal_s"] = _after(vision_lines, heal_t, r"supervisor: hands re-initialisation back")
+    tracked = tracked_answers_after(bin_dir, loop_log, heal_wall) if heal_wall is not None else 0
+    facts["surface_tracked_after_heal"] = tracked
+    return facts, check_split(case, cut_t, heal_t, rig_lines, vision_lines, rcs, status_text, tracked, bounds)
+
+
+def tracked_answers_after(bin_dir, path, wall):
+    """Surface answers TRACKED in the log at `path` that the logger received after `wall` (s since the epoch)."""
+    st = lcmtypes.load(bin_dir)
+    events = lcmlog.read(path, ["STICKIES_SURFACE"]) or []
+    return sum(1 for e, m in lcmtypes.decode_all(events, st.surface_t)
+               if e.utime > wall * 1e6 and m.status == st.surface_t.STATUS_TRACKED)

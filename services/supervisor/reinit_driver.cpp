@@ -67,10 +67,20 @@ ReinitDriver::ReinitDriver(const ReinitSettings& s, support::LcmEndpoint& lcm, c
     act(machine_.onUserRequest(last_time_s_, m.source.empty() ? "user" : m.source));
     logChange();
   });
+  // Every supervisor's requests (its own too): ours must be newer to be heard (ReinitMachine::observeRequestId).
+  lcm_.subscribe<mode_t>(ch_.mode, [this](const mode_t& m, int64_t) {
+    if (m.mode == mode_t::MODE_INIT) observeRequestId(m.request_id);
+  });
+}
+
+void ReinitDriver::observeRequestId(int64_t id) {
+  highest_request_seen_ = std::max(highest_request_seen_, id);
+  machine_.observeRequestId(id);
 }
 
 void ReinitDriver::takeOver(const std::string& why) {
   machine_ = supervision::ReinitMachine(s_.machine, support::nowUtime() * 1000);
+  machine_.observeRequestId(highest_request_seen_);
   logged_state_ = supervision::ReinitState::kInit;
   logged_attempt_ = 0;
   active_ = true;

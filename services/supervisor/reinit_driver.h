@@ -7,6 +7,7 @@
 //   STICKIES_TEMPLATES     -> replies (request_id)                                     } supervisor
 //   STICKIES_MODE_REQUEST  -> a user's request (stickies-supervisor --reinit)
 //   STICKIES_MODE          <- MODE_INIT with the attempt's request id and rectangle
+//                          -> every supervisor's MODE_INIT: later ids come after theirs
 //
 // Only the owner acts (supervisor.reinit.owner: a --host name; without
 // one, the supervisor started without --host); another host's supervisor
@@ -63,6 +64,9 @@ class ReinitDriver {
   void takeOver(const std::string& why);
   /// Stops acting (the configured owner is back); the machine's state stays for the status.
   void handBack() { active_ = false; }
+  /// A request id another supervisor used (its MODE_INIT, or its status):
+  /// this one's next requests come after it (ReinitMachine::observeRequestId).
+  void observeRequestId(int64_t id);
 
   const supervision::ReinitMachine& machine() const { return machine_; }
   /// The supervisor's one subscription to each channel feeds these (the
@@ -85,6 +89,7 @@ class ReinitDriver {
   int logged_attempt_ = 0;
   double last_time_s_ = 0;
   bool active_;
+  int64_t highest_request_seen_ = -1;  ///< of every MODE_INIT on STICKIES_MODE
   bool first_tracked_logged_ = false;  ///< this tracking phase's first tracked frame was logged
 };
 

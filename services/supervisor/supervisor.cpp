@@ -380,7 +380,10 @@ void Supervisor::enableFailover() {
   const ReinitSettings& r = *reinit_settings_;
   failover_.emplace(r.failover, host_, r.owner, r.loop_hosts);
   lcm_.subscribe<supervisor_t>(ch_.supervisor, [this](const supervisor_t& m, int64_t) {
-    if (failover_ && m.host != host_) failover_->onStatus(m.host, now(), m.reinit_owner);
+    if (m.host == host_) return;
+    if (failover_) failover_->onStatus(m.host, now(), m.reinit_owner);
+    // A taker's requests, sent while a split kept them from this host: later ones of ours must be newer.
+    if (reinit_ && m.reinit_request_id >= 0) reinit_->observeRequestId(m.reinit_request_id);
   });
   spdlog::info("supervisor: failover: re-initialisation owner host {}; owner silent for {} s -> {}; "
                "the owner goes SAFE after {} s without a loop host{}", r.owner.empty() ? "(none)" : r.owner,
@@ -419,11 +422,12 @@ void Supervisor::publishStatus() {
   m.reinit_owner = reinit_ && reinit_->active();
   m.reinit_attempt = 0;
   m.reinit_request_id = m.reinit_losses = m.reinit_recoveries = m.reinit_ignored = -1;
+  // The last request id even after a hand-back: the owner's next ones must come after it.
+  if (reinit_) m.reinit_request_id = reinit_->machine().requestId();
   if (m.reinit_owner) {
     const auto& r = reinit_->machine();
     m.reinit_state = std::string(supervision::toString(r.state()));
     m.reinit_attempt = r.attempt();
-    m.reinit_request_id = r.requestId();
     m.reinit_losses = r.losses();
     m.reinit_recoveries = r.recoveries();
     m.reinit_ignored = r.ignoredReplies();

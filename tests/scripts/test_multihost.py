@@ -144,5 +144,49 @@ class FailoverCheckTest(unittest.TestCase):
                                                  TAKEOVER_BOUNDS))
 
 
+# A network split at 10:00:00.000 (the vision host's link cut).
+SPLIT_SAFE_RIG = ["[10:00:02.700] [supervisor] [error] supervisor: SAFE: host vision lost: no supervisor status for 3.0 s"]
+SPLIT_SAFE_VISION = ["[10:00:01.300] [supervisor] [error] supervisor: SAFE: the re-initialisation owner host rig lost: ..."]
+SPLIT_SAFE_BOUNDS = {"vision_safe_after_s": (0.95, 2.5), "rig_safe_after_s": (2.45, 4.0)}
+SPLIT_HEALS_VISION = [
+    "[10:00:01.300] [supervisor] [warning] supervisor: takes over re-initialisation: host rig lost: no supervisor ...",
+    "[10:00:02.800] [supervisor] [info] supervisor: hands re-initialisation back: host rig owns re-initialisation again",
+]
+SPLIT_HEALS_BOUNDS = {"takeover_after_s": (0.95, 2.5), "handback_within_s": 2.0, "min_tracked_after_heal": 200}
+HEAL_T = KILL_T + 2.3
+STATUS_RIG_OWNS = "supervisor host rig pid 5: RUNNING\n  re-init: TRACKING attempt 1 (request 9), ...\n"
+
+
+class SplitCheckTest(unittest.TestCase):
+    def test_both_sides_safe_in_their_windows(self):
+        self.assertEqual(multihost.check_split("split_safe", KILL_T, None, parsed(SPLIT_SAFE_RIG),
+                                               parsed(SPLIT_SAFE_VISION), (3, 3), None, 0, SPLIT_SAFE_BOUNDS), [])
+        # the vision side never decided, or the rig went SAFE too early, or did not exit 3
+        self.assertTrue(multihost.check_split("split_safe", KILL_T, None, parsed(SPLIT_SAFE_RIG), [], (3, None), None,
+                                              0, SPLIT_SAFE_BOUNDS))
+        early = ["[10:00:01.000] [supervisor] [error] supervisor: SAFE: host vision lost: ..."]
+        self.assertTrue(multihost.check_split("split_safe", KILL_T, None, parsed(early), parsed(SPLIT_SAFE_VISION),
+                                              (3, 3), None, 0, SPLIT_SAFE_BOUNDS))
+        self.assertTrue(multihost.check_split("split_safe", KILL_T, None, parsed(SPLIT_SAFE_RIG),
+                                              parsed(SPLIT_SAFE_VISION), (0, 3), None, 0, SPLIT_SAFE_BOUNDS))
+
+    def test_a_healed_split_hands_back_and_tracks_again(self):
+        self.assertEqual(multihost.check_split("split_heals", KILL_T, HEAL_T, [], parsed(SPLIT_HEALS_VISION),
+                                               (None, None), STATUS_RIG_OWNS, 900, SPLIT_HEALS_BOUNDS), [])
+        # tracking did not come back (the trackers ignored the owner's requests)
+        fails = multihost.check_split("split_heals", KILL_T, HEAL_T, [], parsed(SPLIT_HEALS_VISION), (None, None),
+                                      STATUS_RIG_OWNS, 0, SPLIT_HEALS_BOUNDS)
+        self.assertTrue(any("did not track again" in f for f in fails), fails)
+        # no hand-back, two owners in the status, or a side that went SAFE
+        self.assertTrue(multihost.check_split("split_heals", KILL_T, HEAL_T, [], parsed(SPLIT_HEALS_VISION[:1]),
+                                              (None, None), STATUS_RIG_OWNS, 900, SPLIT_HEALS_BOUNDS))
+        two = STATUS_RIG_OWNS + "supervisor host vision pid 6: RUNNING\n  re-init: INIT attempt 1 (request 10)\n"
+        self.assertTrue(multihost.check_split("split_heals", KILL_T, HEAL_T, [], parsed(SPLIT_HEALS_VISION),
+                                              (None, None), two, 900, SPLIT_HEALS_BOUNDS))
+        self.assertTrue(multihost.check_split("split_heals", KILL_T, HEAL_T, parsed(SPLIT_SAFE_RIG),
+                                              parsed(SPLIT_HEALS_VISION), (None, None), STATUS_RIG_OWNS, 900,
+                                              SPLIT_HEALS_BOUNDS))
+
+
 if __name__ == "__main__":
     unittest.main()
