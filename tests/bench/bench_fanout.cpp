@@ -18,7 +18,6 @@
 #include <poll.h>
 #include <sys/resource.h>
 #include <sys/socket.h>
-#include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -30,17 +29,14 @@
 #include <string>
 #include <vector>
 
+#include "support/sender_process.h"
 #include "util/stats.h"
 
 namespace {
 
 constexpr size_t kSize = 200;
 
-int64_t monoNs() {
-  timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return int64_t{ts.tv_sec} * 1000000000 + ts.tv_nsec;
-}
+using stickies::bench::monoNs;
 
 double cpuUs() {
   timespec ts;
@@ -126,60 +122,40 @@ Result runLayout(const char* self, int port, Layout layout, int frames, double r
     }
     lcm->subscribe("WANTED", &Listener::handle, &l);
   }
-  const pid_t pid = fork();
-  if (pid < 0) {
-    std::perror("fork");
-    std::exit(2);
-  }
-  if (pid == 0) {
-    if (sv[0] >= 0) close(sv[0]);
-    const std::string p = std::to_string(port), n = std::to_string(frames), r = std::to_string(rate),
-                      k = std::to_string(others), lay = std::to_string(static_cast<int>(layout)),
-                      fd = std::to_string(sv[1]);
-    execl(self, self, "--child", p.c_str(), lay.c_str(), n.c_str(), r.c_str(), k.c_str(), fd.c_str(),
-          static_cast<char*>(nullptr));
-    std::perror("execl");
-    _exit(127);
-  }
+  stickies::bench::SenderProcess sender(self, {std::to_string(port), std::to_string(static_cast<int>(layout)),
+                                               std::to_string(frames), std::to_string(rate), std::to_string(others),
+                                               std::to_string(sv[1])}, sv[0]);
   if (sv[1] >= 0) close(sv[1]);
   uint8_t buf[4096];
   // Count from the first WANTED to the last: start-up and the tail are not the steady state.
   double cpu0 = 0;
   long sw0 = 0;
-  bool started = false, child_done = false;
-  int64_t quiet_since = monoNs();
-  while (static_cast<int>(l.lat_us.size()) < frames - 1) {  // the first is not counted
+  bool started = false;
+  const auto receive = [&](int timeout_ms) {
     int got = 0;
     if (lcm) {
-      got = lcm->handleTimeout(100);
+      got = lcm->handleTimeout(timeout_ms);
     } else {
       pollfd pfd{sv[0], POLLIN, 0};
-      if (poll(&pfd, 1, 100) > 0) {
+      if (poll(&pfd, 1, timeout_ms) > 0) {
         for (ssize_t n; (n = recv(sv[0], buf, sizeof buf, MSG_DONTWAIT)) > 0; ++got)
           l.onBytes(buf, static_cast<size_t>(n));
       }
     }
-    if (got > 0) quiet_since = monoNs();
     if (!started && !l.lat_us.empty()) {
       started = true;
       cpu0 = cpuUs();
       sw0 = voluntarySwitches();
       l.lat_us.clear();
     }
-    if (!child_done) {
-      int st = 0;
-      if (waitpid(pid, &st, WNOHANG) == pid) {
-        child_done = true;
-        quiet_since = monoNs();
-      }
-    } else if (monoNs() - quiet_since > 1000000000) {
-      break;
-    }
-  }
+    return got;
+  };
+  // The first is not counted.
+  stickies::bench::receiveUntil(sender, receive, [&] { return static_cast<int>(l.lat_us.size()) >= frames - 1; });
   Result r;
   const double cpu1 = cpuUs();
   const long sw1 = voluntarySwitches();
-  if (!child_done) waitpid(pid, nullptr, 0);
+  sender.wait();
   if (sv[0] >= 0) close(sv[0]);
   r.received = static_cast<int>(l.lat_us.size());
   const double n = std::max(1, r.received);

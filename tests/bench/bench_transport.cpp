@@ -35,7 +35,6 @@
 // bus200 lost any or had bad payloads.
 #include <sys/mman.h>
 #include <sys/socket.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -55,6 +54,7 @@
 #include <vector>
 
 #include "support/lcm_node.h"
+#include "support/sender_process.h"
 #include "transport/frame_ring.h"
 #include "util/stats.h"
 
@@ -77,11 +77,7 @@ struct Header {
   uint64_t checksum;  // frame modes: sum of every 64th byte
 };
 
-int64_t monoNs() {
-  timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return int64_t{ts.tv_sec} * 1000000000 + ts.tv_nsec;
-}
+using stickies::bench::monoNs;
 
 uint64_t checksum(const uint8_t* p, size_t n) {
   uint64_t s = 0;
@@ -241,53 +237,25 @@ Row runMode(const char* self, const std::string& mode, int port, int count, doub
     }
     lcm.subscribe("BENCH", &Receiver::handle, &rx);
   }
-  const pid_t pid = fork();
-  if (pid < 0) {
-    std::perror("fork");
-    std::exit(2);
-  }
-  if (pid == 0) {
-    if (sv[0] >= 0) close(sv[0]);
-    const std::string c = std::to_string(count), p = std::to_string(port), r = std::to_string(rate),
-                      fd = std::to_string(sv[1]);
-    execl(self, self, "--child", mode.c_str(), p.c_str(), c.c_str(), r.c_str(), fd.c_str(), ring.c_str(),
-          static_cast<char*>(nullptr));
-    std::perror("execl");
-    _exit(127);
-  }
+  stickies::bench::SenderProcess sender(self, {mode, std::to_string(port), std::to_string(count), std::to_string(rate),
+                                               std::to_string(sv[1]), ring}, sv[0]);
   if (sv[1] >= 0) close(sv[1]);
   std::vector<uint8_t> buf(kFrame + 4096);
   // Receive until every message arrived, or 1 s of silence after the sender exited.
-  bool child_done = false;
-  int64_t quiet_since = monoNs();
-  while (row.received < count) {
-    int got = 0;
+  const auto receive = [&](int timeout_ms) {
     if (usesUnix(mode)) {
-      timeval tv{0, 100000};
+      timeval tv{0, timeout_ms * 1000};
       setsockopt(sv[0], SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
       const ssize_t n = recv(sv[0], buf.data(), buf.size(), 0);
-      if (n > 0) {
-        rx.onBytes(buf.data(), static_cast<size_t>(n));
-        got = 1;
-      }
-    } else if (ep) {
-      got = ep->handle(100);
-    } else {
-      got = lcm.handleTimeout(100);
+      if (n <= 0) return 0;
+      rx.onBytes(buf.data(), static_cast<size_t>(n));
+      return 1;
     }
-    if (got > 0) quiet_since = monoNs();
-    if (!child_done) {
-      int st = 0;
-      if (waitpid(pid, &st, WNOHANG) == pid) {
-        child_done = true;
-        quiet_since = monoNs();
-        if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) std::fprintf(stderr, "%s: sender failed\n", mode.c_str());
-      }
-    } else if (monoNs() - quiet_since > 1000000000) {
-      break;
-    }
-  }
-  if (!child_done) waitpid(pid, nullptr, 0);
+    return ep ? ep->handle(timeout_ms) : lcm.handleTimeout(timeout_ms);
+  };
+  stickies::bench::receiveUntil(sender, receive, [&] { return row.received >= count; });
+  sender.wait();
+  if (!sender.ok()) std::fprintf(stderr, "%s: sender failed\n", mode.c_str());
   if (sv[0] >= 0) close(sv[0]);
   if (usesRing(mode)) shm_unlink(ring.c_str());
   ep.reset();
