@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <set>
 
+#include "util/loop_mode.h"
+
 namespace stickies::capture {
 namespace {
 
@@ -40,6 +42,14 @@ const char* toString(PatternSource s) {
     case PatternSource::kSim: return "sim";
   }
   return "?";
+}
+
+void requireLockstepForPrediction(const Config& root) {
+  const Config q = root.sectionOr("capture").sectionOr("aravis").sectionOr("projector_state").sectionOr("predict");
+  if (q.get<std::string>("rule", "off") != "lockstep" || parseLoopMode(root) == LoopMode::kLockstep) return;
+  throw ConfigError(q.where("rule") +
+                    ": lockstep predicts with the lock-step device's rules and needs rig.clock lockstep; in real time "
+                    "set it to off (frames wait for the device's report)");
 }
 
 AravisConfig parseAravisConfig(const Config& capture) {

@@ -76,6 +76,11 @@ struct AravisConfig {
 };
 
 AravisConfig parseAravisConfig(const Config& capture_section);
+/// ConfigError (naming capture.aravis.projector_state.predict.rule) when the
+/// lock-step prediction rule is asked for in a real-time loop: a device on
+/// the wall clock applies a command when it arrives, which that rule cannot
+/// know, so frames would go out labelled with states never shown.
+void requireLockstepForPrediction(const Config& root);
 
 const char* toString(TriggerMode m);
 const char* toString(PatternSource s);

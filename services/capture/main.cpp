@@ -15,6 +15,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "aravis_config.h"
 #include "camera_backend.h"
 #include "stickies/fiducial_t.hpp"
 #include "stickies/mode_t.hpp"
@@ -141,6 +142,7 @@ int runCapture(const support::ServiceContext& ctx) {
     });
   }
   support::Heartbeat heartbeat(lcm, ch.heartbeat, ctx.name);
+  capture::requireLockstepForPrediction(ctx.root);
   auto camera = capture::makeCameraBackend(ctx.root.sectionOr("capture"), lcm, ch);
 
   std::optional<transport::FrameRingWriter> ring;

@@ -112,6 +112,17 @@ TEST(AravisConfigTest, BadValuesNameFileAndKey) {
                 .find("t.yaml: aravis.projector_state.predict.latency: unknown key"),
             std::string::npos);
   EXPECT_FALSE(parseAravisConfig(Config::parse("backend: aravis", "t.yaml")).predict) << "off unless asked for";
+  // The lock-step rule in a real-time loop is refused, naming the key; lock-step and off pass.
+  const std::string predicting = "capture: {backend: aravis, aravis: {projector_state: {predict: {rule: lockstep}}}}\n";
+  try {
+    requireLockstepForPrediction(Config::parse(predicting + "rig: {clock: realtime}", "t.yaml"));
+    ADD_FAILURE() << "lockstep prediction accepted in real time";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("t.yaml: capture.aravis.projector_state.predict.rule"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_NO_THROW(requireLockstepForPrediction(Config::parse(predicting + "rig: {clock: lockstep}", "t.yaml")));
+  EXPECT_NO_THROW(requireLockstepForPrediction(Config::parse("capture: {backend: aravis}", "t.yaml")));
   const AravisConfig f = parseAravisConfig(Config::parse("aravis: {features: {ExposureAuto: 'Off', Gamma: 1.0}}", "t"));
   ASSERT_EQ(f.features.size(), 2u);
   EXPECT_EQ(f.features[0], (std::pair<std::string, std::string>("ExposureAuto", "Off")));
