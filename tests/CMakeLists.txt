@@ -420,18 +420,22 @@ stickies_loop_test(standby_takeover_surface takeover 55 --victim surface_tracker
 # "Outages in lock-step"): aligned again <= 20 frames (50 ms) after a kill,
 # <= 40 (100 ms) after a SIGSTOP, <= 4 misaligned content frames, no init
 # pattern. Measured 2026-12-22 in 5-6 runs each (one stop_surface run in a
-# full loop suite under load: 51); the bounds are the largest figure + 10
-# frames for the alignment where the loop re-acquires (+6 otherwise, the
-# controller at the goal) and +1 misaligned frame. Every test is labelled
-# goal_unmet: it holds that honest bound, not the goal.
+# full loop suite under load: 51); the alignment bounds are the largest
+# figure + 8-17 frames where the loop re-acquires, the goal where it is met
+# (it resumes, the same frames run to run), and misaligned frames 8 + 1.
+# Every test is labelled goal_unmet: none meets the misaligned goal, so each
+# holds its honest bound.
 #   case             aligned after  misaligned  init frames (markers)
-#   kill9 capture       33-38            8          2 (0)   WHITE, BLACK: re-acquired
-#   kill9 surface       33-38            8          2 (0)
-#   kill9 fiducial      26-28          8-11         0
-#   kill9 controller     19              8          0        (alignment goal met)
-#   kill9 projector     26-31            8        2-6 (0-2)  once: a full init cycle
-#   stop surface       44-51            8          2 (0)
-#   stop fiducial        53              9          0
+#   kill9 capture         37             8          0
+#   kill9 surface       24-31            8        2-6 (0-2)  once in 4: a full init cycle
+#   kill9 fiducial        14             8          0        (alignment goal met)
+#   kill9 controller      19             8          0        (alignment goal met)
+#   kill9 projector       14             8          0        (alignment goal met)
+#   stop surface        40-44            8        2-6 (0-2)  once in 5: a full init cycle
+#   stop fiducial         31             8          0        (alignment goal met)
+# (2026-12-22 13:31-13:33 UTC, 4 runs each, after the fiducial tracker's
+# drawn-fiducial rule; before it, kill9 fiducial 26-28, projector 26-31,
+# stop fiducial 53.)
 # The ranges: the supervisor's re-initialisation request (mode_t) is not
 # part of the lock-step, so the frame it reaches the loop at depends on the
 # wall clock and the load (as in loop.recover_*). The misaligned frames are the stale
@@ -446,13 +450,13 @@ function(stickies_outage_test name instance victim frames aligned shown init mar
                    --max-shown-from-event ${shown} --max-init-frames ${init} --max-marker-frames ${markers})
   set_tests_properties(loop.${name} PROPERTIES LABELS "${ARGN}" TIMEOUT 240 RUN_SERIAL TRUE)
 endfunction()
-stickies_outage_test(outage_kill9_capture 59 capture 12 48 9 2 0 loop goal_unmet)
-stickies_outage_test(outage_kill9_surface_tracker 60 surface_tracker 12 48 9 2 0 loop goal_unmet)
-stickies_outage_test(outage_kill9_fiducial_tracker 61 fiducial_tracker 12 34 12 0 0 loop goal_unmet)
+stickies_outage_test(outage_kill9_capture 59 capture 12 45 9 2 0 loop goal_unmet)
+stickies_outage_test(outage_kill9_surface_tracker 60 surface_tracker 12 45 9 6 2 loop goal_unmet)
+stickies_outage_test(outage_kill9_fiducial_tracker 61 fiducial_tracker 12 20 9 0 0 loop goal_unmet)
 stickies_outage_test(outage_kill9_controller 62 controller 12 20 9 0 0 loop goal_unmet)
-stickies_outage_test(outage_kill9_projector 63 projector 12 41 9 6 2 loop goal_unmet)
-stickies_outage_test(outage_stop_surface_tracker 64 surface_tracker 24 61 9 2 0 loop goal_unmet)
-stickies_outage_test(outage_stop_fiducial_tracker 66 fiducial_tracker 24 59 10 0 0 loop goal_unmet)
+stickies_outage_test(outage_kill9_projector 63 projector 12 20 9 6 2 loop goal_unmet)
+stickies_outage_test(outage_stop_surface_tracker 64 surface_tracker 24 61 9 6 2 loop goal_unmet)
+stickies_outage_test(outage_stop_fiducial_tracker 66 fiducial_tracker 24 40 9 0 0 loop goal_unmet)
 
 # The supervisor with fake children (label "supervisor"): tests/services/supervisor.
 add_subdirectory(services/supervisor)
