@@ -44,6 +44,10 @@ using stickies::allFinite;  // geometry/quad.h
 inline bool isFiducialPattern(int8_t pattern) {
   return pattern == frame_t::PATTERN_F || pattern == frame_t::PATTERN_NOT_F;
 }
+/// WHITE, BLACK, ARUCO or ARUCO_INV: a frame of an initialisation set.
+inline bool isInitPattern(int8_t pattern) {
+  return pattern >= frame_t::PATTERN_WHITE && pattern <= frame_t::PATTERN_ARUCO_INV;
+}
 inline Polarity polarityOf(int8_t pattern) {
   return pattern == frame_t::PATTERN_NOT_F ? Polarity::kNotF : Polarity::kF;
 }

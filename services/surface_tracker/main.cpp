@@ -5,6 +5,7 @@
 // decision); this file wires it to LCM and the clock, and publishes
 // STICKIES_TRACKING_STATUS every 500 ms and at once when the state changes.
 #include <optional>
+#include <utility>
 
 #include <opencv2/core.hpp>
 
@@ -74,7 +75,18 @@ class SurfaceService {
         latest_.put(m, rt);
         return;
       }
+      // An init frame while tracking answers a request that can still wait
+      // on the control socket: frames and requests come on two sockets, and
+      // handled now the frame would be skipped and the re-acquisition's WHITE
+      // frame lost (the projector then shows the markers). It is handled
+      // after this turn, once the control URL is drained (run()).
+      if (logic_.initialised() && support::isInitPattern(m.pattern) && !deferred_) {
+        deferred_.emplace(m, rt);
+        ++deferred_frames_;
+        return;
+      }
       latest_.take(on_frame_);
+      takeDeferred();
       onFrame(m, rt);
     });
     lcm_.subscribe<fiducial_t>(ch_.fiducial, [this](const fiducial_t& m, int64_t) { logic_.onFiducial(m, now()); });
@@ -97,6 +109,10 @@ class SurfaceService {
       const int timeout_ms = latest_.kept() > 0 ? 0 : logic_.waiting() ? 1 : 20;
       frames_lcm_ ? support::handleBoth(*frames_lcm_, lcm_, timeout_ms) : lcm_.handle(timeout_ms);
       latest_.take(on_frame_);
+      if (deferred_) {
+        lcm_.drain();
+        takeDeferred();
+      }
       logic_.tick(now());
       heartbeat_.tick(logic_.answered(), logic_.lastSeq());
       publishStatusIfDue();
@@ -109,6 +125,8 @@ class SurfaceService {
                  logic_.minLockNcc(), logic_.doubtfulLockFrames(), logic_.wrongLocks());
     spdlog::info("surface_tracker: frame lag, {}; {} superseded (at most {} arrived between two frames handled)",
                  lag_.summary(), latest_.superseded(), latest_.maxBurst());
+    spdlog::info("surface_tracker: {} init frames came while tracking and waited for the control URL; {} of them "
+                 "answered a request heard only then", deferred_frames_, deferred_answered_);
     return 0;
   }
 
@@ -117,6 +135,15 @@ class SurfaceService {
     const surface_tracker::Now t = now();
     lag_.started(m.exposure_utime, receive_utime, t.utime);
     logic_.onFrame(m, receive_utime, t);
+  }
+
+  void takeDeferred() {
+    if (!deferred_) return;
+    const std::pair<frame_t, int64_t> d = std::move(*deferred_);
+    deferred_.reset();
+    const bool was_tracking = logic_.initialised();
+    onFrame(d.first, d.second);
+    if (was_tracking && !logic_.initialised()) ++deferred_answered_;
   }
 
   void publishStatusIfDue() {
@@ -135,6 +162,8 @@ class SurfaceService {
   Channels ch_;
   support::LcmEndpoint lcm_;
   std::optional<support::LcmEndpoint> frames_lcm_;  ///< transport.mode inline: the bulk URL
+  std::optional<std::pair<frame_t, int64_t>> deferred_;  ///< an init frame that came while tracking, with its receive time
+  int64_t deferred_frames_ = 0, deferred_answered_ = 0;  ///< such frames; of them, used for a request heard in the drain
   support::Heartbeat heartbeat_;
   LcmOutput out_;
   surface_tracker::SurfaceTrackerLogic logic_;
