@@ -141,9 +141,9 @@ class SurfaceService {
     if (!deferred_) return;
     const std::pair<frame_t, int64_t> d = std::move(*deferred_);
     deferred_.reset();
-    const bool was_tracking = logic_.initialised();
+    // It came while tracking: not tracking now means a request was heard meanwhile.
+    if (!logic_.initialised()) ++deferred_answered_;
     onFrame(d.first, d.second);
-    if (was_tracking && !logic_.initialised()) ++deferred_answered_;
   }
 
   void publishStatusIfDue() {
