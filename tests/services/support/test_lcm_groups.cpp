@@ -2,7 +2,7 @@
 // on the control URL never receives its datagrams), an endpoint waits on
 // every group it subscribed on and still hears the channel published on the
 // control URL by a publisher that does not know the groups, the config is checked, and the groups' logs
-// merge into one in time order. Real LCM on loopback (ports 8081-8089,
+// merge into one in time order. Real LCM on loopback (ports 8081-8093,
 // ttl=0), local bus off so that LCM itself is what is tested.
 #include <gtest/gtest.h>
 
@@ -67,16 +67,22 @@ struct Listener {
 /// Each test its own channel names: ctest runs the tests of this file as
 /// parallel processes on the same ports.
 struct GroupsSet {
-  explicit GroupsSet(const std::string& hot) { support::LcmEndpoint::setDefaultGroups(kControl, {{kGroupUrl, {hot}}}); }
+  explicit GroupsSet(const std::string& hot, const std::string& control = kControl, const std::string& group = kGroupUrl) {
+    support::LcmEndpoint::setDefaultGroups(control, {{group, {hot}}});
+  }
   ~GroupsSet() { support::LcmEndpoint::setDefaultGroups("", {}); }
 };
 
 }  // namespace
 
 TEST(LcmGroups, GroupedChannelTravelsOnItsGroupOnly) {
-  GroupsSet groups(kHot0);
-  Listener on_control(kControl), on_group(kGroupUrl);
-  support::LcmEndpoint pub(kControl, "off");
+  // Ports of its own: it counts every datagram, and with this file's other
+  // tests on the same ports in parallel some went missing (not explained yet).
+  const std::string control = "udpm://239.255.76.67:8091?ttl=0&recv_buf_size=4194304";
+  const std::string group = "udpm://239.255.76.67:8093?ttl=0&recv_buf_size=4194304";
+  GroupsSet groups(kHot0, control, group);
+  Listener on_control(control), on_group(group);
+  support::LcmEndpoint pub(control, "off");
   for (int i = 0; i < 20; ++i) {
     ASSERT_TRUE(pub.publish(kHot0, modeMsg(i)));
     ASSERT_TRUE(pub.publish(kCold0, modeMsg(i)));
